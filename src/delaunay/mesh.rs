@@ -1,0 +1,192 @@
+//! Topology of a tetrahedral mesh, with no coordinates: flat arrays of vertex
+//! indices and neighbour links, and a free list of dead cells.
+//!
+//! Face `f` of a cell is the triangle opposite its vertex `f`. A link packs the
+//! neighbouring cell across a face and the index of that face in the
+//! neighbour: `cell << 2 | face`.
+
+/// The vertex at infinity: every hull facet forms an infinite cell with it.
+pub const INFINITE: u32 = u32::MAX;
+/// Marks a cell on the free list.
+const DEAD: u32 = u32::MAX - 1;
+
+#[inline]
+pub fn link(cell: u32, face: usize) -> u32 {
+    cell << 2 | face as u32
+}
+
+#[inline]
+pub fn link_cell(l: u32) -> u32 {
+    l >> 2
+}
+
+#[inline]
+pub fn link_face(l: u32) -> usize {
+    (l & 3) as usize
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct TetMesh {
+    vertices: Vec<[u32; 4]>,
+    links: Vec<[u32; 4]>,
+    free: Vec<u32>,
+}
+
+impl TetMesh {
+    /// Cell slots ever allocated, dead ones included.
+    pub fn capacity(&self) -> usize {
+        self.vertices.len()
+    }
+
+    pub fn live_count(&self) -> usize {
+        self.vertices.len() - self.free.len()
+    }
+
+    #[inline]
+    pub fn vertices(&self, c: u32) -> [u32; 4] {
+        self.vertices[c as usize]
+    }
+
+    #[inline]
+    pub fn is_alive(&self, c: u32) -> bool {
+        self.vertices[c as usize][0] != DEAD
+    }
+
+    /// Position of the infinite vertex in cell `c`, if it has it.
+    #[inline]
+    pub fn infinite_position(&self, c: u32) -> Option<usize> {
+        self.vertices[c as usize].iter().position(|&v| v == INFINITE)
+    }
+
+    #[inline]
+    pub fn is_infinite(&self, c: u32) -> bool {
+        self.infinite_position(c).is_some()
+    }
+
+    /// The link across face `f` of cell `c`.
+    #[inline]
+    pub fn link(&self, c: u32, f: usize) -> u32 {
+        self.links[c as usize][f]
+    }
+
+    #[inline]
+    pub fn neighbour(&self, c: u32, f: usize) -> u32 {
+        link_cell(self.links[c as usize][f])
+    }
+
+    /// Position of vertex `v` in cell `c`.
+    #[inline]
+    pub fn position(&self, c: u32, v: u32) -> Option<usize> {
+        self.vertices[c as usize].iter().position(|&w| w == v)
+    }
+
+    /// Makes face `f` of `c` and face `g` of `d` mutual neighbours.
+    #[inline]
+    pub fn join(&mut self, c: u32, f: usize, d: u32, g: usize) {
+        self.links[c as usize][f] = link(d, g);
+        self.links[d as usize][g] = link(c, f);
+    }
+
+    /// Sets one side of a link only (the other side is set later).
+    #[inline]
+    pub fn set_link(&mut self, c: u32, f: usize, l: u32) {
+        self.links[c as usize][f] = l;
+    }
+
+    /// A new cell with the given vertices, its links not yet set; reuses a dead
+    /// slot when there is one.
+    pub fn create(&mut self, vertices: [u32; 4]) -> u32 {
+        if let Some(c) = self.free.pop() {
+            self.vertices[c as usize] = vertices;
+            c
+        } else {
+            let c = self.vertices.len();
+            assert!(c < (1 << 30), "more than 2^30 cells");
+            self.vertices.push(vertices);
+            self.links.push([0; 4]);
+            c as u32
+        }
+    }
+
+    pub fn destroy(&mut self, c: u32) {
+        self.vertices[c as usize] = [DEAD; 4];
+        self.free.push(c);
+    }
+
+    /// Indices of live cells.
+    pub fn live_cells(&self) -> impl Iterator<Item = u32> + '_ {
+        (0..self.vertices.len() as u32).filter(move |&c| self.is_alive(c))
+    }
+
+    /// Links every face of `cells` to the one other face among them with the
+    /// same three vertices. For building small meshes from scratch.
+    pub fn join_by_faces(&mut self, cells: &[u32]) {
+        let mut faces: Vec<([u32; 3], u32, usize)> = Vec::new();
+        for &c in cells {
+            for f in 0..4 {
+                faces.push((self.face_key(c, f), c, f));
+            }
+        }
+        faces.sort_unstable();
+        for pair in faces.chunks(2) {
+            assert!(pair.len() == 2 && pair[0].0 == pair[1].0, "unmatched face");
+            self.join(pair[0].1, pair[0].2, pair[1].1, pair[1].2);
+        }
+    }
+
+    /// The sorted vertices of face `f` of `c`.
+    pub fn face_key(&self, c: u32, f: usize) -> [u32; 3] {
+        let v = self.vertices(c);
+        let mut k = [0u32; 3];
+        let mut n = 0;
+        for (i, &w) in v.iter().enumerate() {
+            if i != f {
+                k[n] = w;
+                n += 1;
+            }
+        }
+        k.sort_unstable();
+        k
+    }
+
+    pub fn heap_bytes(&self) -> usize {
+        self.vertices.capacity() * 16 + self.links.capacity() * 16 + self.free.capacity() * 4
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn link_packing_round_trips() {
+        let l = link(123_456, 3);
+        assert_eq!(link_cell(l), 123_456);
+        assert_eq!(link_face(l), 3);
+    }
+
+    #[test]
+    fn slots_are_reused() {
+        let mut m = TetMesh::default();
+        let a = m.create([0, 1, 2, 3]);
+        let b = m.create([0, 1, 2, 4]);
+        m.destroy(a);
+        assert!(!m.is_alive(a));
+        assert_eq!(m.live_count(), 1);
+        let c = m.create([5, 6, 7, 8]);
+        assert_eq!(c, a);
+        assert_eq!(m.live_cells().collect::<Vec<_>>(), vec![a, b]);
+    }
+
+    #[test]
+    fn faces_join_pairwise() {
+        // Two tetrahedra on either side of the face (0, 1, 2).
+        let mut m = TetMesh::default();
+        let a = m.create([0, 1, 2, 3]);
+        let b = m.create([1, 0, 2, 4]);
+        assert_eq!(m.face_key(a, 3), m.face_key(b, 3));
+        m.join(a, 3, b, 3);
+        assert_eq!(m.neighbour(a, 3), b);
+        assert_eq!(link_face(m.link(b, 3)), 3);
+    }
+}

@@ -1,0 +1,491 @@
+//! Incremental 3D Delaunay tetrahedralization.
+//!
+//! Bowyer–Watson cavity insertion with an infinite vertex (so the convex hull
+//! needs no special case), a visibility walk from the last created cell, a
+//! BRIO + Hilbert insertion order, and the perturbed in-sphere test so that
+//! cospherical input is triangulated without flat cells. Topology lives in
+//! [`mesh`] and knows no coordinates; this module adds the geometry.
+//!
+//! Conventions: every finite cell is positively oriented
+//! ([`orient3d`](crate::geom::orient3d) `Positive`). An infinite cell is
+//! oriented so that replacing its infinite vertex by a point beyond its hull
+//! facet gives a positive tetrahedron.
+
+mod error;
+pub mod mesh;
+mod order;
+mod validate;
+
+pub use error::DelaunayError;
+pub use mesh::INFINITE;
+
+use crate::geom::perturbed::insphere_perturbed;
+use crate::geom::predicates::{check_coordinate, collinear3d, orient3d, Sign};
+use mesh::{link, link_cell, link_face, TetMesh};
+
+/// Seed of the insertion order: fixed, so a triangulation is reproducible.
+const ORDER_SEED: u64 = 0x766f_726f_6361_6765;
+
+/// A Delaunay tetrahedralization of a point set.
+#[derive(Clone, Debug)]
+pub struct Delaunay3 {
+    points: Vec<[f64; 3]>,
+    mesh: TetMesh,
+    /// One cell incident to each vertex.
+    vertex_cell: Vec<u32>,
+    /// Where the next walk starts.
+    last_cell: u32,
+    scratch: Scratch,
+}
+
+/// Reused buffers of the insertion, so that inserting allocates nothing.
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    /// Per cell: `2 * epoch` in conflict, `2 * epoch + 1` tested and not.
+    mark: Vec<u32>,
+    epoch: u32,
+    stack: Vec<u32>,
+    conflicts: Vec<u32>,
+    /// Cavity boundary: (new cell's vertices, face towards outside, outer link).
+    boundary: Vec<([u32; 4], usize, u32)>,
+    /// Inner faces of the new cells keyed by their edge opposite the new point.
+    inner: Vec<(u64, u32)>,
+    /// State of the walk's xorshift generator.
+    walk_rng: u32,
+}
+
+impl Delaunay3 {
+    /// Triangulates `points`. Vertex `i` of the result is `points[i]`.
+    pub fn new(points: Vec<[f64; 3]>) -> Result<Self, DelaunayError> {
+        check_points(&points, 0)?;
+        let n = points.len();
+        if n < 4 {
+            return Err(DelaunayError::TooFewPoints(n));
+        }
+        let mut order = order::brio_hilbert(&points, ORDER_SEED);
+        let first = initial_simplex(&points, &mut order)?;
+        let mut dt = Delaunay3 {
+            vertex_cell: vec![u32::MAX; n],
+            points,
+            mesh: TetMesh::default(),
+            last_cell: 0,
+            scratch: Scratch {
+                walk_rng: 0x9e37_79b9,
+                ..Scratch::default()
+            },
+        };
+        dt.start(first);
+        for &v in &order[4..] {
+            dt.insert(v)?;
+        }
+        Ok(dt)
+    }
+
+    /// Adds more points; they get the indices that follow the existing ones.
+    pub fn extend(&mut self, more: &[[f64; 3]]) -> Result<(), DelaunayError> {
+        let base = self.points.len();
+        check_points(more, base)?;
+        self.points.extend_from_slice(more);
+        self.vertex_cell.resize(self.points.len(), u32::MAX);
+        for v in order::brio_hilbert(more, ORDER_SEED) {
+            self.insert(base as u32 + v)?;
+        }
+        Ok(())
+    }
+
+    pub fn points(&self) -> &[[f64; 3]] {
+        &self.points
+    }
+
+    pub fn point(&self, v: u32) -> &[f64; 3] {
+        &self.points[v as usize]
+    }
+
+    pub fn mesh(&self) -> &TetMesh {
+        &self.mesh
+    }
+
+    /// A cell incident to vertex `v`.
+    pub fn vertex_cell(&self, v: u32) -> u32 {
+        self.vertex_cell[v as usize]
+    }
+
+    /// Live finite cells, as vertex quadruples.
+    pub fn finite_cells(&self) -> impl Iterator<Item = [u32; 4]> + '_ {
+        self.mesh
+            .live_cells()
+            .filter(|&c| !self.mesh.is_infinite(c))
+            .map(|c| self.mesh.vertices(c))
+    }
+
+    /// Heap bytes held by the triangulation (points, cells, per-vertex data).
+    pub fn heap_bytes(&self) -> usize {
+        self.points.capacity() * 24
+            + self.vertex_cell.capacity() * 4
+            + self.mesh.heap_bytes()
+            + self.scratch.mark.capacity() * 4
+    }
+
+    /// Checks every invariant exactly; see [`validate`].
+    pub fn validate(&self) -> Result<(), String> {
+        validate::validate(self)
+    }
+
+    /// Coordinates of a finite cell's vertices.
+    fn coords(&self, c: u32) -> [&[f64; 3]; 4] {
+        self.mesh.vertices(c).map(|v| &self.points[v as usize])
+    }
+
+    /// Coordinates of a cell's vertices, the origin standing in for infinity
+    /// (to be replaced by the caller).
+    fn coords_or_origin(&self, c: u32) -> [&[f64; 3]; 4] {
+        const ORIGIN: [f64; 3] = [0.0; 3];
+        self.mesh.vertices(c).map(|v| {
+            if v == INFINITE {
+                &ORIGIN
+            } else {
+                &self.points[v as usize]
+            }
+        })
+    }
+
+    /// The first cell and its four infinite neighbours.
+    fn start(&mut self, mut v: [u32; 4]) {
+        let p = |i: u32| &self.points[i as usize];
+        if orient3d(p(v[0]), p(v[1]), p(v[2]), p(v[3])) == Sign::Negative {
+            v.swap(2, 3);
+        }
+        let mut cells = vec![self.mesh.create(v)];
+        for f in 0..4 {
+            // Replace vertex f by infinity and swap two others: the infinite
+            // cell then has the opposite orientation of the shared facet.
+            let mut w = v;
+            w[f] = INFINITE;
+            let (i, j) = if f < 2 { (2, 3) } else { (0, 1) };
+            w.swap(i, j);
+            cells.push(self.mesh.create(w));
+        }
+        self.mesh.join_by_faces(&cells);
+        for &c in &cells {
+            self.touch(c);
+        }
+        self.last_cell = cells[0];
+    }
+
+    /// Records `c` as the incident cell of its vertices and sizes the marks.
+    fn touch(&mut self, c: u32) {
+        for v in self.mesh.vertices(c) {
+            if v != INFINITE {
+                self.vertex_cell[v as usize] = c;
+            }
+        }
+        if self.scratch.mark.len() < self.mesh.capacity() {
+            self.scratch.mark.resize(self.mesh.capacity(), 0);
+        }
+    }
+
+    /// Whether the point lies inside the (perturbed) circumsphere of cell `c`;
+    /// for an infinite cell, beyond its hull facet, or in its plane inside the
+    /// facet's circumcircle.
+    fn in_conflict(&self, c: u32, p: &[f64; 3]) -> bool {
+        let mut q = self.coords_or_origin(c);
+        match self.mesh.infinite_position(c) {
+            None => insphere_perturbed(q, p) == Sign::Positive,
+            Some(k) => {
+                q[k] = p;
+                match orient3d(q[0], q[1], q[2], q[3]) {
+                    Sign::Positive => true,
+                    Sign::Negative => false,
+                    // In the facet's plane the circumsphere of the finite
+                    // neighbour cuts out the facet's circumcircle, and its
+                    // perturbed test decides ties the same way.
+                    Sign::Zero => {
+                        let n = self.mesh.neighbour(c, k);
+                        insphere_perturbed(self.coords(n), p) == Sign::Positive
+                    }
+                }
+            }
+        }
+    }
+
+    /// A cell whose conflict region contains `p`: a finite cell whose closure
+    /// holds it, or an infinite cell whose facet it lies strictly beyond.
+    fn locate(&mut self, p: &[f64; 3]) -> u32 {
+        let mut c = self.last_cell;
+        if let Some(k) = self.mesh.infinite_position(c) {
+            c = self.mesh.neighbour(c, k);
+        }
+        let mut previous = u32::MAX;
+        'walk: loop {
+            // A random first face keeps the walk from cycling on degenerate input.
+            let r = &mut self.scratch.walk_rng;
+            *r ^= *r << 13;
+            *r ^= *r >> 17;
+            *r ^= *r << 5;
+            let start = (*r >> 7) as usize;
+            for k in 0..4 {
+                let f = (start + k) & 3;
+                let n = self.mesh.neighbour(c, f);
+                if n == previous {
+                    continue;
+                }
+                let mut q = self.coords(c);
+                q[f] = p;
+                if orient3d(q[0], q[1], q[2], q[3]) == Sign::Negative {
+                    if self.mesh.is_infinite(n) {
+                        return n;
+                    }
+                    previous = c;
+                    c = n;
+                    continue 'walk;
+                }
+            }
+            return c;
+        }
+    }
+
+    /// Inserts vertex `v` (its point already stored).
+    fn insert(&mut self, v: u32) -> Result<(), DelaunayError> {
+        let p = self.points[v as usize];
+        let located = self.locate(&p);
+        for w in self.mesh.vertices(located) {
+            if w != INFINITE && self.points[w as usize] == p {
+                return Err(DelaunayError::Duplicate {
+                    first: w.min(v) as usize,
+                    second: w.max(v) as usize,
+                    at: p,
+                });
+            }
+        }
+        self.find_cavity(located, &p);
+        self.fill_cavity(v);
+        Ok(())
+    }
+
+    /// Collects the cells in conflict with `p` (a connected set containing
+    /// `start`) and the facets on the cavity's boundary.
+    fn find_cavity(&mut self, start: u32, p: &[f64; 3]) {
+        let mut s = std::mem::take(&mut self.scratch);
+        s.epoch += 1;
+        let (conflict, clear) = (2 * s.epoch, 2 * s.epoch + 1);
+        s.stack.clear();
+        s.conflicts.clear();
+        s.boundary.clear();
+        s.mark[start as usize] = conflict;
+        s.stack.push(start);
+        while let Some(c) = s.stack.pop() {
+            s.conflicts.push(c);
+            for f in 0..4 {
+                let l = self.mesh.link(c, f);
+                let n = link_cell(l);
+                let mark = s.mark[n as usize];
+                if mark == conflict {
+                    continue;
+                }
+                if mark != clear {
+                    if self.in_conflict(n, p) {
+                        s.mark[n as usize] = conflict;
+                        s.stack.push(n);
+                        continue;
+                    }
+                    s.mark[n as usize] = clear;
+                }
+                s.boundary.push((self.mesh.vertices(c), f, l));
+            }
+        }
+        self.scratch = s;
+    }
+
+    /// Replaces the cavity by the cells joining `v` to its boundary facets.
+    fn fill_cavity(&mut self, v: u32) {
+        let mut s = std::mem::take(&mut self.scratch);
+        for &c in &s.conflicts {
+            self.mesh.destroy(c);
+        }
+        s.inner.clear();
+        for &(mut verts, f, outer) in &s.boundary {
+            // Putting v where the conflict cell had its vertex f keeps the
+            // orientation: v sees the facet from the same side.
+            verts[f] = v;
+            let c = self.mesh.create(verts);
+            self.mesh.set_link(c, f, outer);
+            self.mesh
+                .set_link(link_cell(outer), link_face(outer), link(c, f));
+            for j in (0..4).filter(|&j| j != f) {
+                // Face j holds v and the edge of the facet not touching vertex j.
+                let mut e = [0u32; 2];
+                let mut n = 0;
+                for (i, &w) in verts.iter().enumerate() {
+                    if i != f && i != j {
+                        e[n] = w;
+                        n += 1;
+                    }
+                }
+                let key = (u64::from(e[0].min(e[1])) << 32) | u64::from(e[0].max(e[1]));
+                s.inner.push((key, link(c, j)));
+            }
+            for &w in &verts {
+                if w != INFINITE {
+                    self.vertex_cell[w as usize] = c;
+                }
+            }
+            self.last_cell = c;
+        }
+        // Each inner face is shared by exactly two new cells.
+        s.inner.sort_unstable_by_key(|e| e.0);
+        for pair in s.inner.chunks_exact(2) {
+            debug_assert_eq!(pair[0].0, pair[1].0);
+            let (a, b) = (pair[0].1, pair[1].1);
+            self.mesh
+                .join(link_cell(a), link_face(a), link_cell(b), link_face(b));
+        }
+        s.mark.resize(self.mesh.capacity(), 0);
+        self.scratch = s;
+    }
+}
+
+/// Checks every coordinate; `base` offsets the reported index.
+fn check_points(points: &[[f64; 3]], base: usize) -> Result<(), DelaunayError> {
+    for (i, p) in points.iter().enumerate() {
+        for &x in p {
+            if let Err(problem) = check_coordinate(x) {
+                return Err(DelaunayError::BadCoordinate {
+                    index: base + i,
+                    coords: *p,
+                    problem,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Moves four affinely independent points to the front of `order` and
+/// returns them, or says why none exist.
+fn initial_simplex(points: &[[f64; 3]], order: &mut [u32]) -> Result<[u32; 4], DelaunayError> {
+    let n = order.len();
+    let at = |order: &[u32], k: usize| points[order[k] as usize];
+    let a = at(order, 0);
+    let second = (1..n).find(|&k| at(order, k) != a).ok_or(DelaunayError::Duplicate {
+        first: order[0].min(order[1]) as usize,
+        second: order[0].max(order[1]) as usize,
+        at: a,
+    })?;
+    order.swap(1, second);
+    let b = at(order, 1);
+    let third = (2..n)
+        .find(|&k| !collinear3d(&a, &b, &at(order, k)))
+        .ok_or(DelaunayError::Collinear(n))?;
+    order.swap(2, third);
+    let c = at(order, 2);
+    let fourth = (3..n)
+        .find(|&k| orient3d(&a, &b, &c, &at(order, k)) != Sign::Zero)
+        .ok_or(DelaunayError::Coplanar(n))?;
+    order.swap(3, fourth);
+    Ok([order[0], order[1], order[2], order[3]])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn random_points(n: usize, seed: u64) -> Vec<[f64; 3]> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        (0..n).map(|_| [rng.random(), rng.random(), rng.random()]).collect()
+    }
+
+    fn grid(side: usize) -> Vec<[f64; 3]> {
+        let mut p = Vec::new();
+        for i in 0..side {
+            for j in 0..side {
+                for k in 0..side {
+                    p.push([i as f64, j as f64, k as f64]);
+                }
+            }
+        }
+        p
+    }
+
+    #[test]
+    fn random_points_validate() {
+        for (n, seed) in [(4, 1), (5, 2), (50, 3), (2000, 4)] {
+            let dt = Delaunay3::new(random_points(n, seed)).unwrap();
+            dt.validate().unwrap();
+        }
+    }
+
+    #[test]
+    fn cubic_grid_validates() {
+        let dt = Delaunay3::new(grid(5)).unwrap();
+        dt.validate().unwrap();
+        // 4^3 unit cubes, each split into cells of total volume 1: count the
+        // finite volume exactly as a sum of orientations.
+        let volume: f64 = dt
+            .finite_cells()
+            .map(|v| {
+                let q = v.map(|i| dt.points()[i as usize]);
+                crate::geom::predicates::orient3d_value(&q[0], &q[1], &q[2], &q[3]) / 6.0
+            })
+            .sum();
+        assert!((volume - 64.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn points_on_a_sphere_validate() {
+        // Exactly cospherical: integer points with x^2 + y^2 + z^2 = 25.
+        let mut p = Vec::new();
+        for x in -5i32..=5 {
+            for y in -5i32..=5 {
+                for z in -5i32..=5 {
+                    if x * x + y * y + z * z == 25 {
+                        p.push([x as f64, y as f64, z as f64]);
+                    }
+                }
+            }
+        }
+        assert!(p.len() > 20);
+        let dt = Delaunay3::new(p).unwrap();
+        dt.validate().unwrap();
+    }
+
+    #[test]
+    fn extend_keeps_delaunay() {
+        let mut dt = Delaunay3::new(random_points(300, 9)).unwrap();
+        dt.extend(&random_points(300, 10)).unwrap();
+        assert_eq!(dt.points().len(), 600);
+        dt.validate().unwrap();
+    }
+
+    #[test]
+    fn errors_name_the_culprit() {
+        let e = Delaunay3::new(random_points(3, 1)).unwrap_err();
+        assert_eq!(e.to_string(), "a 3D triangulation needs at least 4 points, got 3");
+
+        let mut p = random_points(10, 1);
+        p[7] = p[3];
+        let e = Delaunay3::new(p).unwrap_err();
+        assert!(matches!(e, DelaunayError::Duplicate { .. }));
+        let msg = e.to_string();
+        assert!(msg.contains("points 3 and 7"), "{msg}");
+
+        let mut p = random_points(10, 1);
+        p[5][1] = f64::NAN;
+        let msg = Delaunay3::new(p).unwrap_err().to_string();
+        assert!(msg.starts_with("point 5 has a NaN"), "{msg}");
+
+        let coplanar: Vec<[f64; 3]> = random_points(20, 2).iter().map(|q| [q[0], q[1], 0.5]).collect();
+        assert_eq!(Delaunay3::new(coplanar).unwrap_err(), DelaunayError::Coplanar(20));
+
+        let line: Vec<[f64; 3]> = (0..6).map(|i| [i as f64, 2.0 * i as f64, 0.0]).collect();
+        assert_eq!(Delaunay3::new(line).unwrap_err(), DelaunayError::Collinear(6));
+
+        let same = vec![[1.0, 2.0, 3.0]; 5];
+        assert!(matches!(Delaunay3::new(same).unwrap_err(), DelaunayError::Duplicate { .. }));
+
+        let mut p = random_points(10, 1);
+        p[2][0] = 1e-60;
+        assert!(Delaunay3::new(p).unwrap_err().to_string().starts_with("point 2 has a non-zero coordinate below"));
+    }
+}

@@ -1,0 +1,145 @@
+//! Insertion order: a biased randomized insertion order (BRIO) whose rounds
+//! are each sorted along a Hilbert curve, so that consecutive points are close
+//! (short walks, warm caches) while the rounds keep the randomness that bounds
+//! the expected work.
+
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// Bits per axis of the Hilbert key (3 x 21 = 63 bits).
+const HILBERT_BITS: u32 = 21;
+/// Each round holds this fraction of the points inserted so far, the rest
+/// going to the next; 1/8 gives long Hilbert runs with enough randomness.
+const ROUND_RATIO: usize = 8;
+/// Below this many points a round is not split further.
+const SMALLEST_ROUND: usize = 64;
+
+/// The insertion order of `points`: a permutation of 0..n, fixed by `seed`.
+pub fn brio_hilbert(points: &[[f64; 3]], seed: u64) -> Vec<u32> {
+    let keys = hilbert_keys(points);
+    let mut order: Vec<u32> = (0..points.len() as u32).collect();
+    order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
+    sort_rounds(&mut order, &keys);
+    order
+}
+
+fn sort_rounds(order: &mut [u32], keys: &[u64]) {
+    let n = order.len();
+    let split = if n > SMALLEST_ROUND { n / ROUND_RATIO } else { 0 };
+    if split > 0 {
+        sort_rounds(&mut order[..split], keys);
+    }
+    order[split..].sort_unstable_by_key(|&i| keys[i as usize]);
+}
+
+/// Hilbert keys of the points, quantised on their bounding box.
+fn hilbert_keys(points: &[[f64; 3]]) -> Vec<u64> {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in points {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+    let cells = (1u64 << HILBERT_BITS) as f64;
+    let scale = if extent > 0.0 { (cells - 1.0) / extent } else { 0.0 };
+    points
+        .iter()
+        .map(|p| {
+            let q = [0, 1, 2].map(|k| ((p[k] - lo[k]) * scale) as u32);
+            hilbert_key(q, HILBERT_BITS)
+        })
+        .collect()
+}
+
+/// Position of the grid point `x` along the 3D Hilbert curve of `bits` bits
+/// per axis, by Skilling's transpose method ("Programming the Hilbert curve",
+/// 2004).
+fn hilbert_key(mut x: [u32; 3], bits: u32) -> u64 {
+    let top = 1u32 << (bits - 1);
+    // Undo the excess work of the inverse transform.
+    let mut q = top;
+    while q > 1 {
+        let p = q - 1;
+        for i in 0..3 {
+            if x[i] & q != 0 {
+                x[0] ^= p;
+            } else {
+                let t = (x[0] ^ x[i]) & p;
+                x[0] ^= t;
+                x[i] ^= t;
+            }
+        }
+        q >>= 1;
+    }
+    // Gray encode.
+    x[1] ^= x[0];
+    x[2] ^= x[1];
+    let mut t = 0;
+    let mut q = top;
+    while q > 1 {
+        if x[2] & q != 0 {
+            t ^= q - 1;
+        }
+        q >>= 1;
+    }
+    for xi in &mut x {
+        *xi ^= t;
+    }
+    // Interleave the transposed bits, most significant first.
+    let mut key = 0u64;
+    for b in (0..bits).rev() {
+        for xi in &x {
+            key = key << 1 | u64::from((xi >> b) & 1);
+        }
+    }
+    key
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Walking the keys in order visits every cell of a small grid once, each
+    /// step to a face neighbour: the defining property of a Hilbert curve.
+    #[test]
+    fn hilbert_curve_steps_between_face_neighbours() {
+        let bits = 3;
+        let side = 1u32 << bits;
+        let mut cells: Vec<(u64, [u32; 3])> = Vec::new();
+        for x in 0..side {
+            for y in 0..side {
+                for z in 0..side {
+                    cells.push((hilbert_key([x, y, z], bits), [x, y, z]));
+                }
+            }
+        }
+        cells.sort();
+        for (k, w) in cells.iter().enumerate() {
+            assert_eq!(w.0, k as u64, "keys are a permutation of 0..n");
+        }
+        for w in cells.windows(2) {
+            let d: u32 = (0..3).map(|k| w[0].1[k].abs_diff(w[1].1[k])).sum();
+            assert_eq!(d, 1, "{:?} -> {:?}", w[0].1, w[1].1);
+        }
+    }
+
+    #[test]
+    fn order_is_a_seeded_permutation() {
+        let points: Vec<[f64; 3]> = (0..1000)
+            .map(|i| {
+                let t = i as f64;
+                [(t * 0.37).sin(), (t * 0.91).cos(), (t * 0.13).sin()]
+            })
+            .collect();
+        let a = brio_hilbert(&points, 7);
+        let mut sorted = a.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (0..1000).collect::<Vec<u32>>());
+        assert_eq!(a, brio_hilbert(&points, 7));
+        assert_ne!(a, brio_hilbert(&points, 8));
+    }
+}

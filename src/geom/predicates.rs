@@ -1,0 +1,199 @@
+//! The only caller of `robust`: exact signs of the orientation and in-sphere
+//! determinants, with the sign conventions fixed here once.
+//!
+//! `robust`'s `orient3d` is positive when the fourth point lies *below* the
+//! plane of the first three (seen with them counter-clockwise); we flip it so
+//! that the unit tetrahedron (0, e1, e2, e3) is positive, as CGAL does.
+
+use robust::{Coord, Coord3D};
+use std::cmp::Ordering;
+
+/// The exact sign of a determinant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sign {
+    Negative,
+    Zero,
+    Positive,
+}
+
+impl Sign {
+    fn of(value: f64) -> Sign {
+        if value > 0.0 {
+            Sign::Positive
+        } else if value < 0.0 {
+            Sign::Negative
+        } else {
+            Sign::Zero
+        }
+    }
+
+    pub fn flip(self) -> Sign {
+        match self {
+            Sign::Negative => Sign::Positive,
+            Sign::Zero => Sign::Zero,
+            Sign::Positive => Sign::Negative,
+        }
+    }
+}
+
+/// Smallest non-zero magnitude for which `robust` stays exact (2^-142).
+pub const MIN_COORDINATE: f64 = 1.793662034335766e-43;
+/// Largest magnitude for which `robust` stays exact (2^201).
+pub const MAX_COORDINATE: f64 = 3.2138760885179806e60;
+
+/// Why a coordinate cannot enter the exact predicates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CoordinateProblem {
+    NotFinite,
+    TooSmall,
+    TooLarge,
+}
+
+/// Checks that `x` is finite and in the range where the predicates are exact
+/// (zero, or magnitude in [2^-142, 2^201]).
+pub fn check_coordinate(x: f64) -> Result<(), CoordinateProblem> {
+    if !x.is_finite() {
+        Err(CoordinateProblem::NotFinite)
+    } else if x != 0.0 && x.abs() < MIN_COORDINATE {
+        Err(CoordinateProblem::TooSmall)
+    } else if x.abs() > MAX_COORDINATE {
+        Err(CoordinateProblem::TooLarge)
+    } else {
+        Ok(())
+    }
+}
+
+fn c3(p: &[f64; 3]) -> Coord3D<f64> {
+    Coord3D {
+        x: p[0],
+        y: p[1],
+        z: p[2],
+    }
+}
+
+fn c2(p: &[f64; 2]) -> Coord<f64> {
+    Coord { x: p[0], y: p[1] }
+}
+
+/// Sign of det[b - a, c - a, d - a]: `Positive` when d lies on the side of the
+/// plane (a, b, c) that (b - a) x (c - a) points to. The unit tetrahedron
+/// (0, e1, e2, e3) is `Positive`.
+#[inline]
+pub fn orient3d(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]) -> Sign {
+    Sign::of(robust::orient3d(c3(a), c3(b), c3(c), c3(d))).flip()
+}
+
+/// Like [`orient3d`], but also returns the adaptive-exact determinant value
+/// (correct sign, accurate to a few ulps), for use as a denominator.
+#[inline]
+pub fn orient3d_value(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]) -> f64 {
+    -robust::orient3d(c3(a), c3(b), c3(c), c3(d))
+}
+
+/// For a tetrahedron (a, b, c, d) with `orient3d(a, b, c, d) == Positive`:
+/// `Positive` when e lies strictly inside its circumsphere, `Negative` when
+/// strictly outside, `Zero` when on it. The sign flips for a negative
+/// tetrahedron.
+#[inline]
+pub fn insphere(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3], e: &[f64; 3]) -> Sign {
+    Sign::of(robust::insphere(c3(a), c3(b), c3(c), c3(d), c3(e))).flip()
+}
+
+/// `Positive` when (a, b, c) turn counter-clockwise, `Negative` clockwise,
+/// `Zero` when collinear.
+#[inline]
+pub fn orient2d(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2]) -> Sign {
+    Sign::of(robust::orient2d(c2(a), c2(b), c2(c)))
+}
+
+/// For counter-clockwise (a, b, c): `Positive` when d lies strictly inside
+/// their circumcircle, `Negative` outside, `Zero` on it.
+#[inline]
+pub fn incircle(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2], d: &[f64; 2]) -> Sign {
+    Sign::of(robust::incircle(c2(a), c2(b), c2(c), c2(d)))
+}
+
+/// Exact: true when a, b, c lie on one line (or coincide), in 3D.
+pub fn collinear3d(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3]) -> bool {
+    // The cross product (b - a) x (c - a) vanishes exactly when each of its
+    // components, a 2D orientation in one coordinate plane, does.
+    let xy = |p: &[f64; 3]| [p[0], p[1]];
+    let yz = |p: &[f64; 3]| [p[1], p[2]];
+    let zx = |p: &[f64; 3]| [p[2], p[0]];
+    orient2d(&xy(a), &xy(b), &xy(c)) == Sign::Zero
+        && orient2d(&yz(a), &yz(b), &yz(c)) == Sign::Zero
+        && orient2d(&zx(a), &zx(b), &zx(c)) == Sign::Zero
+}
+
+/// Lexicographic order of coordinates: the total order that ranks points for
+/// the symbolic perturbation.
+#[inline]
+pub fn lexicographic<const D: usize>(a: &[f64; D], b: &[f64; D]) -> Ordering {
+    for k in 0..D {
+        match a[k].partial_cmp(&b[k]).expect("coordinates are checked finite") {
+            Ordering::Equal => continue,
+            other => return other,
+        }
+    }
+    Ordering::Equal
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const O: [f64; 3] = [0.0, 0.0, 0.0];
+    const X: [f64; 3] = [1.0, 0.0, 0.0];
+    const Y: [f64; 3] = [0.0, 1.0, 0.0];
+    const Z: [f64; 3] = [0.0, 0.0, 1.0];
+
+    #[test]
+    fn unit_tetrahedron_is_positive() {
+        assert_eq!(orient3d(&O, &X, &Y, &Z), Sign::Positive);
+        assert_eq!(orient3d(&O, &Y, &X, &Z), Sign::Negative);
+        assert_eq!(orient3d(&O, &X, &Y, &[0.3, 0.7, 0.0]), Sign::Zero);
+        assert!(orient3d_value(&O, &X, &Y, &Z) > 0.0);
+        assert_eq!(orient3d_value(&O, &X, &Y, &Z), 1.0);
+    }
+
+    #[test]
+    fn insphere_positive_inside_for_positive_tetrahedron() {
+        let inside = [0.25, 0.25, 0.25];
+        let outside = [2.0, 2.0, 2.0];
+        // (1, 1, 1) lies on the circumsphere of the unit tetrahedron (the cube's).
+        let on = [1.0, 1.0, 1.0];
+        assert_eq!(insphere(&O, &X, &Y, &Z, &inside), Sign::Positive);
+        assert_eq!(insphere(&O, &X, &Y, &Z, &outside), Sign::Negative);
+        assert_eq!(insphere(&O, &X, &Y, &Z, &on), Sign::Zero);
+        // A negative tetrahedron flips the sign.
+        assert_eq!(insphere(&O, &Y, &X, &Z, &inside), Sign::Negative);
+    }
+
+    #[test]
+    fn planar_predicates() {
+        let (a, b, c) = ([0.0, 0.0], [1.0, 0.0], [0.0, 1.0]);
+        assert_eq!(orient2d(&a, &b, &c), Sign::Positive);
+        assert_eq!(orient2d(&a, &c, &b), Sign::Negative);
+        assert_eq!(orient2d(&a, &b, &[2.0, 0.0]), Sign::Zero);
+        assert_eq!(incircle(&a, &b, &c, &[0.5, 0.5]), Sign::Positive);
+        assert_eq!(incircle(&a, &b, &c, &[1.0, 1.0]), Sign::Zero);
+        assert_eq!(incircle(&a, &b, &c, &[3.0, 3.0]), Sign::Negative);
+    }
+
+    #[test]
+    fn collinearity_is_exact() {
+        assert!(collinear3d(&O, &[1.0, 1.0, 1.0], &[3.0, 3.0, 3.0]));
+        assert!(!collinear3d(&O, &[1.0, 1.0, 1.0], &[3.0, 3.0, 3.0 + 1e-15 * 4.0]));
+        assert!(collinear3d(&X, &X, &Y));
+    }
+
+    #[test]
+    fn coordinate_range() {
+        assert!(check_coordinate(0.0).is_ok());
+        assert!(check_coordinate(1.5).is_ok());
+        assert_eq!(check_coordinate(f64::NAN), Err(CoordinateProblem::NotFinite));
+        assert_eq!(check_coordinate(f64::INFINITY), Err(CoordinateProblem::NotFinite));
+        assert_eq!(check_coordinate(1e-50), Err(CoordinateProblem::TooSmall));
+        assert_eq!(check_coordinate(1e70), Err(CoordinateProblem::TooLarge));
+    }
+}

@@ -11,3 +11,5 @@
 
 pub mod delaunay;
 pub mod geom;
+pub mod voronoi;
+pub mod lattice;

@@ -1,0 +1,280 @@
+//! 3D Voronoi cells from a Delaunay triangulation.
+//!
+//! The cell of vertex i is bounded by one facet per Delaunay edge (i, j); the
+//! facet is the polygon of the circumcentres of the cells around that edge, in
+//! ring order. Its vector area is summed from triangles fanned from the edge
+//! midpoint, and the cell's volume is the sum of the pyramids with apex p_i
+//! over its facets (height |p_j - p_i| / 2). A ring that meets an infinite
+//! cell makes the facet, and the cell, unbounded.
+//!
+//! Zero-area facets. Cospherical input (lattices) gives facets that collapse
+//! to a point or a segment: every run of consecutive ring cells whose vertices
+//! are exactly cospherical shares one circumcentre, so a ring with at most two
+//! such runs has exactly zero area and is not a neighbour. This exact test runs
+//! only when the computed area is below [`EXACT_CHECK_BELOW`] |p_j - p_i|^2;
+//! a ring of three or more runs is a neighbour when its computed area exceeds
+//! [`ZERO_AREA_TOLERANCE`] |p_j - p_i|^2 (rounding noise of the circumcentres
+//! is far smaller; a genuine facet of a lattice perturbed by 1e-12 is far
+//! larger).
+
+use crate::delaunay::mesh::{link_cell, link_face};
+use crate::delaunay::{Delaunay3, INFINITE};
+use crate::geom::predicates::{insphere, Sign};
+use crate::geom::vector::{circumcentre, cross, dot, midpoint, norm2, sub, Vec3};
+use rayon::prelude::*;
+
+/// Relative facet area below which the exact cospherical test decides.
+pub const EXACT_CHECK_BELOW: f64 = 1e-10;
+/// Relative facet area at or below which a facet of three or more distinct
+/// circumcentres counts as zero.
+pub const ZERO_AREA_TOLERANCE: f64 = 1e-14;
+
+/// One facet of a cell: the Voronoi neighbour across it and its area
+/// (`f64::INFINITY` when unbounded).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Facet {
+    pub neighbour: u32,
+    pub area: f64,
+}
+
+/// A Voronoi cell: its volume (`None` when unbounded) and its facets of
+/// positive area.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Cell {
+    pub volume: Option<f64>,
+    pub facets: Vec<Facet>,
+}
+
+/// The Voronoi diagram of a triangulation: circumcentres of all its cells.
+pub struct Voronoi3<'a> {
+    dt: &'a Delaunay3,
+    /// Per cell slot; unused for infinite and dead cells.
+    centres: Vec<Vec3>,
+}
+
+/// Buffers reused from one cell to the next.
+#[derive(Default)]
+pub struct Scratch {
+    star: Vec<u32>,
+    edges: Vec<(u32, u32)>,
+}
+
+/// What [`Voronoi3::visit`] found besides the facets.
+pub struct StarSummary {
+    pub volume: Option<f64>,
+    /// Largest extent, over the cells around the vertex, of their
+    /// circumspheres: min over axes of (centre - radius) and max of
+    /// (centre + radius); infinite when a cell is infinite.
+    pub sphere_lo: Vec3,
+    pub sphere_hi: Vec3,
+}
+
+impl<'a> Voronoi3<'a> {
+    pub fn new(dt: &'a Delaunay3) -> Self {
+        let mesh = dt.mesh();
+        let centres = (0..mesh.capacity() as u32)
+            .into_par_iter()
+            .map(|c| {
+                if !mesh.is_alive(c) || mesh.is_infinite(c) {
+                    [f64::NAN; 3]
+                } else {
+                    let q = mesh.vertices(c).map(|v| dt.point(v));
+                    circumcentre(q[0], q[1], q[2], q[3])
+                }
+            })
+            .collect();
+        Voronoi3 { dt, centres }
+    }
+
+    pub fn triangulation(&self) -> &Delaunay3 {
+        self.dt
+    }
+
+    /// The cell of vertex `i`.
+    pub fn cell(&self, i: u32, scratch: &mut Scratch) -> Cell {
+        let mut facets = Vec::new();
+        let summary = self.visit(i, scratch, |neighbour, area| {
+            facets.push(Facet { neighbour, area })
+        });
+        Cell {
+            volume: summary.volume,
+            facets,
+        }
+    }
+
+    /// The cells of the given vertices, in parallel.
+    pub fn cells(&self, which: &[u32]) -> Vec<Cell> {
+        which
+            .par_iter()
+            .map_init(Scratch::default, |s, &i| self.cell(i, s))
+            .collect()
+    }
+
+    /// The volumes of all cells (`None` when unbounded), in parallel.
+    pub fn volumes(&self) -> Vec<Option<f64>> {
+        (0..self.dt.points().len() as u32)
+            .into_par_iter()
+            .map_init(Scratch::default, |s, i| self.visit(i, s, |_, _| {}).volume)
+            .collect()
+    }
+
+    /// Walks the cell of vertex `i`, calling `on_facet(j, area)` for each facet
+    /// of positive area.
+    pub fn visit(
+        &self,
+        i: u32,
+        s: &mut Scratch,
+        mut on_facet: impl FnMut(u32, f64),
+    ) -> StarSummary {
+        let mesh = self.dt.mesh();
+        let pi = self.dt.point(i);
+        self.collect_star(i, s);
+        let mut bounded = true;
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for &c in &s.star {
+            if mesh.is_infinite(c) {
+                bounded = false;
+                lo = [f64::NEG_INFINITY; 3];
+                hi = [f64::INFINITY; 3];
+            } else if bounded {
+                let centre = &self.centres[c as usize];
+                let r = norm2(&sub(centre, pi)).sqrt();
+                for k in 0..3 {
+                    lo[k] = lo[k].min(centre[k] - r);
+                    hi[k] = hi[k].max(centre[k] + r);
+                }
+            }
+        }
+        let mut volume = 0.0;
+        for &(j, start) in &s.edges {
+            let pj = self.dt.point(j);
+            match self.facet_vector_area(i, j, start) {
+                None => on_facet(j, f64::INFINITY),
+                Some(area_vector) => {
+                    let d = sub(pj, pi);
+                    let twice_area = dot(&area_vector, &d).abs() / norm2(&d).sqrt();
+                    let area = 0.5 * twice_area;
+                    let scale = norm2(&d);
+                    let positive = if area > EXACT_CHECK_BELOW * scale {
+                        true
+                    } else if self.distinct_centres_at_most_two(i, j, start) {
+                        false
+                    } else {
+                        area > ZERO_AREA_TOLERANCE * scale
+                    };
+                    if positive {
+                        on_facet(j, area);
+                        // Pyramid: area x height (|d| / 2) / 3.
+                        volume += area * scale.sqrt() / 6.0;
+                    }
+                }
+            }
+        }
+        StarSummary {
+            volume: bounded.then_some(volume),
+            sphere_lo: lo,
+            sphere_hi: hi,
+        }
+    }
+
+    /// The cells around vertex `i`, and for each neighbour vertex j one of
+    /// them holding the edge (i, j).
+    fn collect_star(&self, i: u32, s: &mut Scratch) {
+        let mesh = self.dt.mesh();
+        s.star.clear();
+        s.edges.clear();
+        s.star.push(self.dt.vertex_cell(i));
+        let mut next = 0;
+        while next < s.star.len() {
+            let c = s.star[next];
+            next += 1;
+            let v = mesh.vertices(c);
+            for f in 0..4 {
+                if v[f] == i {
+                    continue;
+                }
+                let w = v[f];
+                if w != INFINITE && !s.edges.iter().any(|e| e.0 == w) {
+                    s.edges.push((w, c));
+                }
+                let n = mesh.neighbour(c, f);
+                if !s.star.contains(&n) {
+                    s.star.push(n);
+                }
+            }
+        }
+    }
+
+    /// Twice the vector area of the facet dual to edge (i, j), or `None` when
+    /// the ring around the edge meets an infinite cell.
+    fn facet_vector_area(&self, i: u32, j: u32, start: u32) -> Option<Vec3> {
+        let m = midpoint(self.dt.point(i), self.dt.point(j));
+        let mut sum = [0.0; 3];
+        let mut first: Option<Vec3> = None;
+        let mut previous: Option<Vec3> = None;
+        let mut unbounded = false;
+        self.ring(i, j, start, |c, _| {
+            if self.dt.mesh().is_infinite(c) {
+                unbounded = true;
+                return;
+            }
+            let x = sub(&self.centres[c as usize], &m);
+            if let Some(p) = previous {
+                let t = cross(&p, &x);
+                sum = [sum[0] + t[0], sum[1] + t[1], sum[2] + t[2]];
+            } else {
+                first = Some(x);
+            }
+            previous = Some(x);
+        });
+        if unbounded {
+            return None;
+        }
+        let t = cross(&previous.unwrap(), &first.unwrap());
+        Some([sum[0] + t[0], sum[1] + t[1], sum[2] + t[2]])
+    }
+
+    /// Exact: whether the ring around edge (i, j) splits into at most two runs
+    /// of consecutive, exactly cospherical cells (then the facet has at most
+    /// two distinct vertices and zero area).
+    fn distinct_centres_at_most_two(&self, i: u32, j: u32, start: u32) -> bool {
+        let mesh = self.dt.mesh();
+        let mut breaks = 0;
+        self.ring(i, j, start, |c, next_link| {
+            let q = mesh.vertices(c).map(|v| self.dt.point(v));
+            let n = link_cell(next_link);
+            let w = self.dt.point(mesh.vertices(n)[link_face(next_link)]);
+            if insphere(q[0], q[1], q[2], q[3], w) != Sign::Zero {
+                breaks += 1;
+            }
+        });
+        breaks <= 2
+    }
+
+    /// Calls `visit(cell, link to the next cell)` for each cell around the
+    /// edge (i, j), in ring order, starting at `start`.
+    fn ring(&self, i: u32, j: u32, start: u32, mut visit: impl FnMut(u32, u32)) {
+        let mesh = self.dt.mesh();
+        let mut c = start;
+        // Leave through the face opposite one of the two other vertices.
+        let v = mesh.vertices(c);
+        let mut exit = (0..4).find(|&k| v[k] != i && v[k] != j).unwrap();
+        loop {
+            let l = mesh.link(c, exit);
+            visit(c, l);
+            let kept = {
+                let v = mesh.vertices(c);
+                (0..4)
+                    .find(|&k| k != exit && v[k] != i && v[k] != j)
+                    .map(|k| v[k])
+                    .unwrap()
+            };
+            c = link_cell(l);
+            if c == start {
+                return;
+            }
+            exit = mesh.position(c, kept).unwrap();
+        }
+    }
+}

@@ -1,0 +1,21 @@
+//! Voronoi cells read off Delaunay triangulations: 3D cells ([`cells`]), cells
+//! of a periodic cube ([`periodic`]) and 2D cells of disks ([`planar`]).
+
+pub mod cells;
+pub mod periodic;
+pub mod planar;
+
+pub use cells::{Cell, Facet, Voronoi3};
+pub use periodic::{periodic_cells, PeriodicCells};
+pub use planar::{planar_cells, PlanarCell};
+
+/// Why cells could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum VoronoiError {
+    #[error(transparent)]
+    Delaunay(#[from] crate::delaunay::DelaunayError),
+    #[error("box side must be finite and positive, got {0}")]
+    BadBox(f64),
+    #[error("{0}")]
+    Planar(String),
+}

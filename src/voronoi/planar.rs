@@ -1,0 +1,147 @@
+//! 2D Voronoi cells of disks, from `spade`'s Delaunay triangulation.
+//!
+//! The cell of vertex v is the polygon of the circumcentres of the triangles
+//! around it, in counter-clockwise order; it is unbounded when v is on the
+//! hull. The edge of the cell facing neighbour w joins the circumcentres of
+//! the two triangles beside the Delaunay edge (v, w); when the four points are
+//! exactly cocircular (the exact in-circle test, run when the computed length
+//! is tiny) the two circumcentres coincide and w is not a neighbour.
+
+use super::cells::{EXACT_CHECK_BELOW, ZERO_AREA_TOLERANCE};
+use super::VoronoiError;
+use crate::geom::predicates::{check_coordinate, incircle, lexicographic, Sign};
+use crate::geom::vector::circumcentre2;
+use spade::handles::{DirectedEdgeHandle, FaceHandle, PossiblyOuterTag};
+use spade::{DelaunayTriangulation, Point2, Triangulation};
+
+/// A 2D Voronoi cell: area (`None` when unbounded) and neighbours with the
+/// length of the shared edge (`f64::INFINITY` when unbounded).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct PlanarCell {
+    pub area: Option<f64>,
+    pub facets: Vec<super::Facet>,
+}
+
+type Dt = DelaunayTriangulation<Point2<f64>>;
+type Face<'a> = FaceHandle<'a, PossiblyOuterTag, Point2<f64>, (), (), ()>;
+type Edge<'a> = DirectedEdgeHandle<'a, Point2<f64>, (), (), ()>;
+
+/// The Voronoi cells of `points` in the plane.
+pub fn planar_cells(points: &[[f64; 2]]) -> Result<Vec<PlanarCell>, VoronoiError> {
+    check(points)?;
+    let input: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p[0], p[1])).collect();
+    let dt = Dt::bulk_load_stable(input).map_err(|e| VoronoiError::Planar(format!("{e:?}")))?;
+    if dt.num_inner_faces() == 0 {
+        return Err(VoronoiError::Planar(format!(
+            "all {} points lie on one line: no 2D cells exist",
+            points.len()
+        )));
+    }
+    Ok(dt.vertices().map(|v| cell(v.out_edges())).collect())
+}
+
+fn cell<'a>(out_edges: impl Iterator<Item = Edge<'a>>) -> PlanarCell {
+    let mut facets = Vec::new();
+    let mut centres: Vec<[f64; 2]> = Vec::new();
+    let mut bounded = true;
+    let mut origin = [0.0; 2];
+    for e in out_edges {
+        let [from, to] = e.positions();
+        origin = [from.x, from.y];
+        let (left, right) = (e.face(), e.rev().face());
+        match (circumcentre(left), circumcentre(right)) {
+            (Some(a), Some(b)) => {
+                centres.push(a);
+                let length = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+                let scale = (to.x - from.x).powi(2) + (to.y - from.y).powi(2);
+                let positive = if length * length > EXACT_CHECK_BELOW * scale {
+                    true
+                } else if cocircular(left, right) {
+                    false
+                } else {
+                    length * length > ZERO_AREA_TOLERANCE * scale
+                };
+                if positive {
+                    facets.push(super::Facet {
+                        neighbour: e.to().index() as u32,
+                        area: length,
+                    });
+                }
+            }
+            (a, _) => {
+                bounded = false;
+                if let Some(a) = a {
+                    centres.push(a);
+                }
+                facets.push(super::Facet {
+                    neighbour: e.to().index() as u32,
+                    area: f64::INFINITY,
+                });
+            }
+        }
+    }
+    let area = bounded.then(|| {
+        // Shoelace, relative to the vertex for precision.
+        let n = centres.len();
+        let mut twice = 0.0;
+        for k in 0..n {
+            let (a, b) = (centres[k], centres[(k + 1) % n]);
+            twice += (a[0] - origin[0]) * (b[1] - origin[1]) - (b[0] - origin[0]) * (a[1] - origin[1]);
+        }
+        0.5 * twice.abs()
+    });
+    PlanarCell { area, facets }
+}
+
+fn xy(p: Point2<f64>) -> [f64; 2] {
+    [p.x, p.y]
+}
+
+/// Circumcentre of an inner face; `None` for the outer face.
+fn circumcentre(face: Face) -> Option<[f64; 2]> {
+    let [a, b, c] = face.as_inner()?.positions().map(xy);
+    Some(circumcentre2(&a, &b, &c))
+}
+
+/// Exact: whether the two triangles beside an edge are cocircular.
+fn cocircular(left: Face, right: Face) -> bool {
+    let (l, r) = (left.as_inner().unwrap(), right.as_inner().unwrap());
+    let [a, b, c] = l.positions().map(xy);
+    let far = r
+        .positions()
+        .map(xy)
+        .into_iter()
+        .find(|p| p != &a && p != &b && p != &c)
+        .unwrap();
+    incircle(&a, &b, &c, &far) == Sign::Zero
+}
+
+/// Coordinates in range, at least three points, no duplicates.
+fn check(points: &[[f64; 2]]) -> Result<(), VoronoiError> {
+    if points.len() < 3 {
+        return Err(VoronoiError::Planar(format!(
+            "2D cells need at least 3 points, got {}",
+            points.len()
+        )));
+    }
+    for (i, p) in points.iter().enumerate() {
+        if p.iter().any(|&x| check_coordinate(x).is_err()) {
+            return Err(VoronoiError::Planar(format!(
+                "point {i} has a NaN, infinite or out-of-range coordinate: {p:?}"
+            )));
+        }
+    }
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_unstable_by(|&a, &b| lexicographic(&points[a], &points[b]).then(a.cmp(&b)));
+    for w in order.windows(2) {
+        if points[w[0]] == points[w[1]] {
+            return Err(VoronoiError::Planar(format!(
+                "points {} and {} are duplicates (both at {:?})",
+                w[0].min(w[1]),
+                w[0].max(w[1]),
+                points[w[0]]
+            )));
+        }
+    }
+    Ok(())
+}

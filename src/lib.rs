@@ -2,14 +2,19 @@
 //! packings.
 //!
 //! Architecture. Data flows one way: generate (clusters, packings) -> cells
-//! ([`voronoi`]) -> measure (analysis) -> aggregate (ensembles) -> present.
-//! [`geom`] holds the exact predicates (the only caller of `robust`) and small
-//! vector helpers; [`delaunay`] builds 3D triangulations on them, its topology
-//! ([`delaunay::mesh`]) knowing no coordinates; [`voronoi`] reads cells off a
-//! triangulation (3D, periodic, and 2D through `spade`); [`input`] parses point
-//! files. No module reaches back up this chain.
+//! ([`voronoi`]) -> measure (analysis) -> aggregate (ensembles) -> present
+//! ([`report`]). [`geom`] holds the exact predicates (the only caller of
+//! `robust`) and small vector helpers; [`delaunay`] builds 3D triangulations
+//! on them, its topology ([`delaunay::mesh`]) knowing no coordinates;
+//! [`voronoi`] reads cells off a triangulation (3D, periodic, and 2D through
+//! `spade`); [`input`] parses point files; [`lattice`] makes the degenerate
+//! inputs the checks use; [`verify`] runs the self-checks. No module reaches
+//! back up this chain.
 
 pub mod delaunay;
 pub mod geom;
-pub mod voronoi;
+pub mod input;
 pub mod lattice;
+pub mod report;
+pub mod verify;
+pub mod voronoi;

@@ -116,18 +116,18 @@ fn planar_lattices_are_exact() {
     for j in 1..n - 1 {
         for i in 1..n - 1 {
             let c = &square[j * n + i];
-            assert!((c.area.unwrap() - 0.25).abs() < 1e-15, "{c:?}");
+            assert!((c.volume.unwrap() - 0.25).abs() < 1e-15, "{c:?}");
             assert_eq!(c.facets.len(), 4, "{c:?}");
         }
     }
-    assert!(square[0].area.is_none());
+    assert!(square[0].volume.is_none());
 
     let tri = planar_cells(&triangular_lattice(n, 1.0)).unwrap();
     let hexagon = 3f64.sqrt() / 2.0;
     for j in 1..n - 1 {
         for i in 1..n - 1 {
             let c = &tri[j * n + i];
-            assert!((c.area.unwrap() - hexagon).abs() < 1e-14, "{c:?}");
+            assert!((c.volume.unwrap() - hexagon).abs() < 1e-14, "{c:?}");
             assert_eq!(c.facets.len(), 6);
         }
     }

@@ -85,7 +85,7 @@ proptest! {
         p.dedup();
         if let Ok(cells) = planar_cells(&p) {
             for c in &cells {
-                if let Some(a) = c.area { prop_assert!(a > 0.0); }
+                if let Some(a) = c.volume { prop_assert!(a > 0.0); }
             }
         }
     }

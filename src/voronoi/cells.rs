@@ -38,7 +38,8 @@ pub struct Facet {
 }
 
 /// A Voronoi cell: its volume (`None` when unbounded) and its facets of
-/// positive area.
+/// positive area. In 2D the volume is the cell's area and a facet's area the
+/// length of the shared edge.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct Cell {
     pub volume: Option<f64>,

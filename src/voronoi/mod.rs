@@ -7,7 +7,7 @@ pub mod planar;
 
 pub use cells::{Cell, Facet, Voronoi3};
 pub use periodic::{periodic_cells, PeriodicCells};
-pub use planar::{planar_cells, PlanarCell};
+pub use planar::planar_cells;
 
 /// Why cells could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

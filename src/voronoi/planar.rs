@@ -8,26 +8,19 @@
 //! is tiny) the two circumcentres coincide and w is not a neighbour.
 
 use super::cells::{EXACT_CHECK_BELOW, ZERO_AREA_TOLERANCE};
-use super::VoronoiError;
+use super::{Cell, Facet, VoronoiError};
 use crate::geom::predicates::{check_coordinate, incircle, lexicographic, Sign};
 use crate::geom::vector::circumcentre2;
 use spade::handles::{DirectedEdgeHandle, FaceHandle, PossiblyOuterTag};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
-
-/// A 2D Voronoi cell: area (`None` when unbounded) and neighbours with the
-/// length of the shared edge (`f64::INFINITY` when unbounded).
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct PlanarCell {
-    pub area: Option<f64>,
-    pub facets: Vec<super::Facet>,
-}
 
 type Dt = DelaunayTriangulation<Point2<f64>>;
 type Face<'a> = FaceHandle<'a, PossiblyOuterTag, Point2<f64>, (), (), ()>;
 type Edge<'a> = DirectedEdgeHandle<'a, Point2<f64>, (), (), ()>;
 
 /// The Voronoi cells of `points` in the plane.
-pub fn planar_cells(points: &[[f64; 2]]) -> Result<Vec<PlanarCell>, VoronoiError> {
+/// A cell's `volume` is its area, a facet's `area` the length of the edge.
+pub fn planar_cells(points: &[[f64; 2]]) -> Result<Vec<Cell>, VoronoiError> {
     check(points)?;
     let input: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p[0], p[1])).collect();
     let dt = Dt::bulk_load_stable(input).map_err(|e| VoronoiError::Planar(format!("{e:?}")))?;
@@ -40,7 +33,7 @@ pub fn planar_cells(points: &[[f64; 2]]) -> Result<Vec<PlanarCell>, VoronoiError
     Ok(dt.vertices().map(|v| cell(v.out_edges())).collect())
 }
 
-fn cell<'a>(out_edges: impl Iterator<Item = Edge<'a>>) -> PlanarCell {
+fn cell<'a>(out_edges: impl Iterator<Item = Edge<'a>>) -> Cell {
     let mut facets = Vec::new();
     let mut centres: Vec<[f64; 2]> = Vec::new();
     let mut bounded = true;
@@ -62,7 +55,7 @@ fn cell<'a>(out_edges: impl Iterator<Item = Edge<'a>>) -> PlanarCell {
                     length * length > ZERO_AREA_TOLERANCE * scale
                 };
                 if positive {
-                    facets.push(super::Facet {
+                    facets.push(Facet {
                         neighbour: e.to().index() as u32,
                         area: length,
                     });
@@ -73,7 +66,7 @@ fn cell<'a>(out_edges: impl Iterator<Item = Edge<'a>>) -> PlanarCell {
                 if let Some(a) = a {
                     centres.push(a);
                 }
-                facets.push(super::Facet {
+                facets.push(Facet {
                     neighbour: e.to().index() as u32,
                     area: f64::INFINITY,
                 });
@@ -90,7 +83,10 @@ fn cell<'a>(out_edges: impl Iterator<Item = Edge<'a>>) -> PlanarCell {
         }
         0.5 * twice.abs()
     });
-    PlanarCell { area, facets }
+    Cell {
+        volume: area,
+        facets,
+    }
 }
 
 fn xy(p: Point2<f64>) -> [f64; 2] {

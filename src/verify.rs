@@ -1,0 +1,215 @@
+//! `vorocage verify`: built-in self-checks, each with the figure it measured.
+
+use crate::delaunay::Delaunay3;
+use crate::lattice::{square_grid, triangular_lattice, Cubic};
+use crate::voronoi::{periodic_cells, planar_cells, Voronoi3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// One check's outcome.
+#[derive(Clone, Debug)]
+pub struct Check {
+    pub name: String,
+    pub passed: bool,
+    /// What was measured, in words and numbers.
+    pub figure: String,
+}
+
+impl Check {
+    fn new(name: impl Into<String>, passed: bool, figure: impl Into<String>) -> Check {
+        Check {
+            name: name.into(),
+            passed,
+            figure: figure.into(),
+        }
+    }
+}
+
+/// All built-in checks.
+pub fn run_builtin() -> Vec<Check> {
+    let mut checks = vec![
+        delaunay_check("Delaunay: 20000 uniform random points", uniform(20_000, 1)),
+        delaunay_check("Delaunay: 3000 points snapped to a 6^3 grid", snapped(3000, 6, 2)),
+        delaunay_check("Delaunay: integer points on a sphere of radius 15", on_sphere(15)),
+    ];
+    for lattice in [Cubic::Simple, Cubic::BodyCentred, Cubic::FaceCentred] {
+        checks.push(free_lattice_check(lattice));
+        checks.push(periodic_lattice_check(lattice));
+    }
+    checks.push(periodic_sum_check(20_000, 3));
+    checks.push(planar_check());
+    checks.push(errors_check());
+    checks
+}
+
+fn uniform(n: usize, seed: u64) -> Vec<[f64; 3]> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..n).map(|_| [rng.random(), rng.random(), rng.random()]).collect()
+}
+
+fn snapped(n: usize, grid: u32, seed: u64) -> Vec<[f64; 3]> {
+    let g = grid as f64;
+    let mut p: Vec<[f64; 3]> = uniform(n, seed)
+        .into_iter()
+        .map(|q| q.map(|x| (x * g).floor() / g))
+        .collect();
+    p.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    p.dedup();
+    p
+}
+
+fn on_sphere(r: i64) -> Vec<[f64; 3]> {
+    let mut p = Vec::new();
+    for x in -r..=r {
+        for y in -r..=r {
+            for z in -r..=r {
+                if x * x + y * y + z * z == r * r {
+                    p.push([x as f64, y as f64, z as f64]);
+                }
+            }
+        }
+    }
+    p
+}
+
+fn delaunay_check(name: &str, points: Vec<[f64; 3]>) -> Check {
+    let n = points.len();
+    match Delaunay3::new(points) {
+        Ok(dt) => match dt.validate() {
+            Ok(()) => Check::new(
+                name,
+                true,
+                format!("{n} points, {} cells, valid", dt.mesh().live_count()),
+            ),
+            Err(e) => Check::new(name, false, e),
+        },
+        Err(e) => Check::new(name, false, e.to_string()),
+    }
+}
+
+/// Worst relative volume error and neighbour-count mismatches over cells.
+fn lattice_figures(cells: &[crate::voronoi::Cell], lattice: Cubic, a: f64) -> (f64, usize) {
+    let exact = lattice.cell_volume(a);
+    let mut worst: f64 = 0.0;
+    let mut wrong = 0;
+    for c in cells {
+        worst = worst.max(c.volume.map_or(f64::INFINITY, |v| (v - exact).abs() / exact));
+        wrong += usize::from(c.facets.len() != lattice.neighbour_count());
+    }
+    (worst, wrong)
+}
+
+fn free_lattice_check(lattice: Cubic) -> Check {
+    let name = format!("{} block, interior cells", lattice.name());
+    let cells = 6;
+    let points = lattice.block(cells, 1.0);
+    let extent = (cells - 1) as f64;
+    let inner: Vec<u32> = (0..points.len() as u32)
+        .filter(|&i| points[i as usize].iter().all(|&x| (1.0..=extent - 1.0).contains(&x)))
+        .collect();
+    let dt = match Delaunay3::new(points) {
+        Ok(dt) => dt,
+        Err(e) => return Check::new(name, false, e.to_string()),
+    };
+    let result = Voronoi3::new(&dt).cells(&inner);
+    let (worst, wrong) = lattice_figures(&result, lattice, 1.0);
+    Check::new(
+        name,
+        worst <= 1e-12 && wrong == 0 && dt.validate().is_ok(),
+        format!(
+            "{} cells: worst relative volume error {worst:.1e}, {wrong} with other than {} neighbours",
+            inner.len(),
+            lattice.neighbour_count()
+        ),
+    )
+}
+
+fn periodic_lattice_check(lattice: Cubic) -> Check {
+    let name = format!("{} periodic, all cells", lattice.name());
+    let (cells, a) = (4, 0.75);
+    match periodic_cells(&lattice.block(cells, a), cells as f64 * a) {
+        Ok(result) => {
+            let (worst, wrong) = lattice_figures(&result.cells, lattice, a);
+            Check::new(
+                name,
+                worst <= 1e-12 && wrong == 0,
+                format!(
+                    "{} cells: worst relative volume error {worst:.1e}, {wrong} with other than {} neighbours",
+                    result.cells.len(),
+                    lattice.neighbour_count()
+                ),
+            )
+        }
+        Err(e) => Check::new(name, false, e.to_string()),
+    }
+}
+
+fn periodic_sum_check(n: usize, seed: u64) -> Check {
+    let name = format!("periodic: {n} random points, volumes sum to the box");
+    let side = 2.0;
+    let points: Vec<[f64; 3]> = uniform(n, seed).into_iter().map(|p| p.map(|x| x * side)).collect();
+    match periodic_cells(&points, side) {
+        Ok(result) => {
+            let total: f64 = result.cells.iter().map(|c| c.volume.unwrap_or(f64::NAN)).sum();
+            let error = (total - side.powi(3)).abs() / side.powi(3);
+            Check::new(
+                name,
+                error <= 1e-12,
+                format!("relative error of the sum {error:.1e}, {} ghosts", result.ghosts),
+            )
+        }
+        Err(e) => Check::new(name, false, e.to_string()),
+    }
+}
+
+fn planar_check() -> Check {
+    let name = "2D: square grid and triangular lattice, interior cells";
+    let n = 10;
+    let mut worst: f64 = 0.0;
+    let mut wrong = 0;
+    for (points, area, neighbours) in [
+        (square_grid(n, 1.0), 1.0, 4),
+        (triangular_lattice(n, 1.0), 3f64.sqrt() / 2.0, 6),
+    ] {
+        let cells = match planar_cells(&points) {
+            Ok(c) => c,
+            Err(e) => return Check::new(name, false, e.to_string()),
+        };
+        for j in 1..n - 1 {
+            for i in 1..n - 1 {
+                let c = &cells[j * n + i];
+                worst = worst.max(c.volume.map_or(f64::INFINITY, |v| (v - area).abs() / area));
+                wrong += usize::from(c.facets.len() != neighbours);
+            }
+        }
+    }
+    Check::new(
+        name,
+        worst <= 1e-12 && wrong == 0,
+        format!("worst relative area error {worst:.1e}, {wrong} wrong neighbour counts"),
+    )
+}
+
+fn errors_check() -> Check {
+    let name = "bad input is refused: duplicates, NaN, coplanar";
+    let mut p = uniform(10, 4);
+    p[6] = p[2];
+    let duplicate = Delaunay3::new(p).map(|_| ()).unwrap_err().to_string();
+    let mut p = uniform(10, 4);
+    p[3][2] = f64::NAN;
+    let nan = Delaunay3::new(p).map(|_| ()).unwrap_err().to_string();
+    let flat: Vec<[f64; 3]> = uniform(10, 4).into_iter().map(|q| [q[0], q[1], 0.0]).collect();
+    let coplanar = Delaunay3::new(flat).map(|_| ()).unwrap_err().to_string();
+    let passed = duplicate.contains("points 2 and 6") && nan.contains("point 3") && coplanar.contains("one plane");
+    Check::new(name, passed, format!("{duplicate}; {nan}; {coplanar}"))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn every_builtin_check_passes() {
+        for c in super::run_builtin() {
+            assert!(c.passed, "{}: {}", c.name, c.figure);
+        }
+    }
+}

@@ -1,0 +1,110 @@
+//! The command line, run as a user would.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn vorocage(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_vorocage"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.success(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn temp_file(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("vorocage-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn bcc_block_text() -> String {
+    let mut text = String::from("# bcc block, 3 x 3 x 3 cubes\n");
+    for p in vorocage::lattice::Cubic::BodyCentred.block(3, 1.0) {
+        text.push_str(&format!("{} {} {}\n", p[0], p[1], p[2]));
+    }
+    text
+}
+
+#[test]
+fn voronoi_text_lists_volume_and_neighbours() {
+    let path = temp_file("bcc.txt", &bcc_block_text());
+    let (ok, out, err) = vorocage(&["voronoi", path.to_str().unwrap(), "--box", "3"]);
+    assert!(ok, "{err}");
+    let rows: Vec<&str> = out.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows.len(), 54);
+    for row in rows {
+        let cols: Vec<&str> = row.split_whitespace().collect();
+        let v: f64 = cols[1].parse().unwrap();
+        assert!((v - 0.5).abs() < 1e-12, "{row}");
+        assert_eq!(cols[2], "14");
+    }
+}
+
+#[test]
+fn voronoi_json_has_neighbours_and_areas() {
+    let path = temp_file("bcc2.txt", &bcc_block_text());
+    let out_path = path.with_extension("json");
+    let (ok, _, err) = vorocage(&[
+        "voronoi",
+        path.to_str().unwrap(),
+        "--format",
+        "json",
+        "--out",
+        out_path.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out_path).unwrap()).unwrap();
+    let cells = doc["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 54);
+    // The body centre of the middle cube: bounded, 14 neighbours.
+    let centre = cells
+        .iter()
+        .find(|c| c["volume"].as_f64().is_some_and(|v| (v - 0.5).abs() < 1e-12))
+        .expect("a bounded interior cell");
+    assert_eq!(centre["neighbours"].as_array().unwrap().len(), 14);
+    assert_eq!(centre["areas"].as_array().unwrap().len(), 14);
+    // A corner is unbounded: null volume.
+    assert!(cells[0]["volume"].is_null());
+}
+
+#[test]
+fn planar_cells_from_the_command_line() {
+    let mut text = String::new();
+    for p in vorocage::lattice::square_grid(4, 1.0) {
+        text.push_str(&format!("{} {}\n", p[0], p[1]));
+    }
+    let path = temp_file("square.txt", &text);
+    let (ok, out, err) = vorocage(&["voronoi", path.to_str().unwrap(), "--dim", "2"]);
+    assert!(ok, "{err}");
+    assert!(out.lines().any(|l| l.starts_with("5 1.0") && l.ends_with(" 4")), "{out}");
+    assert!(out.lines().any(|l| l == "0 inf 2"), "{out}");
+}
+
+#[test]
+fn malformed_line_is_named() {
+    let path = temp_file("bad.txt", "0 0 0\n1 0 0\n0 1 0 oops\n0 0 1\n");
+    let (ok, _, err) = vorocage(&["voronoi", path.to_str().unwrap()]);
+    assert!(!ok);
+    assert!(err.contains("bad.txt:3: expected 3 coordinates, found 4: \"0 1 0 oops\""), "{err}");
+}
+
+#[test]
+fn duplicate_points_are_named() {
+    let path = temp_file("dup.txt", "0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0\n");
+    let (ok, _, err) = vorocage(&["voronoi", path.to_str().unwrap()]);
+    assert!(!ok);
+    assert!(err.contains("points 1 and 4 are duplicates"), "{err}");
+}
+
+#[test]
+fn verify_passes() {
+    let (ok, out, _) = vorocage(&["verify"]);
+    assert!(ok, "{out}");
+    assert!(out.contains(" passed, 0 failed"));
+}

@@ -25,8 +25,13 @@ fn point_set(max: usize) -> impl Strategy<Value = Vec<[f64; 3]>> {
         })
 }
 
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(96)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    // PROPTEST_CASES=N runs more cases (e.g. before a release).
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
 
     #[test]
     fn triangulations_are_delaunay(points in point_set(2000)) {

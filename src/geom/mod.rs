@@ -1,6 +1,7 @@
 //! Geometry primitives: exact predicates, the perturbed in-sphere test and
 //! small vector helpers.
 
+pub mod circumcentre;
 mod double_double;
 pub mod perturbed;
 pub mod predicates;

@@ -99,6 +99,13 @@ pub fn insphere(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3], e: &[f64
     Sign::of(robust::insphere(c3(a), c3(b), c3(c), c3(d), c3(e))).flip()
 }
 
+/// Like [`orient2d`], but the adaptive-exact determinant value (twice the
+/// signed area; correct sign, accurate to a few ulps).
+#[inline]
+pub fn orient2d_value(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2]) -> f64 {
+    robust::orient2d(c2(a), c2(b), c2(c))
+}
+
 /// `Positive` when (a, b, c) turn counter-clockwise, `Negative` clockwise,
 /// `Zero` when collinear.
 #[inline]

@@ -20,7 +20,8 @@
 use crate::delaunay::mesh::{link_cell, link_face};
 use crate::delaunay::{Delaunay3, INFINITE};
 use crate::geom::predicates::{insphere, Sign};
-use crate::geom::vector::{circumcentre, cross, dot, midpoint, norm2, sub, Vec3};
+use crate::geom::circumcentre::circumcentre;
+use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
 use rayon::prelude::*;
 
 /// Relative facet area below which the exact cospherical test decides.

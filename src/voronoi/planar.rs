@@ -10,7 +10,7 @@
 use super::cells::{EXACT_CHECK_BELOW, ZERO_AREA_TOLERANCE};
 use super::{Cell, Facet, VoronoiError};
 use crate::geom::predicates::{check_coordinate, incircle, lexicographic, Sign};
-use crate::geom::vector::circumcentre2;
+use crate::geom::circumcentre::circumcentre2;
 use spade::handles::{DirectedEdgeHandle, FaceHandle, PossiblyOuterTag};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 

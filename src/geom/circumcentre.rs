@@ -1,0 +1,177 @@
+//! Circumcentres of tetrahedra and triangles, accurate even for nearly flat
+//! cells.
+//!
+//! The centre is a + N / (2 det) with N a sum of products of edge vectors.
+//! For a nearly flat cell N and det are tiny against their terms, and plain
+//! f64 loses everything to cancellation, yet such slivers occur in the exact
+//! Delaunay triangulation of rounded lattice-like input. The flatness F =
+//! terms / (|det| x longest edge), with det from the adaptive-exact
+//! orientation, bounds the relative error: about 1e-16 F in f64 and 1e-32 F in
+//! double-double. Each tier is used while its error stays below 1e-13 of the
+//! cell's size, and beyond that the centre is computed in exact rational
+//! arithmetic and rounded once.
+
+use super::double_double::Dd;
+use super::predicates::{orient2d_value, orient3d_value};
+use super::vector::{add, cross, dot, norm2, scale, sub, Vec3};
+use num_rational::BigRational;
+use num_traits::ToPrimitive;
+
+/// Flatness up to which plain f64 is accurate enough.
+const PLAIN_UP_TO: f64 = 1e3;
+/// Flatness up to which double-double is accurate enough.
+const DOUBLE_DOUBLE_UP_TO: f64 = 1e19;
+
+/// Centre of the sphere through a, b, c, d (a tetrahedron of non-zero volume).
+pub fn circumcentre(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> Vec3 {
+    let (ba, ca, da) = (sub(b, a), sub(c, a), sub(d, a));
+    let (nb, nc, nd) = (norm2(&ba), norm2(&ca), norm2(&da));
+    let (lb, lc, ld) = (nb.sqrt(), nc.sqrt(), nd.sqrt());
+    let terms = lb * lc * ld * (lb + lc + ld);
+    let longest = lb.max(lc).max(ld);
+    let plain_det = dot(&ba, &cross(&ca, &da));
+    if terms <= PLAIN_UP_TO * plain_det.abs() * longest {
+        let num = add(
+            &add(&scale(&cross(&ca, &da), nb), &scale(&cross(&da, &ba), nc)),
+            &scale(&cross(&ba, &ca), nd),
+        );
+        return add(a, &scale(&num, 0.5 / plain_det));
+    }
+    let det = orient3d_value(a, b, c, d);
+    if terms <= DOUBLE_DOUBLE_UP_TO * det.abs() * longest {
+        circumcentre_dd(a, b, c, d)
+    } else {
+        circumcentre_exact(a, b, c, d)
+    }
+}
+
+fn circumcentre_dd(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> Vec3 {
+    let diff = |p: &Vec3| [0, 1, 2].map(|k| Dd::diff(p[k], a[k]));
+    let (ba, ca, da) = (diff(b), diff(c), diff(d));
+    let dotd = |u: &[Dd; 3], v: &[Dd; 3]| u[0].mul(v[0]).add(u[1].mul(v[1])).add(u[2].mul(v[2]));
+    let crossd = |u: &[Dd; 3], v: &[Dd; 3]| {
+        [
+            u[1].mul(v[2]).sub(u[2].mul(v[1])),
+            u[2].mul(v[0]).sub(u[0].mul(v[2])),
+            u[0].mul(v[1]).sub(u[1].mul(v[0])),
+        ]
+    };
+    let (x, y, z) = (crossd(&ca, &da), crossd(&da, &ba), crossd(&ba, &ca));
+    let (nb, nc, nd) = (dotd(&ba, &ba), dotd(&ca, &ca), dotd(&da, &da));
+    let det = dotd(&ba, &x);
+    let det2 = det.add(det);
+    [0, 1, 2].map(|k| {
+        let num = x[k].mul(nb).add(y[k].mul(nc)).add(z[k].mul(nd));
+        Dd::from(a[k]).add(num.div(det2)).value()
+    })
+}
+
+fn rational(x: f64) -> BigRational {
+    BigRational::from_float(x).expect("coordinates are finite")
+}
+
+fn circumcentre_exact(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> Vec3 {
+    let a = a.map(rational);
+    let diff = |p: &Vec3| {
+        let q = p.map(rational);
+        [0, 1, 2].map(|k| &q[k] - &a[k])
+    };
+    let (ba, ca, da) = (diff(b), diff(c), diff(d));
+    let dotr = |u: &[BigRational; 3], v: &[BigRational; 3]| &u[0] * &v[0] + &u[1] * &v[1] + &u[2] * &v[2];
+    let crossr = |u: &[BigRational; 3], v: &[BigRational; 3]| {
+        [
+            &u[1] * &v[2] - &u[2] * &v[1],
+            &u[2] * &v[0] - &u[0] * &v[2],
+            &u[0] * &v[1] - &u[1] * &v[0],
+        ]
+    };
+    let (x, y, z) = (crossr(&ca, &da), crossr(&da, &ba), crossr(&ba, &ca));
+    let (nb, nc, nd) = (dotr(&ba, &ba), dotr(&ca, &ca), dotr(&da, &da));
+    let det = dotr(&ba, &x);
+    let det2 = &det + &det;
+    [0, 1, 2].map(|k| {
+        let num = &x[k] * &nb + &y[k] * &nc + &z[k] * &nd;
+        (&a[k] + num / &det2).to_f64().expect("finite centre")
+    })
+}
+
+/// Centre of the circle through a, b, c (a triangle of non-zero area).
+pub fn circumcentre2(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2]) -> [f64; 2] {
+    let (bx, by, cx, cy) = (b[0] - a[0], b[1] - a[1], c[0] - a[0], c[1] - a[1]);
+    let plain_det = bx * cy - by * cx;
+    let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
+    let terms = b2.sqrt() * c2.sqrt();
+    if terms <= PLAIN_UP_TO * plain_det.abs() {
+        let d = 2.0 * plain_det;
+        return [a[0] + (cy * b2 - by * c2) / d, a[1] + (bx * c2 - cx * b2) / d];
+    }
+    if terms <= DOUBLE_DOUBLE_UP_TO * orient2d_value(a, b, c).abs() {
+        let (bx, by) = (Dd::diff(b[0], a[0]), Dd::diff(b[1], a[1]));
+        let (cx, cy) = (Dd::diff(c[0], a[0]), Dd::diff(c[1], a[1]));
+        let det = bx.mul(cy).sub(by.mul(cx));
+        let det2 = det.add(det);
+        let (b2, c2) = (bx.mul(bx).add(by.mul(by)), cx.mul(cx).add(cy.mul(cy)));
+        let ux = cy.mul(b2).sub(by.mul(c2)).div(det2);
+        let uy = bx.mul(c2).sub(cx.mul(b2)).div(det2);
+        return [Dd::from(a[0]).add(ux).value(), Dd::from(a[1]).add(uy).value()];
+    }
+    let (ax, ay) = (rational(a[0]), rational(a[1]));
+    let (bx, by) = (rational(b[0]) - &ax, rational(b[1]) - &ay);
+    let (cx, cy) = (rational(c[0]) - &ax, rational(c[1]) - &ay);
+    let det = &bx * &cy - &by * &cx;
+    let det2 = &det + &det;
+    let (b2, c2) = (&bx * &bx + &by * &by, &cx * &cx + &cy * &cy);
+    let ux = (&cy * &b2 - &by * &c2) / &det2;
+    let uy = (&bx * &c2 - &cx * &b2) / &det2;
+    [(ax + ux).to_f64().unwrap(), (ay + uy).to_f64().unwrap()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spread(c: &Vec3, q: &[Vec3]) -> f64 {
+        let r: Vec<f64> = q.iter().map(|p| norm2(&sub(c, p)).sqrt()).collect();
+        r.iter().fold(0.0f64, |m, x| m.max((x - r[0]).abs())) / r[0]
+    }
+
+    #[test]
+    fn regular_cell() {
+        let c = circumcentre(&[0.0; 3], &[1.0, 0.0, 0.0], &[0.0, 1.0, 0.0], &[0.0, 0.0, 1.0]);
+        assert_eq!(c, [0.5, 0.5, 0.5]);
+    }
+
+    /// Slivers from grid points scaled by a non-dyadic factor (and shifted by
+    /// a box side, as ghost images are): coplanar before rounding, so their
+    /// volume is rounding noise. The first needs double-double, the second
+    /// (det 1.8e-33) exact arithmetic; plain f64 is off by a large fraction of
+    /// the radius on both.
+    #[test]
+    fn slivers_of_rounded_grids() {
+        let s = 3.899653203169012;
+        let first = [[-0.125, 0.5, -0.25], [0.0, 0.5, 0.0], [-0.375, 1.375, -0.125], [-0.25, 1.375, 0.125]]
+            .map(|p: [f64; 3]| p.map(|x| x * s));
+        let second = [
+            [0.7478604433612618, 0.0, 0.8974325320335141],
+            [0.8974325320335141, -0.14957208867225225, 0.5982883546890094],
+            [0.7478604433612618, -0.14957208867225225, 0.7478604433612618],
+            [1.0470046207057666, 0.14957208867225236, 0.7478604433612618],
+        ];
+        for q in [first, second] {
+            assert!(orient3d_value(&q[0], &q[1], &q[2], &q[3]) != 0.0);
+            let c = circumcentre(&q[0], &q[1], &q[2], &q[3]);
+            assert!(spread(&c, &q) < 1e-12, "{}", spread(&c, &q));
+        }
+        let det = orient3d_value(&second[0], &second[1], &second[2], &second[3]).abs();
+        assert!(det < 1e-30, "{det}");
+    }
+
+    #[test]
+    fn circle_centres() {
+        assert_eq!(circumcentre2(&[0.0, 0.0], &[2.0, 0.0], &[0.0, 2.0]), [1.0, 1.0]);
+        let c = circumcentre2(&[0.0, 0.0], &[1.0, 1e-9], &[2.0, 0.0]);
+        let r = |p: [f64; 2]| ((c[0] - p[0]).powi(2) + (c[1] - p[1]).powi(2)).sqrt();
+        assert!((r([0.0, 0.0]) - r([2.0, 0.0])).abs() < 1e-9 * r([0.0, 0.0]));
+        assert!((r([0.0, 0.0]) - r([1.0, 1e-9])).abs() < 1e-9 * r([0.0, 0.0]));
+    }
+}

@@ -10,14 +10,22 @@ use vorocage::voronoi::{periodic_cells, Voronoi3};
 
 fn uniform(n: usize) -> Vec<[f64; 3]> {
     let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
-    (0..n).map(|_| [rng.random(), rng.random(), rng.random()]).collect()
+    (0..n)
+        .map(|_| [rng.random(), rng.random(), rng.random()])
+        .collect()
 }
 
 const SIZES: [usize; 4] = [1_000, 10_000, 100_000, 1_000_000];
 
 fn configure(group: &mut criterion::BenchmarkGroup<criterion::measurement::WallTime>, n: usize) {
     group.throughput(Throughput::Elements(n as u64));
-    group.sample_size(if n >= 1_000_000 { 10 } else if n >= 100_000 { 15 } else { 30 });
+    group.sample_size(if n >= 1_000_000 {
+        10
+    } else if n >= 100_000 {
+        15
+    } else {
+        30
+    });
 }
 
 fn triangulate(c: &mut Criterion) {

@@ -39,7 +39,10 @@ pub enum InputError {
 
 /// Parses points of dimension `D` from `text`; `source_name` names the input
 /// in errors.
-pub fn parse_points<const D: usize>(text: &str, source_name: &str) -> Result<Vec<[f64; D]>, InputError> {
+pub fn parse_points<const D: usize>(
+    text: &str,
+    source_name: &str,
+) -> Result<Vec<[f64; D]>, InputError> {
     let mut points = Vec::new();
     for (k, raw) in text.lines().enumerate() {
         let content = raw.split('#').next().unwrap_or("").trim();
@@ -115,7 +118,12 @@ mod tests {
         let e = parse_points::<2>("1 2\n\n3 x\n", "p").unwrap_err();
         assert_eq!(e.to_string(), "p:3: \"x\" is not a number: \"3 x\"");
         let e = parse_points::<2>("1 nan\n", "p").unwrap_err();
-        assert!(e.to_string().starts_with("p:1: coordinate \"nan\" is not finite"));
-        assert!(matches!(parse_points::<3>("# nothing\n", "p"), Err(InputError::Empty { .. })));
+        assert!(e
+            .to_string()
+            .starts_with("p:1: coordinate \"nan\" is not finite"));
+        assert!(matches!(
+            parse_points::<3>("# nothing\n", "p"),
+            Err(InputError::Empty { .. })
+        ));
     }
 }

@@ -12,6 +12,7 @@
 //! back up this chain.
 
 pub mod delaunay;
+pub mod generate;
 pub mod geom;
 pub mod input;
 pub mod lattice;

@@ -3,13 +3,18 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use vorocage::generate::{generate, to_text, Family, Spec};
 use vorocage::report::cells::{cells_json, cells_text, CellsSource};
 use vorocage::report::write_atomic;
 use vorocage::voronoi::{periodic_cells, planar_cells, Voronoi3};
 use vorocage::{delaunay::Delaunay3, input, verify};
 
 #[derive(Parser)]
-#[command(name = "vorocage", version, about = "Exact Voronoi geometry of random sphere packings")]
+#[command(
+    name = "vorocage",
+    version,
+    about = "Exact Voronoi geometry of random sphere packings"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -32,9 +37,34 @@ enum Command {
         out: Option<PathBuf>,
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        /// Print the time and peak memory of each phase on standard error.
+        #[arg(long)]
+        timings: bool,
     },
     /// Run the built-in self-checks and print what each measured.
     Verify,
+    /// Write a generated point set (a test input family) as a point file.
+    Generate {
+        #[arg(value_enum)]
+        family: Family,
+        /// Points, for the random families.
+        #[arg(long, default_value_t = 1000)]
+        n: usize,
+        /// Unit cells per side, for the lattices.
+        #[arg(long, default_value_t = 5)]
+        cells: usize,
+        /// Side of the cube the points fill.
+        #[arg(long, default_value_t = 1.0)]
+        side: f64,
+        /// Move each coordinate by a uniform random amount up to this.
+        #[arg(long, default_value_t = 0.0)]
+        perturb: f64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Write here (atomically) instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -61,23 +91,37 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             side,
             out,
             format,
+            timings,
         } => {
             let name = file.display().to_string();
+            let mut clock = Phases::new(timings);
             let cells = match (dim, side) {
                 (2, Some(_)) => return Err("--box is not supported with --dim 2 yet".into()),
                 (2, None) => {
                     let points = input::read_points::<2>(&file).map_err(|e| e.to_string())?;
-                    planar_cells(&points).map_err(|e| format!("{name}: {e}"))?
+                    clock.done("read");
+                    let cells = planar_cells(&points).map_err(|e| format!("{name}: {e}"))?;
+                    clock.done("cells");
+                    cells
                 }
                 (_, Some(l)) => {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
-                    periodic_cells(&points, l).map_err(|e| format!("{name}: {e}"))?.cells
+                    clock.done("read");
+                    let cells = periodic_cells(&points, l)
+                        .map_err(|e| format!("{name}: {e}"))?
+                        .cells;
+                    clock.done("periodic cells");
+                    cells
                 }
                 (_, None) => {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
+                    clock.done("read");
                     let n = points.len() as u32;
                     let dt = Delaunay3::new(points).map_err(|e| format!("{name}: {e}"))?;
-                    Voronoi3::new(&dt).cells(&(0..n).collect::<Vec<u32>>())
+                    clock.done("triangulate");
+                    let cells = Voronoi3::new(&dt).cells(&(0..n).collect::<Vec<u32>>());
+                    clock.done("cells");
+                    cells
                 }
             };
             let source = CellsSource {
@@ -89,11 +133,32 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 Format::Text => cells_text(&source, &cells),
                 Format::Json => cells_json(&source, &cells),
             };
-            match out {
-                Some(path) => write_atomic(&path, text.as_bytes())
-                    .map_err(|e| format!("{}: cannot write: {e}", path.display()))?,
-                None => print!("{text}"),
+            emit(out.as_deref(), &text)?;
+            clock.done("write");
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Generate {
+            family,
+            n,
+            cells,
+            side,
+            perturb,
+            seed,
+            out,
+        } => {
+            if !(side.is_finite() && side > 0.0) {
+                return Err(format!("--side must be finite and positive, got {side}"));
             }
+            let spec = Spec {
+                family,
+                n,
+                cells,
+                side,
+                perturb,
+                seed,
+            };
+            let text = to_text(&generate(&spec), &format!("vorocage generate {spec:?}"));
+            emit(out.as_deref(), &text)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Verify => {
@@ -104,10 +169,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 println!("{verdict} {:width$}  {}", c.name, c.figure);
             }
             let failed = checks.iter().filter(|c| !c.passed).count();
-            println!(
-                "{} passed, {failed} failed",
-                checks.len() - failed
-            );
+            println!("{} passed, {failed} failed", checks.len() - failed);
             println!("skipped: cross-checks against CGAL and voro++ (not built yet)");
             Ok(if failed == 0 {
                 ExitCode::SUCCESS
@@ -116,4 +178,50 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             })
         }
     }
+}
+
+/// Writes `text` atomically to `out`, or to standard output.
+fn emit(out: Option<&std::path::Path>, text: &str) -> Result<(), String> {
+    match out {
+        Some(path) => write_atomic(path, text.as_bytes())
+            .map_err(|e| format!("{}: cannot write: {e}", path.display())),
+        None => {
+            print!("{text}");
+            Ok(())
+        }
+    }
+}
+
+/// Wall time and peak resident memory of each phase, on standard error.
+struct Phases {
+    on: bool,
+    start: std::time::Instant,
+}
+
+impl Phases {
+    fn new(on: bool) -> Phases {
+        Phases {
+            on,
+            start: std::time::Instant::now(),
+        }
+    }
+
+    fn done(&mut self, phase: &str) {
+        if self.on {
+            let peak = peak_memory_mib().map_or("?".to_string(), |m| format!("{m:.0}"));
+            eprintln!(
+                "timing {phase}: {:.3} s, peak memory so far {peak} MiB",
+                self.start.elapsed().as_secs_f64()
+            );
+            self.start = std::time::Instant::now();
+        }
+    }
+}
+
+/// Peak resident set size of this process (Linux), in MiB.
+fn peak_memory_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024.0)
 }

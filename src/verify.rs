@@ -29,8 +29,14 @@ impl Check {
 pub fn run_builtin() -> Vec<Check> {
     let mut checks = vec![
         delaunay_check("Delaunay: 20000 uniform random points", uniform(20_000, 1)),
-        delaunay_check("Delaunay: 3000 points snapped to a 6^3 grid", snapped(3000, 6, 2)),
-        delaunay_check("Delaunay: integer points on a sphere of radius 15", on_sphere(15)),
+        delaunay_check(
+            "Delaunay: 3000 points snapped to a 6^3 grid",
+            snapped(3000, 6, 2),
+        ),
+        delaunay_check(
+            "Delaunay: integer points on a sphere of radius 15",
+            on_sphere(15),
+        ),
     ];
     for lattice in [Cubic::Simple, Cubic::BodyCentred, Cubic::FaceCentred] {
         checks.push(free_lattice_check(lattice));
@@ -44,7 +50,9 @@ pub fn run_builtin() -> Vec<Check> {
 
 fn uniform(n: usize, seed: u64) -> Vec<[f64; 3]> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    (0..n).map(|_| [rng.random(), rng.random(), rng.random()]).collect()
+    (0..n)
+        .map(|_| [rng.random(), rng.random(), rng.random()])
+        .collect()
 }
 
 fn snapped(n: usize, grid: u32, seed: u64) -> Vec<[f64; 3]> {
@@ -93,7 +101,10 @@ fn lattice_figures(cells: &[crate::voronoi::Cell], lattice: Cubic, a: f64) -> (f
     let mut worst: f64 = 0.0;
     let mut wrong = 0;
     for c in cells {
-        worst = worst.max(c.volume.map_or(f64::INFINITY, |v| (v - exact).abs() / exact));
+        worst = worst.max(
+            c.volume
+                .map_or(f64::INFINITY, |v| (v - exact).abs() / exact),
+        );
         wrong += usize::from(c.facets.len() != lattice.neighbour_count());
     }
     (worst, wrong)
@@ -105,7 +116,11 @@ fn free_lattice_check(lattice: Cubic) -> Check {
     let points = lattice.block(cells, 1.0);
     let extent = (cells - 1) as f64;
     let inner: Vec<u32> = (0..points.len() as u32)
-        .filter(|&i| points[i as usize].iter().all(|&x| (1.0..=extent - 1.0).contains(&x)))
+        .filter(|&i| {
+            points[i as usize]
+                .iter()
+                .all(|&x| (1.0..=extent - 1.0).contains(&x))
+        })
         .collect();
     let dt = match Delaunay3::new(points) {
         Ok(dt) => dt,
@@ -147,15 +162,25 @@ fn periodic_lattice_check(lattice: Cubic) -> Check {
 fn periodic_sum_check(n: usize, seed: u64) -> Check {
     let name = format!("periodic: {n} random points, volumes sum to the box");
     let side = 2.0;
-    let points: Vec<[f64; 3]> = uniform(n, seed).into_iter().map(|p| p.map(|x| x * side)).collect();
+    let points: Vec<[f64; 3]> = uniform(n, seed)
+        .into_iter()
+        .map(|p| p.map(|x| x * side))
+        .collect();
     match periodic_cells(&points, side) {
         Ok(result) => {
-            let total: f64 = result.cells.iter().map(|c| c.volume.unwrap_or(f64::NAN)).sum();
+            let total: f64 = result
+                .cells
+                .iter()
+                .map(|c| c.volume.unwrap_or(f64::NAN))
+                .sum();
             let error = (total - side.powi(3)).abs() / side.powi(3);
             Check::new(
                 name,
                 error <= 1e-12,
-                format!("relative error of the sum {error:.1e}, {} ghosts", result.ghosts),
+                format!(
+                    "relative error of the sum {error:.1e}, {} ghosts",
+                    result.ghosts
+                ),
             )
         }
         Err(e) => Check::new(name, false, e.to_string()),
@@ -198,9 +223,14 @@ fn errors_check() -> Check {
     let mut p = uniform(10, 4);
     p[3][2] = f64::NAN;
     let nan = Delaunay3::new(p).map(|_| ()).unwrap_err().to_string();
-    let flat: Vec<[f64; 3]> = uniform(10, 4).into_iter().map(|q| [q[0], q[1], 0.0]).collect();
+    let flat: Vec<[f64; 3]> = uniform(10, 4)
+        .into_iter()
+        .map(|q| [q[0], q[1], 0.0])
+        .collect();
     let coplanar = Delaunay3::new(flat).map(|_| ()).unwrap_err().to_string();
-    let passed = duplicate.contains("points 2 and 6") && nan.contains("point 3") && coplanar.contains("one plane");
+    let passed = duplicate.contains("points 2 and 6")
+        && nan.contains("point 3")
+        && coplanar.contains("one plane");
     Check::new(name, passed, format!("{duplicate}; {nan}; {coplanar}"))
 }
 

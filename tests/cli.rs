@@ -59,13 +59,18 @@ fn voronoi_json_has_neighbours_and_areas() {
         out_path.to_str().unwrap(),
     ]);
     assert!(ok, "{err}");
-    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out_path).unwrap()).unwrap();
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out_path).unwrap()).unwrap();
     let cells = doc["cells"].as_array().unwrap();
     assert_eq!(cells.len(), 54);
     // The body centre of the middle cube: bounded, 14 neighbours.
     let centre = cells
         .iter()
-        .find(|c| c["volume"].as_f64().is_some_and(|v| (v - 0.5).abs() < 1e-12))
+        .find(|c| {
+            c["volume"]
+                .as_f64()
+                .is_some_and(|v| (v - 0.5).abs() < 1e-12)
+        })
         .expect("a bounded interior cell");
     assert_eq!(centre["neighbours"].as_array().unwrap().len(), 14);
     assert_eq!(centre["areas"].as_array().unwrap().len(), 14);
@@ -82,7 +87,11 @@ fn planar_cells_from_the_command_line() {
     let path = temp_file("square.txt", &text);
     let (ok, out, err) = vorocage(&["voronoi", path.to_str().unwrap(), "--dim", "2"]);
     assert!(ok, "{err}");
-    assert!(out.lines().any(|l| l.starts_with("5 1.0") && l.ends_with(" 4")), "{out}");
+    assert!(
+        out.lines()
+            .any(|l| l.starts_with("5 1.0") && l.ends_with(" 4")),
+        "{out}"
+    );
     assert!(out.lines().any(|l| l == "0 inf 2"), "{out}");
 }
 
@@ -91,7 +100,10 @@ fn malformed_line_is_named() {
     let path = temp_file("bad.txt", "0 0 0\n1 0 0\n0 1 0 oops\n0 0 1\n");
     let (ok, _, err) = vorocage(&["voronoi", path.to_str().unwrap()]);
     assert!(!ok);
-    assert!(err.contains("bad.txt:3: expected 3 coordinates, found 4: \"0 1 0 oops\""), "{err}");
+    assert!(
+        err.contains("bad.txt:3: expected 3 coordinates, found 4: \"0 1 0 oops\""),
+        "{err}"
+    );
 }
 
 #[test]

@@ -92,7 +92,12 @@ fn periodic_lattices_are_exact_everywhere() {
                 "{} cell {i}: {v}",
                 lattice.name()
             );
-            assert_eq!(cell.facets.len(), lattice.neighbour_count(), "{} cell {i}", lattice.name());
+            assert_eq!(
+                cell.facets.len(),
+                lattice.neighbour_count(),
+                "{} cell {i}",
+                lattice.name()
+            );
         }
         assert!((total - side.powi(3)).abs() <= 1e-12 * side.powi(3));
     }

@@ -26,7 +26,10 @@ fn point_set(max: usize) -> impl Strategy<Value = Vec<[f64; 3]>> {
 }
 
 fn cases() -> u32 {
-    std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(96)
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(96)
 }
 
 proptest! {

@@ -55,7 +55,9 @@ impl TetMesh {
     /// Position of the infinite vertex in cell `c`, if it has it.
     #[inline]
     pub fn infinite_position(&self, c: u32) -> Option<usize> {
-        self.vertices[c as usize].iter().position(|&v| v == INFINITE)
+        self.vertices[c as usize]
+            .iter()
+            .position(|&v| v == INFINITE)
     }
 
     #[inline]

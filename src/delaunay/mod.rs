@@ -366,11 +366,13 @@ fn initial_simplex(points: &[[f64; 3]], order: &mut [u32]) -> Result<[u32; 4], D
     let n = order.len();
     let at = |order: &[u32], k: usize| points[order[k] as usize];
     let a = at(order, 0);
-    let second = (1..n).find(|&k| at(order, k) != a).ok_or(DelaunayError::Duplicate {
-        first: order[0].min(order[1]) as usize,
-        second: order[0].max(order[1]) as usize,
-        at: a,
-    })?;
+    let second = (1..n)
+        .find(|&k| at(order, k) != a)
+        .ok_or(DelaunayError::Duplicate {
+            first: order[0].min(order[1]) as usize,
+            second: order[0].max(order[1]) as usize,
+            at: a,
+        })?;
     order.swap(1, second);
     let b = at(order, 1);
     let third = (2..n)
@@ -393,7 +395,9 @@ mod tests {
 
     fn random_points(n: usize, seed: u64) -> Vec<[f64; 3]> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        (0..n).map(|_| [rng.random(), rng.random(), rng.random()]).collect()
+        (0..n)
+            .map(|_| [rng.random(), rng.random(), rng.random()])
+            .collect()
     }
 
     fn grid(side: usize) -> Vec<[f64; 3]> {
@@ -461,7 +465,10 @@ mod tests {
     #[test]
     fn errors_name_the_culprit() {
         let e = Delaunay3::new(random_points(3, 1)).unwrap_err();
-        assert_eq!(e.to_string(), "a 3D triangulation needs at least 4 points, got 3");
+        assert_eq!(
+            e.to_string(),
+            "a 3D triangulation needs at least 4 points, got 3"
+        );
 
         let mut p = random_points(10, 1);
         p[7] = p[3];
@@ -475,17 +482,32 @@ mod tests {
         let msg = Delaunay3::new(p).unwrap_err().to_string();
         assert!(msg.starts_with("point 5 has a NaN"), "{msg}");
 
-        let coplanar: Vec<[f64; 3]> = random_points(20, 2).iter().map(|q| [q[0], q[1], 0.5]).collect();
-        assert_eq!(Delaunay3::new(coplanar).unwrap_err(), DelaunayError::Coplanar(20));
+        let coplanar: Vec<[f64; 3]> = random_points(20, 2)
+            .iter()
+            .map(|q| [q[0], q[1], 0.5])
+            .collect();
+        assert_eq!(
+            Delaunay3::new(coplanar).unwrap_err(),
+            DelaunayError::Coplanar(20)
+        );
 
         let line: Vec<[f64; 3]> = (0..6).map(|i| [i as f64, 2.0 * i as f64, 0.0]).collect();
-        assert_eq!(Delaunay3::new(line).unwrap_err(), DelaunayError::Collinear(6));
+        assert_eq!(
+            Delaunay3::new(line).unwrap_err(),
+            DelaunayError::Collinear(6)
+        );
 
         let same = vec![[1.0, 2.0, 3.0]; 5];
-        assert!(matches!(Delaunay3::new(same).unwrap_err(), DelaunayError::Duplicate { .. }));
+        assert!(matches!(
+            Delaunay3::new(same).unwrap_err(),
+            DelaunayError::Duplicate { .. }
+        ));
 
         let mut p = random_points(10, 1);
         p[2][0] = 1e-60;
-        assert!(Delaunay3::new(p).unwrap_err().to_string().starts_with("point 2 has a non-zero coordinate below"));
+        assert!(Delaunay3::new(p)
+            .unwrap_err()
+            .to_string()
+            .starts_with("point 2 has a non-zero coordinate below"));
     }
 }

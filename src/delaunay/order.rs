@@ -26,7 +26,11 @@ pub fn brio_hilbert(points: &[[f64; 3]], seed: u64) -> Vec<u32> {
 
 fn sort_rounds(order: &mut [u32], keys: &[u64]) {
     let n = order.len();
-    let split = if n > SMALLEST_ROUND { n / ROUND_RATIO } else { 0 };
+    let split = if n > SMALLEST_ROUND {
+        n / ROUND_RATIO
+    } else {
+        0
+    };
     if split > 0 {
         sort_rounds(&mut order[..split], keys);
     }
@@ -45,7 +49,11 @@ fn hilbert_keys(points: &[[f64; 3]]) -> Vec<u64> {
     }
     let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
     let cells = (1u64 << HILBERT_BITS) as f64;
-    let scale = if extent > 0.0 { (cells - 1.0) / extent } else { 0.0 };
+    let scale = if extent > 0.0 {
+        (cells - 1.0) / extent
+    } else {
+        0.0
+    };
     points
         .iter()
         .map(|p| {

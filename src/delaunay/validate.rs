@@ -59,7 +59,9 @@ pub fn validate(dt: &Delaunay3) -> Result<(), String> {
             Some(k) => {
                 let n = mesh.neighbour(c, k);
                 if mesh.is_infinite(n) {
-                    return Err(format!("hull facet of cell {c} has no finite cell behind it"));
+                    return Err(format!(
+                        "hull facet of cell {c} has no finite cell behind it"
+                    ));
                 }
                 let inner = dt.point(mesh.vertices(n)[link_face(mesh.link(c, k))]);
                 let mut q = q;

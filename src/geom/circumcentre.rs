@@ -77,7 +77,8 @@ fn circumcentre_exact(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> Vec3 {
         [0, 1, 2].map(|k| &q[k] - &a[k])
     };
     let (ba, ca, da) = (diff(b), diff(c), diff(d));
-    let dotr = |u: &[BigRational; 3], v: &[BigRational; 3]| &u[0] * &v[0] + &u[1] * &v[1] + &u[2] * &v[2];
+    let dotr =
+        |u: &[BigRational; 3], v: &[BigRational; 3]| &u[0] * &v[0] + &u[1] * &v[1] + &u[2] * &v[2];
     let crossr = |u: &[BigRational; 3], v: &[BigRational; 3]| {
         [
             &u[1] * &v[2] - &u[2] * &v[1],
@@ -103,7 +104,10 @@ pub fn circumcentre2(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2]) -> [f64; 2] {
     let terms = b2.sqrt() * c2.sqrt();
     if terms <= PLAIN_UP_TO * plain_det.abs() {
         let d = 2.0 * plain_det;
-        return [a[0] + (cy * b2 - by * c2) / d, a[1] + (bx * c2 - cx * b2) / d];
+        return [
+            a[0] + (cy * b2 - by * c2) / d,
+            a[1] + (bx * c2 - cx * b2) / d,
+        ];
     }
     if terms <= DOUBLE_DOUBLE_UP_TO * orient2d_value(a, b, c).abs() {
         let (bx, by) = (Dd::diff(b[0], a[0]), Dd::diff(b[1], a[1]));
@@ -113,7 +117,10 @@ pub fn circumcentre2(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2]) -> [f64; 2] {
         let (b2, c2) = (bx.mul(bx).add(by.mul(by)), cx.mul(cx).add(cy.mul(cy)));
         let ux = cy.mul(b2).sub(by.mul(c2)).div(det2);
         let uy = bx.mul(c2).sub(cx.mul(b2)).div(det2);
-        return [Dd::from(a[0]).add(ux).value(), Dd::from(a[1]).add(uy).value()];
+        return [
+            Dd::from(a[0]).add(ux).value(),
+            Dd::from(a[1]).add(uy).value(),
+        ];
     }
     let (ax, ay) = (rational(a[0]), rational(a[1]));
     let (bx, by) = (rational(b[0]) - &ax, rational(b[1]) - &ay);
@@ -137,7 +144,12 @@ mod tests {
 
     #[test]
     fn regular_cell() {
-        let c = circumcentre(&[0.0; 3], &[1.0, 0.0, 0.0], &[0.0, 1.0, 0.0], &[0.0, 0.0, 1.0]);
+        let c = circumcentre(
+            &[0.0; 3],
+            &[1.0, 0.0, 0.0],
+            &[0.0, 1.0, 0.0],
+            &[0.0, 0.0, 1.0],
+        );
         assert_eq!(c, [0.5, 0.5, 0.5]);
     }
 
@@ -149,8 +161,13 @@ mod tests {
     #[test]
     fn slivers_of_rounded_grids() {
         let s = 3.899653203169012;
-        let first = [[-0.125, 0.5, -0.25], [0.0, 0.5, 0.0], [-0.375, 1.375, -0.125], [-0.25, 1.375, 0.125]]
-            .map(|p: [f64; 3]| p.map(|x| x * s));
+        let first = [
+            [-0.125, 0.5, -0.25],
+            [0.0, 0.5, 0.0],
+            [-0.375, 1.375, -0.125],
+            [-0.25, 1.375, 0.125],
+        ]
+        .map(|p: [f64; 3]| p.map(|x| x * s));
         let second = [
             [0.7478604433612618, 0.0, 0.8974325320335141],
             [0.8974325320335141, -0.14957208867225225, 0.5982883546890094],
@@ -168,7 +185,10 @@ mod tests {
 
     #[test]
     fn circle_centres() {
-        assert_eq!(circumcentre2(&[0.0, 0.0], &[2.0, 0.0], &[0.0, 2.0]), [1.0, 1.0]);
+        assert_eq!(
+            circumcentre2(&[0.0, 0.0], &[2.0, 0.0], &[0.0, 2.0]),
+            [1.0, 1.0]
+        );
         let c = circumcentre2(&[0.0, 0.0], &[1.0, 1e-9], &[2.0, 0.0]);
         let r = |p: [f64; 2]| ((c[0] - p[0]).powi(2) + (c[1] - p[1]).powi(2)).sqrt();
         assert!((r([0.0, 0.0]) - r([2.0, 0.0])).abs() < 1e-9 * r([0.0, 0.0]));

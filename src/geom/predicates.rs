@@ -137,7 +137,10 @@ pub fn collinear3d(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3]) -> bool {
 #[inline]
 pub fn lexicographic<const D: usize>(a: &[f64; D], b: &[f64; D]) -> Ordering {
     for k in 0..D {
-        match a[k].partial_cmp(&b[k]).expect("coordinates are checked finite") {
+        match a[k]
+            .partial_cmp(&b[k])
+            .expect("coordinates are checked finite")
+        {
             Ordering::Equal => continue,
             other => return other,
         }
@@ -190,7 +193,11 @@ mod tests {
     #[test]
     fn collinearity_is_exact() {
         assert!(collinear3d(&O, &[1.0, 1.0, 1.0], &[3.0, 3.0, 3.0]));
-        assert!(!collinear3d(&O, &[1.0, 1.0, 1.0], &[3.0, 3.0, 3.0 + 1e-15 * 4.0]));
+        assert!(!collinear3d(
+            &O,
+            &[1.0, 1.0, 1.0],
+            &[3.0, 3.0, 3.0 + 1e-15 * 4.0]
+        ));
         assert!(collinear3d(&X, &X, &Y));
     }
 
@@ -198,8 +205,14 @@ mod tests {
     fn coordinate_range() {
         assert!(check_coordinate(0.0).is_ok());
         assert!(check_coordinate(1.5).is_ok());
-        assert_eq!(check_coordinate(f64::NAN), Err(CoordinateProblem::NotFinite));
-        assert_eq!(check_coordinate(f64::INFINITY), Err(CoordinateProblem::NotFinite));
+        assert_eq!(
+            check_coordinate(f64::NAN),
+            Err(CoordinateProblem::NotFinite)
+        );
+        assert_eq!(
+            check_coordinate(f64::INFINITY),
+            Err(CoordinateProblem::NotFinite)
+        );
         assert_eq!(check_coordinate(1e-50), Err(CoordinateProblem::TooSmall));
         assert_eq!(check_coordinate(1e70), Err(CoordinateProblem::TooLarge));
     }

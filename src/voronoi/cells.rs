@@ -19,8 +19,8 @@
 
 use crate::delaunay::mesh::{link_cell, link_face};
 use crate::delaunay::{Delaunay3, INFINITE};
-use crate::geom::predicates::{insphere, Sign};
 use crate::geom::circumcentre::circumcentre;
+use crate::geom::predicates::{insphere, Sign};
 use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
 use rayon::prelude::*;
 
@@ -54,11 +54,16 @@ pub struct Voronoi3<'a> {
     centres: Vec<Vec3>,
 }
 
-/// Buffers reused from one cell to the next.
+/// Buffers reused from one cell to the next (one per thread).
 #[derive(Default)]
 pub struct Scratch {
     star: Vec<u32>,
     edges: Vec<(u32, u32)>,
+    /// `stamp` marks the cells already in the star, and the vertices already
+    /// in `edges`, of the current cell.
+    cell_seen: Vec<u32>,
+    vertex_seen: Vec<u32>,
+    stamp: u32,
 }
 
 /// What [`Voronoi3::visit`] found besides the facets.
@@ -106,18 +111,31 @@ impl<'a> Voronoi3<'a> {
 
     /// The cells of the given vertices, in parallel.
     pub fn cells(&self, which: &[u32]) -> Vec<Cell> {
-        which
-            .par_iter()
-            .map_init(Scratch::default, |s, &i| self.cell(i, s))
-            .collect()
+        self.each_local(which, |i, s| self.cell(i, s))
     }
 
     /// The volumes of all cells (`None` when unbounded), in parallel.
     pub fn volumes(&self) -> Vec<Option<f64>> {
-        (0..self.dt.points().len() as u32)
-            .into_par_iter()
-            .map_init(Scratch::default, |s, i| self.visit(i, s, |_, _| {}).volume)
-            .collect()
+        let all: Vec<u32> = (0..self.dt.points().len() as u32).collect();
+        self.each_local(&all, |i, s| self.visit(i, s, |_, _| {}).volume)
+    }
+
+    /// `f` of each vertex of `which`, in that order, computed in parallel in
+    /// the order of their incident cells: cells made close in time lie close
+    /// in memory, so neighbouring stars share the cache.
+    fn each_local<T: Send>(
+        &self,
+        which: &[u32],
+        f: impl Fn(u32, &mut Scratch) -> T + Sync,
+    ) -> Vec<T> {
+        let mut order: Vec<u32> = (0..which.len() as u32).collect();
+        order.sort_unstable_by_key(|&k| self.dt.vertex_cell(which[k as usize]));
+        let mut computed: Vec<(u32, T)> = order
+            .par_iter()
+            .map_init(Scratch::default, |s, &k| (k, f(which[k as usize], s)))
+            .collect();
+        computed.sort_unstable_by_key(|e| e.0);
+        computed.into_iter().map(|e| e.1).collect()
     }
 
     /// Walks the cell of vertex `i`, calling `on_facet(j, area)` for each facet
@@ -184,24 +202,39 @@ impl<'a> Voronoi3<'a> {
     /// them holding the edge (i, j).
     fn collect_star(&self, i: u32, s: &mut Scratch) {
         let mesh = self.dt.mesh();
+        if s.cell_seen.len() < mesh.capacity() {
+            s.cell_seen.resize(mesh.capacity(), 0);
+            s.vertex_seen.resize(self.dt.points().len(), 0);
+        }
+        s.stamp = s.stamp.wrapping_add(1);
+        if s.stamp == 0 {
+            s.cell_seen.fill(0);
+            s.vertex_seen.fill(0);
+            s.stamp = 1;
+        }
+        let stamp = s.stamp;
         s.star.clear();
         s.edges.clear();
-        s.star.push(self.dt.vertex_cell(i));
+        let first = self.dt.vertex_cell(i);
+        s.cell_seen[first as usize] = stamp;
+        s.star.push(first);
         let mut next = 0;
         while next < s.star.len() {
             let c = s.star[next];
             next += 1;
             let v = mesh.vertices(c);
             for f in 0..4 {
-                if v[f] == i {
+                let w = v[f];
+                if w == i {
                     continue;
                 }
-                let w = v[f];
-                if w != INFINITE && !s.edges.iter().any(|e| e.0 == w) {
+                if w != INFINITE && s.vertex_seen[w as usize] != stamp {
+                    s.vertex_seen[w as usize] = stamp;
                     s.edges.push((w, c));
                 }
                 let n = mesh.neighbour(c, f);
-                if !s.star.contains(&n) {
+                if s.cell_seen[n as usize] != stamp {
+                    s.cell_seen[n as usize] = stamp;
                     s.star.push(n);
                 }
             }

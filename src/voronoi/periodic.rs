@@ -88,7 +88,8 @@ pub fn periodic_cells(points: &[[f64; 3]], side: f64) -> Result<PeriodicCells, V
                     area,
                 })
             });
-            let inside = (0..3).all(|k| s.sphere_lo[k] >= lo + slack && s.sphere_hi[k] <= hi - slack);
+            let inside =
+                (0..3).all(|k| s.sphere_lo[k] >= lo + slack && s.sphere_hi[k] <= hi - slack);
             if inside {
                 cells[i as usize] = Some(Cell {
                     volume: s.volume,
@@ -108,7 +109,10 @@ pub fn periodic_cells(points: &[[f64; 3]], side: f64) -> Result<PeriodicCells, V
     Ok(PeriodicCells {
         points: wrapped,
         side,
-        cells: cells.into_iter().map(|c| c.expect("every cell is complete")).collect(),
+        cells: cells
+            .into_iter()
+            .map(|c| c.expect("every cell is complete"))
+            .collect(),
         margin,
         ghosts: origin_of.len() - n,
     })

@@ -9,8 +9,8 @@
 
 use super::cells::{EXACT_CHECK_BELOW, ZERO_AREA_TOLERANCE};
 use super::{Cell, Facet, VoronoiError};
-use crate::geom::predicates::{check_coordinate, incircle, lexicographic, Sign};
 use crate::geom::circumcentre::circumcentre2;
+use crate::geom::predicates::{check_coordinate, incircle, lexicographic, Sign};
 use spade::handles::{DirectedEdgeHandle, FaceHandle, PossiblyOuterTag};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
@@ -79,7 +79,8 @@ fn cell<'a>(out_edges: impl Iterator<Item = Edge<'a>>) -> Cell {
         let mut twice = 0.0;
         for k in 0..n {
             let (a, b) = (centres[k], centres[(k + 1) % n]);
-            twice += (a[0] - origin[0]) * (b[1] - origin[1]) - (b[0] - origin[0]) * (a[1] - origin[1]);
+            twice +=
+                (a[0] - origin[0]) * (b[1] - origin[1]) - (b[0] - origin[0]) * (a[1] - origin[1]);
         }
         0.5 * twice.abs()
     });

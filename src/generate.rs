@@ -1,0 +1,133 @@
+//! Test inputs by family: what the cross-checks and the stability matrix run
+//! on. Every family is fixed by its parameters and seed.
+
+use crate::lattice::Cubic;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// A family of point sets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Family {
+    /// Uniform random in the cube [0, side)^3.
+    Uniform,
+    /// Simple cubic lattice block, spacing `side / cells`.
+    Sc,
+    /// Body-centred cubic lattice block.
+    Bcc,
+    /// Face-centred cubic lattice block.
+    Fcc,
+    /// Uniform random directions on the sphere of radius side / 2 around the
+    /// cube's centre (cospherical up to rounding), plus the centre.
+    Sphere,
+    /// Uniform random points, each with a twin 1e-15 x side away.
+    NearDuplicates,
+}
+
+/// Parameters of a generated set.
+#[derive(Clone, Copy, Debug)]
+pub struct Spec {
+    pub family: Family,
+    /// Number of points (random families).
+    pub n: usize,
+    /// Unit cells per side (lattices).
+    pub cells: usize,
+    pub side: f64,
+    /// Each coordinate moved by a uniform random amount in [-perturb, perturb].
+    pub perturb: f64,
+    pub seed: u64,
+}
+
+pub fn generate(spec: &Spec) -> Vec<[f64; 3]> {
+    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+    let side = spec.side;
+    let mut points: Vec<[f64; 3]> = match spec.family {
+        Family::Uniform => (0..spec.n).map(|_| uniform(&mut rng, side)).collect(),
+        Family::Sc | Family::Bcc | Family::Fcc => {
+            let lattice = match spec.family {
+                Family::Sc => Cubic::Simple,
+                Family::Bcc => Cubic::BodyCentred,
+                _ => Cubic::FaceCentred,
+            };
+            lattice.block(spec.cells, side / spec.cells as f64)
+        }
+        Family::Sphere => {
+            let mut p = vec![[0.5 * side; 3]];
+            while p.len() < spec.n.max(2) {
+                let v = [0, 1, 2].map(|_| 2.0 * rng.random::<f64>() - 1.0);
+                let r2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+                if r2 > 1e-4 && r2 <= 1.0 {
+                    let s = 0.5 * side / r2.sqrt();
+                    p.push(v.map(|x| 0.5 * side + s * x));
+                }
+            }
+            p
+        }
+        Family::NearDuplicates => {
+            let mut p = Vec::with_capacity(2 * spec.n);
+            for _ in 0..spec.n {
+                let q = uniform(&mut rng, side);
+                p.push(q);
+                p.push([q[0] + 1e-15 * side, q[1], q[2]]);
+            }
+            p
+        }
+    };
+    if spec.perturb > 0.0 {
+        for p in &mut points {
+            for x in p.iter_mut() {
+                *x += spec.perturb * (2.0 * rng.random::<f64>() - 1.0);
+            }
+        }
+    }
+    points
+}
+
+fn uniform(rng: &mut ChaCha8Rng, side: f64) -> [f64; 3] {
+    [0, 1, 2].map(|_| side * rng.random::<f64>())
+}
+
+/// The points as a point file, coordinates printed so they read back exactly.
+pub fn to_text(points: &[[f64; 3]], header: &str) -> String {
+    let mut out = format!("# {header}\n");
+    for p in points {
+        out.push_str(&format!("{:e} {:e} {:e}\n", p[0], p[1], p[2]));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(family: Family) -> Spec {
+        Spec {
+            family,
+            n: 100,
+            cells: 3,
+            side: 2.0,
+            perturb: 0.0,
+            seed: 1,
+        }
+    }
+
+    #[test]
+    fn families_have_their_shape() {
+        assert_eq!(generate(&spec(Family::Uniform)).len(), 100);
+        assert_eq!(generate(&spec(Family::Fcc)).len(), 4 * 27);
+        let sphere = generate(&spec(Family::Sphere));
+        for p in &sphere[1..] {
+            let r = ((p[0] - 1.0).powi(2) + (p[1] - 1.0).powi(2) + (p[2] - 1.0).powi(2)).sqrt();
+            assert!((r - 1.0).abs() < 1e-15);
+        }
+        let twins = generate(&spec(Family::NearDuplicates));
+        assert_eq!(twins.len(), 200);
+        assert!(twins[0] != twins[1] && (twins[0][0] - twins[1][0]).abs() < 1e-14);
+    }
+
+    #[test]
+    fn text_reads_back_exactly() {
+        let points = generate(&spec(Family::Uniform));
+        let back: Vec<[f64; 3]> = crate::input::parse_points(&to_text(&points, "t"), "t").unwrap();
+        assert_eq!(back, points);
+    }
+}

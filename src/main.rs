@@ -4,9 +4,10 @@ use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use vorocage::generate::{generate, to_text, Family, Spec};
+use vorocage::geom::predicates::Arithmetic;
 use vorocage::report::cells::{cells_json, cells_text, CellsSource};
 use vorocage::report::write_atomic;
-use vorocage::voronoi::{periodic_cells, planar_cells, Voronoi3};
+use vorocage::voronoi::{periodic_cells_with, planar_cells, Voronoi3};
 use vorocage::{delaunay::Delaunay3, input, verify};
 
 #[derive(Parser)]
@@ -40,6 +41,10 @@ enum Command {
         /// Print the time and peak memory of each phase on standard error.
         #[arg(long)]
         timings: bool,
+        /// Decide signs in plain f64 instead of exactly: a deliberately
+        /// fragile baseline for the stability matrix, never for results.
+        #[arg(long)]
+        naive_predicates: bool,
     },
     /// Run the built-in self-checks and print what each measured.
     Verify,
@@ -69,7 +74,11 @@ enum Command {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum Format {
+    /// index volume neighbour-count
     Text,
+    /// index volume neighbour-count neighbour... (the cross-check table)
+    Table,
+    /// per cell: volume, neighbours, facet areas
     Json,
 }
 
@@ -92,8 +101,14 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             out,
             format,
             timings,
+            naive_predicates,
         } => {
             let name = file.display().to_string();
+            let arithmetic = if naive_predicates {
+                Arithmetic::Naive
+            } else {
+                Arithmetic::Exact
+            };
             let mut clock = Phases::new(timings);
             let cells = match (dim, side) {
                 (2, Some(_)) => return Err("--box is not supported with --dim 2 yet".into()),
@@ -107,7 +122,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 (_, Some(l)) => {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
                     clock.done("read");
-                    let cells = periodic_cells(&points, l)
+                    let cells = periodic_cells_with(&points, l, arithmetic)
                         .map_err(|e| format!("{name}: {e}"))?
                         .cells;
                     clock.done("periodic cells");
@@ -117,7 +132,8 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
                     clock.done("read");
                     let n = points.len() as u32;
-                    let dt = Delaunay3::new(points).map_err(|e| format!("{name}: {e}"))?;
+                    let dt = Delaunay3::with_arithmetic(points, arithmetic)
+                        .map_err(|e| format!("{name}: {e}"))?;
                     clock.done("triangulate");
                     let cells = Voronoi3::new(&dt).cells(&(0..n).collect::<Vec<u32>>());
                     clock.done("cells");
@@ -130,7 +146,8 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 periodic_box: side,
             };
             let text = match format {
-                Format::Text => cells_text(&source, &cells),
+                Format::Text => cells_text(&source, &cells, false),
+                Format::Table => cells_text(&source, &cells, true),
                 Format::Json => cells_json(&source, &cells),
             };
             emit(out.as_deref(), &text)?;

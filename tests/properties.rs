@@ -54,6 +54,10 @@ proptest! {
                 if let Some(v) = cell.volume {
                     prop_assert!(v > 0.0);
                 }
+                // A facet's area is computed from rounded circumcentres: its
+                // error is relative to the cell's facets, not to itself (exact
+                // arithmetic decides only whether it is zero).
+                let largest = cell.facets.iter().map(|f| f.area).filter(|a| a.is_finite()).fold(0.0, f64::max);
                 for f in &cell.facets {
                     let back = cells[f.neighbour as usize]
                         .facets
@@ -62,7 +66,7 @@ proptest! {
                     prop_assert!(back.is_some(), "{} -> {} one-sided", i, f.neighbour);
                     let b = back.unwrap().area;
                     prop_assert!(
-                        (b == f.area) || (b - f.area).abs() <= 1e-9 * f.area,
+                        b == f.area || (b - f.area).abs() <= 1e-9 * largest,
                         "{} <-> {}: {} vs {}", i, f.neighbour, f.area, b
                     );
                 }

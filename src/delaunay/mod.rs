@@ -19,8 +19,10 @@ mod validate;
 pub use error::DelaunayError;
 pub use mesh::INFINITE;
 
-use crate::geom::perturbed::insphere_perturbed;
-use crate::geom::predicates::{check_coordinate, collinear3d, orient3d, Sign};
+use crate::geom::perturbed::insphere_perturbed_with;
+use crate::geom::predicates::{
+    check_coordinate, collinear3d, orient3d, orient3d_with, Arithmetic, Sign,
+};
 use mesh::{link, link_cell, link_face, TetMesh};
 
 /// Seed of the insertion order: fixed, so a triangulation is reproducible.
@@ -35,6 +37,8 @@ pub struct Delaunay3 {
     vertex_cell: Vec<u32>,
     /// Where the next walk starts.
     last_cell: u32,
+    /// Exact unless the fragile naive baseline was asked for.
+    arithmetic: Arithmetic,
     scratch: Scratch,
 }
 
@@ -57,6 +61,15 @@ struct Scratch {
 impl Delaunay3 {
     /// Triangulates `points`. Vertex `i` of the result is `points[i]`.
     pub fn new(points: Vec<[f64; 3]>) -> Result<Self, DelaunayError> {
+        Self::with_arithmetic(points, Arithmetic::Exact)
+    }
+
+    /// Triangulates with the signs of the given arithmetic. Anything but
+    /// `Exact` may fail or loop on degenerate input: for the stability matrix.
+    pub fn with_arithmetic(
+        points: Vec<[f64; 3]>,
+        arithmetic: Arithmetic,
+    ) -> Result<Self, DelaunayError> {
         check_points(&points, 0)?;
         let n = points.len();
         if n < 4 {
@@ -69,6 +82,7 @@ impl Delaunay3 {
             points,
             mesh: TetMesh::default(),
             last_cell: 0,
+            arithmetic,
             scratch: Scratch {
                 walk_rng: 0x9e37_79b9,
                 ..Scratch::default()
@@ -99,6 +113,10 @@ impl Delaunay3 {
 
     pub fn point(&self, v: u32) -> &[f64; 3] {
         &self.points[v as usize]
+    }
+
+    pub fn arithmetic(&self) -> Arithmetic {
+        self.arithmetic
     }
 
     pub fn mesh(&self) -> &TetMesh {
@@ -188,12 +206,16 @@ impl Delaunay3 {
     /// for an infinite cell, beyond its hull facet, or in its plane inside the
     /// facet's circumcircle.
     fn in_conflict(&self, c: u32, p: &[f64; 3]) -> bool {
+        self.in_conflict_with(self.arithmetic, c, p)
+    }
+
+    fn in_conflict_with(&self, arithmetic: Arithmetic, c: u32, p: &[f64; 3]) -> bool {
         let mut q = self.coords_or_origin(c);
         match self.mesh.infinite_position(c) {
-            None => insphere_perturbed(q, p) == Sign::Positive,
+            None => insphere_perturbed_with(arithmetic, q, p) == Sign::Positive,
             Some(k) => {
                 q[k] = p;
-                match orient3d(q[0], q[1], q[2], q[3]) {
+                match orient3d_with(arithmetic, q[0], q[1], q[2], q[3]) {
                     Sign::Positive => true,
                     Sign::Negative => false,
                     // In the facet's plane the circumsphere of the finite
@@ -201,7 +223,7 @@ impl Delaunay3 {
                     // perturbed test decides ties the same way.
                     Sign::Zero => {
                         let n = self.mesh.neighbour(c, k);
-                        insphere_perturbed(self.coords(n), p) == Sign::Positive
+                        insphere_perturbed_with(arithmetic, self.coords(n), p) == Sign::Positive
                     }
                 }
             }
@@ -231,7 +253,7 @@ impl Delaunay3 {
                 }
                 let mut q = self.coords(c);
                 q[f] = p;
-                if orient3d(q[0], q[1], q[2], q[3]) == Sign::Negative {
+                if orient3d_with(self.arithmetic, q[0], q[1], q[2], q[3]) == Sign::Negative {
                     if self.mesh.is_infinite(n) {
                         return n;
                     }

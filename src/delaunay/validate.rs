@@ -3,9 +3,9 @@
 
 use super::mesh::{link_cell, link_face, INFINITE};
 use super::Delaunay3;
-use crate::geom::predicates::{orient3d, Sign};
+use crate::geom::predicates::{orient3d, Arithmetic, Sign};
 
-/// Checks, exactly:
+/// Checks, exactly (whatever arithmetic built the triangulation):
 /// - every live cell has four distinct vertices, at most one infinite;
 /// - links are symmetric and both sides of a face have the same vertices;
 /// - every finite cell is positively oriented (no flat cell);
@@ -43,7 +43,7 @@ pub fn validate(dt: &Delaunay3) -> Result<(), String> {
             }
             faces_twice += 1;
             let w = mesh.vertices(n)[g];
-            if w != INFINITE && dt.in_conflict(c, dt.point(w)) {
+            if w != INFINITE && dt.in_conflict_with(Arithmetic::Exact, c, dt.point(w)) {
                 return Err(format!(
                     "not Delaunay: vertex {w} of cell {n} lies in the circumsphere of cell {c}"
                 ));

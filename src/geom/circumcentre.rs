@@ -71,6 +71,11 @@ fn rational(x: f64) -> BigRational {
 }
 
 fn circumcentre_exact(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> Vec3 {
+    circumcentre_rational(a, b, c, d).map(|x| x.to_f64().expect("finite centre"))
+}
+
+/// The exact circumcentre, as rationals.
+pub fn circumcentre_rational(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> [BigRational; 3] {
     let a = a.map(rational);
     let diff = |p: &Vec3| {
         let q = p.map(rational);
@@ -92,8 +97,28 @@ fn circumcentre_exact(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> Vec3 {
     let det2 = &det + &det;
     [0, 1, 2].map(|k| {
         let num = &x[k] * &nb + &y[k] * &nc + &z[k] * &nd;
-        (&a[k] + num / &det2).to_f64().expect("finite centre")
+        &a[k] + num / &det2
     })
+}
+
+/// Exact: whether the polygon through `vertices` (in order) has zero vector
+/// area, i.e. all its vertices lie on one line.
+pub fn polygon_is_flat(vertices: &[[BigRational; 3]]) -> bool {
+    use num_traits::Zero;
+    let o = &vertices[0];
+    let mut sum: [BigRational; 3] = [
+        BigRational::zero(),
+        BigRational::zero(),
+        BigRational::zero(),
+    ];
+    for w in vertices.windows(2).skip(1) {
+        let u = [0, 1, 2].map(|k| &w[0][k] - &o[k]);
+        let v = [0, 1, 2].map(|k| &w[1][k] - &o[k]);
+        sum[0] += &u[1] * &v[2] - &u[2] * &v[1];
+        sum[1] += &u[2] * &v[0] - &u[0] * &v[2];
+        sum[2] += &u[0] * &v[1] - &u[1] * &v[0];
+    }
+    sum.iter().all(|x| x.is_zero())
 }
 
 /// Centre of the circle through a, b, c (a triangle of non-zero area).

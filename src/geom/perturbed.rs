@@ -9,14 +9,19 @@
 //! of the perturbed one is the sign of the first non-vanishing coefficient in
 //! that order; for distinct points two terms always suffice.
 
-use super::predicates::{insphere, lexicographic, orient3d, Sign};
+use super::predicates::{insphere_with, lexicographic, orient3d_with, Arithmetic, Sign};
 
 /// For a positively oriented tetrahedron `t` (see
 /// [`orient3d`](super::predicates::orient3d)): `Positive` when `e` is inside
 /// its perturbed circumsphere, `Negative` when outside. Never `Zero` unless `e`
 /// coincides with a vertex of `t`.
 pub fn insphere_perturbed(t: [&[f64; 3]; 4], e: &[f64; 3]) -> Sign {
-    let exact = insphere(t[0], t[1], t[2], t[3], e);
+    insphere_perturbed_with(Arithmetic::Exact, t, e)
+}
+
+/// [`insphere_perturbed`] on the signs of the chosen arithmetic.
+pub fn insphere_perturbed_with(arithmetic: Arithmetic, t: [&[f64; 3]; 4], e: &[f64; 3]) -> Sign {
+    let exact = insphere_with(arithmetic, t[0], t[1], t[2], t[3], e);
     if exact != Sign::Zero {
         return exact;
     }
@@ -34,7 +39,7 @@ pub fn insphere_perturbed(t: [&[f64; 3]; 4], e: &[f64; 3]) -> Sign {
         // tetrahedron with vertex k replaced by e.
         let mut q = t;
         q[k] = e;
-        let o = orient3d(q[0], q[1], q[2], q[3]);
+        let o = orient3d_with(arithmetic, q[0], q[1], q[2], q[3]);
         if o != Sign::Zero {
             return o;
         }
@@ -45,6 +50,7 @@ pub fn insphere_perturbed(t: [&[f64; 3]; 4], e: &[f64; 3]) -> Sign {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::predicates::orient3d;
 
     /// The eight corners of the unit cube are cospherical: every perturbed
     /// test between a corner tetrahedron and another corner must be decided,

@@ -36,6 +36,16 @@ impl Sign {
     }
 }
 
+/// Which arithmetic decides the signs. `Exact` (adaptive, always the
+/// default) or `Naive`: plain f64 determinants, a deliberately fragile
+/// baseline kept only to show in the stability matrix what exactness buys.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Arithmetic {
+    #[default]
+    Exact,
+    Naive,
+}
+
 /// Smallest non-zero magnitude for which `robust` stays exact (2^-142).
 pub const MIN_COORDINATE: f64 = 1.793662034335766e-43;
 /// Largest magnitude for which `robust` stays exact (2^201).
@@ -104,6 +114,65 @@ pub fn insphere(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3], e: &[f64
 #[inline]
 pub fn orient2d_value(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2]) -> f64 {
     robust::orient2d(c2(a), c2(b), c2(c))
+}
+
+/// [`orient3d`] in the chosen arithmetic.
+#[inline]
+pub fn orient3d_with(
+    arithmetic: Arithmetic,
+    a: &[f64; 3],
+    b: &[f64; 3],
+    c: &[f64; 3],
+    d: &[f64; 3],
+) -> Sign {
+    match arithmetic {
+        Arithmetic::Exact => orient3d(a, b, c, d),
+        Arithmetic::Naive => {
+            let (u, v, w) = (sub(b, a), sub(c, a), sub(d, a));
+            Sign::of(
+                u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0])
+                    + u[2] * (v[0] * w[1] - v[1] * w[0]),
+            )
+        }
+    }
+}
+
+/// [`insphere`] in the chosen arithmetic.
+#[inline]
+pub fn insphere_with(
+    arithmetic: Arithmetic,
+    a: &[f64; 3],
+    b: &[f64; 3],
+    c: &[f64; 3],
+    d: &[f64; 3],
+    e: &[f64; 3],
+) -> Sign {
+    match arithmetic {
+        Arithmetic::Exact => insphere(a, b, c, d, e),
+        Arithmetic::Naive => {
+            // The lifted 4x4 determinant relative to e, in plain f64.
+            let (ae, be, ce, de) = (sub(a, e), sub(b, e), sub(c, e), sub(d, e));
+            let ab = ae[0] * be[1] - be[0] * ae[1];
+            let bc = be[0] * ce[1] - ce[0] * be[1];
+            let cd = ce[0] * de[1] - de[0] * ce[1];
+            let da = de[0] * ae[1] - ae[0] * de[1];
+            let ac = ae[0] * ce[1] - ce[0] * ae[1];
+            let bd = be[0] * de[1] - de[0] * be[1];
+            let abc = ae[2] * bc - be[2] * ac + ce[2] * ab;
+            let bcd = be[2] * cd - ce[2] * bd + de[2] * bc;
+            let cda = ce[2] * da + de[2] * ac + ae[2] * cd;
+            let dab = de[2] * ab + ae[2] * bd + be[2] * da;
+            let lift = |p: &[f64; 3]| p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+            let det = (lift(&de) * abc - lift(&ce) * dab) + (lift(&be) * cda - lift(&ae) * bcd);
+            // Same sign convention as robust's insphere, flipped as in `insphere`.
+            Sign::of(det).flip()
+        }
+    }
+}
+
+#[inline]
+fn sub(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
 /// `Positive` when (a, b, c) turn counter-clockwise, `Negative` clockwise,
@@ -177,6 +246,27 @@ mod tests {
         assert_eq!(insphere(&O, &X, &Y, &Z, &on), Sign::Zero);
         // A negative tetrahedron flips the sign.
         assert_eq!(insphere(&O, &Y, &X, &Z, &inside), Sign::Negative);
+    }
+
+    #[test]
+    fn naive_agrees_where_well_conditioned() {
+        let t = [O, X, Y, Z];
+        let probes = [
+            [0.25, 0.25, 0.25],
+            [2.0, 2.0, 2.0],
+            [0.9, 0.9, -0.3],
+            [-1.0, 0.2, 0.3],
+        ];
+        for e in &probes {
+            assert_eq!(
+                insphere_with(Arithmetic::Naive, &t[0], &t[1], &t[2], &t[3], e),
+                insphere(&t[0], &t[1], &t[2], &t[3], e)
+            );
+            assert_eq!(
+                orient3d_with(Arithmetic::Naive, &t[0], &t[1], &t[2], e),
+                orient3d(&t[0], &t[1], &t[2], e)
+            );
+        }
     }
 
     #[test]

@@ -10,8 +10,10 @@ pub struct CellsSource<'a> {
     pub periodic_box: Option<f64>,
 }
 
-/// `index volume neighbours` per line; `inf` for an unbounded cell.
-pub fn cells_text(source: &CellsSource, cells: &[Cell]) -> String {
+/// `index volume neighbours` per line; `inf` for an unbounded cell. With
+/// `lists`, the neighbours' indices follow the count (the table every
+/// cross-checked program prints).
+pub fn cells_text(source: &CellsSource, cells: &[Cell], lists: bool) -> String {
     let mut out = String::new();
     let what = if source.dim == 2 { "area" } else { "volume" };
     let geometry = match source.periodic_box {
@@ -26,7 +28,13 @@ pub fn cells_text(source: &CellsSource, cells: &[Cell]) -> String {
     ));
     for (i, c) in cells.iter().enumerate() {
         let v = c.volume.map_or("inf".to_string(), |v| format!("{v:.17e}"));
-        out.push_str(&format!("{i} {v} {}\n", c.facets.len()));
+        out.push_str(&format!("{i} {v} {}", c.facets.len()));
+        if lists {
+            for f in &c.facets {
+                out.push_str(&format!(" {}", f.neighbour));
+            }
+        }
+        out.push('\n');
     }
     out
 }

@@ -8,27 +8,23 @@
 //! cell makes the facet, and the cell, unbounded.
 //!
 //! Zero-area facets. Cospherical input (lattices) gives facets that collapse
-//! to a point or a segment: every run of consecutive ring cells whose vertices
-//! are exactly cospherical shares one circumcentre, so a ring with at most two
-//! such runs has exactly zero area and is not a neighbour. This exact test runs
-//! only when the computed area is below [`EXACT_CHECK_BELOW`] |p_j - p_i|^2;
-//! a ring of three or more runs is a neighbour when its computed area exceeds
-//! [`ZERO_AREA_TOLERANCE`] |p_j - p_i|^2 (rounding noise of the circumcentres
-//! is far smaller; a genuine facet of a lattice perturbed by 1e-12 is far
-//! larger).
+//! to a point or a segment; a neighbour is a facet of exactly non-zero area.
+//! A computed area above [`EXACT_CHECK_BELOW`] |p_j - p_i|^2 is far above the
+//! rounding error of the circumcentres and decides at once. Below it the
+//! decision is exact: every run of consecutive ring cells whose vertices are
+//! exactly cospherical shares one circumcentre (and each sphere forms one run),
+//! so a ring of at most two runs has zero area; otherwise the exact
+//! circumcentres of one cell per run decide whether the polygon is flat.
 
 use crate::delaunay::mesh::{link_cell, link_face};
 use crate::delaunay::{Delaunay3, INFINITE};
-use crate::geom::circumcentre::circumcentre;
-use crate::geom::predicates::{insphere, Sign};
+use crate::geom::circumcentre::{circumcentre, circumcentre_rational, polygon_is_flat};
+use crate::geom::predicates::{insphere_with, Sign};
 use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
 use rayon::prelude::*;
 
-/// Relative facet area below which the exact cospherical test decides.
+/// Relative facet area below which the exact test decides.
 pub const EXACT_CHECK_BELOW: f64 = 1e-10;
-/// Relative facet area at or below which a facet of three or more distinct
-/// circumcentres counts as zero.
-pub const ZERO_AREA_TOLERANCE: f64 = 1e-14;
 
 /// One facet of a cell: the Voronoi neighbour across it and its area
 /// (`f64::INFINITY` when unbounded).
@@ -176,13 +172,8 @@ impl<'a> Voronoi3<'a> {
                     let twice_area = dot(&area_vector, &d).abs() / norm2(&d).sqrt();
                     let area = 0.5 * twice_area;
                     let scale = norm2(&d);
-                    let positive = if area > EXACT_CHECK_BELOW * scale {
-                        true
-                    } else if self.distinct_centres_at_most_two(i, j, start) {
-                        false
-                    } else {
-                        area > ZERO_AREA_TOLERANCE * scale
-                    };
+                    let positive =
+                        area > EXACT_CHECK_BELOW * scale || self.facet_has_area(i, j, start);
                     if positive {
                         on_facet(j, area);
                         // Pyramid: area x height (|d| / 2) / 3.
@@ -270,21 +261,30 @@ impl<'a> Voronoi3<'a> {
         Some([sum[0] + t[0], sum[1] + t[1], sum[2] + t[2]])
     }
 
-    /// Exact: whether the ring around edge (i, j) splits into at most two runs
-    /// of consecutive, exactly cospherical cells (then the facet has at most
-    /// two distinct vertices and zero area).
-    fn distinct_centres_at_most_two(&self, i: u32, j: u32, start: u32) -> bool {
+    /// Exact: whether the facet dual to edge (i, j) has non-zero area.
+    fn facet_has_area(&self, i: u32, j: u32, start: u32) -> bool {
         let mesh = self.dt.mesh();
-        let mut breaks = 0;
+        // One cell per run of consecutive, exactly cospherical cells.
+        let mut representatives: Vec<u32> = Vec::new();
         self.ring(i, j, start, |c, next_link| {
             let q = mesh.vertices(c).map(|v| self.dt.point(v));
             let n = link_cell(next_link);
             let w = self.dt.point(mesh.vertices(n)[link_face(next_link)]);
-            if insphere(q[0], q[1], q[2], q[3], w) != Sign::Zero {
-                breaks += 1;
+            if insphere_with(self.dt.arithmetic(), q[0], q[1], q[2], q[3], w) != Sign::Zero {
+                representatives.push(n);
             }
         });
-        breaks <= 2
+        if representatives.len() <= 2 {
+            return false;
+        }
+        let centres: Vec<_> = representatives
+            .iter()
+            .map(|&c| {
+                let q = mesh.vertices(c).map(|v| self.dt.point(v));
+                circumcentre_rational(q[0], q[1], q[2], q[3])
+            })
+            .collect();
+        !polygon_is_flat(&centres)
     }
 
     /// Calls `visit(cell, link to the next cell)` for each cell around the

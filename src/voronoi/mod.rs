@@ -6,7 +6,7 @@ pub mod periodic;
 pub mod planar;
 
 pub use cells::{Cell, Facet, Voronoi3};
-pub use periodic::{periodic_cells, PeriodicCells};
+pub use periodic::{periodic_cells, periodic_cells_with, PeriodicCells};
 pub use planar::planar_cells;
 
 /// Why cells could not be computed.

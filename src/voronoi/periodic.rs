@@ -14,6 +14,7 @@
 use super::cells::{Cell, Facet, Scratch, Voronoi3};
 use super::VoronoiError;
 use crate::delaunay::{Delaunay3, DelaunayError};
+use crate::geom::predicates::Arithmetic;
 
 /// First margin, in mean spacings (L / n^(1/3)): random points' Delaunay
 /// spheres rarely reach further than about two spacings.
@@ -21,6 +22,13 @@ const FIRST_MARGIN: f64 = 2.5;
 /// Conservative slack of the containment test, relative to the margin, to
 /// cover rounding of the circumcentres.
 const CONTAINMENT_SLACK: f64 = 1e-6;
+/// When a ghost coordinate p + kL had to be rounded, the ghosts are not exact
+/// translates and a facet that is zero in the true periodic set can come out
+/// with an area of the order of the rounding (about 1e-16 of the cell's
+/// facets). Such facets, below this fraction of the cell's largest facet, are
+/// dropped. With exact translates (e.g. L and the coordinates on a binary
+/// grid) the exact rule of the open case alone decides.
+const ROUNDED_GHOST_AREA: f64 = 1e-12;
 
 /// Cells of a periodic point set.
 #[derive(Clone, Debug)]
@@ -48,6 +56,15 @@ pub fn wrap(x: f64, side: f64) -> f64 {
 
 /// The periodic Voronoi cells of `points` in the cube [0, side)^3.
 pub fn periodic_cells(points: &[[f64; 3]], side: f64) -> Result<PeriodicCells, VoronoiError> {
+    periodic_cells_with(points, side, Arithmetic::Exact)
+}
+
+/// [`periodic_cells`] on the signs of the chosen arithmetic.
+pub fn periodic_cells_with(
+    points: &[[f64; 3]],
+    side: f64,
+    arithmetic: Arithmetic,
+) -> Result<PeriodicCells, VoronoiError> {
     if !(side.is_finite() && side > 0.0) {
         return Err(VoronoiError::BadBox(side));
     }
@@ -69,10 +86,11 @@ pub fn periodic_cells(points: &[[f64; 3]], side: f64) -> Result<PeriodicCells, V
     let spacing = side / (n as f64).cbrt();
     let mut margin = FIRST_MARGIN * spacing;
     let mut origin_of: Vec<u32> = (0..n as u32).collect();
-    let first_ghosts = images(&wrapped, side, 0.0, margin, &mut origin_of);
+    let mut rounded = false;
+    let first_ghosts = images(&wrapped, side, 0.0, margin, &mut origin_of, &mut rounded);
     let mut all = wrapped.clone();
     all.extend_from_slice(&first_ghosts);
-    let mut dt = Delaunay3::new(all).map_err(|e| rename(e, &origin_of))?;
+    let mut dt = Delaunay3::with_arithmetic(all, arithmetic).map_err(|e| rename(e, &origin_of))?;
     let mut cells: Vec<Option<Cell>> = vec![None; n];
     let mut pending: Vec<u32> = (0..n as u32).collect();
     loop {
@@ -91,6 +109,10 @@ pub fn periodic_cells(points: &[[f64; 3]], side: f64) -> Result<PeriodicCells, V
             let inside =
                 (0..3).all(|k| s.sphere_lo[k] >= lo + slack && s.sphere_hi[k] <= hi - slack);
             if inside {
+                if rounded {
+                    let largest = facets.iter().map(|f| f.area).fold(0.0, f64::max);
+                    facets.retain(|f| f.area > ROUNDED_GHOST_AREA * largest);
+                }
                 cells[i as usize] = Some(Cell {
                     volume: s.volume,
                     facets,
@@ -102,7 +124,7 @@ pub fn periodic_cells(points: &[[f64; 3]], side: f64) -> Result<PeriodicCells, V
             break;
         }
         let wider = 2.0 * margin;
-        let more = images(&wrapped, side, margin, wider, &mut origin_of);
+        let more = images(&wrapped, side, margin, wider, &mut origin_of, &mut rounded);
         dt.extend(&more).map_err(|e| rename(e, &origin_of))?;
         margin = wider;
     }
@@ -119,13 +141,15 @@ pub fn periodic_cells(points: &[[f64; 3]], side: f64) -> Result<PeriodicCells, V
 }
 
 /// The images of `points` in the padded box of margin `outer` but not in that
-/// of margin `inner`; records the original of each in `origin_of`.
+/// of margin `inner`; records the original of each in `origin_of`, and sets
+/// `rounded` when an image coordinate is not the exact translate.
 fn images(
     points: &[[f64; 3]],
     side: f64,
     inner: f64,
     outer: f64,
     origin_of: &mut Vec<u32>,
+    rounded: &mut bool,
 ) -> Vec<[f64; 3]> {
     let reach = (outer / side).ceil() as i32;
     let within = |q: &[f64; 3], w: f64| q.iter().all(|&x| x >= -w && x < side + w);
@@ -143,6 +167,9 @@ fn images(
                         p[2] + c as f64 * side,
                     ];
                     if within(&q, outer) && !within(&q, inner) {
+                        for (k, shift) in [a, b, c].into_iter().enumerate() {
+                            *rounded |= !exact_translate(p[k], shift, side, q[k]);
+                        }
                         out.push(q);
                         origin_of.push(i as u32);
                     }
@@ -151,6 +178,16 @@ fn images(
         }
     }
     out
+}
+
+/// Whether `sum`, the float result of x + k·side, is exact.
+fn exact_translate(x: f64, k: i32, side: f64, sum: f64) -> bool {
+    let shift = k as f64 * side;
+    // The product's rounding error by fma, the sum's by Knuth's two-sum.
+    let product_error = (k as f64).mul_add(side, -shift);
+    let b = sum - x;
+    let sum_error = (x - (sum - b)) + (shift - b);
+    product_error == 0.0 && sum_error == 0.0
 }
 
 /// Names original points, not ghosts, in an error.
@@ -176,5 +213,43 @@ fn rename(e: DelaunayError, origin_of: &[u32]) -> VoronoiError {
         }
         .into(),
         other => other.into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn translates_on_a_binary_grid_are_exact() {
+        assert!(exact_translate(0.25, 1, 4.0, 4.25));
+        assert!(exact_translate(3.5, -2, 4.0, -4.5));
+        let side = 3.899653203169012;
+        let x = 0.5 * side;
+        assert!(!exact_translate(x, 1, side, x + side) || (x + side) - side == x);
+        // 1e-17 + 1 rounds to 1.
+        assert!(!exact_translate(1e-17, 1, 1.0, 1e-17 + 1.0));
+    }
+
+    #[test]
+    fn rounded_ghosts_leave_no_one_sided_facet() {
+        let side = 3.899653203169012;
+        let points: Vec<[f64; 3]> = [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.5, 0.0],
+            [0.5, 0.0, 0.0],
+            [0.5, 0.0, 0.5],
+            [0.5, 0.5, 0.0],
+        ]
+        .iter()
+        .map(|p| p.map(|x| x * side))
+        .collect();
+        let result = periodic_cells(&points, side).unwrap();
+        let facets: usize = result.cells.iter().map(|c| c.facets.len()).sum();
+        assert_eq!(facets % 2, 0);
+        assert!(result
+            .cells
+            .iter()
+            .all(|c| c.facets.iter().all(|f| f.area > 1e-9)));
     }
 }

@@ -3,11 +3,11 @@
 //! The cell of vertex v is the polygon of the circumcentres of the triangles
 //! around it, in counter-clockwise order; it is unbounded when v is on the
 //! hull. The edge of the cell facing neighbour w joins the circumcentres of
-//! the two triangles beside the Delaunay edge (v, w); when the four points are
-//! exactly cocircular (the exact in-circle test, run when the computed length
-//! is tiny) the two circumcentres coincide and w is not a neighbour.
+//! the two triangles beside the Delaunay edge (v, w); it has zero length
+//! exactly when the four points are cocircular (the exact in-circle test, run
+//! when the computed length is tiny), and then w is not a neighbour.
 
-use super::cells::{EXACT_CHECK_BELOW, ZERO_AREA_TOLERANCE};
+use super::cells::EXACT_CHECK_BELOW;
 use super::{Cell, Facet, VoronoiError};
 use crate::geom::circumcentre::circumcentre2;
 use crate::geom::predicates::{check_coordinate, incircle, lexicographic, Sign};
@@ -47,13 +47,10 @@ fn cell<'a>(out_edges: impl Iterator<Item = Edge<'a>>) -> Cell {
                 centres.push(a);
                 let length = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
                 let scale = (to.x - from.x).powi(2) + (to.y - from.y).powi(2);
-                let positive = if length * length > EXACT_CHECK_BELOW * scale {
-                    true
-                } else if cocircular(left, right) {
-                    false
-                } else {
-                    length * length > ZERO_AREA_TOLERANCE * scale
-                };
+                // Two distinct endpoints make a positive length: exactly
+                // when the four points are not cocircular.
+                let positive =
+                    length * length > EXACT_CHECK_BELOW * scale || !cocircular(left, right);
                 if positive {
                     facets.push(Facet {
                         neighbour: e.to().index() as u32,

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Builds the validation programs into validation/bin with g++ against Debian's
+# CGAL (libcgal-dev, header-only; links gmp and mpfr) and voro++ (voro++-dev).
+# Installs the packages with apt-get when they are missing, and says so.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+missing=()
+[ -f /usr/include/CGAL/Delaunay_triangulation_3.h ] || missing+=(libcgal-dev)
+[ -f /usr/include/voro++/voro++.hh ] || missing+=(voro++-dev)
+[ -f /usr/include/gmp.h ] || missing+=(libgmp-dev)
+[ -f /usr/include/mpfr.h ] || missing+=(libmpfr-dev)
+command -v g++ >/dev/null || missing+=(g++)
+if [ ${#missing[@]} -gt 0 ]; then
+    echo "validation/build.sh: installing ${missing[*]} with apt-get" >&2
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+mkdir -p "$here/bin"
+flags=(-O2 -std=c++17 -DNDEBUG -DCGAL_DISABLE_ROUNDING_MATH_CHECK)
+g++ "${flags[@]}" -o "$here/bin/cgal_cells" "$here/cgal_cells.cpp" -lgmp -lmpfr &
+g++ "${flags[@]}" -o "$here/bin/voro_cells" "$here/voro_cells.cpp" -lvoro++ &
+wait %1 && wait %2
+echo "validation/build.sh: built $here/bin/cgal_cells and $here/bin/voro_cells" >&2

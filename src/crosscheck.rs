@@ -169,7 +169,15 @@ pub fn run(mut cmd: Command, limit: Duration) -> Outcome {
         },
         // Rust panics exit with 101; everything else with a code is a refusal
         // the program chose to make.
-        Some(101) => Outcome::Crashed(format!("panic: {last_words}")),
+        Some(101) => {
+            // The message is the line after "thread ... panicked at ...".
+            let message = err
+                .lines()
+                .skip_while(|l| !l.contains("panicked at"))
+                .nth(1)
+                .unwrap_or(&last_words);
+            Outcome::Crashed(format!("panic: {message}"))
+        }
         Some(code) => Outcome::Refused(format!("exit {code}: {last_words}")),
         None => Outcome::Crashed(format!("killed by a signal: {last_words}")),
     }

@@ -11,12 +11,16 @@
 //! inputs the checks use; [`verify`] runs the self-checks. No module reaches
 //! back up this chain.
 
+pub mod cluster;
 pub mod crosscheck;
 pub mod delaunay;
 pub mod generate;
 pub mod geom;
+pub mod hull;
 pub mod input;
 pub mod lattice;
+pub mod polytope;
 pub mod report;
+pub mod stability;
 pub mod verify;
 pub mod voronoi;

@@ -3,10 +3,12 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use vorocage::crosscheck::{Method, Tools};
 use vorocage::generate::{generate, to_text, Family, Spec};
 use vorocage::geom::predicates::Arithmetic;
 use vorocage::report::cells::{cells_json, cells_text, CellsSource};
 use vorocage::report::write_atomic;
+use vorocage::stability::{self, markdown, run_matrix};
 use vorocage::voronoi::{periodic_cells_with, planar_cells, Voronoi3};
 use vorocage::{delaunay::Delaunay3, input, verify};
 
@@ -46,8 +48,24 @@ enum Command {
         #[arg(long)]
         naive_predicates: bool,
     },
-    /// Run the built-in self-checks and print what each measured.
-    Verify,
+    /// Run the built-in self-checks and print what each measured; with the
+    /// validation programs built, cross-check against CGAL and voro++.
+    Verify {
+        /// Where `cgal_cells` and `voro_cells` are (default: validation/bin,
+        /// when it exists).
+        #[arg(long, value_name = "DIR")]
+        against: Option<PathBuf>,
+        /// Also run every method on every family and write the stability
+        /// matrix (Markdown) here.
+        #[arg(long, value_name = "FILE")]
+        stability: Option<PathBuf>,
+        /// Largest random input of the cross-checks.
+        #[arg(long, default_value_t = 100_000)]
+        largest: usize,
+        /// Seconds before a cross-checked run counts as a hang.
+        #[arg(long, default_value_t = 60.0)]
+        timeout: f64,
+    },
     /// Write a generated point set (a test input family) as a point file.
     Generate {
         #[arg(value_enum)]
@@ -178,8 +196,59 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             emit(out.as_deref(), &text)?;
             Ok(ExitCode::SUCCESS)
         }
-        Command::Verify => {
-            let checks = verify::run_builtin();
+        Command::Verify {
+            against,
+            stability,
+            largest,
+            timeout,
+        } => {
+            let mut checks = verify::run_builtin();
+            let default_bin = PathBuf::from("validation/bin");
+            let bin = against.or_else(|| default_bin.is_dir().then_some(default_bin));
+            let skipped = match &bin {
+                Some(dir) if !dir.is_dir() => {
+                    return Err(format!("--against {}: no such directory", dir.display()))
+                }
+                Some(dir) => {
+                    let tools = Tools {
+                        vorocage: std::env::current_exe().map_err(|e| e.to_string())?,
+                        validation_bin: Some(dir.clone()),
+                    };
+                    let methods: &[Method] = if stability.is_some() {
+                        &Method::ALL
+                    } else {
+                        &[
+                            Method::Vorocage,
+                            Method::CgalExact,
+                            Method::CgalInexact,
+                            Method::VoroPlusPlus,
+                        ]
+                    };
+                    let scratch = std::env::temp_dir()
+                        .join(format!("vorocage-verify-{}", std::process::id()));
+                    let rows = run_matrix(
+                        &tools,
+                        &stability::cases(largest),
+                        methods,
+                        std::time::Duration::from_secs_f64(timeout),
+                        &scratch,
+                        |name| eprintln!("cross-checking {name}"),
+                    )
+                    .map_err(|e| format!("{}: {e}", scratch.display()))?;
+                    let _ = std::fs::remove_dir_all(&scratch);
+                    checks.extend(verify::cross_checks(&rows));
+                    if let Some(path) = &stability {
+                        let page = markdown(&rows, methods, "bash validation/stability.sh");
+                        emit(Some(path), &page)?;
+                    }
+                    None
+                }
+                None => Some(
+                    "skipped: cross-checks against CGAL and voro++; build them with \
+                     `bash validation/build.sh` and run from the project root (or pass \
+                     --against DIR)",
+                ),
+            };
             let width = checks.iter().map(|c| c.name.len()).max().unwrap_or(0);
             for c in &checks {
                 let verdict = if c.passed { "ok  " } else { "FAIL" };
@@ -187,7 +256,9 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             }
             let failed = checks.iter().filter(|c| !c.passed).count();
             println!("{} passed, {failed} failed", checks.len() - failed);
-            println!("skipped: cross-checks against CGAL and voro++ (not built yet)");
+            if let Some(note) = skipped {
+                println!("{note}");
+            }
             Ok(if failed == 0 {
                 ExitCode::SUCCESS
             } else {

@@ -1,7 +1,9 @@
 //! `vorocage verify`: built-in self-checks, each with the figure it measured.
 
+use crate::crosscheck::Method;
 use crate::delaunay::Delaunay3;
 use crate::lattice::{square_grid, triangular_lattice, Cubic};
+use crate::stability::{reference_of, Row};
 use crate::voronoi::{periodic_cells, planar_cells, Voronoi3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -46,6 +48,37 @@ pub fn run_builtin() -> Vec<Check> {
     checks.push(planar_check());
     checks.push(errors_check());
     checks
+}
+
+/// Checks from a cross-check run: vorocage's verdict on each case.
+pub fn cross_checks(rows: &[Row]) -> Vec<Check> {
+    rows.iter()
+        .map(|row| {
+            let name = format!("cross-check: {}", row.case.name);
+            let ours = row.verdicts.iter().find(|(m, _)| *m == Method::Vorocage);
+            match (row.reference, ours) {
+                (Some(reference), Some((_, verdict))) => Check::new(
+                    name,
+                    verdict.is_ok(),
+                    format!("vs {}: {}", reference.name(), verdict.text()),
+                ),
+                (None, _) => {
+                    let method = reference_of(&row.case);
+                    let why = row
+                        .verdicts
+                        .iter()
+                        .find(|(m, _)| *m == method)
+                        .map_or("not run".to_string(), |(_, v)| v.text());
+                    Check::new(
+                        name,
+                        false,
+                        format!("no reference: {} {why}", method.name()),
+                    )
+                }
+                (_, None) => Check::new(name, false, "vorocage not run"),
+            }
+        })
+        .collect()
 }
 
 fn uniform(n: usize, seed: u64) -> Vec<[f64; 3]> {

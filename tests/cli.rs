@@ -116,7 +116,15 @@ fn duplicate_points_are_named() {
 
 #[test]
 fn verify_passes() {
-    let (ok, out, _) = vorocage(&["verify"]);
-    assert!(ok, "{out}");
-    assert!(out.contains(" passed, 0 failed"));
+    // From a directory without validation/bin: the built-in checks only (the
+    // cross-checks have their own test).
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_vorocage"))
+        .arg("verify")
+        .current_dir(std::env::temp_dir())
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains(" passed, 0 failed"));
+    assert!(text.contains("skipped: cross-checks"), "{text}");
 }

@@ -19,6 +19,9 @@ fi
 mkdir -p "$here/bin"
 flags=(-O2 -std=c++17 -DNDEBUG -DCGAL_DISABLE_ROUNDING_MATH_CHECK)
 g++ "${flags[@]}" -o "$here/bin/cgal_cells" "$here/cgal_cells.cpp" -lgmp -lmpfr &
+cgal=$!
 g++ "${flags[@]}" -o "$here/bin/voro_cells" "$here/voro_cells.cpp" -lvoro++ &
-wait %1 && wait %2
+voro=$!
+wait "$cgal"
+wait "$voro"
 echo "validation/build.sh: built $here/bin/cgal_cells and $here/bin/voro_cells" >&2

@@ -18,7 +18,9 @@
 #include <CGAL/Periodic_3_Delaunay_triangulation_3.h>
 #include <CGAL/Periodic_3_Delaunay_triangulation_traits_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <array>
 #include <cstring>
+#include <map>
 
 template <class K>
 std::vector<CellRow> free_cells(const std::vector<Xyz>& input, bool exact_zero, Clock& clock) {
@@ -44,7 +46,8 @@ std::vector<CellRow> free_cells(const std::vector<Xyz>& input, bool exact_zero, 
     std::vector<CellRow> cells(input.size());
     std::vector<typename Dt::Edge> edges;
     std::vector<typename Dt::Cell_handle> around;
-    for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
+    for (auto it = dt.finite_vertices_begin(); it != dt.finite_vertices_end(); ++it) {
+        typename Dt::Vertex_handle v = it;
         CellRow& row = cells[v->info()];
         around.clear();
         dt.incident_cells(v, std::back_inserter(around));
@@ -63,7 +66,8 @@ std::vector<CellRow> free_cells(const std::vector<Xyz>& input, bool exact_zero, 
             std::vector<Point> ring;
             do {
                 if (dt.is_infinite(c)) infinite = true;
-                else ring.push_back(dt.dual(c));
+                else ring.push_back(CGAL::circumcenter(c->vertex(0)->point(), c->vertex(1)->point(),
+                                                     c->vertex(2)->point(), c->vertex(3)->point()));
             } while (++c != start);
             if (infinite) {
                 row.neighbours.push_back(w->info());
@@ -87,6 +91,14 @@ std::vector<CellRow> free_cells(const std::vector<Xyz>& input, bool exact_zero, 
             if (positive) row.neighbours.push_back(w->info());
             volume += facet_volume < 0 ? -facet_volume : facet_volume;
         }
+        // A lazy exact number's to_double comes from its interval, which can be
+        // loose after a long chain of operations (slivers' far circumcentres).
+        // Force the exact value when the interval is wider than 1e-12 relative
+        // (not always: that is a hundred times slower), so every reference
+        // volume is certified to 1e-12 and is in practice correctly rounded.
+        auto interval = CGAL::to_interval(volume);
+        if (interval.second - interval.first > 1e-12 * std::abs(interval.first))
+            CGAL::exact(volume);
         row.volume = CGAL::to_double(volume);
     }
     clock.done("cells");
@@ -96,7 +108,7 @@ std::vector<CellRow> free_cells(const std::vector<Xyz>& input, bool exact_zero, 
 std::vector<CellRow> periodic_cells(const std::vector<Xyz>& input, double side, Clock& clock) {
     using K = CGAL::Exact_predicates_inexact_constructions_kernel;
     using Gt = CGAL::Periodic_3_Delaunay_triangulation_traits_3<K>;
-    using Vb = CGAL::Periodic_3_triangulation_ds_vertex_base_3<>;
+    using Vb = CGAL::Triangulation_vertex_base_3<Gt, CGAL::Periodic_3_triangulation_ds_vertex_base_3<>>;
     using Vbi = CGAL::Triangulation_vertex_base_with_info_3<long, Gt, Vb>;
     using Cb = CGAL::Periodic_3_triangulation_ds_cell_base_3<>;
     using Cbb = CGAL::Triangulation_cell_base_3<Gt, Cb>;
@@ -104,18 +116,28 @@ std::vector<CellRow> periodic_cells(const std::vector<Xyz>& input, double side, 
     using P3dt = CGAL::Periodic_3_Delaunay_triangulation_3<Gt, Tds>;
     using Point = K::Point_3;
 
-    std::vector<std::pair<Point, long>> points;
+    // Bulk insertion takes bare points here; the info is set afterwards by
+    // looking each vertex up by its coordinates.
+    auto wrap = [side](double x) {
+        double w = std::fmod(x, side);
+        if (w < 0) w += side;
+        return w >= side ? 0.0 : w;
+    };
+    std::vector<Point> points;
+    std::map<std::array<double, 3>, long> index_of;
     for (size_t i = 0; i < input.size(); ++i) {
-        auto wrap = [side](double x) {
-            double w = std::fmod(x, side);
-            if (w < 0) w += side;
-            return w >= side ? 0.0 : w;
-        };
-        points.emplace_back(Point(wrap(input[i].x), wrap(input[i].y), wrap(input[i].z)), (long)i);
+        std::array<double, 3> w{wrap(input[i].x), wrap(input[i].y), wrap(input[i].z)};
+        points.emplace_back(w[0], w[1], w[2]);
+        index_of.emplace(w, (long)i);
     }
     P3dt dt(P3dt::Iso_cuboid(0, 0, 0, side, side, side));
     dt.insert(points.begin(), points.end(), true);
-    if (!dt.is_1_cover() && !dt.convert_to_1_sheeted_covering()) {
+    for (auto it = dt.vertices_begin(); it != dt.vertices_end(); ++it) {
+        const Point& p = it->point();
+        it->info() = index_of.at({p.x(), p.y(), p.z()});
+    }
+    if (!dt.is_1_cover()) dt.convert_to_1_sheeted_covering();
+    if (!dt.is_1_cover()) {
         std::fprintf(stderr, "too few points for a 1-sheeted periodic triangulation\n");
         std::exit(3);
     }
@@ -127,7 +149,8 @@ std::vector<CellRow> periodic_cells(const std::vector<Xyz>& input, double side, 
     }
     std::vector<CellRow> cells(input.size());
     std::vector<P3dt::Edge> edges;
-    for (auto v = dt.vertices_begin(); v != dt.vertices_end(); ++v) {
+    for (auto it = dt.vertices_begin(); it != dt.vertices_end(); ++it) {
+        P3dt::Vertex_handle v = it;
         CellRow& row = cells[v->info()];
         row.volume = dt.dual_volume(v);
         edges.clear();
@@ -139,7 +162,7 @@ std::vector<CellRow> periodic_cells(const std::vector<Xyz>& input, double side, 
             K::Vector_3 area_vector(0, 0, 0);
             for (size_t k = 0; k < ring.size(); ++k)
                 area_vector = area_vector + CGAL::cross_product(ring[k] - ring[0], ring[(k + 1) % ring.size()] - ring[0]);
-            auto seg = dt.segment(e);
+            auto seg = dt.construct_segment(dt.periodic_segment(e));
             double d2 = CGAL::to_double(seg.squared_length());
             if (area_vector.squared_length() / 4 > 1e-24 * d2 * d2) row.neighbours.push_back(w->info());
         }

@@ -14,6 +14,7 @@
 use super::double_double::Dd;
 use super::predicates::{orient2d_value, orient3d_value};
 use super::vector::{add, cross, dot, norm2, scale, sub, Vec3};
+use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::ToPrimitive;
 
@@ -101,24 +102,66 @@ pub fn circumcentre_rational(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> [BigRati
     })
 }
 
-/// Exact: whether the polygon through `vertices` (in order) has zero vector
-/// area, i.e. all its vertices lie on one line.
-pub fn polygon_is_flat(vertices: &[[BigRational; 3]]) -> bool {
-    use num_traits::Zero;
-    let o = &vertices[0];
-    let mut sum: [BigRational; 3] = [
-        BigRational::zero(),
-        BigRational::zero(),
-        BigRational::zero(),
-    ];
-    for w in vertices.windows(2).skip(1) {
-        let u = [0, 1, 2].map(|k| &w[0][k] - &o[k]);
-        let v = [0, 1, 2].map(|k| &w[1][k] - &o[k]);
-        sum[0] += &u[1] * &v[2] - &u[2] * &v[1];
-        sum[1] += &u[2] * &v[0] - &u[0] * &v[2];
-        sum[2] += &u[0] * &v[1] - &u[1] * &v[0];
-    }
-    sum.iter().all(|x| x.is_zero())
+/// Exact: whether the circumcentres of the given tetrahedra all lie on one
+/// line. The first two centres must differ.
+///
+/// Works in integers without any gcd: the points are scaled by a common power
+/// of two to integers, and each centre is kept homogeneous, X / W with
+/// X = 2 det a + N and W = 2 det, so that no division happens at all.
+pub fn centres_collinear(cells: &[[&Vec3; 4]]) -> bool {
+    use num_traits::{Float, Zero};
+    let exponent = |x: f64| x.integer_decode().1;
+    let lowest = cells
+        .iter()
+        .flatten()
+        .flat_map(|p| p.iter())
+        .filter(|x| **x != 0.0)
+        .map(|&x| exponent(x))
+        .min()
+        .unwrap_or(0);
+    let integer = |x: f64| -> BigInt {
+        if x == 0.0 {
+            return BigInt::zero();
+        }
+        let (mantissa, e, sign) = x.integer_decode();
+        BigInt::from(sign) * (BigInt::from(mantissa) << (e - lowest) as usize)
+    };
+    let homogeneous: Vec<([BigInt; 3], BigInt)> = cells
+        .iter()
+        .map(|q| {
+            let [a, b, c, d] = q.map(|p| p.map(integer));
+            let diff = |p: &[BigInt; 3]| [0, 1, 2].map(|k| &p[k] - &a[k]);
+            let (ba, ca, da) = (diff(&b), diff(&c), diff(&d));
+            let (x, y, z) = (
+                cross_int(&ca, &da),
+                cross_int(&da, &ba),
+                cross_int(&ba, &ca),
+            );
+            let w = dot_int(&ba, &x) * 2;
+            let (nb, nc, nd) = (dot_int(&ba, &ba), dot_int(&ca, &ca), dot_int(&da, &da));
+            let num = [0, 1, 2].map(|k| &a[k] * &w + &x[k] * &nb + &y[k] * &nc + &z[k] * &nd);
+            (num, w)
+        })
+        .collect();
+    let (x0, w0) = &homogeneous[0];
+    // (C_k - C_0) scaled by W_k W_0, which is non-zero.
+    let from_first = |(x, w): &([BigInt; 3], BigInt)| [0, 1, 2].map(|k| &x[k] * w0 - &x0[k] * w);
+    let u = from_first(&homogeneous[1]);
+    homogeneous[2..]
+        .iter()
+        .all(|h| cross_int(&u, &from_first(h)).iter().all(|x| x.is_zero()))
+}
+
+fn cross_int(u: &[BigInt; 3], v: &[BigInt; 3]) -> [BigInt; 3] {
+    [
+        &u[1] * &v[2] - &u[2] * &v[1],
+        &u[2] * &v[0] - &u[0] * &v[2],
+        &u[0] * &v[1] - &u[1] * &v[0],
+    ]
+}
+
+fn dot_int(u: &[BigInt; 3], v: &[BigInt; 3]) -> BigInt {
+    &u[0] * &v[0] + &u[1] * &v[1] + &u[2] * &v[2]
 }
 
 /// Centre of the circle through a, b, c (a triangle of non-zero area).
@@ -161,6 +204,34 @@ pub fn circumcentre2(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2]) -> [f64; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn collinear_centres_are_found_exactly() {
+        let o = [0.0; 3];
+        let corner = |s: [f64; 3]| [[s[0], 0.0, 0.0], [0.0, s[1], 0.0], [0.0, 0.0, s[2]]];
+        let [a1, a2, a3] = corner([1.0; 3]);
+        let [b1, b2, b3] = corner([2.0; 3]);
+        let [c1, c2, c3] = corner([3.0; 3]);
+        let [d1, d2, d3] = corner([1.0, 2.0, 3.0]);
+        // Centres (0.5, 0.5, 0.5), (1, 1, 1), (1.5, 1.5, 1.5): one line.
+        let line = [
+            [&o, &a1, &a2, &a3],
+            [&o, &b1, &b2, &b3],
+            [&o, &c1, &c2, &c3],
+        ];
+        assert!(centres_collinear(&line));
+        // (0.5, 1, 1.5) is off it.
+        let off = [
+            [&o, &a1, &a2, &a3],
+            [&o, &b1, &b2, &b3],
+            [&o, &d1, &d2, &d3],
+        ];
+        assert!(!centres_collinear(&off));
+        // Tiny and huge coordinates together stay exact.
+        let t = [1e-30, 0.0, 0.0];
+        let tiny = [[&o, &t, &a2, &a3], [&o, &b1, &b2, &b3], [&o, &c1, &c2, &c3]];
+        assert!(!centres_collinear(&tiny));
+    }
 
     fn spread(c: &Vec3, q: &[Vec3]) -> f64 {
         let r: Vec<f64> = q.iter().map(|p| norm2(&sub(c, p)).sqrt()).collect();

@@ -14,11 +14,12 @@
 //! decision is exact: every run of consecutive ring cells whose vertices are
 //! exactly cospherical shares one circumcentre (and each sphere forms one run),
 //! so a ring of at most two runs has zero area; otherwise the exact
-//! circumcentres of one cell per run decide whether the polygon is flat.
+//! circumcentres of one cell per run decide whether the polygon is flat
+//! (in integers, see [`centres_collinear`]).
 
 use crate::delaunay::mesh::{link_cell, link_face};
 use crate::delaunay::{Delaunay3, INFINITE};
-use crate::geom::circumcentre::{circumcentre, circumcentre_rational, polygon_is_flat};
+use crate::geom::circumcentre::{centres_collinear, circumcentre};
 use crate::geom::predicates::{insphere_with, Sign};
 use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
 use rayon::prelude::*;
@@ -277,14 +278,14 @@ impl<'a> Voronoi3<'a> {
         if representatives.len() <= 2 {
             return false;
         }
-        let centres: Vec<_> = representatives
+        // Consecutive runs have distinct centres (one sphere through the
+        // three shared vertices per centre), and a convex polygon with three
+        // distinct vertices has zero area exactly when they are collinear.
+        let cells: Vec<[&Vec3; 4]> = representatives
             .iter()
-            .map(|&c| {
-                let q = mesh.vertices(c).map(|v| self.dt.point(v));
-                circumcentre_rational(q[0], q[1], q[2], q[3])
-            })
+            .map(|&c| mesh.vertices(c).map(|v| self.dt.point(v)))
             .collect();
-        !polygon_is_flat(&centres)
+        !centres_collinear(&cells)
     }
 
     /// Calls `visit(cell, link to the next cell)` for each cell around the

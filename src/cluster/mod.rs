@@ -1,0 +1,243 @@
+//! Clusters of unit-diameter spheres grown shell by shell around a central
+//! sphere at the origin, by a local rule: caging or parking (see
+//! ../shared design, "The methods").
+//!
+//! Around each sphere of the current outer shell, touching spheres are added
+//! one at a time at uniformly random free positions until the rule is met:
+//! caged (the contact directions are in no closed hemisphere) or saturated
+//! (no free surface left, decided exactly by [`FreeSurface`]). A sphere whose
+//! free surface runs out before it is caged is flagged uncageable.
+
+use crate::geom::vector::{norm2, sub, Vec3};
+use crate::hull::caged3;
+use crate::polytope::FreeSurface;
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
+
+/// Gap below which two spheres placed by construction are in contact: they
+/// are stored at distance 1 up to rounding.
+pub const CONTACT_GAP: f64 = 1e-9;
+/// Uniform draws on the whole contact sphere before the exact free-surface
+/// sampler takes over (cheap while much of the surface is free).
+const QUICK_DRAWS: usize = 32;
+
+/// The local growth rule.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Rule {
+    Cage,
+    Park,
+}
+
+/// What became of a sphere that was grown around.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// Caged (cage) or saturated (park).
+    Done,
+    /// Cage: the free surface ran out (exactly) before it was caged.
+    Uncageable,
+    /// The free surface was not empty but too small for the sampler to hit.
+    TooSmallToSample,
+}
+
+/// A grown cluster.
+#[derive(Clone, Debug)]
+pub struct Cluster {
+    pub centres: Vec<Vec3>,
+    /// Construction shell of each sphere.
+    pub built_shell: Vec<u32>,
+    /// For each sphere grown around (shells 0 .. shells - 1), its outcome.
+    pub outcomes: Vec<(u32, Outcome)>,
+}
+
+/// Grows a cluster by `rule` to `shells` shells (shell `shells` is the last
+/// one added; it closes the cells of the one inside it).
+pub fn grow(rule: Rule, shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
+    let mut cluster = Cluster {
+        centres: vec![[0.0; 3]],
+        built_shell: vec![0],
+        outcomes: Vec::new(),
+    };
+    for shell in 0..shells {
+        let frontier: Vec<u32> = (0..cluster.centres.len() as u32)
+            .filter(|&i| cluster.built_shell[i as usize] == shell)
+            .collect();
+        for i in frontier {
+            let outcome = grow_around(&mut cluster, i, rule, shell + 1, rng);
+            cluster.outcomes.push((i, outcome));
+        }
+    }
+    cluster
+}
+
+fn grow_around(
+    cluster: &mut Cluster,
+    i: u32,
+    rule: Rule,
+    shell: u32,
+    rng: &mut ChaCha8Rng,
+) -> Outcome {
+    let centre = cluster.centres[i as usize];
+    loop {
+        let near: Vec<Vec3> = cluster
+            .centres
+            .iter()
+            .enumerate()
+            .filter(|&(j, c)| j != i as usize && norm2(&sub(c, &centre)) < 4.0 + 1e-9)
+            .map(|(_, c)| *c)
+            .collect();
+        if rule == Rule::Cage && caged3(&contact_directions(&centre, &near)) {
+            return Outcome::Done;
+        }
+        let direction = match quick_draw(&centre, &near, rng) {
+            Some(x) => x,
+            None => {
+                let surface = FreeSurface::new(&centre, &near);
+                if surface.saturated() {
+                    return match rule {
+                        Rule::Park => Outcome::Done,
+                        Rule::Cage => Outcome::Uncageable,
+                    };
+                }
+                match surface.sample(rng) {
+                    Some(x) => x,
+                    None => return Outcome::TooSmallToSample,
+                }
+            }
+        };
+        cluster
+            .centres
+            .push([0, 1, 2].map(|k| centre[k] + direction[k]));
+        cluster.built_shell.push(shell);
+    }
+}
+
+/// A uniform random unit vector that places a free touching sphere, from a
+/// few plain draws; `None` if they all overlap.
+fn quick_draw(centre: &Vec3, near: &[Vec3], rng: &mut ChaCha8Rng) -> Option<Vec3> {
+    for _ in 0..QUICK_DRAWS {
+        let x = random_direction(rng);
+        let p = [0, 1, 2].map(|k| centre[k] + x[k]);
+        if near.iter().all(|q| norm2(&sub(&p, q)) >= 1.0) {
+            return Some(x);
+        }
+    }
+    None
+}
+
+/// Uniform on the unit sphere: a uniform point of the ball, normalised.
+pub fn random_direction(rng: &mut ChaCha8Rng) -> Vec3 {
+    loop {
+        let v = [0, 1, 2].map(|_| 2.0 * rng.random::<f64>() - 1.0);
+        let r2 = norm2(&v);
+        if r2 > 1e-6 && r2 <= 1.0 {
+            let r = r2.sqrt();
+            return v.map(|x| x / r);
+        }
+    }
+}
+
+/// Unit directions to the spheres in contact with the one at `centre`.
+pub fn contact_directions(centre: &Vec3, others: &[Vec3]) -> Vec<Vec3> {
+    others
+        .iter()
+        .filter_map(|q| {
+            let d = sub(q, centre);
+            let r = norm2(&d).sqrt();
+            ((r - 1.0).abs() <= CONTACT_GAP).then(|| d.map(|x| x / r))
+        })
+        .collect()
+}
+
+/// Shells as contact-graph distances from sphere 0 (`u32::MAX` when not
+/// connected), contacts within [`CONTACT_GAP`].
+pub fn contact_shells(centres: &[Vec3]) -> Vec<u32> {
+    let n = centres.len();
+    let mut shell = vec![u32::MAX; n];
+    shell[0] = 0;
+    let mut queue = std::collections::VecDeque::from([0usize]);
+    while let Some(i) = queue.pop_front() {
+        for j in 0..n {
+            if shell[j] == u32::MAX {
+                let r = norm2(&sub(&centres[i], &centres[j])).sqrt();
+                if (r - 1.0).abs() <= CONTACT_GAP {
+                    shell[j] = shell[i] + 1;
+                    queue.push_back(j);
+                }
+            }
+        }
+    }
+    shell
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    fn rng(stream: u64) -> ChaCha8Rng {
+        let mut r = ChaCha8Rng::seed_from_u64(11);
+        r.set_stream(stream);
+        r
+    }
+
+    fn no_overlaps(c: &Cluster) {
+        for i in 0..c.centres.len() {
+            for j in 0..i {
+                let d = norm2(&sub(&c.centres[i], &c.centres[j])).sqrt();
+                assert!(d >= 1.0 - 1e-12, "spheres {i} and {j} at {d}");
+            }
+        }
+    }
+
+    #[test]
+    fn cage_clusters_are_caged_and_do_not_overlap() {
+        for stream in 0..6 {
+            let c = grow(Rule::Cage, 3, &mut rng(stream));
+            no_overlaps(&c);
+            for &(i, outcome) in &c.outcomes {
+                let centre = c.centres[i as usize];
+                let caged = caged3(&contact_directions(&centre, &c.centres));
+                match outcome {
+                    Outcome::Done => assert!(caged, "sphere {i} reported caged"),
+                    Outcome::Uncageable => {
+                        assert!(!caged);
+                        assert!(FreeSurface::new(&centre, &c.centres).saturated());
+                    }
+                    Outcome::TooSmallToSample => {}
+                }
+            }
+            assert_eq!(
+                c.outcomes[0],
+                (0, Outcome::Done),
+                "the central sphere is caged"
+            );
+            let graph = contact_shells(&c.centres);
+            assert!(graph.iter().zip(&c.built_shell).all(|(g, b)| g <= b));
+        }
+    }
+
+    #[test]
+    fn parked_spheres_are_exactly_saturated_and_shells_are_graph_distances() {
+        for stream in 0..3 {
+            let c = grow(Rule::Park, 2, &mut rng(stream));
+            no_overlaps(&c);
+            for &(i, outcome) in &c.outcomes {
+                let surface = FreeSurface::new(&c.centres[i as usize], &c.centres);
+                assert_eq!(outcome == Outcome::Done, surface.saturated(), "sphere {i}");
+            }
+            // A saturated sphere takes no later contact, so construction and
+            // contact-graph shells agree.
+            assert_eq!(contact_shells(&c.centres), c.built_shell);
+        }
+    }
+
+    #[test]
+    fn a_seed_and_stream_fix_the_cluster() {
+        let a = grow(Rule::Cage, 2, &mut rng(7));
+        let b = grow(Rule::Cage, 2, &mut rng(7));
+        assert_eq!(a.centres, b.centres);
+        let c = grow(Rule::Cage, 2, &mut rng(8));
+        assert_ne!(a.centres, c.centres);
+    }
+}

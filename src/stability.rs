@@ -1,0 +1,318 @@
+//! The stability matrix: every input family against every way of computing
+//! cells, each run as its own process and judged against the exact
+//! reference (CGAL with exact constructions; in a periodic box, where CGAL has
+//! no exact-construction mode, CGAL's periodic triangulation).
+
+use crate::crosscheck::{compare, run, Agreement, Method, Outcome, TableCell, Tools};
+use crate::generate::{generate, to_text, Family, Spec};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// Per-cell relative volume difference up to which a method counts as right.
+/// Between rounding (1e-16) and the error of a wrong cell (1e-3 and up);
+/// voro++'s absolute tolerances give about 1e-11 at unit spacing.
+pub const VOLUME_OK: f64 = 1e-9;
+
+/// An input of the matrix.
+#[derive(Clone, Debug)]
+pub struct Case {
+    pub name: String,
+    pub spec: Spec,
+    /// Side of the periodic box, if periodic.
+    pub periodic: Option<f64>,
+}
+
+fn spec(family: Family, n: usize, cells: usize, side: f64, perturb: f64) -> Spec {
+    Spec {
+        family,
+        n,
+        cells,
+        side,
+        perturb,
+        seed: 1,
+    }
+}
+
+/// The families, at a typical spacing near 1 (voro++'s tolerances are
+/// absolute). `largest` bounds the number of random points.
+pub fn cases(largest: usize) -> Vec<Case> {
+    let mut out = Vec::new();
+    let mut add = |name: String, spec: Spec, periodic: Option<f64>| {
+        out.push(Case {
+            name,
+            spec,
+            periodic,
+        })
+    };
+    for n in [1_000usize, 10_000, 100_000] {
+        if n <= largest {
+            let side = (n as f64).cbrt();
+            add(
+                format!("uniform {n}"),
+                spec(Family::Uniform, n, 0, side, 0.0),
+                None,
+            );
+        }
+    }
+    let n = 10_000.min(largest);
+    let side = (n as f64).cbrt();
+    add(
+        format!("periodic uniform {n}"),
+        spec(Family::Uniform, n, 0, side, 0.0),
+        Some(side),
+    );
+    for (family, cells) in [(Family::Sc, 8), (Family::Bcc, 6), (Family::Fcc, 6)] {
+        let name = format!("{family:?}").to_lowercase();
+        let side = cells as f64;
+        add(
+            format!("{name} {cells}^3"),
+            spec(family, 0, cells, side, 0.0),
+            None,
+        );
+        for perturb in [1e-12, 1e-9] {
+            add(
+                format!("{name} {cells}^3 perturbed {perturb:e}"),
+                spec(family, 0, cells, side, perturb),
+                None,
+            );
+        }
+        add(
+            format!("periodic {name} {cells}^3"),
+            spec(family, 0, cells, side, 0.0),
+            Some(side),
+        );
+    }
+    add(
+        "sphere 1000 + centre".into(),
+        spec(Family::Sphere, 1000, 0, 10.0, 0.0),
+        None,
+    );
+    add(
+        "near duplicates 2x500, 1e-15 apart".into(),
+        spec(Family::NearDuplicates, 500, 0, 8.0, 0.0),
+        None,
+    );
+    out
+}
+
+/// One entry of the matrix.
+#[derive(Clone, Debug)]
+pub enum Verdict {
+    Ok {
+        agreement: Agreement,
+        seconds: f64,
+    },
+    Wrong {
+        agreement: Agreement,
+        seconds: f64,
+    },
+    Refused(String),
+    Crashed(String),
+    TimedOut(f64),
+    Unavailable,
+    /// There was no reference to judge by.
+    Unjudged {
+        seconds: f64,
+    },
+}
+
+impl Verdict {
+    pub fn is_ok(&self) -> bool {
+        matches!(self, Verdict::Ok { .. })
+    }
+
+    /// A short cell text for the matrix.
+    pub fn text(&self) -> String {
+        let figures = |a: &Agreement| {
+            let mut parts = vec![format!("worst {:.1e}", a.worst_relative_volume)];
+            if a.neighbour_mismatches > 0 {
+                parts.push(format!("{} neighbour sets differ", a.neighbour_mismatches));
+            }
+            if a.boundedness_mismatches > 0 {
+                parts.push(format!("{} bounded/unbounded", a.boundedness_mismatches));
+            }
+            if a.wrong_count {
+                parts.push("cells missing".into());
+            }
+            parts.join(", ")
+        };
+        match self {
+            Verdict::Ok { agreement, seconds } => {
+                format!("ok ({}; {seconds:.2} s)", figures(agreement))
+            }
+            Verdict::Wrong { agreement, seconds } => {
+                format!("**wrong** ({}; {seconds:.2} s)", figures(agreement))
+            }
+            Verdict::Refused(m) => format!("refused: {}", one_line(m)),
+            Verdict::Crashed(m) => format!("**crash**: {}", one_line(m)),
+            Verdict::TimedOut(s) => format!("**hang** (killed after {s:.0} s)"),
+            Verdict::Unavailable => "n/a".into(),
+            Verdict::Unjudged { seconds } => format!("ran ({seconds:.2} s), no reference"),
+        }
+    }
+}
+
+fn one_line(message: &str) -> String {
+    let m: String = message.chars().take(90).collect();
+    m.replace('|', "/")
+}
+
+/// Whether an agreement is right: the same cells, neighbours and
+/// boundedness, volumes within [`VOLUME_OK`].
+pub fn agrees(a: &Agreement) -> bool {
+    !a.wrong_count
+        && a.neighbour_mismatches == 0
+        && a.boundedness_mismatches == 0
+        && a.worst_relative_volume <= VOLUME_OK
+}
+
+/// A row of the matrix.
+#[derive(Clone, Debug)]
+pub struct Row {
+    pub case: Case,
+    pub reference: Option<Method>,
+    pub verdicts: Vec<(Method, Verdict)>,
+}
+
+/// The reference method of a case.
+pub fn reference_of(case: &Case) -> Method {
+    if case.periodic.is_some() {
+        Method::CgalInexact
+    } else {
+        Method::CgalExact
+    }
+}
+
+/// Runs `methods` on every case, point files in `scratch`.
+pub fn run_matrix(
+    tools: &Tools,
+    cases: &[Case],
+    methods: &[Method],
+    limit: Duration,
+    scratch: &Path,
+    mut progress: impl FnMut(&str),
+) -> std::io::Result<Vec<Row>> {
+    std::fs::create_dir_all(scratch)?;
+    let mut rows = Vec::new();
+    for (k, case) in cases.iter().enumerate() {
+        progress(&case.name);
+        let file: PathBuf = scratch.join(format!("case{k}.txt"));
+        std::fs::write(&file, to_text(&generate(&case.spec), &case.name))?;
+        let reference_method = reference_of(case);
+        let outcome_of = |m: Method| match tools.command(m, &file, case.periodic) {
+            Some(cmd) => run(cmd, limit),
+            None => Outcome::Unavailable,
+        };
+        let reference_outcome = outcome_of(reference_method);
+        let reference: Option<&[TableCell]> = match &reference_outcome {
+            Outcome::Cells { cells, .. } => Some(cells),
+            _ => None,
+        };
+        let mut verdicts = Vec::new();
+        for &m in methods {
+            let outcome = if m == reference_method {
+                reference_outcome.clone()
+            } else {
+                outcome_of(m)
+            };
+            verdicts.push((m, judge(outcome, reference, m)));
+        }
+        let _ = std::fs::remove_file(&file);
+        rows.push(Row {
+            case: case.clone(),
+            reference: reference.map(|_| reference_method),
+            verdicts,
+        });
+    }
+    Ok(rows)
+}
+
+fn judge(outcome: Outcome, reference: Option<&[TableCell]>, method: Method) -> Verdict {
+    match outcome {
+        Outcome::Cells { cells, seconds } => match reference {
+            Some(r) => {
+                let agreement = compare(r, &cells, method);
+                if agrees(&agreement) {
+                    Verdict::Ok { agreement, seconds }
+                } else {
+                    Verdict::Wrong { agreement, seconds }
+                }
+            }
+            None => Verdict::Unjudged { seconds },
+        },
+        Outcome::Refused(m) => Verdict::Refused(m),
+        Outcome::Crashed(m) => Verdict::Crashed(m),
+        Outcome::TimedOut(s) => Verdict::TimedOut(s),
+        Outcome::Unavailable => Verdict::Unavailable,
+    }
+}
+
+/// The matrix as a Markdown page.
+pub fn markdown(rows: &[Row], methods: &[Method], command: &str) -> String {
+    let mut out = String::from("# Stability matrix\n\n");
+    out.push_str(&format!(
+        "Generated by `{command}`; do not edit by hand.\n\n\
+         Each entry: the verdict against the reference, the largest per-cell \
+         relative volume difference (`worst`), disagreements in neighbour sets \
+         (after zero-area facets are dropped) and in boundedness, and the \
+         whole-process time. `ok` means the same cells and neighbours and \
+         volumes within {VOLUME_OK:e}. The reference is CGAL with exact \
+         constructions (exact volumes rounded once), or in a periodic box \
+         CGAL's periodic triangulation; voro++ cuts hull cells at its \
+         container walls, so only cells it closes are compared.\n\n"
+    ));
+    out.push_str("| input |");
+    for m in methods {
+        out.push_str(&format!(" {} |", m.name()));
+    }
+    out.push_str("\n|---|");
+    for _ in methods {
+        out.push_str("---|");
+    }
+    out.push('\n');
+    for row in rows {
+        out.push_str(&format!("| {} |", row.case.name));
+        for (m, v) in &row.verdicts {
+            let mark = if Some(*m) == row.reference {
+                " (reference)"
+            } else {
+                ""
+            };
+            out.push_str(&format!(" {}{mark} |", v.text()));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn families_are_all_there() {
+        let names: Vec<String> = cases(100_000).into_iter().map(|c| c.name).collect();
+        for expected in [
+            "uniform 100000",
+            "periodic uniform 10000",
+            "fcc 6^3 perturbed 1e-12",
+            "bcc 6^3 perturbed 1e-9",
+            "periodic sc 8^3",
+            "sphere 1000 + centre",
+            "near duplicates 2x500, 1e-15 apart",
+        ] {
+            assert!(names.iter().any(|n| n == expected), "{expected} missing");
+        }
+        assert!(!cases(10_000).iter().any(|c| c.name == "uniform 100000"));
+    }
+
+    #[test]
+    fn a_wrong_volume_is_wrong() {
+        let mut a = Agreement::default();
+        assert!(agrees(&a));
+        a.worst_relative_volume = 2.0 * VOLUME_OK;
+        assert!(!agrees(&a));
+        a.worst_relative_volume = f64::INFINITY;
+        assert!(!agrees(&a));
+    }
+}

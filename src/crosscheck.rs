@@ -158,8 +158,7 @@ pub fn run(mut cmd: Command, limit: Duration) -> Outcome {
     let err = err_reader.join().unwrap_or_default();
     let last_words = err
         .lines()
-        .filter(|l| !l.starts_with("timing "))
-        .last()
+        .rfind(|l| !l.starts_with("timing "))
         .unwrap_or("")
         .to_string();
     match status.code() {
@@ -247,13 +246,13 @@ pub fn compare(reference: &[TableCell], candidate: &[TableCell], method: Method)
                 a.compared += 1;
                 sum_reference += vr;
                 sum_candidate += vc;
-                let relative = (vc - vr).abs() / vr.abs();
-                if !(relative <= a.worst_relative_volume) {
-                    a.worst_relative_volume = if relative.is_nan() {
-                        f64::INFINITY
-                    } else {
-                        relative
-                    };
+                // NaN (a broken volume) counts as infinitely wrong.
+                let relative = match (vc - vr).abs() / vr.abs() {
+                    r if r.is_nan() => f64::INFINITY,
+                    r => r,
+                };
+                if relative > a.worst_relative_volume {
+                    a.worst_relative_volume = relative;
                     a.worst_cell = Some(k);
                 }
                 a.neighbour_mismatches += usize::from(r.neighbours != c.neighbours);

@@ -1,6 +1,7 @@
 //! Test inputs by family: what the cross-checks and the stability matrix run
 //! on. Every family is fixed by its parameters and seed.
 
+use crate::cluster::{grow, Rule};
 use crate::lattice::Cubic;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -21,6 +22,9 @@ pub enum Family {
     Sphere,
     /// Uniform random points, each with a twin 1e-15 x side away.
     NearDuplicates,
+    /// The sphere centres of a cluster grown by caging to three shells
+    /// (unit diameter; `n`, `cells`, `side` unused).
+    CageCluster,
 }
 
 /// Parameters of a generated set.
@@ -62,6 +66,7 @@ pub fn generate(spec: &Spec) -> Vec<[f64; 3]> {
             }
             p
         }
+        Family::CageCluster => grow(Rule::Cage, 3, &mut rng).centres,
         Family::NearDuplicates => {
             let mut p = Vec::with_capacity(2 * spec.n);
             for _ in 0..spec.n {

@@ -88,6 +88,11 @@ pub fn cases(largest: usize) -> Vec<Case> {
         None,
     );
     add(
+        "cage cluster, 3 shells".into(),
+        spec(Family::CageCluster, 0, 0, 1.0, 0.0),
+        None,
+    );
+    add(
         "near duplicates 2x500, 1e-15 apart".into(),
         spec(Family::NearDuplicates, 500, 0, 8.0, 0.0),
         None,
@@ -299,6 +304,7 @@ mod tests {
             "bcc 6^3 perturbed 1e-9",
             "periodic sc 8^3",
             "sphere 1000 + centre",
+            "cage cluster, 3 shells",
             "near duplicates 2x500, 1e-15 apart",
         ] {
             assert!(names.iter().any(|n| n == expected), "{expected} missing");

@@ -18,10 +18,12 @@
 //! when close), and so is the test of each vertex against the unit sphere:
 //! saturation is decided exactly on the stored coordinates.
 
+use crate::geom::integer::{cross_int, det3_int, dot_int, lowest_exponent, scaled_integer};
 use crate::geom::predicates::Sign;
+use crate::geom::vector::{add, cross, dot, norm2, scale, sub, Vec3};
 use crate::hull::hull;
 use num_bigint::BigInt;
-use num_traits::{Float, Signed, Zero};
+use num_traits::{Signed, Zero};
 use rand::RngExt;
 
 /// Bound of the far planes; any value above 1 never blocks.
@@ -59,23 +61,10 @@ impl FreeSurface {
                 d2 < 4.0 * (1.0 + 1e-12) && d2 > 0.0
             })
             .collect();
-        let lowest = near
-            .iter()
-            .flat_map(|o| o.iter())
-            .chain(centre.iter())
-            .filter(|x| **x != 0.0)
-            .map(|&x| x.integer_decode().1)
-            .min()
-            .unwrap_or(0)
-            .min(0);
+        // Scaled so that 2^shift x every coordinate is an integer.
+        let lowest = lowest_exponent(near.iter().flat_map(|o| o.iter()).chain(centre)).min(0);
         let shift = -(lowest as i32);
-        let integer = |x: f64| -> BigInt {
-            if x == 0.0 {
-                return BigInt::zero();
-            }
-            let (m, e, s) = x.integer_decode();
-            BigInt::from(s) * (BigInt::from(m) << (e - lowest) as usize)
-        };
+        let integer = |x: f64| scaled_integer(x, lowest);
         let c = centre.map(integer);
         let mut planes: Vec<Plane> = near
             .iter()
@@ -337,27 +326,8 @@ fn orthonormal_part(x: &[f64; 3], y: &[f64; 3]) -> [f64; 3] {
     scale(&p, 1.0 / norm(&p))
 }
 
-fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn norm(a: &[f64; 3]) -> f64 {
-    dot(a, a).sqrt()
-}
-fn scale(a: &[f64; 3], s: f64) -> [f64; 3] {
-    a.map(|x| x * s)
-}
-fn add(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-fn sub(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+fn norm(a: &Vec3) -> f64 {
+    norm2(a).sqrt()
 }
 fn det3(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3]) -> f64 {
     dot(a, &cross(b, c))
@@ -369,19 +339,6 @@ fn det3_abs(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3]) -> f64 {
     ab[0] * (bb[1] * cb[2] + bb[2] * cb[1])
         + ab[1] * (bb[2] * cb[0] + bb[0] * cb[2])
         + ab[2] * (bb[0] * cb[1] + bb[1] * cb[0])
-}
-fn dot_int(a: &[BigInt; 3], b: &[BigInt; 3]) -> BigInt {
-    &a[0] * &b[0] + &a[1] * &b[1] + &a[2] * &b[2]
-}
-fn cross_int(a: &[BigInt; 3], b: &[BigInt; 3]) -> [BigInt; 3] {
-    [
-        &a[1] * &b[2] - &a[2] * &b[1],
-        &a[2] * &b[0] - &a[0] * &b[2],
-        &a[0] * &b[1] - &a[1] * &b[0],
-    ]
-}
-fn det3_int(a: &[BigInt; 3], b: &[BigInt; 3], c: &[BigInt; 3]) -> BigInt {
-    dot_int(a, &cross_int(b, c))
 }
 
 #[cfg(test)]

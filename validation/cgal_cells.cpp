@@ -37,11 +37,7 @@ std::vector<CellRow> free_cells(const std::vector<Xyz>& input, bool exact_zero, 
         points.emplace_back(Point(input[i].x, input[i].y, input[i].z), (long)i);
     Dt dt(points.begin(), points.end());
     clock.done("triangulate");
-    if (dt.number_of_vertices() != input.size()) {
-        std::fprintf(stderr, "duplicate points: %zu of %zu are distinct\n",
-                     dt.number_of_vertices(), input.size());
-        std::exit(3);
-    }
+    require_distinct(dt.number_of_vertices(), input.size());
 
     std::vector<CellRow> cells(input.size());
     std::vector<typename Dt::Edge> edges;
@@ -142,11 +138,7 @@ std::vector<CellRow> periodic_cells(const std::vector<Xyz>& input, double side, 
         std::exit(3);
     }
     clock.done("triangulate");
-    if (dt.number_of_vertices() != input.size()) {
-        std::fprintf(stderr, "duplicate points: %zu of %zu are distinct\n",
-                     dt.number_of_vertices(), input.size());
-        std::exit(3);
-    }
+    require_distinct(dt.number_of_vertices(), input.size());
     std::vector<CellRow> cells(input.size());
     std::vector<P3dt::Edge> edges;
     for (auto it = dt.vertices_begin(); it != dt.vertices_end(); ++it) {

@@ -45,6 +45,14 @@ inline std::vector<Xyz> read_points(const char* path) {
     return points;
 }
 
+// Exits 3 when the triangulation merged duplicate points.
+inline void require_distinct(size_t vertices, size_t points) {
+    if (vertices != points) {
+        std::fprintf(stderr, "duplicate points: %zu of %zu are distinct\n", vertices, points);
+        std::exit(3);
+    }
+}
+
 inline void print_cells(const std::vector<CellRow>& cells) {
     std::printf("# index volume count neighbours\n");
     for (size_t i = 0; i < cells.size(); ++i) {

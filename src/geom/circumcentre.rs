@@ -12,6 +12,7 @@
 //! arithmetic and rounded once.
 
 use super::double_double::Dd;
+use super::integer::{cross_int, dot_int, lowest_exponent, scaled_integer};
 use super::predicates::{orient2d_value, orient3d_value};
 use super::vector::{add, cross, dot, norm2, scale, sub, Vec3};
 use num_bigint::BigInt;
@@ -109,23 +110,9 @@ pub fn circumcentre_rational(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> [BigRati
 /// of two to integers, and each centre is kept homogeneous, X / W with
 /// X = 2 det a + N and W = 2 det, so that no division happens at all.
 pub fn centres_collinear(cells: &[[&Vec3; 4]]) -> bool {
-    use num_traits::{Float, Zero};
-    let exponent = |x: f64| x.integer_decode().1;
-    let lowest = cells
-        .iter()
-        .flatten()
-        .flat_map(|p| p.iter())
-        .filter(|x| **x != 0.0)
-        .map(|&x| exponent(x))
-        .min()
-        .unwrap_or(0);
-    let integer = |x: f64| -> BigInt {
-        if x == 0.0 {
-            return BigInt::zero();
-        }
-        let (mantissa, e, sign) = x.integer_decode();
-        BigInt::from(sign) * (BigInt::from(mantissa) << (e - lowest) as usize)
-    };
+    use num_traits::Zero;
+    let lowest = lowest_exponent(cells.iter().flatten().flat_map(|p| p.iter()));
+    let integer = |x: f64| scaled_integer(x, lowest);
     let homogeneous: Vec<([BigInt; 3], BigInt)> = cells
         .iter()
         .map(|q| {
@@ -150,18 +137,6 @@ pub fn centres_collinear(cells: &[[&Vec3; 4]]) -> bool {
     homogeneous[2..]
         .iter()
         .all(|h| cross_int(&u, &from_first(h)).iter().all(|x| x.is_zero()))
-}
-
-fn cross_int(u: &[BigInt; 3], v: &[BigInt; 3]) -> [BigInt; 3] {
-    [
-        &u[1] * &v[2] - &u[2] * &v[1],
-        &u[2] * &v[0] - &u[0] * &v[2],
-        &u[0] * &v[1] - &u[1] * &v[0],
-    ]
-}
-
-fn dot_int(u: &[BigInt; 3], v: &[BigInt; 3]) -> BigInt {
-    &u[0] * &v[0] + &u[1] * &v[1] + &u[2] * &v[2]
 }
 
 /// Centre of the circle through a, b, c (a triangle of non-zero area).

@@ -3,6 +3,7 @@
 
 pub mod circumcentre;
 mod double_double;
+pub mod integer;
 pub mod perturbed;
 pub mod predicates;
 pub mod vector;

@@ -143,28 +143,40 @@ impl FreeSurface {
     /// A uniformly random free direction (a unit vector), or `None` when the
     /// surface is saturated, or the free part is too small to hit in
     /// [`MAX_DRAWS`] draws.
+    ///
+    /// In the cone over face k of P only plane k can block, and there the
+    /// free directions project radially onto the part of the face outside
+    /// the unit ball. Each face is clipped to the convex polygon that holds
+    /// that part (its vertices outside the ball and the points where its
+    /// edges cross the sphere), so tiny free regions are sampled as well as
+    /// large ones. A clipped polygon is fanned into planar triangles; a
+    /// point y of a triangle is drawn uniformly and kept with probability
+    /// (r / |y|)^3, r the triangle's distance from the origin, because the
+    /// sphere's area element is h / |y|^3 times the plane's (h the plane's
+    /// distance); triangles are picked by area x h / r^3. The direction is
+    /// y / |y|, accepted when no neighbour overlaps it.
     pub fn sample<R: RngExt>(&self, rng: &mut R) -> Option<[f64; 3]> {
         if self.saturated() {
             return None;
         }
-        // Spherical triangles fanned over each face of P (radially
-        // projected), kept when a corner lies outside the ball.
-        let mut triangles: Vec<(usize, [[f64; 3]; 3], f64)> = Vec::new();
+        let real = &self.planes[..self.neighbours()];
+        let mut triangles: Vec<([[f64; 3]; 3], f64, f64)> = Vec::new();
         for (k, ring) in self.faces() {
-            for t in 1..ring.len().saturating_sub(1) {
-                let corners = [ring[0], ring[t], ring[t + 1]].map(|v| self.points[v]);
-                if corners.iter().all(|p| norm(p) < 1.0) {
-                    continue;
-                }
-                let unit = corners.map(|p| scale(&p, 1.0 / norm(&p)));
-                let area = spherical_area(&unit);
-                if area > 0.0 {
-                    triangles.push((k, unit, area));
+            let plane = &self.planes[k];
+            let h = plane.w / norm(&plane.a);
+            let corners: Vec<Vec3> = ring.iter().map(|&v| self.points[v]).collect();
+            let clipped = outside_unit_ball(&corners);
+            for t in 1..clipped.len().saturating_sub(1) {
+                let tri = [clipped[0], clipped[t], clipped[t + 1]];
+                let area = 0.5 * norm(&cross(&sub(&tri[1], &tri[0]), &sub(&tri[2], &tri[0])));
+                let r = distance_to_triangle(&tri, &scale(&plane.a, h / norm(&plane.a)));
+                if area > 0.0 && r > 0.0 {
+                    triangles.push((tri, r, area * h / (r * r * r)));
                 }
             }
         }
         let total: f64 = triangles.iter().map(|t| t.2).sum();
-        if triangles.is_empty() {
+        if triangles.is_empty() || !(total > 0.0) {
             return None;
         }
         for _ in 0..MAX_DRAWS {
@@ -177,11 +189,18 @@ impl FreeSurface {
                 }
                 pick -= t.2;
             }
-            let (k, corners, area) = &triangles[chosen];
-            let x = sample_spherical_triangle(corners, *area, rng);
-            // In the cone over face k only plane k can block.
-            let plane = &self.planes[*k];
-            if dot(&x, &plane.a) <= plane.w {
+            let ([a, b, c], r, _) = &triangles[chosen];
+            let (mut u, mut v): (f64, f64) = (rng.random(), rng.random());
+            if u + v > 1.0 {
+                (u, v) = (1.0 - u, 1.0 - v);
+            }
+            let y = add(a, &add(&scale(&sub(b, a), u), &scale(&sub(c, a), v)));
+            let length = norm(&y);
+            if rng.random::<f64>() * length.powi(3) > r.powi(3) {
+                continue;
+            }
+            let x = scale(&y, 1.0 / length);
+            if real.iter().all(|p| dot(&x, &p.a) <= p.w) {
                 return Some(x);
             }
         }
@@ -278,52 +297,52 @@ fn solve(p: &Plane, q: &Plane, r: &Plane) -> [f64; 3] {
     [0, 1, 2].map(|k| (u[k] * p.w + v[k] * q.w + w[k] * r.w) / det)
 }
 
-/// Area of the spherical triangle on unit vectors (Van Oosterom and
-/// Strackee).
-fn spherical_area(t: &[[f64; 3]; 3]) -> f64 {
-    let triple = dot(&t[0], &cross(&t[1], &t[2])).abs();
-    let denominator = 1.0 + dot(&t[0], &t[1]) + dot(&t[1], &t[2]) + dot(&t[2], &t[0]);
-    2.0 * triple.atan2(denominator)
+/// The convex polygon that holds the part of the convex polygon `ring`
+/// (in a plane) outside the open unit ball: the corners outside the ball
+/// and, in order, the points where the edges cross the sphere. What it adds
+/// is cut off by chords of the disk, so lies inside the ball.
+fn outside_unit_ball(ring: &[Vec3]) -> Vec<Vec3> {
+    let mut out = Vec::new();
+    for i in 0..ring.len() {
+        let (p, q) = (&ring[i], &ring[(i + 1) % ring.len()]);
+        if norm2(p) >= 1.0 {
+            out.push(*p);
+        }
+        // |p + t (q - p)|^2 = 1 for t in (0, 1).
+        let d = sub(q, p);
+        let (a, b, c) = (norm2(&d), 2.0 * dot(p, &d), norm2(p) - 1.0);
+        let disc = b * b - 4.0 * a * c;
+        if a > 0.0 && disc > 0.0 {
+            let root = disc.sqrt();
+            for t in [(-b - root) / (2.0 * a), (-b + root) / (2.0 * a)] {
+                if t > 0.0 && t < 1.0 {
+                    out.push(add(p, &scale(&d, t)));
+                }
+            }
+        }
+    }
+    out
 }
 
-/// A uniform point of the spherical triangle (Arvo 1995).
-fn sample_spherical_triangle<R: RngExt>(t: &[[f64; 3]; 3], area: f64, rng: &mut R) -> [f64; 3] {
-    let [a, b, c] = t;
-    let angle = |p: &[f64; 3], q: &[f64; 3], r: &[f64; 3]| {
-        // The angle at p between the great circles to q and r.
-        let u = cross(p, q);
-        let v = cross(p, r);
-        (dot(&u, &v) / (norm(&u) * norm(&v)))
-            .clamp(-1.0, 1.0)
-            .acos()
-    };
-    let alpha = angle(a, b, c);
-    let (sa, ca) = alpha.sin_cos();
-    let cos_c = dot(a, b).clamp(-1.0, 1.0);
-    let (u1, u2): (f64, f64) = (rng.random(), rng.random());
-    let part = u1 * area;
-    let (s, t_) = (part - alpha).sin_cos();
-    let uu = t_ - ca;
-    let vv = s + sa * cos_c;
-    let q = ((vv * t_ - uu * s) * ca - vv) / ((vv * s + uu * t_) * sa);
-    let q = q.clamp(-1.0, 1.0);
-    // C' on the arc from a to c.
-    let along = orthonormal_part(c, a);
-    let c_hat = add(&scale(a, q), &scale(&along, (1.0 - q * q).max(0.0).sqrt()));
-    let z = 1.0 - u2 * (1.0 - dot(&c_hat, b));
-    let z = z.clamp(-1.0, 1.0);
-    let towards = orthonormal_part(&c_hat, b);
-    let x = add(
-        &scale(b, z),
-        &scale(&towards, (1.0 - z * z).max(0.0).sqrt()),
-    );
-    scale(&x, 1.0 / norm(&x))
-}
-
-/// The unit vector along the part of `x` orthogonal to the unit vector `y`.
-fn orthonormal_part(x: &[f64; 3], y: &[f64; 3]) -> [f64; 3] {
-    let p = sub(x, &scale(y, dot(x, y)));
-    scale(&p, 1.0 / norm(&p))
+/// Distance from the origin to the triangle `t`, whose plane has `foot` as
+/// the point nearest the origin.
+fn distance_to_triangle(t: &[Vec3; 3], foot: &Vec3) -> f64 {
+    let normal = cross(&sub(&t[1], &t[0]), &sub(&t[2], &t[0]));
+    let inside = (0..3).all(|i| {
+        let (p, q) = (&t[i], &t[(i + 1) % 3]);
+        dot(&cross(&sub(q, p), &sub(foot, p)), &normal) >= 0.0
+    });
+    if inside {
+        return norm(foot);
+    }
+    (0..3)
+        .map(|i| {
+            let (p, q) = (&t[i], &t[(i + 1) % 3]);
+            let d = sub(q, p);
+            let s = (-dot(p, &d) / norm2(&d)).clamp(0.0, 1.0);
+            norm(&add(p, &scale(&d, s)))
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn norm(a: &Vec3) -> f64 {
@@ -441,6 +460,68 @@ mod tests {
         assert_eq!(saturated_seen, 20);
     }
 
+    /// A hole a ten-millionth of the sphere's area is sampled, uniformly.
+    /// Four neighbours sit just past 60 degrees from +x, which leaves a
+    /// tiny square hole around +x; four more at 120 degrees and one at -x
+    /// cover the rest of the sphere. The reference draws uniformly from a
+    /// cap around +x that holds the hole and rejects.
+    #[test]
+    fn tiny_holes_are_sampled_uniformly() {
+        let ring = |polar: f64| {
+            [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)]
+                .map(|(y, z)| [polar.cos(), y * polar.sin(), z * polar.sin()])
+        };
+        let third = std::f64::consts::FRAC_PI_3;
+        let mut others: Vec<[f64; 3]> = ring(third + 1e-3).to_vec();
+        others.extend(ring(2.0 * third));
+        others.push([-1.0, 0.0, 0.0]);
+        let s = FreeSurface::new(&[0.0; 3], &others);
+        assert!(!s.saturated());
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        // Quadrants of the hole, split by the diagonals y = +-z.
+        let cell = |x: &[f64; 3]| (x[1] > x[2]) as usize + 2 * (x[1] > -x[2]) as usize;
+        let outer = |x: &[f64; 3]| (x[1].hypot(x[2]) > 1e-3) as usize;
+        let cap = 1e-5f64; // 1 - cos of the cap's half-angle
+        let n = 20_000;
+        let mut ours = [0f64; 8];
+        for _ in 0..n {
+            let x = s.sample(&mut rng).expect("the hole is found");
+            assert!(free(&x, &others) || others.iter().all(|o| norm(&sub(&x, o)) >= 1.0 - 1e-12));
+            assert!(1.0 - x[0] < 0.9 * cap, "the hole is the only free region");
+            ours[cell(&x) + 4 * outer(&x)] += 1.0;
+        }
+        let mut reference = [0f64; 8];
+        let mut accepted = 0;
+        while accepted < 4 * n {
+            let c = 1.0 - rng.random::<f64>() * cap;
+            let phi = 2.0 * std::f64::consts::PI * rng.random::<f64>();
+            let s_ = (1.0 - c * c).sqrt();
+            let x = [c, s_ * phi.cos(), s_ * phi.sin()];
+            if free(&x, &others) {
+                assert!(1.0 - x[0] < 0.9 * cap, "the cap holds the hole");
+                reference[cell(&x) + 4 * outer(&x)] += 1.0;
+                accepted += 1;
+            }
+        }
+        assert!(reference[4..].iter().all(|&c| c > 0.0) && reference[..4].iter().all(|&c| c > 0.0));
+        let chi2 = two_sample_chi2(&ours, &reference, n as f64, (4 * n) as f64);
+        // 7 degrees of freedom; 24.3 is the 0.999 quantile.
+        assert!(chi2 < 24.3, "chi2 = {chi2}: {ours:?} vs {reference:?}");
+    }
+
+    fn two_sample_chi2(ours: &[f64], reference: &[f64], a: f64, b: f64) -> f64 {
+        let mut chi2 = 0.0;
+        for (&x, &y) in ours.iter().zip(reference) {
+            if x + y > 0.0 {
+                let expected_x = (x + y) * a / (a + b);
+                let expected_y = (x + y) * b / (a + b);
+                chi2 +=
+                    (x - expected_x).powi(2) / expected_x + (y - expected_y).powi(2) / expected_y;
+            }
+        }
+        chi2
+    }
+
     /// Samples are uniform over the free region: the fraction that falls in
     /// each octant matches an independent rejection sampler's (chi-square).
     #[test]
@@ -474,17 +555,7 @@ mod tests {
         }
         // Two-sample chi-square with 7 degrees of freedom; 24.3 is the 0.999
         // quantile.
-        let (a, b) = (n as f64, (4 * n) as f64);
-        let mut chi2 = 0.0;
-        for k in 0..8 {
-            let (x, y) = (ours[k], reference[k]);
-            if x + y > 0.0 {
-                let expected_x = (x + y) * a / (a + b);
-                let expected_y = (x + y) * b / (a + b);
-                chi2 +=
-                    (x - expected_x).powi(2) / expected_x + (y - expected_y).powi(2) / expected_y;
-            }
-        }
+        let chi2 = two_sample_chi2(&ours, &reference, n as f64, (4 * n) as f64);
         assert!(chi2 < 24.3, "chi2 = {chi2}: {ours:?} vs {reference:?}");
     }
 }

@@ -66,7 +66,7 @@ pub fn generate(spec: &Spec) -> Vec<[f64; 3]> {
             }
             p
         }
-        Family::CageCluster => grow(Rule::Cage, 3, &mut rng).centres,
+        Family::CageCluster => grow(Rule::Cage, 3, 3, &mut rng).centres,
         Family::NearDuplicates => {
             let mut p = Vec::with_capacity(2 * spec.n);
             for _ in 0..spec.n {

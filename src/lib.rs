@@ -14,6 +14,7 @@
 pub mod cluster;
 pub mod crosscheck;
 pub mod delaunay;
+pub mod free_arcs;
 pub mod generate;
 pub mod geom;
 pub mod hull;

@@ -1,15 +1,17 @@
-//! Clusters of unit-diameter spheres grown shell by shell around a central
-//! sphere at the origin, by a local rule: caging or parking (see
-//! ../shared design, "The methods").
+//! Clusters of unit-diameter spheres (3D) or disks (2D) grown shell by shell
+//! around a central sphere at the origin, by a local rule: caging or
+//! parking (see the design notes, "The methods").
 //!
 //! Around each sphere of the current outer shell, touching spheres are added
 //! one at a time at uniformly random free positions until the rule is met:
 //! caged (the contact directions are in no closed hemisphere) or saturated
-//! (no free surface left, decided exactly by [`FreeSurface`]). A sphere whose
-//! free surface runs out before it is caged is flagged uncageable.
+//! (no free surface left, decided exactly by [`FreeSurface`], in 2D by
+//! [`FreeArcs`]). A sphere whose free surface runs out before it is caged is
+//! flagged uncageable. 2D clusters are stored with z = 0.
 
+use crate::free_arcs::FreeArcs;
 use crate::geom::vector::{norm2, sub, Vec3};
-use crate::hull::caged3;
+use crate::hull::{caged2, caged3};
 use crate::polytope::FreeSurface;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
@@ -43,6 +45,8 @@ pub enum Outcome {
 /// A grown cluster.
 #[derive(Clone, Debug)]
 pub struct Cluster {
+    /// 3 or 2.
+    pub dim: usize,
     pub centres: Vec<Vec3>,
     /// Construction shell of each sphere.
     pub built_shell: Vec<u32>,
@@ -50,10 +54,13 @@ pub struct Cluster {
     pub outcomes: Vec<(u32, Outcome)>,
 }
 
-/// Grows a cluster by `rule` to `shells` shells (shell `shells` is the last
-/// one added; it closes the cells of the one inside it).
-pub fn grow(rule: Rule, shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
+/// Grows a cluster in `dim` (3 or 2) dimensions by `rule` to `shells`
+/// shells (shell `shells` is the last one added; it closes the cells of the
+/// one inside it).
+pub fn grow(rule: Rule, dim: usize, shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
+    assert!(dim == 2 || dim == 3, "clusters are 2D or 3D");
     let mut cluster = Cluster {
+        dim,
         centres: vec![[0.0; 3]],
         built_shell: vec![0],
         outcomes: Vec::new(),
@@ -86,22 +93,30 @@ fn grow_around(
             .filter(|&(j, c)| j != i as usize && norm2(&sub(c, &centre)) < 4.0 + 1e-9)
             .map(|(_, c)| *c)
             .collect();
-        if rule == Rule::Cage && caged3(&contact_directions(&centre, &near)) {
+        let caged = |dirs: Vec<Vec3>| match cluster.dim {
+            3 => caged3(&dirs),
+            _ => caged2(&dirs.iter().map(|d| [d[0], d[1]]).collect::<Vec<_>>()),
+        };
+        if rule == Rule::Cage && caged(contact_directions(&centre, &near)) {
             return Outcome::Done;
         }
-        let direction = match quick_draw(&centre, &near, rng) {
+        let direction = match quick_draw(cluster.dim, &centre, &near, rng) {
             Some(x) => x,
             None => {
-                let surface = FreeSurface::new(&centre, &near);
-                if surface.saturated() {
-                    return match rule {
-                        Rule::Park => Outcome::Done,
-                        Rule::Cage => Outcome::Uncageable,
-                    };
-                }
-                match surface.sample(rng) {
-                    Some(x) => x,
-                    None => return Outcome::TooSmallToSample,
+                // None when saturated, else the sampler's draw.
+                let free = if cluster.dim == 3 {
+                    let surface = FreeSurface::new(&centre, &near);
+                    (!surface.saturated()).then(|| surface.sample(rng))
+                } else {
+                    let flat: Vec<[f64; 2]> = near.iter().map(|p| [p[0], p[1]]).collect();
+                    let arcs = FreeArcs::new(&[centre[0], centre[1]], &flat);
+                    (!arcs.saturated()).then(|| arcs.sample(rng).map(|x| [x[0], x[1], 0.0]))
+                };
+                match free {
+                    None if rule == Rule::Park => return Outcome::Done,
+                    None => return Outcome::Uncageable,
+                    Some(None) => return Outcome::TooSmallToSample,
+                    Some(Some(x)) => x,
                 }
             }
         };
@@ -114,9 +129,14 @@ fn grow_around(
 
 /// A uniform random unit vector that places a free touching sphere, from a
 /// few plain draws; `None` if they all overlap.
-fn quick_draw(centre: &Vec3, near: &[Vec3], rng: &mut ChaCha8Rng) -> Option<Vec3> {
+fn quick_draw(dim: usize, centre: &Vec3, near: &[Vec3], rng: &mut ChaCha8Rng) -> Option<Vec3> {
     for _ in 0..QUICK_DRAWS {
-        let x = random_direction(rng);
+        let x = if dim == 3 {
+            random_direction(rng)
+        } else {
+            let t = std::f64::consts::TAU * rng.random::<f64>();
+            [t.cos(), t.sin(), 0.0]
+        };
         let p = [0, 1, 2].map(|k| centre[k] + x[k]);
         if near.iter().all(|q| norm2(&sub(&p, q)) >= 1.0) {
             return Some(x);
@@ -190,20 +210,36 @@ mod tests {
         }
     }
 
+    fn caged(c: &Cluster, i: usize) -> bool {
+        let dirs = contact_directions(&c.centres[i], &c.centres);
+        match c.dim {
+            3 => caged3(&dirs),
+            _ => caged2(&dirs.iter().map(|d| [d[0], d[1]]).collect::<Vec<_>>()),
+        }
+    }
+
+    fn saturated(c: &Cluster, i: usize) -> bool {
+        let p = c.centres[i];
+        match c.dim {
+            3 => FreeSurface::new(&p, &c.centres).saturated(),
+            _ => {
+                let flat: Vec<[f64; 2]> = c.centres.iter().map(|q| [q[0], q[1]]).collect();
+                FreeArcs::new(&[p[0], p[1]], &flat).saturated()
+            }
+        }
+    }
+
     #[test]
     fn cage_clusters_are_caged_and_do_not_overlap() {
-        for stream in 0..6 {
-            let c = grow(Rule::Cage, 3, &mut rng(stream));
+        for (dim, stream) in [(3, 0), (3, 1), (3, 2), (3, 3), (2, 0), (2, 1), (2, 2)] {
+            let c = grow(Rule::Cage, dim, 3, &mut rng(stream));
             no_overlaps(&c);
+            assert!(c.centres.iter().all(|p| dim == 3 || p[2] == 0.0));
             for &(i, outcome) in &c.outcomes {
-                let centre = c.centres[i as usize];
-                let caged = caged3(&contact_directions(&centre, &c.centres));
+                let i = i as usize;
                 match outcome {
-                    Outcome::Done => assert!(caged, "sphere {i} reported caged"),
-                    Outcome::Uncageable => {
-                        assert!(!caged);
-                        assert!(FreeSurface::new(&centre, &c.centres).saturated());
-                    }
+                    Outcome::Done => assert!(caged(&c, i), "sphere {i} reported caged"),
+                    Outcome::Uncageable => assert!(!caged(&c, i) && saturated(&c, i)),
                     Outcome::TooSmallToSample => {}
                 }
             }
@@ -219,12 +255,15 @@ mod tests {
 
     #[test]
     fn parked_spheres_are_exactly_saturated_and_shells_are_graph_distances() {
-        for stream in 0..3 {
-            let c = grow(Rule::Park, 2, &mut rng(stream));
+        for (dim, shells, stream) in [(3, 2, 0), (3, 2, 1), (3, 2, 2), (2, 3, 0), (2, 3, 1)] {
+            let c = grow(Rule::Park, dim, shells, &mut rng(stream));
             no_overlaps(&c);
             for &(i, outcome) in &c.outcomes {
-                let surface = FreeSurface::new(&c.centres[i as usize], &c.centres);
-                assert_eq!(outcome == Outcome::Done, surface.saturated(), "sphere {i}");
+                assert_eq!(
+                    outcome == Outcome::Done,
+                    saturated(&c, i as usize),
+                    "sphere {i}"
+                );
             }
             // A saturated sphere takes no later contact, so construction and
             // contact-graph shells agree.
@@ -234,10 +273,10 @@ mod tests {
 
     #[test]
     fn a_seed_and_stream_fix_the_cluster() {
-        let a = grow(Rule::Cage, 2, &mut rng(7));
-        let b = grow(Rule::Cage, 2, &mut rng(7));
+        let a = grow(Rule::Cage, 3, 2, &mut rng(7));
+        let b = grow(Rule::Cage, 3, 2, &mut rng(7));
         assert_eq!(a.centres, b.centres);
-        let c = grow(Rule::Cage, 2, &mut rng(8));
+        let c = grow(Rule::Cage, 3, 2, &mut rng(8));
         assert_ne!(a.centres, c.centres);
     }
 }

@@ -11,6 +11,7 @@
 //! inputs the checks use; [`verify`] runs the self-checks. No module reaches
 //! back up this chain.
 
+pub mod analysis;
 pub mod cluster;
 pub mod crosscheck;
 pub mod delaunay;

@@ -170,8 +170,8 @@ pub fn contact_directions(centre: &Vec3, others: &[Vec3]) -> Vec<Vec3> {
 }
 
 /// Shells as contact-graph distances from sphere 0 (`u32::MAX` when not
-/// connected), contacts within [`CONTACT_GAP`].
-pub fn contact_shells(centres: &[Vec3]) -> Vec<u32> {
+/// connected), contacts being gaps of at most `gap` in absolute value.
+pub fn contact_shells(centres: &[Vec3], gap: f64) -> Vec<u32> {
     let n = centres.len();
     let mut shell = vec![u32::MAX; n];
     shell[0] = 0;
@@ -180,7 +180,7 @@ pub fn contact_shells(centres: &[Vec3]) -> Vec<u32> {
         for j in 0..n {
             if shell[j] == u32::MAX {
                 let r = norm2(&sub(&centres[i], &centres[j])).sqrt();
-                if (r - 1.0).abs() <= CONTACT_GAP {
+                if (r - 1.0).abs() <= gap {
                     shell[j] = shell[i] + 1;
                     queue.push_back(j);
                 }
@@ -248,7 +248,7 @@ mod tests {
                 (0, Outcome::Done),
                 "the central sphere is caged"
             );
-            let graph = contact_shells(&c.centres);
+            let graph = contact_shells(&c.centres, CONTACT_GAP);
             assert!(graph.iter().zip(&c.built_shell).all(|(g, b)| g <= b));
         }
     }
@@ -267,7 +267,7 @@ mod tests {
             }
             // A saturated sphere takes no later contact, so construction and
             // contact-graph shells agree.
-            assert_eq!(contact_shells(&c.centres), c.built_shell);
+            assert_eq!(contact_shells(&c.centres, CONTACT_GAP), c.built_shell);
         }
     }
 

@@ -1,0 +1,227 @@
+//! What one cluster contributes to an ensemble: per reported shell, the
+//! contact numbers, local volume fractions and bond order, plus the values
+//! the histograms and g(r) need. Shells are contact-graph distances; only
+//! the cells of the reported shells are computed.
+
+use super::bond_order::order_pair;
+use crate::cluster::contact_shells;
+use crate::delaunay::Delaunay3;
+use crate::geom::vector::{norm2, sub, Vec3};
+use crate::voronoi::{planar_cells, Cell, Voronoi3, VoronoiError};
+use serde::{Deserialize, Serialize};
+
+/// Width of the g(r) bins, in diameters. Bin k is centred on k x RDF_BIN,
+/// so that contacts (distance 1 up to rounding) fall in one bin.
+pub const RDF_BIN: f64 = 0.02;
+
+/// Sums over the spheres of one shell of one cluster.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ShellSums {
+    pub spheres: u32,
+    /// Sum of the contact numbers.
+    pub contacts: u32,
+    /// Spheres with a bounded Voronoi cell, and without.
+    pub bounded: u32,
+    pub unbounded: u32,
+    /// Over bounded cells: sum of local phi, and of cell volumes (areas).
+    pub phi: f64,
+    pub volume: f64,
+    /// Over bounded cells: sums of Q4, Q6, and their facet-weighted forms
+    /// (psi4, psi6 in 2D).
+    pub order: [f64; 4],
+}
+
+/// One cluster's measurements.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ClusterRecord {
+    pub index: u64,
+    pub spheres: u32,
+    /// Shells 0 .. reported - 1.
+    pub shells: Vec<ShellSums>,
+    pub central_contacts: u32,
+    pub central_phi: Option<f64>,
+    /// Q4, Q6, weighted Q4, weighted Q6 of the central sphere.
+    pub central_order: Option<[f64; 4]>,
+    pub shell1_contacts: Vec<u32>,
+    /// Local phi of the bounded cells of shells 0 and 1.
+    pub inner_phi: Vec<f64>,
+    /// Spheres other than the central one per bin of distance from it
+    /// (bin k centred on k x [`RDF_BIN`]), out to `reported + 1` diameters.
+    pub radial: Vec<u32>,
+    /// Per shell grown around: spheres that could not be caged, and free
+    /// surfaces too small to sample.
+    pub uncageable: Vec<u32>,
+    pub too_small: Vec<u32>,
+}
+
+/// Volume of a sphere of diameter 1 (3D) or area of such a disk (2D).
+pub fn particle_volume(dim: usize) -> f64 {
+    if dim == 3 {
+        std::f64::consts::PI / 6.0
+    } else {
+        std::f64::consts::PI / 4.0
+    }
+}
+
+/// Measures a cluster (`dim` 3 or 2; 2D centres have z = 0) on its shells
+/// 0 .. `reported` - 1, contacts being gaps within `contact_tol`.
+pub fn measure(
+    index: u64,
+    dim: usize,
+    centres: &[Vec3],
+    reported: u32,
+    contact_tol: f64,
+) -> Result<ClusterRecord, VoronoiError> {
+    let shell = contact_shells(centres, contact_tol);
+    let inside: Vec<u32> = (0..centres.len() as u32)
+        .filter(|&i| shell[i as usize] < reported)
+        .collect();
+    let cells = cells_of(dim, centres, &inside)?;
+    let v = particle_volume(dim);
+    let mut shells = vec![ShellSums::default(); reported as usize];
+    let mut record = ClusterRecord {
+        index,
+        spheres: centres.len() as u32,
+        shells: Vec::new(),
+        central_contacts: 0,
+        central_phi: None,
+        central_order: None,
+        shell1_contacts: Vec::new(),
+        inner_phi: Vec::new(),
+        radial: radial_counts(centres, reported),
+        uncageable: Vec::new(),
+        too_small: Vec::new(),
+    };
+    for (&i, cell) in inside.iter().zip(&cells) {
+        let k = shell[i as usize];
+        let p = &centres[i as usize];
+        let contacts = centres
+            .iter()
+            .enumerate()
+            .filter(|&(j, q)| {
+                j != i as usize && (norm2(&sub(q, p)).sqrt() - 1.0).abs() <= contact_tol
+            })
+            .count() as u32;
+        let sums = &mut shells[k as usize];
+        sums.spheres += 1;
+        sums.contacts += contacts;
+        let measured = cell.volume.map(|volume| {
+            let bonds: Vec<Vec3> = cell
+                .facets
+                .iter()
+                .map(|f| sub(&centres[f.neighbour as usize], p))
+                .collect();
+            let areas: Vec<f64> = cell.facets.iter().map(|f| f.area).collect();
+            let [q4, q6] = order_pair(dim, &bonds, &vec![1.0; bonds.len()]);
+            let [w4, w6] = order_pair(dim, &bonds, &areas);
+            (volume, v / volume, [q4, q6, w4, w6])
+        });
+        match measured {
+            Some((volume, phi, order)) => {
+                sums.bounded += 1;
+                sums.volume += volume;
+                sums.phi += phi;
+                for (s, q) in sums.order.iter_mut().zip(order) {
+                    *s += q;
+                }
+                if k <= 1 {
+                    record.inner_phi.push(phi);
+                }
+                if i == 0 {
+                    record.central_phi = Some(phi);
+                    record.central_order = Some(order);
+                }
+            }
+            None => sums.unbounded += 1,
+        }
+        match k {
+            0 => record.central_contacts = contacts,
+            1 => record.shell1_contacts.push(contacts),
+            _ => {}
+        }
+    }
+    record.shells = shells;
+    Ok(record)
+}
+
+/// The Voronoi cells of `which` among all `centres`.
+fn cells_of(dim: usize, centres: &[Vec3], which: &[u32]) -> Result<Vec<Cell>, VoronoiError> {
+    if dim == 3 {
+        let dt = Delaunay3::new(centres.to_vec())?;
+        let mut scratch = Default::default();
+        let voronoi = Voronoi3::new(&dt);
+        Ok(which
+            .iter()
+            .map(|&i| voronoi.cell(i, &mut scratch))
+            .collect())
+    } else {
+        let flat: Vec<[f64; 2]> = centres.iter().map(|p| [p[0], p[1]]).collect();
+        let all = planar_cells(&flat)?;
+        Ok(which.iter().map(|&i| all[i as usize].clone()).collect())
+    }
+}
+
+fn radial_counts(centres: &[Vec3], reported: u32) -> Vec<u32> {
+    let bins = ((reported as f64 + 1.0) / RDF_BIN).round() as usize;
+    let mut counts = vec![0; bins];
+    for p in &centres[1..] {
+        let bin = (norm2(p).sqrt() / RDF_BIN + 0.5) as usize;
+        if bin < bins {
+            counts[bin] += 1;
+        }
+    }
+    counts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lattice::Cubic;
+
+    /// An fcc block around its central site: the central sphere has 12
+    /// contacts, phi = pi / (3 sqrt 2) and the fcc bond order.
+    #[test]
+    fn fcc_block_around_a_site() {
+        let a = std::f64::consts::SQRT_2; // nearest neighbours at distance 1
+        let mut points = Cubic::FaceCentred.block(6, a);
+        let centre = [3.0 * a; 3];
+        points.sort_by(|p, q| norm2(&sub(p, &centre)).total_cmp(&norm2(&sub(q, &centre))));
+        let centred: Vec<Vec3> = points.iter().map(|p| sub(p, &centre)).collect();
+        assert_eq!(centred[0], [0.0; 3]);
+        let r = measure(0, 3, &centred, 2, 1e-9).unwrap();
+        assert_eq!(r.central_contacts, 12);
+        let phi = std::f64::consts::PI / (3.0 * 2f64.sqrt());
+        assert!((r.central_phi.unwrap() - phi).abs() < 1e-12);
+        let order = r.central_order.unwrap();
+        assert!((order[0] - 0.19094).abs() < 5e-5 && (order[1] - 0.57452).abs() < 5e-5);
+        assert_eq!(r.shells[1].spheres, 12);
+        assert_eq!(r.shells[1].contacts, 12 * 12);
+        assert_eq!(r.shells[1].unbounded, 0);
+        assert!((r.shells[1].phi / 12.0 - phi).abs() < 1e-12);
+        // g(r): the 12 contacts in the one bin centred on distance 1.
+        let one = (1.0 / RDF_BIN).round() as usize;
+        assert_eq!(r.radial[one], 12);
+        assert_eq!(r.radial[..one].iter().sum::<u32>(), 0);
+    }
+
+    /// A triangular lattice patch: 6 contacts, phi = pi / (2 sqrt 3), psi6 = 1.
+    #[test]
+    fn triangular_patch_in_2d() {
+        let mut points: Vec<Vec3> = crate::lattice::triangular_lattice(12, 1.0)
+            .iter()
+            .map(|p| [p[0], p[1], 0.0])
+            .collect();
+        let centre = points[points.len() / 2 + 6];
+        points.sort_by(|p, q| norm2(&sub(p, &centre)).total_cmp(&norm2(&sub(q, &centre))));
+        let centred: Vec<Vec3> = points.iter().map(|p| sub(p, &centre)).collect();
+        let r = measure(0, 2, &centred, 2, 1e-9).unwrap();
+        assert_eq!(r.central_contacts, 6);
+        let phi = std::f64::consts::PI / (2.0 * 3f64.sqrt());
+        assert!((r.central_phi.unwrap() - phi).abs() < 1e-12);
+        let order = r.central_order.unwrap();
+        assert!(
+            order[0] < 1e-9 && (order[1] - 1.0).abs() < 1e-9,
+            "{order:?}"
+        );
+    }
+}

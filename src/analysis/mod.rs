@@ -1,0 +1,11 @@
+//! Measurements of clusters and packings: contact numbers, local volume
+//! fractions from Voronoi cells, g(r), bond order ([`bond_order`]), and
+//! their ensemble statistics ([`stats`], [`summary`]).
+
+pub mod bond_order;
+pub mod cluster;
+pub mod stats;
+pub mod summary;
+
+pub use cluster::{measure, ClusterRecord, ShellSums};
+pub use summary::Summary;

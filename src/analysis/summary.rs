@@ -1,0 +1,197 @@
+//! Ensemble averages over cluster records: pooled means with cluster-level
+//! standard errors (see [`super::stats`]), histograms, g(r) and the
+//! central spheres' (Q4, Q6) pairs.
+
+use super::cluster::{particle_volume, ClusterRecord, RDF_BIN};
+use super::stats::{integer_histogram, Estimate, Histogram, Ratio};
+use serde::{Deserialize, Serialize};
+
+/// Bins of the local-phi histograms over [0, 1).
+const PHI_BINS: usize = 200;
+
+/// Averages over one shell, or over all reported shells pooled.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ShellSummary {
+    /// "0", "1", ... or "all".
+    pub shell: String,
+    /// Spheres per cluster.
+    pub spheres: Option<Estimate>,
+    /// Contact number per sphere.
+    pub contacts: Option<Estimate>,
+    /// Mean of the local volume fractions v / V_i over bounded cells.
+    pub phi_mean: Option<Estimate>,
+    /// Ratio (bounded cells x v) / (sum of their volumes).
+    pub phi_ratio: Option<Estimate>,
+    /// Mean Q4, Q6 (2D: psi4, psi6) over bounded cells, classic and
+    /// facet-area weighted.
+    pub q4: Option<Estimate>,
+    pub q6: Option<Estimate>,
+    pub q4_weighted: Option<Estimate>,
+    pub q6_weighted: Option<Estimate>,
+    /// Totals over the ensemble.
+    pub bounded: u64,
+    pub unbounded: u64,
+    /// Spheres of this shell that could not be caged, and free surfaces
+    /// too small to sample.
+    pub uncageable: u64,
+    pub too_small: u64,
+}
+
+/// g(r) around the central sphere: mean count per bin over clusters,
+/// divided by the bin's shell volume (area) and the number density.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RadialDistribution {
+    pub bin_width: f64,
+    /// Number density used: phi_ratio of all reported shells / v.
+    pub density: f64,
+    /// Bin centres, g and its standard error.
+    pub r: Vec<f64>,
+    pub g: Vec<f64>,
+    pub error: Vec<f64>,
+}
+
+/// The ensemble result.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    pub clusters: u64,
+    pub spheres_per_cluster: Option<Estimate>,
+    /// Shells 0 .. reported - 1, and all of them pooled.
+    pub shells: Vec<ShellSummary>,
+    pub all: ShellSummary,
+    /// counts[k]: how many central spheres (shell-1 spheres) had k contacts.
+    pub central_contacts: Vec<u64>,
+    pub shell1_contacts: Vec<u64>,
+    /// Local phi of the central spheres, and of shells 0 and 1 together.
+    pub central_phi: Histogram,
+    pub inner_phi: Histogram,
+    pub rdf: RadialDistribution,
+    /// (Q4, Q6, weighted Q4, weighted Q6) of each bounded central sphere, in
+    /// cluster order.
+    pub central_order: Vec<[f64; 4]>,
+}
+
+/// Summarises `records` (in cluster order) of clusters in `dim` dimensions.
+pub fn summarise(dim: usize, records: &[ClusterRecord]) -> Summary {
+    let reported = records.first().map_or(0, |r| r.shells.len());
+    let shells: Vec<ShellSummary> = (0..reported)
+        .map(|k| shell_summary(k.to_string(), records, dim, &[k]))
+        .collect();
+    let every: Vec<usize> = (0..reported).collect();
+    let all = shell_summary("all".into(), records, dim, &every);
+    let mut central_phi = Histogram::new(0.0, 1.0, PHI_BINS);
+    let mut inner_phi = Histogram::new(0.0, 1.0, PHI_BINS);
+    for r in records {
+        if let Some(phi) = r.central_phi {
+            central_phi.add(phi);
+        }
+        for &phi in &r.inner_phi {
+            inner_phi.add(phi);
+        }
+    }
+    let mut spheres = Ratio::default();
+    for r in records {
+        spheres.add(r.spheres as f64, 1.0);
+    }
+    let density = all.phi_ratio.map_or(f64::NAN, |e| e.mean) / particle_volume(dim);
+    Summary {
+        clusters: records.len() as u64,
+        spheres_per_cluster: spheres.estimate(),
+        central_contacts: integer_histogram(records.iter().map(|r| r.central_contacts)),
+        shell1_contacts: integer_histogram(
+            records
+                .iter()
+                .flat_map(|r| r.shell1_contacts.iter().copied()),
+        ),
+        central_phi,
+        inner_phi,
+        rdf: radial_distribution(dim, records, density),
+        central_order: records.iter().filter_map(|r| r.central_order).collect(),
+        shells,
+        all,
+    }
+}
+
+fn shell_summary(
+    name: String,
+    records: &[ClusterRecord],
+    dim: usize,
+    ks: &[usize],
+) -> ShellSummary {
+    let v = particle_volume(dim);
+    let mut spheres = Ratio::default();
+    let mut contacts = Ratio::default();
+    let mut phi_mean = Ratio::default();
+    let mut phi_ratio = Ratio::default();
+    let mut order: [Ratio; 4] = Default::default();
+    let (mut bounded, mut unbounded, mut uncageable, mut too_small) = (0, 0, 0, 0);
+    for r in records {
+        let sum =
+            |f: &dyn Fn(&super::ShellSums) -> f64| ks.iter().map(|&k| f(&r.shells[k])).sum::<f64>();
+        let n = sum(&|s| s.spheres as f64);
+        let b = sum(&|s| s.bounded as f64);
+        spheres.add(n, 1.0);
+        contacts.add(sum(&|s| s.contacts as f64), n);
+        phi_mean.add(sum(&|s| s.phi), b);
+        phi_ratio.add(b * v, sum(&|s| s.volume));
+        for (l, o) in order.iter_mut().enumerate() {
+            o.add(sum(&|s| s.order[l]), b);
+        }
+        bounded += b as u64;
+        unbounded += sum(&|s| s.unbounded as f64) as u64;
+        uncageable += ks
+            .iter()
+            .map(|&k| *r.uncageable.get(k).unwrap_or(&0) as u64)
+            .sum::<u64>();
+        too_small += ks
+            .iter()
+            .map(|&k| *r.too_small.get(k).unwrap_or(&0) as u64)
+            .sum::<u64>();
+    }
+    let [q4, q6, q4_weighted, q6_weighted] = order.map(|o| o.estimate());
+    ShellSummary {
+        shell: name,
+        spheres: spheres.estimate(),
+        contacts: contacts.estimate(),
+        phi_mean: phi_mean.estimate(),
+        phi_ratio: phi_ratio.estimate(),
+        q4,
+        q6,
+        q4_weighted,
+        q6_weighted,
+        bounded,
+        unbounded,
+        uncageable,
+        too_small,
+    }
+}
+
+fn radial_distribution(dim: usize, records: &[ClusterRecord], density: f64) -> RadialDistribution {
+    let bins = records.first().map_or(0, |r| r.radial.len());
+    let c = records.len() as f64;
+    let mut r = Vec::with_capacity(bins);
+    let mut g = Vec::with_capacity(bins);
+    let mut error = Vec::with_capacity(bins);
+    for b in 0..bins {
+        let centre = b as f64 * RDF_BIN;
+        let (lo, hi) = ((centre - 0.5 * RDF_BIN).max(0.0), centre + 0.5 * RDF_BIN);
+        let shell = if dim == 3 {
+            4.0 / 3.0 * std::f64::consts::PI * (hi.powi(3) - lo.powi(3))
+        } else {
+            std::f64::consts::PI * (hi * hi - lo * lo)
+        };
+        let counts: Vec<f64> = records.iter().map(|x| x.radial[b] as f64).collect();
+        let mean = counts.iter().sum::<f64>() / c;
+        let var = counts.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (c - 1.0).max(1.0);
+        let norm = shell * density;
+        r.push(centre);
+        g.push(mean / norm);
+        error.push((var / c).sqrt() / norm);
+    }
+    RadialDistribution {
+        bin_width: RDF_BIN,
+        density,
+        r,
+        g,
+        error,
+    }
+}

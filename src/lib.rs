@@ -15,6 +15,7 @@ pub mod analysis;
 pub mod cluster;
 pub mod crosscheck;
 pub mod delaunay;
+pub mod ensemble;
 pub mod free_arcs;
 pub mod generate;
 pub mod geom;

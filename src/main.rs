@@ -1,12 +1,16 @@
 //! The `vorocage` command line: parse, call the library, print.
 
 use clap::{Parser, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use vorocage::cluster::Rule;
 use vorocage::crosscheck::{Method, Tools};
+use vorocage::ensemble::{self, Config, Shard};
 use vorocage::generate::{generate, to_text, Family, Spec};
 use vorocage::geom::predicates::Arithmetic;
 use vorocage::report::cells::{cells_json, cells_text, CellsSource};
+use vorocage::report::ensemble::summary_table;
 use vorocage::report::write_atomic;
 use vorocage::stability::{self, markdown, run_matrix};
 use vorocage::voronoi::{periodic_cells_with, planar_cells, Voronoi3};
@@ -66,6 +70,43 @@ enum Command {
         #[arg(long, default_value_t = 60.0)]
         timeout: f64,
     },
+    /// Grow an ensemble of clusters around a central sphere and print its
+    /// shell-by-shell averages; the full result goes to --out as JSON.
+    /// Finished clusters are logged beside it (FILE with extension .jsonl):
+    /// run the same command again to resume an interrupted run.
+    Ensemble {
+        #[arg(long, value_enum)]
+        method: MethodArg,
+        /// 3 for spheres, 2 for disks.
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(2..=3))]
+        dim: u8,
+        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..))]
+        clusters: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Shells grown; the outer one closes the cells of the one inside it
+        /// and is not reported.
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..))]
+        shells: u32,
+        /// Worker threads (default: all cores). Results do not depend on it.
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        threads: Option<u16>,
+        /// Grow only shard K of N (clusters j with j mod N = K - 1); merge
+        /// the shards' logs with `vorocage merge`.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<Shard>,
+        /// Result file (default ensemble-METHOD-DIMd.json).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Merge the logs (.jsonl) of the shards of one ensemble into its result,
+    /// exactly as one unsplit run would have written it.
+    Merge {
+        #[arg(required = true)]
+        logs: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Write a generated point set (a test input family) as a point file.
     Generate {
         #[arg(value_enum)]
@@ -88,6 +129,14 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum MethodArg {
+    /// Add random touching spheres until each sphere is caged.
+    Cage,
+    /// Add random touching spheres until each sphere is saturated.
+    Park,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -170,6 +219,40 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             };
             emit(out.as_deref(), &text)?;
             clock.done("write");
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Ensemble {
+            method,
+            dim,
+            clusters,
+            seed,
+            shells,
+            threads,
+            shard,
+            out,
+        } => {
+            let config = Config {
+                method: match method {
+                    MethodArg::Cage => Rule::Cage,
+                    MethodArg::Park => Rule::Park,
+                },
+                dim: dim as usize,
+                clusters,
+                seed,
+                shells,
+                shard,
+            };
+            let threads = threads.map_or_else(
+                || std::thread::available_parallelism().map_or(1, |n| n.get()),
+                |t| t as usize,
+            );
+            ensemble_command(&config, threads, out)
+        }
+        Command::Merge { logs, out } => {
+            let (config, records) = ensemble::merge(&logs).map_err(|e| e.to_string())?;
+            let result = ensemble::result(&config, &records);
+            write_json(&out, &result)?;
+            print!("{}", summary_table(&result));
             Ok(ExitCode::SUCCESS)
         }
         Command::Generate {
@@ -266,6 +349,54 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             })
         }
     }
+}
+
+fn ensemble_command(
+    config: &Config,
+    threads: usize,
+    out: Option<PathBuf>,
+) -> Result<ExitCode, String> {
+    let out = out.unwrap_or_else(|| {
+        let shard = config.shard.map_or(String::new(), |s| {
+            format!("-shard-{}-of-{}", s.index, s.count)
+        });
+        let method = format!("{:?}", config.method).to_lowercase();
+        PathBuf::from(format!("ensemble-{method}-{}d{shard}.json", config.dim))
+    });
+    let log = ensemble::log_path(&out);
+    let total = config.indices().count() as u64;
+    let bar = ProgressBar::new(total).with_style(
+        ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} clusters, {elapsed} elapsed, {eta} left",
+        )
+        .expect("a valid template"),
+    );
+    let start = std::time::Instant::now();
+    let records =
+        ensemble::run(config, &log, threads, &|| bar.inc(1)).map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+    let result = ensemble::result(config, &records);
+    write_json(&out, &result)?;
+    print!("{}", summary_table(&result));
+    println!(
+        "{} clusters in {seconds:.1} s on {threads} threads; result {} (log {})",
+        records.len(),
+        out.display(),
+        log.display()
+    );
+    if config.shard.is_some() {
+        println!(
+            "this is one shard: merge the shards' logs with `vorocage merge LOG... --out FILE`"
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn write_json(out: &std::path::Path, value: &impl serde::Serialize) -> Result<(), String> {
+    let mut text = serde_json::to_string_pretty(value).expect("results serialise");
+    text.push('\n');
+    emit(Some(out), &text)
 }
 
 /// Writes `text` atomically to `out`, or to standard output.

@@ -1,0 +1,375 @@
+//! Ensembles of clusters: run in parallel, logged, resumed, sharded, merged.
+//!
+//! Cluster j of a run with seed s draws from its own stream
+//! (`ChaCha8Rng::seed_from_u64(s)` + `set_stream(j)`), so a cluster does not
+//! depend on which thread grows it, nor on which other clusters are grown:
+//! any number of threads, an interrupted and resumed run, and shards merged
+//! back together all give the same records, and the summary is computed
+//! from them in cluster order.
+//!
+//! The log is JSON lines: a header with the configuration, then one
+//! [`ClusterRecord`] per line, appended as clusters finish. Started again
+//! with the same configuration, a run reads the log, drops a torn last line
+//! and grows only the clusters not in it. Floats round-trip exactly
+//! (serde_json's `float_roundtrip`), so a record read back is the record
+//! written.
+
+use crate::analysis::summary::summarise;
+use crate::analysis::{measure, ClusterRecord, Summary};
+use crate::cluster::{grow, Outcome, Rule, CONTACT_GAP};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// Everything that fixes an ensemble's result.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Config {
+    pub method: Rule,
+    pub dim: usize,
+    pub clusters: u64,
+    pub seed: u64,
+    pub shells: u32,
+    /// This run grows clusters j with j % count == index - 1 only.
+    pub shard: Option<Shard>,
+}
+
+/// Shard `index` of `count` (1-based, as `--shard 2/8`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    pub index: u64,
+    pub count: u64,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let bad = || format!("shard must be K/N with 1 <= K <= N, e.g. 2/8; got {s:?}");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if index < 1 || index > count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+impl Config {
+    /// The clusters this run (or shard) grows.
+    pub fn indices(&self) -> impl Iterator<Item = u64> + '_ {
+        (0..self.clusters).filter(move |j| match self.shard {
+            Some(s) => j % s.count == s.index - 1,
+            None => true,
+        })
+    }
+}
+
+/// The JSON result of an ensemble.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EnsembleResult {
+    /// "vorocage-ensemble/1".
+    pub schema: String,
+    pub config: Config,
+    pub summary: Summary,
+}
+
+pub const SCHEMA: &str = "vorocage-ensemble/1";
+
+#[derive(Debug, thiserror::Error)]
+pub enum EnsembleError {
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}, line {line}: {message}")]
+    BadLog {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
+    #[error("{path} was written by a different run ({theirs}); this run is {ours}. Resume with the same arguments, or choose another --out")]
+    OtherRun {
+        path: PathBuf,
+        theirs: String,
+        ours: String,
+    },
+    #[error("cluster {index}: {message}")]
+    Cluster { index: u64, message: String },
+    #[error("{0}")]
+    Merge(String),
+}
+
+/// The log's first line.
+#[derive(Serialize, Deserialize)]
+struct Header {
+    vorocage_log: u32,
+    config: Config,
+}
+
+/// Grows and measures cluster `j`.
+pub fn cluster_record(config: &Config, j: u64) -> Result<ClusterRecord, EnsembleError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+    rng.set_stream(j);
+    let cluster = grow(config.method, config.dim, config.shells, &mut rng);
+    let mut record =
+        measure(j, config.dim, &cluster.centres, config.shells, CONTACT_GAP).map_err(|e| {
+            EnsembleError::Cluster {
+                index: j,
+                message: e.to_string(),
+            }
+        })?;
+    let per_shell = |which: Outcome| {
+        let mut counts = vec![0u32; config.shells as usize];
+        for &(i, outcome) in &cluster.outcomes {
+            if outcome == which {
+                counts[cluster.built_shell[i as usize] as usize] += 1;
+            }
+        }
+        counts
+    };
+    record.uncageable = per_shell(Outcome::Uncageable);
+    record.too_small = per_shell(Outcome::TooSmallToSample);
+    Ok(record)
+}
+
+/// Runs (or resumes) the ensemble of `config`, logging to `log`, on
+/// `threads` threads; `on_done` is called as each cluster finishes (and
+/// once per cluster found in the log). Returns the records in cluster order.
+pub fn run(
+    config: &Config,
+    log: &Path,
+    threads: usize,
+    on_done: &(dyn Fn() + Sync),
+) -> Result<Vec<ClusterRecord>, EnsembleError> {
+    let io = |source| EnsembleError::Io {
+        path: log.to_path_buf(),
+        source,
+    };
+    let mut records = if log.exists() {
+        let (found, records, good_bytes) = read_log(log)?;
+        if &found != config {
+            return Err(EnsembleError::OtherRun {
+                path: log.to_path_buf(),
+                theirs: describe(&found),
+                ours: describe(config),
+            });
+        }
+        // Drop a torn last line before appending.
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .open(log)
+            .map_err(io)?;
+        file.set_len(good_bytes).map_err(io)?;
+        records
+    } else {
+        let header = Header {
+            vorocage_log: 1,
+            config: config.clone(),
+        };
+        let mut line = serde_json::to_string(&header).expect("a header serialises");
+        line.push('\n');
+        std::fs::write(log, line).map_err(io)?;
+        Vec::new()
+    };
+    let done: std::collections::HashSet<u64> = records.iter().map(|r| r.index).collect();
+    records.iter().for_each(|_| on_done());
+    let missing: Vec<u64> = config.indices().filter(|j| !done.contains(j)).collect();
+    let file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(log)
+        .map_err(io)?;
+    let writer = Mutex::new(file);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| EnsembleError::Merge(format!("cannot start {threads} threads: {e}")))?;
+    let fresh: Vec<Result<ClusterRecord, EnsembleError>> = pool.install(|| {
+        missing
+            .par_iter()
+            .map(|&j| {
+                let record = cluster_record(config, j)?;
+                let mut line = serde_json::to_string(&record).expect("a record serialises");
+                line.push('\n');
+                writer
+                    .lock()
+                    .expect("no thread panicked holding the log")
+                    .write_all(line.as_bytes())
+                    .map_err(io)?;
+                on_done();
+                Ok(record)
+            })
+            .collect()
+    });
+    for r in fresh {
+        records.push(r?);
+    }
+    records.sort_by_key(|r| r.index);
+    Ok(records)
+}
+
+/// Reads a log: its configuration, its records, and the length of the part
+/// that holds whole lines (a torn last line is left out).
+fn read_log(path: &Path) -> Result<(Config, Vec<ClusterRecord>, u64), EnsembleError> {
+    let io = |source| EnsembleError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let bad = |line: usize, message: String| EnsembleError::BadLog {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    let mut reader = std::io::BufReader::new(file);
+    let mut config: Option<Config> = None;
+    let mut records = Vec::new();
+    let mut good = 0u64;
+    let mut seen = std::collections::HashSet::new();
+    let mut buffer = String::new();
+    for line_number in 1.. {
+        buffer.clear();
+        let n = reader.read_line(&mut buffer).map_err(io)?;
+        if n == 0 {
+            break;
+        }
+        if !buffer.ends_with('\n') {
+            // Torn by an interruption: the cluster is grown again.
+            break;
+        }
+        let text = buffer.trim_end();
+        if line_number == 1 {
+            let header: Header = serde_json::from_str(text)
+                .map_err(|e| bad(1, format!("not a vorocage ensemble log header: {e}")))?;
+            config = Some(header.config);
+        } else {
+            let record: ClusterRecord = serde_json::from_str(text)
+                .map_err(|e| bad(line_number, format!("not a cluster record: {e}")))?;
+            if !seen.insert(record.index) {
+                return Err(bad(
+                    line_number,
+                    format!("cluster {} appears twice", record.index),
+                ));
+            }
+            records.push(record);
+        }
+        good += n as u64;
+    }
+    let config = config.ok_or_else(|| bad(1, "empty log".into()))?;
+    Ok((config, records, good))
+}
+
+/// Merges the logs of the shards of one ensemble into the records of the
+/// whole run, checking that they belong together and cover every cluster.
+pub fn merge(logs: &[PathBuf]) -> Result<(Config, Vec<ClusterRecord>), EnsembleError> {
+    let mut whole: Option<Config> = None;
+    let mut records: Vec<ClusterRecord> = Vec::new();
+    for log in logs {
+        let (config, found, _) = read_log(log)?;
+        let unsharded = Config {
+            shard: None,
+            ..config.clone()
+        };
+        match &whole {
+            None => whole = Some(unsharded),
+            Some(w) if *w != unsharded => {
+                return Err(EnsembleError::OtherRun {
+                    path: log.clone(),
+                    theirs: describe(&config),
+                    ours: describe(w),
+                })
+            }
+            Some(_) => {}
+        }
+        records.extend(found);
+    }
+    let config = whole.ok_or_else(|| EnsembleError::Merge("no logs to merge".into()))?;
+    records.sort_by_key(|r| r.index);
+    if let Some(w) = records.windows(2).find(|w| w[0].index == w[1].index) {
+        return Err(EnsembleError::Merge(format!(
+            "cluster {} is in more than one log",
+            w[0].index
+        )));
+    }
+    let missing = config.clusters - records.len() as u64;
+    if missing > 0 || records.iter().any(|r| r.index >= config.clusters) {
+        return Err(EnsembleError::Merge(format!(
+            "the logs hold {} of the {} clusters; finish the missing shards first",
+            records.len(),
+            config.clusters
+        )));
+    }
+    Ok((config, records))
+}
+
+/// The result of a finished run.
+pub fn result(config: &Config, records: &[ClusterRecord]) -> EnsembleResult {
+    EnsembleResult {
+        schema: SCHEMA.into(),
+        config: config.clone(),
+        summary: summarise(config.dim, records),
+    }
+}
+
+fn describe(c: &Config) -> String {
+    let shard = c.shard.map_or(String::new(), |s| {
+        format!(", shard {}/{}", s.index, s.count)
+    });
+    format!(
+        "{:?} {}D, {} clusters, seed {}, {} shells{shard}",
+        c.method, c.dim, c.clusters, c.seed, c.shells
+    )
+    .to_lowercase()
+}
+
+/// The log beside a result file: `x.json` -> `x.jsonl`.
+pub fn log_path(out: &Path) -> PathBuf {
+    out.with_extension("jsonl")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn config(clusters: u64, shard: Option<Shard>) -> Config {
+        Config {
+            method: Rule::Cage,
+            dim: 3,
+            clusters,
+            seed: 5,
+            shells: 2,
+            shard,
+        }
+    }
+
+    #[test]
+    fn shards_parse_and_partition() {
+        assert_eq!("2/8".parse::<Shard>(), Ok(Shard { index: 2, count: 8 }));
+        for bad in ["0/4", "5/4", "1", "a/b", "1/0", ""] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
+        let mut all: Vec<u64> = (1..=3)
+            .flat_map(|k| {
+                config(10, Some(Shard { index: k, count: 3 }))
+                    .indices()
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        all.sort();
+        assert_eq!(all, (0..10).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn records_round_trip_through_json_exactly() {
+        let r = cluster_record(&config(1, None), 0).unwrap();
+        let back: ClusterRecord =
+            serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap();
+        assert_eq!(back, r);
+    }
+}

@@ -1,0 +1,81 @@
+//! The readable summary table of an ensemble.
+
+use crate::analysis::stats::Estimate;
+use crate::analysis::summary::ShellSummary;
+use crate::ensemble::EnsembleResult;
+use std::fmt::Write;
+
+/// `mean ± error` with `digits` decimals; "-" when nothing was measured.
+fn show(e: &Option<Estimate>, digits: usize) -> String {
+    match e {
+        Some(e) if e.error.is_finite() => format!("{:.*} ± {:.*}", digits, e.mean, digits, e.error),
+        Some(e) => format!("{:.*}", digits, e.mean),
+        None => "-".into(),
+    }
+}
+
+fn row(label: &str, s: &ShellSummary) -> String {
+    format!(
+        "{label:<14} {:>16} {:>16} {:>18} {:>18} {:>16} {:>16} {:>9} {:>10} {:>9}",
+        show(&s.spheres, 2),
+        show(&s.contacts, 3),
+        show(&s.phi_mean, 4),
+        show(&s.phi_ratio, 4),
+        show(&s.q4, 4),
+        show(&s.q6, 4),
+        s.unbounded,
+        s.uncageable,
+        s.too_small,
+    )
+}
+
+/// The summary table: one row for all reported shells pooled (N, Phi) and
+/// one per shell (Nc, Phi_c for the central sphere; N1, Phi_1; ...).
+pub fn summary_table(result: &EnsembleResult) -> String {
+    let c = &result.config;
+    let s = &result.summary;
+    let (q4, q6) = if c.dim == 3 {
+        ("Q4", "Q6")
+    } else {
+        ("psi4", "psi6")
+    };
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{:?} clusters, {}D: {} clusters, seed {}, shells 0..{} reported ({} grown); {} spheres per cluster",
+        c.method,
+        c.dim,
+        s.clusters,
+        c.seed,
+        c.shells - 1,
+        c.shells,
+        show(&s.spheres_per_cluster, 1),
+    );
+    let _ = writeln!(
+        out,
+        "{:<14} {:>16} {:>16} {:>18} {:>18} {:>16} {:>16} {:>9} {:>10} {:>9}",
+        "",
+        "spheres",
+        "contacts",
+        "phi (mean)",
+        "phi (ratio)",
+        q4,
+        q6,
+        "unbounded",
+        "uncageable",
+        "too small"
+    );
+    let _ = writeln!(out, "{}", row("N, Phi", &s.all));
+    for shell in &s.shells {
+        let label = match shell.shell.as_str() {
+            "0" => "Nc, Phi_c".to_string(),
+            k => format!("N{k}, Phi_{k}"),
+        };
+        let _ = writeln!(out, "{}", row(&label, shell));
+    }
+    let _ = writeln!(
+        out,
+        "contacts: gaps below 1e-9; phi (mean) = mean of v/V_i, phi (ratio) = n v / sum V_i, over bounded cells; errors are standard errors over clusters"
+    );
+    out
+}

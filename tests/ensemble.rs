@@ -1,0 +1,234 @@
+//! `vorocage ensemble` and `vorocage merge` as a user runs them: results are
+//! the same on any number of threads, after an interruption, and from
+//! merged shards; bad arguments are refused.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+fn vorocage(dir: &Path, args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_vorocage"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.success(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn fresh_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("vorocage-ensemble-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn run_ok(dir: &Path, args: &[&str]) -> String {
+    let (ok, out, err) = vorocage(dir, args);
+    assert!(ok, "vorocage {args:?} failed: {err}");
+    out
+}
+
+fn read(dir: &Path, name: &str) -> String {
+    std::fs::read_to_string(dir.join(name)).unwrap()
+}
+
+const PARK: [&str; 8] = [
+    "ensemble",
+    "--method",
+    "park",
+    "--clusters",
+    "60",
+    "--seed",
+    "9",
+    "--shells",
+];
+
+#[test]
+fn one_and_two_threads_give_identical_results() {
+    let dir = fresh_dir("threads");
+    for (threads, out) in [("1", "one.json"), ("2", "two.json")] {
+        let mut args = PARK.to_vec();
+        args.extend(["2", "--threads", threads, "--out", out]);
+        run_ok(&dir, &args);
+    }
+    assert_eq!(read(&dir, "one.json"), read(&dir, "two.json"));
+    // The logs hold the same records, in whatever order they finished.
+    let sorted = |name: &str| {
+        let mut lines: Vec<String> = read(&dir, name).lines().map(String::from).collect();
+        lines.sort();
+        lines
+    };
+    assert_eq!(sorted("one.jsonl"), sorted("two.jsonl"));
+    assert_eq!(sorted("one.jsonl").len(), 61, "a header and 60 records");
+}
+
+#[test]
+fn a_torn_log_resumes_to_the_same_result() {
+    let dir = fresh_dir("torn");
+    let mut args = PARK.to_vec();
+    args.extend(["2", "--out", "full.json"]);
+    let table = run_ok(&dir, &args);
+    assert!(table.contains("Nc, Phi_c"), "{table}");
+    // Keep the header, 25 records and half of the next line, as an
+    // interruption would leave them.
+    let log = read(&dir, "full.jsonl");
+    let lines: Vec<&str> = log.lines().collect();
+    let mut torn: String = lines[..26].iter().map(|l| format!("{l}\n")).collect();
+    torn.push_str(&lines[26][..lines[26].len() / 2]);
+    std::fs::write(dir.join("torn.jsonl"), torn).unwrap();
+    let mut args = PARK.to_vec();
+    args.extend(["2", "--out", "torn.json"]);
+    run_ok(&dir, &args);
+    assert_eq!(read(&dir, "full.json"), read(&dir, "torn.json"));
+    assert_eq!(read(&dir, "torn.jsonl").lines().count(), 61);
+}
+
+#[test]
+fn a_killed_run_resumes_to_the_same_result() {
+    let dir = fresh_dir("killed");
+    let args = [
+        "ensemble",
+        "--method",
+        "park",
+        "--clusters",
+        "300",
+        "--threads",
+        "1",
+        "--out",
+        "killed.json",
+    ];
+    let mut child = Command::new(env!("CARGO_BIN_EXE_vorocage"))
+        .current_dir(&dir)
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let log = dir.join("killed.jsonl");
+    let start = std::time::Instant::now();
+    loop {
+        let lines = std::fs::read_to_string(&log).map_or(0, |t| t.lines().count());
+        if lines > 20 || start.elapsed().as_secs() > 120 {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    let status = child.wait().unwrap();
+    let done = read(&dir, "killed.jsonl").lines().count() - 1;
+    assert!(
+        !status.success() && done < 300,
+        "the run was interrupted after {done} clusters"
+    );
+    assert!(
+        !dir.join("killed.json").exists(),
+        "no result before the run finished"
+    );
+    run_ok(&dir, &args);
+    let whole = [
+        "ensemble",
+        "--method",
+        "park",
+        "--clusters",
+        "300",
+        "--out",
+        "whole.json",
+    ];
+    run_ok(&dir, &whole);
+    assert_eq!(read(&dir, "killed.json"), read(&dir, "whole.json"));
+}
+
+#[test]
+fn merged_shards_give_the_unsplit_result() {
+    let dir = fresh_dir("shards");
+    let base = [
+        "ensemble",
+        "--method",
+        "cage",
+        "--dim",
+        "2",
+        "--clusters",
+        "50",
+        "--seed",
+        "3",
+    ];
+    let mut whole = base.to_vec();
+    whole.extend(["--out", "whole.json"]);
+    run_ok(&dir, &whole);
+    let mut logs = Vec::new();
+    for k in 1..=3 {
+        let shard = format!("{k}/3");
+        let out = format!("part{k}.json");
+        let mut args = base.to_vec();
+        args.extend(["--shard", &shard, "--out", &out]);
+        run_ok(&dir, &args);
+        logs.push(format!("part{k}.jsonl"));
+    }
+    // Merging an incomplete set is refused.
+    let (ok, _, err) = vorocage(&dir, &["merge", &logs[0], &logs[1], "--out", "merged.json"]);
+    assert!(!ok && err.contains("of the 50 clusters"), "{err}");
+    let mut args = vec!["merge"];
+    args.extend(logs.iter().map(String::as_str));
+    args.extend(["--out", "merged.json"]);
+    run_ok(&dir, &args);
+    assert_eq!(read(&dir, "whole.json"), read(&dir, "merged.json"));
+    // A log of another run does not merge, nor resume.
+    let mut other = vec![
+        "ensemble",
+        "--method",
+        "cage",
+        "--dim",
+        "2",
+        "--clusters",
+        "50",
+        "--seed",
+        "4",
+    ];
+    other.extend(["--shard", "1/3", "--out", "part1.json"]);
+    let (ok, _, err) = vorocage(&dir, &other);
+    assert!(
+        !ok && err.contains("part1.jsonl") && err.contains("different run"),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_arguments_are_refused_with_a_clear_error() {
+    let dir = fresh_dir("bad");
+    for (args, expect) in [
+        (
+            vec!["ensemble", "--method", "cage", "--clusters", "0"],
+            "--clusters",
+        ),
+        (vec!["ensemble", "--method", "bogus"], "bogus"),
+        (
+            vec!["ensemble", "--method", "cage", "--shells", "0"],
+            "--shells",
+        ),
+        (
+            vec!["ensemble", "--method", "cage", "--shard", "0/4"],
+            "K/N",
+        ),
+        (
+            vec!["ensemble", "--method", "cage", "--shard", "2of4"],
+            "K/N",
+        ),
+        (vec!["ensemble", "--method", "cage", "--dim", "4"], "--dim"),
+        (
+            vec!["ensemble", "--method", "cage", "--threads", "0"],
+            "--threads",
+        ),
+        (vec!["merge", "--out", "x.json"], "LOGS"),
+    ] {
+        let (ok, _, err) = vorocage(&dir, &args);
+        assert!(!ok, "{args:?} was accepted");
+        assert!(err.contains(expect), "{args:?}: {err}");
+    }
+    // A corrupt log names the file and the line.
+    std::fs::write(dir.join("bad.jsonl"), "not json\n").unwrap();
+    let (ok, _, err) = vorocage(&dir, &["ensemble", "--method", "cage", "--out", "bad.json"]);
+    assert!(!ok && err.contains("bad.jsonl, line 1"), "{err}");
+}

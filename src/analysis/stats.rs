@@ -9,8 +9,8 @@
 
 use serde::{Deserialize, Serialize};
 
-/// A mean with its standard error and how many values (spheres) and
-/// clusters went into it.
+/// A mean with its standard error, how many values (spheres) went into it
+/// and from how many clusters.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
     pub mean: f64,

@@ -121,7 +121,7 @@ fn shell_summary(
     let mut spheres = Ratio::default();
     let mut contacts = Ratio::default();
     let mut phi_mean = Ratio::default();
-    let mut phi_ratio = Ratio::default();
+    let mut cell_volume = Ratio::default();
     let mut order: [Ratio; 4] = Default::default();
     let (mut bounded, mut unbounded, mut uncageable, mut too_small) = (0, 0, 0, 0);
     for r in records {
@@ -132,7 +132,7 @@ fn shell_summary(
         spheres.add(n, 1.0);
         contacts.add(sum(&|s| s.contacts as f64), n);
         phi_mean.add(sum(&|s| s.phi), b);
-        phi_ratio.add(b * v, sum(&|s| s.volume));
+        cell_volume.add(sum(&|s| s.volume), b);
         for (l, o) in order.iter_mut().enumerate() {
             o.add(sum(&|s| s.order[l]), b);
         }
@@ -153,7 +153,12 @@ fn shell_summary(
         spheres: spheres.estimate(),
         contacts: contacts.estimate(),
         phi_mean: phi_mean.estimate(),
-        phi_ratio: phi_ratio.estimate(),
+        // v / (mean cell volume), its error carried through the inverse.
+        phi_ratio: cell_volume.estimate().map(|e| Estimate {
+            mean: v / e.mean,
+            error: v * e.error / (e.mean * e.mean),
+            ..e
+        }),
         q4,
         q6,
         q4_weighted,
@@ -193,5 +198,59 @@ fn radial_distribution(dim: usize, records: &[ClusterRecord], density: f64) -> R
         r,
         g,
         error,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::ShellSums;
+
+    fn record(index: u64, contacts: u32, volume: f64) -> ClusterRecord {
+        let v = particle_volume(3);
+        let central = ShellSums {
+            spheres: 1,
+            contacts,
+            bounded: 1,
+            unbounded: 0,
+            phi: v / volume,
+            volume,
+            order: [0.1, 0.5, 0.2, 0.6],
+        };
+        ClusterRecord {
+            index,
+            spheres: 1 + contacts,
+            shells: vec![central],
+            central_contacts: contacts,
+            central_phi: Some(v / volume),
+            central_order: Some([0.1, 0.5, 0.2, 0.6]),
+            shell1_contacts: vec![],
+            inner_phi: vec![v / volume],
+            radial: vec![0; 51],
+            uncageable: vec![0],
+            too_small: vec![0],
+        }
+    }
+
+    #[test]
+    fn both_kinds_of_phi_and_the_histograms() {
+        let v = particle_volume(3);
+        let records = [record(0, 4, 1.0), record(1, 6, 2.0)];
+        let s = summarise(3, &records);
+        let c = &s.shells[0];
+        assert_eq!(c.contacts.unwrap().mean, 5.0);
+        assert!((c.phi_mean.unwrap().mean - 0.75 * v).abs() < 1e-15);
+        // The ratio is v over the mean volume 1.5: below the mean of phi.
+        assert!((c.phi_ratio.unwrap().mean - v / 1.5).abs() < 1e-15);
+        assert_eq!(s.central_contacts, vec![0, 0, 0, 0, 1, 0, 1]);
+        assert_eq!(s.central_phi.counts.iter().sum::<u64>(), 2);
+        assert_eq!(s.central_order.len(), 2);
+        assert_eq!(
+            s.all,
+            ShellSummary {
+                shell: "all".into(),
+                ..c.clone()
+            }
+        );
     }
 }

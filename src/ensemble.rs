@@ -16,7 +16,9 @@
 
 use crate::analysis::summary::summarise;
 use crate::analysis::{measure, ClusterRecord, Summary};
-use crate::cluster::{grow, Outcome, Rule, CONTACT_GAP};
+use crate::cluster::droproll::{default_drops, drop_cluster};
+use crate::cluster::mcm::{mcm_cluster, McmParams};
+use crate::cluster::{grow, Method, Outcome, Rule, CONTACT_GAP};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -26,15 +28,25 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 /// Everything that fixes an ensemble's result.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Config {
-    pub method: Rule,
+    pub method: Method,
     pub dim: usize,
     pub clusters: u64,
     pub seed: u64,
     pub shells: u32,
     /// This run grows clusters j with j % count == index - 1 only.
     pub shard: Option<Shard>,
+    /// Drop and roll: spheres dropped after the first shell is parked.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drops: Option<u32>,
+    /// MCM: the contraction's parameters.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mcm: Option<McmParams>,
+    /// Gap below which spheres are in contact; by default CONTACT_GAP,
+    /// since cage, park and drop and roll place contacts exactly.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_tol: Option<f64>,
 }
 
 /// Shard `index` of `count` (1-based, as `--shard 2/8`).
@@ -117,7 +129,21 @@ struct Header {
 pub fn cluster_record(config: &Config, j: u64) -> Result<ClusterRecord, EnsembleError> {
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     rng.set_stream(j);
-    let cluster = grow(config.method, config.dim, config.shells, &mut rng);
+    let cluster = match config.method {
+        Method::Cage => grow(Rule::Cage, config.dim, config.shells, &mut rng),
+        Method::Park => grow(Rule::Park, config.dim, config.shells, &mut rng),
+        Method::DropRoll => drop_cluster(
+            config.dim,
+            config.drops.unwrap_or(default_drops(config.dim)),
+            &mut rng,
+        ),
+        Method::Mcm => {
+            let params = config
+                .mcm
+                .unwrap_or_else(|| McmParams::defaults(config.shells));
+            mcm_cluster(config.dim, &params, &mut rng).0
+        }
+    };
     let mut record =
         measure(j, config.dim, &cluster.centres, config.shells, CONTACT_GAP).map_err(|e| {
             EnsembleError::Cluster {
@@ -134,6 +160,7 @@ pub fn cluster_record(config: &Config, j: u64) -> Result<ClusterRecord, Ensemble
         }
         counts
     };
+    record.unsettled = cluster.unsettled;
     record.uncageable = per_shell(Outcome::Uncageable);
     record.too_small = per_shell(Outcome::TooSmallToSample);
     Ok(record)
@@ -339,12 +366,15 @@ mod tests {
 
     fn config(clusters: u64, shard: Option<Shard>) -> Config {
         Config {
-            method: Rule::Cage,
+            method: Method::Cage,
             dim: 3,
             clusters,
             seed: 5,
             shells: 2,
             shard,
+            drops: None,
+            mcm: None,
+            contact_tol: None,
         }
     }
 
@@ -363,6 +393,39 @@ mod tests {
             .collect();
         all.sort();
         assert_eq!(all, (0..10).collect::<Vec<_>>());
+    }
+
+    /// The default number of drops is converged: shells 0 to 2 of every
+    /// cluster are the same with twice as many drops, and not yet with half
+    /// of them.
+    #[test]
+    fn default_drops_are_converged() {
+        let same = |a: &ClusterRecord, b: &ClusterRecord| {
+            a.shells.iter().zip(&b.shells).all(|(x, y)| {
+                x.spheres == y.spheres
+                    && x.contacts == y.contacts
+                    && x.bounded == y.bounded
+                    && (x.phi - y.phi).abs() <= 1e-9 * x.phi
+            })
+        };
+        for (dim, clusters) in [(3, 30), (2, 60)] {
+            let with = |drops| Config {
+                method: Method::DropRoll,
+                dim,
+                drops: Some(drops),
+                shells: 3,
+                ..config(clusters, None)
+            };
+            let m = default_drops(dim);
+            let (mut changed_later, mut changed_before) = (0, 0);
+            for j in 0..clusters {
+                let at = cluster_record(&with(m), j).unwrap();
+                changed_later += !same(&at, &cluster_record(&with(2 * m), j).unwrap()) as u32;
+                changed_before += !same(&cluster_record(&with(m / 2), j).unwrap(), &at) as u32;
+            }
+            assert_eq!(changed_later, 0, "{dim}D: {m} drops are not enough");
+            assert!(changed_before > 0, "{dim}D: fewer than {m} drops would do");
+        }
     }
 
     #[test]

@@ -4,7 +4,9 @@ use clap::{Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use vorocage::cluster::Rule;
+use vorocage::cluster::droproll::default_drops;
+use vorocage::cluster::mcm::{McmParams, MCM_CONTACT_TOL};
+use vorocage::cluster::Method as ClusterMethod;
 use vorocage::crosscheck::{Method, Tools};
 use vorocage::ensemble::{self, Config, Shard};
 use vorocage::generate::{generate, to_text, Family, Spec};
@@ -95,6 +97,26 @@ enum Command {
         /// the shards' logs with `vorocage merge`.
         #[arg(long, value_name = "K/N")]
         shard: Option<Shard>,
+        /// droproll: spheres dropped after the parked first shell (default
+        /// 500 in 3D, 100 in 2D: where shells 0 to 2 stop changing).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+        drops: Option<u32>,
+        /// mcm: gas spheres around the central one (default 0.64 (2K+3)^3
+        /// for K shells: a ball of radius K + 1.5 at random close packing).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(4..))]
+        gas: Option<u32>,
+        /// mcm: relative contraction per step (default 0.01).
+        #[arg(long)]
+        step: Option<f64>,
+        /// mcm: sweeps per relaxation before it counts as stuck (default 1000).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+        sweeps: Option<u32>,
+        /// mcm: overlap that counts as removed (default 1e-10).
+        #[arg(long)]
+        overlap: Option<f64>,
+        /// mcm: gap below which two spheres are in contact (default 1e-4).
+        #[arg(long)]
+        contact_tol: Option<f64>,
         /// Result file (default ensemble-METHOD-DIMd.json).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -137,6 +159,12 @@ enum MethodArg {
     Cage,
     /// Add random touching spheres until each sphere is saturated.
     Park,
+    /// Park the first shell, then drop spheres and roll them to rest under
+    /// a central gravity.
+    #[value(name = "droproll")]
+    DropRoll,
+    /// Contract a gas of spheres around a fixed central one.
+    Mcm,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -229,19 +257,54 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             shells,
             threads,
             shard,
+            drops,
+            gas,
+            step,
+            sweeps,
+            overlap,
+            contact_tol,
             out,
         } => {
             let config = Config {
                 method: match method {
-                    MethodArg::Cage => Rule::Cage,
-                    MethodArg::Park => Rule::Park,
+                    MethodArg::Cage => ClusterMethod::Cage,
+                    MethodArg::Park => ClusterMethod::Park,
+                    MethodArg::DropRoll => ClusterMethod::DropRoll,
+                    MethodArg::Mcm => ClusterMethod::Mcm,
                 },
                 dim: dim as usize,
                 clusters,
                 seed,
                 shells,
                 shard,
+                drops: matches!(method, MethodArg::DropRoll)
+                    .then_some(drops.unwrap_or(default_drops(dim as usize))),
+                mcm: matches!(method, MethodArg::Mcm).then(|| {
+                    let d = McmParams::defaults(shells);
+                    McmParams {
+                        spheres: gas.unwrap_or(d.spheres),
+                        step: step.unwrap_or(d.step),
+                        sweeps: sweeps.unwrap_or(d.sweeps),
+                        overlap: overlap.unwrap_or(d.overlap),
+                        initial_phi: d.initial_phi,
+                    }
+                }),
+                contact_tol: matches!(method, MethodArg::Mcm)
+                    .then_some(contact_tol.unwrap_or(MCM_CONTACT_TOL)),
             };
+            if let Some(p) = &config.mcm {
+                if !(p.step > 0.0 && p.step < 0.5) {
+                    return Err(format!("--step must be in (0, 0.5), got {}", p.step));
+                }
+                if !(p.overlap > 0.0 && p.overlap < 0.1) {
+                    return Err(format!("--overlap must be in (0, 0.1), got {}", p.overlap));
+                }
+            }
+            if let Some(t) = config.contact_tol {
+                if !(t > 0.0 && t < 1.0) {
+                    return Err(format!("--contact-tol must be in (0, 1), got {t}"));
+                }
+            }
             let threads = threads.map_or_else(
                 || std::thread::available_parallelism().map_or(1, |n| n.get()),
                 |t| t as usize,

@@ -52,6 +52,10 @@ pub struct ClusterRecord {
     /// surfaces too small to sample.
     pub uncageable: Vec<u32>,
     pub too_small: Vec<u32>,
+    /// Spheres given up while building the cluster (drop and roll: not
+    /// settled within the event bound).
+    #[serde(default)]
+    pub unsettled: u32,
 }
 
 /// Volume of a sphere of diameter 1 (3D) or area of such a disk (2D).
@@ -91,6 +95,7 @@ pub fn measure(
         radial: radial_counts(centres, reported),
         uncageable: Vec::new(),
         too_small: Vec::new(),
+        unsettled: 0,
     };
     for (&i, cell) in inside.iter().zip(&cells) {
         let k = shell[i as usize];

@@ -68,6 +68,8 @@ pub struct Summary {
     /// (Q4, Q6, weighted Q4, weighted Q6) of each bounded central sphere, in
     /// cluster order.
     pub central_order: Vec<[f64; 4]>,
+    /// Spheres given up while building (drop and roll: not settled).
+    pub unsettled: u64,
 }
 
 /// Summarises `records` (in cluster order) of clusters in `dim` dimensions.
@@ -106,6 +108,7 @@ pub fn summarise(dim: usize, records: &[ClusterRecord]) -> Summary {
         inner_phi,
         rdf: radial_distribution(dim, records, density),
         central_order: records.iter().filter_map(|r| r.central_order).collect(),
+        unsettled: records.iter().map(|r| r.unsettled as u64).sum(),
         shells,
         all,
     }
@@ -229,6 +232,7 @@ mod tests {
             radial: vec![0; 51],
             uncageable: vec![0],
             too_small: vec![0],
+            unsettled: 0,
         }
     }
 

@@ -9,6 +9,9 @@
 //! [`FreeArcs`]). A sphere whose free surface runs out before it is caged is
 //! flagged uncageable. 2D clusters are stored with z = 0.
 
+pub mod droproll;
+pub mod mcm;
+
 use crate::free_arcs::FreeArcs;
 use crate::geom::vector::{norm2, sub, Vec3};
 use crate::hull::{caged2, caged3};
@@ -22,6 +25,16 @@ pub const CONTACT_GAP: f64 = 1e-9;
 /// Uniform draws on the whole contact sphere before the exact free-surface
 /// sampler takes over (cheap while much of the surface is free).
 const QUICK_DRAWS: usize = 32;
+
+/// How a cluster is made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    Cage,
+    Park,
+    DropRoll,
+    Mcm,
+}
 
 /// The local growth rule.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -52,6 +65,8 @@ pub struct Cluster {
     pub built_shell: Vec<u32>,
     /// For each sphere grown around (shells 0 .. shells - 1), its outcome.
     pub outcomes: Vec<(u32, Outcome)>,
+    /// Spheres given up and not kept (drop and roll: not settled).
+    pub unsettled: u32,
 }
 
 /// Grows a cluster in `dim` (3 or 2) dimensions by `rule` to `shells`
@@ -64,6 +79,7 @@ pub fn grow(rule: Rule, dim: usize, shells: u32, rng: &mut ChaCha8Rng) -> Cluste
         centres: vec![[0.0; 3]],
         built_shell: vec![0],
         outcomes: Vec::new(),
+        unsettled: 0,
     };
     for shell in 0..shells {
         let frontier: Vec<u32> = (0..cluster.centres.len() as u32)
@@ -131,18 +147,23 @@ fn grow_around(
 /// few plain draws; `None` if they all overlap.
 fn quick_draw(dim: usize, centre: &Vec3, near: &[Vec3], rng: &mut ChaCha8Rng) -> Option<Vec3> {
     for _ in 0..QUICK_DRAWS {
-        let x = if dim == 3 {
-            random_direction(rng)
-        } else {
-            let t = std::f64::consts::TAU * rng.random::<f64>();
-            [t.cos(), t.sin(), 0.0]
-        };
+        let x = random_unit(dim, rng);
         let p = [0, 1, 2].map(|k| centre[k] + x[k]);
         if near.iter().all(|q| norm2(&sub(&p, q)) >= 1.0) {
             return Some(x);
         }
     }
     None
+}
+
+/// Uniform on the unit sphere (3D) or circle (2D, z = 0).
+pub fn random_unit(dim: usize, rng: &mut ChaCha8Rng) -> Vec3 {
+    if dim == 3 {
+        random_direction(rng)
+    } else {
+        let t = std::f64::consts::TAU * rng.random::<f64>();
+        [t.cos(), t.sin(), 0.0]
+    }
 }
 
 /// Uniform on the unit sphere: a uniform point of the ball, normalised.

@@ -18,7 +18,7 @@ use crate::analysis::summary::summarise;
 use crate::analysis::{measure, ClusterRecord, Summary};
 use crate::cluster::droproll::{default_drops, drop_cluster};
 use crate::cluster::mcm::{mcm_cluster, McmParams};
-use crate::cluster::{grow, Method, Outcome, Rule, CONTACT_GAP};
+use crate::cluster::{contact_shells, grow, Cluster, Method, Outcome, Rule, CONTACT_GAP};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -125,11 +125,11 @@ struct Header {
     config: Config,
 }
 
-/// Grows and measures cluster `j`.
-pub fn cluster_record(config: &Config, j: u64) -> Result<ClusterRecord, EnsembleError> {
+/// Grows cluster `j` of the ensemble.
+pub fn grow_cluster(config: &Config, j: u64) -> Cluster {
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     rng.set_stream(j);
-    let cluster = match config.method {
+    match config.method {
         Method::Cage => grow(Rule::Cage, config.dim, config.shells, &mut rng),
         Method::Park => grow(Rule::Park, config.dim, config.shells, &mut rng),
         Method::DropRoll => drop_cluster(
@@ -143,14 +143,24 @@ pub fn cluster_record(config: &Config, j: u64) -> Result<ClusterRecord, Ensemble
                 .unwrap_or_else(|| McmParams::defaults(config.shells));
             mcm_cluster(config.dim, &params, &mut rng).0
         }
-    };
-    let mut record =
-        measure(j, config.dim, &cluster.centres, config.shells, CONTACT_GAP).map_err(|e| {
-            EnsembleError::Cluster {
-                index: j,
-                message: e.to_string(),
-            }
-        })?;
+    }
+}
+
+/// The contact tolerance of the ensemble.
+pub fn contact_tol(config: &Config) -> f64 {
+    config.contact_tol.unwrap_or(CONTACT_GAP)
+}
+
+/// Grows and measures cluster `j`.
+pub fn cluster_record(config: &Config, j: u64) -> Result<ClusterRecord, EnsembleError> {
+    let cluster = grow_cluster(config, j);
+    let tol = contact_tol(config);
+    let mut record = measure(j, config.dim, &cluster.centres, config.shells, tol).map_err(|e| {
+        EnsembleError::Cluster {
+            index: j,
+            message: e.to_string(),
+        }
+    })?;
     let per_shell = |which: Outcome| {
         let mut counts = vec![0u32; config.shells as usize];
         for &(i, outcome) in &cluster.outcomes {
@@ -353,6 +363,33 @@ fn describe(c: &Config) -> String {
         c.method, c.dim, c.clusters, c.seed, c.shells
     )
     .to_lowercase()
+}
+
+/// The first `count` clusters of this run (or shard) as extended XYZ, one
+/// frame per cluster, with each sphere's radius and shell (contact-graph
+/// distance from the central sphere, -1 when not connected); OVITO reads it.
+pub fn clusters_xyz(config: &Config, count: usize) -> String {
+    let chosen: Vec<u64> = config.indices().take(count).collect();
+    let frames: Vec<String> = chosen
+        .par_iter()
+        .map(|&j| {
+            let cluster = grow_cluster(config, j);
+            let shells = contact_shells(&cluster.centres, contact_tol(config));
+            let mut frame = format!(
+                "{}\nProperties=species:S:1:pos:R:3:radius:R:1:shell:I:1 pbc=\"F F F\" cluster={j} method={} dim={} seed={}\n",
+                cluster.centres.len(),
+                format!("{:?}", config.method).to_lowercase(),
+                config.dim,
+                config.seed
+            );
+            for (p, &s) in cluster.centres.iter().zip(&shells) {
+                let shell = if s == u32::MAX { -1 } else { s as i64 };
+                frame.push_str(&format!("S {} {} {} 0.5 {shell}\n", p[0], p[1], p[2]));
+            }
+            frame
+        })
+        .collect();
+    frames.concat()
 }
 
 /// The log beside a result file: `x.json` -> `x.jsonl`.

@@ -82,8 +82,9 @@ enum Command {
         /// 3 for spheres, 2 for disks.
         #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(2..=3))]
         dim: u8,
-        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..))]
-        clusters: u64,
+        /// Clusters (default 1000; mcm 200, whose clusters take 0.2 s each).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        clusters: Option<u64>,
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Shells grown; the outer one closes the cells of the one inside it
@@ -117,6 +118,10 @@ enum Command {
         /// mcm: gap below which two spheres are in contact (default 1e-4).
         #[arg(long)]
         contact_tol: Option<f64>,
+        /// Also write the first N clusters' coordinates, with each sphere's
+        /// shell, as extended XYZ (FILE-clusters.xyz; OVITO opens it).
+        #[arg(long, value_name = "N")]
+        save_clusters: Option<usize>,
         /// Result file (default ensemble-METHOD-DIMd.json).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -263,6 +268,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             sweeps,
             overlap,
             contact_tol,
+            save_clusters,
             out,
         } => {
             let config = Config {
@@ -273,7 +279,10 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                     MethodArg::Mcm => ClusterMethod::Mcm,
                 },
                 dim: dim as usize,
-                clusters,
+                clusters: clusters.unwrap_or(match method {
+                    MethodArg::Mcm => 200,
+                    _ => 1000,
+                }),
                 seed,
                 shells,
                 shard,
@@ -309,7 +318,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 || std::thread::available_parallelism().map_or(1, |n| n.get()),
                 |t| t as usize,
             );
-            ensemble_command(&config, threads, out)
+            ensemble_command(&config, threads, out, save_clusters)
         }
         Command::Merge { logs, out } => {
             let (config, records) = ensemble::merge(&logs).map_err(|e| e.to_string())?;
@@ -418,6 +427,7 @@ fn ensemble_command(
     config: &Config,
     threads: usize,
     out: Option<PathBuf>,
+    save_clusters: Option<usize>,
 ) -> Result<ExitCode, String> {
     let out = out.unwrap_or_else(|| {
         let shard = config.shard.map_or(String::new(), |s| {
@@ -448,6 +458,18 @@ fn ensemble_command(
         out.display(),
         log.display()
     );
+    if let Some(n) = save_clusters {
+        let stem = out
+            .file_stem()
+            .map_or("ensemble".into(), |s| s.to_string_lossy().into_owned());
+        let path = out.with_file_name(format!("{stem}-clusters.xyz"));
+        emit(Some(&path), &ensemble::clusters_xyz(config, n))?;
+        println!(
+            "first {} clusters' coordinates: {}",
+            n.min(records.len()),
+            path.display()
+        );
+    }
     if config.shard.is_some() {
         println!(
             "this is one shard: merge the shards' logs with `vorocage merge LOG... --out FILE`"

@@ -195,6 +195,56 @@ fn merged_shards_give_the_unsplit_result() {
     );
 }
 
+/// Drop and roll and MCM, like cage and park: the same on one and two
+/// threads, and their first clusters written as extended XYZ.
+#[test]
+fn droproll_and_mcm_are_reproducible_and_saved_as_xyz() {
+    let dir = fresh_dir("methods");
+    for (method, extra) in [
+        ("droproll", vec!["--drops", "150"]),
+        ("mcm", vec!["--gas", "150", "--shells", "2"]),
+    ] {
+        for threads in ["1", "2"] {
+            let out = format!("{method}-{threads}.json");
+            let mut args = vec![
+                "ensemble",
+                "--method",
+                method,
+                "--clusters",
+                "6",
+                "--threads",
+                threads,
+            ];
+            args.extend(&extra);
+            args.extend(["--save-clusters", "2", "--out", &out]);
+            let table = run_ok(&dir, &args);
+            assert!(table.contains("Nc, Phi_c"), "{table}");
+            assert_eq!(
+                method == "mcm",
+                table.contains("contact number against the contact tolerance")
+            );
+        }
+        assert_eq!(
+            read(&dir, &format!("{method}-1.json")),
+            read(&dir, &format!("{method}-2.json"))
+        );
+        let xyz = read(&dir, &format!("{method}-1-clusters.xyz"));
+        let mut lines = xyz.lines();
+        for frame in 0..2 {
+            let n: usize = lines.next().unwrap().parse().unwrap();
+            let comment = lines.next().unwrap();
+            assert!(comment.starts_with("Properties=species:S:1:pos:R:3:radius:R:1:shell:I:1"));
+            assert!(comment.contains(&format!("cluster={frame}")), "{comment}");
+            let rows: Vec<&str> = lines.by_ref().take(n).collect();
+            assert_eq!(rows.len(), n);
+            assert_eq!(rows[0], "S 0 0 0 0.5 0", "the central sphere first");
+            assert!(rows.iter().all(|r| r.split_whitespace().count() == 6));
+            assert!(rows.iter().any(|r| r.ends_with(" 2")), "shells are written");
+        }
+        assert!(lines.next().is_none());
+    }
+}
+
 #[test]
 fn bad_arguments_are_refused_with_a_clear_error() {
     let dir = fresh_dir("bad");
@@ -222,6 +272,18 @@ fn bad_arguments_are_refused_with_a_clear_error() {
             "--threads",
         ),
         (vec!["merge", "--out", "x.json"], "LOGS"),
+        (
+            vec!["ensemble", "--method", "mcm", "--step", "0.7"],
+            "--step",
+        ),
+        (
+            vec!["ensemble", "--method", "mcm", "--contact-tol", "1.5"],
+            "--contact-tol",
+        ),
+        (
+            vec!["ensemble", "--method", "droproll", "--drops", "0"],
+            "--drops",
+        ),
     ] {
         let (ok, _, err) = vorocage(&dir, &args);
         assert!(!ok, "{args:?} was accepted");

@@ -14,6 +14,14 @@ use serde::{Deserialize, Serialize};
 /// so that contacts (distance 1 up to rounding) fall in one bin.
 pub const RDF_BIN: f64 = 0.02;
 
+/// The contact tolerances of the contact-number curve: 1e-6 to 1e-1 in
+/// steps of half a decade.
+pub fn curve_tolerances() -> Vec<f64> {
+    (0..=10)
+        .map(|k| 10f64.powf(-6.0 + 0.5 * k as f64))
+        .collect()
+}
+
 /// Sums over the spheres of one shell of one cluster.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ShellSums {
@@ -56,6 +64,10 @@ pub struct ClusterRecord {
     /// settled within the event bound).
     #[serde(default)]
     pub unsettled: u32,
+    /// Per tolerance of [`curve_tolerances`], per reported shell: the sum
+    /// of the contact numbers counting gaps up to that tolerance (shells as
+    /// at `contact_tol`).
+    pub contacts_by_tol: Vec<Vec<u32>>,
 }
 
 /// Volume of a sphere of diameter 1 (3D) or area of such a disk (2D).
@@ -96,17 +108,23 @@ pub fn measure(
         uncageable: Vec::new(),
         too_small: Vec::new(),
         unsettled: 0,
+        contacts_by_tol: vec![vec![0; reported as usize]; curve_tolerances().len()],
     };
+    let tolerances = curve_tolerances();
     for (&i, cell) in inside.iter().zip(&cells) {
         let k = shell[i as usize];
         let p = &centres[i as usize];
-        let contacts = centres
+        let gaps: Vec<f64> = centres
             .iter()
             .enumerate()
-            .filter(|&(j, q)| {
-                j != i as usize && (norm2(&sub(q, p)).sqrt() - 1.0).abs() <= contact_tol
-            })
-            .count() as u32;
+            .filter(|&(j, _)| j != i as usize)
+            .map(|(_, q)| (norm2(&sub(q, p)).sqrt() - 1.0).abs())
+            .filter(|&g| g <= 0.1)
+            .collect();
+        let contacts = gaps.iter().filter(|&&g| g <= contact_tol).count() as u32;
+        for (row, &t) in record.contacts_by_tol.iter_mut().zip(&tolerances) {
+            row[k as usize] += gaps.iter().filter(|&&g| g <= t).count() as u32;
+        }
         let sums = &mut shells[k as usize];
         sums.spheres += 1;
         sums.contacts += contacts;

@@ -2,7 +2,7 @@
 //! standard errors (see [`super::stats`]), histograms, g(r) and the
 //! central spheres' (Q4, Q6) pairs.
 
-use super::cluster::{particle_volume, ClusterRecord, RDF_BIN};
+use super::cluster::{curve_tolerances, particle_volume, ClusterRecord, RDF_BIN};
 use super::stats::{integer_histogram, Estimate, Histogram, Ratio};
 use serde::{Deserialize, Serialize};
 
@@ -70,6 +70,16 @@ pub struct Summary {
     pub central_order: Vec<[f64; 4]>,
     /// Spheres given up while building (drop and roll: not settled).
     pub unsettled: u64,
+    /// Contact number per sphere against the contact tolerance.
+    pub contact_curve: Vec<CurvePoint>,
+}
+
+/// Contact numbers at one tolerance: per reported shell, and pooled.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CurvePoint {
+    pub tolerance: f64,
+    pub shells: Vec<Option<Estimate>>,
+    pub all: Option<Estimate>,
 }
 
 /// Summarises `records` (in cluster order) of clusters in `dim` dimensions.
@@ -109,6 +119,7 @@ pub fn summarise(dim: usize, records: &[ClusterRecord]) -> Summary {
         rdf: radial_distribution(dim, records, density),
         central_order: records.iter().filter_map(|r| r.central_order).collect(),
         unsettled: records.iter().map(|r| r.unsettled as u64).sum(),
+        contact_curve: contact_curve(records, reported),
         shells,
         all,
     }
@@ -173,6 +184,29 @@ fn shell_summary(
     }
 }
 
+fn contact_curve(records: &[ClusterRecord], reported: usize) -> Vec<CurvePoint> {
+    curve_tolerances()
+        .iter()
+        .enumerate()
+        .map(|(t, &tolerance)| {
+            let estimate = |ks: &[usize]| {
+                let mut r = Ratio::default();
+                for rec in records {
+                    let contacts: u32 = ks.iter().map(|&k| rec.contacts_by_tol[t][k]).sum();
+                    let spheres: u32 = ks.iter().map(|&k| rec.shells[k].spheres).sum();
+                    r.add(contacts as f64, spheres as f64);
+                }
+                r.estimate()
+            };
+            CurvePoint {
+                tolerance,
+                shells: (0..reported).map(|k| estimate(&[k])).collect(),
+                all: estimate(&(0..reported).collect::<Vec<_>>()),
+            }
+        })
+        .collect()
+}
+
 fn radial_distribution(dim: usize, records: &[ClusterRecord], density: f64) -> RadialDistribution {
     let bins = records.first().map_or(0, |r| r.radial.len());
     let c = records.len() as f64;
@@ -233,6 +267,7 @@ mod tests {
             uncageable: vec![0],
             too_small: vec![0],
             unsettled: 0,
+            contacts_by_tol: vec![vec![contacts]; 11],
         }
     }
 

@@ -2,6 +2,7 @@
 
 use crate::analysis::stats::Estimate;
 use crate::analysis::summary::ShellSummary;
+use crate::cluster::CONTACT_GAP;
 use crate::ensemble::EnsembleResult;
 use std::fmt::Write;
 
@@ -73,9 +74,48 @@ pub fn summary_table(result: &EnsembleResult) -> String {
         };
         let _ = writeln!(out, "{}", row(&label, shell));
     }
+    let tol = c.contact_tol.unwrap_or(CONTACT_GAP);
     let _ = writeln!(
         out,
-        "contacts: gaps below 1e-9; phi (mean) = mean of v/V_i, phi (ratio) = n v / sum V_i, over bounded cells; errors are standard errors over clusters"
+        "contacts: gaps below {tol:e}; phi (mean) = mean of v/V_i, phi (ratio) = n v / sum V_i, over bounded cells; errors are standard errors over clusters"
     );
+    if s.unsettled > 0 {
+        let _ = writeln!(
+            out,
+            "{} dropped spheres did not settle and were not kept",
+            s.unsettled
+        );
+    }
+    if c.contact_tol.is_some() {
+        let _ = writeln!(
+            out,
+            "contact number against the contact tolerance (shells fixed at {tol:e}):"
+        );
+        let _ = write!(out, "{:>10} {:>16}", "tolerance", "all");
+        for k in 0..s.shells.len() {
+            let _ = write!(
+                out,
+                " {:>16}",
+                if k == 0 {
+                    "central".to_string()
+                } else {
+                    format!("shell {k}")
+                }
+            );
+        }
+        let _ = writeln!(out);
+        for point in &s.contact_curve {
+            let _ = write!(
+                out,
+                "{:>10.1e} {:>16}",
+                point.tolerance,
+                show(&point.all, 3)
+            );
+            for e in &point.shells {
+                let _ = write!(out, " {:>16}", show(e, 3));
+            }
+            let _ = writeln!(out);
+        }
+    }
     out
 }

@@ -140,7 +140,7 @@ pub fn grow_cluster(config: &Config, j: u64) -> Cluster {
         Method::Mcm => {
             let params = config
                 .mcm
-                .unwrap_or_else(|| McmParams::defaults(config.shells));
+                .unwrap_or_else(|| McmParams::defaults(config.shells, config.dim));
             mcm_cluster(config.dim, &params, &mut rng).0
         }
     }

@@ -103,7 +103,8 @@ enum Command {
         #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
         drops: Option<u32>,
         /// mcm: gas spheres around the central one (default 0.64 (2K+3)^3
-        /// for K shells: a ball of radius K + 1.5 at random close packing).
+        /// for K shells: a ball of radius K + 1.5 at random close packing;
+        /// 2D 0.82 (2K+3)^2).
         #[arg(long, value_parser = clap::value_parser!(u32).range(4..))]
         gas: Option<u32>,
         /// mcm: relative contraction per step (default 0.01).
@@ -289,7 +290,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 drops: matches!(method, MethodArg::DropRoll)
                     .then_some(drops.unwrap_or(default_drops(dim as usize))),
                 mcm: matches!(method, MethodArg::Mcm).then(|| {
-                    let d = McmParams::defaults(shells);
+                    let d = McmParams::defaults(shells, dim as usize);
                     McmParams {
                         spheres: gas.unwrap_or(d.spheres),
                         step: step.unwrap_or(d.step),

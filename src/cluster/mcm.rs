@@ -15,10 +15,10 @@ use serde::{Deserialize, Serialize};
 /// The parameters of an MCM cluster, each with the reason for its default.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct McmParams {
-    /// Gas spheres around the central one. Default (for K shells):
-    /// 0.64 (2K + 3)^3, the spheres of a ball of radius K + 1.5 diameters at
-    /// random close packing, so that shells 0 .. K-1 are reported with a
-    /// closing layer around them.
+    /// Gas spheres around the central one. Default (for K shells): the
+    /// spheres of a ball of radius K + 1.5 diameters at random close
+    /// packing, 0.64 (2K + 3)^3 (2D: disks of a disk at 0.82, 0.82 (2K + 3)^2),
+    /// so that shells 0 .. K-1 are reported with a closing layer around them.
     pub spheres: u32,
     /// Relative contraction per step. Default 0.01: the overlaps a step makes
     /// are then at most about 0.01 x the cluster radius (under 0.05 for
@@ -38,10 +38,15 @@ pub struct McmParams {
 }
 
 impl McmParams {
-    pub fn defaults(shells: u32) -> McmParams {
+    pub fn defaults(shells: u32, dim: usize) -> McmParams {
         let side = 2.0 * shells as f64 + 3.0;
+        let spheres = if dim == 3 {
+            0.64 * side.powi(3)
+        } else {
+            0.82 * side * side
+        };
         McmParams {
-            spheres: (0.64 * side.powi(3)).ceil() as u32,
+            spheres: spheres.ceil() as u32,
             step: 0.01,
             sweeps: 1000,
             overlap: 1e-10,
@@ -209,7 +214,7 @@ mod tests {
         for dim in [3, 2] {
             let params = McmParams {
                 spheres: 120,
-                ..McmParams::defaults(3)
+                ..McmParams::defaults(3, dim)
             };
             let mut rng = ChaCha8Rng::seed_from_u64(3);
             let (c, run) = mcm_cluster(dim, &params, &mut rng);

@@ -125,23 +125,28 @@ struct Header {
     config: Config,
 }
 
-/// Grows cluster `j` of the ensemble.
-pub fn grow_cluster(config: &Config, j: u64) -> Cluster {
+/// Grows cluster `j` of the ensemble; for MCM also whether the run ended
+/// stuck.
+pub fn grow_cluster(config: &Config, j: u64) -> (Cluster, bool) {
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     rng.set_stream(j);
     match config.method {
-        Method::Cage => grow(Rule::Cage, config.dim, config.shells, &mut rng),
-        Method::Park => grow(Rule::Park, config.dim, config.shells, &mut rng),
-        Method::DropRoll => drop_cluster(
-            config.dim,
-            config.drops.unwrap_or(default_drops(config.dim)),
-            &mut rng,
+        Method::Cage => (grow(Rule::Cage, config.dim, config.shells, &mut rng), false),
+        Method::Park => (grow(Rule::Park, config.dim, config.shells, &mut rng), false),
+        Method::DropRoll => (
+            drop_cluster(
+                config.dim,
+                config.drops.unwrap_or(default_drops(config.dim)),
+                &mut rng,
+            ),
+            false,
         ),
         Method::Mcm => {
             let params = config
                 .mcm
                 .unwrap_or_else(|| McmParams::defaults(config.shells, config.dim));
-            mcm_cluster(config.dim, &params, &mut rng).0
+            let (cluster, run) = mcm_cluster(config.dim, &params, &mut rng);
+            (cluster, run.stuck)
         }
     }
 }
@@ -153,7 +158,7 @@ pub fn contact_tol(config: &Config) -> f64 {
 
 /// Grows and measures cluster `j`.
 pub fn cluster_record(config: &Config, j: u64) -> Result<ClusterRecord, EnsembleError> {
-    let cluster = grow_cluster(config, j);
+    let (cluster, stuck) = grow_cluster(config, j);
     let tol = contact_tol(config);
     let mut record = measure(j, config.dim, &cluster.centres, config.shells, tol).map_err(|e| {
         EnsembleError::Cluster {
@@ -171,6 +176,7 @@ pub fn cluster_record(config: &Config, j: u64) -> Result<ClusterRecord, Ensemble
         counts
     };
     record.unsettled = cluster.unsettled;
+    record.stuck = stuck as u32;
     record.uncageable = per_shell(Outcome::Uncageable);
     record.too_small = per_shell(Outcome::TooSmallToSample);
     Ok(record)
@@ -373,7 +379,7 @@ pub fn clusters_xyz(config: &Config, count: usize) -> String {
     let frames: Vec<String> = chosen
         .par_iter()
         .map(|&j| {
-            let cluster = grow_cluster(config, j);
+            let (cluster, _) = grow_cluster(config, j);
             let shells = contact_shells(&cluster.centres, contact_tol(config));
             let mut frame = format!(
                 "{}\nProperties=species:S:1:pos:R:3:radius:R:1:shell:I:1 pbc=\"F F F\" cluster={j} method={} dim={} seed={}\n",

@@ -64,6 +64,10 @@ pub struct ClusterRecord {
     /// settled within the event bound).
     #[serde(default)]
     pub unsettled: u32,
+    /// MCM: 1 when the run ended because a relaxation reached the sweep
+    /// bound (its contraction undone) rather than by the radius rule.
+    #[serde(default)]
+    pub stuck: u32,
     /// Per tolerance of [`curve_tolerances`], per reported shell: the sum
     /// of the contact numbers counting gaps up to that tolerance (shells as
     /// at `contact_tol`).
@@ -108,6 +112,7 @@ pub fn measure(
         uncageable: Vec::new(),
         too_small: Vec::new(),
         unsettled: 0,
+        stuck: 0,
         contacts_by_tol: vec![vec![0; reported as usize]; curve_tolerances().len()],
     };
     let tolerances = curve_tolerances();

@@ -70,6 +70,8 @@ pub struct Summary {
     pub central_order: Vec<[f64; 4]>,
     /// Spheres given up while building (drop and roll: not settled).
     pub unsettled: u64,
+    /// MCM runs that ended at the sweep bound rather than by the radius rule.
+    pub stuck: u64,
     /// Contact number per sphere against the contact tolerance.
     pub contact_curve: Vec<CurvePoint>,
 }
@@ -119,6 +121,7 @@ pub fn summarise(dim: usize, records: &[ClusterRecord]) -> Summary {
         rdf: radial_distribution(dim, records, density),
         central_order: records.iter().filter_map(|r| r.central_order).collect(),
         unsettled: records.iter().map(|r| r.unsettled as u64).sum(),
+        stuck: records.iter().map(|r| r.stuck as u64).sum(),
         contact_curve: contact_curve(records, reported),
         shells,
         all,
@@ -267,6 +270,7 @@ mod tests {
             uncageable: vec![0],
             too_small: vec![0],
             unsettled: 0,
+            stuck: 0,
             contacts_by_tol: vec![vec![contacts]; 11],
         }
     }

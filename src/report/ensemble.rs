@@ -86,6 +86,13 @@ pub fn summary_table(result: &EnsembleResult) -> String {
             s.unsettled
         );
     }
+    if c.mcm.is_some() {
+        let _ = writeln!(
+            out,
+            "{} of {} runs ended at the sweep bound (their last contraction undone), the others by the radius rule",
+            s.stuck, s.clusters
+        );
+    }
     if c.contact_tol.is_some() {
         let _ = writeln!(
             out,

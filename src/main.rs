@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use vorocage::analysis::packing::analyse;
 use vorocage::cluster::droproll::default_drops;
 use vorocage::cluster::mcm::{McmParams, MCM_CONTACT_TOL};
 use vorocage::cluster::Method as ClusterMethod;
@@ -11,9 +12,11 @@ use vorocage::crosscheck::{Method, Tools};
 use vorocage::ensemble::{self, Config, Shard};
 use vorocage::generate::{generate, to_text, Family, Spec};
 use vorocage::geom::predicates::Arithmetic;
+use vorocage::packing::{pack, PackingParams};
 use vorocage::report::cells::{cells_json, cells_text, CellsSource};
-use vorocage::report::ensemble::summary_table;
+use vorocage::report::ensemble::{packing_table, summary_table};
 use vorocage::report::write_atomic;
+use vorocage::sample::{common_diameter, read_sample};
 use vorocage::stability::{self, markdown, run_matrix};
 use vorocage::voronoi::{periodic_cells_with, planar_cells, Voronoi3};
 use vorocage::{delaunay::Delaunay3, input, verify};
@@ -127,6 +130,40 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// A dense random packing in a periodic cube by the modified mechanical
+    /// contraction method. Writes FILE (JSON: positions, box, diameter, the
+    /// volume fraction against the diameter) and FILE-stem.xyz (extended
+    /// XYZ, for OVITO and `vorocage analyze`).
+    Packing {
+        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(2..))]
+        n: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long, default_value = "packing.json")]
+        out: PathBuf,
+    },
+    /// Analyse a packing file: local phi from Voronoi cells, contacts against
+    /// the tolerance, g(r), Q4/Q6, crystallinity. Reads `x y z [d]` columns,
+    /// extended XYZ, LAMMPS dumps and binary .xyzd.
+    Analyze {
+        file: PathBuf,
+        /// Periodic box: one side (cube) or three; overrides the file's box.
+        #[arg(long = "box", num_args = 1..=3, value_name = "L")]
+        sides: Option<Vec<f64>>,
+        /// Gap, in diameters, below which two spheres touch.
+        #[arg(long, default_value_t = 1e-4)]
+        contact_tol: f64,
+        /// Sphere diameter, when the file gives none (or to override it).
+        #[arg(long)]
+        diameter: Option<f64>,
+        /// Finite samples: spheres closer than this (in diameters) to the
+        /// edge of the sample are left out of the statistics.
+        #[arg(long, default_value_t = 2.0)]
+        margin: f64,
+        /// Also write the full result as JSON here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Merge the logs (.jsonl) of the shards of one ensemble into its result,
     /// exactly as one unsplit run would have written it.
     Merge {
@@ -223,7 +260,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 (_, Some(l)) => {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
                     clock.done("read");
-                    let cells = periodic_cells_with(&points, l, arithmetic)
+                    let cells = periodic_cells_with(&points, [l; 3], arithmetic)
                         .map_err(|e| format!("{name}: {e}"))?
                         .cells;
                     clock.done("periodic cells");
@@ -321,6 +358,15 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             );
             ensemble_command(&config, threads, out, save_clusters)
         }
+        Command::Packing { n, seed, out } => packing_command(n as usize, seed, &out),
+        Command::Analyze {
+            file,
+            sides,
+            contact_tol,
+            diameter,
+            margin,
+            out,
+        } => analyze_command(&file, sides, contact_tol, diameter, margin, out.as_deref()),
         Command::Merge { logs, out } => {
             let (config, records) = ensemble::merge(&logs).map_err(|e| e.to_string())?;
             let result = ensemble::result(&config, &records);
@@ -475,6 +521,117 @@ fn ensemble_command(
         println!(
             "this is one shard: merge the shards' logs with `vorocage merge LOG... --out FILE`"
         );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn packing_command(n: usize, seed: u64, out: &std::path::Path) -> Result<ExitCode, String> {
+    let params = PackingParams::new(n, seed);
+    let bar = ProgressBar::new(params.rounds as u64).with_style(
+        ProgressStyle::with_template("{bar:40} round {pos}/{len}, {msg}, {elapsed}")
+            .expect("a valid template"),
+    );
+    let start = std::time::Instant::now();
+    let packing = pack(&params, &|round, phi| {
+        bar.set_position(round as u64);
+        bar.set_message(format!("phi {phi:.5}"));
+    });
+    bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+    write_json(
+        out,
+        &serde_json::json!({"schema": "vorocage-packing/1", "packing": &packing}),
+    )?;
+    let stem = out
+        .file_stem()
+        .map_or("packing".into(), |s| s.to_string_lossy().into_owned());
+    let xyz = out.with_file_name(format!("{stem}.xyz"));
+    let l = packing.side;
+    let mut text = format!(
+        "{}\nLattice=\"{l} 0 0 0 {l} 0 0 0 {l}\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T T\" phi={} seed={seed}\n",
+        packing.positions.len(),
+        packing.phi
+    );
+    for p in &packing.positions {
+        text.push_str(&format!(
+            "S {} {} {} {}\n",
+            p[0],
+            p[1],
+            p[2],
+            0.5 * packing.diameter
+        ));
+    }
+    emit(Some(&xyz), &text)?;
+    println!(
+        "{n} spheres, seed {seed}: phi = {:.5} after {} growth steps, {} sweeps, {} rounds; largest overlap {:.1e} diameters",
+        packing.phi, packing.growth_steps, packing.sweeps, params.rounds, packing.max_overlap
+    );
+    println!("volume fraction against diameter (every tenth point and the last):");
+    let curve = &packing.curve;
+    for (k, c) in curve.iter().enumerate() {
+        if k % 10 == 0 || k + 1 == curve.len() {
+            println!(
+                "  diameter {:.6}  box {:.6}  phi {:.5}",
+                c.diameter, c.side, c.phi
+            );
+        }
+    }
+    println!(
+        "{seconds:.1} s; result {} and {}",
+        out.display(),
+        xyz.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn analyze_command(
+    file: &std::path::Path,
+    sides: Option<Vec<f64>>,
+    contact_tol: f64,
+    diameter: Option<f64>,
+    margin: f64,
+    out: Option<&std::path::Path>,
+) -> Result<ExitCode, String> {
+    if !(contact_tol > 0.0 && contact_tol < 1.0) {
+        return Err(format!(
+            "--contact-tol must be in (0, 1), got {contact_tol}"
+        ));
+    }
+    if !(margin >= 0.0 && margin.is_finite()) {
+        return Err(format!(
+            "--margin must be finite and not negative, got {margin}"
+        ));
+    }
+    let sample = read_sample(file).map_err(|e| e.to_string())?;
+    let d = common_diameter(file, &sample, diameter).map_err(|e| e.to_string())?;
+    let sides = match sides.as_deref() {
+        None => sample.sides,
+        Some([l]) => Some([*l; 3]),
+        Some([a, b, c]) => Some([*a, *b, *c]),
+        Some(_) => return Err("--box takes one side or three".into()),
+    };
+    if let Some(l) = sides {
+        if l.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+            return Err(format!("the box sides must be positive, got {l:?}"));
+        }
+    }
+    let scaled: Vec<[f64; 3]> = sample.positions.iter().map(|p| p.map(|x| x / d)).collect();
+    let scaled_sides = sides.map(|l| l.map(|x| x / d));
+    let summary = analyse(&scaled, scaled_sides, contact_tol, margin)
+        .map_err(|e| format!("{}: {e}", file.display()))?;
+    print!(
+        "{}",
+        packing_table(&file.display().to_string(), sample.format, &summary)
+    );
+    if let Some(path) = out {
+        write_json(
+            path,
+            &serde_json::json!({
+                "schema": "vorocage-analysis/1",
+                "source": {"file": file.display().to_string(), "format": sample.format, "diameter": d, "box": sides},
+                "summary": summary,
+            }),
+        )?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -4,6 +4,7 @@
 
 pub mod bond_order;
 pub mod cluster;
+pub mod packing;
 pub mod stats;
 pub mod summary;
 

@@ -1,5 +1,6 @@
 //! The readable summary table of an ensemble.
 
+use crate::analysis::packing::PackingSummary;
 use crate::analysis::stats::Estimate;
 use crate::analysis::summary::ShellSummary;
 use crate::cluster::CONTACT_GAP;
@@ -13,6 +14,54 @@ fn show(e: &Option<Estimate>, digits: usize) -> String {
         Some(e) => format!("{:.*}", digits, e.mean),
         None => "-".into(),
     }
+}
+
+/// The table of a packing's analysis.
+pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
+    let mut out = String::new();
+    let _ = match s.margin {
+        Some(m) => writeln!(
+            out,
+            "{name} ({format}, finite): {} spheres, {} analysed, {} left out within {m} diameters of the edge",
+            s.spheres, s.analysed, s.excluded
+        ),
+        None => writeln!(out, "{name} ({format}, periodic): {} spheres", s.spheres),
+    };
+    if let Some(phi) = s.phi_global {
+        let _ = writeln!(out, "global volume fraction {phi:.6}");
+    }
+    let _ = writeln!(
+        out,
+        "{:<14} {:>16} {:>16} {:>18} {:>18} {:>16} {:>16} {:>9}",
+        "", "spheres", "contacts", "phi (mean)", "phi (ratio)", "Q4", "Q6", "unbounded"
+    );
+    let a = &s.all;
+    let _ = writeln!(
+        out,
+        "{:<14} {:>16} {:>16} {:>18} {:>18} {:>16} {:>16} {:>9}",
+        "N, Phi",
+        a.spheres.map_or(0.0, |e| e.count),
+        show(&a.contacts, 3),
+        show(&a.phi_mean, 4),
+        show(&a.phi_ratio, 4),
+        show(&a.q4, 4),
+        show(&a.q6, 4),
+        a.unbounded
+    );
+    let _ = writeln!(
+        out,
+        "Voronoi neighbours {}; fcc-like {:.4}, hcp-like {:.4} ((Q4, Q6) within {} of the reference); contacts: gaps below {:e}; errors over spheres",
+        show(&s.voronoi_neighbours, 3),
+        s.crystalline.fcc,
+        s.crystalline.hcp,
+        s.crystalline.distance,
+        s.contact_tol
+    );
+    let _ = writeln!(out, "contact number against the contact tolerance:");
+    for p in &s.contact_curve {
+        let _ = writeln!(out, "  {:>8.1e} {:>16}", p.tolerance, show(&p.all, 3));
+    }
+    out
 }
 
 fn row(label: &str, s: &ShellSummary) -> String {

@@ -1,7 +1,7 @@
-//! Voronoi cells of points in a periodic cube of side L.
+//! Voronoi cells of points in a periodic box of sides L = (Lx, Ly, Lz).
 //!
-//! The points are wrapped into [0, L)^3 and surrounded by ghost images: every
-//! periodic image that falls in the padded box [-w, L + w)^3. A cell of the
+//! The points are wrapped into [0, L) and surrounded by ghost images: every
+//! periodic image that falls in the padded box [-w, L + w). A cell of the
 //! triangulation of points and ghosts whose circumsphere lies inside the padded
 //! box is a cell of the periodic Delaunay triangulation: its sphere is empty
 //! of the ghosts, and every image that could lie in it is a ghost. So once all
@@ -16,7 +16,7 @@ use super::VoronoiError;
 use crate::delaunay::{Delaunay3, DelaunayError};
 use crate::geom::predicates::Arithmetic;
 
-/// First margin, in mean spacings (L / n^(1/3)): random points' Delaunay
+/// First margin, in mean spacings ((V / n)^(1/3)): random points' Delaunay
 /// spheres rarely reach further than about two spacings.
 const FIRST_MARGIN: f64 = 2.5;
 /// Conservative slack of the containment test, relative to the margin, to
@@ -33,9 +33,9 @@ const ROUNDED_GHOST_AREA: f64 = 1e-12;
 /// Cells of a periodic point set.
 #[derive(Clone, Debug)]
 pub struct PeriodicCells {
-    /// The points as wrapped into [0, L)^3.
+    /// The points as wrapped into the box.
     pub points: Vec<[f64; 3]>,
-    pub side: f64,
+    pub sides: [f64; 3],
     /// Cells of the points; facets name the original index of the neighbour.
     pub cells: Vec<Cell>,
     /// Final margin of ghost images around the box.
@@ -56,17 +56,18 @@ pub fn wrap(x: f64, side: f64) -> f64 {
 
 /// The periodic Voronoi cells of `points` in the cube [0, side)^3.
 pub fn periodic_cells(points: &[[f64; 3]], side: f64) -> Result<PeriodicCells, VoronoiError> {
-    periodic_cells_with(points, side, Arithmetic::Exact)
+    periodic_cells_with(points, [side; 3], Arithmetic::Exact)
 }
 
-/// [`periodic_cells`] on the signs of the chosen arithmetic.
+/// The periodic Voronoi cells of `points` in the box [0, sides), on the
+/// signs of the chosen arithmetic.
 pub fn periodic_cells_with(
     points: &[[f64; 3]],
-    side: f64,
+    sides: [f64; 3],
     arithmetic: Arithmetic,
 ) -> Result<PeriodicCells, VoronoiError> {
-    if !(side.is_finite() && side > 0.0) {
-        return Err(VoronoiError::BadBox(side));
+    if let Some(&bad) = sides.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
+        return Err(VoronoiError::BadBox(bad));
     }
     let n = points.len();
     if n == 0 {
@@ -82,12 +83,15 @@ pub fn periodic_cells_with(
             .into());
         }
     }
-    let wrapped: Vec<[f64; 3]> = points.iter().map(|p| p.map(|x| wrap(x, side))).collect();
-    let spacing = side / (n as f64).cbrt();
+    let wrapped: Vec<[f64; 3]> = points
+        .iter()
+        .map(|p| [0, 1, 2].map(|k| wrap(p[k], sides[k])))
+        .collect();
+    let spacing = (sides[0] * sides[1] * sides[2] / n as f64).cbrt();
     let mut margin = FIRST_MARGIN * spacing;
     let mut origin_of: Vec<u32> = (0..n as u32).collect();
     let mut rounded = false;
-    let first_ghosts = images(&wrapped, side, 0.0, margin, &mut origin_of, &mut rounded);
+    let first_ghosts = images(&wrapped, sides, 0.0, margin, &mut origin_of, &mut rounded);
     let mut all = wrapped.clone();
     all.extend_from_slice(&first_ghosts);
     let mut dt = Delaunay3::with_arithmetic(all, arithmetic).map_err(|e| rename(e, &origin_of))?;
@@ -95,7 +99,6 @@ pub fn periodic_cells_with(
     let mut pending: Vec<u32> = (0..n as u32).collect();
     loop {
         let voronoi = Voronoi3::new(&dt);
-        let (lo, hi) = (-margin, side + margin);
         let slack = CONTAINMENT_SLACK * margin;
         let mut scratch = Scratch::default();
         pending.retain(|&i| {
@@ -106,8 +109,9 @@ pub fn periodic_cells_with(
                     area,
                 })
             });
-            let inside =
-                (0..3).all(|k| s.sphere_lo[k] >= lo + slack && s.sphere_hi[k] <= hi - slack);
+            let inside = (0..3).all(|k| {
+                s.sphere_lo[k] >= -margin + slack && s.sphere_hi[k] <= sides[k] + margin - slack
+            });
             if inside {
                 if rounded {
                     let largest = facets.iter().map(|f| f.area).fold(0.0, f64::max);
@@ -124,13 +128,13 @@ pub fn periodic_cells_with(
             break;
         }
         let wider = 2.0 * margin;
-        let more = images(&wrapped, side, margin, wider, &mut origin_of, &mut rounded);
+        let more = images(&wrapped, sides, margin, wider, &mut origin_of, &mut rounded);
         dt.extend(&more).map_err(|e| rename(e, &origin_of))?;
         margin = wider;
     }
     Ok(PeriodicCells {
         points: wrapped,
-        side,
+        sides,
         cells: cells
             .into_iter()
             .map(|c| c.expect("every cell is complete"))
@@ -145,30 +149,27 @@ pub fn periodic_cells_with(
 /// `rounded` when an image coordinate is not the exact translate.
 fn images(
     points: &[[f64; 3]],
-    side: f64,
+    sides: [f64; 3],
     inner: f64,
     outer: f64,
     origin_of: &mut Vec<u32>,
     rounded: &mut bool,
 ) -> Vec<[f64; 3]> {
-    let reach = (outer / side).ceil() as i32;
-    let within = |q: &[f64; 3], w: f64| q.iter().all(|&x| x >= -w && x < side + w);
+    let reach = sides.map(|s| (outer / s).ceil() as i32);
+    let within = |q: &[f64; 3], w: f64| (0..3).all(|k| q[k] >= -w && q[k] < sides[k] + w);
     let mut out = Vec::new();
     for (i, p) in points.iter().enumerate() {
-        for a in -reach..=reach {
-            for b in -reach..=reach {
-                for c in -reach..=reach {
+        for a in -reach[0]..=reach[0] {
+            for b in -reach[1]..=reach[1] {
+                for c in -reach[2]..=reach[2] {
                     if a == 0 && b == 0 && c == 0 {
                         continue;
                     }
-                    let q = [
-                        p[0] + a as f64 * side,
-                        p[1] + b as f64 * side,
-                        p[2] + c as f64 * side,
-                    ];
+                    let shifts = [a, b, c];
+                    let q = [0, 1, 2].map(|k| p[k] + shifts[k] as f64 * sides[k]);
                     if within(&q, outer) && !within(&q, inner) {
-                        for (k, shift) in [a, b, c].into_iter().enumerate() {
-                            *rounded |= !exact_translate(p[k], shift, side, q[k]);
+                        for k in 0..3 {
+                            *rounded |= !exact_translate(p[k], shifts[k], sides[k], q[k]);
                         }
                         out.push(q);
                         origin_of.push(i as u32);

@@ -1,0 +1,406 @@
+//! The analysis of a whole packing, periodic or finite, with the field names
+//! of the cluster ensembles so one report reads both: local phi of every
+//! sphere from its Voronoi cell, contact numbers against the tolerance,
+//! Voronoi neighbours, g(r), Q4 and Q6 (classic and facet-weighted), and the
+//! fraction of fcc- or hcp-like spheres. Diameters are 1.
+//!
+//! A finite sample (an experiment's) leaves out of the statistics every
+//! sphere closer than a margin to the box that bounds the centres: their
+//! cells are cut by the sample's edge.
+
+use super::bond_order::{order_pair, REFERENCES};
+use super::cluster::{curve_tolerances, particle_volume, RDF_BIN};
+use super::stats::{Estimate, Histogram, Ratio};
+use super::summary::{CurvePoint, RadialDistribution, ShellSummary};
+use crate::delaunay::Delaunay3;
+use crate::geom::predicates::Arithmetic;
+use crate::geom::vector::{norm2, sub, Vec3};
+use crate::voronoi::{periodic_cells_with, Cell, Voronoi3, VoronoiError};
+use serde::{Deserialize, Serialize};
+
+/// (Q4, Q6) within this distance of the fcc or hcp reference counts as
+/// crystalline: random packings sit about 0.2 away, thermal crystals
+/// within a few hundredths.
+pub const CRYSTAL_DISTANCE: f64 = 0.05;
+
+/// Bins of the local-phi histogram over [0, 1).
+const PHI_BINS: usize = 200;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Crystallinity {
+    pub distance: f64,
+    pub fcc: f64,
+    pub hcp: f64,
+}
+
+/// The result.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PackingSummary {
+    pub spheres: u64,
+    /// Spheres in the statistics (finite samples: away from the edge).
+    pub analysed: u64,
+    pub excluded: u64,
+    pub margin: Option<f64>,
+    pub contact_tol: f64,
+    /// Periodic: spheres x v / box volume; equals phi_ratio of `all`.
+    pub phi_global: Option<f64>,
+    /// The analysed spheres, as one "shell" (errors over spheres).
+    pub all: ShellSummary,
+    pub voronoi_neighbours: Option<Estimate>,
+    pub phi: Histogram,
+    pub rdf: RadialDistribution,
+    pub contact_curve: Vec<CurvePoint>,
+    /// (Q4, Q6, weighted Q4, weighted Q6) of every analysed sphere.
+    pub order: Vec<[f64; 4]>,
+    pub crystalline: Crystallinity,
+}
+
+/// Analyses `positions` (diameter 1) in the periodic box `sides`, or as a
+/// finite sample with `margin` when `sides` is None.
+pub fn analyse(
+    positions: &[Vec3],
+    sides: Option<[f64; 3]>,
+    contact_tol: f64,
+    margin: f64,
+) -> Result<PackingSummary, VoronoiError> {
+    let n = positions.len();
+    let bond = |i: usize, j: usize| match sides {
+        Some(l) => [0, 1, 2].map(|k| {
+            let x = positions[j][k] - positions[i][k];
+            x - l[k] * (x / l[k]).round()
+        }),
+        None => sub(&positions[j], &positions[i]),
+    };
+    let (cells, analysed): (Vec<Cell>, Vec<usize>) = match sides {
+        Some(l) => {
+            let c = periodic_cells_with(positions, l, Arithmetic::Exact)?;
+            (c.cells, (0..n).collect())
+        }
+        None => {
+            let lo =
+                [0, 1, 2].map(|k| positions.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min));
+            let hi = [0, 1, 2].map(|k| {
+                positions
+                    .iter()
+                    .map(|p| p[k])
+                    .fold(f64::NEG_INFINITY, f64::max)
+            });
+            let inside: Vec<usize> = (0..n)
+                .filter(|&i| {
+                    (0..3).all(|k| {
+                        positions[i][k] >= lo[k] + margin && positions[i][k] <= hi[k] - margin
+                    })
+                })
+                .collect();
+            let dt = Delaunay3::new(positions.to_vec())?;
+            let voronoi = Voronoi3::new(&dt);
+            let which: Vec<u32> = inside.iter().map(|&i| i as u32).collect();
+            (voronoi.cells(&which), inside)
+        }
+    };
+    let cell_of = |a: usize| match sides {
+        Some(_) => &cells[analysed[a]],
+        None => &cells[a],
+    };
+    let v = particle_volume(3);
+    let neighbours_within = pairs_within(positions, sides, 1.0 + 0.1f64.max(contact_tol));
+    let mut spheres = Ratio::default();
+    let mut contacts = Ratio::default();
+    let mut phi_mean = Ratio::default();
+    let mut volume = Ratio::default();
+    let mut order_sums: [Ratio; 4] = Default::default();
+    let mut voronoi_neighbours = Ratio::default();
+    let mut phi = Histogram::new(0.0, 1.0, PHI_BINS);
+    let tolerances = curve_tolerances();
+    let mut curve: Vec<Ratio> = vec![Ratio::default(); tolerances.len()];
+    let mut order = Vec::new();
+    let (mut bounded, mut unbounded) = (0, 0);
+    let (mut fcc, mut hcp) = (0, 0);
+    for (a, &i) in analysed.iter().enumerate() {
+        let cell = cell_of(a);
+        let gaps: Vec<f64> = neighbours_within[i]
+            .iter()
+            .map(|&j| (norm2(&bond(i, j)).sqrt() - 1.0).abs())
+            .collect();
+        spheres.add(1.0, 1.0);
+        contacts.add(
+            gaps.iter().filter(|&&g| g <= contact_tol).count() as f64,
+            1.0,
+        );
+        for (r, &t) in curve.iter_mut().zip(&tolerances) {
+            r.add(gaps.iter().filter(|&&g| g <= t).count() as f64, 1.0);
+        }
+        let Some(vol) = cell.volume else {
+            unbounded += 1;
+            continue;
+        };
+        bounded += 1;
+        let local = v / vol;
+        phi_mean.add(local, 1.0);
+        volume.add(vol, 1.0);
+        phi.add(local);
+        voronoi_neighbours.add(cell.facets.len() as f64, 1.0);
+        let bonds: Vec<Vec3> = cell
+            .facets
+            .iter()
+            .map(|f| bond(i, f.neighbour as usize))
+            .collect();
+        let areas: Vec<f64> = cell.facets.iter().map(|f| f.area).collect();
+        let [q4, q6] = order_pair(3, &bonds, &vec![1.0; bonds.len()]);
+        let [w4, w6] = order_pair(3, &bonds, &areas);
+        for (s, q) in order_sums.iter_mut().zip([q4, q6, w4, w6]) {
+            s.add(q, 1.0);
+        }
+        order.push([q4, q6, w4, w6]);
+        let near = |r: [f64; 2]| (q4 - r[0]).hypot(q6 - r[1]) <= CRYSTAL_DISTANCE;
+        fcc += near(REFERENCES[0].1) as u64;
+        hcp += near(REFERENCES[1].1) as u64;
+    }
+    let [q4, q6, q4_weighted, q6_weighted] = order_sums.map(|o| o.estimate());
+    let phi_ratio = volume.estimate().map(|e| Estimate {
+        mean: v / e.mean,
+        error: v * e.error / (e.mean * e.mean),
+        ..e
+    });
+    let all = ShellSummary {
+        shell: "all".into(),
+        spheres: spheres.estimate(),
+        contacts: contacts.estimate(),
+        phi_mean: phi_mean.estimate(),
+        phi_ratio,
+        q4,
+        q6,
+        q4_weighted,
+        q6_weighted,
+        bounded,
+        unbounded,
+        uncageable: 0,
+        too_small: 0,
+    };
+    let count = analysed.len() as u64;
+    let box_volume = sides.map(|l| l[0] * l[1] * l[2]);
+    let density = match box_volume {
+        Some(vol) => n as f64 / vol,
+        None => phi_ratio.map_or(f64::NAN, |e| e.mean) / v,
+    };
+    let reach = match sides {
+        Some(l) => 0.5 * l.iter().copied().fold(f64::INFINITY, f64::min),
+        None => margin,
+    };
+    Ok(PackingSummary {
+        spheres: n as u64,
+        analysed: count,
+        excluded: n as u64 - count,
+        margin: sides.is_none().then_some(margin),
+        contact_tol,
+        phi_global: box_volume.map(|vol| n as f64 * v / vol),
+        all,
+        voronoi_neighbours: voronoi_neighbours.estimate(),
+        phi,
+        rdf: radial_distribution(positions, sides, &analysed, reach, density),
+        contact_curve: tolerances
+            .iter()
+            .zip(&curve)
+            .map(|(&tolerance, r)| CurvePoint {
+                tolerance,
+                shells: Vec::new(),
+                all: r.estimate(),
+            })
+            .collect(),
+        order,
+        crystalline: Crystallinity {
+            distance: CRYSTAL_DISTANCE,
+            fcc: fcc as f64 / bounded.max(1) as f64,
+            hcp: hcp as f64 / bounded.max(1) as f64,
+        },
+    })
+}
+
+/// For every sphere, the others closer than `reach` (minimum image when
+/// periodic), from a grid of cells of side `reach`.
+fn pairs_within(p: &[Vec3], sides: Option<[f64; 3]>, reach: f64) -> Vec<Vec<usize>> {
+    let lo = [0, 1, 2].map(|k| p.iter().map(|q| q[k]).fold(f64::INFINITY, f64::min));
+    let extent = [0, 1, 2].map(|k| match sides {
+        Some(l) => l[k],
+        None => p.iter().map(|q| q[k]).fold(f64::NEG_INFINITY, f64::max) - lo[k] + 1e-9,
+    });
+    let origin = if sides.is_some() { [0.0; 3] } else { lo };
+    let m = extent.map(|e| ((e / reach).floor() as i64).max(1));
+    let key = |q: &Vec3| {
+        [0, 1, 2].map(|k| {
+            let x = match sides {
+                Some(l) => q[k].rem_euclid(l[k]),
+                None => q[k] - origin[k],
+            };
+            ((x / extent[k] * m[k] as f64) as i64).clamp(0, m[k] - 1)
+        })
+    };
+    let mut order: Vec<([i64; 3], usize)> =
+        p.iter().enumerate().map(|(i, q)| (key(q), i)).collect();
+    order.sort_unstable();
+    let find = |c: [i64; 3]| {
+        let start = order.partition_point(|(k, _)| *k < c);
+        let end = order.partition_point(|(k, _)| *k <= c);
+        &order[start..end]
+    };
+    let distance2 = |i: usize, j: usize| {
+        (0..3)
+            .map(|k| {
+                let mut x = p[j][k] - p[i][k];
+                if let Some(l) = sides {
+                    x -= l[k] * (x / l[k]).round();
+                }
+                x * x
+            })
+            .sum::<f64>()
+    };
+    let mut out = vec![Vec::new(); p.len()];
+    for (i, q) in p.iter().enumerate() {
+        let c = key(q);
+        let mut seen = std::collections::BTreeSet::new();
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    let mut cell = [c[0] + dx, c[1] + dy, c[2] + dz];
+                    let mut valid = true;
+                    for k in 0..3 {
+                        if sides.is_some() {
+                            cell[k] = cell[k].rem_euclid(m[k]);
+                        } else if cell[k] < 0 || cell[k] >= m[k] {
+                            valid = false;
+                        }
+                    }
+                    if valid && seen.insert(cell) {
+                        for &(_, j) in find(cell) {
+                            if j != i && distance2(i, j) < reach * reach {
+                                out[i].push(j);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// g(r) from the analysed spheres to all others, out to `reach`.
+fn radial_distribution(
+    p: &[Vec3],
+    sides: Option<[f64; 3]>,
+    analysed: &[usize],
+    reach: f64,
+    density: f64,
+) -> RadialDistribution {
+    let bins = (reach / RDF_BIN).floor() as usize;
+    let near = pairs_within(p, sides, reach.max(RDF_BIN));
+    let mut counts = vec![0u64; bins + 1];
+    for &i in analysed {
+        for &j in &near[i] {
+            let mut d2 = 0.0;
+            for k in 0..3 {
+                let mut x = p[j][k] - p[i][k];
+                if let Some(l) = sides {
+                    x -= l[k] * (x / l[k]).round();
+                }
+                d2 += x * x;
+            }
+            let bin = (d2.sqrt() / RDF_BIN + 0.5) as usize;
+            if bin < counts.len() {
+                counts[bin] += 1;
+            }
+        }
+    }
+    let c = analysed.len().max(1) as f64;
+    let (mut r, mut g, mut error) = (Vec::new(), Vec::new(), Vec::new());
+    for (b, &count) in counts.iter().enumerate().take(bins) {
+        let centre = b as f64 * RDF_BIN;
+        let (lo, hi) = ((centre - 0.5 * RDF_BIN).max(0.0), centre + 0.5 * RDF_BIN);
+        let shell = 4.0 / 3.0 * std::f64::consts::PI * (hi.powi(3) - lo.powi(3));
+        let norm = c * shell * density;
+        r.push(centre);
+        g.push(count as f64 / norm);
+        // Poisson error of the count.
+        error.push((count as f64).sqrt() / norm);
+    }
+    RadialDistribution {
+        bin_width: RDF_BIN,
+        density,
+        r,
+        g,
+        error,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lattice::Cubic;
+
+    /// fcc and hcp crystals: every sphere at pi / (3 sqrt 2), 12 contacts at
+    /// a tight tolerance, and its reference (Q4, Q6).
+    #[test]
+    fn fcc_and_hcp_crystals() {
+        let a = std::f64::consts::SQRT_2;
+        let fcc = Cubic::FaceCentred.block(4, a);
+        let l = 4.0 * a;
+        let (hcp, hcp_box) = hcp_block(4, 3, 2);
+        for (points, sides, reference) in [
+            (fcc, [l; 3], REFERENCES[0].1),
+            (hcp, hcp_box, REFERENCES[1].1),
+        ] {
+            let s = analyse(&points, Some(sides), 1e-9, 2.0).unwrap();
+            let phi = std::f64::consts::PI / (3.0 * 2f64.sqrt());
+            assert!((s.phi_global.unwrap() - phi).abs() < 1e-12);
+            assert!((s.all.phi_mean.unwrap().mean - phi).abs() < 1e-12);
+            assert!(s.all.phi_mean.unwrap().error < 1e-12, "every sphere alike");
+            assert_eq!(s.all.contacts.unwrap().mean, 12.0);
+            assert_eq!(s.voronoi_neighbours.unwrap().mean, 12.0);
+            let [q4, q6] = [s.all.q4.unwrap().mean, s.all.q6.unwrap().mean];
+            assert!(
+                (q4 - reference[0]).abs() < 5e-5 && (q6 - reference[1]).abs() < 5e-5,
+                "{q4} {q6}"
+            );
+            assert_eq!(s.crystalline.fcc + s.crystalline.hcp, 1.0);
+            // g(r): the 12 neighbours at distance 1.
+            let one = (1.0 / RDF_BIN).round() as usize;
+            let shell = 4.0 / 3.0
+                * std::f64::consts::PI
+                * ((1.0 + 0.5 * RDF_BIN).powi(3) - (1.0 - 0.5 * RDF_BIN).powi(3));
+            assert!((s.rdf.g[one] * shell * s.rdf.density - 12.0).abs() < 1e-9);
+        }
+    }
+
+    /// An hcp block of nx x ny x nz orthorhombic cells (4 spheres each,
+    /// sides 1, sqrt 3, 2 sqrt(2/3)), nearest neighbours at 1.
+    fn hcp_block(nx: usize, ny: usize, nz: usize) -> (Vec<Vec3>, [f64; 3]) {
+        let (b, c) = (3f64.sqrt(), 2.0 * (2.0f64 / 3.0).sqrt());
+        let basis = [
+            [0.0, 0.0, 0.0],
+            [0.5, 0.5 * b, 0.0],
+            [0.5, b / 6.0, 0.5 * c],
+            [0.0, b * 2.0 / 3.0, 0.5 * c],
+        ];
+        let mut out = Vec::new();
+        for i in 0..nx {
+            for j in 0..ny {
+                for k in 0..nz {
+                    for q in basis {
+                        out.push([q[0] + i as f64, q[1] + j as f64 * b, q[2] + k as f64 * c]);
+                    }
+                }
+            }
+        }
+        (out, [nx as f64, ny as f64 * b, nz as f64 * c])
+    }
+
+    #[test]
+    fn a_finite_sample_leaves_out_its_edge() {
+        let a = std::f64::consts::SQRT_2;
+        let points = Cubic::FaceCentred.block(6, a);
+        let s = analyse(&points, None, 1e-9, 2.0).unwrap();
+        assert!(s.excluded > 0 && s.analysed > 0);
+        assert_eq!(s.all.unbounded, 0, "the margin keeps cut cells out");
+        assert_eq!(s.all.contacts.unwrap().mean, 12.0);
+    }
+}

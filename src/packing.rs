@@ -1,0 +1,327 @@
+//! Dense random packings in a periodic cube by the modified mechanical
+//! contraction method (the design notes, "Modified MCM packing"): the
+//! diameters grow in a fixed box, overlaps are removed by pairwise moves
+//! along lines of centres, and when a growth step can no longer be relaxed
+//! within the sweep bound the box is enlarged a little and the growth step
+//! halved, for a fixed number of such rounds. The volume fraction climbs to
+//! a plateau.
+
+use crate::geom::vector::{norm2, Vec3};
+use crate::voronoi::periodic::wrap;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// The parameters, each with the reason for its default.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PackingParams {
+    pub spheres: usize,
+    pub seed: u64,
+    /// Volume fraction of the random start (sequential random insertion,
+    /// no overlaps). Default 0.05: far below where insertion slows down.
+    pub initial_phi: f64,
+    /// First relative growth of the diameter per step. Default 0.01: the
+    /// overlaps a step makes are at most 1 % of a diameter, resolved in a
+    /// few sweeps and never letting spheres pass each other.
+    pub growth: f64,
+    /// Sweeps per relaxation before it counts as failed. Default 10000:
+    /// near the plateau relaxations that do converge need thousands of
+    /// sweeps; with 1000 they were declared failed too early and the run
+    /// stalled 0.01 to 0.05 below the plateau (N = 200: 0.616 against 0.631).
+    pub sweeps: u32,
+    /// Overlap, relative to the diameter, that counts as removed. Default
+    /// 1e-10, far below the smallest contact tolerance analysed (1e-6).
+    pub overlap: f64,
+    /// Rounds of box enlargement (each halves the growth step). Default 16:
+    /// the last growth step is 0.01 / 2^16, about 1.5e-7, below which the
+    /// plateau does not move at the overlap tolerance.
+    pub rounds: u32,
+}
+
+impl PackingParams {
+    pub fn new(spheres: usize, seed: u64) -> PackingParams {
+        PackingParams {
+            spheres,
+            seed,
+            initial_phi: 0.05,
+            growth: 0.01,
+            sweeps: 10_000,
+            overlap: 1e-10,
+            rounds: 16,
+        }
+    }
+}
+
+/// One point of the volume fraction against the diameter.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CurvePoint {
+    pub diameter: f64,
+    pub side: f64,
+    pub phi: f64,
+}
+
+/// A finished packing: positions in [0, side)^3, all spheres of `diameter`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Packing {
+    pub params: PackingParams,
+    pub side: f64,
+    pub diameter: f64,
+    pub phi: f64,
+    /// Largest overlap left, relative to the diameter.
+    pub max_overlap: f64,
+    pub positions: Vec<Vec3>,
+    pub curve: Vec<CurvePoint>,
+    pub growth_steps: u64,
+    pub sweeps: u64,
+}
+
+fn phi(n: usize, d: f64, side: f64) -> f64 {
+    n as f64 * std::f64::consts::PI / 6.0 * d.powi(3) / side.powi(3)
+}
+
+/// Runs the modified MCM; `on_round(round, phi)` reports progress.
+pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Packing {
+    let n = params.spheres;
+    let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+    // Unit number density: side n^(1/3).
+    let mut side = (n as f64).cbrt();
+    let mut d = (6.0 * params.initial_phi / std::f64::consts::PI).cbrt();
+    let mut p = random_start(n, side, d, &mut rng);
+    let mut growth = params.growth;
+    let mut curve = vec![CurvePoint {
+        diameter: d,
+        side,
+        phi: phi(n, d, side),
+    }];
+    let (mut growth_steps, mut sweeps) = (0u64, 0u64);
+    let mut good = (p.clone(), side, d);
+    let mut round = 0;
+    while round < params.rounds {
+        d *= 1.0 + growth;
+        growth_steps += 1;
+        let (ok, used) = relax(&mut p, side, d, params);
+        sweeps += used as u64;
+        if ok {
+            good = (p.clone(), side, d);
+            curve.push(CurvePoint {
+                diameter: d,
+                side,
+                phi: phi(n, d, side),
+            });
+            continue;
+        }
+        // Stuck: enlarge the box by the step that failed, halve the step.
+        round += 1;
+        for q in p.iter_mut() {
+            *q = q.map(|x| x * (1.0 + growth));
+        }
+        side *= 1.0 + growth;
+        growth *= 0.5;
+        let (ok, used) = relax(&mut p, side, d, params);
+        sweeps += used as u64;
+        if ok {
+            good = (p.clone(), side, d);
+        } else {
+            (p, side, d) = good.clone();
+        }
+        on_round(round, phi(n, d, side));
+    }
+    let (p, side, d) = good;
+    let positions: Vec<Vec3> = p.iter().map(|q| q.map(|x| wrap(x, side))).collect();
+    let max_overlap = max_overlap(&positions, side, d);
+    Packing {
+        params: *params,
+        side,
+        diameter: d,
+        phi: phi(n, d, side),
+        max_overlap,
+        positions,
+        curve,
+        growth_steps,
+        sweeps,
+    }
+}
+
+/// Random sequential insertion of n non-overlapping spheres.
+fn random_start(n: usize, side: f64, d: f64, rng: &mut ChaCha8Rng) -> Vec<Vec3> {
+    let mut grid = PeriodicGrid::new(side, d);
+    let mut p: Vec<Vec3> = Vec::with_capacity(n);
+    while p.len() < n {
+        let q = [0, 1, 2].map(|_| rng.random::<f64>() * side);
+        if grid
+            .near(&q)
+            .iter()
+            .all(|&j| distance2(&q, &p[j], side) >= d * d)
+        {
+            grid.insert(&q, p.len());
+            p.push(q);
+        }
+    }
+    p
+}
+
+/// Minimum-image squared distance.
+pub fn distance2(a: &Vec3, b: &Vec3, side: f64) -> f64 {
+    norm2(&min_image(a, b, side))
+}
+
+/// b - a under the minimum-image convention.
+pub fn min_image(a: &Vec3, b: &Vec3, side: f64) -> Vec3 {
+    [0, 1, 2].map(|k| {
+        let x = b[k] - a[k];
+        x - side * (x / side).round()
+    })
+}
+
+/// Extra reach of the pair list beyond contact, in diameters.
+const SKIN: f64 = 0.3;
+
+/// Sweeps of pairwise moves until no overlap exceeds the tolerance (see
+/// [`crate::cluster::mcm`] for the pair list and why it misses nothing).
+fn relax(p: &mut [Vec3], side: f64, d: f64, params: &PackingParams) -> (bool, u32) {
+    let tol = params.overlap * d;
+    let mut pairs = close_pairs(p, side, d * (1.0 + SKIN));
+    let mut anchor = p.to_vec();
+    for sweep in 1..=params.sweeps {
+        let mut worst: f64 = 0.0;
+        for &(i, j) in &pairs {
+            let v = min_image(&p[i], &p[j], side);
+            let r = norm2(&v).sqrt();
+            let overlap = d - r;
+            if overlap <= tol {
+                continue;
+            }
+            worst = worst.max(overlap);
+            let half = 0.5 * overlap / r.max(f64::MIN_POSITIVE);
+            p[i] = [0, 1, 2].map(|k| p[i][k] - half * v[k]);
+            p[j] = [0, 1, 2].map(|k| p[j][k] + half * v[k]);
+        }
+        if worst <= tol {
+            return (true, sweep);
+        }
+        let moved = p
+            .iter()
+            .zip(&anchor)
+            .map(|(q, a)| norm2(&[0, 1, 2].map(|k| q[k] - a[k])))
+            .fold(0.0, f64::max);
+        if moved > (0.5 * SKIN * d).powi(2) {
+            pairs = close_pairs(p, side, d * (1.0 + SKIN));
+            anchor = p.to_vec();
+        }
+    }
+    (false, params.sweeps)
+}
+
+/// Pairs (i < j) closer than `reach` under the minimum image.
+fn close_pairs(p: &[Vec3], side: f64, reach: f64) -> Vec<(usize, usize)> {
+    let mut grid = PeriodicGrid::new(side, reach);
+    for (i, q) in p.iter().enumerate() {
+        grid.insert(q, i);
+    }
+    let mut pairs = Vec::new();
+    for (i, q) in p.iter().enumerate() {
+        for j in grid.near(q) {
+            if j > i && distance2(q, &p[j], side) < reach * reach {
+                pairs.push((i, j));
+            }
+        }
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    pairs
+}
+
+/// The largest overlap left, relative to the diameter.
+pub fn max_overlap(p: &[Vec3], side: f64, d: f64) -> f64 {
+    close_pairs(p, side, d)
+        .iter()
+        .map(|&(i, j)| (d - distance2(&p[i], &p[j], side).sqrt()) / d)
+        .fold(0.0, f64::max)
+}
+
+/// Cells of side at least `reach` over the periodic cube; with fewer than
+/// three per side every sphere is everyone's neighbour.
+struct PeriodicGrid {
+    per_side: usize,
+    side: f64,
+    cells: Vec<Vec<usize>>,
+}
+
+impl PeriodicGrid {
+    fn new(side: f64, reach: f64) -> PeriodicGrid {
+        let per_side = ((side / reach).floor() as usize).max(1);
+        let per_side = if per_side < 3 { 1 } else { per_side };
+        PeriodicGrid {
+            per_side,
+            side,
+            cells: vec![Vec::new(); per_side.pow(3)],
+        }
+    }
+
+    fn coords(&self, q: &Vec3) -> [usize; 3] {
+        q.map(|x| {
+            ((wrap(x, self.side) / self.side * self.per_side as f64) as usize)
+                .min(self.per_side - 1)
+        })
+    }
+
+    fn insert(&mut self, q: &Vec3, i: usize) {
+        let c = self.coords(q);
+        let m = self.per_side;
+        self.cells[(c[0] * m + c[1]) * m + c[2]].push(i);
+    }
+
+    fn near(&self, q: &Vec3) -> Vec<usize> {
+        let m = self.per_side;
+        if m == 1 {
+            return self.cells[0].clone();
+        }
+        let c = self.coords(q);
+        let mut out = Vec::new();
+        for dx in [m - 1, 0, 1] {
+            for dy in [m - 1, 0, 1] {
+                for dz in [m - 1, 0, 1] {
+                    let k = (((c[0] + dx) % m) * m + (c[1] + dy) % m) * m + (c[2] + dz) % m;
+                    out.extend_from_slice(&self.cells[k]);
+                }
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_small_packing_climbs_to_a_plateau_without_overlap() {
+        let params = PackingParams {
+            rounds: 8,
+            ..PackingParams::new(100, 3)
+        };
+        let packing = pack(&params, &|_, _| {});
+        assert!(
+            packing.max_overlap <= params.overlap * 1.000001,
+            "{}",
+            packing.max_overlap
+        );
+        assert!(
+            packing.phi > 0.5 && packing.phi < 0.7405,
+            "phi {}",
+            packing.phi
+        );
+        let curve = &packing.curve;
+        assert!(curve.windows(2).all(|w| w[1].diameter > w[0].diameter));
+        assert!(curve.first().unwrap().phi < 0.06);
+        assert!(packing
+            .positions
+            .iter()
+            .all(|q| q.iter().all(|&x| (0.0..packing.side).contains(&x))));
+        assert_eq!(
+            pack(&params, &|_, _| {}),
+            packing,
+            "a seed fixes the packing"
+        );
+    }
+}

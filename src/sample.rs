@@ -1,0 +1,479 @@
+//! Packings users bring: plain `x y z [d]` lines, extended XYZ, LAMMPS dump
+//! files, and the binary `.xyzd` files of the packing-generation program
+//! (little-endian f64 records x, y, z, d; the box from `--box` or from the
+//! `Packing size:` line of a `generation.conf` beside the file).
+
+use crate::geom::vector::Vec3;
+use std::path::{Path, PathBuf};
+
+/// A packing as read: centres, diameters when the file has them, and the
+/// periodic box when there is one (positions then relative to its corner).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sample {
+    pub positions: Vec<Vec3>,
+    pub diameters: Option<Vec<f64>>,
+    pub sides: Option<[f64; 3]>,
+    pub format: &'static str,
+}
+
+#[derive(Debug, thiserror::Error)]
+#[error("{}{}: {message}", path.display(), line.map_or(String::new(), |l| format!(":{l}")))]
+pub struct SampleError {
+    pub path: PathBuf,
+    pub line: Option<usize>,
+    pub message: String,
+}
+
+fn error(path: &Path, line: Option<usize>, message: impl Into<String>) -> SampleError {
+    SampleError {
+        path: path.to_path_buf(),
+        line,
+        message: message.into(),
+    }
+}
+
+/// Reads a packing, recognising its format from its extension and first
+/// lines.
+pub fn read_sample(path: &Path) -> Result<Sample, SampleError> {
+    if path.extension().is_some_and(|e| e == "xyzd") {
+        return read_xyzd(path);
+    }
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| error(path, None, format!("cannot read: {e}")))?;
+    let mut lines = text.lines();
+    let first = lines.next().unwrap_or("").trim();
+    let second = lines.next().unwrap_or("");
+    if first.starts_with("ITEM: TIMESTEP") {
+        read_lammps(path, &text)
+    } else if first.parse::<usize>().is_ok() && !second.trim().is_empty() && !is_numbers(second) {
+        read_extended_xyz(path, &text)
+    } else {
+        read_columns(path, &text)
+    }
+}
+
+fn is_numbers(line: &str) -> bool {
+    line.split_whitespace().all(|w| w.parse::<f64>().is_ok())
+}
+
+fn number(path: &Path, line: usize, word: &str) -> Result<f64, SampleError> {
+    let x: f64 = word
+        .parse()
+        .map_err(|_| error(path, Some(line), format!("{word:?} is not a number")))?;
+    if !x.is_finite() {
+        return Err(error(path, Some(line), format!("{word:?} is not finite")));
+    }
+    Ok(x)
+}
+
+/// `x y z` or `x y z d` per line; `#` comments.
+fn read_columns(path: &Path, text: &str) -> Result<Sample, SampleError> {
+    let mut positions = Vec::new();
+    let mut diameters = Vec::new();
+    let mut width = None;
+    for (k, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let words: Vec<&str> = line.split_whitespace().collect();
+        if words.len() != 3 && words.len() != 4 {
+            return Err(error(
+                path,
+                Some(k + 1),
+                format!("expected x y z or x y z d, found {} values", words.len()),
+            ));
+        }
+        if *width.get_or_insert(words.len()) != words.len() {
+            return Err(error(
+                path,
+                Some(k + 1),
+                "every line must have as many values as the first",
+            ));
+        }
+        let v: Vec<f64> = words
+            .iter()
+            .map(|w| number(path, k + 1, w))
+            .collect::<Result<_, _>>()?;
+        positions.push([v[0], v[1], v[2]]);
+        if v.len() == 4 {
+            diameters.push(v[3]);
+        }
+    }
+    if positions.is_empty() {
+        return Err(error(path, None, "no spheres"));
+    }
+    Ok(Sample {
+        positions,
+        diameters: (!diameters.is_empty()).then_some(diameters),
+        sides: None,
+        format: "columns",
+    })
+}
+
+/// Extended XYZ (first frame): `Properties=` names the columns (pos
+/// required; radius or diameter used when present), `Lattice=` an
+/// orthorhombic periodic box.
+fn read_extended_xyz(path: &Path, text: &str) -> Result<Sample, SampleError> {
+    let lines: Vec<&str> = text.lines().collect();
+    let n: usize = lines[0].trim().parse().expect("checked by the caller");
+    let header = parse_key_values(lines[1]);
+    let get = |key: &str| {
+        header
+            .iter()
+            .find(|(k, _)| k.eq_ignore_ascii_case(key))
+            .map(|(_, v)| v.as_str())
+    };
+    // Column layout: name:type:count triples.
+    let properties = get("Properties").unwrap_or("species:S:1:pos:R:3");
+    let fields: Vec<&str> = properties.split(':').collect();
+    if fields.len() % 3 != 0 {
+        return Err(error(
+            path,
+            Some(2),
+            format!("malformed Properties={properties}"),
+        ));
+    }
+    let mut column = 0;
+    let (mut pos, mut size) = (None, None);
+    for f in fields.chunks(3) {
+        let count: usize = f[2]
+            .parse()
+            .map_err(|_| error(path, Some(2), format!("malformed Properties={properties}")))?;
+        match f[0].to_ascii_lowercase().as_str() {
+            "pos" if count == 3 => pos = Some(column),
+            "radius" if count == 1 => size = Some((column, 2.0)),
+            "diameter" if count == 1 => size = Some((column, 1.0)),
+            _ => {}
+        }
+        column += count;
+    }
+    let pos = pos.ok_or_else(|| error(path, Some(2), "Properties has no pos:R:3 column"))?;
+    let sides = match get("Lattice") {
+        None => None,
+        Some(lattice) => {
+            let v: Vec<f64> = lattice
+                .split_whitespace()
+                .map(|w| number(path, 2, w))
+                .collect::<Result<_, _>>()?;
+            if v.len() != 9 || [1, 2, 3, 5, 6, 7].iter().any(|&k| v[k] != 0.0) {
+                return Err(error(
+                    path,
+                    Some(2),
+                    "only orthorhombic Lattice=\"Lx 0 0 0 Ly 0 0 0 Lz\" boxes are supported",
+                ));
+            }
+            let periodic = get("pbc").is_none_or(|p| p.split_whitespace().all(|w| w == "T"));
+            periodic.then_some([v[0], v[4], v[8]])
+        }
+    };
+    if lines.len() < n + 2 {
+        return Err(error(
+            path,
+            None,
+            format!(
+                "the header says {n} spheres, the file has {}",
+                lines.len().saturating_sub(2)
+            ),
+        ));
+    }
+    let mut positions = Vec::with_capacity(n);
+    let mut diameters = Vec::new();
+    for (k, line) in lines[2..n + 2].iter().enumerate() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        if words.len() < column {
+            return Err(error(
+                path,
+                Some(k + 3),
+                format!("expected {column} columns, found {}", words.len()),
+            ));
+        }
+        let x = |c: usize| number(path, k + 3, words[c]);
+        positions.push([x(pos)?, x(pos + 1)?, x(pos + 2)?]);
+        if let Some((c, factor)) = size {
+            diameters.push(factor * x(c)?);
+        }
+    }
+    Ok(Sample {
+        positions,
+        diameters: size.map(|_| diameters),
+        sides,
+        format: "extended xyz",
+    })
+}
+
+/// `key=value` and `key="quoted value"` pairs.
+fn parse_key_values(line: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    let mut rest = line.trim();
+    while let Some(eq) = rest.find('=') {
+        let key = rest[..eq].trim().to_string();
+        rest = &rest[eq + 1..];
+        let value;
+        if let Some(stripped) = rest.strip_prefix('"') {
+            let end = stripped.find('"').unwrap_or(stripped.len());
+            value = stripped[..end].to_string();
+            rest = stripped.get(end + 1..).unwrap_or("").trim_start();
+        } else {
+            let end = rest.find(char::is_whitespace).unwrap_or(rest.len());
+            value = rest[..end].to_string();
+            rest = rest[end..].trim_start();
+        }
+        out.push((key, value));
+    }
+    out
+}
+
+/// A LAMMPS dump (first frame): the box from BOX BOUNDS (periodic when all
+/// three are `pp`), positions from x y z, xu yu zu or scaled xs ys zs,
+/// sizes from a radius or diameter column.
+fn read_lammps(path: &Path, text: &str) -> Result<Sample, SampleError> {
+    let lines: Vec<&str> = text.lines().collect();
+    let find = |item: &str| lines.iter().position(|l| l.starts_with(item));
+    let at = find("ITEM: NUMBER OF ATOMS")
+        .ok_or_else(|| error(path, None, "no ITEM: NUMBER OF ATOMS"))?;
+    let n: usize = lines
+        .get(at + 1)
+        .and_then(|l| l.trim().parse().ok())
+        .ok_or_else(|| error(path, Some(at + 2), "expected the number of atoms"))?;
+    let b = find("ITEM: BOX BOUNDS").ok_or_else(|| error(path, None, "no ITEM: BOX BOUNDS"))?;
+    if lines[b].contains("xy") {
+        return Err(error(
+            path,
+            Some(b + 1),
+            "triclinic boxes are not supported",
+        ));
+    }
+    let flags: Vec<&str> = lines[b].split_whitespace().skip(3).collect();
+    let periodic = flags.len() == 3 && flags.iter().all(|f| *f == "pp");
+    let mut lo = [0.0; 3];
+    let mut sides = [0.0; 3];
+    for k in 0..3 {
+        let words: Vec<&str> = lines
+            .get(b + 1 + k)
+            .map_or(vec![], |l| l.split_whitespace().collect());
+        if words.len() < 2 {
+            return Err(error(path, Some(b + 2 + k), "expected lo hi"));
+        }
+        lo[k] = number(path, b + 2 + k, words[0])?;
+        sides[k] = number(path, b + 2 + k, words[1])? - lo[k];
+    }
+    let a = find("ITEM: ATOMS").ok_or_else(|| error(path, None, "no ITEM: ATOMS"))?;
+    let names: Vec<&str> = lines[a].split_whitespace().skip(2).collect();
+    let col = |name: &str| names.iter().position(|c| *c == name);
+    let (xyz, scaled) = if let (Some(x), Some(y), Some(z)) = (col("x"), col("y"), col("z")) {
+        ([x, y, z], false)
+    } else if let (Some(x), Some(y), Some(z)) = (col("xu"), col("yu"), col("zu")) {
+        ([x, y, z], false)
+    } else if let (Some(x), Some(y), Some(z)) = (col("xs"), col("ys"), col("zs")) {
+        ([x, y, z], true)
+    } else {
+        return Err(error(
+            path,
+            Some(a + 1),
+            "no x y z, xu yu zu or xs ys zs columns",
+        ));
+    };
+    let size = col("diameter")
+        .map(|c| (c, 1.0))
+        .or(col("radius").map(|c| (c, 2.0)));
+    let mut positions = Vec::with_capacity(n);
+    let mut diameters = Vec::new();
+    for k in 0..n {
+        let line_number = a + 2 + k;
+        let words: Vec<&str> = lines
+            .get(a + 1 + k)
+            .ok_or_else(|| {
+                error(
+                    path,
+                    None,
+                    format!("the header says {n} atoms, the file has {k}"),
+                )
+            })?
+            .split_whitespace()
+            .collect();
+        if words.len() < names.len() {
+            return Err(error(
+                path,
+                Some(line_number),
+                format!("expected {} columns", names.len()),
+            ));
+        }
+        let mut p = [0.0; 3];
+        for d in 0..3 {
+            let v = number(path, line_number, words[xyz[d]])?;
+            p[d] = if scaled { v * sides[d] } else { v - lo[d] };
+        }
+        positions.push(p);
+        if let Some((c, factor)) = size {
+            diameters.push(factor * number(path, line_number, words[c])?);
+        }
+    }
+    Ok(Sample {
+        positions,
+        diameters: size.map(|_| diameters),
+        sides: periodic.then_some(sides),
+        format: "lammps dump",
+    })
+}
+
+/// Binary x, y, z, d records; the box from a `generation.conf` beside it.
+fn read_xyzd(path: &Path) -> Result<Sample, SampleError> {
+    let bytes = std::fs::read(path).map_err(|e| error(path, None, format!("cannot read: {e}")))?;
+    if bytes.is_empty() || bytes.len() % 32 != 0 {
+        return Err(error(
+            path,
+            None,
+            format!(
+                "{} bytes is not a whole number of 32-byte (x, y, z, d) records",
+                bytes.len()
+            ),
+        ));
+    }
+    let value = |k: usize| f64::from_le_bytes(bytes[8 * k..8 * k + 8].try_into().expect("8 bytes"));
+    let n = bytes.len() / 32;
+    let mut positions = Vec::with_capacity(n);
+    let mut diameters = Vec::with_capacity(n);
+    for i in 0..n {
+        let r = [
+            value(4 * i),
+            value(4 * i + 1),
+            value(4 * i + 2),
+            value(4 * i + 3),
+        ];
+        if r.iter().any(|x| !x.is_finite()) {
+            return Err(error(
+                path,
+                None,
+                format!("record {i} has a non-finite value"),
+            ));
+        }
+        positions.push([r[0], r[1], r[2]]);
+        diameters.push(r[3]);
+    }
+    let conf = path.with_file_name("generation.conf");
+    let sides = std::fs::read_to_string(&conf).ok().and_then(|text| {
+        let line = text
+            .lines()
+            .find(|l| l.trim_start().starts_with("Packing size:"))?;
+        let v: Vec<f64> = line
+            .split(':')
+            .nth(1)?
+            .split_whitespace()
+            .filter_map(|w| w.parse().ok())
+            .collect();
+        (v.len() == 3).then(|| [v[0], v[1], v[2]])
+    });
+    Ok(Sample {
+        positions,
+        diameters: Some(diameters),
+        sides,
+        format: "xyzd",
+    })
+}
+
+/// The common diameter of a sample: `given`, else the file's (all equal
+/// within 1e-12 relative, else an error: only monodisperse packings are
+/// analysed for now).
+pub fn common_diameter(
+    path: &Path,
+    sample: &Sample,
+    given: Option<f64>,
+) -> Result<f64, SampleError> {
+    if let Some(d) = given {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(error(
+                path,
+                None,
+                format!("--diameter must be positive, got {d}"),
+            ));
+        }
+        return Ok(d);
+    }
+    let ds = sample
+        .diameters
+        .as_ref()
+        .ok_or_else(|| error(path, None, "the file gives no diameters; pass --diameter D"))?;
+    let d = ds[0];
+    if !(d > 0.0) {
+        return Err(error(path, None, format!("sphere 0 has diameter {d}")));
+    }
+    if let Some((i, x)) = ds
+        .iter()
+        .enumerate()
+        .find(|(_, x)| ((*x - d) / d).abs() > 1e-12)
+    {
+        return Err(error(
+            path,
+            None,
+            format!(
+                "sphere {i} has diameter {x}, sphere 0 {d}: only equal sizes are supported for now"
+            ),
+        ));
+    }
+    Ok(d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temp(name: &str, bytes: &[u8]) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("vorocage-sample-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        path
+    }
+
+    #[test]
+    fn every_format_gives_the_same_sample() {
+        let points = [[0.5, 0.25, 0.125], [1.5, 1.75, 0.625]];
+        let cols = temp(
+            "a.txt",
+            b"# two spheres\n0.5 0.25 0.125 1\n1.5 1.75 0.625 1\n",
+        );
+        let xyz = temp(
+            "a.xyz",
+            b"2\nLattice=\"4 0 0 0 4 0 0 0 4\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T T\"\nS 0.5 0.25 0.125 0.5\nS 1.5 1.75 0.625 0.5\n",
+        );
+        let dump = temp(
+            "a.dump",
+            b"ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n-1 3\n-1 3\n-1 3\nITEM: ATOMS id type x y z diameter\n1 1 -0.5 -0.75 -0.875 1\n2 1 0.5 0.75 -0.375 1\n",
+        );
+        let mut bin = Vec::new();
+        for p in points {
+            for x in [p[0], p[1], p[2], 1.0] {
+                bin.extend_from_slice(&f64::to_le_bytes(x));
+            }
+        }
+        let xyzd = temp("packing.xyzd", &bin);
+        temp(
+            "generation.conf",
+            b"Particles count: 2\nPacking size: 4 4 4\n",
+        );
+        for path in [&cols, &xyz, &dump, &xyzd] {
+            let s = read_sample(path).unwrap();
+            assert_eq!(s.positions, points, "{}", s.format);
+            assert_eq!(common_diameter(path, &s, None).unwrap(), 1.0);
+            assert_eq!(s.sides, (path != &cols).then_some([4.0; 3]), "{}", s.format);
+        }
+    }
+
+    #[test]
+    fn bad_files_name_the_place() {
+        let p = temp("bad.txt", b"0 0 0 1\n1 1 oops 1\n");
+        assert!(read_sample(&p)
+            .unwrap_err()
+            .to_string()
+            .ends_with("bad.txt:2: \"oops\" is not a number"));
+        let p = temp("mixed.txt", b"0 0 0 1\n2 2 2 1.5\n");
+        let s = read_sample(&p).unwrap();
+        assert!(common_diameter(&p, &s, None)
+            .unwrap_err()
+            .to_string()
+            .contains("only equal sizes"));
+        let p = temp("short.xyzd", &[0u8; 40]);
+        assert!(read_sample(&p).unwrap_err().to_string().contains("32-byte"));
+    }
+}

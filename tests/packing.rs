@@ -1,0 +1,163 @@
+//! `vorocage packing` and `vorocage analyze` as a user runs them.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn vorocage(dir: &Path, args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_vorocage"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.success(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn fresh_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("vorocage-packing-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn json(dir: &Path, name: &str) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join(name)).unwrap()).unwrap()
+}
+
+/// A packing from `vorocage packing`: no overlap beyond the tolerance, a
+/// climbing curve, cells that fill the box, so that the ratio phi (the
+/// harmonic mean of local phi) is the global volume fraction and the plain
+/// mean is larger; and the same numbers from its LAMMPS-dump conversion.
+#[test]
+fn a_generated_packing_analysed_from_two_formats() {
+    let dir = fresh_dir("generated");
+    let (ok, out, err) = vorocage(
+        &dir,
+        &["packing", "--n", "150", "--seed", "4", "--out", "p.json"],
+    );
+    assert!(ok, "{err}");
+    assert!(out.contains("phi = "), "{out}");
+    let p = &json(&dir, "p.json")["packing"];
+    let side = p["side"].as_f64().unwrap();
+    let d = p["diameter"].as_f64().unwrap();
+    let positions: Vec<[f64; 3]> = p["positions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|q| [0, 1, 2].map(|k| q[k].as_f64().unwrap()))
+        .collect();
+    assert_eq!(positions.len(), 150);
+    let tolerance = p["params"]["overlap"].as_f64().unwrap();
+    for i in 0..positions.len() {
+        for j in 0..i {
+            let r2: f64 = (0..3)
+                .map(|k| {
+                    let x = positions[i][k] - positions[j][k];
+                    (x - side * (x / side).round()).powi(2)
+                })
+                .sum();
+            assert!(
+                r2.sqrt() >= d * (1.0 - tolerance) * (1.0 - 1e-12),
+                "{i} {j}"
+            );
+        }
+    }
+    let curve = p["curve"].as_array().unwrap();
+    let phi_of = |c: &serde_json::Value| c["phi"].as_f64().unwrap();
+    assert!(phi_of(&curve[0]) < 0.06 && phi_of(curve.last().unwrap()) > 0.55);
+    let phi = p["phi"].as_f64().unwrap();
+
+    // Cells fill the box.
+    let cells = vorocage::voronoi::periodic_cells(&positions, side).unwrap();
+    let total: f64 = cells.cells.iter().map(|c| c.volume.unwrap()).sum();
+    assert!(
+        (total / side.powi(3) - 1.0).abs() < 1e-12,
+        "volumes sum to {total}"
+    );
+
+    let (ok, table, err) = vorocage(&dir, &["analyze", "p.xyz", "--out", "a.json"]);
+    assert!(ok, "{err}");
+    assert!(table.contains("global volume fraction"), "{table}");
+    let a = json(&dir, "a.json");
+    let s = &a["summary"];
+    assert!((s["phi_global"].as_f64().unwrap() - phi).abs() < 1e-12);
+    let ratio = s["all"]["phi_ratio"]["mean"].as_f64().unwrap();
+    let mean = s["all"]["phi_mean"]["mean"].as_f64().unwrap();
+    assert!(
+        (ratio - phi).abs() < 1e-12,
+        "harmonic mean {ratio} vs global {phi}"
+    );
+    assert!(mean > ratio);
+
+    // The same packing as a LAMMPS dump (same number strings).
+    let xyz = std::fs::read_to_string(dir.join("p.xyz")).unwrap();
+    let mut lines = xyz.lines();
+    let n = lines.next().unwrap();
+    let header = lines.next().unwrap();
+    let l = header
+        .split('"')
+        .nth(1)
+        .unwrap()
+        .split_whitespace()
+        .next()
+        .unwrap();
+    let mut dump = format!(
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{n}\nITEM: BOX BOUNDS pp pp pp\n0 {l}\n0 {l}\n0 {l}\nITEM: ATOMS id type x y z radius\n"
+    );
+    for (i, row) in lines.enumerate() {
+        let w: Vec<&str> = row.split_whitespace().collect();
+        dump.push_str(&format!(
+            "{} 1 {} {} {} {}\n",
+            i + 1,
+            w[1],
+            w[2],
+            w[3],
+            w[4]
+        ));
+    }
+    std::fs::write(dir.join("p.dump"), dump).unwrap();
+    let (ok, _, err) = vorocage(&dir, &["analyze", "p.dump", "--out", "b.json"]);
+    assert!(ok, "{err}");
+    assert_eq!(json(&dir, "b.json")["summary"], *s);
+    assert_eq!(json(&dir, "b.json")["source"]["format"], "lammps dump");
+}
+
+#[test]
+fn analyze_refuses_what_it_cannot_read() {
+    let dir = fresh_dir("bad");
+    std::fs::write(
+        dir.join("poly.txt"),
+        "0 0 0 1\n3 0 0 1.2\n0 3 0 1\n0 0 3 1\n3 3 3 1\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("bare.txt"), "0 0 0\n3 0 0\n0 3 0\n0 0 3\n3 3 3\n").unwrap();
+    std::fs::write(dir.join("broken.txt"), "0 0 0 1\n1 x 0 1\n").unwrap();
+    for (args, expect) in [
+        (vec!["analyze", "poly.txt"], "only equal sizes"),
+        (vec!["analyze", "bare.txt"], "--diameter"),
+        (vec!["analyze", "broken.txt"], "broken.txt:2"),
+        (vec!["analyze", "missing.txt"], "missing.txt"),
+        (
+            vec!["analyze", "bare.txt", "--diameter", "1", "--box", "1", "2"],
+            "one side or three",
+        ),
+        (
+            vec![
+                "analyze",
+                "bare.txt",
+                "--diameter",
+                "1",
+                "--contact-tol",
+                "2",
+            ],
+            "--contact-tol",
+        ),
+    ] {
+        let (ok, _, err) = vorocage(&dir, &args);
+        assert!(!ok, "{args:?} was accepted");
+        assert!(err.contains(expect), "{args:?}: {err}");
+    }
+}

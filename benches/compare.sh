@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Voronoi cells of the same uniform random points by vorocage, CGAL (exact
+# predicates, inexact constructions) and voro++, in one run, several
+# repetitions: median wall time of each phase, peak memory, and ratios.
+#
+#   bash benches/compare.sh [N ...]          (default: 100000 1000000)
+#   REPS=5 bash benches/compare.sh 100000
+#
+# Needs validation/bin (bash validation/build.sh) and a release build. Each
+# tool reads the same point file (side N^(1/3), so the mean spacing is 1,
+# where voro++'s absolute tolerances are meant to work) and writes all cells
+# (volume and neighbours) to /dev/null; times are the tools' own phase
+# timings, wall and peak resident memory from /usr/bin/time.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+REPS=${REPS:-3}
+SIZES=${*:-100000 1000000}
+BIN=validation/bin
+VOROCAGE=target/release/vorocage
+[ -x "$VOROCAGE" ] || cargo build --release --quiet
+for tool in cgal_cells voro_cells; do
+    [ -x "$BIN/$tool" ] || { echo "missing $BIN/$tool: run bash validation/build.sh" >&2; exit 1; }
+done
+[ -x /usr/bin/time ] || { echo "needs /usr/bin/time (apt-get install time)" >&2; exit 1; }
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+
+median() { sort -g | awk '{a[NR]=$1} END {if (NR == 0) print "-"; else if (NR % 2) print a[(NR+1)/2]; else print (a[NR/2]+a[NR/2+1])/2}'; }
+
+# run NAME MODE N COMMAND...: one repetition; appends "name mode n phase value" rows.
+run() {
+    local name=$1 mode=$2 n=$3
+    shift 3
+    /usr/bin/time -f "wall %e peak %M" -o "$WORK/time" "$@" > /dev/null 2> "$WORK/err" || {
+        echo "$name $mode $n failed:" >&2; cat "$WORK/err" >&2; return 0; }
+    # Phase timings printed by the tools: "timing PHASE: X s".
+    sed -n 's/^timing \([a-z ]*\): \([0-9.]*\) s.*/\1 \2/p' "$WORK/err" | tr ' ' '_' | sed 's/_\([0-9.]*\)$/ \1/' |
+        while read -r phase value; do echo "$name $mode $n $phase $value"; done >> "$WORK/rows"
+    read -r _ wall _ peak < "$WORK/time"
+    echo "$name $mode $n wall $wall" >> "$WORK/rows"
+    echo "$name $mode $n peak_MiB $(awk -v k="$peak" 'BEGIN {printf "%.0f", k / 1024}')" >> "$WORK/rows"
+}
+
+: > "$WORK/rows"
+for n in $SIZES; do
+    side=$(awk -v n="$n" 'BEGIN {printf "%.17g", n ^ (1 / 3)}')
+    pts="$WORK/u$n.txt"
+    "$VOROCAGE" generate uniform --n "$n" --side "$side" --seed 1 --out "$pts"
+    for rep in $(seq "$REPS"); do
+        echo "N = $n, repetition $rep of $REPS" >&2
+        run vorocage free "$n" "$VOROCAGE" voronoi "$pts" --timings --format table
+        run cgal free "$n" "$BIN/cgal_cells" "$pts"
+        run voro++ free "$n" "$BIN/voro_cells" "$pts"
+        run vorocage periodic "$n" "$VOROCAGE" voronoi "$pts" --box "$side" --timings --format table
+        run cgal periodic "$n" "$BIN/cgal_cells" --box "$side" "$pts"
+        run voro++ periodic "$n" "$BIN/voro_cells" --box "$side" "$pts"
+    done
+done
+
+echo
+echo "Medians of $REPS runs (s; peak resident memory in MiB); ratio = peer / vorocage wall time"
+printf '%-9s %-9s %-8s %-12s %-10s %-10s %-9s %s\n' N mode tool triangulate cells wall peak ratio
+for n in $SIZES; do
+    for mode in free periodic; do
+        ours=$(awk -v n="$n" -v m="$mode" '$1 == "vorocage" && $2 == m && $3 == n && $4 == "wall" {print $5}' "$WORK/rows" | median)
+        for tool in vorocage cgal voro++; do
+            get() { awk -v t="$tool" -v n="$n" -v m="$mode" -v p="$1" '$1 == t && $2 == m && $3 == n && $4 == p {print $5}' "$WORK/rows" | median; }
+            tri=$(get triangulate)
+            [ "$tri" = "-" ] && tri=$(get insert)
+            cells=$(get cells)
+            [ "$cells" = "-" ] && cells=$(get periodic_cells)
+            wall=$(get wall)
+            ratio=$(awk -v a="$wall" -v b="$ours" 'BEGIN {if (a == "-" || b == "-" || b == 0) print "-"; else printf "%.2f", a / b}')
+            printf '%-9s %-9s %-8s %-12s %-10s %-10s %-9s %s\n' "$n" "$mode" "$tool" "$tri" "$cells" "$wall" "$(get peak_MiB)" "$ratio"
+        done
+    done
+done

@@ -14,6 +14,7 @@ use vorocage::generate::{generate, to_text, Family, Spec};
 use vorocage::geom::predicates::Arithmetic;
 use vorocage::packing::{pack, PackingParams};
 use vorocage::report::cells::{cells_json, cells_text, CellsSource};
+use vorocage::report::chart::{speed_accuracy, speed_accuracy_csv, speed_accuracy_svg};
 use vorocage::report::ensemble::{packing_table, summary_table};
 use vorocage::report::write_atomic;
 use vorocage::sample::{common_diameter, read_sample};
@@ -68,6 +69,10 @@ enum Command {
         /// matrix (Markdown) here.
         #[arg(long, value_name = "FILE")]
         stability: Option<PathBuf>,
+        /// Also run every method on every family and draw time per cell
+        /// against the worst volume error as SVG here (CSV beside it).
+        #[arg(long, value_name = "FILE")]
+        chart: Option<PathBuf>,
         /// Largest random input of the cross-checks.
         #[arg(long, default_value_t = 100_000)]
         largest: usize,
@@ -401,6 +406,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
         Command::Verify {
             against,
             stability,
+            chart,
             largest,
             timeout,
         } => {
@@ -416,7 +422,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                         vorocage: std::env::current_exe().map_err(|e| e.to_string())?,
                         validation_bin: Some(dir.clone()),
                     };
-                    let methods: &[Method] = if stability.is_some() {
+                    let methods: &[Method] = if stability.is_some() || chart.is_some() {
                         &Method::ALL
                     } else {
                         &[
@@ -442,6 +448,14 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                     if let Some(path) = &stability {
                         let page = markdown(&rows, methods, "bash validation/stability.sh");
                         emit(Some(path), &page)?;
+                    }
+                    if let Some(path) = &chart {
+                        let points = speed_accuracy(&rows);
+                        emit(Some(path), &speed_accuracy_svg(&points, largest))?;
+                        emit(
+                            Some(&path.with_extension("csv")),
+                            &speed_accuracy_csv(&points),
+                        )?;
                     }
                     None
                 }

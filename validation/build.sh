@@ -5,11 +5,9 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 missing=()
-[ -f /usr/include/CGAL/Delaunay_triangulation_3.h ] || missing+=(libcgal-dev)
-[ -f /usr/include/voro++/voro++.hh ] || missing+=(voro++-dev)
-[ -f /usr/include/gmp.h ] || missing+=(libgmp-dev)
-[ -f /usr/include/mpfr.h ] || missing+=(libmpfr-dev)
-command -v g++ >/dev/null || missing+=(g++)
+for package in libcgal-dev voro++-dev libgmp-dev libmpfr-dev g++; do
+    dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "ok installed" || missing+=("$package")
+done
 if [ ${#missing[@]} -gt 0 ]; then
     echo "validation/build.sh: installing ${missing[*]} with apt-get" >&2
     export DEBIAN_FRONTEND=noninteractive

@@ -1,6 +1,7 @@
 //! Presenting results: text tables and JSON, written atomically.
 
 pub mod cells;
+pub mod chart;
 pub mod ensemble;
 
 use std::io::Write;

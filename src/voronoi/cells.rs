@@ -120,7 +120,7 @@ impl<'a> Voronoi3<'a> {
     /// `f` of each vertex of `which`, in that order, computed in parallel in
     /// the order of their incident cells: cells made close in time lie close
     /// in memory, so neighbouring stars share the cache.
-    fn each_local<T: Send>(
+    pub(crate) fn each_local<T: Send>(
         &self,
         which: &[u32],
         f: impl Fn(u32, &mut Scratch) -> T + Sync,

@@ -11,7 +11,7 @@
 //! triangulation does not depend on insertion order) and only those points are
 //! looked at again.
 
-use super::cells::{Cell, Facet, Scratch, Voronoi3};
+use super::cells::{Cell, Facet, Voronoi3};
 use super::VoronoiError;
 use crate::delaunay::{Delaunay3, DelaunayError};
 use crate::geom::predicates::Arithmetic;
@@ -100,10 +100,11 @@ pub fn periodic_cells_with(
     loop {
         let voronoi = Voronoi3::new(&dt);
         let slack = CONTAINMENT_SLACK * margin;
-        let mut scratch = Scratch::default();
-        pending.retain(|&i| {
+        // Each pending cell, when complete (its stars' spheres inside the
+        // padded box), computed in parallel.
+        let complete: Vec<Option<Cell>> = voronoi.each_local(&pending, |i, scratch| {
             let mut facets = Vec::new();
-            let s = voronoi.visit(i, &mut scratch, |j, area| {
+            let s = voronoi.visit(i, scratch, |j, area| {
                 facets.push(Facet {
                     neighbour: origin_of[j as usize],
                     area,
@@ -112,18 +113,21 @@ pub fn periodic_cells_with(
             let inside = (0..3).all(|k| {
                 s.sphere_lo[k] >= -margin + slack && s.sphere_hi[k] <= sides[k] + margin - slack
             });
-            if inside {
+            inside.then(|| {
                 if rounded {
                     let largest = facets.iter().map(|f| f.area).fold(0.0, f64::max);
                     facets.retain(|f| f.area > ROUNDED_GHOST_AREA * largest);
                 }
-                cells[i as usize] = Some(Cell {
+                Cell {
                     volume: s.volume,
                     facets,
-                });
-            }
-            !inside
+                }
+            })
         });
+        for (&i, cell) in pending.iter().zip(complete) {
+            cells[i as usize] = cell;
+        }
+        pending.retain(|&i| cells[i as usize].is_none());
         if pending.is_empty() {
             break;
         }

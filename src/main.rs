@@ -16,6 +16,7 @@ use vorocage::packing::{pack, PackingParams};
 use vorocage::report::cells::{cells_json, cells_text, CellsSource};
 use vorocage::report::chart::{speed_accuracy, speed_accuracy_csv, speed_accuracy_svg};
 use vorocage::report::ensemble::{packing_table, summary_table};
+use vorocage::report::study;
 use vorocage::report::write_atomic;
 use vorocage::sample::{common_diameter, read_sample};
 use vorocage::stability::{self, markdown, run_matrix};
@@ -168,6 +169,22 @@ enum Command {
         /// Also write the full result as JSON here.
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// The whole study as a document: every cluster method (3D) and a
+    /// periodic packing, run or loaded, written as DIR/report.md with SVG
+    /// figures and their CSV numbers.
+    Report {
+        #[arg(long, default_value = "report")]
+        out: PathBuf,
+        /// Clusters per method (default: each method's ensemble default).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        clusters: Option<u64>,
+        /// Saved ensemble results or a packing (JSON) to use instead of
+        /// running them.
+        #[arg(long, num_args = 1.., value_name = "JSON")]
+        from: Vec<PathBuf>,
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        threads: Option<u16>,
     },
     /// Merge the logs (.jsonl) of the shards of one ensemble into its result,
     /// exactly as one unsplit run would have written it.
@@ -372,6 +389,26 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             margin,
             out,
         } => analyze_command(&file, sides, contact_tol, diameter, margin, out.as_deref()),
+        Command::Report {
+            out,
+            clusters,
+            from,
+            threads,
+        } => {
+            let threads = threads.map_or_else(
+                || std::thread::available_parallelism().map_or(1, |n| n.get()),
+                |t| t as usize,
+            );
+            let start = std::time::Instant::now();
+            let study = study::gather(&out, clusters, &from, threads)?;
+            let path = study::write_report(&out, &study)?;
+            println!(
+                "report {} in {:.1} s",
+                path.display(),
+                start.elapsed().as_secs_f64()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Merge { logs, out } => {
             let (config, records) = ensemble::merge(&logs).map_err(|e| e.to_string())?;
             let result = ensemble::result(&config, &records);

@@ -3,6 +3,8 @@
 pub mod cells;
 pub mod chart;
 pub mod ensemble;
+pub mod figures;
+pub mod study;
 
 use std::io::Write;
 use std::path::Path;

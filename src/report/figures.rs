@@ -1,0 +1,172 @@
+//! Plain SVG figures (plotters, SVG backend): lines and scatter with a
+//! legend, and the CSV of the numbers drawn.
+
+pub use plotters::prelude::SeriesLabelPosition;
+use plotters::prelude::*;
+
+/// One named series of (x, y) points.
+pub struct Series {
+    pub name: String,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// How a figure is drawn.
+pub struct Figure<'a> {
+    pub title: &'a str,
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+    pub log_x: bool,
+    /// Points instead of lines.
+    pub scatter: bool,
+    /// Extra labelled marks (scatter figures: reference points).
+    pub marks: Vec<(String, (f64, f64))>,
+    /// Upper end of the y axis, when the largest values would flatten the
+    /// rest (g(r)'s contact peak); lines are clipped there.
+    pub y_max: Option<f64>,
+    /// Where the legend goes (where the data leave room).
+    pub legend: SeriesLabelPosition,
+}
+
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(140, 86, 75),
+    RGBColor(23, 190, 207),
+    RGBColor(127, 127, 127),
+];
+
+fn range(values: impl Iterator<Item = f64>, log: bool, from_zero: bool) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite() && (!log || *v > 0.0))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    if log {
+        (lo / 1.5, hi * 1.5)
+    } else {
+        let pad = 0.05 * (hi - lo).max(1e-9);
+        // Counts, densities and g(r) start at zero.
+        (
+            if from_zero && lo >= 0.0 {
+                0.0
+            } else {
+                lo - pad
+            },
+            hi + pad,
+        )
+    }
+}
+
+/// Tick labels: powers of ten on log axes, integers as integers.
+fn tick(x: &f64, log: bool) -> String {
+    if log {
+        format!("{x:.0e}")
+    } else if (x - x.round()).abs() < 1e-9 {
+        format!("{}", x.round())
+    } else {
+        format!("{x:.2}")
+    }
+}
+
+/// The figure as SVG text.
+pub fn svg(figure: &Figure, series: &[Series]) -> String {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (800, 520)).into_drawing_area();
+        let _ = root.fill(&WHITE);
+        let all = || {
+            series
+                .iter()
+                .flat_map(|s| s.points.iter().copied())
+                .chain(figure.marks.iter().map(|m| m.1))
+        };
+        let (x0, x1) = range(all().map(|p| p.0), figure.log_x, false);
+        let (y0, y1) = range(
+            all().map(|p| figure.y_max.map_or(p.1, |m| p.1.min(m))),
+            false,
+            true,
+        );
+        let mut builder = ChartBuilder::on(&root);
+        builder
+            .caption(figure.title, ("sans-serif", 20))
+            .margin(14)
+            .x_label_area_size(44)
+            .y_label_area_size(64);
+        // Both arms draw the same way; only the x coordinate differs.
+        macro_rules! draw {
+            ($chart:expr) => {{
+                let mut chart = $chart;
+                let _ = chart
+                    .configure_mesh()
+                    .light_line_style(WHITE)
+                    .x_label_formatter(&|x| tick(x, figure.log_x))
+                    .y_label_formatter(&|y| tick(y, false))
+                    .x_desc(figure.x_label)
+                    .y_desc(figure.y_label)
+                    .draw();
+                for (k, s) in series.iter().enumerate() {
+                    let colour = COLOURS[k % COLOURS.len()];
+                    let drawn = if figure.scatter {
+                        chart.draw_series(
+                            s.points
+                                .iter()
+                                .map(|&p| Circle::new(p, 2, colour.mix(0.6).filled())),
+                        )
+                    } else {
+                        chart.draw_series(LineSeries::new(
+                            s.points.iter().copied(),
+                            colour.stroke_width(2),
+                        ))
+                    };
+                    if let Ok(drawn) = drawn {
+                        drawn.label(s.name.clone()).legend(move |(x, y)| {
+                            Rectangle::new([(x, y - 4), (x + 14, y + 4)], colour.filled())
+                        });
+                    }
+                }
+                for (name, p) in &figure.marks {
+                    let _ = chart.draw_series([Cross::new(*p, 7, BLACK.stroke_width(2))]);
+                    let _ = chart.draw_series([Text::new(name.clone(), *p, ("sans-serif", 14))]);
+                }
+                let _ = chart
+                    .configure_series_labels()
+                    .position(figure.legend.clone())
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK)
+                    .draw();
+            }};
+        }
+        if figure.log_x {
+            draw!(builder
+                .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
+                .expect("a valid chart"));
+        } else {
+            draw!(builder
+                .build_cartesian_2d(x0..x1, y0..y1)
+                .expect("a valid chart"));
+        }
+        let _ = root.present();
+    }
+    out
+}
+
+/// The numbers drawn: `series,x,y` rows.
+pub fn csv(x_label: &str, y_label: &str, series: &[Series]) -> String {
+    let mut out = format!(
+        "series,{},{}\n",
+        x_label.replace(',', ";"),
+        y_label.replace(',', ";")
+    );
+    for s in series {
+        for (x, y) in &s.points {
+            out.push_str(&format!("{},{x},{y}\n", s.name.replace(',', ";")));
+        }
+    }
+    out
+}

@@ -1,0 +1,471 @@
+//! `vorocage report`: every cluster method in 3D and a periodic packing,
+//! run (or loaded from saved results), written as `report.md` with SVG
+//! figures and the CSV of each figure beside it.
+
+use super::figures::{csv, svg, Figure, Series, SeriesLabelPosition};
+use crate::analysis::bond_order::REFERENCES;
+use crate::analysis::packing::{analyse, PackingSummary};
+use crate::analysis::stats::{Estimate, Histogram};
+use crate::cluster::droproll::default_drops;
+use crate::cluster::mcm::{McmParams, MCM_CONTACT_TOL};
+use crate::cluster::Method;
+use crate::ensemble::{self, Config, EnsembleResult};
+use crate::packing::{pack, Packing, PackingParams};
+use crate::report::write_atomic;
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+pub const METHODS: [(Method, &str); 4] = [
+    (Method::Cage, "cage"),
+    (Method::Park, "park"),
+    (Method::DropRoll, "droproll"),
+    (Method::Mcm, "mcm"),
+];
+
+/// Spheres of the report's packing.
+pub const PACKING_SPHERES: usize = 1000;
+
+/// The default ensemble of `method` (3D), with `clusters` if given.
+pub fn default_config(method: Method, clusters: Option<u64>) -> Config {
+    Config {
+        method,
+        dim: 3,
+        clusters: clusters.unwrap_or(if method == Method::Mcm { 200 } else { 1000 }),
+        seed: 1,
+        shells: 3,
+        shard: None,
+        drops: (method == Method::DropRoll).then_some(default_drops(3)),
+        mcm: (method == Method::Mcm).then_some(McmParams::defaults(3, 3)),
+        contact_tol: (method == Method::Mcm).then_some(MCM_CONTACT_TOL),
+    }
+}
+
+/// What the report is made of.
+pub struct Study {
+    pub ensembles: Vec<(String, EnsembleResult)>,
+    pub packing: Packing,
+    pub packing_summary: PackingSummary,
+}
+
+fn io(path: &Path, e: impl std::fmt::Display) -> String {
+    format!("{}: {e}", path.display())
+}
+
+/// Runs what `from` does not provide; results and logs go to `dir`.
+pub fn gather(
+    dir: &Path,
+    clusters: Option<u64>,
+    from: &[PathBuf],
+    threads: usize,
+) -> Result<Study, String> {
+    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+    let mut loaded: Vec<EnsembleResult> = Vec::new();
+    let mut packing: Option<Packing> = None;
+    for path in from {
+        let text = std::fs::read_to_string(path).map_err(|e| io(path, e))?;
+        let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| io(path, e))?;
+        match value["schema"].as_str() {
+            Some(ensemble::SCHEMA) => {
+                loaded.push(serde_json::from_value(value).map_err(|e| io(path, e))?)
+            }
+            Some("vorocage-packing/1") => {
+                packing = Some(
+                    serde_json::from_value(value["packing"].clone()).map_err(|e| io(path, e))?,
+                )
+            }
+            _ => return Err(io(path, "neither an ensemble result nor a packing")),
+        }
+    }
+    let mut ensembles = Vec::new();
+    for (method, name) in METHODS {
+        if let Some(r) = loaded
+            .iter()
+            .find(|r| r.config.method == method && r.config.dim == 3)
+        {
+            ensembles.push((name.to_string(), r.clone()));
+            continue;
+        }
+        let config = default_config(method, clusters);
+        eprintln!("report: {name} ensemble, {} clusters", config.clusters);
+        let log = dir.join(format!("ensemble-{name}.jsonl"));
+        let records = ensemble::run(&config, &log, threads, &|| {}).map_err(|e| e.to_string())?;
+        let result = ensemble::result(&config, &records);
+        let json = serde_json::to_string_pretty(&result).expect("results serialise");
+        let path = dir.join(format!("ensemble-{name}.json"));
+        write_atomic(&path, json.as_bytes()).map_err(|e| io(&path, e))?;
+        ensembles.push((name.to_string(), result));
+    }
+    let packing = match packing {
+        Some(p) => p,
+        None => {
+            eprintln!("report: packing of {PACKING_SPHERES} spheres");
+            let p = pack(&PackingParams::new(PACKING_SPHERES, 1), &|_, _| {});
+            let path = dir.join("packing.json");
+            let json = serde_json::json!({"schema": "vorocage-packing/1", "packing": &p});
+            write_atomic(
+                &path,
+                serde_json::to_string_pretty(&json)
+                    .expect("serialises")
+                    .as_bytes(),
+            )
+            .map_err(|e| io(&path, e))?;
+            p
+        }
+    };
+    let scaled: Vec<[f64; 3]> = packing
+        .positions
+        .iter()
+        .map(|q| q.map(|x| x / packing.diameter))
+        .collect();
+    let side = packing.side / packing.diameter;
+    let packing_summary =
+        analyse(&scaled, Some([side; 3]), MCM_CONTACT_TOL, 2.0).map_err(|e| e.to_string())?;
+    Ok(Study {
+        ensembles,
+        packing,
+        packing_summary,
+    })
+}
+
+fn show(e: &Option<Estimate>, digits: usize) -> String {
+    match e {
+        Some(e) if e.error.is_finite() => format!("{:.*} ± {:.*}", digits, e.mean, digits, e.error),
+        Some(e) => format!("{:.*}", digits, e.mean),
+        None => "-".into(),
+    }
+}
+
+/// Normalised histogram as a density curve (bin centres).
+fn density(h: &Histogram) -> Vec<(f64, f64)> {
+    let total: u64 = h.counts.iter().sum::<u64>() + h.below + h.above;
+    h.counts
+        .iter()
+        .enumerate()
+        .map(|(k, &c)| {
+            (
+                h.lo + (k as f64 + 0.5) * h.width,
+                c as f64 / (total.max(1) as f64 * h.width),
+            )
+        })
+        .collect()
+}
+
+/// Only the bins where some series has weight, so curves are readable.
+fn trim(series: &mut [Series]) {
+    let used = |x: f64| {
+        series
+            .iter()
+            .any(|s| s.points.iter().any(|p| p.0 == x && p.1 > 0.0))
+    };
+    let xs: Vec<f64> = series
+        .first()
+        .map(|s| s.points.iter().map(|p| p.0).collect())
+        .unwrap_or_default();
+    let (lo, hi) = xs
+        .iter()
+        .filter(|&&x| used(x))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    for s in series.iter_mut() {
+        s.points.retain(|p| p.0 >= lo && p.0 <= hi);
+    }
+}
+
+fn fractions(counts: &[u64]) -> Vec<(f64, f64)> {
+    let total: u64 = counts.iter().sum();
+    counts
+        .iter()
+        .enumerate()
+        .map(|(k, &c)| (k as f64, c as f64 / total.max(1) as f64))
+        .collect()
+}
+
+/// Writes a figure and its CSV, and returns the Markdown that shows it.
+fn emit(
+    dir: &Path,
+    name: &str,
+    figure: &Figure,
+    series: &[Series],
+    caption: &str,
+) -> Result<String, String> {
+    let path = dir.join(format!("{name}.svg"));
+    write_atomic(&path, svg(figure, series).as_bytes()).map_err(|e| io(&path, e))?;
+    let data = dir.join(format!("{name}.csv"));
+    write_atomic(
+        &data,
+        csv(figure.x_label, figure.y_label, series).as_bytes(),
+    )
+    .map_err(|e| io(&data, e))?;
+    Ok(format!(
+        "![{caption}]({name}.svg)\n\n{caption} Numbers: [{name}.csv]({name}.csv).\n\n"
+    ))
+}
+
+/// Writes `report.md` and its figures into `dir`; returns the report's path.
+pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
+    let p = &study.packing_summary;
+    let mut md = String::from("# Cluster ensembles and a periodic packing\n\n");
+    md.push_str("Generated by `vorocage report`. All spheres have diameter 1. Errors are standard errors over clusters (over spheres for the packing). Contacts: gaps below 1e-9 for cage, park and drop and roll (placed in contact), below 1e-4 for mcm and the packing. phi (mean) is the mean of v/V_i, phi (ratio) is n v / sum V_i.\n\n");
+    md.push_str("| method | clusters | N | Nc | N1 | N2 | Phi (mean) | Phi_c | Phi_1 | Phi_2 | Phi (ratio) |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (name, r) in &study.ensembles {
+        let s = &r.summary;
+        let shell = |k: usize| s.shells.get(k);
+        let _ = writeln!(
+            md,
+            "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            s.clusters,
+            show(&s.all.contacts, 3),
+            show(&shell(0).and_then(|x| x.contacts), 3),
+            show(&shell(1).and_then(|x| x.contacts), 3),
+            show(&shell(2).and_then(|x| x.contacts), 3),
+            show(&s.all.phi_mean, 4),
+            show(&shell(0).and_then(|x| x.phi_mean), 4),
+            show(&shell(1).and_then(|x| x.phi_mean), 4),
+            show(&shell(2).and_then(|x| x.phi_mean), 4),
+            show(&s.all.phi_ratio, 4),
+        );
+    }
+    let _ = writeln!(
+        md,
+        "| packing ({} spheres, periodic) | - | {} | - | - | - | {} | - | - | - | {} |\n",
+        p.spheres,
+        show(&p.all.contacts, 3),
+        show(&p.all.phi_mean, 4),
+        show(&p.all.phi_ratio, 4)
+    );
+    let _ = writeln!(
+        md,
+        "The packing: global volume fraction {:.5}, {} Voronoi neighbours per sphere, fcc-like {:.3}, hcp-like {:.3}.\n",
+        p.phi_global.unwrap_or(f64::NAN),
+        show(&p.voronoi_neighbours, 2),
+        p.crystalline.fcc,
+        p.crystalline.hcp
+    );
+
+    let each = |f: &dyn Fn(&EnsembleResult) -> Vec<(f64, f64)>| -> Vec<Series> {
+        study
+            .ensembles
+            .iter()
+            .map(|(name, r)| Series {
+                name: name.clone(),
+                points: f(r),
+            })
+            .collect()
+    };
+    let line = |title, x, y| Figure {
+        title,
+        x_label: x,
+        y_label: y,
+        log_x: false,
+        scatter: false,
+        marks: vec![],
+        y_max: None,
+        legend: SeriesLabelPosition::UpperRight,
+    };
+
+    md.push_str("## Contact numbers\n\n");
+    let s = each(&|r| fractions(&r.summary.central_contacts));
+    md += &emit(
+        dir,
+        "contacts-central",
+        &line(
+            "Contact number of the central sphere",
+            "contact number",
+            "fraction of clusters",
+        ),
+        &s,
+        "Distribution of the central sphere's contact number, per method (park and drop and roll share the parked first shell, so their curves coincide).",
+    )?;
+    let s = each(&|r| fractions(&r.summary.shell1_contacts));
+    md += &emit(
+        dir,
+        "contacts-shell1",
+        &line(
+            "Contact number of shell-1 spheres",
+            "contact number",
+            "fraction of spheres",
+        ),
+        &s,
+        "Distribution of the contact number of shell-1 spheres, per method.",
+    )?;
+
+    md.push_str("## Local volume fractions\n\n");
+    let mut s = each(&|r| density(&r.summary.central_phi));
+    s.push(Series {
+        name: "packing (all spheres)".into(),
+        points: density(&p.phi),
+    });
+    trim(&mut s);
+    md += &emit(
+        dir,
+        "phi-central",
+        &line(
+            "Local volume fraction of the central sphere",
+            "local phi = v / V",
+            "probability density",
+        ),
+        &s,
+        "Local phi of the central sphere per method, and of every sphere of the packing.",
+    )?;
+    let mut s = each(&|r| density(&r.summary.inner_phi));
+    s.push(Series {
+        name: "packing (all spheres)".into(),
+        points: density(&p.phi),
+    });
+    trim(&mut s);
+    md += &emit(
+        dir,
+        "phi-inner",
+        &line(
+            "Local volume fraction of shells 0 and 1",
+            "local phi = v / V",
+            "probability density",
+        ),
+        &s,
+        "Local phi of the central sphere and shell 1 together, per method, and of the packing.",
+    )?;
+
+    md.push_str("## Radial distribution\n\n");
+    let mut s = each(&|r| {
+        r.summary
+            .rdf
+            .r
+            .iter()
+            .copied()
+            .zip(r.summary.rdf.g.iter().copied())
+            .filter(|p| p.0 <= 3.0)
+            .collect()
+    });
+    s.push(Series {
+        name: "packing".into(),
+        points: p
+            .rdf
+            .r
+            .iter()
+            .copied()
+            .zip(p.rdf.g.iter().copied())
+            .filter(|q| q.0 <= 3.0)
+            .collect(),
+    });
+    let peaks: Vec<String> = s
+        .iter()
+        .map(|x| {
+            format!(
+                "{} {:.1}",
+                x.name,
+                x.points.iter().map(|p| p.1).fold(0.0, f64::max)
+            )
+        })
+        .collect();
+    let figure = Figure {
+        y_max: Some(4.0),
+        ..line(
+            "g(r) around the central sphere (contact peak clipped at 4)",
+            "r (diameters)",
+            "g(r)",
+        )
+    };
+    let caption = format!(
+        "g(r) around the central sphere (bins of 0.02 centred on multiples of 0.02, normalised by each ensemble's number density), and the packing's g(r) over all pairs. The contact peak at r = 1 is clipped; its heights: {}.",
+        peaks.join(", ")
+    );
+    md += &emit(dir, "rdf", &figure, &s, &caption)?;
+
+    md.push_str("## Bond order\n\n");
+    let mut s = each(&|r| {
+        r.summary
+            .central_order
+            .iter()
+            .map(|o| (o[0], o[1]))
+            .collect()
+    });
+    s.push(Series {
+        name: "packing".into(),
+        points: p.order.iter().map(|o| (o[0], o[1])).collect(),
+    });
+    let marks: Vec<(String, (f64, f64))> = REFERENCES
+        .iter()
+        .map(|(n, q)| (n.to_string(), (q[0], q[1])))
+        .collect();
+    let figure = Figure {
+        title: "Q4 and Q6 over Voronoi neighbours",
+        x_label: "Q4",
+        y_label: "Q6",
+        log_x: false,
+        scatter: true,
+        marks,
+        y_max: None,
+        legend: SeriesLabelPosition::UpperRight,
+    };
+    md += &emit(dir, "q4q6", &figure, &s, "(Q4, Q6) of each central sphere per method and of every packing sphere; crosses mark the fcc, hcp, icosahedral and bcc neighbourhoods.")?;
+
+    md.push_str("## The packing\n\n");
+    let s = vec![Series {
+        name: "modified MCM".into(),
+        points: study
+            .packing
+            .curve
+            .iter()
+            .map(|c| (0.5 * c.diameter, c.phi))
+            .collect(),
+    }];
+    let figure = Figure {
+        legend: SeriesLabelPosition::LowerRight,
+        ..line(
+            "Volume fraction against radius (modified MCM)",
+            "sphere radius (box units)",
+            "volume fraction",
+        )
+    };
+    md += &emit(
+        dir,
+        "packing-phi",
+        &figure,
+        &s,
+        "The volume fraction of the packing as the radii grow; it climbs to a plateau (the last points, where the box was enlarged and the growth step halved).",
+    )?;
+    let mcm = study.ensembles.iter().find(|(n, _)| n == "mcm");
+    let mut s: Vec<Series> = mcm
+        .map(|(_, r)| {
+            vec![Series {
+                name: "mcm clusters, shells 0-2".into(),
+                points: r
+                    .summary
+                    .contact_curve
+                    .iter()
+                    .filter_map(|c| c.all.map(|e| (c.tolerance, e.mean)))
+                    .collect(),
+            }]
+        })
+        .unwrap_or_default();
+    s.push(Series {
+        name: "packing".into(),
+        points: p
+            .contact_curve
+            .iter()
+            .filter_map(|c| c.all.map(|e| (c.tolerance, e.mean)))
+            .collect(),
+    });
+    let figure = Figure {
+        title: "Contact number against the contact tolerance",
+        x_label: "gap tolerance (diameters)",
+        y_label: "contacts per sphere",
+        log_x: true,
+        scatter: false,
+        marks: vec![],
+        y_max: None,
+        legend: SeriesLabelPosition::UpperRight,
+    };
+    md += &emit(
+        dir,
+        "contact-curve",
+        &figure,
+        &s,
+        "Contact number against the gap counted as contact, for MCM clusters and the packing.",
+    )?;
+
+    let path = dir.join("report.md");
+    write_atomic(&path, md.as_bytes()).map_err(|e| io(&path, e))?;
+    Ok(path)
+}

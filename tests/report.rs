@@ -1,0 +1,69 @@
+//! `vorocage report`: the document, its figures and their numbers.
+
+use std::process::Command;
+
+#[test]
+fn the_report_has_every_figure_with_its_series_and_numbers() {
+    let dir = std::env::temp_dir().join(format!("vorocage-report-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_vorocage"))
+            .current_dir(&dir)
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    run(&["packing", "--n", "100", "--out", "p.json"]);
+    run(&[
+        "report",
+        "--out",
+        "r",
+        "--clusters",
+        "8",
+        "--from",
+        "p.json",
+    ]);
+    let r = dir.join("r");
+    let md = std::fs::read_to_string(r.join("report.md")).unwrap();
+    let methods = ["cage", "park", "droproll", "mcm"];
+    for m in methods {
+        assert!(md.contains(&format!("| {m} | 8 |")), "table row for {m}");
+    }
+    assert!(md.contains("| packing (100 spheres, periodic)"));
+    let figures: [(&str, &[&str]); 8] = [
+        ("contacts-central", &methods),
+        ("contacts-shell1", &methods),
+        ("phi-central", &["cage", "mcm", "packing (all spheres)"]),
+        ("phi-inner", &["park", "droproll", "packing (all spheres)"]),
+        ("rdf", &["cage", "packing"]),
+        (
+            "q4q6",
+            &["cage", "mcm", "packing", "fcc", "hcp", "icosahedral", "bcc"],
+        ),
+        ("packing-phi", &["modified MCM"]),
+        ("contact-curve", &["mcm clusters, shells 0-2", "packing"]),
+    ];
+    for (name, labels) in figures {
+        assert!(md.contains(&format!("]({name}.svg)")), "{name} is shown");
+        let svg = std::fs::read_to_string(r.join(format!("{name}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg"), "{name}");
+        // Text elements hold their words on a line of their own.
+        let texts: Vec<&str> = svg.lines().map(str::trim).collect();
+        for label in labels {
+            assert!(texts.contains(label), "{name}: no text {label:?}");
+        }
+        let marks = svg.matches("<polyline").count() + svg.matches("<circle").count();
+        assert!(
+            marks >= labels.len().min(2),
+            "{name}: {marks} drawn series or points"
+        );
+        let csv = std::fs::read_to_string(r.join(format!("{name}.csv"))).unwrap();
+        assert!(csv.lines().count() > 2, "{name}.csv has numbers");
+    }
+}

@@ -4,24 +4,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use vorocage::cluster::droproll::default_drops;
-use vorocage::cluster::mcm::{McmParams, MCM_CONTACT_TOL};
 use vorocage::cluster::Method;
-use vorocage::ensemble::{cluster_record, Config};
-
-fn config(method: Method) -> Config {
-    Config {
-        method,
-        dim: 3,
-        clusters: 1_000_000,
-        seed: 1,
-        shells: 3,
-        shard: None,
-        drops: (method == Method::DropRoll).then_some(default_drops(3)),
-        mcm: (method == Method::Mcm).then_some(McmParams::defaults(3, 3)),
-        contact_tol: (method == Method::Mcm).then_some(MCM_CONTACT_TOL),
-    }
-}
+use vorocage::ensemble::{cluster_record, default_config};
 
 fn clusters(c: &mut Criterion) {
     let mut group = c.benchmark_group("cluster");
@@ -31,7 +15,7 @@ fn clusters(c: &mut Criterion) {
         ("droproll", Method::DropRoll),
         ("mcm", Method::Mcm),
     ] {
-        let config = config(method);
+        let config = default_config(method, 3, 3, None);
         group.sample_size(if method == Method::Mcm { 10 } else { 30 });
         let mut j = 0;
         group.bench_function(name, |b| {

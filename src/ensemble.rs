@@ -17,7 +17,7 @@
 use crate::analysis::summary::summarise;
 use crate::analysis::{measure, ClusterRecord, Summary};
 use crate::cluster::droproll::{default_drops, drop_cluster};
-use crate::cluster::mcm::{mcm_cluster, McmParams};
+use crate::cluster::mcm::{mcm_cluster, McmParams, MCM_CONTACT_TOL};
 use crate::cluster::{contact_shells, grow, Cluster, Method, Outcome, Rule, CONTACT_GAP};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -47,6 +47,23 @@ pub struct Config {
     /// since cage, park and drop and roll place contacts exactly.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub contact_tol: Option<f64>,
+}
+
+/// The defaults of `vorocage ensemble --method M` in `dim` dimensions with
+/// `shells` shells (seed 1): 1000 clusters (mcm 200, whose clusters take
+/// about 0.2 s each), each method's own parameters at their defaults.
+pub fn default_config(method: Method, dim: usize, shells: u32, clusters: Option<u64>) -> Config {
+    Config {
+        method,
+        dim,
+        clusters: clusters.unwrap_or(if method == Method::Mcm { 200 } else { 1000 }),
+        seed: 1,
+        shells,
+        shard: None,
+        drops: (method == Method::DropRoll).then_some(default_drops(dim)),
+        mcm: (method == Method::Mcm).then(|| McmParams::defaults(shells, dim)),
+        contact_tol: (method == Method::Mcm).then_some(MCM_CONTACT_TOL),
+    }
 }
 
 /// Shard `index` of `count` (1-based, as `--shard 2/8`).

@@ -5,8 +5,6 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use vorocage::analysis::packing::analyse;
-use vorocage::cluster::droproll::default_drops;
-use vorocage::cluster::mcm::{McmParams, MCM_CONTACT_TOL};
 use vorocage::cluster::Method as ClusterMethod;
 use vorocage::crosscheck::{Method, Tools};
 use vorocage::ensemble::{self, Config, Shard};
@@ -331,36 +329,29 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             save_clusters,
             out,
         } => {
-            let config = Config {
-                method: match method {
-                    MethodArg::Cage => ClusterMethod::Cage,
-                    MethodArg::Park => ClusterMethod::Park,
-                    MethodArg::DropRoll => ClusterMethod::DropRoll,
-                    MethodArg::Mcm => ClusterMethod::Mcm,
-                },
-                dim: dim as usize,
-                clusters: clusters.unwrap_or(match method {
-                    MethodArg::Mcm => 200,
-                    _ => 1000,
-                }),
-                seed,
-                shells,
-                shard,
-                drops: matches!(method, MethodArg::DropRoll)
-                    .then_some(drops.unwrap_or(default_drops(dim as usize))),
-                mcm: matches!(method, MethodArg::Mcm).then(|| {
-                    let d = McmParams::defaults(shells, dim as usize);
-                    McmParams {
-                        spheres: gas.unwrap_or(d.spheres),
-                        step: step.unwrap_or(d.step),
-                        sweeps: sweeps.unwrap_or(d.sweeps),
-                        overlap: overlap.unwrap_or(d.overlap),
-                        initial_phi: d.initial_phi,
-                    }
-                }),
-                contact_tol: matches!(method, MethodArg::Mcm)
-                    .then_some(contact_tol.unwrap_or(MCM_CONTACT_TOL)),
+            let method = match method {
+                MethodArg::Cage => ClusterMethod::Cage,
+                MethodArg::Park => ClusterMethod::Park,
+                MethodArg::DropRoll => ClusterMethod::DropRoll,
+                MethodArg::Mcm => ClusterMethod::Mcm,
             };
+            let mut config = Config {
+                seed,
+                shard,
+                ..ensemble::default_config(method, dim as usize, shells, clusters)
+            };
+            if let Some(d) = drops.filter(|_| config.drops.is_some()) {
+                config.drops = Some(d);
+            }
+            if let Some(p) = config.mcm.as_mut() {
+                p.spheres = gas.unwrap_or(p.spheres);
+                p.step = step.unwrap_or(p.step);
+                p.sweeps = sweeps.unwrap_or(p.sweeps);
+                p.overlap = overlap.unwrap_or(p.overlap);
+            }
+            if let Some(t) = contact_tol.filter(|_| config.contact_tol.is_some()) {
+                config.contact_tol = Some(t);
+            }
             if let Some(p) = &config.mcm {
                 if !(p.step > 0.0 && p.step < 0.5) {
                     return Err(format!("--step must be in (0, 0.5), got {}", p.step));

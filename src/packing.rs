@@ -6,6 +6,7 @@
 //! halved, for a fixed number of such rounds. The volume fraction climbs to
 //! a plateau.
 
+use crate::geom::neighbours::{min_image, pairs};
 use crate::geom::vector::{norm2, Vec3};
 use crate::voronoi::periodic::wrap;
 use rand::{RngExt, SeedableRng};
@@ -162,15 +163,7 @@ fn random_start(n: usize, side: f64, d: f64, rng: &mut ChaCha8Rng) -> Vec<Vec3> 
 
 /// Minimum-image squared distance.
 pub fn distance2(a: &Vec3, b: &Vec3, side: f64) -> f64 {
-    norm2(&min_image(a, b, side))
-}
-
-/// b - a under the minimum-image convention.
-pub fn min_image(a: &Vec3, b: &Vec3, side: f64) -> Vec3 {
-    [0, 1, 2].map(|k| {
-        let x = b[k] - a[k];
-        x - side * (x / side).round()
-    })
+    norm2(&min_image(a, b, Some([side; 3])))
 }
 
 /// Extra reach of the pair list beyond contact, in diameters.
@@ -185,7 +178,7 @@ fn relax(p: &mut [Vec3], side: f64, d: f64, params: &PackingParams) -> (bool, u3
     for sweep in 1..=params.sweeps {
         let mut worst: f64 = 0.0;
         for &(i, j) in &pairs {
-            let v = min_image(&p[i], &p[j], side);
+            let v = min_image(&p[i], &p[j], Some([side; 3]));
             let r = norm2(&v).sqrt();
             let overlap = d - r;
             if overlap <= tol {
@@ -214,21 +207,7 @@ fn relax(p: &mut [Vec3], side: f64, d: f64, params: &PackingParams) -> (bool, u3
 
 /// Pairs (i < j) closer than `reach` under the minimum image.
 fn close_pairs(p: &[Vec3], side: f64, reach: f64) -> Vec<(usize, usize)> {
-    let mut grid = PeriodicGrid::new(side, reach);
-    for (i, q) in p.iter().enumerate() {
-        grid.insert(q, i);
-    }
-    let mut pairs = Vec::new();
-    for (i, q) in p.iter().enumerate() {
-        for j in grid.near(q) {
-            if j > i && distance2(q, &p[j], side) < reach * reach {
-                pairs.push((i, j));
-            }
-        }
-    }
-    pairs.sort_unstable();
-    pairs.dedup();
-    pairs
+    pairs(p, Some([side; 3]), reach)
 }
 
 /// The largest overlap left, relative to the diameter.
@@ -239,8 +218,9 @@ pub fn max_overlap(p: &[Vec3], side: f64, d: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Cells of side at least `reach` over the periodic cube; with fewer than
-/// three per side every sphere is everyone's neighbour.
+/// Cells of side at least `reach` over the periodic cube, filled as the
+/// random start inserts spheres; with fewer than three per side every
+/// sphere is everyone's neighbour.
 struct PeriodicGrid {
     per_side: usize,
     side: f64,

@@ -1,18 +1,11 @@
 //! The command line, run as a user would.
 
+mod common;
+
 use std::path::PathBuf;
-use std::process::Command;
 
 fn vorocage(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_vorocage"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
+    common::vorocage_in(&std::env::current_dir().unwrap(), args)
 }
 
 fn temp_file(name: &str, text: &str) -> PathBuf {

@@ -2,28 +2,11 @@
 //! the same on any number of threads, after an interruption, and from
 //! merged shards; bad arguments are refused.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::{fresh_dir, vorocage_in as vorocage};
+use std::path::Path;
 use std::process::{Command, Stdio};
-
-fn vorocage(dir: &Path, args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_vorocage"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
-
-fn fresh_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("vorocage-ensemble-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn run_ok(dir: &Path, args: &[&str]) -> String {
     let (ok, out, err) = vorocage(dir, args);
@@ -48,7 +31,7 @@ const PARK: [&str; 8] = [
 
 #[test]
 fn one_and_two_threads_give_identical_results() {
-    let dir = fresh_dir("threads");
+    let dir = fresh_dir("ensemble-threads");
     for (threads, out) in [("1", "one.json"), ("2", "two.json")] {
         let mut args = PARK.to_vec();
         args.extend(["2", "--threads", threads, "--out", out]);
@@ -67,7 +50,7 @@ fn one_and_two_threads_give_identical_results() {
 
 #[test]
 fn a_torn_log_resumes_to_the_same_result() {
-    let dir = fresh_dir("torn");
+    let dir = fresh_dir("ensemble-torn");
     let mut args = PARK.to_vec();
     args.extend(["2", "--out", "full.json"]);
     let table = run_ok(&dir, &args);
@@ -88,7 +71,7 @@ fn a_torn_log_resumes_to_the_same_result() {
 
 #[test]
 fn a_killed_run_resumes_to_the_same_result() {
-    let dir = fresh_dir("killed");
+    let dir = fresh_dir("ensemble-killed");
     let args = [
         "ensemble",
         "--method",
@@ -143,7 +126,7 @@ fn a_killed_run_resumes_to_the_same_result() {
 
 #[test]
 fn merged_shards_give_the_unsplit_result() {
-    let dir = fresh_dir("shards");
+    let dir = fresh_dir("ensemble-shards");
     let base = [
         "ensemble",
         "--method",
@@ -199,7 +182,7 @@ fn merged_shards_give_the_unsplit_result() {
 /// threads, and their first clusters written as extended XYZ.
 #[test]
 fn droproll_and_mcm_are_reproducible_and_saved_as_xyz() {
-    let dir = fresh_dir("methods");
+    let dir = fresh_dir("ensemble-methods");
     for (method, extra) in [
         ("droproll", vec!["--drops", "150"]),
         ("mcm", vec!["--gas", "150", "--shells", "2"]),
@@ -247,7 +230,7 @@ fn droproll_and_mcm_are_reproducible_and_saved_as_xyz() {
 
 #[test]
 fn bad_arguments_are_refused_with_a_clear_error() {
-    let dir = fresh_dir("bad");
+    let dir = fresh_dir("ensemble-bad");
     for (args, expect) in [
         (
             vec!["ensemble", "--method", "cage", "--clusters", "0"],

@@ -1,27 +1,9 @@
 //! `vorocage packing` and `vorocage analyze` as a user runs them.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn vorocage(dir: &Path, args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_vorocage"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
-
-fn fresh_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("vorocage-packing-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::{fresh_dir, vorocage_in as vorocage};
+use std::path::Path;
 
 fn json(dir: &Path, name: &str) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join(name)).unwrap()).unwrap()
@@ -33,7 +15,7 @@ fn json(dir: &Path, name: &str) -> serde_json::Value {
 /// mean is larger; and the same numbers from its LAMMPS-dump conversion.
 #[test]
 fn a_generated_packing_analysed_from_two_formats() {
-    let dir = fresh_dir("generated");
+    let dir = fresh_dir("packing-generated");
     let (ok, out, err) = vorocage(
         &dir,
         &["packing", "--n", "150", "--seed", "4", "--out", "p.json"],
@@ -127,7 +109,7 @@ fn a_generated_packing_analysed_from_two_formats() {
 
 #[test]
 fn analyze_refuses_what_it_cannot_read() {
-    let dir = fresh_dir("bad");
+    let dir = fresh_dir("packing-bad");
     std::fs::write(
         dir.join("poly.txt"),
         "0 0 0 1\n3 0 0 1.2\n0 3 0 1\n0 0 3 1\n3 3 3 1\n",

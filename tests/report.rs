@@ -1,23 +1,13 @@
 //! `vorocage report`: the document, its figures and their numbers.
 
-use std::process::Command;
+mod common;
 
 #[test]
 fn the_report_has_every_figure_with_its_series_and_numbers() {
-    let dir = std::env::temp_dir().join(format!("vorocage-report-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::fresh_dir("report");
     let run = |args: &[&str]| {
-        let out = Command::new(env!("CARGO_BIN_EXE_vorocage"))
-            .current_dir(&dir)
-            .args(args)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let (ok, _, err) = common::vorocage_in(&dir, args);
+        assert!(ok, "{args:?}: {err}");
     };
     run(&["packing", "--n", "100", "--out", "p.json"]);
     run(&[

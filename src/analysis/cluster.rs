@@ -74,6 +74,18 @@ pub struct ClusterRecord {
     pub contacts_by_tol: Vec<Vec<u32>>,
 }
 
+/// The volume (2D: area) of g(r) bin `b`: the shell between its edges,
+/// (b -+ 1/2) x RDF_BIN (the first bin starts at 0).
+pub fn rdf_bin_volume(dim: usize, b: usize) -> f64 {
+    let centre = b as f64 * RDF_BIN;
+    let (lo, hi) = ((centre - 0.5 * RDF_BIN).max(0.0), centre + 0.5 * RDF_BIN);
+    if dim == 3 {
+        4.0 / 3.0 * std::f64::consts::PI * (hi.powi(3) - lo.powi(3))
+    } else {
+        std::f64::consts::PI * (hi * hi - lo * lo)
+    }
+}
+
 /// Volume of a sphere of diameter 1 (3D) or area of such a disk (2D).
 pub fn particle_volume(dim: usize) -> f64 {
     if dim == 3 {

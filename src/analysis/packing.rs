@@ -9,12 +9,13 @@
 //! cells are cut by the sample's edge.
 
 use super::bond_order::{order_pair, REFERENCES};
-use super::cluster::{curve_tolerances, particle_volume, RDF_BIN};
+use super::cluster::{curve_tolerances, particle_volume, rdf_bin_volume, RDF_BIN};
 use super::stats::{Estimate, Histogram, Ratio};
 use super::summary::{CurvePoint, RadialDistribution, ShellSummary};
 use crate::delaunay::Delaunay3;
+use crate::geom::neighbours::{min_image, within};
 use crate::geom::predicates::Arithmetic;
-use crate::geom::vector::{norm2, sub, Vec3};
+use crate::geom::vector::{norm2, Vec3};
 use crate::voronoi::{periodic_cells_with, Cell, Voronoi3, VoronoiError};
 use serde::{Deserialize, Serialize};
 
@@ -64,13 +65,7 @@ pub fn analyse(
     margin: f64,
 ) -> Result<PackingSummary, VoronoiError> {
     let n = positions.len();
-    let bond = |i: usize, j: usize| match sides {
-        Some(l) => [0, 1, 2].map(|k| {
-            let x = positions[j][k] - positions[i][k];
-            x - l[k] * (x / l[k]).round()
-        }),
-        None => sub(&positions[j], &positions[i]),
-    };
+    let bond = |i: usize, j: usize| min_image(&positions[i], &positions[j], sides);
     let (cells, analysed): (Vec<Cell>, Vec<usize>) = match sides {
         Some(l) => {
             let c = periodic_cells_with(positions, l, Arithmetic::Exact)?;
@@ -103,7 +98,7 @@ pub fn analyse(
         None => &cells[a],
     };
     let v = particle_volume(3);
-    let neighbours_within = pairs_within(positions, sides, 1.0 + 0.1f64.max(contact_tol));
+    let neighbours_within = within(positions, sides, 1.0 + 0.1f64.max(contact_tol));
     let mut spheres = Ratio::default();
     let mut contacts = Ratio::default();
     let mut phi_mean = Ratio::default();
@@ -216,74 +211,6 @@ pub fn analyse(
     })
 }
 
-/// For every sphere, the others closer than `reach` (minimum image when
-/// periodic), from a grid of cells of side `reach`.
-fn pairs_within(p: &[Vec3], sides: Option<[f64; 3]>, reach: f64) -> Vec<Vec<usize>> {
-    let lo = [0, 1, 2].map(|k| p.iter().map(|q| q[k]).fold(f64::INFINITY, f64::min));
-    let extent = [0, 1, 2].map(|k| match sides {
-        Some(l) => l[k],
-        None => p.iter().map(|q| q[k]).fold(f64::NEG_INFINITY, f64::max) - lo[k] + 1e-9,
-    });
-    let origin = if sides.is_some() { [0.0; 3] } else { lo };
-    let m = extent.map(|e| ((e / reach).floor() as i64).max(1));
-    let key = |q: &Vec3| {
-        [0, 1, 2].map(|k| {
-            let x = match sides {
-                Some(l) => q[k].rem_euclid(l[k]),
-                None => q[k] - origin[k],
-            };
-            ((x / extent[k] * m[k] as f64) as i64).clamp(0, m[k] - 1)
-        })
-    };
-    let mut order: Vec<([i64; 3], usize)> =
-        p.iter().enumerate().map(|(i, q)| (key(q), i)).collect();
-    order.sort_unstable();
-    let find = |c: [i64; 3]| {
-        let start = order.partition_point(|(k, _)| *k < c);
-        let end = order.partition_point(|(k, _)| *k <= c);
-        &order[start..end]
-    };
-    let distance2 = |i: usize, j: usize| {
-        (0..3)
-            .map(|k| {
-                let mut x = p[j][k] - p[i][k];
-                if let Some(l) = sides {
-                    x -= l[k] * (x / l[k]).round();
-                }
-                x * x
-            })
-            .sum::<f64>()
-    };
-    let mut out = vec![Vec::new(); p.len()];
-    for (i, q) in p.iter().enumerate() {
-        let c = key(q);
-        let mut seen = std::collections::BTreeSet::new();
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dz in -1..=1 {
-                    let mut cell = [c[0] + dx, c[1] + dy, c[2] + dz];
-                    let mut valid = true;
-                    for k in 0..3 {
-                        if sides.is_some() {
-                            cell[k] = cell[k].rem_euclid(m[k]);
-                        } else if cell[k] < 0 || cell[k] >= m[k] {
-                            valid = false;
-                        }
-                    }
-                    if valid && seen.insert(cell) {
-                        for &(_, j) in find(cell) {
-                            if j != i && distance2(i, j) < reach * reach {
-                                out[i].push(j);
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
-    out
-}
-
 /// g(r) from the analysed spheres to all others, out to `reach`.
 fn radial_distribution(
     p: &[Vec3],
@@ -293,19 +220,11 @@ fn radial_distribution(
     density: f64,
 ) -> RadialDistribution {
     let bins = (reach / RDF_BIN).floor() as usize;
-    let near = pairs_within(p, sides, reach.max(RDF_BIN));
+    let near = within(p, sides, reach.max(RDF_BIN));
     let mut counts = vec![0u64; bins + 1];
     for &i in analysed {
         for &j in &near[i] {
-            let mut d2 = 0.0;
-            for k in 0..3 {
-                let mut x = p[j][k] - p[i][k];
-                if let Some(l) = sides {
-                    x -= l[k] * (x / l[k]).round();
-                }
-                d2 += x * x;
-            }
-            let bin = (d2.sqrt() / RDF_BIN + 0.5) as usize;
+            let bin = (norm2(&min_image(&p[i], &p[j], sides)).sqrt() / RDF_BIN + 0.5) as usize;
             if bin < counts.len() {
                 counts[bin] += 1;
             }
@@ -314,11 +233,8 @@ fn radial_distribution(
     let c = analysed.len().max(1) as f64;
     let (mut r, mut g, mut error) = (Vec::new(), Vec::new(), Vec::new());
     for (b, &count) in counts.iter().enumerate().take(bins) {
-        let centre = b as f64 * RDF_BIN;
-        let (lo, hi) = ((centre - 0.5 * RDF_BIN).max(0.0), centre + 0.5 * RDF_BIN);
-        let shell = 4.0 / 3.0 * std::f64::consts::PI * (hi.powi(3) - lo.powi(3));
-        let norm = c * shell * density;
-        r.push(centre);
+        let norm = c * rdf_bin_volume(3, b) * density;
+        r.push(b as f64 * RDF_BIN);
         g.push(count as f64 / norm);
         // Poisson error of the count.
         error.push((count as f64).sqrt() / norm);
@@ -364,9 +280,7 @@ mod tests {
             assert_eq!(s.crystalline.fcc + s.crystalline.hcp, 1.0);
             // g(r): the 12 neighbours at distance 1.
             let one = (1.0 / RDF_BIN).round() as usize;
-            let shell = 4.0 / 3.0
-                * std::f64::consts::PI
-                * ((1.0 + 0.5 * RDF_BIN).powi(3) - (1.0 - 0.5 * RDF_BIN).powi(3));
+            let shell = rdf_bin_volume(3, one);
             assert!((s.rdf.g[one] * shell * s.rdf.density - 12.0).abs() < 1e-9);
         }
     }

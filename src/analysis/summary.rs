@@ -2,7 +2,7 @@
 //! standard errors (see [`super::stats`]), histograms, g(r) and the
 //! central spheres' (Q4, Q6) pairs.
 
-use super::cluster::{curve_tolerances, particle_volume, ClusterRecord, RDF_BIN};
+use super::cluster::{curve_tolerances, particle_volume, rdf_bin_volume, ClusterRecord, RDF_BIN};
 use super::stats::{integer_histogram, Estimate, Histogram, Ratio};
 use serde::{Deserialize, Serialize};
 
@@ -218,12 +218,7 @@ fn radial_distribution(dim: usize, records: &[ClusterRecord], density: f64) -> R
     let mut error = Vec::with_capacity(bins);
     for b in 0..bins {
         let centre = b as f64 * RDF_BIN;
-        let (lo, hi) = ((centre - 0.5 * RDF_BIN).max(0.0), centre + 0.5 * RDF_BIN);
-        let shell = if dim == 3 {
-            4.0 / 3.0 * std::f64::consts::PI * (hi.powi(3) - lo.powi(3))
-        } else {
-            std::f64::consts::PI * (hi * hi - lo * lo)
-        };
+        let shell = rdf_bin_volume(dim, b);
         let counts: Vec<f64> = records.iter().map(|x| x.radial[b] as f64).collect();
         let mean = counts.iter().sum::<f64>() / c;
         let var = counts.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (c - 1.0).max(1.0);

@@ -7,6 +7,7 @@
 //! before the contraction.
 
 use super::{random_unit, Cluster};
+use crate::geom::neighbours::pairs;
 use crate::geom::vector::{norm2, scale, sub, Vec3};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
@@ -173,35 +174,9 @@ fn relax(p: &mut [Vec3], params: &McmParams) -> (bool, u32) {
 /// Extra reach of the pair list beyond contact.
 const SKIN: f64 = 0.4;
 
-/// Pairs (i < j) closer than 1 + SKIN, from a grid of cells of that side.
+/// Pairs (i < j) closer than 1 + SKIN.
 fn close_pairs(p: &[Vec3]) -> Vec<(usize, usize)> {
-    let side = 1.0 + SKIN;
-    let key = |q: &Vec3| q.map(|x| (x / side).floor() as i64);
-    let mut order: Vec<([i64; 3], usize)> =
-        p.iter().enumerate().map(|(i, q)| (key(q), i)).collect();
-    order.sort_unstable();
-    let find = |c: [i64; 3]| {
-        let start = order.partition_point(|(k, _)| *k < c);
-        let end = order.partition_point(|(k, _)| *k <= c);
-        &order[start..end]
-    };
-    let mut pairs = Vec::new();
-    for (i, q) in p.iter().enumerate() {
-        let c = key(q);
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dz in -1..=1 {
-                    for &(_, j) in find([c[0] + dx, c[1] + dy, c[2] + dz]) {
-                        if j > i && norm2(&sub(&p[j], q)) < side * side {
-                            pairs.push((i, j));
-                        }
-                    }
-                }
-            }
-        }
-    }
-    pairs.sort_unstable();
-    pairs
+    pairs(p, None, 1.0 + SKIN)
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 pub mod circumcentre;
 mod double_double;
 pub mod integer;
+pub mod neighbours;
 pub mod perturbed;
 pub mod predicates;
 pub mod vector;

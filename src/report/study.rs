@@ -6,10 +6,9 @@ use super::figures::{csv, svg, Figure, Series, SeriesLabelPosition};
 use crate::analysis::bond_order::REFERENCES;
 use crate::analysis::packing::{analyse, PackingSummary};
 use crate::analysis::stats::{Estimate, Histogram};
-use crate::cluster::droproll::default_drops;
-use crate::cluster::mcm::{McmParams, MCM_CONTACT_TOL};
+use crate::cluster::mcm::MCM_CONTACT_TOL;
 use crate::cluster::Method;
-use crate::ensemble::{self, Config, EnsembleResult};
+use crate::ensemble::{self, EnsembleResult};
 use crate::packing::{pack, Packing, PackingParams};
 use crate::report::write_atomic;
 use std::fmt::Write;
@@ -24,21 +23,6 @@ pub const METHODS: [(Method, &str); 4] = [
 
 /// Spheres of the report's packing.
 pub const PACKING_SPHERES: usize = 1000;
-
-/// The default ensemble of `method` (3D), with `clusters` if given.
-pub fn default_config(method: Method, clusters: Option<u64>) -> Config {
-    Config {
-        method,
-        dim: 3,
-        clusters: clusters.unwrap_or(if method == Method::Mcm { 200 } else { 1000 }),
-        seed: 1,
-        shells: 3,
-        shard: None,
-        drops: (method == Method::DropRoll).then_some(default_drops(3)),
-        mcm: (method == Method::Mcm).then_some(McmParams::defaults(3, 3)),
-        contact_tol: (method == Method::Mcm).then_some(MCM_CONTACT_TOL),
-    }
-}
 
 /// What the report is made of.
 pub struct Study {
@@ -85,7 +69,7 @@ pub fn gather(
             ensembles.push((name.to_string(), r.clone()));
             continue;
         }
-        let config = default_config(method, clusters);
+        let config = ensemble::default_config(method, 3, 3, clusters);
         eprintln!("report: {name} ensemble, {} clusters", config.clusters);
         let log = dir.join(format!("ensemble-{name}.jsonl"));
         let records = ensemble::run(&config, &log, threads, &|| {}).map_err(|e| e.to_string())?;

@@ -275,40 +275,31 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
     )?;
 
     md.push_str("## Local volume fractions\n\n");
-    let mut s = each(&|r| density(&r.summary.central_phi));
-    s.push(Series {
-        name: "packing (all spheres)".into(),
-        points: density(&p.phi),
-    });
-    trim(&mut s);
-    md += &emit(
-        dir,
-        "phi-central",
-        &line(
+    type Select = fn(&EnsembleResult) -> &Histogram;
+    let panels: [(&str, &str, &str, Select); 2] = [
+        (
+            "phi-central",
             "Local volume fraction of the central sphere",
-            "local phi = v / V",
-            "probability density",
+            "Local phi of the central sphere per method, and of every sphere of the packing.",
+            |r| &r.summary.central_phi,
         ),
-        &s,
-        "Local phi of the central sphere per method, and of every sphere of the packing.",
-    )?;
-    let mut s = each(&|r| density(&r.summary.inner_phi));
-    s.push(Series {
-        name: "packing (all spheres)".into(),
-        points: density(&p.phi),
-    });
-    trim(&mut s);
-    md += &emit(
-        dir,
-        "phi-inner",
-        &line(
+        (
+            "phi-inner",
             "Local volume fraction of shells 0 and 1",
-            "local phi = v / V",
-            "probability density",
+            "Local phi of the central sphere and shell 1 together, per method, and of the packing.",
+            |r| &r.summary.inner_phi,
         ),
-        &s,
-        "Local phi of the central sphere and shell 1 together, per method, and of the packing.",
-    )?;
+    ];
+    for (name, title, caption, select) in panels {
+        let mut s = each(&|r| density(select(r)));
+        s.push(Series {
+            name: "packing (all spheres)".into(),
+            points: density(&p.phi),
+        });
+        trim(&mut s);
+        let figure = line(title, "local phi = v / V", "probability density");
+        md += &emit(dir, name, &figure, &s, caption)?;
+    }
 
     md.push_str("## Radial distribution\n\n");
     let mut s = each(&|r| {

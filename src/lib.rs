@@ -1,15 +1,18 @@
 //! vorocage: exact-geometry cluster ensemble analysis of random hard-sphere
 //! packings.
 //!
-//! Architecture. Data flows one way: generate (clusters, packings) -> cells
-//! ([`voronoi`]) -> measure (analysis) -> aggregate (ensembles) -> present
+//! Architecture. Data flows one way: generate (clusters: [`cluster`];
+//! packings: [`packing`]; users' files: [`sample`]) -> cells ([`voronoi`])
+//! -> measure ([`analysis`]) -> aggregate ([`ensemble`]) -> present
 //! ([`report`]). [`geom`] holds the exact predicates (the only caller of
-//! `robust`) and small vector helpers; [`delaunay`] builds 3D triangulations
-//! on them, its topology ([`delaunay::mesh`]) knowing no coordinates;
-//! [`voronoi`] reads cells off a triangulation (3D, periodic, and 2D through
-//! `spade`); [`input`] parses point files; [`lattice`] makes the degenerate
-//! inputs the checks use; [`verify`] runs the self-checks. No module reaches
-//! back up this chain.
+//! `robust`), vector helpers and the grid neighbour search; [`delaunay`]
+//! builds 3D triangulations on them, its topology ([`delaunay::mesh`])
+//! knowing no coordinates; [`voronoi`] reads cells off a triangulation (3D,
+//! periodic, and 2D through `spade`); [`hull`], [`polytope`] and
+//! [`free_arcs`] decide caging and saturation exactly; [`input`] parses
+//! point files; [`lattice`] makes the degenerate inputs the checks use;
+//! [`verify`], [`crosscheck`] and [`stability`] run the self-checks and the
+//! comparisons with CGAL and voro++. No module reaches back up this chain.
 
 pub mod analysis;
 pub mod cluster;

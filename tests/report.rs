@@ -56,4 +56,25 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
         let csv = std::fs::read_to_string(r.join(format!("{name}.csv"))).unwrap();
         assert!(csv.lines().count() > 2, "{name}.csv has numbers");
     }
+    // One picture per method and dimension: spheres coloured by shell; in
+    // 2D the cells drawn as polygons.
+    for m in methods {
+        for dim in ["3d", "2d"] {
+            let name = format!("cluster-{m}-{dim}");
+            assert!(md.contains(&format!("]({name}.svg)")), "{name} is shown");
+            let svg = std::fs::read_to_string(r.join(format!("{name}.svg"))).unwrap();
+            let texts: Vec<&str> = svg.lines().map(str::trim).collect();
+            for label in ["shell 0", "shell 1", "shell 2"] {
+                assert!(texts.contains(&label), "{name}: no {label}");
+            }
+            assert!(svg.matches("<circle").count() > 10, "{name}: spheres drawn");
+            assert_eq!(
+                dim == "2d",
+                svg.contains("<polygon"),
+                "{name}: cells only in 2D"
+            );
+            let csv = std::fs::read_to_string(r.join(format!("{name}.csv"))).unwrap();
+            assert!(csv.lines().count() > 10, "{name}.csv holds the coordinates");
+        }
+    }
 }

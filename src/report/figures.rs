@@ -170,3 +170,116 @@ pub fn csv(x_label: &str, y_label: &str, series: &[Series]) -> String {
     }
     out
 }
+
+/// Colour of shell k in the cluster pictures; the closing shell is grey.
+fn shell_colour(k: u32, reported: u32) -> RGBColor {
+    if k >= reported {
+        RGBColor(200, 200, 200)
+    } else {
+        COLOURS[k as usize % COLOURS.len()]
+    }
+}
+
+fn lighter(c: RGBColor) -> RGBColor {
+    RGBColor(
+        ((c.0 as u16 + 3 * 255) / 4) as u8,
+        ((c.1 as u16 + 3 * 255) / 4) as u8,
+        ((c.2 as u16 + 3 * 255) / 4) as u8,
+    )
+}
+
+/// A cluster seen from +z: the spheres of shells 0 .. `reported` (the last
+/// one, which closes the cells, in grey) as circles coloured by shell. 3D:
+/// the half with z <= 0, cut through the central sphere so the shells show,
+/// far spheres first, shaded with a highlight. 2D: with `polygons`, the
+/// Voronoi cells of the reported shells drawn under the disks.
+pub fn cluster_svg(
+    title: &str,
+    centres: &[[f64; 3]],
+    shells: &[u32],
+    reported: u32,
+    polygons: Option<&[Option<Vec<[f64; 2]>>]>,
+) -> String {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (640, 680)).into_drawing_area();
+        let _ = root.fill(&WHITE);
+        let shown: Vec<usize> = (0..centres.len())
+            .filter(|&i| shells[i] <= reported && (polygons.is_some() || centres[i][2] <= 0.0))
+            .collect();
+        let reach = shown
+            .iter()
+            .map(|&i| centres[i][0].abs().max(centres[i][1].abs()))
+            .fold(1.0, f64::max)
+            + 0.6;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(30)
+            .y_label_area_size(40)
+            .build_cartesian_2d(-reach..reach, -reach..reach)
+            .expect("a valid chart");
+        let _ = chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("x (diameters)")
+            .y_desc("y (diameters)")
+            .draw();
+        let (px, _) = chart.plotting_area().get_pixel_range();
+        let radius = 0.5 * (px.end - px.start) as f64 / (2.0 * reach);
+        if let Some(polygons) = polygons {
+            for &i in &shown {
+                if shells[i] >= reported {
+                    continue;
+                }
+                if let Some(Some(poly)) = polygons.get(i) {
+                    let colour = shell_colour(shells[i], reported);
+                    let points: Vec<(f64, f64)> = poly.iter().map(|p| (p[0], p[1])).collect();
+                    let _ =
+                        chart.draw_series([Polygon::new(points.clone(), lighter(colour).filled())]);
+                    let mut ring = points;
+                    ring.push(ring[0]);
+                    let _ = chart.draw_series([PathElement::new(ring, colour.stroke_width(1))]);
+                }
+            }
+        }
+        let mut order = shown.clone();
+        order.sort_by(|&a, &b| centres[a][2].total_cmp(&centres[b][2]).then(a.cmp(&b)));
+        let r = radius as i32;
+        for &i in &order {
+            let c = shell_colour(shells[i], reported);
+            let at = (centres[i][0], centres[i][1]);
+            let _ = chart.draw_series([Circle::new(at, r, c.filled())]);
+            if polygons.is_none() {
+                // A highlight towards the upper left shades the sphere.
+                let spot = (at.0 - 0.15, at.1 + 0.15);
+                let _ = chart.draw_series([Circle::new(
+                    spot,
+                    (radius * 0.35) as i32,
+                    lighter(c).filled(),
+                )]);
+            }
+            let _ = chart.draw_series([Circle::new(at, r, BLACK.mix(0.5).stroke_width(1))]);
+        }
+        for k in 0..=reported {
+            let c = shell_colour(k, reported);
+            let name = if k == reported {
+                format!("shell {k} (closes the cells)")
+            } else {
+                format!("shell {k}")
+            };
+            if let Ok(s) = chart.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>()) {
+                s.label(name)
+                    .legend(move |(x, y)| Circle::new((x + 6, y), 5, c.filled()));
+            }
+        }
+        let _ = chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw();
+        let _ = root.present();
+    }
+    out
+}

@@ -2,15 +2,17 @@
 //! run (or loaded from saved results), written as `report.md` with SVG
 //! figures and the CSV of each figure beside it.
 
-use super::figures::{csv, svg, Figure, Series, SeriesLabelPosition};
+use super::figures::{cluster_svg, csv, svg, Figure, Series, SeriesLabelPosition};
 use crate::analysis::bond_order::REFERENCES;
 use crate::analysis::packing::{analyse, PackingSummary};
 use crate::analysis::stats::{Estimate, Histogram};
+use crate::cluster::contact_shells;
 use crate::cluster::mcm::MCM_CONTACT_TOL;
 use crate::cluster::Method;
 use crate::ensemble::{self, EnsembleResult};
 use crate::packing::{pack, Packing, PackingParams};
 use crate::report::write_atomic;
+use crate::voronoi::planar_cells_with_polygons;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -440,6 +442,49 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
         "Contact number against the gap counted as contact, for MCM clusters and the packing.",
     )?;
 
+    md.push_str("## One cluster per method\n\n");
+    md.push_str("Cluster 0 of each ensemble seen from +z, coloured by shell (contact-graph distance from the central sphere); the grey shell closes the cells of the one inside it. 3D clusters are cut through the central sphere and their lower half drawn from above, far spheres first; 2D clusters (the same method on disks) with the Voronoi cells of the reported shells.\n\n");
+    for (name, r) in &study.ensembles {
+        for dim in [3, 2] {
+            let config = if dim == 3 {
+                r.config.clone()
+            } else {
+                ensemble::default_config(r.config.method, 2, r.config.shells, None)
+            };
+            let (cluster, _) = ensemble::grow_cluster(&config, 0);
+            let shells = contact_shells(&cluster.centres, ensemble::contact_tol(&config));
+            let polygons = if dim == 2 {
+                let flat: Vec<[f64; 2]> = cluster.centres.iter().map(|p| [p[0], p[1]]).collect();
+                let cells = planar_cells_with_polygons(&flat).map_err(|e| e.to_string())?;
+                Some(cells.into_iter().map(|(_, p)| p).collect::<Vec<_>>())
+            } else {
+                None
+            };
+            let title = if dim == 3 {
+                format!("{name}, 3D: cluster 0, the half z <= 0 seen from above")
+            } else {
+                format!("{name}, 2D: cluster 0 with its Voronoi cells")
+            };
+            let reported = config.shells - 1;
+            let svg = cluster_svg(
+                &title,
+                &cluster.centres,
+                &shells,
+                reported + 1,
+                polygons.as_deref(),
+            );
+            let file = format!("cluster-{name}-{dim}d");
+            let path = dir.join(format!("{file}.svg"));
+            write_atomic(&path, svg.as_bytes()).map_err(|e| io(&path, e))?;
+            let mut rows = String::from("x,y,z,shell\n");
+            for (p, s) in cluster.centres.iter().zip(&shells) {
+                let _ = writeln!(rows, "{},{},{},{}", p[0], p[1], p[2], *s as i64);
+            }
+            let data = dir.join(format!("{file}.csv"));
+            write_atomic(&data, rows.as_bytes()).map_err(|e| io(&data, e))?;
+            let _ = writeln!(md, "![{title}]({file}.svg)\n");
+        }
+    }
     let path = dir.join("report.md");
     write_atomic(&path, md.as_bytes()).map_err(|e| io(&path, e))?;
     Ok(path)

@@ -7,7 +7,7 @@ pub mod planar;
 
 pub use cells::{Cell, Facet, Voronoi3};
 pub use periodic::{periodic_cells, periodic_cells_with, PeriodicCells};
-pub use planar::planar_cells;
+pub use planar::{planar_cells, planar_cells_with_polygons};
 
 /// Why cells could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

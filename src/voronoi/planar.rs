@@ -21,6 +21,17 @@ type Edge<'a> = DirectedEdgeHandle<'a, Point2<f64>, (), (), ()>;
 /// The Voronoi cells of `points` in the plane.
 /// A cell's `volume` is its area, a facet's `area` the length of the edge.
 pub fn planar_cells(points: &[[f64; 2]]) -> Result<Vec<Cell>, VoronoiError> {
+    Ok(planar_cells_with_polygons(points)?
+        .into_iter()
+        .map(|(c, _)| c)
+        .collect())
+}
+
+/// The cells of `points` with their polygons (vertices counter-clockwise;
+/// `None` when unbounded), for drawing.
+pub fn planar_cells_with_polygons(
+    points: &[[f64; 2]],
+) -> Result<Vec<(Cell, Option<Vec<[f64; 2]>>)>, VoronoiError> {
     check(points)?;
     let input: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p[0], p[1])).collect();
     let dt = Dt::bulk_load_stable(input).map_err(|e| VoronoiError::Planar(format!("{e:?}")))?;
@@ -33,7 +44,8 @@ pub fn planar_cells(points: &[[f64; 2]]) -> Result<Vec<Cell>, VoronoiError> {
     Ok(dt.vertices().map(|v| cell(v.out_edges())).collect())
 }
 
-fn cell<'a>(out_edges: impl Iterator<Item = Edge<'a>>) -> Cell {
+/// A cell and, when bounded, its polygon.
+fn cell<'a>(out_edges: impl Iterator<Item = Edge<'a>>) -> (Cell, Option<Vec<[f64; 2]>>) {
     let mut facets = Vec::new();
     let mut centres: Vec<[f64; 2]> = Vec::new();
     let mut bounded = true;
@@ -81,10 +93,14 @@ fn cell<'a>(out_edges: impl Iterator<Item = Edge<'a>>) -> Cell {
         }
         0.5 * twice.abs()
     });
-    Cell {
-        volume: area,
-        facets,
-    }
+    let polygon = bounded.then_some(centres);
+    (
+        Cell {
+            volume: area,
+            facets,
+        },
+        polygon,
+    )
 }
 
 fn xy(p: Point2<f64>) -> [f64; 2] {

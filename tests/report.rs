@@ -26,7 +26,8 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
         assert!(md.contains(&format!("| {m} | 8 |")), "table row for {m}");
     }
     assert!(md.contains("| packing (100 spheres, periodic)"));
-    let figures: [(&str, &[&str]); 8] = [
+    let figures: [(&str, &[&str]); 9] = [
+        ("error-time", &methods),
         ("contacts-central", &methods),
         ("contacts-shell1", &methods),
         ("phi-central", &["cage", "mcm", "packing (all spheres)"]),

@@ -69,6 +69,10 @@ fn tick(x: &f64, log: bool) -> String {
         format!("{x:.0e}")
     } else if (x - x.round()).abs() < 1e-9 {
         format!("{}", x.round())
+    } else if x.abs() < 0.1 {
+        // Small values (errors): four decimals, trailing zeros dropped.
+        let t = format!("{x:.4}");
+        t.trim_end_matches('0').to_string()
     } else {
         format!("{x:.2}")
     }

@@ -6,6 +6,7 @@ use super::figures::{cluster_svg, csv, svg, Figure, Series, SeriesLabelPosition}
 use crate::analysis::bond_order::REFERENCES;
 use crate::analysis::packing::{analyse, PackingSummary};
 use crate::analysis::stats::{Estimate, Histogram};
+use crate::analysis::summary::summarise;
 use crate::cluster::contact_shells;
 use crate::cluster::mcm::MCM_CONTACT_TOL;
 use crate::cluster::Method;
@@ -111,6 +112,38 @@ pub fn gather(
         packing,
         packing_summary,
     })
+}
+
+/// Per method: (seconds, standard error of Phi_c) after n clusters grown in
+/// order on this thread.
+fn error_against_time(study: &Study) -> Result<Vec<Series>, String> {
+    let mut out = Vec::new();
+    for (name, r) in &study.ensembles {
+        let config = &r.config;
+        let largest = if config.method == Method::Mcm {
+            50
+        } else {
+            200
+        };
+        let start = std::time::Instant::now();
+        let mut records = Vec::new();
+        let mut points = Vec::new();
+        for j in 0..largest {
+            records.push(ensemble::cluster_record(config, j).map_err(|e| e.to_string())?);
+            let n = records.len();
+            if [10, 20, 50, 100, 200].contains(&n) {
+                let summary = summarise(config.dim, &records);
+                if let Some(e) = summary.shells[0].phi_mean {
+                    points.push((start.elapsed().as_secs_f64(), e.error));
+                }
+            }
+        }
+        out.push(Series {
+            name: name.clone(),
+            points,
+        });
+    }
+    Ok(out)
 }
 
 fn show(e: &Option<Estimate>, digits: usize) -> String {
@@ -441,6 +474,18 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
         &s,
         "Contact number against the gap counted as contact, for MCM clusters and the packing.",
     )?;
+
+    md.push_str("## Cost of accuracy\n\n");
+    let s = error_against_time(study)?;
+    let figure = Figure {
+        log_x: true,
+        ..line(
+            "Standard error of Phi_c against wall time",
+            "wall time on one core (s)",
+            "standard error of Phi_c",
+        )
+    };
+    md += &emit(dir, "error-time", &figure, &s, "The standard error of the central sphere's mean local phi over the first n clusters (n = 10, 20, 50, 100, 200; mcm up to 50) against the time it took to grow and measure them one after another on one core: it falls as 1/sqrt(time) at a rate set by each method's cost per cluster.")?;
 
     md.push_str("## One cluster per method\n\n");
     md.push_str("Cluster 0 of each ensemble seen from +z, coloured by shell (contact-graph distance from the central sphere); the grey shell closes the cells of the one inside it. 3D clusters are cut through the central sphere and their lower half drawn from above, far spheres first; 2D clusters (the same method on disks) with the Voronoi cells of the reported shells.\n\n");

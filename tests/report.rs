@@ -15,7 +15,7 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
         "--out",
         "r",
         "--clusters",
-        "8",
+        "10",
         "--from",
         "p.json",
     ]);
@@ -23,7 +23,7 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
     let md = std::fs::read_to_string(r.join("report.md")).unwrap();
     let methods = ["cage", "park", "droproll", "mcm"];
     for m in methods {
-        assert!(md.contains(&format!("| {m} | 8 |")), "table row for {m}");
+        assert!(md.contains(&format!("| {m} | 10 |")), "table row for {m}");
     }
     assert!(md.contains("| packing (100 spheres, periodic)"));
     let figures: [(&str, &[&str]); 9] = [

@@ -120,18 +120,19 @@ fn error_against_time(study: &Study) -> Result<Vec<Series>, String> {
     let mut out = Vec::new();
     for (name, r) in &study.ensembles {
         let config = &r.config;
-        let largest = if config.method == Method::Mcm {
+        let cap = if config.method == Method::Mcm {
             50
         } else {
             200
         };
+        let largest = config.clusters.min(cap);
         let start = std::time::Instant::now();
         let mut records = Vec::new();
         let mut points = Vec::new();
         for j in 0..largest {
             records.push(ensemble::cluster_record(config, j).map_err(|e| e.to_string())?);
             let n = records.len();
-            if [10, 20, 50, 100, 200].contains(&n) {
+            if [5, 10, 20, 50, 100, 200].contains(&n) || n as u64 == largest {
                 let summary = summarise(config.dim, &records);
                 if let Some(e) = summary.shells[0].phi_mean {
                     points.push((start.elapsed().as_secs_f64(), e.error));
@@ -485,7 +486,7 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
             "standard error of Phi_c",
         )
     };
-    md += &emit(dir, "error-time", &figure, &s, "The standard error of the central sphere's mean local phi over the first n clusters (n = 10, 20, 50, 100, 200; mcm up to 50) against the time it took to grow and measure them one after another on one core: it falls as 1/sqrt(time) at a rate set by each method's cost per cluster.")?;
+    md += &emit(dir, "error-time", &figure, &s, "The standard error of the central sphere's mean local phi over the first n clusters (n = 5, 10, 20, 50, 100, 200, at most the ensemble's size; mcm at most 50) against the time it took to grow and measure them one after another on one core: it falls as 1/sqrt(time) at a rate set by each method's cost per cluster.")?;
 
     md.push_str("## One cluster per method\n\n");
     md.push_str("Cluster 0 of each ensemble seen from +z, coloured by shell (contact-graph distance from the central sphere); the grey shell closes the cells of the one inside it. 3D clusters are cut through the central sphere and their lower half drawn from above, far spheres first; 2D clusters (the same method on disks) with the Voronoi cells of the reported shells.\n\n");

@@ -26,12 +26,29 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
         assert!(md.contains(&format!("| {m} | 10 |")), "table row for {m}");
     }
     assert!(md.contains("| packing (100 spheres, periodic)"));
-    let figures: [(&str, &[&str]); 9] = [
+    let figures: [(&str, &[&str]); 7] = [
         ("error-time", &methods),
-        ("contacts-central", &methods),
-        ("contacts-shell1", &methods),
-        ("phi-central", &["cage", "mcm", "packing (all spheres)"]),
-        ("phi-inner", &["park", "droproll", "packing (all spheres)"]),
+        (
+            "contacts",
+            &[
+                "cage",
+                "park",
+                "droproll",
+                "mcm",
+                "central sphere",
+                "shell 1",
+            ],
+        ),
+        (
+            "phi",
+            &[
+                "cage",
+                "mcm",
+                "central sphere",
+                "shells 0 and 1",
+                "packing (all spheres)",
+            ],
+        ),
         ("rdf", &["cage", "packing"]),
         (
             "q4q6",

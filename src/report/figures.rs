@@ -287,3 +287,68 @@ pub fn cluster_svg(
     }
     out
 }
+
+/// One panel per entry of `panels` (title, series), in a grid, sharing the
+/// axis ranges so the panels compare at a glance.
+pub fn panels_svg(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    panels: &[(String, Vec<Series>)],
+) -> String {
+    let mut out = String::new();
+    {
+        let columns = 2;
+        let rows = panels.len().div_ceil(columns);
+        let root =
+            SVGBackend::with_string(&mut out, (900, 360 * rows as u32 + 40)).into_drawing_area();
+        let _ = root.fill(&WHITE);
+        let root = root.titled(title, ("sans-serif", 22)).unwrap_or(root);
+        let all = || {
+            panels
+                .iter()
+                .flat_map(|p| p.1.iter())
+                .flat_map(|s| s.points.iter().copied())
+        };
+        let (x0, x1) = range(all().map(|p| p.0), false, false);
+        let (y0, y1) = range(all().map(|p| p.1), false, true);
+        // Head room above the data for the legend.
+        let y1 = y0 + 1.25 * (y1 - y0);
+        for ((name, series), area) in panels.iter().zip(root.split_evenly((rows, columns))) {
+            let mut chart = ChartBuilder::on(&area)
+                .caption(name, ("sans-serif", 16))
+                .margin(10)
+                .x_label_area_size(36)
+                .y_label_area_size(56)
+                .build_cartesian_2d(x0..x1, y0..y1)
+                .expect("a valid chart");
+            let _ = chart
+                .configure_mesh()
+                .light_line_style(WHITE)
+                .x_label_formatter(&|x| tick(x, false))
+                .y_label_formatter(&|y| tick(y, false))
+                .x_desc(x_label)
+                .y_desc(y_label)
+                .draw();
+            for (k, s) in series.iter().enumerate() {
+                let colour = COLOURS[k % COLOURS.len()];
+                if let Ok(drawn) = chart.draw_series(LineSeries::new(
+                    s.points.iter().copied(),
+                    colour.stroke_width(2),
+                )) {
+                    drawn.label(s.name.clone()).legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 4), (x + 14, y + 4)], colour.filled())
+                    });
+                }
+            }
+            let _ = chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw();
+        }
+        let _ = root.present();
+    }
+    out
+}

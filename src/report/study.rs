@@ -2,7 +2,7 @@
 //! run (or loaded from saved results), written as `report.md` with SVG
 //! figures and the CSV of each figure beside it.
 
-use super::figures::{cluster_svg, csv, svg, Figure, Series, SeriesLabelPosition};
+use super::figures::{cluster_svg, csv, panels_svg, svg, Figure, Series, SeriesLabelPosition};
 use crate::analysis::bond_order::REFERENCES;
 use crate::analysis::packing::{analyse, PackingSummary};
 use crate::analysis::stats::{Estimate, Histogram};
@@ -222,6 +222,37 @@ fn emit(
     ))
 }
 
+/// Writes a panel figure and its CSV (series named "panel: series").
+fn emit_panels(
+    dir: &Path,
+    name: &str,
+    title: &str,
+    (x_label, y_label): (&str, &str),
+    panels: &[(String, Vec<Series>)],
+    caption: &str,
+) -> Result<String, String> {
+    let path = dir.join(format!("{name}.svg"));
+    write_atomic(
+        &path,
+        panels_svg(title, x_label, y_label, panels).as_bytes(),
+    )
+    .map_err(|e| io(&path, e))?;
+    let flat: Vec<Series> = panels
+        .iter()
+        .flat_map(|(panel, series)| {
+            series.iter().map(move |s| Series {
+                name: format!("{panel}: {}", s.name),
+                points: s.points.clone(),
+            })
+        })
+        .collect();
+    let data = dir.join(format!("{name}.csv"));
+    write_atomic(&data, csv(x_label, y_label, &flat).as_bytes()).map_err(|e| io(&data, e))?;
+    Ok(format!(
+        "![{caption}]({name}.svg)\n\n{caption} Numbers: [{name}.csv]({name}.csv).\n\n"
+    ))
+}
+
 /// Writes `report.md` and its figures into `dir`; returns the report's path.
 pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
     let p = &study.packing_summary;
@@ -285,57 +316,63 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
     };
 
     md.push_str("## Contact numbers\n\n");
-    let s = each(&|r| fractions(&r.summary.central_contacts));
-    md += &emit(
+    let panels: Vec<(String, Vec<Series>)> = study
+        .ensembles
+        .iter()
+        .map(|(name, r)| {
+            let series = vec![
+                Series {
+                    name: "central sphere".into(),
+                    points: fractions(&r.summary.central_contacts),
+                },
+                Series {
+                    name: "shell 1".into(),
+                    points: fractions(&r.summary.shell1_contacts),
+                },
+            ];
+            (name.clone(), series)
+        })
+        .collect();
+    md += &emit_panels(
         dir,
-        "contacts-central",
-        &line(
-            "Contact number of the central sphere",
-            "contact number",
-            "fraction of clusters",
-        ),
-        &s,
-        "Distribution of the central sphere's contact number, per method (park and drop and roll share the parked first shell, so their curves coincide).",
-    )?;
-    let s = each(&|r| fractions(&r.summary.shell1_contacts));
-    md += &emit(
-        dir,
-        "contacts-shell1",
-        &line(
-            "Contact number of shell-1 spheres",
-            "contact number",
-            "fraction of spheres",
-        ),
-        &s,
-        "Distribution of the contact number of shell-1 spheres, per method.",
+        "contacts",
+        "Contact-number distributions",
+        ("contact number", "fraction of spheres"),
+        &panels,
+        "Distribution of the contact number of the central sphere and of shell-1 spheres, one panel per method (park and drop and roll share the parked first shell, so their central-sphere curves are the same).",
     )?;
 
     md.push_str("## Local volume fractions\n\n");
-    type Select = fn(&EnsembleResult) -> &Histogram;
-    let panels: [(&str, &str, &str, Select); 2] = [
-        (
-            "phi-central",
-            "Local volume fraction of the central sphere",
-            "Local phi of the central sphere per method, and of every sphere of the packing.",
-            |r| &r.summary.central_phi,
-        ),
-        (
-            "phi-inner",
-            "Local volume fraction of shells 0 and 1",
-            "Local phi of the central sphere and shell 1 together, per method, and of the packing.",
-            |r| &r.summary.inner_phi,
-        ),
-    ];
-    for (name, title, caption, select) in panels {
-        let mut s = each(&|r| density(select(r)));
-        s.push(Series {
-            name: "packing (all spheres)".into(),
-            points: density(&p.phi),
-        });
-        trim(&mut s);
-        let figure = line(title, "local phi = v / V", "probability density");
-        md += &emit(dir, name, &figure, &s, caption)?;
-    }
+    let panels: Vec<(String, Vec<Series>)> = study
+        .ensembles
+        .iter()
+        .map(|(name, r)| {
+            let mut series = vec![
+                Series {
+                    name: "central sphere".into(),
+                    points: density(&r.summary.central_phi),
+                },
+                Series {
+                    name: "shells 0 and 1".into(),
+                    points: density(&r.summary.inner_phi),
+                },
+                Series {
+                    name: "packing (all spheres)".into(),
+                    points: density(&p.phi),
+                },
+            ];
+            trim(&mut series);
+            (name.clone(), series)
+        })
+        .collect();
+    md += &emit_panels(
+        dir,
+        "phi",
+        "Local volume fraction distributions",
+        ("local phi = v / V", "probability density"),
+        &panels,
+        "Local phi of the central sphere, and of the central sphere and shell 1 together, one panel per method, with the packing's distribution over all its spheres in every panel.",
+    )?;
 
     md.push_str("## Radial distribution\n\n");
     let mut s = each(&|r| {

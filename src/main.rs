@@ -340,7 +340,26 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 shard,
                 ..ensemble::default_config(method, dim as usize, shells, clusters)
             };
-            if let Some(d) = drops.filter(|_| config.drops.is_some()) {
+            // Method options given to another method are a mistake to report.
+            let method_name = format!("{method:?}").to_lowercase();
+            let given = |name: &str, set: bool, applies: bool| -> Result<(), String> {
+                if set && !applies {
+                    return Err(format!(
+                        "{name} applies to --method {}, not {}",
+                        if name == "--drops" { "droproll" } else { "mcm" },
+                        method_name
+                    ));
+                }
+                Ok(())
+            };
+            given("--drops", drops.is_some(), config.drops.is_some())?;
+            let is_mcm = config.mcm.is_some();
+            given("--gas", gas.is_some(), is_mcm)?;
+            given("--step", step.is_some(), is_mcm)?;
+            given("--sweeps", sweeps.is_some(), is_mcm)?;
+            given("--overlap", overlap.is_some(), is_mcm)?;
+            given("--contact-tol", contact_tol.is_some(), is_mcm)?;
+            if let Some(d) = drops {
                 config.drops = Some(d);
             }
             if let Some(p) = config.mcm.as_mut() {
@@ -349,7 +368,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 p.sweeps = sweeps.unwrap_or(p.sweeps);
                 p.overlap = overlap.unwrap_or(p.overlap);
             }
-            if let Some(t) = contact_tol.filter(|_| config.contact_tol.is_some()) {
+            if let Some(t) = contact_tol {
                 config.contact_tol = Some(t);
             }
             if let Some(p) = &config.mcm {

@@ -267,6 +267,14 @@ fn bad_arguments_are_refused_with_a_clear_error() {
             vec!["ensemble", "--method", "droproll", "--drops", "0"],
             "--drops",
         ),
+        (
+            vec!["ensemble", "--method", "cage", "--drops", "10"],
+            "--drops applies to --method droproll, not cage",
+        ),
+        (
+            vec!["ensemble", "--method", "park", "--contact-tol", "0.01"],
+            "--contact-tol applies to --method mcm, not park",
+        ),
     ] {
         let (ok, _, err) = vorocage(&dir, &args);
         assert!(!ok, "{args:?} was accepted");

@@ -103,6 +103,12 @@ impl FreeArcs {
         if self.saturated() {
             return None;
         }
+        self.sample_unsaturated(rng)
+    }
+
+    /// [`Self::sample`] for a caller that has found the surface not
+    /// saturated already (saturation is the costly part).
+    pub fn sample_unsaturated<R: RngExt>(&self, rng: &mut R) -> Option<[f64; 2]> {
         let gaps = self.gaps();
         let total: f64 = gaps.iter().map(|g| g.1 - g.0).sum();
         if !(total > 0.0) {

@@ -159,6 +159,12 @@ impl FreeSurface {
         if self.saturated() {
             return None;
         }
+        self.sample_unsaturated(rng)
+    }
+
+    /// [`Self::sample`] for a caller that has found the surface not
+    /// saturated already (saturation is the costly part).
+    pub fn sample_unsaturated<R: RngExt>(&self, rng: &mut R) -> Option<[f64; 3]> {
         let real = &self.planes[..self.neighbours()];
         let mut triangles: Vec<([[f64; 3]; 3], f64, f64)> = Vec::new();
         for (k, ring) in self.faces() {

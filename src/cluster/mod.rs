@@ -122,11 +122,12 @@ fn grow_around(
                 // None when saturated, else the sampler's draw.
                 let free = if cluster.dim == 3 {
                     let surface = FreeSurface::new(&centre, &near);
-                    (!surface.saturated()).then(|| surface.sample(rng))
+                    (!surface.saturated()).then(|| surface.sample_unsaturated(rng))
                 } else {
                     let flat: Vec<[f64; 2]> = near.iter().map(|p| [p[0], p[1]]).collect();
                     let arcs = FreeArcs::new(&[centre[0], centre[1]], &flat);
-                    (!arcs.saturated()).then(|| arcs.sample(rng).map(|x| [x[0], x[1], 0.0]))
+                    (!arcs.saturated())
+                        .then(|| arcs.sample_unsaturated(rng).map(|x| [x[0], x[1], 0.0]))
                 };
                 match free {
                     None if rule == Rule::Park => return Outcome::Done,

@@ -6,6 +6,7 @@
 use super::bond_order::order_pair;
 use crate::cluster::contact_shells;
 use crate::delaunay::Delaunay3;
+use crate::geom::neighbours::within;
 use crate::geom::vector::{norm2, sub, Vec3};
 use crate::voronoi::{planar_cells, Cell, Voronoi3, VoronoiError};
 use serde::{Deserialize, Serialize};
@@ -128,14 +129,14 @@ pub fn measure(
         contacts_by_tol: vec![vec![0; reported as usize]; curve_tolerances().len()],
     };
     let tolerances = curve_tolerances();
+    // Every gap the contact curve counts (up to 0.1), from the grid.
+    let near = within(centres, None, 1.1 + 1e-9);
     for (&i, cell) in inside.iter().zip(&cells) {
         let k = shell[i as usize];
         let p = &centres[i as usize];
-        let gaps: Vec<f64> = centres
+        let gaps: Vec<f64> = near[i as usize]
             .iter()
-            .enumerate()
-            .filter(|&(j, _)| j != i as usize)
-            .map(|(_, q)| (norm2(&sub(q, p)).sqrt() - 1.0).abs())
+            .map(|&j| (norm2(&sub(&centres[j], p)).sqrt() - 1.0).abs())
             .filter(|&g| g <= 0.1)
             .collect();
         let contacts = gaps.iter().filter(|&&g| g <= contact_tol).count() as u32;

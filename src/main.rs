@@ -11,14 +11,14 @@ use vorocage::ensemble::{self, Config, Shard};
 use vorocage::generate::{generate, to_text, Family, Spec};
 use vorocage::geom::predicates::Arithmetic;
 use vorocage::packing::{pack, PackingParams};
-use vorocage::report::cells::{cells_json, cells_text, CellsSource};
+use vorocage::report::cells::{write_cells, CellsFormat, CellsSource};
 use vorocage::report::chart::{speed_accuracy, speed_accuracy_csv, speed_accuracy_svg};
 use vorocage::report::ensemble::{packing_table, summary_table};
 use vorocage::report::study;
-use vorocage::report::write_atomic;
+use vorocage::report::{write_atomic, write_atomic_with};
 use vorocage::sample::{common_diameter, read_sample};
 use vorocage::stability::{self, markdown, run_matrix};
-use vorocage::voronoi::{periodic_cells_with, planar_cells, Voronoi3};
+use vorocage::voronoi::{periodic_cells_with, planar_cells, CellRows, CellTable, Voronoi3};
 use vorocage::{delaunay::Delaunay3, input, verify};
 
 #[derive(Parser)]
@@ -268,14 +268,33 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 Arithmetic::Exact
             };
             let mut clock = Phases::new(timings);
-            let cells = match (dim, side) {
+            let source = CellsSource {
+                input: &name,
+                dim: dim as usize,
+                periodic_box: side,
+            };
+            let format = match format {
+                Format::Text => CellsFormat::Text,
+                Format::Table => CellsFormat::Table,
+                Format::Json => CellsFormat::Json,
+            };
+            let write = |rows: &dyn CellRows| -> Result<(), String> {
+                let stream = |w: &mut dyn std::io::Write| write_cells(w, &source, rows, format);
+                match out.as_deref() {
+                    Some(path) => write_atomic_with(path, stream)
+                        .map_err(|e| format!("{}: cannot write: {e}", path.display())),
+                    None => stream(&mut std::io::BufWriter::new(std::io::stdout().lock()))
+                        .map_err(|e| format!("standard output: {e}")),
+                }
+            };
+            match (dim, side) {
                 (2, Some(_)) => return Err("--box is not supported with --dim 2 yet".into()),
                 (2, None) => {
                     let points = input::read_points::<2>(&file).map_err(|e| e.to_string())?;
                     clock.done("read");
                     let cells = planar_cells(&points).map_err(|e| format!("{name}: {e}"))?;
                     clock.done("cells");
-                    cells
+                    write(&cells)?;
                 }
                 (_, Some(l)) => {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
@@ -284,31 +303,19 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                         .map_err(|e| format!("{name}: {e}"))?
                         .cells;
                     clock.done("periodic cells");
-                    cells
+                    write(&cells)?;
                 }
                 (_, None) => {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
                     clock.done("read");
-                    let n = points.len() as u32;
                     let dt = Delaunay3::with_arithmetic(points, arithmetic)
                         .map_err(|e| format!("{name}: {e}"))?;
                     clock.done("triangulate");
-                    let cells = Voronoi3::new(&dt).cells(&(0..n).collect::<Vec<u32>>());
+                    let table = CellTable::new(&Voronoi3::new(&dt), format == CellsFormat::Json);
                     clock.done("cells");
-                    cells
+                    write(&table)?;
                 }
-            };
-            let source = CellsSource {
-                input: &name,
-                dim: dim as usize,
-                periodic_box: side,
-            };
-            let text = match format {
-                Format::Text => cells_text(&source, &cells, false),
-                Format::Table => cells_text(&source, &cells, true),
-                Format::Json => cells_json(&source, &cells),
-            };
-            emit(out.as_deref(), &text)?;
+            }
             clock.done("write");
             Ok(ExitCode::SUCCESS)
         }

@@ -1,7 +1,16 @@
-//! The output of `vorocage voronoi`: one row per point, as text or JSON.
+//! The output of `vorocage voronoi`: one row per point, as text or JSON,
+//! formatted in parallel and streamed (a million cells never sit in memory
+//! as text).
 
-use crate::voronoi::Cell;
+use crate::voronoi::CellRows;
+use rayon::prelude::*;
 use serde::Serialize;
+use std::fmt::Write as _;
+use std::io::{self, Write};
+
+/// Rows formatted per parallel task, and tasks per batch written at once.
+const ROWS_PER_TASK: usize = 8192;
+const TASKS_PER_BATCH: usize = 16;
 
 /// What the cells were computed from, for the header and the JSON.
 pub struct CellsSource<'a> {
@@ -10,42 +19,73 @@ pub struct CellsSource<'a> {
     pub periodic_box: Option<f64>,
 }
 
-/// `index volume neighbours` per line; `inf` for an unbounded cell. With
-/// `lists`, the neighbours' indices follow the count (the table every
-/// cross-checked program prints).
-pub fn cells_text(source: &CellsSource, cells: &[Cell], lists: bool) -> String {
-    let mut out = String::new();
-    let what = if source.dim == 2 { "area" } else { "volume" };
-    let geometry = match source.periodic_box {
-        Some(l) => format!("periodic box of side {l}"),
-        None => "free boundary".to_string(),
-    };
-    out.push_str(&format!(
-        "# vorocage voronoi: {} cells of {} ({}D, {geometry})\n# index {what} neighbours\n",
-        cells.len(),
-        source.input,
-        source.dim
-    ));
-    for (i, c) in cells.iter().enumerate() {
-        let v = c.volume.map_or("inf".to_string(), |v| format!("{v:.17e}"));
-        out.push_str(&format!("{i} {v} {}", c.facets.len()));
-        if lists {
-            for f in &c.facets {
-                out.push_str(&format!(" {}", f.neighbour));
-            }
-        }
-        out.push('\n');
-    }
-    out
+/// How the rows are written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CellsFormat {
+    /// `index volume neighbours`
+    Text,
+    /// `index volume neighbours neighbour...` (the cross-check table)
+    Table,
+    /// One object per cell: volume, neighbours, facet areas.
+    Json,
 }
 
-#[derive(Serialize)]
-struct CellsJson<'a> {
-    input: &'a str,
-    dim: usize,
-    #[serde(rename = "box")]
-    periodic_box: Option<f64>,
-    cells: Vec<CellJson>,
+/// Writes the cells of `rows` to `out`. Text: `index volume neighbours` per
+/// line, `inf` for an unbounded cell; the table adds the neighbours' indices
+/// after the count (the table every cross-checked program prints). JSON: the
+/// source, then one cell object per line.
+pub fn write_cells<R: CellRows + ?Sized>(
+    out: &mut dyn Write,
+    source: &CellsSource,
+    rows: &R,
+    format: CellsFormat,
+) -> io::Result<()> {
+    let n = rows.len();
+    match format {
+        CellsFormat::Text | CellsFormat::Table => {
+            let what = if source.dim == 2 { "area" } else { "volume" };
+            let geometry = match source.periodic_box {
+                Some(l) => format!("periodic box of side {l}"),
+                None => "free boundary".to_string(),
+            };
+            writeln!(
+                out,
+                "# vorocage voronoi: {n} cells of {} ({}D, {geometry})\n# index {what} neighbours",
+                source.input, source.dim
+            )?;
+        }
+        CellsFormat::Json => {
+            let head = serde_json::json!({
+                "input": source.input,
+                "dim": source.dim,
+                "box": source.periodic_box,
+            })
+            .to_string();
+            // The same object with "cells" appended as the last key.
+            write!(out, "{},\"cells\":[", head.trim_end_matches('}'))?;
+        }
+    }
+    let tasks = n.div_ceil(ROWS_PER_TASK);
+    for batch in (0..tasks).collect::<Vec<_>>().chunks(TASKS_PER_BATCH) {
+        let texts: Vec<String> = batch
+            .par_iter()
+            .map(|&t| {
+                let rows_of_task = t * ROWS_PER_TASK..((t + 1) * ROWS_PER_TASK).min(n);
+                let mut text = String::new();
+                for i in rows_of_task {
+                    format_row(&mut text, rows, i, format);
+                }
+                text
+            })
+            .collect();
+        for text in texts {
+            out.write_all(text.as_bytes())?;
+        }
+    }
+    if format == CellsFormat::Json {
+        writeln!(out, "\n]}}")?;
+    }
+    out.flush()
 }
 
 #[derive(Serialize)]
@@ -59,25 +99,92 @@ struct CellJson {
     areas: Vec<Option<f64>>,
 }
 
-pub fn cells_json(source: &CellsSource, cells: &[Cell]) -> String {
-    let doc = CellsJson {
-        input: source.input,
-        dim: source.dim,
-        periodic_box: source.periodic_box,
-        cells: cells
-            .iter()
-            .enumerate()
-            .map(|(index, c)| CellJson {
-                index,
-                volume: c.volume,
-                neighbours: c.facets.iter().map(|f| f.neighbour).collect(),
-                areas: c
-                    .facets
-                    .iter()
-                    .map(|f| f.area.is_finite().then_some(f.area))
-                    .collect(),
-            })
-            .collect(),
-    };
-    serde_json::to_string_pretty(&doc).expect("cells serialise") + "\n"
+fn format_row<R: CellRows + ?Sized>(text: &mut String, rows: &R, i: usize, format: CellsFormat) {
+    match format {
+        CellsFormat::Text | CellsFormat::Table => {
+            let mut neighbours = Vec::new();
+            let volume = rows.row(i, &mut |j, _| neighbours.push(j));
+            let _ = match volume {
+                Some(v) => write!(text, "{i} {v:.17e} {}", neighbours.len()),
+                None => write!(text, "{i} inf {}", neighbours.len()),
+            };
+            if format == CellsFormat::Table {
+                for j in neighbours {
+                    let _ = write!(text, " {j}");
+                }
+            }
+            text.push('\n');
+        }
+        CellsFormat::Json => {
+            let mut cell = CellJson {
+                index: i,
+                volume: None,
+                neighbours: Vec::new(),
+                areas: Vec::new(),
+            };
+            cell.volume = rows.row(i, &mut |j, area| {
+                cell.neighbours.push(j);
+                cell.areas.push(area.filter(|a| a.is_finite()));
+            });
+            if i > 0 {
+                text.push(',');
+            }
+            text.push('\n');
+            text.push_str(&serde_json::to_string(&cell).expect("cells serialise"));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::voronoi::{Cell, Facet};
+
+    fn two_cells() -> Vec<Cell> {
+        vec![
+            Cell {
+                volume: Some(0.5),
+                facets: vec![Facet {
+                    neighbour: 1,
+                    area: 2.0,
+                }],
+            },
+            Cell {
+                volume: None,
+                facets: vec![Facet {
+                    neighbour: 0,
+                    area: f64::INFINITY,
+                }],
+            },
+        ]
+    }
+
+    fn written(format: CellsFormat) -> String {
+        let source = CellsSource {
+            input: "in.txt",
+            dim: 3,
+            periodic_box: None,
+        };
+        let mut out = Vec::new();
+        write_cells(&mut out, &source, &two_cells(), format).unwrap();
+        String::from_utf8(out).unwrap()
+    }
+
+    #[test]
+    fn text_rows() {
+        let text = written(CellsFormat::Table);
+        let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+        assert_eq!(rows, ["0 5.00000000000000000e-1 1 1", "1 inf 1 0"]);
+    }
+
+    #[test]
+    fn json_parses_with_nulls_for_unbounded() {
+        let doc: serde_json::Value = serde_json::from_str(&written(CellsFormat::Json)).unwrap();
+        assert_eq!(doc["input"], "in.txt");
+        assert_eq!(doc["box"], serde_json::Value::Null);
+        let cells = doc["cells"].as_array().unwrap();
+        assert_eq!(cells[0]["areas"][0], 2.0);
+        assert_eq!(cells[1]["volume"], serde_json::Value::Null);
+        assert_eq!(cells[1]["areas"][0], serde_json::Value::Null);
+    }
 }

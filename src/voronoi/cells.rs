@@ -44,23 +44,111 @@ pub struct Cell {
     pub facets: Vec<Facet>,
 }
 
-/// The Voronoi diagram of a triangulation: circumcentres of all its cells.
+/// The Voronoi diagram of a triangulation. Circumcentres are computed per
+/// star as cells are visited rather than stored for every tetrahedron: a
+/// table of them would be the largest array of the run (24 bytes per
+/// tetrahedron, 6.8 per point), and each centre is only needed by its four
+/// vertices' cells.
 pub struct Voronoi3<'a> {
     dt: &'a Delaunay3,
-    /// Per cell slot; unused for infinite and dead cells.
-    centres: Vec<Vec3>,
 }
 
 /// Buffers reused from one cell to the next (one per thread).
 #[derive(Default)]
 pub struct Scratch {
+    /// The cells around the current vertex, and their circumcentres (NaN for
+    /// infinite cells).
     star: Vec<u32>,
+    centres: Vec<Vec3>,
+    /// Star cell -> its index in `star`.
+    slots: StarSlots,
     edges: Vec<(u32, u32)>,
-    /// `stamp` marks the cells already in the star, and the vertices already
-    /// in `edges`, of the current cell.
-    cell_seen: Vec<u32>,
+    /// `stamp` marks the vertices already in `edges` of the current cell.
     vertex_seen: Vec<u32>,
     stamp: u32,
+    /// Recently computed circumcentres, direct-mapped by cell index: stars
+    /// visited in locality order share most of their cells.
+    recent: Vec<(u32, Vec3)>,
+}
+
+/// Entries of the circumcentre cache (2 MiB per thread).
+const RECENT_CENTRES: usize = 1 << 16;
+
+/// A small open-addressing map from cell index to star slot, emptied in O(1)
+/// by an epoch: a per-cell array would cost every thread 4 bytes per
+/// tetrahedron of the whole mesh.
+#[derive(Default)]
+struct StarSlots {
+    /// (epoch, cell, slot); an entry of an older epoch is empty.
+    entries: Vec<(u32, u32, u32)>,
+    epoch: u32,
+    len: usize,
+}
+
+impl StarSlots {
+    fn clear(&mut self) {
+        self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 || self.entries.is_empty() {
+            self.entries = vec![(0, 0, 0); self.entries.len().max(128)];
+            self.epoch = 1;
+        }
+        self.len = 0;
+    }
+
+    #[inline]
+    fn home(&self, cell: u32) -> usize {
+        (cell.wrapping_mul(0x9e37_79b1) as usize) & (self.entries.len() - 1)
+    }
+
+    /// Records `cell` at `slot` unless present; whether it was new.
+    fn insert(&mut self, cell: u32, slot: u32) -> bool {
+        if 2 * (self.len + 1) > self.entries.len() {
+            self.grow();
+        }
+        let mask = self.entries.len() - 1;
+        let mut k = self.home(cell);
+        loop {
+            let e = self.entries[k];
+            if e.0 != self.epoch {
+                self.entries[k] = (self.epoch, cell, slot);
+                self.len += 1;
+                return true;
+            }
+            if e.1 == cell {
+                return false;
+            }
+            k = (k + 1) & mask;
+        }
+    }
+
+    #[inline]
+    fn get(&self, cell: u32) -> usize {
+        let mask = self.entries.len() - 1;
+        let mut k = self.home(cell);
+        loop {
+            let e = self.entries[k];
+            debug_assert_eq!(e.0, self.epoch, "cell {cell} is not in the star");
+            if e.1 == cell {
+                return e.2 as usize;
+            }
+            k = (k + 1) & mask;
+        }
+    }
+
+    fn grow(&mut self) {
+        let live: Vec<(u32, u32)> = self
+            .entries
+            .iter()
+            .filter(|e| e.0 == self.epoch)
+            .map(|e| (e.1, e.2))
+            .collect();
+        self.entries = vec![(0, 0, 0); 2 * self.entries.len()];
+        self.epoch = 1;
+        self.len = 0;
+        for (cell, slot) in live {
+            self.insert(cell, slot);
+        }
+    }
 }
 
 /// What [`Voronoi3::visit`] found besides the facets.
@@ -75,19 +163,7 @@ pub struct StarSummary {
 
 impl<'a> Voronoi3<'a> {
     pub fn new(dt: &'a Delaunay3) -> Self {
-        let mesh = dt.mesh();
-        let centres = (0..mesh.capacity() as u32)
-            .into_par_iter()
-            .map(|c| {
-                if !mesh.is_alive(c) || mesh.is_infinite(c) {
-                    [f64::NAN; 3]
-                } else {
-                    let q = mesh.vertices(c).map(|v| dt.point(v));
-                    circumcentre(q[0], q[1], q[2], q[3])
-                }
-            })
-            .collect();
-        Voronoi3 { dt, centres }
+        Voronoi3 { dt }
     }
 
     pub fn triangulation(&self) -> &Delaunay3 {
@@ -149,13 +225,12 @@ impl<'a> Voronoi3<'a> {
         let mut bounded = true;
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
-        for &c in &s.star {
+        for (&c, centre) in s.star.iter().zip(&s.centres) {
             if mesh.is_infinite(c) {
                 bounded = false;
                 lo = [f64::NEG_INFINITY; 3];
                 hi = [f64::INFINITY; 3];
             } else if bounded {
-                let centre = &self.centres[c as usize];
                 let r = norm2(&sub(centre, pi)).sqrt();
                 for k in 0..3 {
                     lo[k] = lo[k].min(centre[k] - r);
@@ -166,7 +241,7 @@ impl<'a> Voronoi3<'a> {
         let mut volume = 0.0;
         for &(j, start) in &s.edges {
             let pj = self.dt.point(j);
-            match self.facet_vector_area(i, j, start) {
+            match self.facet_vector_area(i, j, start, s) {
                 None => on_facet(j, f64::INFINITY),
                 Some(area_vector) => {
                     let d = sub(pj, pi);
@@ -190,25 +265,24 @@ impl<'a> Voronoi3<'a> {
         }
     }
 
-    /// The cells around vertex `i`, and for each neighbour vertex j one of
-    /// them holding the edge (i, j).
+    /// The cells around vertex `i` with their circumcentres, and for each
+    /// neighbour vertex j one of them holding the edge (i, j).
     fn collect_star(&self, i: u32, s: &mut Scratch) {
         let mesh = self.dt.mesh();
-        if s.cell_seen.len() < mesh.capacity() {
-            s.cell_seen.resize(mesh.capacity(), 0);
+        if s.vertex_seen.len() < self.dt.points().len() {
             s.vertex_seen.resize(self.dt.points().len(), 0);
         }
         s.stamp = s.stamp.wrapping_add(1);
         if s.stamp == 0 {
-            s.cell_seen.fill(0);
             s.vertex_seen.fill(0);
             s.stamp = 1;
         }
         let stamp = s.stamp;
         s.star.clear();
         s.edges.clear();
+        s.slots.clear();
         let first = self.dt.vertex_cell(i);
-        s.cell_seen[first as usize] = stamp;
+        s.slots.insert(first, 0);
         s.star.push(first);
         let mut next = 0;
         while next < s.star.len() {
@@ -225,17 +299,34 @@ impl<'a> Voronoi3<'a> {
                     s.edges.push((w, c));
                 }
                 let n = mesh.neighbour(c, f);
-                if s.cell_seen[n as usize] != stamp {
-                    s.cell_seen[n as usize] = stamp;
+                if s.slots.insert(n, s.star.len() as u32) {
                     s.star.push(n);
                 }
             }
+        }
+        if s.recent.is_empty() {
+            s.recent = vec![(INFINITE, [f64::NAN; 3]); RECENT_CENTRES];
+        }
+        s.centres.clear();
+        for &c in &s.star {
+            let entry = &mut s.recent[c as usize % RECENT_CENTRES];
+            if entry.0 != c {
+                let v = mesh.vertices(c);
+                let centre = if v.contains(&INFINITE) {
+                    [f64::NAN; 3]
+                } else {
+                    let q = v.map(|w| self.dt.point(w));
+                    circumcentre(q[0], q[1], q[2], q[3])
+                };
+                *entry = (c, centre);
+            }
+            s.centres.push(entry.1);
         }
     }
 
     /// Twice the vector area of the facet dual to edge (i, j), or `None` when
     /// the ring around the edge meets an infinite cell.
-    fn facet_vector_area(&self, i: u32, j: u32, start: u32) -> Option<Vec3> {
+    fn facet_vector_area(&self, i: u32, j: u32, start: u32, s: &Scratch) -> Option<Vec3> {
         let m = midpoint(self.dt.point(i), self.dt.point(j));
         let mut sum = [0.0; 3];
         let mut first: Option<Vec3> = None;
@@ -246,7 +337,7 @@ impl<'a> Voronoi3<'a> {
                 unbounded = true;
                 return;
             }
-            let x = sub(&self.centres[c as usize], &m);
+            let x = sub(&s.centres[s.slots.get(c)], &m);
             if let Some(p) = previous {
                 let t = cross(&p, &x);
                 sum = [sum[0] + t[0], sum[1] + t[1], sum[2] + t[2]];

@@ -1,13 +1,16 @@
 //! Voronoi cells read off Delaunay triangulations: 3D cells ([`cells`]), cells
-//! of a periodic cube ([`periodic`]) and 2D cells of disks ([`planar`]).
+//! of a periodic box ([`periodic`]), 2D cells of disks ([`planar`]), and
+//! all cells of a large triangulation in flat arrays ([`table`]).
 
 pub mod cells;
 pub mod periodic;
 pub mod planar;
+pub mod table;
 
 pub use cells::{Cell, Facet, Voronoi3};
 pub use periodic::{periodic_cells, periodic_cells_with, PeriodicCells};
 pub use planar::{planar_cells, planar_cells_with_polygons};
+pub use table::{CellRows, CellTable};
 
 /// Why cells could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -1,0 +1,198 @@
+//! Every cell of a triangulation in flat arrays: what `vorocage voronoi`
+//! writes, held in about a fifth of the memory of one [`Cell`] per point
+//! (no per-cell allocation, facet areas only when asked for).
+
+use super::cells::{Cell, Voronoi3};
+use rayon::prelude::*;
+
+/// Vertices computed per parallel task.
+const PIECE: usize = 4096;
+
+/// Cells of a run of vertices, in the order they were computed.
+struct Piece {
+    /// Volume per vertex; infinite when the cell is unbounded.
+    volumes: Vec<f64>,
+    /// Facets of vertex k are `starts[k]..starts[k + 1]`.
+    starts: Vec<u32>,
+    neighbours: Vec<u32>,
+    /// Empty unless areas were asked for.
+    areas: Vec<f64>,
+}
+
+/// The cells of all vertices of a triangulation.
+pub struct CellTable {
+    pieces: Vec<Piece>,
+    /// Per vertex: its piece and its position in it.
+    at: Vec<(u32, u32)>,
+    with_areas: bool,
+}
+
+/// One cell of a [`CellTable`].
+pub struct CellRef<'t> {
+    /// `None` when unbounded.
+    pub volume: Option<f64>,
+    pub neighbours: &'t [u32],
+    /// Facet areas in the order of `neighbours`, if the table kept them.
+    pub areas: Option<&'t [f64]>,
+}
+
+impl CellTable {
+    /// All cells of `voronoi`'s triangulation, in parallel; facet areas kept
+    /// only `with_areas`. The cells are exactly those of [`Voronoi3::cell`].
+    pub fn new(voronoi: &Voronoi3, with_areas: bool) -> CellTable {
+        let dt = voronoi.triangulation();
+        let n = dt.points().len();
+        // Locality order (see `Voronoi3::each_local`).
+        let mut order: Vec<u32> = (0..n as u32).collect();
+        order.sort_unstable_by_key(|&i| dt.vertex_cell(i));
+        let pieces: Vec<Piece> = order
+            .par_chunks(PIECE)
+            .map_init(Default::default, |scratch, chunk| {
+                let mut piece = Piece {
+                    volumes: Vec::with_capacity(chunk.len()),
+                    starts: Vec::with_capacity(chunk.len() + 1),
+                    neighbours: Vec::new(),
+                    areas: Vec::new(),
+                };
+                piece.starts.push(0);
+                for &i in chunk {
+                    let summary = voronoi.visit(i, scratch, |j, area| {
+                        piece.neighbours.push(j);
+                        if with_areas {
+                            piece.areas.push(area);
+                        }
+                    });
+                    piece.volumes.push(summary.volume.unwrap_or(f64::INFINITY));
+                    piece.starts.push(piece.neighbours.len() as u32);
+                }
+                piece.neighbours.shrink_to_fit();
+                piece.areas.shrink_to_fit();
+                piece
+            })
+            .collect();
+        let mut at = vec![(0, 0); n];
+        for (p, chunk) in order.chunks(PIECE).enumerate() {
+            for (k, &i) in chunk.iter().enumerate() {
+                at[i as usize] = (p as u32, k as u32);
+            }
+        }
+        CellTable {
+            pieces,
+            at,
+            with_areas,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.at.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.at.is_empty()
+    }
+
+    /// The cell of vertex `i`.
+    pub fn cell(&self, i: usize) -> CellRef<'_> {
+        let (p, k) = self.at[i];
+        let piece = &self.pieces[p as usize];
+        let k = k as usize;
+        let range = piece.starts[k] as usize..piece.starts[k + 1] as usize;
+        let volume = piece.volumes[k];
+        CellRef {
+            volume: volume.is_finite().then_some(volume),
+            neighbours: &piece.neighbours[range.clone()],
+            areas: self.with_areas.then(|| &piece.areas[range]),
+        }
+    }
+
+    /// Heap bytes held.
+    pub fn heap_bytes(&self) -> usize {
+        let pieces: usize = self
+            .pieces
+            .iter()
+            .map(|p| {
+                8 * p.volumes.capacity()
+                    + 4 * p.starts.capacity()
+                    + 4 * p.neighbours.capacity()
+                    + 8 * p.areas.capacity()
+            })
+            .sum();
+        pieces + 8 * self.at.capacity()
+    }
+}
+
+/// Rows of cells as the writers see them: a [`CellTable`] or [`Cell`]s (2D
+/// and periodic cells).
+pub trait CellRows: Sync {
+    fn len(&self) -> usize;
+    /// Volume (`None` when unbounded) of cell `i`; calls `facet(neighbour,
+    /// area)` for each facet, the area `None` when the rows hold none.
+    fn row(&self, i: usize, facet: &mut dyn FnMut(u32, Option<f64>)) -> Option<f64>;
+}
+
+impl CellRows for CellTable {
+    fn len(&self) -> usize {
+        self.at.len()
+    }
+
+    fn row(&self, i: usize, facet: &mut dyn FnMut(u32, Option<f64>)) -> Option<f64> {
+        let c = self.cell(i);
+        for (k, &j) in c.neighbours.iter().enumerate() {
+            facet(j, c.areas.map(|a| a[k]));
+        }
+        c.volume
+    }
+}
+
+impl CellRows for Vec<Cell> {
+    fn len(&self) -> usize {
+        Vec::len(self)
+    }
+
+    fn row(&self, i: usize, facet: &mut dyn FnMut(u32, Option<f64>)) -> Option<f64> {
+        for f in &self[i].facets {
+            facet(f.neighbour, Some(f.area));
+        }
+        self[i].volume
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::delaunay::Delaunay3;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn table_holds_the_same_cells() {
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        // More than one piece, and a lattice block with zero-area facets.
+        let mut points: Vec<[f64; 3]> = (0..2 * PIECE + 17)
+            .map(|_| [rng.random(), rng.random(), rng.random()])
+            .collect();
+        for i in 0..4 {
+            for j in 0..4 {
+                for k in 0..4 {
+                    points.push([2.0 + i as f64, j as f64, k as f64]);
+                }
+            }
+        }
+        let dt = Delaunay3::new(points).unwrap();
+        let voronoi = Voronoi3::new(&dt);
+        let all: Vec<u32> = (0..dt.points().len() as u32).collect();
+        let cells = voronoi.cells(&all);
+        for with_areas in [false, true] {
+            let table = CellTable::new(&voronoi, with_areas);
+            assert_eq!(table.len(), cells.len());
+            for (i, cell) in cells.iter().enumerate() {
+                let row = table.cell(i);
+                assert_eq!(row.volume, cell.volume);
+                let neighbours: Vec<u32> = cell.facets.iter().map(|f| f.neighbour).collect();
+                assert_eq!(row.neighbours, &neighbours[..]);
+                let areas: Vec<f64> = cell.facets.iter().map(|f| f.area).collect();
+                assert_eq!(row.areas, with_areas.then_some(&areas[..]));
+            }
+        }
+    }
+}

@@ -19,6 +19,7 @@ pub mod cluster;
 pub mod crosscheck;
 pub mod delaunay;
 pub mod ensemble;
+pub mod epoch_map;
 pub mod free_arcs;
 pub mod generate;
 pub mod geom;

@@ -19,6 +19,7 @@ mod validate;
 pub use error::DelaunayError;
 pub use mesh::INFINITE;
 
+use crate::epoch_map::EpochMap;
 use crate::geom::perturbed::insphere_perturbed_with;
 use crate::geom::predicates::{
     check_coordinate, collinear3d, orient3d, orient3d_with, Arithmetic, Sign,
@@ -52,8 +53,9 @@ struct Scratch {
     conflicts: Vec<u32>,
     /// Cavity boundary: (new cell's vertices, face towards outside, outer link).
     boundary: Vec<([u32; 4], usize, u32)>,
-    /// Inner faces of the new cells keyed by their edge opposite the new point.
-    inner: Vec<(u64, u32)>,
+    /// The first-seen inner face of the new cells on each cavity edge (the
+    /// edge opposite the new point), waiting for its twin.
+    inner: EpochMap<u64>,
     /// State of the walk's xorshift generator.
     walk_rng: u32,
 }
@@ -344,7 +346,10 @@ impl Delaunay3 {
                     }
                 }
                 let key = (u64::from(e[0].min(e[1])) << 32) | u64::from(e[0].max(e[1]));
-                s.inner.push((key, link(c, j)));
+                // Each inner face is shared by exactly two new cells.
+                if let Some(twin) = s.inner.get_or_insert(key, link(c, j)) {
+                    self.mesh.join(link_cell(twin), link_face(twin), c, j);
+                }
             }
             for &w in &verts {
                 if w != INFINITE {
@@ -352,14 +357,6 @@ impl Delaunay3 {
                 }
             }
             self.last_cell = c;
-        }
-        // Each inner face is shared by exactly two new cells.
-        s.inner.sort_unstable_by_key(|e| e.0);
-        for pair in s.inner.chunks_exact(2) {
-            debug_assert_eq!(pair[0].0, pair[1].0);
-            let (a, b) = (pair[0].1, pair[1].1);
-            self.mesh
-                .join(link_cell(a), link_face(a), link_cell(b), link_face(b));
         }
         s.mark.resize(self.mesh.capacity(), 0);
         self.scratch = s;

@@ -19,6 +19,7 @@
 
 use crate::delaunay::mesh::{link_cell, link_face};
 use crate::delaunay::{Delaunay3, INFINITE};
+use crate::epoch_map::EpochMap;
 use crate::geom::circumcentre::{centres_collinear, circumcentre};
 use crate::geom::predicates::{insphere_with, Sign};
 use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
@@ -61,7 +62,7 @@ pub struct Scratch {
     star: Vec<u32>,
     centres: Vec<Vec3>,
     /// Star cell -> its index in `star`.
-    slots: StarSlots,
+    slots: EpochMap<u32>,
     edges: Vec<(u32, u32)>,
     /// `stamp` marks the vertices already in `edges` of the current cell.
     vertex_seen: Vec<u32>,
@@ -73,83 +74,6 @@ pub struct Scratch {
 
 /// Entries of the circumcentre cache (2 MiB per thread).
 const RECENT_CENTRES: usize = 1 << 16;
-
-/// A small open-addressing map from cell index to star slot, emptied in O(1)
-/// by an epoch: a per-cell array would cost every thread 4 bytes per
-/// tetrahedron of the whole mesh.
-#[derive(Default)]
-struct StarSlots {
-    /// (epoch, cell, slot); an entry of an older epoch is empty.
-    entries: Vec<(u32, u32, u32)>,
-    epoch: u32,
-    len: usize,
-}
-
-impl StarSlots {
-    fn clear(&mut self) {
-        self.epoch = self.epoch.wrapping_add(1);
-        if self.epoch == 0 || self.entries.is_empty() {
-            self.entries = vec![(0, 0, 0); self.entries.len().max(128)];
-            self.epoch = 1;
-        }
-        self.len = 0;
-    }
-
-    #[inline]
-    fn home(&self, cell: u32) -> usize {
-        (cell.wrapping_mul(0x9e37_79b1) as usize) & (self.entries.len() - 1)
-    }
-
-    /// Records `cell` at `slot` unless present; whether it was new.
-    fn insert(&mut self, cell: u32, slot: u32) -> bool {
-        if 2 * (self.len + 1) > self.entries.len() {
-            self.grow();
-        }
-        let mask = self.entries.len() - 1;
-        let mut k = self.home(cell);
-        loop {
-            let e = self.entries[k];
-            if e.0 != self.epoch {
-                self.entries[k] = (self.epoch, cell, slot);
-                self.len += 1;
-                return true;
-            }
-            if e.1 == cell {
-                return false;
-            }
-            k = (k + 1) & mask;
-        }
-    }
-
-    #[inline]
-    fn get(&self, cell: u32) -> usize {
-        let mask = self.entries.len() - 1;
-        let mut k = self.home(cell);
-        loop {
-            let e = self.entries[k];
-            debug_assert_eq!(e.0, self.epoch, "cell {cell} is not in the star");
-            if e.1 == cell {
-                return e.2 as usize;
-            }
-            k = (k + 1) & mask;
-        }
-    }
-
-    fn grow(&mut self) {
-        let live: Vec<(u32, u32)> = self
-            .entries
-            .iter()
-            .filter(|e| e.0 == self.epoch)
-            .map(|e| (e.1, e.2))
-            .collect();
-        self.entries = vec![(0, 0, 0); 2 * self.entries.len()];
-        self.epoch = 1;
-        self.len = 0;
-        for (cell, slot) in live {
-            self.insert(cell, slot);
-        }
-    }
-}
 
 /// What [`Voronoi3::visit`] found besides the facets.
 pub struct StarSummary {
@@ -282,7 +206,7 @@ impl<'a> Voronoi3<'a> {
         s.edges.clear();
         s.slots.clear();
         let first = self.dt.vertex_cell(i);
-        s.slots.insert(first, 0);
+        s.slots.get_or_insert(first, 0);
         s.star.push(first);
         let mut next = 0;
         while next < s.star.len() {
@@ -299,7 +223,7 @@ impl<'a> Voronoi3<'a> {
                     s.edges.push((w, c));
                 }
                 let n = mesh.neighbour(c, f);
-                if s.slots.insert(n, s.star.len() as u32) {
+                if s.slots.get_or_insert(n, s.star.len() as u32).is_none() {
                     s.star.push(n);
                 }
             }
@@ -337,7 +261,8 @@ impl<'a> Voronoi3<'a> {
                 unbounded = true;
                 return;
             }
-            let x = sub(&s.centres[s.slots.get(c)], &m);
+            let slot = s.slots.get(c).expect("ring cells are in the star");
+            let x = sub(&s.centres[slot as usize], &m);
             if let Some(p) = previous {
                 let t = cross(&p, &x);
                 sum = [sum[0] + t[0], sum[1] + t[1], sum[2] + t[2]];

@@ -6,19 +6,27 @@
 //! box is a cell of the periodic Delaunay triangulation: its sphere is empty
 //! of the ghosts, and every image that could lie in it is a ghost. So once all
 //! cells around an original point pass that test, its Voronoi cell is exactly
-//! the periodic one. Points that fail it get a wider margin: the images in the
-//! new shell are added to the same triangulation (the perturbed Delaunay
-//! triangulation does not depend on insertion order) and only those points are
-//! looked at again.
+//! the periodic one. The same holds for any region in which every image has
+//! been added. Points that fail get, for a few rounds, every image in a box
+//! around their stars' spheres (such boxes then count as regions); after
+//! that, a wider margin everywhere. New images go into the same triangulation
+//! (the perturbed Delaunay triangulation does not depend on insertion order)
+//! and only the failed points are looked at again.
 
 use super::cells::{Cell, Facet, Voronoi3};
 use super::VoronoiError;
 use crate::delaunay::{Delaunay3, DelaunayError};
 use crate::geom::predicates::Arithmetic;
+use crate::geom::vector::Vec3;
+use std::collections::HashSet;
 
 /// First margin, in mean spacings ((V / n)^(1/3)): random points' Delaunay
 /// spheres rarely reach further than about two spacings.
 const FIRST_MARGIN: f64 = 2.5;
+/// Rounds in which only the images around incomplete cells are added, before
+/// the margin is widened everywhere: a handful of cells at the box's faces
+/// with unusually large Delaunay spheres should not double the ghosts.
+const LOCAL_ROUNDS: usize = 3;
 /// Conservative slack of the containment test, relative to the margin, to
 /// cover rounding of the circumcentres.
 const CONTAINMENT_SLACK: f64 = 1e-6;
@@ -42,6 +50,8 @@ pub struct PeriodicCells {
     pub margin: f64,
     /// Ghost images in the final triangulation.
     pub ghosts: usize,
+    /// Rounds that added images only around incomplete cells.
+    pub local_rounds: usize,
 }
 
 /// Wraps `x` into [0, side).
@@ -66,6 +76,16 @@ pub fn periodic_cells_with(
     sides: [f64; 3],
     arithmetic: Arithmetic,
 ) -> Result<PeriodicCells, VoronoiError> {
+    periodic_cells_from(points, sides, arithmetic, FIRST_MARGIN)
+}
+
+/// [`periodic_cells_with`] from a first margin of `first_margin` spacings.
+fn periodic_cells_from(
+    points: &[[f64; 3]],
+    sides: [f64; 3],
+    arithmetic: Arithmetic,
+    first_margin: f64,
+) -> Result<PeriodicCells, VoronoiError> {
     if let Some(&bad) = sides.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
         return Err(VoronoiError::BadBox(bad));
     }
@@ -88,21 +108,35 @@ pub fn periodic_cells_with(
         .map(|p| [0, 1, 2].map(|k| wrap(p[k], sides[k])))
         .collect();
     let spacing = (sides[0] * sides[1] * sides[2] / n as f64).cbrt();
-    let mut margin = FIRST_MARGIN * spacing;
+    let mut margin = first_margin * spacing;
     let mut origin_of: Vec<u32> = (0..n as u32).collect();
     let mut rounded = false;
-    let first_ghosts = images(&wrapped, sides, 0.0, margin, &mut origin_of, &mut rounded);
+    let first_ghosts = images(
+        &wrapped,
+        sides,
+        0.0,
+        margin,
+        &HashSet::new(),
+        &mut origin_of,
+        &mut rounded,
+    );
     let mut all = wrapped.clone();
     all.extend_from_slice(&first_ghosts);
     let mut dt = Delaunay3::with_arithmetic(all, arithmetic).map_err(|e| rename(e, &origin_of))?;
     let mut cells: Vec<Option<Cell>> = vec![None; n];
     let mut pending: Vec<u32> = (0..n as u32).collect();
+    // Boxes beyond the padded box in which every image has been added.
+    let mut regions: Vec<[Vec3; 2]> = Vec::new();
+    let mut added: HashSet<(u32, [i32; 3])> = HashSet::new();
+    let mut local_rounds = 0;
     loop {
         let voronoi = Voronoi3::new(&dt);
         let slack = CONTAINMENT_SLACK * margin;
+        let padded = [[-margin; 3], [0, 1, 2].map(|k| sides[k] + margin)];
         // Each pending cell, when complete (its stars' spheres inside the
-        // padded box), computed in parallel.
-        let complete: Vec<Option<Cell>> = voronoi.each_local(&pending, |i, scratch| {
+        // padded box or one fully populated region), computed in parallel;
+        // otherwise the extent of its spheres.
+        let outcome: Vec<Result<Cell, [Vec3; 2]>> = voronoi.each_local(&pending, |i, scratch| {
             let mut facets = Vec::new();
             let s = voronoi.visit(i, scratch, |j, area| {
                 facets.push(Facet {
@@ -110,31 +144,83 @@ pub fn periodic_cells_with(
                     area,
                 })
             });
-            let inside = (0..3).all(|k| {
-                s.sphere_lo[k] >= -margin + slack && s.sphere_hi[k] <= sides[k] + margin - slack
-            });
-            inside.then(|| {
-                if rounded {
-                    let largest = facets.iter().map(|f| f.area).fold(0.0, f64::max);
-                    facets.retain(|f| f.area > ROUNDED_GHOST_AREA * largest);
-                }
-                Cell {
-                    volume: s.volume,
-                    facets,
-                }
+            let inside = |r: &[Vec3; 2]| {
+                (0..3)
+                    .all(|k| s.sphere_lo[k] >= r[0][k] + slack && s.sphere_hi[k] <= r[1][k] - slack)
+            };
+            if !(inside(&padded) || regions.iter().any(inside)) {
+                return Err([s.sphere_lo, s.sphere_hi]);
+            }
+            if rounded {
+                let largest = facets.iter().map(|f| f.area).fold(0.0, f64::max);
+                facets.retain(|f| f.area > ROUNDED_GHOST_AREA * largest);
+            }
+            Ok(Cell {
+                volume: s.volume,
+                facets,
             })
         });
-        for (&i, cell) in pending.iter().zip(complete) {
-            cells[i as usize] = cell;
+        let mut failed = Vec::new();
+        let mut still = Vec::new();
+        for (&i, result) in pending.iter().zip(outcome) {
+            match result {
+                Ok(cell) => cells[i as usize] = Some(cell),
+                Err(extent) => {
+                    failed.push(extent);
+                    still.push(i);
+                }
+            }
         }
-        pending.retain(|&i| cells[i as usize].is_none());
+        pending = still;
         if pending.is_empty() {
             break;
         }
-        let wider = 2.0 * margin;
-        let more = images(&wrapped, sides, margin, wider, &mut origin_of, &mut rounded);
+        // A few incomplete cells get the images around their spheres; many,
+        // or spheres reaching far, a wider margin everywhere.
+        let boxes: Option<Vec<[Vec3; 2]>> = (local_rounds < LOCAL_ROUNDS)
+            .then(|| {
+                failed
+                    .iter()
+                    .map(|[lo, hi]| {
+                        let grown = [0, 1, 2].map(|k| lo[k] - spacing);
+                        let upper = [0, 1, 2].map(|k| hi[k] + spacing);
+                        let fits = (0..3).all(|k| upper[k] - grown[k] < sides[k]);
+                        fits.then_some([grown, upper])
+                    })
+                    .collect()
+            })
+            .flatten();
+        let more = match boxes {
+            Some(boxes) => {
+                local_rounds += 1;
+                let more = images_in_boxes(
+                    &wrapped,
+                    sides,
+                    margin,
+                    &boxes,
+                    &mut added,
+                    &mut origin_of,
+                    &mut rounded,
+                );
+                regions.extend(boxes);
+                more
+            }
+            None => {
+                let wider = 2.0 * margin;
+                let more = images(
+                    &wrapped,
+                    sides,
+                    margin,
+                    wider,
+                    &added,
+                    &mut origin_of,
+                    &mut rounded,
+                );
+                margin = wider;
+                more
+            }
+        };
         dt.extend(&more).map_err(|e| rename(e, &origin_of))?;
-        margin = wider;
     }
     Ok(PeriodicCells {
         points: wrapped,
@@ -145,6 +231,7 @@ pub fn periodic_cells_with(
             .collect(),
         margin,
         ghosts: origin_of.len() - n,
+        local_rounds,
     })
 }
 
@@ -156,6 +243,7 @@ fn images(
     sides: [f64; 3],
     inner: f64,
     outer: f64,
+    added: &HashSet<(u32, [i32; 3])>,
     origin_of: &mut Vec<u32>,
     rounded: &mut bool,
 ) -> Vec<[f64; 3]> {
@@ -171,10 +259,11 @@ fn images(
                     }
                     let shifts = [a, b, c];
                     let q = [0, 1, 2].map(|k| p[k] + shifts[k] as f64 * sides[k]);
-                    if within(&q, outer) && !within(&q, inner) {
-                        for k in 0..3 {
-                            *rounded |= !exact_translate(p[k], shifts[k], sides[k], q[k]);
-                        }
+                    if within(&q, outer)
+                        && !within(&q, inner)
+                        && !added.contains(&(i as u32, shifts))
+                    {
+                        *rounded |= !exact_image(p, shifts, sides, &q);
                         out.push(q);
                         origin_of.push(i as u32);
                     }
@@ -183,6 +272,62 @@ fn images(
         }
     }
     out
+}
+
+/// The images of `points` in any of `boxes` that are neither in the padded
+/// box of margin `margin` nor in `added`; records them in `added` and
+/// `origin_of` (see [`images`]). Each box is narrower than the periodic box.
+fn images_in_boxes(
+    points: &[[f64; 3]],
+    sides: [f64; 3],
+    margin: f64,
+    boxes: &[[Vec3; 2]],
+    added: &mut HashSet<(u32, [i32; 3])>,
+    origin_of: &mut Vec<u32>,
+    rounded: &mut bool,
+) -> Vec<[f64; 3]> {
+    // Each box as the translates of the primary box it overlaps: (shift,
+    // the part of the box moved back into the primary box).
+    let mut pieces: Vec<([i32; 3], [Vec3; 2])> = Vec::new();
+    for [lo, hi] in boxes {
+        let first = [0, 1, 2].map(|k| (lo[k] / sides[k]).floor() as i32);
+        let last = [0, 1, 2].map(|k| (hi[k] / sides[k]).floor() as i32);
+        for a in first[0]..=last[0] {
+            for b in first[1]..=last[1] {
+                for c in first[2]..=last[2] {
+                    let shift = [a, b, c];
+                    if shift != [0; 3] {
+                        // Widened by far more than the rounding of the shift.
+                        let back = |x: &Vec3, out: f64| {
+                            [0, 1, 2]
+                                .map(|k| x[k] - shift[k] as f64 * sides[k] + out * 1e-9 * sides[k])
+                        };
+                        pieces.push((shift, [back(lo, -1.0), back(hi, 1.0)]));
+                    }
+                }
+            }
+        }
+    }
+    let in_padded = |q: &Vec3| (0..3).all(|k| q[k] >= -margin && q[k] < sides[k] + margin);
+    let mut out = Vec::new();
+    for (i, p) in points.iter().enumerate() {
+        for (shift, [lo, hi]) in &pieces {
+            if (0..3).all(|k| p[k] >= lo[k] && p[k] <= hi[k]) {
+                let q = [0, 1, 2].map(|k| p[k] + shift[k] as f64 * sides[k]);
+                if !in_padded(&q) && added.insert((i as u32, *shift)) {
+                    *rounded |= !exact_image(p, *shift, sides, &q);
+                    out.push(q);
+                    origin_of.push(i as u32);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Whether every coordinate of the image `q` of `p` is the exact translate.
+fn exact_image(p: &Vec3, shifts: [i32; 3], sides: [f64; 3], q: &Vec3) -> bool {
+    (0..3).all(|k| exact_translate(p[k], shifts[k], sides[k], q[k]))
 }
 
 /// Whether `sum`, the float result of x + k·side, is exact.
@@ -234,6 +379,48 @@ mod tests {
         assert!(!exact_translate(x, 1, side, x + side) || (x + side) - side == x);
         // 1e-17 + 1 rounds to 1.
         assert!(!exact_translate(1e-17, 1, 1.0, 1e-17 + 1.0));
+    }
+
+    /// A thin first margin leaves many cells incomplete: they are completed
+    /// by images around their spheres, then by wider margins, and the cells
+    /// must be those of a margin wide enough from the start.
+    #[test]
+    fn completion_rounds_give_the_same_cells() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+        let sides = [9.0, 11.0, 10.0];
+        let points: Vec<[f64; 3]> = (0..1000)
+            .map(|_| [0, 1, 2].map(|k| rng.random::<f64>() * sides[k]))
+            .collect();
+        // Facets in neighbour order; sums may round differently when the
+        // stars are walked from other cells.
+        let sorted = |c: &Cell| {
+            let mut f: Vec<(u32, f64)> = c.facets.iter().map(|f| (f.neighbour, f.area)).collect();
+            f.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            f
+        };
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(1.0);
+        let wide = periodic_cells_from(&points, sides, Arithmetic::Exact, 4.0).unwrap();
+        for first in [0.3, 1.0] {
+            let thin = periodic_cells_from(&points, sides, Arithmetic::Exact, first).unwrap();
+            assert!(thin.ghosts < wide.ghosts);
+            assert!(thin.local_rounds > 0, "first margin {first}");
+            // The thinnest margin is also widened everywhere; 1.0 is not.
+            let spacing = (990.0f64 / 1000.0).cbrt();
+            assert_eq!(thin.margin > first * spacing * 1.5, first < 0.5);
+            for (i, (a, b)) in thin.cells.iter().zip(&wide.cells).enumerate() {
+                let (fa, fb) = (sorted(a), sorted(b));
+                let same = close(a.volume.unwrap(), b.volume.unwrap())
+                    && fa.len() == fb.len()
+                    && fa
+                        .iter()
+                        .zip(&fb)
+                        .all(|(x, y)| x.0 == y.0 && close(x.1, y.1));
+                assert!(same, "first margin {first}, cell {i}: {a:?} vs {b:?}");
+            }
+        }
+        let total: f64 = wide.cells.iter().map(|c| c.volume.unwrap()).sum();
+        assert!((total / 990.0 - 1.0).abs() < 1e-12);
     }
 
     #[test]

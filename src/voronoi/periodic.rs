@@ -309,20 +309,92 @@ fn images_in_boxes(
         }
     }
     let in_padded = |q: &Vec3| (0..3).all(|k| q[k] >= -margin && q[k] < sides[k] + margin);
+    let bins = Bins::new(points, sides);
     let mut out = Vec::new();
-    for (i, p) in points.iter().enumerate() {
-        for (shift, [lo, hi]) in &pieces {
-            if (0..3).all(|k| p[k] >= lo[k] && p[k] <= hi[k]) {
-                let q = [0, 1, 2].map(|k| p[k] + shift[k] as f64 * sides[k]);
-                if !in_padded(&q) && added.insert((i as u32, *shift)) {
-                    *rounded |= !exact_image(p, *shift, sides, &q);
-                    out.push(q);
-                    origin_of.push(i as u32);
-                }
+    for (shift, [lo, hi]) in &pieces {
+        let mut found = bins.in_box(points, lo, hi);
+        // Point order, so that the result does not depend on the bins.
+        found.sort_unstable();
+        for i in found {
+            let p = &points[i as usize];
+            let q = [0, 1, 2].map(|k| p[k] + shift[k] as f64 * sides[k]);
+            if !in_padded(&q) && added.insert((i, *shift)) {
+                *rounded |= !exact_image(p, *shift, sides, &q);
+                out.push(q);
+                origin_of.push(i);
             }
         }
     }
     out
+}
+
+/// The wrapped points sorted into a grid of boxes about two spacings wide.
+struct Bins {
+    dims: [usize; 3],
+    width: [f64; 3],
+    /// Points of bin b are `items[starts[b]..starts[b + 1]]`.
+    starts: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Bins {
+    fn new(points: &[Vec3], sides: [f64; 3]) -> Bins {
+        let spacing = (sides[0] * sides[1] * sides[2] / points.len() as f64).cbrt();
+        let dims = sides.map(|s| ((s / (2.0 * spacing)) as usize).clamp(1, 1 << 10));
+        let width = [0, 1, 2].map(|k| sides[k] / dims[k] as f64);
+        let mut bins = Bins {
+            dims,
+            width,
+            starts: vec![0; dims[0] * dims[1] * dims[2] + 1],
+            items: vec![0; points.len()],
+        };
+        let of: Vec<usize> = points.iter().map(|p| bins.bin(p)).collect();
+        for &b in &of {
+            bins.starts[b + 1] += 1;
+        }
+        for b in 1..bins.starts.len() {
+            bins.starts[b] += bins.starts[b - 1];
+        }
+        let mut next = bins.starts.clone();
+        for (i, &b) in of.iter().enumerate() {
+            bins.items[next[b] as usize] = i as u32;
+            next[b] += 1;
+        }
+        bins
+    }
+
+    fn axis(&self, k: usize, x: f64) -> usize {
+        ((x / self.width[k]).floor().max(0.0) as usize).min(self.dims[k] - 1)
+    }
+
+    fn bin(&self, p: &Vec3) -> usize {
+        let c = [0, 1, 2].map(|k| self.axis(k, p[k]));
+        (c[0] * self.dims[1] + c[1]) * self.dims[2] + c[2]
+    }
+
+    /// The points in the closed box [lo, hi].
+    fn in_box(&self, points: &[Vec3], lo: &Vec3, hi: &Vec3) -> Vec<u32> {
+        let mut found = Vec::new();
+        if (0..3).any(|k| hi[k] < 0.0 || lo[k] > self.width[k] * self.dims[k] as f64) {
+            return found;
+        }
+        let first = [0, 1, 2].map(|k| self.axis(k, lo[k]));
+        let last = [0, 1, 2].map(|k| self.axis(k, hi[k]));
+        for a in first[0]..=last[0] {
+            for b in first[1]..=last[1] {
+                for c in first[2]..=last[2] {
+                    let bin = (a * self.dims[1] + b) * self.dims[2] + c;
+                    let items =
+                        &self.items[self.starts[bin] as usize..self.starts[bin + 1] as usize];
+                    found.extend(items.iter().copied().filter(|&i| {
+                        let p = &points[i as usize];
+                        (0..3).all(|k| p[k] >= lo[k] && p[k] <= hi[k])
+                    }));
+                }
+            }
+        }
+        found
+    }
 }
 
 /// Whether every coordinate of the image `q` of `p` is the exact translate.

@@ -18,8 +18,8 @@ use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
 use vorocage::sample::{common_diameter, read_sample};
 use vorocage::stability::{self, markdown, run_matrix};
-use vorocage::voronoi::{periodic_cells_with, planar_cells, CellRows, CellTable, Voronoi3};
-use vorocage::{delaunay::Delaunay3, input, verify};
+use vorocage::voronoi::{cells_by_parts, periodic_cells_with, planar_cells, CellRows};
+use vorocage::{input, verify};
 
 #[derive(Parser)]
 #[command(
@@ -308,10 +308,10 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 (_, None) => {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
                     clock.done("read");
-                    let dt = Delaunay3::with_arithmetic(points, arithmetic)
-                        .map_err(|e| format!("{name}: {e}"))?;
-                    clock.done("triangulate");
-                    let table = CellTable::new(&Voronoi3::new(&dt), format == CellsFormat::Json);
+                    let with_areas = format == CellsFormat::Json;
+                    let table =
+                        cells_by_parts(points, arithmetic, with_areas, &mut |p| clock.done(p))
+                            .map_err(|e| format!("{name}: {e}"))?;
                     clock.done("cells");
                     write(&table)?;
                 }

@@ -121,3 +121,34 @@ fn verify_passes() {
     assert!(text.contains(" passed, 0 failed"));
     assert!(text.contains("skipped: cross-checks"), "{text}");
 }
+
+/// Enough points to be cut into parts: the table is the same on one thread
+/// and on two, with a row per point.
+#[test]
+fn voronoi_by_parts_is_the_same_on_any_number_of_threads() {
+    let dir = common::fresh_dir("parts");
+    let n = vorocage::voronoi::parts::PARTS_FROM + 5000;
+    let points = dir.join("u.txt");
+    let (ok, _, err) = vorocage(&[
+        "generate",
+        "uniform",
+        "--n",
+        &n.to_string(),
+        "--out",
+        points.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let run = |threads: &str| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_vorocage"))
+            .env("RAYON_NUM_THREADS", threads)
+            .args(["voronoi", points.to_str().unwrap(), "--format", "table"])
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let one = run("1");
+    assert_eq!(one, run("2"));
+    let rows = one.lines().filter(|l| !l.starts_with('#')).count();
+    assert_eq!(rows, n);
+}

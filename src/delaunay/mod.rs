@@ -94,6 +94,7 @@ impl Delaunay3 {
         for &v in &order[4..] {
             dt.insert(v)?;
         }
+        dt.release_marks();
         Ok(dt)
     }
 
@@ -103,10 +104,18 @@ impl Delaunay3 {
         check_points(more, base)?;
         self.points.extend_from_slice(more);
         self.vertex_cell.resize(self.points.len(), u32::MAX);
+        self.scratch.mark.resize(self.mesh.capacity(), 0);
         for v in order::brio_hilbert(more, ORDER_SEED) {
             self.insert(base as u32 + v)?;
         }
+        self.release_marks();
         Ok(())
+    }
+
+    /// Frees the per-cell marks between insertions (4 bytes per cell); zero
+    /// marks are never current, so they need no reset when they come back.
+    fn release_marks(&mut self) {
+        self.scratch.mark = Vec::new();
     }
 
     pub fn points(&self) -> &[[f64; 3]] {

@@ -78,9 +78,9 @@ const RECENT_CENTRES: usize = 1 << 16;
 /// What [`Voronoi3::visit`] found besides the facets.
 pub struct StarSummary {
     pub volume: Option<f64>,
-    /// Largest extent, over the cells around the vertex, of their
+    /// Largest extent, over the finite cells around the vertex, of their
     /// circumspheres: min over axes of (centre - radius) and max of
-    /// (centre + radius); infinite when a cell is infinite.
+    /// (centre + radius). (An infinite cell makes `volume` `None`.)
     pub sphere_lo: Vec3,
     pub sphere_hi: Vec3,
 }
@@ -152,9 +152,7 @@ impl<'a> Voronoi3<'a> {
         for (&c, centre) in s.star.iter().zip(&s.centres) {
             if mesh.is_infinite(c) {
                 bounded = false;
-                lo = [f64::NEG_INFINITY; 3];
-                hi = [f64::INFINITY; 3];
-            } else if bounded {
+            } else {
                 let r = norm2(&sub(centre, pi)).sqrt();
                 for k in 0..3 {
                     lo[k] = lo[k].min(centre[k] - r);
@@ -187,6 +185,20 @@ impl<'a> Voronoi3<'a> {
             sphere_lo: lo,
             sphere_hi: hi,
         }
+    }
+
+    /// The circumspheres (centre, radius) of the finite cells around `i`,
+    /// after `visit(i, s, ..)`.
+    pub fn star_spheres<'s>(
+        &'s self,
+        i: u32,
+        s: &'s Scratch,
+    ) -> impl Iterator<Item = (Vec3, f64)> + 's {
+        let pi = self.dt.point(i);
+        s.centres
+            .iter()
+            .filter(|c| !c[0].is_nan())
+            .map(move |c| (*c, norm2(&sub(c, pi)).sqrt()))
     }
 
     /// The cells around vertex `i` with their circumcentres, and for each

@@ -3,11 +3,13 @@
 //! all cells of a large triangulation in flat arrays ([`table`]).
 
 pub mod cells;
+pub mod parts;
 pub mod periodic;
 pub mod planar;
 pub mod table;
 
 pub use cells::{Cell, Facet, Voronoi3};
+pub use parts::cells_by_parts;
 pub use periodic::{periodic_cells, periodic_cells_with, PeriodicCells};
 pub use planar::{planar_cells, planar_cells_with_polygons};
 pub use table::{CellRows, CellTable};

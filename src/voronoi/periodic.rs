@@ -148,6 +148,10 @@ fn periodic_cells_from(
                 (0..3)
                     .all(|k| s.sphere_lo[k] >= r[0][k] + slack && s.sphere_hi[k] <= r[1][k] - slack)
             };
+            if s.volume.is_none() {
+                // Ghosts do not surround the point yet: widen everywhere.
+                return Err([[f64::NEG_INFINITY; 3], [f64::INFINITY; 3]]);
+            }
             if !(inside(&padded) || regions.iter().any(inside)) {
                 return Err([s.sphere_lo, s.sphere_hi]);
             }

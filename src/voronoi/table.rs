@@ -2,17 +2,19 @@
 //! writes, held in about a fifth of the memory of one [`Cell`] per point
 //! (no per-cell allocation, facet areas only when asked for).
 
-use super::cells::{Cell, Voronoi3};
+use super::cells::{Cell, Scratch, StarSummary, Voronoi3};
 use rayon::prelude::*;
 
 /// Vertices computed per parallel task.
 const PIECE: usize = 4096;
 
 /// Cells of a run of vertices, in the order they were computed.
-struct Piece {
-    /// Volume per vertex; infinite when the cell is unbounded.
+pub(crate) struct Piece {
+    /// The point each cell belongs to.
+    points: Vec<u32>,
+    /// Volume per cell; infinite when the cell is unbounded.
     volumes: Vec<f64>,
-    /// Facets of vertex k are `starts[k]..starts[k + 1]`.
+    /// Facets of cell k are `starts[k]..starts[k + 1]`.
     starts: Vec<u32>,
     neighbours: Vec<u32>,
     /// Empty unless areas were asked for.
@@ -22,7 +24,7 @@ struct Piece {
 /// The cells of all vertices of a triangulation.
 pub struct CellTable {
     pieces: Vec<Piece>,
-    /// Per vertex: its piece and its position in it.
+    /// Per point: its piece and its position in it.
     at: Vec<(u32, u32)>,
     with_areas: bool,
 }
@@ -36,46 +38,92 @@ pub struct CellRef<'t> {
     pub areas: Option<&'t [f64]>,
 }
 
+/// The cells of the vertices `which` of `voronoi`'s triangulation, in
+/// parallel and in locality order (see `Voronoi3::each_local`), vertex v
+/// named `names[v]` (v itself without names). `reject(i, summary,
+/// scratch)` may refuse a cell (the scratch holds its star, see
+/// [`Voronoi3::star_spheres`]): the cell is left out, and its vertex
+/// returned with the refusal.
+pub(crate) fn pieces<F: Send>(
+    voronoi: &Voronoi3,
+    which: &[u32],
+    names: Option<&[u32]>,
+    with_areas: bool,
+    reject: impl Fn(u32, &StarSummary, &Scratch) -> Option<F> + Sync,
+) -> (Vec<Piece>, Vec<(u32, F)>) {
+    let dt = voronoi.triangulation();
+    let name = |v: u32| names.map_or(v, |names| names[v as usize]);
+    let mut order = which.to_vec();
+    order.sort_unstable_by_key(|&i| dt.vertex_cell(i));
+    let done: Vec<(Piece, Vec<(u32, F)>)> = order
+        .par_chunks(PIECE)
+        .map_init(Default::default, |scratch, chunk| {
+            let mut piece = Piece {
+                points: Vec::with_capacity(chunk.len()),
+                volumes: Vec::with_capacity(chunk.len()),
+                starts: Vec::with_capacity(chunk.len() + 1),
+                neighbours: Vec::new(),
+                areas: Vec::new(),
+            };
+            let mut left = Vec::new();
+            piece.starts.push(0);
+            for &i in chunk {
+                let summary = voronoi.visit(i, scratch, |j, area| {
+                    piece.neighbours.push(name(j));
+                    if with_areas {
+                        piece.areas.push(area);
+                    }
+                });
+                let start = *piece.starts.last().unwrap() as usize;
+                match reject(i, &summary, scratch) {
+                    None => {
+                        piece.points.push(name(i));
+                        piece.volumes.push(summary.volume.unwrap_or(f64::INFINITY));
+                        piece.starts.push(piece.neighbours.len() as u32);
+                    }
+                    Some(why) => {
+                        piece.neighbours.truncate(start);
+                        piece.areas.truncate(start.min(piece.areas.len()));
+                        left.push((i, why));
+                    }
+                }
+            }
+            piece.neighbours.shrink_to_fit();
+            piece.areas.shrink_to_fit();
+            (piece, left)
+        })
+        .collect();
+    let mut all_left = Vec::new();
+    let pieces = done
+        .into_iter()
+        .map(|(piece, left)| {
+            all_left.extend(left);
+            piece
+        })
+        .collect();
+    (pieces, all_left)
+}
+
 impl CellTable {
     /// All cells of `voronoi`'s triangulation, in parallel; facet areas kept
     /// only `with_areas`. The cells are exactly those of [`Voronoi3::cell`].
     pub fn new(voronoi: &Voronoi3, with_areas: bool) -> CellTable {
-        let dt = voronoi.triangulation();
-        let n = dt.points().len();
-        // Locality order (see `Voronoi3::each_local`).
-        let mut order: Vec<u32> = (0..n as u32).collect();
-        order.sort_unstable_by_key(|&i| dt.vertex_cell(i));
-        let pieces: Vec<Piece> = order
-            .par_chunks(PIECE)
-            .map_init(Default::default, |scratch, chunk| {
-                let mut piece = Piece {
-                    volumes: Vec::with_capacity(chunk.len()),
-                    starts: Vec::with_capacity(chunk.len() + 1),
-                    neighbours: Vec::new(),
-                    areas: Vec::new(),
-                };
-                piece.starts.push(0);
-                for &i in chunk {
-                    let summary = voronoi.visit(i, scratch, |j, area| {
-                        piece.neighbours.push(j);
-                        if with_areas {
-                            piece.areas.push(area);
-                        }
-                    });
-                    piece.volumes.push(summary.volume.unwrap_or(f64::INFINITY));
-                    piece.starts.push(piece.neighbours.len() as u32);
-                }
-                piece.neighbours.shrink_to_fit();
-                piece.areas.shrink_to_fit();
-                piece
-            })
-            .collect();
-        let mut at = vec![(0, 0); n];
-        for (p, chunk) in order.chunks(PIECE).enumerate() {
-            for (k, &i) in chunk.iter().enumerate() {
+        let n = voronoi.triangulation().points().len();
+        let all: Vec<u32> = (0..n as u32).collect();
+        let (pieces, _) = pieces(voronoi, &all, None, with_areas, |_, _, _| None::<()>);
+        CellTable::from_pieces(n, pieces, with_areas)
+    }
+
+    /// The table of `n` points whose cells are all in `pieces`, once each.
+    pub(crate) fn from_pieces(n: usize, pieces: Vec<Piece>, with_areas: bool) -> CellTable {
+        let mut at = vec![(u32::MAX, 0); n];
+        for (p, piece) in pieces.iter().enumerate() {
+            for (k, &i) in piece.points.iter().enumerate() {
+                assert_eq!(at[i as usize].0, u32::MAX, "point {i} has two cells");
                 at[i as usize] = (p as u32, k as u32);
             }
         }
+        assert!(at.iter().all(|a| a.0 != u32::MAX), "a point has no cell");
         CellTable {
             pieces,
             at,
@@ -111,7 +159,8 @@ impl CellTable {
             .pieces
             .iter()
             .map(|p| {
-                8 * p.volumes.capacity()
+                4 * p.points.capacity()
+                    + 8 * p.volumes.capacity()
                     + 4 * p.starts.capacity()
                     + 4 * p.neighbours.capacity()
                     + 8 * p.areas.capacity()

@@ -40,7 +40,7 @@ const MARGIN: f64 = 2.5;
 /// cover rounding of the circumcentres.
 const CONTAINMENT_SLACK: f64 = 1e-6;
 
-type Aabb = [Vec3; 2];
+pub(crate) type Aabb = [Vec3; 2];
 
 /// All cells of `points` (facet areas only `with_areas`): by parts when
 /// there are at least [`PARTS_FROM`] points, otherwise (or when a part is
@@ -257,9 +257,10 @@ fn distance(p: &Vec3, b: &Aabb) -> f64 {
         .sqrt()
 }
 
-/// Splits the points into `count` parts (a power of two) by halving boxes
-/// at the median of their longest side.
-fn split(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<Part> {
+/// Splits the points of `bbox` into `count` boxes (a power of two) by
+/// halving boxes at the median of their longest side: each box with its
+/// points, in index order.
+pub(crate) fn halves(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<(Aabb, Vec<u32>)> {
     let mut parts: Vec<(Aabb, Vec<u32>)> = vec![(bbox, (0..points.len() as u32).collect())];
     while parts.len() < count {
         parts = parts
@@ -280,10 +281,17 @@ fn split(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<Part> {
             })
             .collect();
     }
+    for part in &mut parts {
+        part.1.sort_unstable();
+    }
     parts
+}
+
+/// The parts of the points, each with its own points only.
+fn split(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<Part> {
+    halves(points, bbox, count)
         .into_iter()
-        .map(|(own, mut names)| {
-            names.sort_unstable();
+        .map(|(own, names)| {
             let mut present = vec![false; points.len()];
             for &i in &names {
                 present[i as usize] = true;
@@ -339,7 +347,7 @@ fn renamed(first: usize, second: usize, at: Vec3, names: &[u32]) -> VoronoiError
 }
 
 /// The points sorted into a grid of boxes about two spacings wide.
-struct Bins {
+pub(crate) struct Bins {
     origin: Vec3,
     dims: [usize; 3],
     width: [f64; 3],
@@ -349,7 +357,7 @@ struct Bins {
 }
 
 impl Bins {
-    fn new(points: &[Vec3], bbox: Aabb, spacing: f64) -> Bins {
+    pub(crate) fn new(points: &[Vec3], bbox: Aabb, spacing: f64) -> Bins {
         let extent = [0, 1, 2].map(|k| bbox[1][k] - bbox[0][k]);
         let dims = extent.map(|e| ((e / (2.0 * spacing)) as usize).clamp(1, 1 << 10));
         let width = [0, 1, 2].map(|k| extent[k] / dims[k] as f64);
@@ -386,7 +394,7 @@ impl Bins {
     }
 
     /// Calls `found(i)` for each point i in the closed box `b`.
-    fn each_in_box(&self, points: &[Vec3], b: &Aabb, found: impl FnMut(u32)) {
+    pub(crate) fn each_in_box(&self, points: &[Vec3], b: &Aabb, found: impl FnMut(u32)) {
         self.each_in(points, b, |_| true, found);
     }
 

@@ -12,12 +12,18 @@
 //! that, a wider margin everywhere. New images go into the same triangulation
 //! (the perturbed Delaunay triangulation does not depend on insertion order)
 //! and only the failed points are looked at again.
+//!
+//! Large sets are cut into boxes (as in [`parts`](super::parts)), each
+//! triangulated in parallel with its own points and every image within the
+//! margin of its box; the argument above holds box by box.
 
 use super::cells::{Cell, Facet, Voronoi3};
+use super::parts::{halves, Aabb, Bins, PARTS, PARTS_FROM};
 use super::VoronoiError;
 use crate::delaunay::{Delaunay3, DelaunayError};
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::Vec3;
+use rayon::prelude::*;
 use std::collections::HashSet;
 
 /// First margin, in mean spacings ((V / n)^(1/3)): random points' Delaunay
@@ -86,6 +92,21 @@ fn periodic_cells_from(
     arithmetic: Arithmetic,
     first_margin: f64,
 ) -> Result<PeriodicCells, VoronoiError> {
+    // Large sets are cut into boxes triangulated in parallel (see `parts`);
+    // the cut depends on the points only, so results do not depend on the
+    // number of threads.
+    let count = if points.len() >= PARTS_FROM { PARTS } else { 1 };
+    periodic_cells_in(points, sides, arithmetic, first_margin, count)
+}
+
+/// [`periodic_cells_from`] with the box cut into `count` parts.
+fn periodic_cells_in(
+    points: &[[f64; 3]],
+    sides: [f64; 3],
+    arithmetic: Arithmetic,
+    first_margin: f64,
+    count: usize,
+) -> Result<PeriodicCells, VoronoiError> {
     if let Some(&bad) = sides.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
         return Err(VoronoiError::BadBox(bad));
     }
@@ -108,35 +129,107 @@ fn periodic_cells_from(
         .map(|p| [0, 1, 2].map(|k| wrap(p[k], sides[k])))
         .collect();
     let spacing = (sides[0] * sides[1] * sides[2] / n as f64).cbrt();
-    let mut margin = first_margin * spacing;
-    let mut origin_of: Vec<u32> = (0..n as u32).collect();
-    let mut rounded = false;
-    let first_ghosts = images(
-        &wrapped,
+    let done: Vec<Result<PartCells, VoronoiError>> = halves(&wrapped, [[0.0; 3], sides], count)
+        .into_par_iter()
+        .map(|(own_box, own)| {
+            part_cells(
+                &wrapped,
+                sides,
+                own_box,
+                &own,
+                first_margin * spacing,
+                spacing,
+                arithmetic,
+            )
+        })
+        .collect();
+    let mut cells: Vec<Cell> = vec![Cell::default(); n];
+    let (mut margin, mut ghosts, mut local_rounds, mut rounded) = (0.0f64, 0, 0, false);
+    for part in done {
+        let part = part?;
+        for (i, cell) in part.cells {
+            cells[i as usize] = cell;
+        }
+        margin = margin.max(part.margin);
+        ghosts += part.ghosts;
+        local_rounds = local_rounds.max(part.local_rounds);
+        rounded |= part.rounded;
+    }
+    if rounded {
+        for cell in &mut cells {
+            let largest = cell.facets.iter().map(|f| f.area).fold(0.0, f64::max);
+            cell.facets
+                .retain(|f| f.area > ROUNDED_GHOST_AREA * largest);
+        }
+    }
+    Ok(PeriodicCells {
+        points: wrapped,
         sides,
-        0.0,
+        cells,
         margin,
-        &HashSet::new(),
+        ghosts,
+        local_rounds,
+    })
+}
+
+/// The cells of one box's own points.
+struct PartCells {
+    cells: Vec<(u32, Cell)>,
+    margin: f64,
+    /// Vertices of the box's triangulation besides its own points.
+    ghosts: usize,
+    local_rounds: usize,
+    /// Whether an image coordinate was rounded.
+    rounded: bool,
+}
+
+/// The periodic cells of the points `own` (indices into `wrapped`), which
+/// fill `own_box` inside the periodic box: the own points and every image
+/// within `margin` of the box are triangulated and completed as the module
+/// explains.
+fn part_cells(
+    wrapped: &[Vec3],
+    sides: [f64; 3],
+    own_box: Aabb,
+    own: &[u32],
+    mut margin: f64,
+    spacing: f64,
+    arithmetic: Arithmetic,
+) -> Result<PartCells, VoronoiError> {
+    let padded = |m: f64| [own_box[0].map(|x| x - m), own_box[1].map(|x| x + m)];
+    let mut is_own = vec![false; wrapped.len()];
+    for &i in own {
+        is_own[i as usize] = true;
+    }
+    // Own points first (vertex k is own[k]), then every other image.
+    let mut origin_of: Vec<u32> = own.to_vec();
+    let mut all: Vec<Vec3> = own.iter().map(|&i| wrapped[i as usize]).collect();
+    let mut rounded = false;
+    let skip_own = |i: u32, shift: [i32; 3]| shift == [0; 3] && is_own[i as usize];
+    all.extend(images(
+        wrapped,
+        sides,
+        padded(margin),
+        None,
+        skip_own,
         &mut origin_of,
         &mut rounded,
-    );
-    let mut all = wrapped.clone();
-    all.extend_from_slice(&first_ghosts);
+    ));
     let mut dt = Delaunay3::with_arithmetic(all, arithmetic).map_err(|e| rename(e, &origin_of))?;
-    let mut cells: Vec<Option<Cell>> = vec![None; n];
-    let mut pending: Vec<u32> = (0..n as u32).collect();
+    let mut cells = Vec::with_capacity(own.len());
+    let mut pending: Vec<u32> = (0..own.len() as u32).collect();
     // Boxes beyond the padded box in which every image has been added.
-    let mut regions: Vec<[Vec3; 2]> = Vec::new();
+    let mut regions: Vec<Aabb> = Vec::new();
     let mut added: HashSet<(u32, [i32; 3])> = HashSet::new();
     let mut local_rounds = 0;
     loop {
         let voronoi = Voronoi3::new(&dt);
         let slack = CONTAINMENT_SLACK * margin;
-        let padded = [[-margin; 3], [0, 1, 2].map(|k| sides[k] + margin)];
+        let padded_now = padded(margin);
         // Each pending cell, when complete (its stars' spheres inside the
         // padded box or one fully populated region), computed in parallel;
         // otherwise the extent of its spheres.
-        let outcome: Vec<Result<Cell, [Vec3; 2]>> = voronoi.each_local(&pending, |i, scratch| {
+        let outcome: Vec<Result<Cell, Aabb>> = voronoi.each_local(&pending, |i, scratch| {
             let mut facets = Vec::new();
             let s = voronoi.visit(i, scratch, |j, area| {
                 facets.push(Facet {
@@ -144,20 +237,16 @@ fn periodic_cells_from(
                     area,
                 })
             });
-            let inside = |r: &[Vec3; 2]| {
+            if s.volume.is_none() {
+                // Images do not surround the point yet: widen everywhere.
+                return Err([[f64::NEG_INFINITY; 3], [f64::INFINITY; 3]]);
+            }
+            let inside = |r: &Aabb| {
                 (0..3)
                     .all(|k| s.sphere_lo[k] >= r[0][k] + slack && s.sphere_hi[k] <= r[1][k] - slack)
             };
-            if s.volume.is_none() {
-                // Ghosts do not surround the point yet: widen everywhere.
-                return Err([[f64::NEG_INFINITY; 3], [f64::INFINITY; 3]]);
-            }
-            if !(inside(&padded) || regions.iter().any(inside)) {
+            if !(inside(&padded_now) || regions.iter().any(inside)) {
                 return Err([s.sphere_lo, s.sphere_hi]);
-            }
-            if rounded {
-                let largest = facets.iter().map(|f| f.area).fold(0.0, f64::max);
-                facets.retain(|f| f.area > ROUNDED_GHOST_AREA * largest);
             }
             Ok(Cell {
                 volume: s.volume,
@@ -166,12 +255,12 @@ fn periodic_cells_from(
         });
         let mut failed = Vec::new();
         let mut still = Vec::new();
-        for (&i, result) in pending.iter().zip(outcome) {
+        for (&v, result) in pending.iter().zip(outcome) {
             match result {
-                Ok(cell) => cells[i as usize] = Some(cell),
+                Ok(cell) => cells.push((own[v as usize], cell)),
                 Err(extent) => {
                     failed.push(extent);
-                    still.push(i);
+                    still.push(v);
                 }
             }
         }
@@ -181,7 +270,7 @@ fn periodic_cells_from(
         }
         // A few incomplete cells get the images around their spheres; many,
         // or spheres reaching far, a wider margin everywhere.
-        let boxes: Option<Vec<[Vec3; 2]>> = (local_rounds < LOCAL_ROUNDS)
+        let boxes: Option<Vec<Aabb>> = (local_rounds < LOCAL_ROUNDS)
             .then(|| {
                 failed
                     .iter()
@@ -198,9 +287,9 @@ fn periodic_cells_from(
             Some(boxes) => {
                 local_rounds += 1;
                 let more = images_in_boxes(
-                    &wrapped,
+                    wrapped,
                     sides,
-                    margin,
+                    padded_now,
                     &boxes,
                     &mut added,
                     &mut origin_of,
@@ -212,11 +301,11 @@ fn periodic_cells_from(
             None => {
                 let wider = 2.0 * margin;
                 let more = images(
-                    &wrapped,
+                    wrapped,
                     sides,
-                    margin,
-                    wider,
-                    &added,
+                    padded(wider),
+                    Some(padded_now),
+                    |i, shift| added.contains(&(i, shift)),
                     &mut origin_of,
                     &mut rounded,
                 );
@@ -226,46 +315,42 @@ fn periodic_cells_from(
         };
         dt.extend(&more).map_err(|e| rename(e, &origin_of))?;
     }
-    Ok(PeriodicCells {
-        points: wrapped,
-        sides,
-        cells: cells
-            .into_iter()
-            .map(|c| c.expect("every cell is complete"))
-            .collect(),
+    Ok(PartCells {
+        cells,
         margin,
-        ghosts: origin_of.len() - n,
+        ghosts: origin_of.len() - own.len(),
         local_rounds,
+        rounded,
     })
 }
 
-/// The images of `points` in the padded box of margin `outer` but not in that
-/// of margin `inner`; records the original of each in `origin_of`, and sets
-/// `rounded` when an image coordinate is not the exact translate.
+/// The images of `points` (shifts included, the zero shift too) in the box
+/// `outer` but not in `inner`, leaving out those `skip` names; records the
+/// original of each in `origin_of`, and sets `rounded` when an image
+/// coordinate is not the exact translate.
 fn images(
     points: &[[f64; 3]],
     sides: [f64; 3],
-    inner: f64,
-    outer: f64,
-    added: &HashSet<(u32, [i32; 3])>,
+    outer: Aabb,
+    inner: Option<Aabb>,
+    skip: impl Fn(u32, [i32; 3]) -> bool,
     origin_of: &mut Vec<u32>,
     rounded: &mut bool,
 ) -> Vec<[f64; 3]> {
-    let reach = sides.map(|s| (outer / s).ceil() as i32);
-    let within = |q: &[f64; 3], w: f64| (0..3).all(|k| q[k] >= -w && q[k] < sides[k] + w);
+    // An image of p in [0, L) under shift s lies in [sL, (s + 1)L).
+    let first = [0, 1, 2].map(|k| (outer[0][k] / sides[k]).floor() as i32);
+    let last = [0, 1, 2].map(|k| (outer[1][k] / sides[k]).floor() as i32);
+    let within = |q: &Vec3, b: &Aabb| (0..3).all(|k| q[k] >= b[0][k] && q[k] < b[1][k]);
     let mut out = Vec::new();
     for (i, p) in points.iter().enumerate() {
-        for a in -reach[0]..=reach[0] {
-            for b in -reach[1]..=reach[1] {
-                for c in -reach[2]..=reach[2] {
-                    if a == 0 && b == 0 && c == 0 {
-                        continue;
-                    }
+        for a in first[0]..=last[0] {
+            for b in first[1]..=last[1] {
+                for c in first[2]..=last[2] {
                     let shifts = [a, b, c];
                     let q = [0, 1, 2].map(|k| p[k] + shifts[k] as f64 * sides[k]);
-                    if within(&q, outer)
-                        && !within(&q, inner)
-                        && !added.contains(&(i as u32, shifts))
+                    if within(&q, &outer)
+                        && !inner.is_some_and(|r| within(&q, &r))
+                        && !skip(i as u32, shifts)
                     {
                         *rounded |= !exact_image(p, shifts, sides, &q);
                         out.push(q);
@@ -278,21 +363,21 @@ fn images(
     out
 }
 
-/// The images of `points` in any of `boxes` that are neither in the padded
-/// box of margin `margin` nor in `added`; records them in `added` and
-/// `origin_of` (see [`images`]). Each box is narrower than the periodic box.
+/// The images of `points` in any of `boxes` that are neither in `padded`
+/// (all present) nor in `added`; records them in `added` and `origin_of`
+/// (see [`images`]). Each box is narrower than the periodic box.
 fn images_in_boxes(
     points: &[[f64; 3]],
     sides: [f64; 3],
-    margin: f64,
-    boxes: &[[Vec3; 2]],
+    padded: Aabb,
+    boxes: &[Aabb],
     added: &mut HashSet<(u32, [i32; 3])>,
     origin_of: &mut Vec<u32>,
     rounded: &mut bool,
 ) -> Vec<[f64; 3]> {
     // Each box as the translates of the primary box it overlaps: (shift,
     // the part of the box moved back into the primary box).
-    let mut pieces: Vec<([i32; 3], [Vec3; 2])> = Vec::new();
+    let mut pieces: Vec<([i32; 3], Aabb)> = Vec::new();
     for [lo, hi] in boxes {
         let first = [0, 1, 2].map(|k| (lo[k] / sides[k]).floor() as i32);
         let last = [0, 1, 2].map(|k| (hi[k] / sides[k]).floor() as i32);
@@ -300,23 +385,22 @@ fn images_in_boxes(
             for b in first[1]..=last[1] {
                 for c in first[2]..=last[2] {
                     let shift = [a, b, c];
-                    if shift != [0; 3] {
-                        // Widened by far more than the rounding of the shift.
-                        let back = |x: &Vec3, out: f64| {
-                            [0, 1, 2]
-                                .map(|k| x[k] - shift[k] as f64 * sides[k] + out * 1e-9 * sides[k])
-                        };
-                        pieces.push((shift, [back(lo, -1.0), back(hi, 1.0)]));
-                    }
+                    // Widened by far more than the rounding of the shift.
+                    let back = |x: &Vec3, out: f64| {
+                        [0, 1, 2].map(|k| x[k] - shift[k] as f64 * sides[k] + out * 1e-9 * sides[k])
+                    };
+                    pieces.push((shift, [back(lo, -1.0), back(hi, 1.0)]));
                 }
             }
         }
     }
-    let in_padded = |q: &Vec3| (0..3).all(|k| q[k] >= -margin && q[k] < sides[k] + margin);
-    let bins = Bins::new(points, sides);
+    let in_padded = |q: &Vec3| (0..3).all(|k| q[k] >= padded[0][k] && q[k] < padded[1][k]);
+    let spacing = (sides[0] * sides[1] * sides[2] / points.len() as f64).cbrt();
+    let bins = Bins::new(points, [[0.0; 3], sides], spacing);
     let mut out = Vec::new();
-    for (shift, [lo, hi]) in &pieces {
-        let mut found = bins.in_box(points, lo, hi);
+    for (shift, piece) in &pieces {
+        let mut found = Vec::new();
+        bins.each_in_box(points, piece, |i| found.push(i));
         // Point order, so that the result does not depend on the bins.
         found.sort_unstable();
         for i in found {
@@ -330,75 +414,6 @@ fn images_in_boxes(
         }
     }
     out
-}
-
-/// The wrapped points sorted into a grid of boxes about two spacings wide.
-struct Bins {
-    dims: [usize; 3],
-    width: [f64; 3],
-    /// Points of bin b are `items[starts[b]..starts[b + 1]]`.
-    starts: Vec<u32>,
-    items: Vec<u32>,
-}
-
-impl Bins {
-    fn new(points: &[Vec3], sides: [f64; 3]) -> Bins {
-        let spacing = (sides[0] * sides[1] * sides[2] / points.len() as f64).cbrt();
-        let dims = sides.map(|s| ((s / (2.0 * spacing)) as usize).clamp(1, 1 << 10));
-        let width = [0, 1, 2].map(|k| sides[k] / dims[k] as f64);
-        let mut bins = Bins {
-            dims,
-            width,
-            starts: vec![0; dims[0] * dims[1] * dims[2] + 1],
-            items: vec![0; points.len()],
-        };
-        let of: Vec<usize> = points.iter().map(|p| bins.bin(p)).collect();
-        for &b in &of {
-            bins.starts[b + 1] += 1;
-        }
-        for b in 1..bins.starts.len() {
-            bins.starts[b] += bins.starts[b - 1];
-        }
-        let mut next = bins.starts.clone();
-        for (i, &b) in of.iter().enumerate() {
-            bins.items[next[b] as usize] = i as u32;
-            next[b] += 1;
-        }
-        bins
-    }
-
-    fn axis(&self, k: usize, x: f64) -> usize {
-        ((x / self.width[k]).floor().max(0.0) as usize).min(self.dims[k] - 1)
-    }
-
-    fn bin(&self, p: &Vec3) -> usize {
-        let c = [0, 1, 2].map(|k| self.axis(k, p[k]));
-        (c[0] * self.dims[1] + c[1]) * self.dims[2] + c[2]
-    }
-
-    /// The points in the closed box [lo, hi].
-    fn in_box(&self, points: &[Vec3], lo: &Vec3, hi: &Vec3) -> Vec<u32> {
-        let mut found = Vec::new();
-        if (0..3).any(|k| hi[k] < 0.0 || lo[k] > self.width[k] * self.dims[k] as f64) {
-            return found;
-        }
-        let first = [0, 1, 2].map(|k| self.axis(k, lo[k]));
-        let last = [0, 1, 2].map(|k| self.axis(k, hi[k]));
-        for a in first[0]..=last[0] {
-            for b in first[1]..=last[1] {
-                for c in first[2]..=last[2] {
-                    let bin = (a * self.dims[1] + b) * self.dims[2] + c;
-                    let items =
-                        &self.items[self.starts[bin] as usize..self.starts[bin + 1] as usize];
-                    found.extend(items.iter().copied().filter(|&i| {
-                        let p = &points[i as usize];
-                        (0..3).all(|k| p[k] >= lo[k] && p[k] <= hi[k])
-                    }));
-                }
-            }
-        }
-        found
-    }
 }
 
 /// Whether every coordinate of the image `q` of `p` is the exact translate.
@@ -497,6 +512,31 @@ mod tests {
         }
         let total: f64 = wide.cells.iter().map(|c| c.volume.unwrap()).sum();
         assert!((total / 990.0 - 1.0).abs() < 1e-12);
+    }
+
+    /// The box cut in two gives the cells of the whole box.
+    #[test]
+    fn parts_give_the_cells_of_the_whole_box() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+        let sides = [30.0, 40.0, 50.0];
+        let points: Vec<[f64; 3]> = (0..PARTS_FROM)
+            .map(|_| [0, 1, 2].map(|k| rng.random::<f64>() * sides[k]))
+            .collect();
+        let whole = periodic_cells_in(&points, sides, Arithmetic::Exact, FIRST_MARGIN, 1).unwrap();
+        let parts = periodic_cells_in(&points, sides, Arithmetic::Exact, FIRST_MARGIN, 2).unwrap();
+        let mut total = 0.0;
+        for (a, b) in whole.cells.iter().zip(&parts.cells) {
+            let (va, vb) = (a.volume.unwrap(), b.volume.unwrap());
+            assert!((va - vb).abs() <= 1e-12 * va);
+            let mut na: Vec<u32> = a.facets.iter().map(|f| f.neighbour).collect();
+            let mut nb: Vec<u32> = b.facets.iter().map(|f| f.neighbour).collect();
+            na.sort_unstable();
+            nb.sort_unstable();
+            assert_eq!(na, nb);
+            total += vb;
+        }
+        assert!((total / 60000.0 - 1.0).abs() < 1e-12);
     }
 
     #[test]

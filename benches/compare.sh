@@ -10,7 +10,10 @@
 # tool reads the same point file (side N^(1/3), so the mean spacing is 1,
 # where voro++'s absolute tolerances are meant to work) and writes all cells
 # (volume and neighbours) to /dev/null; times are the tools' own phase
-# timings, wall and peak resident memory from /usr/bin/time.
+# timings, wall and peak resident memory from /usr/bin/time. voro++ runs
+# free cells in its usual set-up (container = bounding box, hull cells cut
+# by its walls): faster for it than the padded container the cross-checks
+# use to see unbounded cells.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 REPS=${REPS:-3}
@@ -50,7 +53,7 @@ for n in $SIZES; do
         echo "N = $n, repetition $rep of $REPS" >&2
         run vorocage free "$n" "$VOROCAGE" voronoi "$pts" --timings --format table
         run cgal free "$n" "$BIN/cgal_cells" "$pts"
-        run voro++ free "$n" "$BIN/voro_cells" "$pts"
+        run voro++ free "$n" "$BIN/voro_cells" --clip "$pts"
         run vorocage periodic "$n" "$VOROCAGE" voronoi "$pts" --box "$side" --timings --format table
         run cgal periodic "$n" "$BIN/cgal_cells" --box "$side" "$pts"
         run voro++ periodic "$n" "$BIN/voro_cells" --box "$side" "$pts"

@@ -2,6 +2,10 @@
 //
 //   voro_cells FILE            non-periodic: a container padded well beyond the
 //                              points; a cell that reaches a wall is unbounded
+//   voro_cells --clip FILE     non-periodic, voro++'s usual set-up: the
+//                              container is the points' bounding box and hull
+//                              cells are cut by its walls (for timings; the
+//                              hull cells differ from the unbounded true ones)
 //   voro_cells --box L FILE    periodic cube [0, L)^3
 //
 // A neighbour is a face of area above 1e-12 of the cell's volume^(2/3).
@@ -40,13 +44,15 @@ std::vector<CellRow> cells_of(Container& con, size_t n, Clock& clock) {
 
 int main(int argc, char** argv) {
     double side = 0;
+    bool clip = false;
     const char* file = nullptr;
     for (int k = 1; k < argc; ++k) {
         if (!std::strcmp(argv[k], "--box") && k + 1 < argc) side = std::atof(argv[++k]);
+        else if (!std::strcmp(argv[k], "--clip")) clip = true;
         else file = argv[k];
     }
     if (!file) {
-        std::fprintf(stderr, "usage: voro_cells [--box L] FILE\n");
+        std::fprintf(stderr, "usage: voro_cells [--box L | --clip] FILE\n");
         return 2;
     }
     Clock clock;
@@ -71,10 +77,12 @@ int main(int argc, char** argv) {
             for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], c[k]), hi[k] = std::max(hi[k], c[k]);
         }
         double extent = std::max(hi[0] - lo[0], std::max(hi[1] - lo[1], hi[2] - lo[2]));
-        double pad = extent;  // hull cells reach the walls, interior ones do not
-        int blocks = std::max(1, (int)std::cbrt(n / 5.0));
+        // Padded, hull cells reach the walls and interior ones do not.
+        double pad = clip ? 0.0 : extent;
+        int spread = clip ? 1 : 3;
+        int blocks = spread * std::max(1, (int)std::cbrt(n / 5.0));
         container con(lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad, lo[2] - pad, hi[2] + pad,
-                      3 * blocks, 3 * blocks, 3 * blocks, false, false, false, 8);
+                      blocks, blocks, blocks, false, false, false, 8);
         for (size_t i = 0; i < n; ++i) con.put((int)i, points[i].x, points[i].y, points[i].z);
         clock.done("insert");
         cells = cells_of(con, n, clock);

@@ -1,12 +1,15 @@
-//! Voronoi throughput: triangulation alone, and triangulation + all cell
-//! volumes, for uniform random points in a cube.
+//! Voronoi throughput for uniform random points in a cube: triangulation
+//! alone, triangulation + all cell volumes (one triangulation), all cells as
+//! `vorocage voronoi` computes them (by parts from 50,000 points), and
+//! periodic cells.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
 use vorocage::delaunay::Delaunay3;
-use vorocage::voronoi::{periodic_cells, Voronoi3};
+use vorocage::geom::predicates::Arithmetic;
+use vorocage::voronoi::{cells_by_parts, periodic_cells, Voronoi3};
 
 fn uniform(n: usize) -> Vec<[f64; 3]> {
     let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
@@ -55,6 +58,25 @@ fn triangulate_and_volumes(c: &mut Criterion) {
     group.finish();
 }
 
+fn all_cells(c: &mut Criterion) {
+    let mut group = c.benchmark_group("all cells");
+    for n in SIZES {
+        let points = uniform(n);
+        configure(&mut group, n);
+        group.bench_with_input(BenchmarkId::from_parameter(n), &points, |b, p| {
+            b.iter(|| {
+                black_box(cells_by_parts(
+                    p.clone(),
+                    Arithmetic::Exact,
+                    false,
+                    &mut |_| {},
+                ))
+            })
+        });
+    }
+    group.finish();
+}
+
 fn periodic(c: &mut Criterion) {
     let mut group = c.benchmark_group("periodic volumes");
     for n in SIZES {
@@ -67,5 +89,11 @@ fn periodic(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, triangulate, triangulate_and_volumes, periodic);
+criterion_group!(
+    benches,
+    triangulate,
+    triangulate_and_volumes,
+    all_cells,
+    periodic
+);
 criterion_main!(benches);

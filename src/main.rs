@@ -241,6 +241,7 @@ enum Format {
 }
 
 fn main() -> ExitCode {
+    fixed_mmap_threshold();
     match run(Cli::parse()) {
         Ok(code) => code,
         Err(message) => {
@@ -708,6 +709,20 @@ fn write_json(out: &std::path::Path, value: &impl serde::Serialize) -> Result<()
     let mut text = serde_json::to_string_pretty(value).expect("results serialise");
     text.push('\n');
     emit(Some(out), &text)
+}
+
+/// glibc raises its mmap threshold after each large free, so the buffers
+/// of one phase are later served from the heap, where their holes stay
+/// resident: a million cells peaked 14 % higher that way. A fixed threshold
+/// keeps every allocation of 256 KiB or more in its own mapping, returned to
+/// the system when freed.
+fn fixed_mmap_threshold() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only changes a malloc parameter; called before any
+    // other thread exists.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 256 << 10);
+    }
 }
 
 /// Writes `text` atomically to `out`, or to standard output.

@@ -62,8 +62,10 @@ pub(crate) fn pieces<F: Send>(
                 points: Vec::with_capacity(chunk.len()),
                 volumes: Vec::with_capacity(chunk.len()),
                 starts: Vec::with_capacity(chunk.len() + 1),
-                neighbours: Vec::new(),
-                areas: Vec::new(),
+                // Random points have 15.5 neighbours on average: room for
+                // 17 avoids regrowing (and the heap holes regrowth leaves).
+                neighbours: Vec::with_capacity(17 * chunk.len()),
+                areas: Vec::with_capacity(if with_areas { 17 * chunk.len() } else { 0 }),
             };
             let mut left = Vec::new();
             piece.starts.push(0);

@@ -72,8 +72,13 @@ pub struct Scratch {
     recent: Vec<(u32, Vec3)>,
 }
 
-/// Entries of the circumcentre cache (2 MiB per thread).
+/// Most entries of the circumcentre cache (2 MiB per thread); a small mesh
+/// gets one entry per cell slot, rounded up to a power of two.
 const RECENT_CENTRES: usize = 1 << 16;
+/// Below this many cells a set is computed on the calling thread: splitting
+/// a cluster's few dozen cells over threads costs more than it saves, and the
+/// callers (ensembles) already run clusters in parallel.
+const PARALLEL_FROM: usize = 1024;
 
 /// What [`Voronoi3::visit`] found besides the facets.
 pub struct StarSummary {
@@ -125,6 +130,10 @@ impl<'a> Voronoi3<'a> {
         which: &[u32],
         f: impl Fn(u32, &mut Scratch) -> T + Sync,
     ) -> Vec<T> {
+        if which.len() < PARALLEL_FROM {
+            let mut s = Scratch::default();
+            return which.iter().map(|&i| f(i, &mut s)).collect();
+        }
         let mut order: Vec<u32> = (0..which.len() as u32).collect();
         order.sort_unstable_by_key(|&k| self.dt.vertex_cell(which[k as usize]));
         let mut computed: Vec<(u32, T)> = order
@@ -241,11 +250,13 @@ impl<'a> Voronoi3<'a> {
             }
         }
         if s.recent.is_empty() {
-            s.recent = vec![(INFINITE, [f64::NAN; 3]); RECENT_CENTRES];
+            let size = mesh.capacity().next_power_of_two().min(RECENT_CENTRES);
+            s.recent = vec![(INFINITE, [f64::NAN; 3]); size];
         }
+        let mask = s.recent.len() - 1;
         s.centres.clear();
         for &c in &s.star {
-            let entry = &mut s.recent[c as usize % RECENT_CENTRES];
+            let entry = &mut s.recent[c as usize & mask];
             if entry.0 != c {
                 let v = mesh.vertices(c);
                 let centre = if v.contains(&INFINITE) {

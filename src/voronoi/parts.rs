@@ -7,13 +7,15 @@
 //! (the padded box) and the convex-hull vertices of the other parts, so that
 //! its hull is the hull of all points. Around an own point, a finite cell of
 //! the part's triangulation is a cell of the whole Delaunay triangulation
-//! when no point left out can lie in its circumsphere: when the sphere's
-//! bounding box, clipped to the bounding box of all points, lies inside the
-//! padded box. Infinite cells are then facets of the common hull. So an own
-//! point whose finite cells all pass has exactly the cell the whole
-//! triangulation gives it. The few that fail get every point in a box around
-//! their spheres (a region that then counts like the padded box) for a few
-//! rounds, then all points.
+//! when no left-out point lies in (or, to a slack above rounding, on) its
+//! circumsphere; left-out points lie in the bounding box of all points
+//! outside the padded box, so a sphere that misses that region passes at
+//! once, and the few that reach it are checked against the left-out points
+//! near them. Infinite cells are facets of the common hull. So an own point
+//! whose finite cells all pass has exactly the cell the whole triangulation
+//! gives it. A point that fails gets the left-out points found in its
+//! spheres, and its cell is computed again, until it passes (each round
+//! adds a point, so this ends).
 //!
 //! The parts are fixed by the points alone, not by the number of threads, so
 //! results are the same on any number of threads; they agree with one

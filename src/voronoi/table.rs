@@ -85,7 +85,7 @@ pub(crate) fn pieces<F: Send>(
                     }
                     Some(why) => {
                         piece.neighbours.truncate(start);
-                        piece.areas.truncate(start.min(piece.areas.len()));
+                        piece.areas.truncate(start);
                         left.push((i, why));
                     }
                 }

@@ -18,7 +18,7 @@ use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
 use vorocage::sample::{common_diameter, read_sample};
 use vorocage::stability::{self, markdown, run_matrix};
-use vorocage::voronoi::{cells_by_parts, periodic_cells_with, planar_cells, CellRows};
+use vorocage::voronoi::{cells_by_parts, periodic_table, planar_cells, CellRows};
 use vorocage::{input, verify};
 
 #[derive(Parser)]
@@ -300,11 +300,11 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 (_, Some(l)) => {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
                     clock.done("read");
-                    let cells = periodic_cells_with(&points, [l; 3], arithmetic)
-                        .map_err(|e| format!("{name}: {e}"))?
-                        .cells;
+                    let with_areas = format == CellsFormat::Json;
+                    let table = periodic_table(&points, [l; 3], arithmetic, with_areas)
+                        .map_err(|e| format!("{name}: {e}"))?;
                     clock.done("periodic cells");
-                    write(&cells)?;
+                    write(&table)?;
                 }
                 (_, None) => {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;

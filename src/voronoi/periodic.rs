@@ -17,8 +17,9 @@
 //! triangulated in parallel with its own points and every image within the
 //! margin of its box; the argument above holds box by box.
 
-use super::cells::{Cell, Facet, Voronoi3};
+use super::cells::{Cell, Scratch, StarSummary, Voronoi3};
 use super::parts::{halves, Aabb, Bins, PARTS, PARTS_FROM};
+use super::table::{pieces, CellTable, Piece};
 use super::VoronoiError;
 use crate::delaunay::{Delaunay3, DelaunayError};
 use crate::geom::predicates::Arithmetic;
@@ -92,11 +93,24 @@ fn periodic_cells_from(
     arithmetic: Arithmetic,
     first_margin: f64,
 ) -> Result<PeriodicCells, VoronoiError> {
-    // Large sets are cut into boxes triangulated in parallel (see `parts`);
-    // the cut depends on the points only, so results do not depend on the
-    // number of threads.
-    let count = if points.len() >= PARTS_FROM { PARTS } else { 1 };
-    periodic_cells_in(points, sides, arithmetic, first_margin, count)
+    periodic_cells_in(
+        points,
+        sides,
+        arithmetic,
+        first_margin,
+        parts_for(points.len()),
+    )
+}
+
+/// Boxes for `n` points: large sets are cut and triangulated in parallel
+/// (see `parts`); the cut depends on the points only, so results do not
+/// depend on the number of threads.
+fn parts_for(n: usize) -> usize {
+    if n >= PARTS_FROM {
+        PARTS
+    } else {
+        1
+    }
 }
 
 /// [`periodic_cells_from`] with the box cut into `count` parts.
@@ -107,6 +121,44 @@ fn periodic_cells_in(
     first_margin: f64,
     count: usize,
 ) -> Result<PeriodicCells, VoronoiError> {
+    let t = periodic_table_in(points, sides, arithmetic, first_margin, count)?;
+    Ok(PeriodicCells {
+        cells: t.table.to_cells(),
+        points: t.points,
+        sides,
+        margin: t.margin,
+        ghosts: t.ghosts,
+        local_rounds: t.local_rounds,
+    })
+}
+
+/// The periodic cells of `points` in the box [0, sides) as a flat table
+/// (what `vorocage voronoi --box` writes), facet areas kept only
+/// `with_areas`: the cells of [`periodic_cells_with`] in a fraction of the
+/// memory.
+pub fn periodic_table(
+    points: &[[f64; 3]],
+    sides: [f64; 3],
+    arithmetic: Arithmetic,
+    with_areas: bool,
+) -> Result<CellTable, VoronoiError> {
+    let count = parts_for(points.len());
+    let mut table = periodic_table_in(points, sides, arithmetic, FIRST_MARGIN, count)?.table;
+    if !with_areas {
+        table.drop_areas();
+    }
+    Ok(table)
+}
+
+/// The cells of [`periodic_cells_from`] as a table, the box cut into
+/// `count` parts.
+fn periodic_table_in(
+    points: &[[f64; 3]],
+    sides: [f64; 3],
+    arithmetic: Arithmetic,
+    first_margin: f64,
+    count: usize,
+) -> Result<PeriodicTable, VoronoiError> {
     if let Some(&bad) = sides.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
         return Err(VoronoiError::BadBox(bad));
     }
@@ -143,38 +195,44 @@ fn periodic_cells_in(
             )
         })
         .collect();
-    let mut cells: Vec<Cell> = vec![Cell::default(); n];
     let (mut margin, mut ghosts, mut local_rounds, mut rounded) = (0.0f64, 0, 0, false);
+    let mut all = Vec::new();
     for part in done {
         let part = part?;
-        for (i, cell) in part.cells {
-            cells[i as usize] = cell;
-        }
+        all.extend(part.pieces);
         margin = margin.max(part.margin);
         ghosts += part.ghosts;
         local_rounds = local_rounds.max(part.local_rounds);
         rounded |= part.rounded;
     }
     if rounded {
-        for cell in &mut cells {
-            let largest = cell.facets.iter().map(|f| f.area).fold(0.0, f64::max);
-            cell.facets
-                .retain(|f| f.area > ROUNDED_GHOST_AREA * largest);
+        for piece in &mut all {
+            piece.retain_facets(|area, largest| area > ROUNDED_GHOST_AREA * largest);
         }
     }
-    Ok(PeriodicCells {
+    Ok(PeriodicTable {
+        table: CellTable::from_pieces(n, all, true),
         points: wrapped,
-        sides,
-        cells,
         margin,
         ghosts,
         local_rounds,
     })
 }
 
+/// The cells of a periodic set as a table, with what [`PeriodicCells`]
+/// reports besides.
+struct PeriodicTable {
+    table: CellTable,
+    points: Vec<Vec3>,
+    margin: f64,
+    ghosts: usize,
+    local_rounds: usize,
+}
+
 /// The cells of one box's own points.
 struct PartCells {
-    cells: Vec<(u32, Cell)>,
+    /// The own points' cells, with facet areas.
+    pieces: Vec<Piece>,
     margin: f64,
     /// Vertices of the box's triangulation besides its own points.
     ghosts: usize,
@@ -216,7 +274,7 @@ fn part_cells(
         &mut rounded,
     ));
     let mut dt = Delaunay3::with_arithmetic(all, arithmetic).map_err(|e| rename(e, &origin_of))?;
-    let mut cells = Vec::with_capacity(own.len());
+    let mut done = Vec::new();
     let mut pending: Vec<u32> = (0..own.len() as u32).collect();
     // Boxes beyond the padded box in which every image has been added.
     let mut regions: Vec<Aabb> = Vec::new();
@@ -229,41 +287,21 @@ fn part_cells(
         // Each pending cell, when complete (its stars' spheres inside the
         // padded box or one fully populated region), computed in parallel;
         // otherwise the extent of its spheres.
-        let outcome: Vec<Result<Cell, Aabb>> = voronoi.each_local(&pending, |i, scratch| {
-            let mut facets = Vec::new();
-            let s = voronoi.visit(i, scratch, |j, area| {
-                facets.push(Facet {
-                    neighbour: origin_of[j as usize],
-                    area,
-                })
-            });
+        let reject = |_: u32, s: &StarSummary, _: &Scratch| {
             if s.volume.is_none() {
                 // Images do not surround the point yet: widen everywhere.
-                return Err([[f64::NEG_INFINITY; 3], [f64::INFINITY; 3]]);
+                return Some([[f64::NEG_INFINITY; 3], [f64::INFINITY; 3]]);
             }
             let inside = |r: &Aabb| {
                 (0..3)
                     .all(|k| s.sphere_lo[k] >= r[0][k] + slack && s.sphere_hi[k] <= r[1][k] - slack)
             };
-            if !(inside(&padded_now) || regions.iter().any(inside)) {
-                return Err([s.sphere_lo, s.sphere_hi]);
-            }
-            Ok(Cell {
-                volume: s.volume,
-                facets,
-            })
-        });
-        let mut failed = Vec::new();
-        let mut still = Vec::new();
-        for (&v, result) in pending.iter().zip(outcome) {
-            match result {
-                Ok(cell) => cells.push((own[v as usize], cell)),
-                Err(extent) => {
-                    failed.push(extent);
-                    still.push(v);
-                }
-            }
-        }
+            let complete = inside(&padded_now) || regions.iter().any(inside);
+            (!complete).then_some([s.sphere_lo, s.sphere_hi])
+        };
+        let (made, left) = pieces(&voronoi, &pending, Some(&origin_of), true, reject);
+        done.extend(made);
+        let (still, failed): (Vec<u32>, Vec<Aabb>) = left.into_iter().unzip();
         pending = still;
         if pending.is_empty() {
             break;
@@ -316,7 +354,7 @@ fn part_cells(
         dt.extend(&more).map_err(|e| rename(e, &origin_of))?;
     }
     Ok(PartCells {
-        cells,
+        pieces: done,
         margin,
         ghosts: origin_of.len() - own.len(),
         local_rounds,

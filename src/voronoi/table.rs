@@ -2,7 +2,7 @@
 //! writes, held in about a fifth of the memory of one [`Cell`] per point
 //! (no per-cell allocation, facet areas only when asked for).
 
-use super::cells::{Cell, Scratch, StarSummary, Voronoi3};
+use super::cells::{Cell, Facet, Scratch, StarSummary, Voronoi3};
 use rayon::prelude::*;
 
 /// Vertices computed per parallel task.
@@ -106,6 +106,29 @@ pub(crate) fn pieces<F: Send>(
     (pieces, all_left)
 }
 
+impl Piece {
+    /// Keeps the facets for which `keep(area, largest area of its cell)`
+    /// holds; the piece must hold areas.
+    pub(crate) fn retain_facets(&mut self, keep: impl Fn(f64, f64) -> bool) {
+        let (mut write, mut start) = (0, 0);
+        for k in 0..self.volumes.len() {
+            let end = self.starts[k + 1] as usize;
+            let largest = self.areas[start..end].iter().copied().fold(0.0, f64::max);
+            for f in start..end {
+                if keep(self.areas[f], largest) {
+                    self.neighbours[write] = self.neighbours[f];
+                    self.areas[write] = self.areas[f];
+                    write += 1;
+                }
+            }
+            start = end;
+            self.starts[k + 1] = write as u32;
+        }
+        self.neighbours.truncate(write);
+        self.areas.truncate(write);
+    }
+}
+
 impl CellTable {
     /// All cells of `voronoi`'s triangulation, in parallel; facet areas kept
     /// only `with_areas`. The cells are exactly those of [`Voronoi3::cell`].
@@ -131,6 +154,33 @@ impl CellTable {
             at,
             with_areas,
         }
+    }
+
+    /// Frees the facet areas.
+    pub fn drop_areas(&mut self) {
+        self.with_areas = false;
+        for piece in &mut self.pieces {
+            piece.areas = Vec::new();
+        }
+    }
+
+    /// The cells one by one (facet areas infinite when the table holds
+    /// none).
+    pub fn to_cells(&self) -> Vec<Cell> {
+        (0..self.len())
+            .map(|i| {
+                let c = self.cell(i);
+                Cell {
+                    volume: c.volume,
+                    facets: (0..c.neighbours.len())
+                        .map(|k| Facet {
+                            neighbour: c.neighbours[k],
+                            area: c.areas.map_or(f64::INFINITY, |a| a[k]),
+                        })
+                        .collect(),
+                }
+            })
+            .collect()
     }
 
     pub fn len(&self) -> usize {
@@ -245,5 +295,21 @@ mod tests {
                 assert_eq!(row.areas, with_areas.then_some(&areas[..]));
             }
         }
+        // Back to cells, and filtered in place as periodic cells are.
+        let mut table = CellTable::new(&voronoi, true);
+        assert_eq!(table.to_cells(), cells);
+        for piece in &mut table.pieces {
+            piece.retain_facets(|area, largest| area > 0.5 * largest);
+        }
+        let filtered: Vec<Cell> = cells
+            .iter()
+            .map(|c| {
+                let largest = c.facets.iter().map(|f| f.area).fold(0.0, f64::max);
+                let mut c = c.clone();
+                c.facets.retain(|f| f.area > 0.5 * largest);
+                c
+            })
+            .collect();
+        assert_eq!(table.to_cells(), filtered);
     }
 }

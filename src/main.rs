@@ -41,9 +41,10 @@ enum Command {
         /// 3 for spheres, 2 for disks.
         #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(2..=3))]
         dim: u8,
-        /// Side of a periodic cube (3D); points outside [0, L) are wrapped.
-        #[arg(long = "box", value_name = "L")]
-        side: Option<f64>,
+        /// Periodic box (3D): one side (cube) or three; points outside
+        /// [0, L) are wrapped.
+        #[arg(long = "box", num_args = 1..=3, value_name = "L")]
+        side: Option<Vec<f64>>,
         /// Write here (atomically) instead of standard output.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -263,6 +264,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             naive_predicates,
         } => {
             let name = file.display().to_string();
+            let side = side.as_deref().map(box_sides).transpose()?;
             let arithmetic = if naive_predicates {
                 Arithmetic::Naive
             } else {
@@ -301,7 +303,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
                     clock.done("read");
                     let with_areas = format == CellsFormat::Json;
-                    let table = periodic_table(&points, [l; 3], arithmetic, with_areas)
+                    let table = periodic_table(&points, l, arithmetic, with_areas)
                         .map_err(|e| format!("{name}: {e}"))?;
                     clock.done("periodic cells");
                     write(&table)?;
@@ -675,9 +677,7 @@ fn analyze_command(
     let d = common_diameter(file, &sample, diameter).map_err(|e| e.to_string())?;
     let sides = match sides.as_deref() {
         None => sample.sides,
-        Some([l]) => Some([*l; 3]),
-        Some([a, b, c]) => Some([*a, *b, *c]),
-        Some(_) => return Err("--box takes one side or three".into()),
+        Some(given) => Some(box_sides(given)?),
     };
     if let Some(l) = sides {
         if l.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
@@ -709,6 +709,15 @@ fn write_json(out: &std::path::Path, value: &impl serde::Serialize) -> Result<()
     let mut text = serde_json::to_string_pretty(value).expect("results serialise");
     text.push('\n');
     emit(Some(out), &text)
+}
+
+/// The sides of `--box`: one (a cube) or three.
+fn box_sides(given: &[f64]) -> Result<[f64; 3], String> {
+    match given {
+        [l] => Ok([*l; 3]),
+        [a, b, c] => Ok([*a, *b, *c]),
+        _ => Err("--box takes one side or three".into()),
+    }
 }
 
 /// glibc raises its mmap threshold after each large free, so the buffers

@@ -152,3 +152,26 @@ fn voronoi_by_parts_is_the_same_on_any_number_of_threads() {
     let rows = one.lines().filter(|l| !l.starts_with('#')).count();
     assert_eq!(rows, n);
 }
+
+/// `--box` takes three sides: a simple cubic block of spacing 1 in a 2 x 2 x 4
+/// box has cells of volume 2; two sides are refused.
+#[test]
+fn voronoi_takes_a_rectangular_box() {
+    let mut text = String::new();
+    for k in 0..8 {
+        let p = [k & 1, (k >> 1) & 1, (k >> 2) & 1].map(|c| c as f64 + 0.5);
+        text.push_str(&format!("{} {} {}\n", p[0], p[1], p[2]));
+    }
+    let path = temp_file("sc-rect.txt", &text);
+    let file = path.to_str().unwrap();
+    let (ok, out, err) = vorocage(&["voronoi", file, "--box", "2", "2", "4"]);
+    assert!(ok, "{err}");
+    assert!(out.contains("periodic box 2 x 2 x 4"), "{out}");
+    for row in out.lines().filter(|l| !l.starts_with('#')) {
+        let v: f64 = row.split_whitespace().nth(1).unwrap().parse().unwrap();
+        assert!((v - 2.0).abs() < 1e-12, "{row}");
+    }
+    let (ok, _, err) = vorocage(&["voronoi", file, "--box", "2", "2"]);
+    assert!(!ok);
+    assert!(err.contains("--box takes one side or three"), "{err}");
+}

@@ -16,7 +16,8 @@ const TASKS_PER_BATCH: usize = 16;
 pub struct CellsSource<'a> {
     pub input: &'a str,
     pub dim: usize,
-    pub periodic_box: Option<f64>,
+    /// The sides of the periodic box, if periodic.
+    pub periodic_box: Option<[f64; 3]>,
 }
 
 /// How the rows are written.
@@ -45,7 +46,8 @@ pub fn write_cells<R: CellRows + ?Sized>(
         CellsFormat::Text | CellsFormat::Table => {
             let what = if source.dim == 2 { "area" } else { "volume" };
             let geometry = match source.periodic_box {
-                Some(l) => format!("periodic box of side {l}"),
+                Some([a, b, c]) if a == b && b == c => format!("periodic cube of side {a}"),
+                Some([a, b, c]) => format!("periodic box {a} x {b} x {c}"),
                 None => "free boundary".to_string(),
             };
             writeln!(

@@ -89,10 +89,11 @@ impl Tools {
             }
             Method::VoroPlusPlus => external("voro_cells")?,
         };
+        // The file first: vorocage's `--box` takes up to three values.
+        cmd.arg(file);
         if let Some(l) = side {
             cmd.arg("--box").arg(format!("{l:e}"));
         }
-        cmd.arg(file);
         Some(cmd)
     }
 }

@@ -48,8 +48,8 @@ enum Command {
         /// Write here (atomically) instead of standard output.
         #[arg(long)]
         out: Option<PathBuf>,
-        #[arg(long, value_enum, default_value_t = Format::Text)]
-        format: Format,
+        #[arg(long, value_enum, default_value_t = CellsFormat::Text)]
+        format: CellsFormat,
         /// Print the time and peak memory of each phase on standard error.
         #[arg(long)]
         timings: bool,
@@ -231,16 +231,6 @@ enum MethodArg {
     Mcm,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum Format {
-    /// index volume neighbour-count
-    Text,
-    /// index volume neighbour-count neighbour... (the cross-check table)
-    Table,
-    /// per cell: volume, neighbours, facet areas
-    Json,
-}
-
 fn main() -> ExitCode {
     fixed_mmap_threshold();
     match run(Cli::parse()) {
@@ -276,11 +266,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 dim: dim as usize,
                 periodic_box: side,
             };
-            let format = match format {
-                Format::Text => CellsFormat::Text,
-                Format::Table => CellsFormat::Table,
-                Format::Json => CellsFormat::Json,
-            };
+            let with_areas = format == CellsFormat::Json;
             let write = |rows: &dyn CellRows| -> Result<(), String> {
                 let stream = |w: &mut dyn std::io::Write| write_cells(w, &source, rows, format);
                 match out.as_deref() {
@@ -302,7 +288,6 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 (_, Some(l)) => {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
                     clock.done("read");
-                    let with_areas = format == CellsFormat::Json;
                     let table = periodic_table(&points, l, arithmetic, with_areas)
                         .map_err(|e| format!("{name}: {e}"))?;
                     clock.done("periodic cells");
@@ -311,7 +296,6 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 (_, None) => {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
                     clock.done("read");
-                    let with_areas = format == CellsFormat::Json;
                     let table =
                         cells_by_parts(points, arithmetic, with_areas, &mut |p| clock.done(p))
                             .map_err(|e| format!("{name}: {e}"))?;

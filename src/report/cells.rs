@@ -20,14 +20,15 @@ pub struct CellsSource<'a> {
     pub periodic_box: Option<[f64; 3]>,
 }
 
-/// How the rows are written.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How the rows are written (also the values of `vorocage voronoi
+/// --format`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum CellsFormat {
-    /// `index volume neighbours`
+    /// index volume neighbour-count
     Text,
-    /// `index volume neighbours neighbour...` (the cross-check table)
+    /// index volume neighbour-count neighbour... (the cross-check table)
     Table,
-    /// One object per cell: volume, neighbours, facet areas.
+    /// per cell: volume, neighbours, facet areas
     Json,
 }
 

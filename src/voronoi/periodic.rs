@@ -83,23 +83,8 @@ pub fn periodic_cells_with(
     sides: [f64; 3],
     arithmetic: Arithmetic,
 ) -> Result<PeriodicCells, VoronoiError> {
-    periodic_cells_from(points, sides, arithmetic, FIRST_MARGIN)
-}
-
-/// [`periodic_cells_with`] from a first margin of `first_margin` spacings.
-fn periodic_cells_from(
-    points: &[[f64; 3]],
-    sides: [f64; 3],
-    arithmetic: Arithmetic,
-    first_margin: f64,
-) -> Result<PeriodicCells, VoronoiError> {
-    periodic_cells_in(
-        points,
-        sides,
-        arithmetic,
-        first_margin,
-        parts_for(points.len()),
-    )
+    let count = parts_for(points.len());
+    periodic_cells_in(points, sides, arithmetic, FIRST_MARGIN, count)
 }
 
 /// Boxes for `n` points: large sets are cut and triangulated in parallel
@@ -113,7 +98,8 @@ fn parts_for(n: usize) -> usize {
     }
 }
 
-/// [`periodic_cells_from`] with the box cut into `count` parts.
+/// [`periodic_cells_with`] from a first margin of `first_margin` spacings,
+/// the box cut into `count` parts.
 fn periodic_cells_in(
     points: &[[f64; 3]],
     sides: [f64; 3],
@@ -150,8 +136,7 @@ pub fn periodic_table(
     Ok(table)
 }
 
-/// The cells of [`periodic_cells_from`] as a table, the box cut into
-/// `count` parts.
+/// The cells of [`periodic_cells_in`] as a table.
 fn periodic_table_in(
     points: &[[f64; 3]],
     sides: [f64; 3],
@@ -529,9 +514,9 @@ mod tests {
             f
         };
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(1.0);
-        let wide = periodic_cells_from(&points, sides, Arithmetic::Exact, 4.0).unwrap();
+        let wide = periodic_cells_in(&points, sides, Arithmetic::Exact, 4.0, 1).unwrap();
         for first in [0.3, 1.0] {
-            let thin = periodic_cells_from(&points, sides, Arithmetic::Exact, first).unwrap();
+            let thin = periodic_cells_in(&points, sides, Arithmetic::Exact, first, 1).unwrap();
             assert!(thin.ghosts < wide.ghosts);
             assert!(thin.local_rounds > 0, "first margin {first}");
             // The thinnest margin is also widened everywhere; 1.0 is not.

@@ -19,7 +19,6 @@
 
 use crate::delaunay::mesh::{link_cell, link_face};
 use crate::delaunay::{Delaunay3, INFINITE};
-use crate::epoch_map::EpochMap;
 use crate::geom::circumcentre::{centres_collinear, circumcentre};
 use crate::geom::predicates::{insphere_with, Sign};
 use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
@@ -57,19 +56,36 @@ pub struct Voronoi3<'a> {
 /// Buffers reused from one cell to the next (one per thread).
 #[derive(Default)]
 pub struct Scratch {
-    /// The cells around the current vertex, and their circumcentres (NaN for
-    /// infinite cells).
-    star: Vec<u32>,
+    /// Circumcentres of the finite cells around the current vertex.
     centres: Vec<Vec3>,
-    /// Star cell -> its index in `star`.
-    slots: EpochMap<u32>,
+    /// The neighbour vertices of the current vertex, in the order found,
+    /// each with a cell holding the edge to it.
     edges: Vec<(u32, u32)>,
-    /// `stamp` marks the vertices already in `edges` of the current cell.
-    vertex_seen: Vec<u32>,
+    /// Per vertex: the stamp of the last visit that found it, and its
+    /// position in `edges` then.
+    seen: Vec<(u32, u32)>,
     stamp: u32,
     /// Recently computed circumcentres, direct-mapped by cell index: stars
     /// visited in locality order share most of their cells.
     recent: Vec<(u32, Vec3)>,
+}
+
+impl Scratch {
+    /// The position of vertex `w` among the current star's neighbours,
+    /// adding it (reached through cell `c`) when it is new; the infinite
+    /// vertex comes after all.
+    #[inline]
+    fn discover(&mut self, w: u32, c: u32) -> u32 {
+        if w == INFINITE {
+            return u32::MAX;
+        }
+        let seen = &mut self.seen[w as usize];
+        if seen.0 != self.stamp {
+            *seen = (self.stamp, self.edges.len() as u32);
+            self.edges.push((w, c));
+        }
+        seen.1
+    }
 }
 
 /// Most entries of the circumcentre cache (2 MiB per thread); a small mesh
@@ -146,6 +162,12 @@ impl<'a> Voronoi3<'a> {
 
     /// Walks the cell of vertex `i`, calling `on_facet(j, area)` for each facet
     /// of positive area.
+    ///
+    /// The star of `i` is explored by its edges: the ring of cells around
+    /// the edge (i, j) gives the facet dual to it and the vertices next to j
+    /// around `i`, whose edges are walked in turn (the link of a vertex is
+    /// connected, without the infinite vertex too). A cell belongs to the
+    /// rings of its three edges at `i`; it counts for the star in the first.
     pub fn visit(
         &self,
         i: u32,
@@ -154,39 +176,75 @@ impl<'a> Voronoi3<'a> {
     ) -> StarSummary {
         let mesh = self.dt.mesh();
         let pi = self.dt.point(i);
-        self.collect_star(i, s);
+        self.start_star(i, s);
         let mut bounded = true;
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
-        for (&c, centre) in s.star.iter().zip(&s.centres) {
-            if mesh.is_infinite(c) {
-                bounded = false;
-            } else {
-                let r = norm2(&sub(centre, pi)).sqrt();
-                for k in 0..3 {
-                    lo[k] = lo[k].min(centre[k] - r);
-                    hi[k] = hi[k].max(centre[k] + r);
-                }
-            }
-        }
         let mut volume = 0.0;
-        for &(j, start) in &s.edges {
+        let mut next = 0;
+        while next < s.edges.len() {
+            let (j, start) = s.edges[next];
+            let rank = next as u32;
+            next += 1;
             let pj = self.dt.point(j);
-            match self.facet_vector_area(i, j, start, s) {
-                None => on_facet(j, f64::INFINITY),
-                Some(area_vector) => {
-                    let d = sub(pj, pi);
-                    let twice_area = dot(&area_vector, &d).abs() / norm2(&d).sqrt();
-                    let area = 0.5 * twice_area;
-                    let scale = norm2(&d);
-                    let positive =
-                        area > EXACT_CHECK_BELOW * scale || self.facet_has_area(i, j, start);
-                    if positive {
-                        on_facet(j, area);
-                        // Pyramid: area x height (|d| / 2) / 3.
-                        volume += area * scale.sqrt() / 6.0;
+            let m = midpoint(pi, pj);
+            // Twice the facet's vector area, fanned from the edge midpoint.
+            let mut sum = [0.0; 3];
+            let mut first: Option<Vec3> = None;
+            let mut previous: Option<Vec3> = None;
+            let mut open = false;
+            let mut c = start;
+            let v = mesh.vertices(c);
+            let mut exit = (0..4).find(|&k| v[k] != i && v[k] != j).unwrap();
+            loop {
+                let v = mesh.vertices(c);
+                let kept = (0..4)
+                    .find(|&k| k != exit && v[k] != i && v[k] != j)
+                    .unwrap();
+                let (a, b) = (v[exit], v[kept]);
+                let (rank_a, rank_b) = (s.discover(a, c), s.discover(b, c));
+                let new = rank_a > rank && rank_b > rank;
+                if a == INFINITE || b == INFINITE {
+                    open = true;
+                    bounded &= !new;
+                } else {
+                    let centre = self.centre(c, s);
+                    if new {
+                        let r = norm2(&sub(&centre, pi)).sqrt();
+                        for k in 0..3 {
+                            lo[k] = lo[k].min(centre[k] - r);
+                            hi[k] = hi[k].max(centre[k] + r);
+                        }
+                        s.centres.push(centre);
                     }
+                    let x = sub(&centre, &m);
+                    if let Some(p) = previous {
+                        let t = cross(&p, &x);
+                        sum = [sum[0] + t[0], sum[1] + t[1], sum[2] + t[2]];
+                    } else {
+                        first = Some(x);
+                    }
+                    previous = Some(x);
                 }
+                c = mesh.neighbour(c, exit);
+                if c == start {
+                    break;
+                }
+                exit = mesh.position(c, b).unwrap();
+            }
+            if open {
+                on_facet(j, f64::INFINITY);
+                continue;
+            }
+            let t = cross(&previous.unwrap(), &first.unwrap());
+            let area_vector = [sum[0] + t[0], sum[1] + t[1], sum[2] + t[2]];
+            let d = sub(pj, pi);
+            let scale = norm2(&d);
+            let area = 0.5 * dot(&area_vector, &d).abs() / scale.sqrt();
+            if area > EXACT_CHECK_BELOW * scale || self.facet_has_area(i, j, start) {
+                on_facet(j, area);
+                // Pyramid: area x height (|d| / 2) / 3.
+                volume += area * scale.sqrt() / 6.0;
             }
         }
         StarSummary {
@@ -206,99 +264,49 @@ impl<'a> Voronoi3<'a> {
         let pi = self.dt.point(i);
         s.centres
             .iter()
-            .filter(|c| !c[0].is_nan())
             .map(move |c| (*c, norm2(&sub(c, pi)).sqrt()))
     }
 
-    /// The cells around vertex `i` with their circumcentres, and for each
-    /// neighbour vertex j one of them holding the edge (i, j).
-    fn collect_star(&self, i: u32, s: &mut Scratch) {
-        let mesh = self.dt.mesh();
-        if s.vertex_seen.len() < self.dt.points().len() {
-            s.vertex_seen.resize(self.dt.points().len(), 0);
+    /// Empties the scratch for the star of `i` and finds the edges of one
+    /// cell around it.
+    fn start_star(&self, i: u32, s: &mut Scratch) {
+        let n = self.dt.points().len();
+        if s.seen.len() < n {
+            s.seen.resize(n, (0, 0));
         }
         s.stamp = s.stamp.wrapping_add(1);
         if s.stamp == 0 {
-            s.vertex_seen.fill(0);
+            s.seen.fill((0, 0));
             s.stamp = 1;
         }
-        let stamp = s.stamp;
-        s.star.clear();
-        s.edges.clear();
-        s.slots.clear();
-        let first = self.dt.vertex_cell(i);
-        s.slots.get_or_insert(first, 0);
-        s.star.push(first);
-        let mut next = 0;
-        while next < s.star.len() {
-            let c = s.star[next];
-            next += 1;
-            let v = mesh.vertices(c);
-            for f in 0..4 {
-                let w = v[f];
-                if w == i {
-                    continue;
-                }
-                if w != INFINITE && s.vertex_seen[w as usize] != stamp {
-                    s.vertex_seen[w as usize] = stamp;
-                    s.edges.push((w, c));
-                }
-                let n = mesh.neighbour(c, f);
-                if s.slots.get_or_insert(n, s.star.len() as u32).is_none() {
-                    s.star.push(n);
-                }
-            }
-        }
         if s.recent.is_empty() {
-            let size = mesh.capacity().next_power_of_two().min(RECENT_CENTRES);
+            let size = self
+                .dt
+                .mesh()
+                .capacity()
+                .next_power_of_two()
+                .min(RECENT_CENTRES);
             s.recent = vec![(INFINITE, [f64::NAN; 3]); size];
         }
-        let mask = s.recent.len() - 1;
+        s.edges.clear();
         s.centres.clear();
-        for &c in &s.star {
-            let entry = &mut s.recent[c as usize & mask];
-            if entry.0 != c {
-                let v = mesh.vertices(c);
-                let centre = if v.contains(&INFINITE) {
-                    [f64::NAN; 3]
-                } else {
-                    let q = v.map(|w| self.dt.point(w));
-                    circumcentre(q[0], q[1], q[2], q[3])
-                };
-                *entry = (c, centre);
+        let first = self.dt.vertex_cell(i);
+        for w in self.dt.mesh().vertices(first) {
+            if w != i {
+                s.discover(w, first);
             }
-            s.centres.push(entry.1);
         }
     }
 
-    /// Twice the vector area of the facet dual to edge (i, j), or `None` when
-    /// the ring around the edge meets an infinite cell.
-    fn facet_vector_area(&self, i: u32, j: u32, start: u32, s: &Scratch) -> Option<Vec3> {
-        let m = midpoint(self.dt.point(i), self.dt.point(j));
-        let mut sum = [0.0; 3];
-        let mut first: Option<Vec3> = None;
-        let mut previous: Option<Vec3> = None;
-        let mut unbounded = false;
-        self.ring(i, j, start, |c, _| {
-            if self.dt.mesh().is_infinite(c) {
-                unbounded = true;
-                return;
-            }
-            let slot = s.slots.get(c).expect("ring cells are in the star");
-            let x = sub(&s.centres[slot as usize], &m);
-            if let Some(p) = previous {
-                let t = cross(&p, &x);
-                sum = [sum[0] + t[0], sum[1] + t[1], sum[2] + t[2]];
-            } else {
-                first = Some(x);
-            }
-            previous = Some(x);
-        });
-        if unbounded {
-            return None;
+    /// The circumcentre of finite cell `c`, from the cache when it is there.
+    fn centre(&self, c: u32, s: &mut Scratch) -> Vec3 {
+        let mask = s.recent.len() - 1;
+        let entry = &mut s.recent[c as usize & mask];
+        if entry.0 != c {
+            let q = self.dt.mesh().vertices(c).map(|w| self.dt.point(w));
+            *entry = (c, circumcentre(q[0], q[1], q[2], q[3]));
         }
-        let t = cross(&previous.unwrap(), &first.unwrap());
-        Some([sum[0] + t[0], sum[1] + t[1], sum[2] + t[2]])
+        entry.1
     }
 
     /// Exact: whether the facet dual to edge (i, j) has non-zero area.

@@ -24,6 +24,15 @@ pub fn brio_hilbert(points: &[[f64; 3]], seed: u64) -> Vec<u32> {
     order
 }
 
+/// The points sorted along a Hilbert curve over their bounding box: an order
+/// that keeps neighbours close in memory.
+pub fn hilbert_order(points: &[[f64; 3]]) -> Vec<u32> {
+    let keys = hilbert_keys(points);
+    let mut order: Vec<u32> = (0..points.len() as u32).collect();
+    order.sort_unstable_by_key(|&i| keys[i as usize]);
+    order
+}
+
 fn sort_rounds(order: &mut [u32], keys: &[u64]) {
     let n = order.len();
     let split = if n > SMALLEST_ROUND {

@@ -25,7 +25,7 @@
 use super::cells::{Scratch, StarSummary, Voronoi3};
 use super::table::{pieces, CellTable, Piece};
 use super::VoronoiError;
-use crate::delaunay::{Delaunay3, DelaunayError, INFINITE};
+use crate::delaunay::{hilbert_order, Delaunay3, DelaunayError, INFINITE};
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::{norm2, sub, Vec3};
 use rayon::prelude::*;
@@ -294,6 +294,13 @@ fn split(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<Part> {
     halves(points, bbox, count)
         .into_iter()
         .map(|(own, names)| {
+            // Along a Hilbert curve: neighbours in space become neighbours
+            // in the triangulation's arrays.
+            let coords: Vec<Vec3> = names.iter().map(|&i| points[i as usize]).collect();
+            let names: Vec<u32> = hilbert_order(&coords)
+                .into_iter()
+                .map(|k| names[k as usize])
+                .collect();
             let mut present = vec![false; points.len()];
             for &i in &names {
                 present[i as usize] = true;

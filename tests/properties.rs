@@ -56,9 +56,15 @@ proptest! {
                 }
                 // A facet's area is computed from rounded circumcentres: its
                 // error is relative to the cell's facets, not to itself (exact
-                // arithmetic decides only whether it is zero).
+                // arithmetic decides only whether it is zero), or, in a cell
+                // whose other facets are unbounded, to the squared edge (the
+                // scale of `EXACT_CHECK_BELOW`). Grid points that are
+                // cospherical in decimals but not in binary give facets of
+                // about 1e-18 that are exactly not zero.
                 let largest = cell.facets.iter().map(|f| f.area).filter(|a| a.is_finite()).fold(0.0, f64::max);
                 for f in &cell.facets {
+                    let d = [0, 1, 2].map(|k| points[f.neighbour as usize][k] - points[i][k]);
+                    let edge2 = d.iter().map(|x| x * x).sum::<f64>();
                     let back = cells[f.neighbour as usize]
                         .facets
                         .iter()
@@ -66,7 +72,7 @@ proptest! {
                     prop_assert!(back.is_some(), "{} -> {} one-sided", i, f.neighbour);
                     let b = back.unwrap().area;
                     prop_assert!(
-                        b == f.area || (b - f.area).abs() <= 1e-9 * largest,
+                        b == f.area || (b - f.area).abs() <= (1e-9 * largest).max(1e-10 * edge2),
                         "{} <-> {}: {} vs {}", i, f.neighbour, f.area, b
                     );
                 }

@@ -5,7 +5,6 @@
 use crate::voronoi::CellRows;
 use rayon::prelude::*;
 use serde::Serialize;
-use std::fmt::Write as _;
 use std::io::{self, Write};
 
 /// Rows formatted per parallel task, and tasks per batch written at once.
@@ -91,6 +90,11 @@ pub fn write_cells<R: CellRows + ?Sized>(
     out.flush()
 }
 
+thread_local! {
+    /// A row's neighbours before they are written (one buffer per thread).
+    static NEIGHBOURS: std::cell::Cell<Vec<u32>> = const { std::cell::Cell::new(Vec::new()) };
+}
+
 #[derive(Serialize)]
 struct CellJson {
     index: usize,
@@ -105,18 +109,27 @@ struct CellJson {
 fn format_row<R: CellRows + ?Sized>(text: &mut String, rows: &R, i: usize, format: CellsFormat) {
     match format {
         CellsFormat::Text | CellsFormat::Table => {
-            let mut neighbours = Vec::new();
+            let mut neighbours = NEIGHBOURS.take();
+            neighbours.clear();
             let volume = rows.row(i, &mut |j, _| neighbours.push(j));
-            let _ = match volume {
-                Some(v) => write!(text, "{i} {v:.17e} {}", neighbours.len()),
-                None => write!(text, "{i} inf {}", neighbours.len()),
-            };
+            let mut int = itoa::Buffer::new();
+            text.push_str(int.format(i));
+            text.push(' ');
+            match volume {
+                // The shortest decimal that reads back as the same f64.
+                Some(v) => text.push_str(zmij::Buffer::new().format(v)),
+                None => text.push_str("inf"),
+            }
+            text.push(' ');
+            text.push_str(int.format(neighbours.len()));
             if format == CellsFormat::Table {
-                for j in neighbours {
-                    let _ = write!(text, " {j}");
+                for &j in &neighbours {
+                    text.push(' ');
+                    text.push_str(int.format(j));
                 }
             }
             text.push('\n');
+            NEIGHBOURS.set(neighbours);
         }
         CellsFormat::Json => {
             let mut cell = CellJson {
@@ -177,7 +190,7 @@ mod tests {
     fn text_rows() {
         let text = written(CellsFormat::Table);
         let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
-        assert_eq!(rows, ["0 5.00000000000000000e-1 1 1", "1 inf 1 0"]);
+        assert_eq!(rows, ["0 0.5 1 1", "1 inf 1 0"]);
     }
 
     #[test]

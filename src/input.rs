@@ -1,6 +1,7 @@
 //! Point files: one point per line, whitespace-separated coordinates; `#`
 //! starts a comment; blank lines are skipped.
 
+use rayon::prelude::*;
 use std::path::Path;
 
 /// What is wrong with a point file, and where.
@@ -37,10 +38,73 @@ pub enum InputError {
     Empty { source_name: String },
 }
 
+/// Bytes of text parsed per parallel task.
+const CHUNK: usize = 1 << 20;
+
 /// Parses points of dimension `D` from `text`; `source_name` names the input
-/// in errors.
+/// in errors. Large texts are parsed in parallel, in chunks of whole lines;
+/// the first error in the file is the one reported.
 pub fn parse_points<const D: usize>(
     text: &str,
+    source_name: &str,
+) -> Result<Vec<[f64; D]>, InputError> {
+    parse_in_chunks(text, source_name, CHUNK)
+}
+
+fn parse_in_chunks<const D: usize>(
+    text: &str,
+    source_name: &str,
+    chunk_size: usize,
+) -> Result<Vec<[f64; D]>, InputError> {
+    let chunks = line_chunks(text, chunk_size);
+    // The line number each chunk starts at.
+    let mut first_lines: Vec<usize> = chunks
+        .par_iter()
+        .map(|c| c.bytes().filter(|&b| b == b'\n').count())
+        .collect();
+    let mut line = 1;
+    for count in &mut first_lines {
+        (*count, line) = (line, line + *count);
+    }
+    let parsed: Vec<Result<Vec<[f64; D]>, InputError>> = chunks
+        .par_iter()
+        .zip(&first_lines)
+        .map(|(chunk, &first)| parse_lines(chunk, first, source_name))
+        .collect();
+    let mut points = Vec::with_capacity(parsed.iter().flatten().map(Vec::len).sum());
+    for chunk in parsed {
+        points.extend(chunk?);
+    }
+    if points.is_empty() {
+        return Err(InputError::Empty {
+            source_name: source_name.to_string(),
+        });
+    }
+    Ok(points)
+}
+
+/// `text` cut after a newline about every `size` bytes.
+fn line_chunks(text: &str, size: usize) -> Vec<&str> {
+    let mut chunks = Vec::new();
+    let mut rest = text;
+    while rest.len() > size {
+        match rest[size..].find('\n') {
+            Some(k) => {
+                let (chunk, tail) = rest.split_at(size + k + 1);
+                chunks.push(chunk);
+                rest = tail;
+            }
+            None => break,
+        }
+    }
+    chunks.push(rest);
+    chunks
+}
+
+/// The points of whole lines, the first of them line `first_line`.
+fn parse_lines<const D: usize>(
+    text: &str,
+    first_line: usize,
     source_name: &str,
 ) -> Result<Vec<[f64; D]>, InputError> {
     let mut points = Vec::new();
@@ -49,20 +113,12 @@ pub fn parse_points<const D: usize>(
         if content.is_empty() {
             continue;
         }
-        let line = k + 1;
-        let words: Vec<&str> = content.split_whitespace().collect();
-        if words.len() != D {
-            return Err(InputError::WrongCount {
-                source_name: source_name.to_string(),
-                line,
-                expected: D,
-                found: words.len(),
-                text: raw.to_string(),
-            });
-        }
+        let line = first_line + k;
+        let mut words = content.split_whitespace();
         let mut p = [0.0f64; D];
-        for (x, word) in p.iter_mut().zip(&words) {
-            *x = word.parse().map_err(|_| InputError::NotANumber {
+        let mut found = 0;
+        for word in words.by_ref().take(D) {
+            let x: f64 = word.parse().map_err(|_| InputError::NotANumber {
                 source_name: source_name.to_string(),
                 line,
                 word: word.to_string(),
@@ -76,13 +132,20 @@ pub fn parse_points<const D: usize>(
                     text: raw.to_string(),
                 });
             }
+            p[found] = x;
+            found += 1;
+        }
+        found += words.count();
+        if found != D {
+            return Err(InputError::WrongCount {
+                source_name: source_name.to_string(),
+                line,
+                expected: D,
+                found,
+                text: raw.to_string(),
+            });
         }
         points.push(p);
-    }
-    if points.is_empty() {
-        return Err(InputError::Empty {
-            source_name: source_name.to_string(),
-        });
     }
     Ok(points)
 }
@@ -125,5 +188,21 @@ mod tests {
             parse_points::<3>("# nothing\n", "p"),
             Err(InputError::Empty { .. })
         ));
+    }
+
+    #[test]
+    fn chunks_keep_points_and_line_numbers() {
+        let text: String = (0..50).map(|k| format!("{k} {}\n", 2 * k)).collect();
+        let whole: Vec<[f64; 2]> = parse_in_chunks(&text, "p", 1 << 20).unwrap();
+        for size in [1, 7, 30] {
+            assert_eq!(parse_in_chunks::<2>(&text, "p", size).unwrap(), whole);
+        }
+        assert_eq!(whole[49], [49.0, 98.0]);
+        let bad = format!("{text}1 2 3\n{text}x 1\n");
+        let e = parse_in_chunks::<2>(&bad, "p", 7).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "p:51: expected 2 coordinates, found 3: \"1 2 3\""
+        );
     }
 }

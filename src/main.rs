@@ -288,7 +288,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 (_, Some(l)) => {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
                     clock.done("read");
-                    let table = periodic_table(&points, l, arithmetic, with_areas)
+                    let table = periodic_table(points, l, arithmetic, with_areas)
                         .map_err(|e| format!("{name}: {e}"))?;
                     clock.done("periodic cells");
                     write(&table)?;

@@ -220,7 +220,14 @@ impl Part {
                     }
                     (!inside.is_empty()).then_some(inside)
                 };
-                pieces(&voronoi, &pending, Some(&self.names), with_areas, reject)
+                pieces(
+                    &voronoi,
+                    &pending,
+                    Some(&self.names),
+                    with_areas,
+                    0.0,
+                    reject,
+                )
             };
             all.extend(made);
             if failed.is_empty() {

@@ -107,7 +107,14 @@ fn periodic_cells_in(
     first_margin: f64,
     count: usize,
 ) -> Result<PeriodicCells, VoronoiError> {
-    let t = periodic_table_in(points, sides, arithmetic, first_margin, count)?;
+    let t = periodic_table_in(
+        points.to_vec(),
+        sides,
+        arithmetic,
+        first_margin,
+        count,
+        true,
+    )?;
     Ok(PeriodicCells {
         cells: t.table.to_cells(),
         points: t.points,
@@ -123,26 +130,24 @@ fn periodic_cells_in(
 /// `with_areas`: the cells of [`periodic_cells_with`] in a fraction of the
 /// memory.
 pub fn periodic_table(
-    points: &[[f64; 3]],
+    points: Vec<[f64; 3]>,
     sides: [f64; 3],
     arithmetic: Arithmetic,
     with_areas: bool,
 ) -> Result<CellTable, VoronoiError> {
     let count = parts_for(points.len());
-    let mut table = periodic_table_in(points, sides, arithmetic, FIRST_MARGIN, count)?.table;
-    if !with_areas {
-        table.drop_areas();
-    }
-    Ok(table)
+    Ok(periodic_table_in(points, sides, arithmetic, FIRST_MARGIN, count, with_areas)?.table)
 }
 
-/// The cells of [`periodic_cells_in`] as a table.
+/// The cells of [`periodic_cells_in`] as a table, facet areas kept only
+/// `with_areas`.
 fn periodic_table_in(
-    points: &[[f64; 3]],
+    mut points: Vec<[f64; 3]>,
     sides: [f64; 3],
     arithmetic: Arithmetic,
     first_margin: f64,
     count: usize,
+    with_areas: bool,
 ) -> Result<PeriodicTable, VoronoiError> {
     if let Some(&bad) = sides.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
         return Err(VoronoiError::BadBox(bad));
@@ -161,10 +166,10 @@ fn periodic_table_in(
             .into());
         }
     }
-    let wrapped: Vec<[f64; 3]> = points
-        .iter()
-        .map(|p| [0, 1, 2].map(|k| wrap(p[k], sides[k])))
-        .collect();
+    for p in &mut points {
+        *p = [0, 1, 2].map(|k| wrap(p[k], sides[k]));
+    }
+    let wrapped = points;
     let spacing = (sides[0] * sides[1] * sides[2] / n as f64).cbrt();
     let done: Vec<Result<PartCells, VoronoiError>> = halves(&wrapped, [[0.0; 3], sides], count)
         .into_par_iter()
@@ -177,10 +182,11 @@ fn periodic_table_in(
                 first_margin * spacing,
                 spacing,
                 arithmetic,
+                with_areas,
             )
         })
         .collect();
-    let (mut margin, mut ghosts, mut local_rounds, mut rounded) = (0.0f64, 0, 0, false);
+    let (mut margin, mut ghosts, mut local_rounds) = (0.0f64, 0, 0);
     let mut all = Vec::new();
     for part in done {
         let part = part?;
@@ -188,15 +194,9 @@ fn periodic_table_in(
         margin = margin.max(part.margin);
         ghosts += part.ghosts;
         local_rounds = local_rounds.max(part.local_rounds);
-        rounded |= part.rounded;
-    }
-    if rounded {
-        for piece in &mut all {
-            piece.retain_facets(|area, largest| area > ROUNDED_GHOST_AREA * largest);
-        }
     }
     Ok(PeriodicTable {
-        table: CellTable::from_pieces(n, all, true),
+        table: CellTable::from_pieces(n, all, with_areas),
         points: wrapped,
         margin,
         ghosts,
@@ -216,20 +216,18 @@ struct PeriodicTable {
 
 /// The cells of one box's own points.
 struct PartCells {
-    /// The own points' cells, with facet areas.
     pieces: Vec<Piece>,
     margin: f64,
     /// Vertices of the box's triangulation besides its own points.
     ghosts: usize,
     local_rounds: usize,
-    /// Whether an image coordinate was rounded.
-    rounded: bool,
 }
 
 /// The periodic cells of the points `own` (indices into `wrapped`), which
 /// fill `own_box` inside the periodic box: the own points and every image
 /// within `margin` of the box are triangulated and completed as the module
-/// explains.
+/// explains (facet areas kept only `with_areas`).
+#[allow(clippy::too_many_arguments)]
 fn part_cells(
     wrapped: &[Vec3],
     sides: [f64; 3],
@@ -238,6 +236,7 @@ fn part_cells(
     mut margin: f64,
     spacing: f64,
     arithmetic: Arithmetic,
+    with_areas: bool,
 ) -> Result<PartCells, VoronoiError> {
     let padded = |m: f64| [own_box[0].map(|x| x - m), own_box[1].map(|x| x + m)];
     let mut is_own = vec![false; wrapped.len()];
@@ -284,7 +283,17 @@ fn part_cells(
             let complete = inside(&padded_now) || regions.iter().any(inside);
             (!complete).then_some([s.sphere_lo, s.sphere_hi])
         };
-        let (made, left) = pieces(&voronoi, &pending, Some(&origin_of), true, reject);
+        // Cells made while every image is an exact translate need no filter:
+        // an image added later is not among their neighbours.
+        let least = if rounded { ROUNDED_GHOST_AREA } else { 0.0 };
+        let (made, left) = pieces(
+            &voronoi,
+            &pending,
+            Some(&origin_of),
+            with_areas,
+            least,
+            reject,
+        );
         done.extend(made);
         let (still, failed): (Vec<u32>, Vec<Aabb>) = left.into_iter().unzip();
         pending = still;
@@ -343,7 +352,6 @@ fn part_cells(
         margin,
         ghosts: origin_of.len() - own.len(),
         local_rounds,
-        rounded,
     })
 }
 

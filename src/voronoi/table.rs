@@ -40,15 +40,17 @@ pub struct CellRef<'t> {
 
 /// The cells of the vertices `which` of `voronoi`'s triangulation, in
 /// parallel and in locality order (see `Voronoi3::each_local`), vertex v
-/// named `names[v]` (v itself without names). `reject(i, summary,
-/// scratch)` may refuse a cell (the scratch holds its star, see
-/// [`Voronoi3::star_spheres`]): the cell is left out, and its vertex
-/// returned with the refusal.
+/// named `names[v]` (v itself without names). Facets of less than
+/// `least_area` times the largest of their cell are left out (none when it
+/// is 0). `reject(i, summary, scratch)` may refuse a cell (the scratch holds
+/// its star, see [`Voronoi3::star_spheres`]): the cell is left out, and its
+/// vertex returned with the refusal.
 pub(crate) fn pieces<F: Send>(
     voronoi: &Voronoi3,
     which: &[u32],
     names: Option<&[u32]>,
     with_areas: bool,
+    least_area: f64,
     reject: impl Fn(u32, &StarSummary, &Scratch) -> Option<F> + Sync,
 ) -> (Vec<Piece>, Vec<(u32, F)>) {
     let dt = voronoi.triangulation();
@@ -68,27 +70,40 @@ pub(crate) fn pieces<F: Send>(
                 areas: Vec::with_capacity(if with_areas { 17 * chunk.len() } else { 0 }),
             };
             let mut left = Vec::new();
+            // The current cell's facet areas.
+            let mut areas = Vec::new();
             piece.starts.push(0);
             for &i in chunk {
+                let start = piece.neighbours.len();
+                areas.clear();
                 let summary = voronoi.visit(i, scratch, |j, area| {
                     piece.neighbours.push(name(j));
-                    if with_areas {
-                        piece.areas.push(area);
-                    }
+                    areas.push(area);
                 });
-                let start = *piece.starts.last().unwrap() as usize;
-                match reject(i, &summary, scratch) {
-                    None => {
-                        piece.points.push(name(i));
-                        piece.volumes.push(summary.volume.unwrap_or(f64::INFINITY));
-                        piece.starts.push(piece.neighbours.len() as u32);
-                    }
-                    Some(why) => {
-                        piece.neighbours.truncate(start);
-                        piece.areas.truncate(start);
-                        left.push((i, why));
-                    }
+                if let Some(why) = reject(i, &summary, scratch) {
+                    piece.neighbours.truncate(start);
+                    left.push((i, why));
+                    continue;
                 }
+                if least_area > 0.0 {
+                    let largest = areas.iter().copied().fold(0.0, f64::max);
+                    let mut kept = 0;
+                    for k in 0..areas.len() {
+                        if areas[k] > least_area * largest {
+                            piece.neighbours[start + kept] = piece.neighbours[start + k];
+                            areas[kept] = areas[k];
+                            kept += 1;
+                        }
+                    }
+                    piece.neighbours.truncate(start + kept);
+                    areas.truncate(kept);
+                }
+                if with_areas {
+                    piece.areas.extend(&areas);
+                }
+                piece.points.push(name(i));
+                piece.volumes.push(summary.volume.unwrap_or(f64::INFINITY));
+                piece.starts.push(piece.neighbours.len() as u32);
             }
             piece.neighbours.shrink_to_fit();
             piece.areas.shrink_to_fit();
@@ -106,36 +121,13 @@ pub(crate) fn pieces<F: Send>(
     (pieces, all_left)
 }
 
-impl Piece {
-    /// Keeps the facets for which `keep(area, largest area of its cell)`
-    /// holds; the piece must hold areas.
-    pub(crate) fn retain_facets(&mut self, keep: impl Fn(f64, f64) -> bool) {
-        let (mut write, mut start) = (0, 0);
-        for k in 0..self.volumes.len() {
-            let end = self.starts[k + 1] as usize;
-            let largest = self.areas[start..end].iter().copied().fold(0.0, f64::max);
-            for f in start..end {
-                if keep(self.areas[f], largest) {
-                    self.neighbours[write] = self.neighbours[f];
-                    self.areas[write] = self.areas[f];
-                    write += 1;
-                }
-            }
-            start = end;
-            self.starts[k + 1] = write as u32;
-        }
-        self.neighbours.truncate(write);
-        self.areas.truncate(write);
-    }
-}
-
 impl CellTable {
     /// All cells of `voronoi`'s triangulation, in parallel; facet areas kept
     /// only `with_areas`. The cells are exactly those of [`Voronoi3::cell`].
     pub fn new(voronoi: &Voronoi3, with_areas: bool) -> CellTable {
         let n = voronoi.triangulation().points().len();
         let all: Vec<u32> = (0..n as u32).collect();
-        let (pieces, _) = pieces(voronoi, &all, None, with_areas, |_, _, _| None::<()>);
+        let (pieces, _) = pieces(voronoi, &all, None, with_areas, 0.0, |_, _, _| None::<()>);
         CellTable::from_pieces(n, pieces, with_areas)
     }
 
@@ -153,14 +145,6 @@ impl CellTable {
             pieces,
             at,
             with_areas,
-        }
-    }
-
-    /// Frees the facet areas.
-    pub fn drop_areas(&mut self) {
-        self.with_areas = false;
-        for piece in &mut self.pieces {
-            piece.areas = Vec::new();
         }
     }
 
@@ -295,12 +279,10 @@ mod tests {
                 assert_eq!(row.areas, with_areas.then_some(&areas[..]));
             }
         }
-        // Back to cells, and filtered in place as periodic cells are.
-        let mut table = CellTable::new(&voronoi, true);
-        assert_eq!(table.to_cells(), cells);
-        for piece in &mut table.pieces {
-            piece.retain_facets(|area, largest| area > 0.5 * largest);
-        }
+        // Back to cells, and small facets left out as periodic cells do.
+        assert_eq!(CellTable::new(&voronoi, true).to_cells(), cells);
+        let (pieces, _) = pieces(&voronoi, &all, None, true, 0.5, |_, _, _| None::<()>);
+        let table = CellTable::from_pieces(all.len(), pieces, true);
         let filtered: Vec<Cell> = cells
             .iter()
             .map(|c| {

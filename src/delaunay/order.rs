@@ -6,12 +6,16 @@
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 
 /// Bits per axis of the Hilbert key (3 x 21 = 63 bits).
 const HILBERT_BITS: u32 = 21;
 /// Each round holds this fraction of the points inserted so far, the rest
 /// going to the next; 1/8 gives long Hilbert runs with enough randomness.
 const ROUND_RATIO: usize = 8;
+/// From this many points keys are computed and sorted in parallel (small
+/// sets, such as clusters, stay on the calling thread).
+const PARALLEL_FROM: usize = 1 << 15;
 /// Below this many points a round is not split further.
 const SMALLEST_ROUND: usize = 64;
 
@@ -29,7 +33,7 @@ pub fn brio_hilbert(points: &[[f64; 3]], seed: u64) -> Vec<u32> {
 pub fn hilbert_order(points: &[[f64; 3]]) -> Vec<u32> {
     let keys = hilbert_keys(points);
     let mut order: Vec<u32> = (0..points.len() as u32).collect();
-    order.sort_unstable_by_key(|&i| keys[i as usize]);
+    order.par_sort_unstable_by_key(|&i| keys[i as usize]);
     order
 }
 
@@ -43,7 +47,12 @@ fn sort_rounds(order: &mut [u32], keys: &[u64]) {
     if split > 0 {
         sort_rounds(&mut order[..split], keys);
     }
-    order[split..].sort_unstable_by_key(|&i| keys[i as usize]);
+    let round = &mut order[split..];
+    if round.len() >= PARALLEL_FROM {
+        round.par_sort_unstable_by_key(|&i| keys[i as usize]);
+    } else {
+        round.sort_unstable_by_key(|&i| keys[i as usize]);
+    }
 }
 
 /// Hilbert keys of the points, quantised on their bounding box.
@@ -63,13 +72,15 @@ fn hilbert_keys(points: &[[f64; 3]]) -> Vec<u64> {
     } else {
         0.0
     };
-    points
-        .iter()
-        .map(|p| {
-            let q = [0, 1, 2].map(|k| ((p[k] - lo[k]) * scale) as u32);
-            hilbert_key(q, HILBERT_BITS)
-        })
-        .collect()
+    let key = |p: &[f64; 3]| {
+        let q = [0, 1, 2].map(|k| ((p[k] - lo[k]) * scale) as u32);
+        hilbert_key(q, HILBERT_BITS)
+    };
+    if points.len() >= PARALLEL_FROM {
+        points.par_iter().map(key).collect()
+    } else {
+        points.iter().map(key).collect()
+    }
 }
 
 /// Position of the grid point `x` along the 3D Hilbert curve of `bits` bits
@@ -106,14 +117,19 @@ fn hilbert_key(mut x: [u32; 3], bits: u32) -> u64 {
     for xi in &mut x {
         *xi ^= t;
     }
-    // Interleave the transposed bits, most significant first.
-    let mut key = 0u64;
-    for b in (0..bits).rev() {
-        for xi in &x {
-            key = key << 1 | u64::from((xi >> b) & 1);
-        }
-    }
-    key
+    // Interleave the transposed bits, x[0]'s highest first.
+    spread(x[0]) << 2 | spread(x[1]) << 1 | spread(x[2])
+}
+
+/// The low 21 bits of `v` moved to every third bit (bit k to bit 3k).
+fn spread(v: u32) -> u64 {
+    let mut x = u64::from(v) & 0x1f_ffff;
+    x = (x | x << 32) & 0x001f_0000_0000_ffff;
+    x = (x | x << 16) & 0x001f_0000_ff00_00ff;
+    x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
+    x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
+    x = (x | x << 2) & 0x1249_2492_4924_9249;
+    x
 }
 
 #[cfg(test)]

@@ -299,7 +299,7 @@ pub(crate) fn halves(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<(Aabb, Ve
 /// The parts of the points, each with its own points only.
 fn split(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<Part> {
     halves(points, bbox, count)
-        .into_iter()
+        .into_par_iter()
         .map(|(own, names)| {
             // Along a Hilbert curve: neighbours in space become neighbours
             // in the triangulation's arrays.

@@ -195,7 +195,17 @@ impl Part {
                 let present = &self.present;
                 // Refused with the left-out points in (or, to the slack, on)
                 // a sphere of the star.
-                let reject = |i: u32, _: &StarSummary, scratch: &Scratch| {
+                let reject = |i: u32, star: &StarSummary, scratch: &Scratch| {
+                    // Most stars' spheres are far from every left-out box.
+                    let near = |m: &Aabb| {
+                        (0..3).all(|k| {
+                            star.sphere_lo[k] - slack <= m[1][k]
+                                && star.sphere_hi[k] + slack >= m[0][k]
+                        })
+                    };
+                    if !missing.iter().any(near) {
+                        return None;
+                    }
                     let mut inside = Vec::new();
                     for (c, r) in voronoi.star_spheres(i, scratch) {
                         for m in &missing {

@@ -104,9 +104,54 @@ pub fn orient3d_value(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]) ->
 /// `Positive` when e lies strictly inside its circumsphere, `Negative` when
 /// strictly outside, `Zero` when on it. The sign flips for a negative
 /// tetrahedron.
+///
+/// A static filter decides first: the determinant as `robust` computes it
+/// first, with Shewchuk's first-stage error bound taken over a bound of the
+/// permanent from the largest coordinate differences (cheaper than the
+/// permanent itself, and a few times larger); only what it cannot decide goes
+/// to `robust`'s adaptive test.
 #[inline]
 pub fn insphere(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3], e: &[f64; 3]) -> Sign {
+    let det = lifted_determinant(a, b, c, d, e);
+    let (ae, be, ce, de) = (sub(a, e), sub(b, e), sub(c, e), sub(d, e));
+    let m = [0, 1, 2].map(|k| {
+        ae[k]
+            .abs()
+            .max(be[k].abs())
+            .max(ce[k].abs())
+            .max(de[k].abs())
+    });
+    // Each of the permanent's four groups is at most 3 * 2 mx my mz times a
+    // lifted norm of at most mx^2 + my^2 + mz^2; the factor above 24 covers
+    // the rounding of this bound and of the permanent.
+    let permanent = 24.000_001 * m[0] * m[1] * m[2] * (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+    if det.abs() > INSPHERE_ERROR_A * permanent {
+        return Sign::of(det).flip();
+    }
     Sign::of(robust::insphere(c3(a), c3(b), c3(c), c3(d), c3(e))).flip()
+}
+
+/// Shewchuk's first-stage relative error bound of the in-sphere determinant,
+/// (16 + 224 eps) eps with eps = 2^-53.
+const INSPHERE_ERROR_A: f64 = (16.0 + 224.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
+
+/// The in-sphere determinant in plain f64, as `robust` computes its first
+/// stage (sign as `robust`'s).
+#[inline]
+fn lifted_determinant(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3], e: &[f64; 3]) -> f64 {
+    let (ae, be, ce, de) = (sub(a, e), sub(b, e), sub(c, e), sub(d, e));
+    let ab = ae[0] * be[1] - be[0] * ae[1];
+    let bc = be[0] * ce[1] - ce[0] * be[1];
+    let cd = ce[0] * de[1] - de[0] * ce[1];
+    let da = de[0] * ae[1] - ae[0] * de[1];
+    let ac = ae[0] * ce[1] - ce[0] * ae[1];
+    let bd = be[0] * de[1] - de[0] * be[1];
+    let abc = ae[2] * bc - be[2] * ac + ce[2] * ab;
+    let bcd = be[2] * cd - ce[2] * bd + de[2] * bc;
+    let cda = ce[2] * da + de[2] * ac + ae[2] * cd;
+    let dab = de[2] * ab + ae[2] * bd + be[2] * da;
+    let lift = |p: &[f64; 3]| p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+    (lift(&de) * abc - lift(&ce) * dab) + (lift(&be) * cda - lift(&ae) * bcd)
 }
 
 /// Like [`orient2d`], but the adaptive-exact determinant value (twice the
@@ -149,24 +194,8 @@ pub fn insphere_with(
 ) -> Sign {
     match arithmetic {
         Arithmetic::Exact => insphere(a, b, c, d, e),
-        Arithmetic::Naive => {
-            // The lifted 4x4 determinant relative to e, in plain f64.
-            let (ae, be, ce, de) = (sub(a, e), sub(b, e), sub(c, e), sub(d, e));
-            let ab = ae[0] * be[1] - be[0] * ae[1];
-            let bc = be[0] * ce[1] - ce[0] * be[1];
-            let cd = ce[0] * de[1] - de[0] * ce[1];
-            let da = de[0] * ae[1] - ae[0] * de[1];
-            let ac = ae[0] * ce[1] - ce[0] * ae[1];
-            let bd = be[0] * de[1] - de[0] * be[1];
-            let abc = ae[2] * bc - be[2] * ac + ce[2] * ab;
-            let bcd = be[2] * cd - ce[2] * bd + de[2] * bc;
-            let cda = ce[2] * da + de[2] * ac + ae[2] * cd;
-            let dab = de[2] * ab + ae[2] * bd + be[2] * da;
-            let lift = |p: &[f64; 3]| p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
-            let det = (lift(&de) * abc - lift(&ce) * dab) + (lift(&be) * cda - lift(&ae) * bcd);
-            // Same sign convention as robust's insphere, flipped as in `insphere`.
-            Sign::of(det).flip()
-        }
+        // Same sign convention as robust's insphere, flipped as in `insphere`.
+        Arithmetic::Naive => Sign::of(lifted_determinant(a, b, c, d, e)).flip(),
     }
 }
 
@@ -246,6 +275,48 @@ mod tests {
         assert_eq!(insphere(&O, &X, &Y, &Z, &on), Sign::Zero);
         // A negative tetrahedron flips the sign.
         assert_eq!(insphere(&O, &Y, &X, &Z, &inside), Sign::Negative);
+    }
+
+    /// The filter never decides against the adaptive test: random points,
+    /// points exactly on a lattice's spheres, and points one ulp off them.
+    #[test]
+    fn filtered_insphere_agrees_with_adaptive() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let adaptive = |q: &[[f64; 3]; 5]| {
+            Sign::of(robust::insphere(
+                c3(&q[0]),
+                c3(&q[1]),
+                c3(&q[2]),
+                c3(&q[3]),
+                c3(&q[4]),
+            ))
+            .flip()
+        };
+        let mut signs = [0usize; 3];
+        for round in 0..30_000 {
+            let mut q: [[f64; 3]; 5] = std::array::from_fn(|_| {
+                if round % 3 == 0 {
+                    [0, 1, 2].map(|_| rng.random::<f64>() * 1e3 - 500.0)
+                } else {
+                    // Cube corners, scaled and shifted: cospherical fives.
+                    [0, 1, 2].map(|_| f64::from(rng.random_range(0..2u8)) * 0.1 + 7.0)
+                }
+            });
+            if round % 3 == 2 {
+                let k = rng.random_range(0..3);
+                q[4][k] = if rng.random() {
+                    q[4][k].next_up()
+                } else {
+                    q[4][k].next_down()
+                };
+            }
+            let got = insphere(&q[0], &q[1], &q[2], &q[3], &q[4]);
+            assert_eq!(got, adaptive(&q), "{q:?}");
+            signs[got as usize] += 1;
+        }
+        // Every sign is met, the exact zero included.
+        assert!(signs.iter().all(|&k| k > 100), "{signs:?}");
     }
 
     #[test]

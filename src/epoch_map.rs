@@ -1,17 +1,11 @@
-//! A small open-addressing hash map from integer keys to `u32` values,
+//! A small open-addressing hash map from `u64` keys to `u32` values,
 //! emptied in O(1) by bumping an epoch. Made for maps rebuilt thousands of
-//! times a second with a few dozen entries each: the star of a vertex, the
-//! new faces of a cavity.
-
-/// Keys are hashed through `u64`.
-pub trait EpochKey: Copy + Eq + Default + Into<u64> {}
-impl EpochKey for u32 {}
-impl EpochKey for u64 {}
+//! times a second with a few dozen entries each: the new faces of a cavity.
 
 #[derive(Clone, Debug, Default)]
-pub struct EpochMap<K> {
+pub struct EpochMap {
     /// (epoch, key, value); an entry of an older epoch is empty.
-    entries: Vec<(u32, K, u32)>,
+    entries: Vec<(u32, u64, u32)>,
     epoch: u32,
     len: usize,
 }
@@ -19,27 +13,27 @@ pub struct EpochMap<K> {
 /// Slots of a fresh map: enough for a typical star or cavity without growing.
 const INITIAL_SLOTS: usize = 128;
 
-impl<K: EpochKey> EpochMap<K> {
+impl EpochMap {
     /// Empties the map.
     pub fn clear(&mut self) {
         self.epoch = self.epoch.wrapping_add(1);
         if self.epoch == 0 || self.entries.is_empty() {
-            self.entries = vec![(0, K::default(), 0); self.entries.len().max(INITIAL_SLOTS)];
+            self.entries = vec![(0, 0, 0); self.entries.len().max(INITIAL_SLOTS)];
             self.epoch = 1;
         }
         self.len = 0;
     }
 
     #[inline]
-    fn home(&self, key: K) -> usize {
-        let h = key.into().wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    fn home(&self, key: u64) -> usize {
+        let h = key.wrapping_mul(0x9e37_79b9_7f4a_7c15);
         (h >> 32) as usize & (self.entries.len() - 1)
     }
 
     /// The value of `key` if present; otherwise stores `value` for it and
     /// returns `None`.
     #[inline]
-    pub fn get_or_insert(&mut self, key: K, value: u32) -> Option<u32> {
+    pub fn get_or_insert(&mut self, key: u64, value: u32) -> Option<u32> {
         if 2 * (self.len + 1) > self.entries.len() {
             self.grow();
         }
@@ -60,7 +54,7 @@ impl<K: EpochKey> EpochMap<K> {
     }
 
     #[inline]
-    pub fn get(&self, key: K) -> Option<u32> {
+    pub fn get(&self, key: u64) -> Option<u32> {
         if self.entries.is_empty() {
             return None;
         }
@@ -83,13 +77,13 @@ impl<K: EpochKey> EpochMap<K> {
             self.clear();
             return;
         }
-        let live: Vec<(K, u32)> = self
+        let live: Vec<(u64, u32)> = self
             .entries
             .iter()
             .filter(|e| e.0 == self.epoch)
             .map(|e| (e.1, e.2))
             .collect();
-        self.entries = vec![(0, K::default(), 0); 2 * self.entries.len()];
+        self.entries = vec![(0, 0, 0); 2 * self.entries.len()];
         self.epoch = 1;
         self.len = 0;
         for (key, value) in live {
@@ -104,7 +98,7 @@ mod tests {
 
     #[test]
     fn grows_clears_and_keeps_first_values() {
-        let mut m = EpochMap::<u64>::default();
+        let mut m = EpochMap::default();
         m.clear();
         for k in 0..1000u64 {
             assert_eq!(m.get_or_insert(k * 7919, k as u32), None);
@@ -121,7 +115,7 @@ mod tests {
 
     #[test]
     fn epoch_wrap_empties() {
-        let mut m = EpochMap::<u32>::default();
+        let mut m = EpochMap::default();
         m.clear();
         m.get_or_insert(2, 2);
         m.epoch = u32::MAX;

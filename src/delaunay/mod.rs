@@ -56,7 +56,7 @@ struct Scratch {
     boundary: Vec<([u32; 4], usize, u32)>,
     /// The first-seen inner face of the new cells on each cavity edge (the
     /// edge opposite the new point), waiting for its twin.
-    inner: EpochMap<u64>,
+    inner: EpochMap,
     /// State of the walk's xorshift generator.
     walk_rng: u32,
 }

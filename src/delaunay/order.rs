@@ -33,7 +33,7 @@ pub fn brio_hilbert(points: &[[f64; 3]], seed: u64) -> Vec<u32> {
 pub fn hilbert_order(points: &[[f64; 3]]) -> Vec<u32> {
     let keys = hilbert_keys(points);
     let mut order: Vec<u32> = (0..points.len() as u32).collect();
-    order.par_sort_unstable_by_key(|&i| keys[i as usize]);
+    order.par_sort_unstable_by_key(|&i| (keys[i as usize], i));
     order
 }
 

@@ -278,7 +278,7 @@ fn distance(p: &Vec3, b: &Aabb) -> f64 {
 
 /// Splits the points of `bbox` into `count` boxes (a power of two) by
 /// halving boxes at the median of their longest side: each box with its
-/// points, in index order.
+/// points, in Hilbert order.
 pub(crate) fn halves(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<(Aabb, Vec<u32>)> {
     let mut parts: Vec<(Aabb, Vec<u32>)> = vec![(bbox, (0..points.len() as u32).collect())];
     while parts.len() < count {
@@ -300,24 +300,26 @@ pub(crate) fn halves(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<(Aabb, Ve
             })
             .collect();
     }
-    for part in &mut parts {
-        part.1.sort_unstable();
-    }
+    // Along a Hilbert curve: neighbours in space become neighbours in the
+    // triangulation's arrays.
     parts
+        .into_par_iter()
+        .map(|(own, names)| {
+            let coords: Vec<Vec3> = names.iter().map(|&i| points[i as usize]).collect();
+            let mut order = hilbert_order(&coords);
+            for k in &mut order {
+                *k = names[*k as usize];
+            }
+            (own, order)
+        })
+        .collect()
 }
 
 /// The parts of the points, each with its own points only.
 fn split(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<Part> {
     halves(points, bbox, count)
-        .into_par_iter()
+        .into_iter()
         .map(|(own, names)| {
-            // Along a Hilbert curve: neighbours in space become neighbours
-            // in the triangulation's arrays.
-            let coords: Vec<Vec3> = names.iter().map(|&i| points[i as usize]).collect();
-            let names: Vec<u32> = hilbert_order(&coords)
-                .into_iter()
-                .map(|k| names[k as usize])
-                .collect();
             let mut present = vec![false; points.len()];
             for &i in &names {
                 present[i as usize] = true;

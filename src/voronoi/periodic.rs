@@ -21,7 +21,7 @@ use super::cells::{Cell, Scratch, StarSummary, Voronoi3};
 use super::parts::{halves, Aabb, Bins, PARTS, PARTS_FROM};
 use super::table::{pieces, CellTable, Piece};
 use super::VoronoiError;
-use crate::delaunay::{Delaunay3, DelaunayError};
+use crate::delaunay::{hilbert_order, Delaunay3, DelaunayError};
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::Vec3;
 use rayon::prelude::*;
@@ -248,7 +248,7 @@ fn part_cells(
     let mut all: Vec<Vec3> = own.iter().map(|&i| wrapped[i as usize]).collect();
     let mut rounded = false;
     let skip_own = |i: u32, shift: [i32; 3]| shift == [0; 3] && is_own[i as usize];
-    all.extend(images(
+    let ghosts = images(
         wrapped,
         sides,
         padded(margin),
@@ -256,7 +256,12 @@ fn part_cells(
         skip_own,
         &mut origin_of,
         &mut rounded,
-    ));
+    );
+    // The ghosts along a Hilbert curve too (they come in index order).
+    let order = hilbert_order(&ghosts);
+    let ghost_origins = origin_of.split_off(own.len());
+    all.extend(order.iter().map(|&k| ghosts[k as usize]));
+    origin_of.extend(order.iter().map(|&k| ghost_origins[k as usize]));
     let mut dt = Delaunay3::with_arithmetic(all, arithmetic).map_err(|e| rename(e, &origin_of))?;
     let mut done = Vec::new();
     let mut pending: Vec<u32> = (0..own.len() as u32).collect();

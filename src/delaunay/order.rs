@@ -93,13 +93,13 @@ fn hilbert_key(mut x: [u32; 3], bits: u32) -> u64 {
     while q > 1 {
         let p = q - 1;
         for i in 0..3 {
-            if x[i] & q != 0 {
-                x[0] ^= p;
-            } else {
-                let t = (x[0] ^ x[i]) & p;
-                x[0] ^= t;
-                x[i] ^= t;
-            }
+            // Without branches (the bits are random): when bit q of x[i] is
+            // set, invert the low bits of x[0]; otherwise exchange them
+            // between x[0] and x[i].
+            let set = 0u32.wrapping_sub(u32::from(x[i] & q != 0));
+            let t = (x[0] ^ x[i]) & p & !set;
+            x[0] ^= (p & set) | t;
+            x[i] ^= t;
         }
         q >>= 1;
     }
@@ -109,9 +109,7 @@ fn hilbert_key(mut x: [u32; 3], bits: u32) -> u64 {
     let mut t = 0;
     let mut q = top;
     while q > 1 {
-        if x[2] & q != 0 {
-            t ^= q - 1;
-        }
+        t ^= (q - 1) & 0u32.wrapping_sub(u32::from(x[2] & q != 0));
         q >>= 1;
     }
     for xi in &mut x {

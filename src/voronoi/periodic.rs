@@ -378,16 +378,23 @@ fn images(
     let last = [0, 1, 2].map(|k| (outer[1][k] / sides[k]).floor() as i32);
     let within = |q: &Vec3, b: &Aabb| (0..3).all(|k| q[k] >= b[0][k] && q[k] < b[1][k]);
     let mut out = Vec::new();
+    // Per axis, the shifts that keep the coordinate in `outer`.
+    let mut fits: [Vec<(i32, f64)>; 3] = Default::default();
     for (i, p) in points.iter().enumerate() {
-        for a in first[0]..=last[0] {
-            for b in first[1]..=last[1] {
-                for c in first[2]..=last[2] {
-                    let shifts = [a, b, c];
-                    let q = [0, 1, 2].map(|k| p[k] + shifts[k] as f64 * sides[k]);
-                    if within(&q, &outer)
-                        && !inner.is_some_and(|r| within(&q, &r))
-                        && !skip(i as u32, shifts)
-                    {
+        for k in 0..3 {
+            fits[k].clear();
+            for s in first[k]..=last[k] {
+                let x = p[k] + s as f64 * sides[k];
+                if x >= outer[0][k] && x < outer[1][k] {
+                    fits[k].push((s, x));
+                }
+            }
+        }
+        for &(a, x) in &fits[0] {
+            for &(b, y) in &fits[1] {
+                for &(c, z) in &fits[2] {
+                    let (shifts, q) = ([a, b, c], [x, y, z]);
+                    if !inner.is_some_and(|r| within(&q, &r)) && !skip(i as u32, shifts) {
                         *rounded |= !exact_image(p, shifts, sides, &q);
                         out.push(q);
                         origin_of.push(i as u32);

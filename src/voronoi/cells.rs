@@ -88,6 +88,13 @@ impl Scratch {
     }
 }
 
+/// The position of `w` in `v`, which holds it; without branches (ring
+/// walks meet vertices at unpredictable positions).
+#[inline]
+fn position(v: &[u32; 4], w: u32) -> usize {
+    usize::from(v[1] == w) | usize::from(v[2] == w) << 1 | 3 * usize::from(v[3] == w)
+}
+
 /// Most entries of the circumcentre cache (2 MiB per thread); a small mesh
 /// gets one entry per cell slot, rounded up to a power of two.
 const RECENT_CENTRES: usize = 1 << 16;
@@ -198,12 +205,12 @@ impl<'a> Voronoi3<'a> {
             let mut exit = (0..4).find(|&k| v[k] != i && v[k] != j).unwrap();
             loop {
                 let v = mesh.vertices(c);
-                let kept = (0..4)
-                    .find(|&k| k != exit && v[k] != i && v[k] != j)
-                    .unwrap();
+                // Positions 0 + 1 + 2 + 3 = 6: the fourth is what the
+                // other three leave.
+                let kept = 6 - exit - position(&v, i) - position(&v, j);
                 let (a, b) = (v[exit], v[kept]);
                 let (rank_a, rank_b) = (s.discover(a, c), s.discover(b, c));
-                let new = rank_a > rank && rank_b > rank;
+                let new = (rank_a > rank) & (rank_b > rank);
                 if a == INFINITE || b == INFINITE {
                     open = true;
                     bounded &= !new;
@@ -230,7 +237,7 @@ impl<'a> Voronoi3<'a> {
                 if c == start {
                     break;
                 }
-                exit = mesh.position(c, b).unwrap();
+                exit = position(&mesh.vertices(c), b);
             }
             if open {
                 on_facet(j, f64::INFINITY);

@@ -345,16 +345,10 @@ impl Delaunay3 {
             self.mesh.set_link(c, f, outer);
             self.mesh
                 .set_link(link_cell(outer), link_face(outer), link(c, f));
-            for j in (0..4).filter(|&j| j != f) {
-                // Face j holds v and the edge of the facet not touching vertex j.
-                let mut e = [0u32; 2];
-                let mut n = 0;
-                for (i, &w) in verts.iter().enumerate() {
-                    if i != f && i != j {
-                        e[n] = w;
-                        n += 1;
-                    }
-                }
+            for (j, [x, y]) in FACET_EDGES[f] {
+                // Face j holds v and the edge (x, y) of the facet, the one
+                // not touching vertex j.
+                let e = [verts[x], verts[y]];
                 let key = (u64::from(e[0].min(e[1])) << 32) | u64::from(e[0].max(e[1]));
                 // Each inner face is shared by exactly two new cells.
                 if let Some(twin) = s.inner.get_or_insert(key, link(c, j)) {
@@ -372,6 +366,15 @@ impl Delaunay3 {
         self.scratch = s;
     }
 }
+
+/// For the facet opposite vertex f: each other vertex j with the two
+/// positions left besides f and j.
+const FACET_EDGES: [[(usize, [usize; 2]); 3]; 4] = [
+    [(1, [2, 3]), (2, [1, 3]), (3, [1, 2])],
+    [(0, [2, 3]), (2, [0, 3]), (3, [0, 2])],
+    [(0, [1, 3]), (1, [0, 3]), (3, [0, 1])],
+    [(0, [1, 2]), (1, [0, 2]), (2, [0, 1])],
+];
 
 /// Checks every coordinate; `base` offsets the reported index.
 fn check_points(points: &[[f64; 3]], base: usize) -> Result<(), DelaunayError> {

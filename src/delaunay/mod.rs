@@ -257,13 +257,14 @@ impl Delaunay3 {
             *r ^= *r >> 17;
             *r ^= *r << 5;
             let start = (*r >> 7) as usize;
+            let corners = self.coords(c);
             for k in 0..4 {
                 let f = (start + k) & 3;
                 let n = self.mesh.neighbour(c, f);
                 if n == previous {
                     continue;
                 }
-                let mut q = self.coords(c);
+                let mut q = corners;
                 q[f] = p;
                 if orient3d_with(self.arithmetic, q[0], q[1], q[2], q[3]) == Sign::Negative {
                     if self.mesh.is_infinite(n) {

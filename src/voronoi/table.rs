@@ -39,8 +39,10 @@ pub struct CellRef<'t> {
 }
 
 /// The cells of the vertices `which` of `voronoi`'s triangulation, in
-/// parallel and in locality order (see `Voronoi3::each_local`), vertex v
-/// named `names[v]` (v itself without names). Facets of less than
+/// parallel, vertex v named `names[v]` (v itself without names). They are
+/// computed in the order of `which`, which should keep neighbours close
+/// (neighbouring stars share the cache): vertices numbered along a Hilbert
+/// curve in index order, others as `Voronoi3::each_local` orders them. Facets of less than
 /// `least_area` times the largest of their cell are left out (none when it
 /// is 0). `reject(i, summary, scratch)` may refuse a cell (the scratch holds
 /// its star, see [`Voronoi3::star_spheres`]): the cell is left out, and its
@@ -53,11 +55,8 @@ pub(crate) fn pieces<F: Send>(
     least_area: f64,
     reject: impl Fn(u32, &StarSummary, &Scratch) -> Option<F> + Sync,
 ) -> (Vec<Piece>, Vec<(u32, F)>) {
-    let dt = voronoi.triangulation();
     let name = |v: u32| names.map_or(v, |names| names[v as usize]);
-    let mut order = which.to_vec();
-    order.sort_unstable_by_key(|&i| dt.vertex_cell(i));
-    let done: Vec<(Piece, Vec<(u32, F)>)> = order
+    let done: Vec<(Piece, Vec<(u32, F)>)> = which
         .par_chunks(PIECE)
         .map_init(Default::default, |scratch, chunk| {
             let mut piece = Piece {
@@ -125,8 +124,10 @@ impl CellTable {
     /// All cells of `voronoi`'s triangulation, in parallel; facet areas kept
     /// only `with_areas`. The cells are exactly those of [`Voronoi3::cell`].
     pub fn new(voronoi: &Voronoi3, with_areas: bool) -> CellTable {
-        let n = voronoi.triangulation().points().len();
-        let all: Vec<u32> = (0..n as u32).collect();
+        let dt = voronoi.triangulation();
+        let n = dt.points().len();
+        let mut all: Vec<u32> = (0..n as u32).collect();
+        all.sort_unstable_by_key(|&i| dt.vertex_cell(i));
         let (pieces, _) = pieces(voronoi, &all, None, with_areas, 0.0, |_, _, _| None::<()>);
         CellTable::from_pieces(n, pieces, with_areas)
     }

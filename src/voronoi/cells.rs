@@ -213,7 +213,7 @@ impl<'a> Voronoi3<'a> {
                 let new = (rank_a > rank) & (rank_b > rank);
                 if a == INFINITE || b == INFINITE {
                     open = true;
-                    bounded &= !new;
+                    bounded = false;
                 } else {
                     let centre = self.centre(c, s);
                     if new {

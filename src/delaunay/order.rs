@@ -47,11 +47,12 @@ fn sort_rounds(order: &mut [u32], keys: &[u64]) {
     if split > 0 {
         sort_rounds(&mut order[..split], keys);
     }
+    // Ties broken by index: the order is the same whichever sort runs.
     let round = &mut order[split..];
     if round.len() >= PARALLEL_FROM {
-        round.par_sort_unstable_by_key(|&i| keys[i as usize]);
+        round.par_sort_unstable_by_key(|&i| (keys[i as usize], i));
     } else {
-        round.sort_unstable_by_key(|&i| keys[i as usize]);
+        round.sort_unstable_by_key(|&i| (keys[i as usize], i));
     }
 }
 
@@ -116,7 +117,7 @@ fn hilbert_key(mut x: [u32; 3], bits: u32) -> u64 {
         *xi ^= t;
     }
     // Interleave the transposed bits, x[0]'s highest first.
-    spread(x[0]) << 2 | spread(x[1]) << 1 | spread(x[2])
+    (spread(x[0]) << 2) | (spread(x[1]) << 1) | spread(x[2])
 }
 
 /// The low 21 bits of `v` moved to every third bit (bit k to bit 3k).

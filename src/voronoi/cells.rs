@@ -92,7 +92,7 @@ impl Scratch {
 /// walks meet vertices at unpredictable positions).
 #[inline]
 fn position(v: &[u32; 4], w: u32) -> usize {
-    usize::from(v[1] == w) | usize::from(v[2] == w) << 1 | 3 * usize::from(v[3] == w)
+    usize::from(v[1] == w) | (usize::from(v[2] == w) << 1) | (3 * usize::from(v[3] == w))
 }
 
 /// Most entries of the circumcentre cache (2 MiB per thread); a small mesh

@@ -42,9 +42,9 @@ pub struct CellRef<'t> {
 /// parallel, vertex v named `names[v]` (v itself without names). They are
 /// computed in the order of `which`, which should keep neighbours close
 /// (neighbouring stars share the cache): vertices numbered along a Hilbert
-/// curve in index order, others as `Voronoi3::each_local` orders them. Facets of less than
-/// `least_area` times the largest of their cell are left out (none when it
-/// is 0). `reject(i, summary, scratch)` may refuse a cell (the scratch holds
+/// curve in index order, others as `Voronoi3::each_local` orders them.
+/// Facets of less than `least_area` times the largest of their cell are left
+/// out (none when it is 0). `reject(i, summary, scratch)` may refuse a cell (the scratch holds
 /// its star, see [`Voronoi3::star_spheres`]): the cell is left out, and its
 /// vertex returned with the refusal.
 pub(crate) fn pieces<F: Send>(

@@ -31,62 +31,38 @@ fn configure(group: &mut criterion::BenchmarkGroup<criterion::measurement::WallT
     });
 }
 
-fn triangulate(c: &mut Criterion) {
-    let mut group = c.benchmark_group("triangulate");
+/// One group `name` timing `run` on uniform points of every size.
+fn over_sizes<R>(c: &mut Criterion, name: &str, run: impl Fn(&Vec<[f64; 3]>) -> R) {
+    let mut group = c.benchmark_group(name);
     for n in SIZES {
         let points = uniform(n);
         configure(&mut group, n);
         group.bench_with_input(BenchmarkId::from_parameter(n), &points, |b, p| {
-            b.iter(|| black_box(Delaunay3::new(p.clone()).unwrap()))
+            b.iter(|| black_box(run(p)))
         });
     }
     group.finish();
+}
+
+fn triangulate(c: &mut Criterion) {
+    over_sizes(c, "triangulate", |p| Delaunay3::new(p.clone()).unwrap());
 }
 
 fn triangulate_and_volumes(c: &mut Criterion) {
-    let mut group = c.benchmark_group("triangulate+volumes");
-    for n in SIZES {
-        let points = uniform(n);
-        configure(&mut group, n);
-        group.bench_with_input(BenchmarkId::from_parameter(n), &points, |b, p| {
-            b.iter(|| {
-                let dt = Delaunay3::new(p.clone()).unwrap();
-                black_box(Voronoi3::new(&dt).volumes())
-            })
-        });
-    }
-    group.finish();
+    over_sizes(c, "triangulate+volumes", |p| {
+        let dt = Delaunay3::new(p.clone()).unwrap();
+        Voronoi3::new(&dt).volumes()
+    });
 }
 
 fn all_cells(c: &mut Criterion) {
-    let mut group = c.benchmark_group("all cells");
-    for n in SIZES {
-        let points = uniform(n);
-        configure(&mut group, n);
-        group.bench_with_input(BenchmarkId::from_parameter(n), &points, |b, p| {
-            b.iter(|| {
-                black_box(cells_by_parts(
-                    p.clone(),
-                    Arithmetic::Exact,
-                    false,
-                    &mut |_| {},
-                ))
-            })
-        });
-    }
-    group.finish();
+    over_sizes(c, "all cells", |p| {
+        cells_by_parts(p.clone(), Arithmetic::Exact, false, &mut |_| {})
+    });
 }
 
 fn periodic(c: &mut Criterion) {
-    let mut group = c.benchmark_group("periodic volumes");
-    for n in SIZES {
-        let points = uniform(n);
-        configure(&mut group, n);
-        group.bench_with_input(BenchmarkId::from_parameter(n), &points, |b, p| {
-            b.iter(|| black_box(periodic_cells(p, 1.0).unwrap()))
-        });
-    }
-    group.finish();
+    over_sizes(c, "periodic volumes", |p| periodic_cells(p, 1.0).unwrap());
 }
 
 criterion_group!(

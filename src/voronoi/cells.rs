@@ -181,7 +181,6 @@ impl<'a> Voronoi3<'a> {
         s: &mut Scratch,
         mut on_facet: impl FnMut(u32, f64),
     ) -> StarSummary {
-        let mesh = self.dt.mesh();
         let pi = self.dt.point(i);
         self.start_star(i, s);
         let mut bounded = true;
@@ -200,45 +199,32 @@ impl<'a> Voronoi3<'a> {
             let mut first: Option<Vec3> = None;
             let mut previous: Option<Vec3> = None;
             let mut open = false;
-            let mut c = start;
-            let v = mesh.vertices(c);
-            let mut exit = (0..4).find(|&k| v[k] != i && v[k] != j).unwrap();
-            loop {
-                let v = mesh.vertices(c);
-                // Positions 0 + 1 + 2 + 3 = 6: the fourth is what the
-                // other three leave.
-                let kept = 6 - exit - position(&v, i) - position(&v, j);
-                let (a, b) = (v[exit], v[kept]);
+            self.ring(i, j, start, |c, _, a, b| {
                 let (rank_a, rank_b) = (s.discover(a, c), s.discover(b, c));
                 let new = (rank_a > rank) & (rank_b > rank);
                 if a == INFINITE || b == INFINITE {
                     open = true;
                     bounded = false;
+                    return;
+                }
+                let centre = self.centre(c, s);
+                if new {
+                    let r = norm2(&sub(&centre, pi)).sqrt();
+                    for k in 0..3 {
+                        lo[k] = lo[k].min(centre[k] - r);
+                        hi[k] = hi[k].max(centre[k] + r);
+                    }
+                    s.centres.push(centre);
+                }
+                let x = sub(&centre, &m);
+                if let Some(p) = previous {
+                    let t = cross(&p, &x);
+                    sum = [sum[0] + t[0], sum[1] + t[1], sum[2] + t[2]];
                 } else {
-                    let centre = self.centre(c, s);
-                    if new {
-                        let r = norm2(&sub(&centre, pi)).sqrt();
-                        for k in 0..3 {
-                            lo[k] = lo[k].min(centre[k] - r);
-                            hi[k] = hi[k].max(centre[k] + r);
-                        }
-                        s.centres.push(centre);
-                    }
-                    let x = sub(&centre, &m);
-                    if let Some(p) = previous {
-                        let t = cross(&p, &x);
-                        sum = [sum[0] + t[0], sum[1] + t[1], sum[2] + t[2]];
-                    } else {
-                        first = Some(x);
-                    }
-                    previous = Some(x);
+                    first = Some(x);
                 }
-                c = mesh.neighbour(c, exit);
-                if c == start {
-                    break;
-                }
-                exit = position(&mesh.vertices(c), b);
-            }
+                previous = Some(x);
+            });
             if open {
                 on_facet(j, f64::INFINITY);
                 continue;
@@ -321,8 +307,9 @@ impl<'a> Voronoi3<'a> {
         let mesh = self.dt.mesh();
         // One cell per run of consecutive, exactly cospherical cells.
         let mut representatives: Vec<u32> = Vec::new();
-        self.ring(i, j, start, |c, next_link| {
+        self.ring(i, j, start, |c, exit, _, _| {
             let q = mesh.vertices(c).map(|v| self.dt.point(v));
+            let next_link = mesh.link(c, exit);
             let n = link_cell(next_link);
             let w = self.dt.point(mesh.vertices(n)[link_face(next_link)]);
             if insphere_with(self.dt.arithmetic(), q[0], q[1], q[2], q[3], w) != Sign::Zero {
@@ -342,29 +329,25 @@ impl<'a> Voronoi3<'a> {
         !centres_collinear(&cells)
     }
 
-    /// Calls `visit(cell, link to the next cell)` for each cell around the
-    /// edge (i, j), in ring order, starting at `start`.
-    fn ring(&self, i: u32, j: u32, start: u32, mut visit: impl FnMut(u32, u32)) {
+    /// Calls `visit(c, exit, a, b)` for each cell c around the edge (i, j),
+    /// in ring order from `start`: c's other vertices are a (at position
+    /// `exit`, opposite the face to the next cell) and b (shared with it).
+    fn ring(&self, i: u32, j: u32, start: u32, mut visit: impl FnMut(u32, usize, u32, u32)) {
         let mesh = self.dt.mesh();
         let mut c = start;
-        // Leave through the face opposite one of the two other vertices.
         let v = mesh.vertices(c);
         let mut exit = (0..4).find(|&k| v[k] != i && v[k] != j).unwrap();
         loop {
-            let l = mesh.link(c, exit);
-            visit(c, l);
-            let kept = {
-                let v = mesh.vertices(c);
-                (0..4)
-                    .find(|&k| k != exit && v[k] != i && v[k] != j)
-                    .map(|k| v[k])
-                    .unwrap()
-            };
-            c = link_cell(l);
+            let v = mesh.vertices(c);
+            // Positions 0 + 1 + 2 + 3 = 6: the fourth is what the other
+            // three leave.
+            let kept = 6 - exit - position(&v, i) - position(&v, j);
+            visit(c, exit, v[exit], v[kept]);
+            c = mesh.neighbour(c, exit);
             if c == start {
                 return;
             }
-            exit = mesh.position(c, kept).unwrap();
+            exit = position(&mesh.vertices(c), v[kept]);
         }
     }
 }

@@ -234,32 +234,41 @@ fn fall(p: &Vec3, spheres: &[Vec3], touching: &[usize]) -> Option<(Vec3, Option<
     best.map(|(t, k)| (scale(&u, t), Some(k)))
 }
 
-/// The smallest t in (0, limit] with a cos t + b sin t = c.
-fn first_root(a: f64, b: f64, c: f64, limit: f64) -> Option<f64> {
+/// The roots t in (0, limit] of a cos t + b sin t = c, smallest first.
+fn roots(a: f64, b: f64, c: f64, limit: f64) -> Vec<f64> {
     let r = a.hypot(b);
     if r == 0.0 || c.abs() > r {
-        return None;
+        return Vec::new();
     }
     let phase = b.atan2(a);
     let spread = (c / r).clamp(-1.0, 1.0).acos();
     let tau = std::f64::consts::TAU;
-    [phase - spread, phase + spread]
+    let mut found: Vec<f64> = [phase - spread, phase + spread]
         .iter()
         .map(|t| t.rem_euclid(tau))
         .filter(|&t| t > TIE && t <= limit)
-        .fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.min(t))))
+        .collect();
+    found.sort_by(f64::total_cmp);
+    found
+}
+
+/// The smallest t in (0, limit] with a cos t + b sin t = c.
+fn first_root(a: f64, b: f64, c: f64, limit: f64) -> Option<f64> {
+    roots(a, b, c, limit).first().copied()
 }
 
 /// Motion on the circle centre + radius (cos t e1 + sin t e2), from t = 0
 /// towards smaller |p|, up to the first event: `releases` are the (a, b, c)
-/// of reactions reaching zero, each sphere not touching may be touched.
-/// None when the sphere does not move (it rests).
+/// of reactions reaching zero, each sphere but the `supports` may be
+/// touched. None when the sphere does not move (it rests).
+#[allow(clippy::too_many_arguments)]
 fn roll_on_circle(
     centre: &Vec3,
     radius: f64,
     e1: &Vec3,
     axis: &Vec3,
     spheres: &[Vec3],
+    supports: &[usize],
     touching: &[usize],
     releases: &[(f64, f64, f64)],
 ) -> Option<(Vec3, Option<usize>)> {
@@ -281,14 +290,26 @@ fn roll_on_circle(
             end = (t, None);
         }
     }
+    // Every sphere may be touched, those touching now too (a support let go
+    // may lie ahead on a curved path): the first root where the rolling
+    // sphere comes closer, d . w' < 0, so that leaving one it touches is
+    // no event.
     for (k, s) in spheres.iter().enumerate() {
-        if touching.contains(&k) {
-            continue;
+        if supports.contains(&k) {
+            continue; // at distance 1 all along
         }
         // |centre + radius w - s|^2 = 1.
         let d = sub(centre, s);
         let c = (1.0 - radius * radius - norm2(&d)) / (2.0 * radius);
-        if let Some(t) = first_root(dot(&d, e1), dot(&d, &e2), c, end.0) {
+        let (a, b) = (dot(&d, e1), dot(&d, &e2));
+        let entering = |t: &f64| b * t.cos() - a * t.sin() < 0.0;
+        let all = roots(a, b, c, end.0);
+        let first = if touching.contains(&k) {
+            all.into_iter().find(entering)
+        } else {
+            all.first().copied()
+        };
+        if let Some(t) = first {
             end = (t, Some(k));
         }
     }
@@ -323,6 +344,7 @@ fn roll_on_one(
         &e1,
         &unit(&axis),
         spheres,
+        &[c],
         touching,
         &[release],
     )
@@ -351,7 +373,7 @@ fn roll_on_two(
     let ma = dot(&m, &a);
     let (am, bm) = (dot(&m, &e1), dot(&m, &e2));
     let releases = [(am, bm, -rho - rho * ma / h), (am, bm, -rho + rho * ma / h)];
-    roll_on_circle(&m, rho, &e1, &a, spheres, touching, &releases)
+    roll_on_circle(&m, rho, &e1, &a, spheres, &pair, touching, &releases)
 }
 
 fn unit(v: &Vec3) -> Vec3 {
@@ -503,6 +525,25 @@ mod tests {
                 assert!(held, "sphere {i} at {p:?} is not stable on {supports:?}");
             }
             assert_eq!(c.unsettled, 0);
+        }
+    }
+
+    /// Seed 1, cluster 11: drop 11 rolled on spheres 9 and 12, touched 17
+    /// and let 9 go; rolling on 12 and 17 its path curved back into 9,
+    /// which, touching, was left out of the collision search, and it came to
+    /// rest 0.06 deep in it. Every sphere of the first 500 drops of that
+    /// cluster now keeps its distance.
+    #[test]
+    fn a_released_support_ahead_on_the_path_is_touched_not_passed() {
+        use rand::SeedableRng;
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        rng.set_stream(11);
+        let c = drop_cluster(3, 500, &mut rng);
+        for i in 0..c.centres.len() {
+            for j in 0..i {
+                let d = norm2(&sub(&c.centres[i], &c.centres[j])).sqrt();
+                assert!(d >= 1.0 - 1e-9, "spheres {i} and {j} at {d}");
+            }
         }
     }
 

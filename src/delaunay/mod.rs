@@ -18,7 +18,6 @@ mod validate;
 
 pub use error::DelaunayError;
 pub use mesh::INFINITE;
-pub use order::hilbert_order;
 
 use crate::epoch_map::EpochMap;
 use crate::geom::perturbed::insphere_perturbed_with;

@@ -3,6 +3,7 @@
 
 pub mod circumcentre;
 mod double_double;
+pub mod hilbert;
 pub mod integer;
 pub mod neighbours;
 pub mod perturbed;

@@ -25,7 +25,8 @@
 use super::cells::{Scratch, StarSummary, Voronoi3};
 use super::table::{pieces, CellTable, Piece};
 use super::VoronoiError;
-use crate::delaunay::{hilbert_order, Delaunay3, DelaunayError, INFINITE};
+use crate::delaunay::{Delaunay3, DelaunayError, INFINITE};
+use crate::geom::hilbert::hilbert_order;
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::{norm2, sub, Vec3};
 use rayon::prelude::*;

@@ -14,11 +14,12 @@
 //! (serde_json's `float_roundtrip`), so a record read back is the record
 //! written.
 
+use crate::analysis::contacts::contact_shells;
 use crate::analysis::summary::summarise;
 use crate::analysis::{measure, ClusterRecord, Summary};
 use crate::cluster::droproll::{default_drops, drop_cluster};
 use crate::cluster::mcm::{mcm_cluster, McmParams, MCM_CONTACT_TOL};
-use crate::cluster::{contact_shells, grow, Cluster, Method, Outcome, Rule, CONTACT_GAP};
+use crate::cluster::{grow, Cluster, Method, Outcome, Rule, CONTACT_GAP};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -135,6 +136,9 @@ pub enum EnsembleError {
     Merge(String),
 }
 
+/// The log format: 2 added the jamming diagnostics to the records.
+const LOG_VERSION: u32 = 2;
+
 /// The log's first line.
 #[derive(Serialize, Deserialize)]
 struct Header {
@@ -230,7 +234,7 @@ pub fn run(
         records
     } else {
         let header = Header {
-            vorocage_log: 1,
+            vorocage_log: LOG_VERSION,
             config: config.clone(),
         };
         let mut line = serde_json::to_string(&header).expect("a header serialises");
@@ -307,6 +311,15 @@ fn read_log(path: &Path) -> Result<(Config, Vec<ClusterRecord>, u64), EnsembleEr
         if line_number == 1 {
             let header: Header = serde_json::from_str(text)
                 .map_err(|e| bad(1, format!("not a vorocage ensemble log header: {e}")))?;
+            if header.vorocage_log != LOG_VERSION {
+                return Err(bad(
+                    1,
+                    format!(
+                        "a log of format {} (this vorocage writes and reads {LOG_VERSION}, whose records carry the jamming diagnostics); run again with another --out",
+                        header.vorocage_log
+                    ),
+                ));
+            }
             config = Some(header.config);
         } else {
             let record: ClusterRecord = serde_json::from_str(text)

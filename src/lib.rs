@@ -28,6 +28,7 @@ pub mod input;
 pub mod lattice;
 pub mod packing;
 pub mod polytope;
+pub mod relax;
 pub mod report;
 pub mod sample;
 pub mod stability;

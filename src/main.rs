@@ -618,8 +618,8 @@ fn packing_command(n: usize, seed: u64, out: &std::path::Path) -> Result<ExitCod
     }
     emit(Some(&xyz), &text)?;
     println!(
-        "{n} spheres, seed {seed}: phi = {:.5} after {} growth steps, {} sweeps, {} rounds; largest overlap {:.1e} diameters",
-        packing.phi, packing.growth_steps, packing.sweeps, params.rounds, packing.max_overlap
+        "{n} spheres, seed {seed}: phi = {:.5} after {} growth steps, {} FIRE iterations, {} rounds ({} relaxations unconverged); largest overlap {:.1e} diameters",
+        packing.phi, packing.growth_steps, packing.iterations, params.rounds, packing.unconverged, packing.max_overlap
     );
     println!("volume fraction against diameter (every tenth point and the last):");
     let curve = &packing.curve;

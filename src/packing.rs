@@ -1,14 +1,17 @@
 //! Dense random packings in a periodic cube by the modified mechanical
 //! contraction method (the design notes, "Modified MCM packing"): the
-//! diameters grow in a fixed box, overlaps are removed by pairwise moves
-//! along lines of centres, and when a growth step can no longer be relaxed
-//! within the sweep bound the box is enlarged a little and the growth step
-//! halved, for a fixed number of such rounds. The volume fraction climbs to
-//! a plateau.
+//! diameters grow in a fixed box and each growth step is relaxed by
+//! minimising the overlap energy ([`crate::relax`]); when a step cannot be
+//! relaxed (the energy stops at a plateau above zero: jammed) the box is
+//! enlarged by that step and the step halved, for a fixed number of such
+//! rounds. The volume fraction climbs to a plateau, the jamming density of
+//! the protocol, and the packing returned is the last relaxed state: hard
+//! spheres within the overlap tolerance, their contacts within about the
+//! last step of touching.
 
 use crate::geom::neighbours::{min_image, pairs};
 use crate::geom::vector::{norm2, Vec3};
-use crate::voronoi::periodic::wrap;
+use crate::relax::{minimise, Outcome, RelaxParams};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -22,20 +25,16 @@ pub struct PackingParams {
     /// no overlaps). Default 0.05: far below where insertion slows down.
     pub initial_phi: f64,
     /// First relative growth of the diameter per step. Default 0.01: the
-    /// overlaps a step makes are at most 1 % of a diameter, resolved in a
-    /// few sweeps and never letting spheres pass each other.
+    /// overlaps a step makes are at most 1 % of a diameter, so no two
+    /// spheres can pass through each other while they are removed.
     pub growth: f64,
-    /// Sweeps per relaxation before it counts as failed. Default 10000:
-    /// near the plateau relaxations that do converge need thousands of
-    /// sweeps; with 1000 they were declared failed too early and the run
-    /// stalled 0.01 to 0.05 below the plateau (N = 200: 0.616 against 0.631).
-    pub sweeps: u32,
-    /// Overlap, relative to the diameter, that counts as removed. Default
-    /// 1e-10, far below the smallest contact tolerance analysed (1e-6).
-    pub overlap: f64,
+    /// When a relaxation stops: overlap tolerance, force balance of a
+    /// jammed plateau, iteration bound ([`RelaxParams`]'s defaults).
+    pub relax: RelaxParams,
     /// Rounds of box enlargement (each halves the growth step). Default 16:
-    /// the last growth step is 0.01 / 2^16, about 1.5e-7, below which the
-    /// plateau does not move at the overlap tolerance.
+    /// the last growth step is 0.01 / 2^16, about 1.5e-7 of a diameter, so
+    /// spheres that touch in the jammed state are within that of contact in
+    /// the packing, below the smallest contact tolerance analysed (1e-6).
     pub rounds: u32,
 }
 
@@ -46,12 +45,15 @@ impl PackingParams {
             seed,
             initial_phi: 0.05,
             growth: 0.01,
-            sweeps: 10_000,
-            overlap: 1e-10,
+            relax: RelaxParams::default(),
             rounds: 16,
         }
     }
 }
+
+/// Fewest spheres a packing takes: the pair list's reach (1.15 diameters)
+/// must stay below half the box at any density up to 0.74.
+pub const MIN_SPHERES: usize = 32;
 
 /// One point of the volume fraction against the diameter.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -59,6 +61,16 @@ pub struct CurvePoint {
     pub diameter: f64,
     pub side: f64,
     pub phi: f64,
+}
+
+/// One relaxation of the protocol: where, how it ended, at what cost.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Step {
+    pub phi: f64,
+    pub outcome: Outcome,
+    pub iterations: u64,
+    /// Energy per sphere at the end (U = sum (1 - r/d)^2).
+    pub energy: f64,
 }
 
 /// A finished packing: positions in [0, side)^3, all spheres of `diameter`.
@@ -73,7 +85,14 @@ pub struct Packing {
     pub positions: Vec<Vec3>,
     pub curve: Vec<CurvePoint>,
     pub growth_steps: u64,
-    pub sweeps: u64,
+    /// FIRE iterations over all relaxations.
+    pub iterations: u64,
+    /// Relaxations that reached the iteration bound (counted as jammed).
+    pub unconverged: u64,
+    /// Energy per sphere of the last jammed state (U = sum (1 - r/d)^2).
+    pub jammed_energy: f64,
+    /// Every relaxation in order.
+    pub steps: Vec<Step>,
 }
 
 fn phi(n: usize, d: f64, side: f64) -> f64 {
@@ -83,6 +102,10 @@ fn phi(n: usize, d: f64, side: f64) -> f64 {
 /// Runs the modified MCM; `on_round(round, phi)` reports progress.
 pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Packing {
     let n = params.spheres;
+    assert!(
+        n >= MIN_SPHERES,
+        "a packing takes at least {MIN_SPHERES} spheres"
+    );
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     // Unit number density: side n^(1/3).
     let mut side = (n as f64).cbrt();
@@ -94,15 +117,30 @@ pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Packing {
         side,
         phi: phi(n, d, side),
     }];
-    let (mut growth_steps, mut sweeps) = (0u64, 0u64);
+    let (mut growth_steps, mut iterations, mut unconverged) = (0u64, 0u64, 0u64);
+    let mut steps = Vec::new();
+    let mut jammed_energy = 0.0;
     let mut good = (p.clone(), side, d);
+    let mut relax = |p: &mut [Vec3], side: f64, d: f64| {
+        let r = minimise(p, &Some([side; 3]), d, 0, &params.relax);
+        iterations += r.iterations;
+        steps.push(Step {
+            phi: phi(n, d, side),
+            outcome: r.outcome,
+            iterations: r.iterations,
+            energy: r.energy,
+        });
+        unconverged += (r.outcome == Outcome::Unconverged) as u64;
+        if r.outcome != Outcome::Relaxed {
+            jammed_energy = r.energy;
+        }
+        r.outcome == Outcome::Relaxed
+    };
     let mut round = 0;
     while round < params.rounds {
         d *= 1.0 + growth;
         growth_steps += 1;
-        let (ok, used) = relax(&mut p, side, d, params);
-        sweeps += used as u64;
-        if ok {
+        if relax(&mut p, side, d) {
             good = (p.clone(), side, d);
             curve.push(CurvePoint {
                 diameter: d,
@@ -111,24 +149,21 @@ pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Packing {
             });
             continue;
         }
-        // Stuck: enlarge the box by the step that failed, halve the step.
+        // Jammed: enlarge the box by the step that failed, halve the step.
         round += 1;
         for q in p.iter_mut() {
             *q = q.map(|x| x * (1.0 + growth));
         }
         side *= 1.0 + growth;
         growth *= 0.5;
-        let (ok, used) = relax(&mut p, side, d, params);
-        sweeps += used as u64;
-        if ok {
+        if relax(&mut p, side, d) {
             good = (p.clone(), side, d);
         } else {
             (p, side, d) = good.clone();
         }
         on_round(round, phi(n, d, side));
     }
-    let (p, side, d) = good;
-    let positions: Vec<Vec3> = p.iter().map(|q| q.map(|x| wrap(x, side))).collect();
+    let (positions, side, d) = good;
     let max_overlap = max_overlap(&positions, side, d);
     Packing {
         params: *params,
@@ -139,7 +174,10 @@ pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Packing {
         positions,
         curve,
         growth_steps,
-        sweeps,
+        iterations,
+        unconverged,
+        jammed_energy,
+        steps,
     }
 }
 
@@ -166,53 +204,9 @@ pub fn distance2(a: &Vec3, b: &Vec3, side: f64) -> f64 {
     norm2(&min_image(a, b, Some([side; 3])))
 }
 
-/// Extra reach of the pair list beyond contact, in diameters.
-const SKIN: f64 = 0.3;
-
-/// Sweeps of pairwise moves until no overlap exceeds the tolerance (see
-/// [`crate::cluster::mcm`] for the pair list and why it misses nothing).
-fn relax(p: &mut [Vec3], side: f64, d: f64, params: &PackingParams) -> (bool, u32) {
-    let tol = params.overlap * d;
-    let mut pairs = close_pairs(p, side, d * (1.0 + SKIN));
-    let mut anchor = p.to_vec();
-    for sweep in 1..=params.sweeps {
-        let mut worst: f64 = 0.0;
-        for &(i, j) in &pairs {
-            let v = min_image(&p[i], &p[j], Some([side; 3]));
-            let r = norm2(&v).sqrt();
-            let overlap = d - r;
-            if overlap <= tol {
-                continue;
-            }
-            worst = worst.max(overlap);
-            let half = 0.5 * overlap / r.max(f64::MIN_POSITIVE);
-            p[i] = [0, 1, 2].map(|k| p[i][k] - half * v[k]);
-            p[j] = [0, 1, 2].map(|k| p[j][k] + half * v[k]);
-        }
-        if worst <= tol {
-            return (true, sweep);
-        }
-        let moved = p
-            .iter()
-            .zip(&anchor)
-            .map(|(q, a)| norm2(&[0, 1, 2].map(|k| q[k] - a[k])))
-            .fold(0.0, f64::max);
-        if moved > (0.5 * SKIN * d).powi(2) {
-            pairs = close_pairs(p, side, d * (1.0 + SKIN));
-            anchor = p.to_vec();
-        }
-    }
-    (false, params.sweeps)
-}
-
-/// Pairs (i < j) closer than `reach` under the minimum image.
-fn close_pairs(p: &[Vec3], side: f64, reach: f64) -> Vec<(usize, usize)> {
-    pairs(p, Some([side; 3]), reach)
-}
-
 /// The largest overlap left, relative to the diameter.
 pub fn max_overlap(p: &[Vec3], side: f64, d: f64) -> f64 {
-    close_pairs(p, side, d)
+    pairs(p, Some([side; 3]), d)
         .iter()
         .map(|&(i, j)| (d - distance2(&p[i], &p[j], side).sqrt()) / d)
         .fold(0.0, f64::max)
@@ -240,7 +234,7 @@ impl PeriodicGrid {
 
     fn coords(&self, q: &Vec3) -> [usize; 3] {
         q.map(|x| {
-            ((wrap(x, self.side) / self.side * self.per_side as f64) as usize)
+            ((x.rem_euclid(self.side) / self.side * self.per_side as f64) as usize)
                 .min(self.per_side - 1)
         })
     }
@@ -282,7 +276,7 @@ mod tests {
         };
         let packing = pack(&params, &|_, _| {});
         assert!(
-            packing.max_overlap <= params.overlap * 1.000001,
+            packing.max_overlap <= params.relax.overlap * 1.000001,
             "{}",
             packing.max_overlap
         );

@@ -32,7 +32,7 @@ fn a_generated_packing_analysed_from_two_formats() {
         .map(|q| [0, 1, 2].map(|k| q[k].as_f64().unwrap()))
         .collect();
     assert_eq!(positions.len(), 150);
-    let tolerance = p["params"]["overlap"].as_f64().unwrap();
+    let tolerance = p["params"]["relax"]["overlap"].as_f64().unwrap();
     for i in 0..positions.len() {
         for j in 0..i {
             let r2: f64 = (0..3)

@@ -4,9 +4,9 @@
 //! the cells of the reported shells are computed.
 
 use super::bond_order::order_pair;
-use crate::cluster::contact_shells;
+use super::contacts::{gaps, network, shells};
+use super::jamming::{diagnose, Diagnosis, JammingSums};
 use crate::delaunay::Delaunay3;
-use crate::geom::neighbours::within;
 use crate::geom::vector::{norm2, sub, Vec3};
 use crate::voronoi::{planar_cells, Cell, Voronoi3, VoronoiError};
 use serde::{Deserialize, Serialize};
@@ -23,6 +23,9 @@ pub fn curve_tolerances() -> Vec<f64> {
         .collect()
 }
 
+/// The largest tolerance of the curve.
+pub const CURVE_WIDEST: f64 = 0.1;
+
 /// Sums over the spheres of one shell of one cluster.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ShellSums {
@@ -38,6 +41,8 @@ pub struct ShellSums {
     /// Over bounded cells: sums of Q4, Q6, and their facet-weighted forms
     /// (psi4, psi6 in 2D).
     pub order: [f64; 4],
+    /// Rattlers, non-rattler contacts and locally jammed spheres.
+    pub jamming: JammingSums,
 }
 
 /// One cluster's measurements.
@@ -73,6 +78,15 @@ pub struct ClusterRecord {
     /// of the contact numbers counting gaps up to that tolerance (shells as
     /// at `contact_tol`).
     pub contacts_by_tol: Vec<Vec<u32>>,
+    /// The same tolerances, per reported shell: the jamming diagnostics.
+    pub jamming_by_tol: Vec<Vec<JammingSums>>,
+    /// Maxwell's count of the free spheres (contacts less degrees of
+    /// freedom; negative: hypostatic), at `contact_tol` and per tolerance.
+    pub excess: i64,
+    pub excess_by_tol: Vec<i64>,
+    /// Spheres in no shell (no contact path to the central one) but no
+    /// farther out than the reported shells: loose inside the cluster.
+    pub loose: u32,
 }
 
 /// The volume (2D: area) of g(r) bin `b`: the shell between its edges,
@@ -98,6 +112,10 @@ pub fn particle_volume(dim: usize) -> f64 {
 
 /// Measures a cluster (`dim` 3 or 2; 2D centres have z = 0) on its shells
 /// 0 .. `reported` - 1, contacts being gaps within `contact_tol`.
+///
+/// The jamming diagnostics hold the spheres beyond the reported shells in
+/// place, as the rest of a packing would (the closing shell, and spheres
+/// in no shell lying farther out than the reported ones).
 pub fn measure(
     index: u64,
     dim: usize,
@@ -105,9 +123,28 @@ pub fn measure(
     reported: u32,
     contact_tol: f64,
 ) -> Result<ClusterRecord, VoronoiError> {
-    let shell = contact_shells(centres, contact_tol);
+    let tolerances = curve_tolerances();
+    // Every gap the contact curve counts, overlaps included (negative).
+    let near = gaps(centres, None, contact_tol.max(CURVE_WIDEST));
+    let contacts_at = network(&near, contact_tol);
+    let shell = shells(&contacts_at);
     let inside: Vec<u32> = (0..centres.len() as u32)
         .filter(|&i| shell[i as usize] < reported)
+        .collect();
+    let reach = inside
+        .iter()
+        .map(|&i| norm2(&centres[i as usize]))
+        .fold(0.0, f64::max);
+    let unconnected_within = |i: usize| shell[i] == u32::MAX && norm2(&centres[i]) <= reach;
+    let held: Vec<bool> = (0..centres.len())
+        .map(|i| shell[i] >= reported && !unconnected_within(i))
+        .collect();
+    let bond = |i: usize, j: usize| sub(&centres[j], &centres[i]);
+    let diagnosis = |net: &[Vec<u32>]| diagnose(dim, net, bond, &held, false);
+    let at_tol = diagnosis(&contacts_at);
+    let by_tol: Vec<Diagnosis> = tolerances
+        .iter()
+        .map(|&t| diagnosis(&network(&near, t)))
         .collect();
     let cells = cells_of(dim, centres, &inside)?;
     let v = particle_volume(dim);
@@ -126,26 +163,28 @@ pub fn measure(
         too_small: Vec::new(),
         unsettled: 0,
         stuck: 0,
-        contacts_by_tol: vec![vec![0; reported as usize]; curve_tolerances().len()],
+        contacts_by_tol: vec![vec![0; reported as usize]; tolerances.len()],
+        jamming_by_tol: vec![vec![JammingSums::default(); reported as usize]; tolerances.len()],
+        excess: at_tol.excess(),
+        excess_by_tol: by_tol.iter().map(|d| d.excess()).collect(),
+        loose: (0..centres.len())
+            .filter(|&i| unconnected_within(i))
+            .count() as u32,
     };
-    let tolerances = curve_tolerances();
-    // Every gap the contact curve counts (up to 0.1), from the grid.
-    let near = within(centres, None, 1.1 + 1e-9);
     for (&i, cell) in inside.iter().zip(&cells) {
         let k = shell[i as usize];
         let p = &centres[i as usize];
-        let gaps: Vec<f64> = near[i as usize]
-            .iter()
-            .map(|&j| (norm2(&sub(&centres[j], p)).sqrt() - 1.0).abs())
-            .filter(|&g| g <= 0.1)
-            .collect();
-        let contacts = gaps.iter().filter(|&&g| g <= contact_tol).count() as u32;
-        for (row, &t) in record.contacts_by_tol.iter_mut().zip(&tolerances) {
-            row[k as usize] += gaps.iter().filter(|&&g| g <= t).count() as u32;
+        let gaps = &near[i as usize];
+        let contacts = contacts_at[i as usize].len() as u32;
+        for (t, (&tol, d)) in tolerances.iter().zip(&by_tol).enumerate() {
+            record.contacts_by_tol[t][k as usize] +=
+                gaps.iter().filter(|&&(_, g)| g <= tol).count() as u32;
+            record.jamming_by_tol[t][k as usize].add(d, i as usize);
         }
         let sums = &mut shells[k as usize];
         sums.spheres += 1;
         sums.contacts += contacts;
+        sums.jamming.add(&at_tol, i as usize);
         let measured = cell.volume.map(|volume| {
             let bonds: Vec<Vec3> = cell
                 .facets

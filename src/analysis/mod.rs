@@ -4,6 +4,8 @@
 
 pub mod bond_order;
 pub mod cluster;
+pub mod contacts;
+pub mod jamming;
 pub mod packing;
 pub mod stats;
 pub mod summary;

@@ -9,7 +9,9 @@
 //! cells are cut by the sample's edge.
 
 use super::bond_order::{order_pair, REFERENCES};
-use super::cluster::{curve_tolerances, particle_volume, rdf_bin_volume, RDF_BIN};
+use super::cluster::{curve_tolerances, particle_volume, rdf_bin_volume, CURVE_WIDEST, RDF_BIN};
+use super::contacts::{gaps, network};
+use super::jamming::{diagnose, Diagnosis, JammingRatios, JammingSums};
 use super::stats::{Estimate, Histogram, Ratio};
 use super::summary::{CurvePoint, RadialDistribution, ShellSummary};
 use crate::delaunay::Delaunay3;
@@ -54,6 +56,11 @@ pub struct PackingSummary {
     /// (Q4, Q6, weighted Q4, weighted Q6) of every analysed sphere.
     pub order: Vec<[f64; 4]>,
     pub crystalline: Crystallinity,
+    /// Maxwell's count at `contact_tol`: contacts among the free
+    /// non-rattlers (a finite sample's edge held) and their degrees of
+    /// freedom; fewer contacts than freedoms is hypostatic.
+    pub constraints: u64,
+    pub freedoms: u64,
 }
 
 /// Analyses `positions` (diameter 1) in the periodic box `sides`, or as a
@@ -98,7 +105,25 @@ pub fn analyse(
         None => &cells[a],
     };
     let v = particle_volume(3);
-    let neighbours_within = within(positions, sides, 1.0 + 0.1f64.max(contact_tol));
+    let near = gaps(positions, sides, contact_tol.max(CURVE_WIDEST));
+    // The sample's edge is held, as the rest of the packing would hold it.
+    let mut held = vec![sides.is_none(); n];
+    for &i in &analysed {
+        held[i] = false;
+    }
+    let diagnosis = |tol: f64| {
+        let bond = |i: usize, j: usize| bond(i, j);
+        diagnose(3, &network(&near, tol), bond, &held, sides.is_some())
+    };
+    let at_tol = diagnosis(contact_tol);
+    let by_tol: Vec<Diagnosis> = curve_tolerances().iter().map(|&t| diagnosis(t)).collect();
+    let mut jamming = JammingRatios::default();
+    let mut jamming_curve = vec![JammingRatios::default(); by_tol.len()];
+    let one_sphere = |d: &Diagnosis, i: usize| {
+        let mut s = JammingSums::default();
+        s.add(d, i);
+        s
+    };
     let mut spheres = Ratio::default();
     let mut contacts = Ratio::default();
     let mut phi_mean = Ratio::default();
@@ -113,17 +138,18 @@ pub fn analyse(
     let (mut fcc, mut hcp) = (0, 0);
     for (a, &i) in analysed.iter().enumerate() {
         let cell = cell_of(a);
-        let gaps: Vec<f64> = neighbours_within[i]
-            .iter()
-            .map(|&j| (norm2(&bond(i, j)).sqrt() - 1.0).abs())
-            .collect();
+        let gaps = &near[i];
         spheres.add(1.0, 1.0);
         contacts.add(
-            gaps.iter().filter(|&&g| g <= contact_tol).count() as f64,
+            gaps.iter().filter(|&&(_, g)| g <= contact_tol).count() as f64,
             1.0,
         );
         for (r, &t) in curve.iter_mut().zip(&tolerances) {
-            r.add(gaps.iter().filter(|&&g| g <= t).count() as f64, 1.0);
+            r.add(gaps.iter().filter(|&&(_, g)| g <= t).count() as f64, 1.0);
+        }
+        jamming.add_shells(std::iter::once((&one_sphere(&at_tol, i), 1)));
+        for (j, d) in jamming_curve.iter_mut().zip(&by_tol) {
+            j.add_shells(std::iter::once((&one_sphere(d, i), 1)));
         }
         let Some(vol) = cell.volume else {
             unbounded += 1;
@@ -171,6 +197,7 @@ pub fn analyse(
         unbounded,
         uncageable: 0,
         too_small: 0,
+        jamming: jamming.summary(),
     };
     let count = analysed.len() as u64;
     let box_volume = sides.map(|l| l[0] * l[1] * l[2]);
@@ -196,10 +223,14 @@ pub fn analyse(
         contact_curve: tolerances
             .iter()
             .zip(&curve)
-            .map(|(&tolerance, r)| CurvePoint {
+            .zip(jamming_curve.iter().zip(&by_tol))
+            .map(|((&tolerance, r), (j, d))| CurvePoint {
                 tolerance,
                 shells: Vec::new(),
                 all: r.estimate(),
+                jamming_shells: Vec::new(),
+                jamming: j.summary(),
+                hypostatic: (d.excess() < 0) as u64,
             })
             .collect(),
         order,
@@ -208,6 +239,8 @@ pub fn analyse(
             fcc: fcc as f64 / bounded.max(1) as f64,
             hcp: hcp as f64 / bounded.max(1) as f64,
         },
+        constraints: at_tol.constraints,
+        freedoms: at_tol.freedoms,
     })
 }
 

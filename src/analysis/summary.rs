@@ -3,6 +3,7 @@
 //! central spheres' (Q4, Q6) pairs.
 
 use super::cluster::{curve_tolerances, particle_volume, rdf_bin_volume, ClusterRecord, RDF_BIN};
+use super::jamming::{JammingRatios, JammingSummary};
 use super::stats::{integer_histogram, Estimate, Histogram, Ratio};
 use serde::{Deserialize, Serialize};
 
@@ -35,6 +36,9 @@ pub struct ShellSummary {
     /// too small to sample.
     pub uncageable: u64,
     pub too_small: u64,
+    /// Rattler fraction, non-rattler contact number, locally jammed
+    /// fraction (see [`super::jamming`]).
+    pub jamming: JammingSummary,
 }
 
 /// g(r) around the central sphere: mean count per bin over clusters,
@@ -74,14 +78,25 @@ pub struct Summary {
     pub stuck: u64,
     /// Contact number per sphere against the contact tolerance.
     pub contact_curve: Vec<CurvePoint>,
+    /// Maxwell's count per cluster (contacts less degrees of freedom of
+    /// the free spheres), and the clusters where it is negative.
+    pub excess: Option<Estimate>,
+    pub hypostatic: u64,
+    /// Spheres loose inside the clusters (in no shell).
+    pub loose: u64,
 }
 
-/// Contact numbers at one tolerance: per reported shell, and pooled.
+/// Contact numbers at one tolerance: per reported shell, and pooled; the
+/// jamming diagnostics at that tolerance likewise.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CurvePoint {
     pub tolerance: f64,
     pub shells: Vec<Option<Estimate>>,
     pub all: Option<Estimate>,
+    pub jamming_shells: Vec<JammingSummary>,
+    pub jamming: JammingSummary,
+    /// Clusters (a packing: 0 or 1) hypostatic at this tolerance.
+    pub hypostatic: u64,
 }
 
 /// Summarises `records` (in cluster order) of clusters in `dim` dimensions.
@@ -123,6 +138,13 @@ pub fn summarise(dim: usize, records: &[ClusterRecord]) -> Summary {
         unsettled: records.iter().map(|r| r.unsettled as u64).sum(),
         stuck: records.iter().map(|r| r.stuck as u64).sum(),
         contact_curve: contact_curve(records, reported),
+        excess: {
+            let mut e = Ratio::default();
+            records.iter().for_each(|r| e.add(r.excess as f64, 1.0));
+            e.estimate()
+        },
+        hypostatic: records.iter().filter(|r| r.excess < 0).count() as u64,
+        loose: records.iter().map(|r| r.loose as u64).sum(),
         shells,
         all,
     }
@@ -140,8 +162,13 @@ fn shell_summary(
     let mut phi_mean = Ratio::default();
     let mut cell_volume = Ratio::default();
     let mut order: [Ratio; 4] = Default::default();
+    let mut jamming = JammingRatios::default();
     let (mut bounded, mut unbounded, mut uncageable, mut too_small) = (0, 0, 0, 0);
     for r in records {
+        jamming.add_shells(
+            ks.iter()
+                .map(|&k| (&r.shells[k].jamming, r.shells[k].spheres)),
+        );
         let sum =
             |f: &dyn Fn(&super::ShellSums) -> f64| ks.iter().map(|&k| f(&r.shells[k])).sum::<f64>();
         let n = sum(&|s| s.spheres as f64);
@@ -184,10 +211,12 @@ fn shell_summary(
         unbounded,
         uncageable,
         too_small,
+        jamming: jamming.summary(),
     }
 }
 
 fn contact_curve(records: &[ClusterRecord], reported: usize) -> Vec<CurvePoint> {
+    let every: Vec<usize> = (0..reported).collect();
     curve_tolerances()
         .iter()
         .enumerate()
@@ -201,10 +230,23 @@ fn contact_curve(records: &[ClusterRecord], reported: usize) -> Vec<CurvePoint> 
                 }
                 r.estimate()
             };
+            let jamming = |ks: &[usize]| {
+                let mut j = JammingRatios::default();
+                for rec in records {
+                    j.add_shells(
+                        ks.iter()
+                            .map(|&k| (&rec.jamming_by_tol[t][k], rec.shells[k].spheres)),
+                    );
+                }
+                j.summary()
+            };
             CurvePoint {
                 tolerance,
                 shells: (0..reported).map(|k| estimate(&[k])).collect(),
-                all: estimate(&(0..reported).collect::<Vec<_>>()),
+                all: estimate(&every),
+                jamming_shells: (0..reported).map(|k| jamming(&[k])).collect(),
+                jamming: jamming(&every),
+                hypostatic: records.iter().filter(|r| r.excess_by_tol[t] < 0).count() as u64,
             }
         })
         .collect()
@@ -251,6 +293,7 @@ mod tests {
             phi: v / volume,
             volume,
             order: [0.1, 0.5, 0.2, 0.6],
+            jamming: Default::default(),
         };
         ClusterRecord {
             index,
@@ -267,6 +310,10 @@ mod tests {
             unsettled: 0,
             stuck: 0,
             contacts_by_tol: vec![vec![contacts]; 11],
+            jamming_by_tol: vec![vec![Default::default()]; 11],
+            excess: 0,
+            excess_by_tol: vec![0; 11],
+            loose: 0,
         }
     }
 

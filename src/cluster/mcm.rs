@@ -7,8 +7,8 @@
 //! before the contraction.
 
 use super::{random_unit, Cluster};
-use crate::geom::neighbours::pairs;
-use crate::geom::vector::{norm2, scale, sub, Vec3};
+use crate::geom::vector::{norm2, scale, Vec3};
+use crate::relax::sweeps::sweep;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -123,65 +123,16 @@ fn bounding_radius(p: &[Vec3]) -> f64 {
     p.iter().map(|q| norm2(q).sqrt()).fold(0.0, f64::max)
 }
 
-/// Sweeps of pairwise moves until no overlap exceeds the tolerance; returns
-/// whether it got there and the sweeps used. Sweeps run over a list of the
-/// pairs closer than 1 + SKIN, found on a grid of unit cells (time linear
-/// in the number of spheres) and rebuilt once some sphere has moved SKIN / 2
-/// since, so no pair that can overlap is ever missing from it.
+/// The pairwise sweeps of [`crate::relax::sweeps`] (the central sphere,
+/// index 0, never moves).
 fn relax(p: &mut [Vec3], params: &McmParams) -> (bool, u32) {
-    let mut pairs = close_pairs(p);
-    let mut anchor = p.to_vec();
-    for sweep in 1..=params.sweeps {
-        let mut worst: f64 = 0.0;
-        for &(i, j) in &pairs {
-            let d = sub(&p[j], &p[i]);
-            let r = norm2(&d).sqrt();
-            let overlap = 1.0 - r;
-            if overlap <= params.overlap {
-                continue;
-            }
-            worst = worst.max(overlap);
-            let along = if r > 0.0 {
-                scale(&d, 1.0 / r)
-            } else {
-                [1.0, 0.0, 0.0]
-            };
-            // The central sphere (index 0, always i) never moves.
-            let (move_i, move_j) = if i == 0 {
-                (0.0, overlap)
-            } else {
-                (0.5 * overlap, 0.5 * overlap)
-            };
-            p[i] = [0, 1, 2].map(|k| p[i][k] - move_i * along[k]);
-            p[j] = [0, 1, 2].map(|k| p[j][k] + move_j * along[k]);
-        }
-        if worst <= params.overlap {
-            return (true, sweep);
-        }
-        let moved = p
-            .iter()
-            .zip(&anchor)
-            .map(|(q, a)| norm2(&sub(q, a)))
-            .fold(0.0, f64::max);
-        if moved > (0.5 * SKIN) * (0.5 * SKIN) {
-            pairs = close_pairs(p);
-            anchor = p.to_vec();
-        }
-    }
-    (false, params.sweeps)
-}
-
-/// Extra reach of the pair list beyond contact.
-const SKIN: f64 = 0.4;
-
-/// Pairs (i < j) closer than 1 + SKIN.
-fn close_pairs(p: &[Vec3]) -> Vec<(usize, usize)> {
-    pairs(p, None, 1.0 + SKIN)
+    sweep(p, &None, 1.0, 1, params.overlap, params.sweeps)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::vector::sub;
     use rand::SeedableRng;
 
     #[test]

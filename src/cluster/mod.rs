@@ -13,7 +13,6 @@ pub mod droproll;
 pub mod mcm;
 
 use crate::free_arcs::FreeArcs;
-use crate::geom::neighbours::within;
 use crate::geom::vector::{norm2, sub, Vec3};
 use crate::hull::{caged2, caged3};
 use crate::polytope::FreeSurface;
@@ -192,30 +191,10 @@ pub fn contact_directions(centre: &Vec3, others: &[Vec3]) -> Vec<Vec3> {
         .collect()
 }
 
-/// Shells as contact-graph distances from sphere 0 (`u32::MAX` when not
-/// connected), contacts being gaps of at most `gap` in absolute value.
-pub fn contact_shells(centres: &[Vec3], gap: f64) -> Vec<u32> {
-    // Candidates from the grid (reach beyond 1 + gap so the bound is kept),
-    // then the exact contact test.
-    let near = within(centres, None, 1.0 + 2.0 * gap);
-    let mut shell = vec![u32::MAX; centres.len()];
-    shell[0] = 0;
-    let mut queue = std::collections::VecDeque::from([0usize]);
-    while let Some(i) = queue.pop_front() {
-        for &j in &near[i] {
-            let r = norm2(&sub(&centres[i], &centres[j])).sqrt();
-            if shell[j] == u32::MAX && (r - 1.0).abs() <= gap {
-                shell[j] = shell[i] + 1;
-                queue.push_back(j);
-            }
-        }
-    }
-    shell
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::contacts::contact_shells;
     use rand::SeedableRng;
 
     fn rng(stream: u64) -> ChaCha8Rng {

@@ -57,9 +57,34 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
         s.crystalline.distance,
         s.contact_tol
     );
+    let j = &a.jamming;
+    let _ = writeln!(
+        out,
+        "jamming at {:e}: rattlers {}, non-rattler contact number {}, locally jammed {} of non-rattlers; Maxwell: {} contacts for {} degrees of freedom ({})",
+        s.contact_tol,
+        show(&j.rattler_fraction, 4),
+        show(&j.nonrattler_contacts, 3),
+        show(&j.locally_jammed, 4),
+        s.constraints,
+        s.freedoms,
+        if s.constraints >= s.freedoms { "not hypostatic" } else { "hypostatic: not jammed" }
+    );
     let _ = writeln!(out, "contact number against the contact tolerance:");
+    let _ = writeln!(
+        out,
+        "  {:>8} {:>16} {:>16} {:>16} {:>16}",
+        "", "contacts", "non-rattlers", "rattlers", "locally jammed"
+    );
     for p in &s.contact_curve {
-        let _ = writeln!(out, "  {:>8.1e} {:>16}", p.tolerance, show(&p.all, 3));
+        let _ = writeln!(
+            out,
+            "  {:>8.1e} {:>16} {:>16} {:>16} {:>16}",
+            p.tolerance,
+            show(&p.all, 3),
+            show(&p.jamming.nonrattler_contacts, 3),
+            show(&p.jamming.rattler_fraction, 4),
+            show(&p.jamming.locally_jammed, 4)
+        );
     }
     out
 }
@@ -77,6 +102,14 @@ fn row(label: &str, s: &ShellSummary) -> String {
         s.uncageable,
         s.too_small,
     )
+}
+
+fn shell_label(shell: &str) -> String {
+    match shell {
+        "all" => "all reported shells".into(),
+        "0" => "central".into(),
+        k => format!("shell {k}"),
+    }
 }
 
 /// The summary table: one row for all reported shells pooled (N, Phi) and
@@ -142,12 +175,43 @@ pub fn summary_table(result: &EnsembleResult) -> String {
             s.stuck, s.clusters
         );
     }
+    let _ = writeln!(
+        out,
+        "jamming at {tol:e} (spheres beyond shell {} held): {:>16} {:>16} {:>16}",
+        c.shells - 1,
+        "rattlers",
+        "non-rattler z",
+        "locally jammed"
+    );
+    for shell in std::iter::once(&s.all).chain(&s.shells) {
+        let j = &shell.jamming;
+        let _ = writeln!(
+            out,
+            "{:>57} {:>16} {:>16} {:>16}",
+            shell_label(&shell.shell),
+            show(&j.rattler_fraction, 4),
+            show(&j.nonrattler_contacts, 3),
+            show(&j.locally_jammed, 4)
+        );
+    }
+    let _ = writeln!(
+        out,
+        "Maxwell's count (contacts less degrees of freedom of the free spheres) {} per cluster; {} of {} clusters hypostatic; {} spheres loose inside the clusters",
+        show(&s.excess, 1),
+        s.hypostatic,
+        s.clusters,
+        s.loose
+    );
     if c.contact_tol.is_some() {
         let _ = writeln!(
             out,
-            "contact number against the contact tolerance (shells fixed at {tol:e}):"
+            "contact number against the contact tolerance (shells fixed at {tol:e}; non-rattler z, rattlers and hypostatic clusters over all reported shells):"
         );
-        let _ = write!(out, "{:>10} {:>16}", "tolerance", "all");
+        let _ = write!(
+            out,
+            "{:>10} {:>16} {:>16} {:>16} {:>11}",
+            "tolerance", "all", "non-rattler z", "rattlers", "hypostatic"
+        );
         for k in 0..s.shells.len() {
             let _ = write!(
                 out,
@@ -163,9 +227,12 @@ pub fn summary_table(result: &EnsembleResult) -> String {
         for point in &s.contact_curve {
             let _ = write!(
                 out,
-                "{:>10.1e} {:>16}",
+                "{:>10.1e} {:>16} {:>16} {:>16} {:>11}",
                 point.tolerance,
-                show(&point.all, 3)
+                show(&point.all, 3),
+                show(&point.jamming.nonrattler_contacts, 3),
+                show(&point.jamming.rattler_fraction, 4),
+                point.hypostatic
             );
             for e in &point.shells {
                 let _ = write!(out, " {:>16}", show(e, 3));

@@ -4,10 +4,10 @@
 
 use super::figures::{cluster_svg, csv, panels_svg, svg, Figure, Series, SeriesLabelPosition};
 use crate::analysis::bond_order::REFERENCES;
+use crate::analysis::contacts::contact_shells;
 use crate::analysis::packing::{analyse, PackingSummary};
 use crate::analysis::stats::{Estimate, Histogram};
 use crate::analysis::summary::summarise;
-use crate::cluster::contact_shells;
 use crate::cluster::mcm::MCM_CONTACT_TOL;
 use crate::cluster::Method;
 use crate::ensemble::{self, EnsembleResult};

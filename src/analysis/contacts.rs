@@ -1,0 +1,83 @@
+//! The contact network at a tolerance, and shells as distances in it.
+//!
+//! Spheres have diameter 1; the gap of a pair is r - 1, so an overlap is a
+//! negative gap and always a contact (soft-sphere and DEM data carry
+//! small overlaps; relaxed MCM clusters, overlaps below 1e-10).
+
+use crate::geom::neighbours::{min_image, within};
+use crate::geom::vector::{norm2, Vec3};
+
+/// For every sphere, the others with a gap of at most `widest`, and the
+/// gap (minimum image in the periodic box `sides`).
+pub fn gaps(p: &[Vec3], sides: Option<[f64; 3]>, widest: f64) -> Vec<Vec<(u32, f64)>> {
+    // The grid's reach a little beyond, so that rounding loses no pair.
+    within(p, sides, 1.0 + widest + 1e-9)
+        .iter()
+        .enumerate()
+        .map(|(i, js)| {
+            js.iter()
+                .map(|&j| {
+                    (
+                        j as u32,
+                        norm2(&min_image(&p[i], &p[j], sides)).sqrt() - 1.0,
+                    )
+                })
+                .filter(|&(_, g)| g <= widest)
+                .collect()
+        })
+        .collect()
+}
+
+/// The contacts at tolerance `tol`: the pairs with a gap of at most `tol`.
+pub fn network(gaps: &[Vec<(u32, f64)>], tol: f64) -> Vec<Vec<u32>> {
+    gaps.iter()
+        .map(|row| {
+            row.iter()
+                .filter(|&&(_, g)| g <= tol)
+                .map(|&(j, _)| j)
+                .collect()
+        })
+        .collect()
+}
+
+/// Shells as contact-graph distances from sphere 0 (`u32::MAX` when not
+/// connected).
+pub fn shells(network: &[Vec<u32>]) -> Vec<u32> {
+    let mut shell = vec![u32::MAX; network.len()];
+    if network.is_empty() {
+        return shell;
+    }
+    shell[0] = 0;
+    let mut queue = std::collections::VecDeque::from([0usize]);
+    while let Some(i) = queue.pop_front() {
+        for &j in &network[i] {
+            let j = j as usize;
+            if shell[j] == u32::MAX {
+                shell[j] = shell[i] + 1;
+                queue.push_back(j);
+            }
+        }
+    }
+    shell
+}
+
+/// Shells of a cluster, contacts being gaps of at most `gap`.
+pub fn contact_shells(centres: &[Vec3], gap: f64) -> Vec<u32> {
+    shells(&network(&gaps(centres, None, gap), gap))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn overlaps_are_contacts_and_shells_follow_the_graph() {
+        // 0 - 1 overlapping by 0.2, 1 - 2 touching, 3 apart by 0.05.
+        let p = [[0.0; 3], [0.8, 0.0, 0.0], [1.8, 0.0, 0.0], [1.8, 1.05, 0.0]];
+        let g = gaps(&p, None, 0.1);
+        assert_eq!(g[0].len(), 1);
+        assert!((g[0][0].1 + 0.2).abs() < 1e-12);
+        assert_eq!(shells(&network(&g, 1e-9)), vec![0, 1, 2, u32::MAX]);
+        assert_eq!(shells(&network(&g, 0.06)), vec![0, 1, 2, 3]);
+    }
+}

@@ -1,0 +1,471 @@
+//! The one overlap relaxation of the collective methods (MCM clusters and
+//! modified MCM packings): equal spheres of diameter `d`, in open space or
+//! a periodic box, the first `fixed` of them held in place.
+//!
+//! [`minimise`] runs FIRE (Bitzek et al., PRL 97, 170201, 2006, in the form
+//! of FIRE 2.0: Guénolé et al., Comput. Mater. Sci. 175, 109584, 2020, with
+//! the semi-implicit Euler step) on the harmonic overlap energy
+//! U = 1/2 sum over overlapping pairs of (d - r)^2 (unit stiffness and
+//! mass; the same minima as sum (1 - r/d)^2). It ends in one of three ways:
+//! every overlap is within the tolerance (relaxed); the net force on every
+//! sphere is a vanishing fraction of the mean contact force while overlaps
+//! remain, which is a minimum of U above zero, a jammed state; or the
+//! iteration bound. Unlike pairwise moves, whose convergence slows as the
+//! box grows, FIRE's cost to a given force balance hardly depends on N.
+//!
+//! Forces are summed per sphere over its row of a Verlet list, in a fixed
+//! order, and every global sum is taken over fixed chunks of spheres and
+//! then in chunk order, so results are bit-identical on any number of
+//! threads. [`sweeps`] keeps the pairwise moves along lines of centres.
+
+pub mod pair_list;
+pub mod sweeps;
+
+use crate::geom::hilbert::hilbert_order;
+use crate::geom::vector::{dot, norm2, Vec3};
+use pair_list::{separation, PairList, Sides, CHUNK};
+use serde::{Deserialize, Serialize};
+
+/// Verlet skin, in diameters. Each pair is listed once, about 4.5 a
+/// sphere near jamming (9 neighbours within 1.1 diameters, of which 6 in
+/// contact), and the list is rebuilt after some sphere has moved 0.05:
+/// a few hundred times per packing of 1000. A skin of 0.05 cost the same.
+pub const SKIN: f64 = 0.1;
+
+/// FIRE's constants: those of FIRE 2.0 (Guénolé et al., table 1), with the
+/// largest time step just below the stability bound 2 / sqrt(lambda_max)
+/// of the semi-implicit Euler step for the stiffest sphere there can be:
+/// 12 unit-stiffness contacts, lambda_max <= 2 x 12 (Gershgorin), 0.41.
+mod fire {
+    pub const DT_MAX: f64 = 0.4;
+    pub const DT_START: f64 = 0.1 * DT_MAX;
+    pub const DT_MIN: f64 = 0.02 * DT_START;
+    pub const DELAY: u32 = 20;
+    pub const F_INC: f64 = 1.1;
+    pub const F_DEC: f64 = 0.5;
+    pub const ALPHA_START: f64 = 0.25;
+    pub const F_ALPHA: f64 = 0.99;
+}
+
+/// When a minimisation stops.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RelaxParams {
+    /// Overlap, relative to the diameter, that counts as removed.
+    pub overlap: f64,
+    /// Jammed at once when no sphere's net force exceeds this fraction of
+    /// the mean force of the overlapping pairs (forces balanced).
+    pub balance: f64,
+    /// Jammed when over the last `window` iterations the energy fell by
+    /// less than `decline` of itself: a plateau above zero.
+    pub window: u64,
+    pub decline: f64,
+    /// Iterations after which a minimisation is given up.
+    pub iterations: u64,
+}
+
+impl Default for RelaxParams {
+    /// Overlaps to 1e-10 of a diameter, four decades below the smallest
+    /// contact tolerance analysed (1e-6). Balance 1e-4: net forces that
+    /// small beside the contact forces mean a self-stressed, rigid network.
+    /// The plateau: a window of 1000 iterations is many times the time a
+    /// sound wave takes to cross the largest boxes (side 46 at N = 1e5,
+    /// about 120 iterations at the largest step); a decline below 1e-3 of
+    /// the energy in it. Measured on packings of 1000 spheres (the notes):
+    /// minimisations that went on to relax never declined by less than
+    /// 5e-3 in a window, while jammed ones reach a decline below 1e-3
+    /// after a few thousand iterations and then creep on for up to 2.5e5,
+    /// finding minima lower by fractions of a per cent. 1e6 iterations:
+    /// only a bound, never reached in those runs.
+    fn default() -> RelaxParams {
+        RelaxParams {
+            overlap: 1e-10,
+            balance: 1e-4,
+            window: 1000,
+            decline: 1e-3,
+            iterations: 1_000_000,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Outcome {
+    /// Every overlap within the tolerance.
+    Relaxed,
+    /// Forces balanced with overlaps left: a minimum of U above zero.
+    Jammed,
+    /// The iteration bound was reached first.
+    Unconverged,
+}
+
+/// How a minimisation ended.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Relaxation {
+    pub outcome: Outcome,
+    pub iterations: u64,
+    /// U = sum over pairs of (1 - r/d)^2, per sphere.
+    pub energy: f64,
+    /// Largest overlap left, relative to the diameter.
+    pub max_overlap: f64,
+}
+
+/// Sums over the spheres of one pass; combined in chunk order.
+#[derive(Clone, Copy, Default)]
+struct Pass {
+    /// F . v, |F|^2 and |v|^2 over the moving spheres.
+    power: f64,
+    force2: f64,
+    speed2: f64,
+    /// The largest |F_i|^2 of a moving sphere.
+    max_force2: f64,
+    /// Over the pairs: overlapping pairs, the sum of their overlaps, the
+    /// largest, and the sum of their squares.
+    overlaps: u64,
+    overlap_sum: f64,
+    max_overlap: f64,
+    energy: f64,
+}
+
+impl Pass {
+    fn join(mut self, o: &Pass) -> Pass {
+        self.power += o.power;
+        self.force2 += o.force2;
+        self.speed2 += o.speed2;
+        self.max_force2 = self.max_force2.max(o.max_force2);
+        self.overlaps += o.overlaps;
+        self.overlap_sum += o.overlap_sum;
+        self.max_overlap = self.max_overlap.max(o.max_overlap);
+        self.energy += o.energy;
+        self
+    }
+}
+
+/// Forces at `p` into `f` (zero for the fixed spheres) and the pass's sums.
+/// Each pair's force is computed once, from the row of its lower end, kept
+/// in `pair_force` and taken off its upper end in a second pass.
+#[allow(clippy::too_many_arguments)]
+fn forces(
+    p: &[Vec3],
+    v: &[Vec3],
+    f: &mut [Vec3],
+    pair_force: &mut [Vec3],
+    list: &PairList,
+    sides: &Sides,
+    d: f64,
+    fixed: usize,
+) -> Pass {
+    // Pass 1: pair forces, and their sum on each lower end.
+    let pairs_of = |c: usize| list.start[(c * CHUNK).min(p.len())] as usize;
+    let mut pieces = Vec::with_capacity(p.len().div_ceil(CHUNK));
+    let mut rest = &mut pair_force[..];
+    for (c, out) in f.chunks_mut(CHUNK).enumerate() {
+        let (here, later) = rest.split_at_mut(pairs_of(c + 1) - pairs_of(c));
+        pieces.push((c, out, here));
+        rest = later;
+    }
+    let lower_ends = |(c, out, here): (usize, &mut [Vec3], &mut [Vec3])| {
+        let mut pass = Pass::default();
+        let base = pairs_of(c);
+        for (i, fi) in (c * CHUNK..).zip(out.iter_mut()) {
+            let (mut acc, mut squares) = ([0.0; 3], 0.0);
+            let pi = p[i];
+            let first = list.start[i] as usize;
+            for (&j, g) in list.row(i).iter().zip(&mut here[first - base..]) {
+                let j = j as usize;
+                let x = separation(&p[j], &pi, sides); // from j to i
+                let r = norm2(&x).sqrt();
+                // Without a branch on touching: most of the row does,
+                // unpredictably.
+                let overlap = if d > r { d - r } else { 0.0 };
+                let (push, x) = if r > 0.0 {
+                    (overlap / r, x)
+                } else {
+                    // Coincident centres: i (the lower) goes to -x.
+                    (overlap, [-1.0, 0.0, 0.0])
+                };
+                *g = x.map(|c| push * c);
+                for k in 0..3 {
+                    acc[k] += g[k];
+                }
+                pass.overlaps += (overlap > 0.0) as u64;
+                pass.overlap_sum += overlap;
+                squares += overlap * overlap;
+                if overlap > pass.max_overlap {
+                    pass.max_overlap = overlap;
+                }
+            }
+            pass.energy += squares;
+            *fi = acc;
+        }
+        pass
+    };
+    let parallel = p.len() >= pair_list::PARALLEL_FROM;
+    let first: Vec<Pass> = if parallel {
+        use rayon::prelude::*;
+        pieces.into_par_iter().map(lower_ends).collect()
+    } else {
+        pieces.into_iter().map(lower_ends).collect()
+    };
+    // Pass 2: the upper ends, and the sums over moving spheres.
+    let pair_force = &*pair_force;
+    let upper_ends = |(c, out): (usize, &mut [Vec3])| {
+        let mut pass = Pass::default();
+        for (i, fi) in (c * CHUNK..).zip(out.iter_mut()) {
+            if i < fixed {
+                *fi = [0.0; 3];
+                continue;
+            }
+            for &k in list.lower_row(i) {
+                let g = &pair_force[k as usize];
+                for k in 0..3 {
+                    fi[k] -= g[k];
+                }
+            }
+            let f2 = norm2(fi);
+            pass.power += dot(fi, &v[i]);
+            pass.force2 += f2;
+            pass.speed2 += norm2(&v[i]);
+            pass.max_force2 = pass.max_force2.max(f2);
+        }
+        pass
+    };
+    let second: Vec<Pass> = if parallel {
+        use rayon::prelude::*;
+        f.par_chunks_mut(CHUNK)
+            .enumerate()
+            .map(upper_ends)
+            .collect()
+    } else {
+        f.chunks_mut(CHUNK).enumerate().map(upper_ends).collect()
+    };
+    first
+        .iter()
+        .chain(&second)
+        .fold(Pass::default(), |a, b| a.join(b))
+}
+
+/// Minimises the overlap energy of `p` (see the module notes); positions
+/// of a periodic box come back wrapped into it.
+pub fn minimise(
+    p: &mut [Vec3],
+    sides: &Sides,
+    d: f64,
+    fixed: usize,
+    params: &RelaxParams,
+) -> Relaxation {
+    // Work in Hilbert order (the fixed spheres first, as given), so that
+    // spheres close in space are close in memory; positions go back at the end.
+    let mut order: Vec<u32> = (0..fixed as u32).collect();
+    order.extend(hilbert_order(&p[fixed..]).iter().map(|&i| i + fixed as u32));
+    let mut q: Vec<Vec3> = order.iter().map(|&i| p[i as usize]).collect();
+    let relaxation = minimise_in_order(&mut q, sides, d, fixed, params);
+    if let Some(l) = sides {
+        pair_list::wrap(&mut q, l);
+    }
+    for (&i, x) in order.iter().zip(q) {
+        p[i as usize] = x;
+    }
+    relaxation
+}
+
+fn minimise_in_order(
+    p: &mut [Vec3],
+    sides: &Sides,
+    d: f64,
+    fixed: usize,
+    params: &RelaxParams,
+) -> Relaxation {
+    use fire::*;
+    let n = p.len();
+    let mut list = PairList::build(p, sides, d, SKIN * d);
+    let mut v = vec![[0.0; 3]; n];
+    let mut f = vec![[0.0; 3]; n];
+    let mut pair_force = vec![[0.0; 3]; list.upper.len()];
+    let mut pass = forces(p, &v, &mut f, &mut pair_force, &list, sides, d, fixed);
+    let (mut dt, mut alpha, mut uphill_free) = (DT_START, ALPHA_START, 0u32);
+    let (mut iterations, mut window_energy) = (0, f64::INFINITY);
+    let outcome = loop {
+        if pass.max_overlap <= params.overlap * d {
+            break Outcome::Relaxed;
+        }
+        let mean_force = pass.overlap_sum / pass.overlaps as f64;
+        if pass.max_force2.sqrt() <= params.balance * mean_force {
+            break Outcome::Jammed;
+        }
+        if iterations % params.window == 0 {
+            if window_energy - pass.energy < params.decline * pass.energy {
+                break Outcome::Jammed;
+            }
+            window_energy = pass.energy;
+        }
+        if iterations == params.iterations {
+            break Outcome::Unconverged;
+        }
+        iterations += 1;
+        let reset = pass.power <= 0.0;
+        if reset {
+            uphill_free = 0;
+            if iterations > DELAY as u64 {
+                dt = (dt * F_DEC).max(DT_MIN);
+            }
+            alpha = ALPHA_START;
+        } else {
+            uphill_free += 1;
+            if uphill_free > DELAY {
+                dt = (dt * F_INC).min(DT_MAX);
+                alpha *= F_ALPHA;
+            }
+        }
+        // |v + dt F|^2 from the pass's sums (v is zeroed on a reset).
+        let speed2 = if reset {
+            dt * dt * pass.force2
+        } else {
+            pass.speed2 + 2.0 * dt * pass.power + dt * dt * pass.force2
+        };
+        let mix = if pass.force2 > 0.0 {
+            alpha * (speed2 / pass.force2).max(0.0).sqrt()
+        } else {
+            0.0
+        };
+        if step(p, &mut v, &f, &list, fixed, dt, alpha, mix, reset) {
+            list = PairList::build(p, sides, d, SKIN * d);
+            pair_force.resize(list.upper.len(), [0.0; 3]);
+        }
+        pass = forces(p, &v, &mut f, &mut pair_force, &list, sides, d, fixed);
+    };
+    Relaxation {
+        outcome,
+        iterations,
+        energy: pass.energy / (d * d * n.max(1) as f64),
+        max_overlap: pass.max_overlap / d,
+    }
+}
+
+/// One FIRE step of the moving spheres: on a reset half a step back and
+/// rest; then the velocity step, the mixing towards the force, and the
+/// position step. Returns whether the pair list has gone stale.
+#[allow(clippy::too_many_arguments)]
+fn step(
+    p: &mut [Vec3],
+    v: &mut [Vec3],
+    f: &[Vec3],
+    list: &PairList,
+    fixed: usize,
+    dt: f64,
+    alpha: f64,
+    mix: f64,
+    reset: bool,
+) -> bool {
+    let update = |(c, (p, v)): (usize, (&mut [Vec3], &mut [Vec3]))| {
+        let mut stale = false;
+        for (i, (q, w)) in (c * CHUNK..).zip(p.iter_mut().zip(v.iter_mut())) {
+            if i < fixed {
+                continue;
+            }
+            for k in 0..3 {
+                if reset {
+                    q[k] -= 0.5 * dt * w[k];
+                    w[k] = 0.0;
+                }
+                w[k] += dt * f[i][k];
+                w[k] = (1.0 - alpha) * w[k] + mix * f[i][k];
+                q[k] += dt * w[k];
+            }
+            stale |= list.moved_too_far(i, q);
+        }
+        stale
+    };
+    let stale: Vec<bool> = if p.len() >= pair_list::PARALLEL_FROM {
+        use rayon::prelude::*;
+        p.par_chunks_mut(CHUNK)
+            .zip(v.par_chunks_mut(CHUNK))
+            .enumerate()
+            .map(update)
+            .collect()
+    } else {
+        p.chunks_mut(CHUNK)
+            .zip(v.chunks_mut(CHUNK))
+            .enumerate()
+            .map(update)
+            .collect()
+    };
+    stale.contains(&true)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn random(n: usize, side: f64, seed: u64) -> Vec<Vec3> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        (0..n)
+            .map(|_| [0, 1, 2].map(|_| rng.random::<f64>() * side))
+            .collect()
+    }
+
+    fn largest_overlap(p: &[Vec3], sides: &Sides, d: f64) -> f64 {
+        let mut worst: f64 = 0.0;
+        for i in 0..p.len() {
+            for j in 0..i {
+                let r = norm2(&separation(&p[i], &p[j], sides)).sqrt();
+                worst = worst.max((d - r) / d);
+            }
+        }
+        worst
+    }
+
+    /// A random start at phi 0.5 (far below jamming, heavily overlapping)
+    /// relaxes to the tolerance, checked over all pairs.
+    #[test]
+    fn a_dense_random_start_relaxes_to_the_tolerance() {
+        let (n, side) = (400, 8.0f64);
+        let d = (0.5 * 6.0 / std::f64::consts::PI * side.powi(3) / n as f64).cbrt();
+        let mut p = random(n, side, 1);
+        let sides = Some([side; 3]);
+        let params = RelaxParams::default();
+        let r = minimise(&mut p, &sides, d, 0, &params);
+        assert_eq!(r.outcome, Outcome::Relaxed, "{r:?}");
+        assert!(largest_overlap(&p, &sides, d) <= params.overlap, "{r:?}");
+        assert!(p
+            .iter()
+            .all(|q| q.iter().all(|&x| (0.0..side).contains(&x))));
+    }
+
+    /// At phi 0.75, above any random packing's jamming density, the energy
+    /// stops at a plateau above zero, with forces balanced.
+    #[test]
+    fn an_overcompressed_start_is_jammed() {
+        let (n, side) = (400, 8.0f64);
+        let d = (0.75 * 6.0 / std::f64::consts::PI * side.powi(3) / n as f64).cbrt();
+        let mut p = random(n, side, 2);
+        let r = minimise(&mut p, &Some([side; 3]), d, 0, &RelaxParams::default());
+        assert_eq!(r.outcome, Outcome::Jammed, "{r:?}");
+        assert!(r.energy > 1e-6 && r.max_overlap > 1e-3, "{r:?}");
+    }
+
+    /// A fixed sphere does not move; 1 and 2 threads give the same bits on
+    /// a system large enough to run in parallel.
+    #[test]
+    fn fixed_spheres_stay_and_threads_do_not_matter() {
+        let (n, side) = (3 * pair_list::PARALLEL_FROM / 2, 16.0f64);
+        let d = (0.55 * 6.0 / std::f64::consts::PI * side.powi(3) / n as f64).cbrt();
+        let start = random(n, side, 3);
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut p = start.clone();
+            let r = pool.install(|| minimise(&mut p, &None, d, 1, &RelaxParams::default()));
+            (p, r)
+        };
+        let (one, r1) = run(1);
+        let (two, r2) = run(2);
+        assert_eq!(r1.outcome, Outcome::Relaxed);
+        assert_eq!(one[0], start[0]);
+        assert_eq!(r1, r2);
+        assert!(one == two, "positions differ between 1 and 2 threads");
+    }
+}

@@ -1,0 +1,307 @@
+//! A Verlet neighbour list over a cell grid: for every sphere, the others
+//! within a reach (contact plus a skin), in compressed rows, valid until
+//! some sphere has moved half the skin since it was built.
+//!
+//! In a periodic box the positions are wrapped into the box when the list
+//! is built, so that until the next build every difference of two
+//! positions lies within one and a half box sides and the minimum image
+//! needs one comparison per axis instead of a rounding.
+
+use crate::geom::vector::{norm2, sub, Vec3};
+use rayon::prelude::*;
+
+/// Spheres per parallel task: fixed, so the work (and every sum built on
+/// it) is split the same way on any number of threads.
+pub const CHUNK: usize = 1024;
+
+/// Below this many spheres everything runs on the calling thread.
+pub const PARALLEL_FROM: usize = 4 * CHUNK;
+
+/// Open space (`None`) or a periodic box with these sides.
+pub type Sides = Option<[f64; 3]>;
+
+/// b - a under the minimum image, for positions wrapped into the box at
+/// the last build and moved by less than a side since.
+#[inline]
+pub fn separation(a: &Vec3, b: &Vec3, sides: &Sides) -> Vec3 {
+    let mut x = sub(b, a);
+    if let Some(l) = sides {
+        for k in 0..3 {
+            if x[k] > 0.5 * l[k] {
+                x[k] -= l[k];
+            } else if x[k] < -0.5 * l[k] {
+                x[k] += l[k];
+            }
+        }
+    }
+    x
+}
+
+/// Wraps positions into the periodic box [0, l).
+pub fn wrap(p: &mut [Vec3], l: &[f64; 3]) {
+    for q in p.iter_mut() {
+        for k in 0..3 {
+            q[k] = q[k].rem_euclid(l[k]);
+            if q[k] >= l[k] {
+                q[k] = 0.0; // rem_euclid of a tiny negative number
+            }
+        }
+    }
+}
+
+/// The list, each pair once: row i holds the j > i closer than the reach,
+/// at `upper[start[i]..start[i + 1]]`; pair k is the k-th entry of
+/// `upper`. For the other end, `lower[lower_start[j]..lower_start[j + 1]]`
+/// are the pairs (i, j) with i < j, by their index k.
+pub struct PairList {
+    pub start: Vec<u32>,
+    pub upper: Vec<u32>,
+    pub lower_start: Vec<u32>,
+    pub lower: Vec<u32>,
+    anchor: Vec<Vec3>,
+    skin: f64,
+}
+
+impl PairList {
+    /// The pairs closer than `reach` = `contact` + `skin`. Periodic
+    /// positions are wrapped into the box first. The reach must be below
+    /// half the smallest side, so that a pair meets through one image.
+    pub fn build(p: &mut [Vec3], sides: &Sides, contact: f64, skin: f64) -> PairList {
+        let reach = contact + skin;
+        if let Some(l) = sides {
+            assert!(
+                reach < 0.5 * l.iter().copied().fold(f64::INFINITY, f64::min),
+                "the pair reach {reach} must be below half the box"
+            );
+            wrap(p, l);
+        }
+        let n = p.len();
+        let grid = Grid::new(p, sides, reach);
+        let rows: Vec<(Vec<u32>, Vec<u32>)> = chunks(n, |range| {
+            let mut counts = Vec::with_capacity(range.len());
+            let mut list = Vec::new();
+            for i in range {
+                let before = list.len();
+                grid.visit(&p[i], |j| {
+                    if j > i && norm2(&separation(&p[i], &p[j], sides)) < reach * reach {
+                        list.push(j as u32);
+                    }
+                });
+                counts.push((list.len() - before) as u32);
+            }
+            (counts, list)
+        });
+        let mut start = Vec::with_capacity(n + 1);
+        start.push(0u32);
+        let mut upper = Vec::with_capacity(rows.iter().map(|r| r.1.len()).sum());
+        for (counts, list) in rows {
+            for c in counts {
+                start.push(start.last().unwrap() + c);
+            }
+            upper.extend(list);
+        }
+        // The transpose, by counting.
+        let mut lower_start = vec![0u32; n + 1];
+        for &j in &upper {
+            lower_start[j as usize + 1] += 1;
+        }
+        for j in 0..n {
+            lower_start[j + 1] += lower_start[j];
+        }
+        let mut next = lower_start.clone();
+        let mut lower = vec![0u32; upper.len()];
+        for (k, &j) in upper.iter().enumerate() {
+            lower[next[j as usize] as usize] = k as u32;
+            next[j as usize] += 1;
+        }
+        PairList {
+            start,
+            upper,
+            lower_start,
+            lower,
+            anchor: p.to_vec(),
+            skin,
+        }
+    }
+
+    /// The j > i paired with i.
+    pub fn row(&self, i: usize) -> &[u32] {
+        &self.upper[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// The indices k of the pairs (i, j) with i < j.
+    pub fn lower_row(&self, j: usize) -> &[u32] {
+        &self.lower[self.lower_start[j] as usize..self.lower_start[j + 1] as usize]
+    }
+
+    /// Whether sphere i, now at `q`, has moved half the skin since the
+    /// build, so that a pair now within contact might be missing.
+    #[inline]
+    pub fn moved_too_far(&self, i: usize, q: &Vec3) -> bool {
+        norm2(&sub(q, &self.anchor[i])) > 0.25 * self.skin * self.skin
+    }
+
+    /// Whether some sphere has moved too far since the build.
+    pub fn stale(&self, p: &[Vec3]) -> bool {
+        p.iter().enumerate().any(|(i, q)| self.moved_too_far(i, q))
+    }
+}
+
+/// Runs `work` over the fixed chunks of 0..n (in parallel from
+/// [`PARALLEL_FROM`] spheres), returning the results in chunk order.
+pub fn chunks<T: Send>(
+    n: usize,
+    work: impl Fn(std::ops::Range<usize>) -> T + Sync + Send,
+) -> Vec<T> {
+    let ranges: Vec<std::ops::Range<usize>> = (0..n.div_ceil(CHUNK))
+        .map(|c| c * CHUNK..((c + 1) * CHUNK).min(n))
+        .collect();
+    if n >= PARALLEL_FROM {
+        ranges.into_par_iter().map(work).collect()
+    } else {
+        ranges.into_iter().map(work).collect()
+    }
+}
+
+/// Spheres sorted by grid cell (cells of side at least the reach).
+struct Grid {
+    origin: Vec3,
+    cell: [f64; 3],
+    m: [usize; 3],
+    periodic: bool,
+    /// Cell c holds `order[first[c]..first[c + 1]]`.
+    first: Vec<usize>,
+    order: Vec<usize>,
+}
+
+impl Grid {
+    fn new(p: &[Vec3], sides: &Sides, reach: f64) -> Grid {
+        let (origin, extent) = match sides {
+            Some(l) => ([0.0; 3], *l),
+            None => {
+                let lo = [0, 1, 2].map(|k| p.iter().map(|q| q[k]).fold(f64::INFINITY, f64::min));
+                let hi =
+                    [0, 1, 2].map(|k| p.iter().map(|q| q[k]).fold(f64::NEG_INFINITY, f64::max));
+                (lo, [0, 1, 2].map(|k| (hi[k] - lo[k]).max(reach)))
+            }
+        };
+        // At most about 2 cells per sphere in open space (a dilute gas).
+        let mut side = reach;
+        let volume = |s: f64| {
+            (0..3)
+                .map(|k| (extent[k] / s).floor().max(1.0))
+                .product::<f64>()
+        };
+        while sides.is_none() && volume(side) > 2.0 * p.len() as f64 + 27.0 {
+            side *= 1.25;
+        }
+        let m = [0, 1, 2].map(|k| ((extent[k] / side).floor() as usize).max(1));
+        let cell = [0, 1, 2].map(|k| extent[k] / m[k] as f64);
+        let mut grid = Grid {
+            origin,
+            cell,
+            m,
+            periodic: sides.is_some(),
+            first: vec![0; m[0] * m[1] * m[2] + 1],
+            order: vec![0; p.len()],
+        };
+        let keys: Vec<usize> = p.iter().map(|q| grid.key(q)).collect();
+        for &k in &keys {
+            grid.first[k + 1] += 1;
+        }
+        for c in 1..grid.first.len() {
+            grid.first[c] += grid.first[c - 1];
+        }
+        let mut next = grid.first.clone();
+        for (i, &k) in keys.iter().enumerate() {
+            grid.order[next[k]] = i;
+            next[k] += 1;
+        }
+        grid
+    }
+
+    fn coords(&self, q: &Vec3) -> [usize; 3] {
+        [0, 1, 2].map(|k| {
+            let x = ((q[k] - self.origin[k]) / self.cell[k]).floor();
+            (x.max(0.0) as usize).min(self.m[k] - 1)
+        })
+    }
+
+    fn key(&self, q: &Vec3) -> usize {
+        let c = self.coords(q);
+        (c[0] * self.m[1] + c[1]) * self.m[2] + c[2]
+    }
+
+    /// Calls `f` with every sphere in the cells around `q`'s (each once).
+    fn visit(&self, q: &Vec3, mut f: impl FnMut(usize)) {
+        let c = self.coords(q);
+        // The cells at -1, 0, +1 along each axis, each once (a periodic
+        // axis of one or two cells wraps onto itself).
+        let offsets = |k: usize| {
+            let m = self.m[k];
+            let (mut out, mut len) = ([0usize; 3], 0);
+            for d in [-1i64, 0, 1] {
+                let x = c[k] as i64 + d;
+                let x = if self.periodic {
+                    x.rem_euclid(m as i64) as usize
+                } else if x < 0 || x >= m as i64 {
+                    continue;
+                } else {
+                    x as usize
+                };
+                if !out[..len].contains(&x) {
+                    out[len] = x;
+                    len += 1;
+                }
+            }
+            (out, len)
+        };
+        let ((xs, nx), (ys, ny), (zs, nz)) = (offsets(0), offsets(1), offsets(2));
+        for &x in &xs[..nx] {
+            for &y in &ys[..ny] {
+                for &z in &zs[..nz] {
+                    let cell = (x * self.m[1] + y) * self.m[2] + z;
+                    for &j in &self.order[self.first[cell]..self.first[cell + 1]] {
+                        f(j);
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::neighbours::pairs;
+
+    #[test]
+    fn the_list_holds_what_the_neighbour_grid_finds() {
+        let p: Vec<Vec3> = (0..2000)
+            .map(|k| {
+                let t = k as f64;
+                [
+                    (t * 0.618).fract() * 11.0 - 0.5,
+                    (t * 0.414).fract() * 9.0,
+                    (t * 0.732).fract() * 10.0 + 10.0,
+                ]
+            })
+            .collect();
+        for sides in [None, Some([11.0, 9.0, 10.0])] {
+            let mut q = p.clone();
+            let list = PairList::build(&mut q, &sides, 1.0, 0.3);
+            let mut found: Vec<(usize, usize)> = (0..q.len())
+                .flat_map(|i| list.row(i).iter().map(move |&j| (i, j as usize)))
+                .collect();
+            found.sort_unstable();
+            for j in 0..q.len() {
+                for &k in list.lower_row(j) {
+                    assert_eq!(list.upper[k as usize] as usize, j);
+                }
+            }
+            assert_eq!(list.lower.len(), list.upper.len());
+            assert_eq!(found, pairs(&p, sides, 1.3), "{sides:?}");
+            assert!(!list.stale(&q));
+        }
+    }
+}

@@ -4,7 +4,8 @@ use clap::{Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use vorocage::analysis::packing::analyse;
+use vorocage::analysis::packing::{analyse, jamming_of_packing};
+use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::Method as ClusterMethod;
 use vorocage::crosscheck::{Method, Tools};
 use vorocage::ensemble::{self, Config, Shard};
@@ -127,6 +128,9 @@ enum Command {
         /// mcm: gap below which two spheres are in contact (default 1e-4).
         #[arg(long)]
         contact_tol: Option<f64>,
+        /// mcm: when to stop and how overlaps are removed (default paper).
+        #[arg(long, value_enum)]
+        protocol: Option<Protocol>,
         /// Also write the first N clusters' coordinates, with each sphere's
         /// shell, as extended XYZ (FILE-clusters.xyz; OVITO opens it).
         #[arg(long, value_name = "N")]
@@ -140,10 +144,14 @@ enum Command {
     /// volume fraction against the diameter) and FILE-stem.xyz (extended
     /// XYZ, for OVITO and `vorocage analyze`).
     Packing {
-        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(2..))]
+        /// Spheres (at least 32).
+        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(32..))]
         n: u64,
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Worker threads (default: all cores). Results do not depend on it.
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        threads: Option<u16>,
         #[arg(long, default_value = "packing.json")]
         out: PathBuf,
     },
@@ -320,6 +328,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             sweeps,
             overlap,
             contact_tol,
+            protocol,
             save_clusters,
             out,
         } => {
@@ -353,6 +362,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             given("--sweeps", sweeps.is_some(), is_mcm)?;
             given("--overlap", overlap.is_some(), is_mcm)?;
             given("--contact-tol", contact_tol.is_some(), is_mcm)?;
+            given("--protocol", protocol.is_some(), is_mcm)?;
             if let Some(d) = drops {
                 config.drops = Some(d);
             }
@@ -361,6 +371,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 p.step = step.unwrap_or(p.step);
                 p.sweeps = sweeps.unwrap_or(p.sweeps);
                 p.overlap = overlap.unwrap_or(p.overlap);
+                p.protocol = protocol.unwrap_or(p.protocol);
             }
             if let Some(t) = contact_tol {
                 config.contact_tol = Some(t);
@@ -378,13 +389,22 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                     return Err(format!("--contact-tol must be in (0, 1), got {t}"));
                 }
             }
-            let threads = threads.map_or_else(
-                || std::thread::available_parallelism().map_or(1, |n| n.get()),
-                |t| t as usize,
-            );
+            let threads = threads_or_all(threads);
             ensemble_command(&config, threads, out, save_clusters)
         }
-        Command::Packing { n, seed, out } => packing_command(n as usize, seed, &out),
+        Command::Packing {
+            n,
+            seed,
+            threads,
+            out,
+        } => {
+            let threads = threads_or_all(threads);
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
+            pool.install(|| packing_command(n as usize, seed, threads, &out))
+        }
         Command::Analyze {
             file,
             sides,
@@ -399,10 +419,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             from,
             threads,
         } => {
-            let threads = threads.map_or_else(
-                || std::thread::available_parallelism().map_or(1, |n| n.get()),
-                |t| t as usize,
-            );
+            let threads = threads_or_all(threads);
             let start = std::time::Instant::now();
             let study = study::gather(&out, clusters, &from, threads)?;
             let path = study::write_report(&out, &study)?;
@@ -525,6 +542,14 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
     }
 }
 
+/// `--threads`, or all cores.
+fn threads_or_all(threads: Option<u16>) -> usize {
+    threads.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |t| t as usize,
+    )
+}
+
 fn ensemble_command(
     config: &Config,
     threads: usize,
@@ -580,7 +605,12 @@ fn ensemble_command(
     Ok(ExitCode::SUCCESS)
 }
 
-fn packing_command(n: usize, seed: u64, out: &std::path::Path) -> Result<ExitCode, String> {
+fn packing_command(
+    n: usize,
+    seed: u64,
+    threads: usize,
+    out: &std::path::Path,
+) -> Result<ExitCode, String> {
     let params = PackingParams::new(n, seed);
     let bar = ProgressBar::new(params.rounds as u64).with_style(
         ProgressStyle::with_template("{bar:40} round {pos}/{len}, {msg}, {elapsed}")
@@ -621,6 +651,30 @@ fn packing_command(n: usize, seed: u64, out: &std::path::Path) -> Result<ExitCod
         "{n} spheres, seed {seed}: phi = {:.5} after {} growth steps, {} FIRE iterations, {} rounds ({} relaxations unconverged); largest overlap {:.1e} diameters",
         packing.phi, packing.growth_steps, packing.iterations, params.rounds, packing.unconverged, packing.max_overlap
     );
+    let unit: Vec<[f64; 3]> = packing
+        .positions
+        .iter()
+        .map(|q| q.map(|x| x / packing.diameter))
+        .collect();
+    let sides = [packing.side / packing.diameter; 3];
+    for tol in [1e-6, 1e-4] {
+        let d = jamming_of_packing(&unit, sides, tol);
+        let rattlers = d.rattler.iter().filter(|&&r| r).count();
+        let kept = unit.len() - rattlers;
+        let contacts: u64 = (0..unit.len())
+            .filter(|&i| !d.rattler[i])
+            .map(|i| d.contacts[i] as u64)
+            .sum();
+        let jammed = d.locally_jammed.iter().filter(|&&j| j).count();
+        println!(
+            "gaps up to {tol:e}: non-rattler contact number {:.4}, rattlers {:.4}, locally jammed {:.4} of non-rattlers, Maxwell excess {} ({})",
+            contacts as f64 / kept.max(1) as f64,
+            rattlers as f64 / unit.len() as f64,
+            jammed as f64 / kept.max(1) as f64,
+            d.excess(),
+            if d.excess() < 0 { "hypostatic" } else { "not hypostatic" }
+        );
+    }
     println!("volume fraction against diameter (every tenth point and the last):");
     let curve = &packing.curve;
     for (k, c) in curve.iter().enumerate() {
@@ -632,7 +686,7 @@ fn packing_command(n: usize, seed: u64, out: &std::path::Path) -> Result<ExitCod
         }
     }
     println!(
-        "{seconds:.1} s; result {} and {}",
+        "{seconds:.1} s on {threads} threads; result {} and {}",
         out.display(),
         xyz.display()
     );

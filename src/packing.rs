@@ -11,7 +11,7 @@
 
 use crate::geom::neighbours::{min_image, pairs};
 use crate::geom::vector::{norm2, Vec3};
-use crate::relax::{minimise, Outcome, RelaxParams};
+use crate::relax::{minimise, Outcome, RelaxParams, System};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -122,7 +122,7 @@ pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Packing {
     let mut jammed_energy = 0.0;
     let mut good = (p.clone(), side, d);
     let mut relax = |p: &mut [Vec3], side: f64, d: f64| {
-        let r = minimise(p, &Some([side; 3]), d, 0, &params.relax);
+        let r = minimise(p, &System::spheres(Some([side; 3]), d), &params.relax);
         iterations += r.iterations;
         steps.push(Step {
             phi: phi(n, d, side),

@@ -63,6 +63,15 @@ pub struct PackingSummary {
     pub freedoms: u64,
 }
 
+/// The jamming diagnostics of a periodic packing (diameter 1) at gaps up
+/// to `tol`.
+pub fn jamming_of_packing(positions: &[Vec3], sides: [f64; 3], tol: f64) -> Diagnosis {
+    let sides = Some(sides);
+    let contacts = network(&gaps(positions, sides, tol), tol);
+    let bond = |i: usize, j: usize| min_image(&positions[i], &positions[j], sides);
+    diagnose(3, &contacts, bond, &vec![false; positions.len()], true)
+}
+
 /// Analyses `positions` (diameter 1) in the periodic box `sides`, or as a
 /// finite sample with `margin` when `sides` is None.
 pub fn analyse(

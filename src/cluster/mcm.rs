@@ -1,17 +1,55 @@
 //! The mechanical contraction method for a cluster (the design notes,
 //! "Mechanical contraction (MCM) cluster"): a central sphere fixed at the
-//! origin in a gas of spheres; all positions are scaled towards the origin,
-//! overlaps are removed by moving pairs apart along their line of centres
-//! (the central sphere never moves, there is no wall), and the run stops
-//! when the bounding radius, recomputed after relaxing, exceeds the one
-//! before the contraction.
+//! origin in a gas of spheres; all positions are scaled towards the origin
+//! and the overlaps this makes are removed (the central sphere never moves,
+//! there is no wall). When to stop, and how overlaps are removed, are the
+//! [`Protocol`]: the paper's rule stops as soon as the bounding radius,
+//! recomputed after relaxing, exceeds the one before the contraction; step
+//! reduction instead undoes such a contraction and halves the step.
 
 use super::{random_unit, Cluster};
 use crate::geom::vector::{norm2, scale, Vec3};
 use crate::relax::sweeps::sweep;
+use crate::relax::{minimise, Outcome, RelaxParams, System};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
+
+/// When an MCM run stops and how it removes overlaps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Protocol {
+    /// The paper's rule on pairwise sweeps: stop when the bounding radius
+    /// after relaxing is larger than before the contraction.
+    Paper,
+    /// The paper's rule, each contraction relaxed to convergence by FIRE.
+    PaperFire,
+    /// Step reduction on pairwise sweeps: a contraction that grows the
+    /// bounding radius (or cannot be relaxed) is undone and the step
+    /// halved, for a fixed number of halvings.
+    HalvingSweeps,
+    /// Step reduction, each contraction relaxed to convergence by FIRE.
+    Halving,
+    /// The limit of small contraction steps: contracting every position by
+    /// s is a step down the potential s |p|^2 / 2, so the spheres sit in a
+    /// harmonic trap around the central one, relaxed to mechanical
+    /// equilibrium by FIRE; the trap is halved `rounds` times, then the
+    /// overlaps it leaves are removed without it.
+    Trap,
+}
+
+impl Protocol {
+    fn halves(self) -> bool {
+        matches!(self, Protocol::Halving | Protocol::HalvingSweeps)
+    }
+
+    fn converges(self) -> bool {
+        matches!(
+            self,
+            Protocol::PaperFire | Protocol::Halving | Protocol::Trap
+        )
+    }
+}
 
 /// The parameters of an MCM cluster, each with the reason for its default.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -21,14 +59,14 @@ pub struct McmParams {
     /// packing, 0.64 (2K + 3)^3 (2D: disks of a disk at 0.82, 0.82 (2K + 3)^2),
     /// so that shells 0 .. K-1 are reported with a closing layer around them.
     pub spheres: u32,
-    /// Relative contraction per step. Default 0.01: the overlaps a step makes
-    /// are then at most about 0.01 x the cluster radius (under 0.05 for
-    /// these sizes), far below a radius, so no pair can pass through each
-    /// other and a few sweeps resolve them.
+    /// Relative contraction per step (the first step, when it halves).
+    /// Default 0.01: the overlaps a step makes are then at most about 0.01
+    /// x the cluster radius (under 0.05 for these sizes), far below a
+    /// radius, so no pair can pass through each other.
     pub step: f64,
-    /// Sweeps per relaxation before it counts as stuck (and the contraction
-    /// that caused it is undone). Default 1000: relaxations that converge
-    /// take tens of sweeps; only jammed ones reach this.
+    /// Pairwise sweeps per relaxation before it counts as stuck (and the
+    /// contraction that caused it is undone). Default 1000: relaxations
+    /// that converge take tens of sweeps.
     pub sweeps: u32,
     /// Overlap (1 - distance) that counts as removed. Default 1e-10: four
     /// decades below the smallest contact tolerance reported (1e-6).
@@ -36,6 +74,11 @@ pub struct McmParams {
     /// Initial volume fraction of the gas (uniform in a ball). Default 0.2:
     /// dilute enough to be a gas, dense enough not to waste steps.
     pub initial_phi: f64,
+    pub protocol: Protocol,
+    /// Halvings of the step (step reduction). Default 16, as for the
+    /// packing: the last step, 0.01 / 2^16 of the radius (under 1e-6 of a
+    /// diameter), is below the smallest contact tolerance reported.
+    pub rounds: u32,
 }
 
 impl McmParams {
@@ -52,6 +95,8 @@ impl McmParams {
             sweeps: 1000,
             overlap: 1e-10,
             initial_phi: 0.2,
+            protocol: Protocol::Paper,
+            rounds: 16,
         }
     }
 }
@@ -66,9 +111,12 @@ const MAX_CONTRACTIONS: u32 = 100_000;
 /// How an MCM run ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct McmRun {
+    /// Contractions kept.
     pub contractions: u32,
-    pub sweeps: u64,
-    /// The last contraction could not be relaxed and was undone.
+    /// Relaxation work: sweeps or FIRE iterations.
+    pub work: u64,
+    /// The paper's rule: the last contraction could not be relaxed and was
+    /// undone. Step reduction: some relaxation could not be completed.
     pub stuck: bool,
 }
 
@@ -85,48 +133,141 @@ pub fn mcm_cluster(dim: usize, params: &McmParams, rng: &mut ChaCha8Rng) -> (Clu
     }
     let mut run = McmRun {
         contractions: 0,
-        sweeps: 0,
+        work: 0,
         stuck: false,
     };
-    run.sweeps += relax(&mut p, params).1 as u64;
+    if params.protocol == Protocol::Trap {
+        trap_cluster(dim, &mut p, params, &mut run);
+        return (cluster_of(dim, p), run);
+    }
+    let mut relax = |p: &mut [Vec3]| {
+        let (relaxed, work) = relax(p, params);
+        run.work += work;
+        relaxed
+    };
+    if !relax(&mut p) {
+        run.stuck = true;
+    }
     let mut bound = bounding_radius(&p);
-    while run.contractions < MAX_CONTRACTIONS {
+    let (mut step, mut halvings, mut tries) = (params.step, 0, 0);
+    while tries < MAX_CONTRACTIONS {
+        tries += 1;
         let saved = p.clone();
         for q in p.iter_mut().skip(1) {
-            *q = scale(q, 1.0 - params.step);
+            *q = scale(q, 1.0 - step);
         }
-        run.contractions += 1;
-        let (relaxed, sweeps) = relax(&mut p, params);
-        run.sweeps += sweeps as u64;
-        if !relaxed {
-            p = saved;
-            run.stuck = true;
-            break;
-        }
+        let relaxed = relax(&mut p);
         let now = bounding_radius(&p);
-        if now > bound {
+        if relaxed && now <= bound {
+            run.contractions += 1;
+            bound = now;
+            continue;
+        }
+        if !params.protocol.halves() {
+            // The paper's rule: stop; a contraction that could not be
+            // relaxed is undone, one that grew the radius kept.
+            if !relaxed {
+                p = saved;
+                run.stuck = true;
+            } else {
+                run.contractions += 1;
+            }
             break;
         }
-        bound = now;
+        run.stuck |= !relaxed;
+        p = saved;
+        halvings += 1;
+        if halvings > params.rounds {
+            break;
+        }
+        step *= 0.5;
     }
-    let cluster = Cluster {
+    (cluster_of(dim, p), run)
+}
+
+fn cluster_of(dim: usize, centres: Vec<Vec3>) -> Cluster {
+    Cluster {
         dim,
-        built_shell: vec![u32::MAX; p.len()],
-        centres: p,
+        built_shell: vec![u32::MAX; centres.len()],
+        centres,
         outcomes: Vec::new(),
         unsettled: 0,
+    }
+}
+
+/// Largest overlap the first trap makes, in diameters: as for a
+/// contraction step, small beside a radius.
+const TRAP_OVERLAP: f64 = 0.01;
+
+/// The trap protocol. A trap of stiffness k on a ball of radius R at
+/// number density rho makes a pressure rho k R^2 / 2 at its centre, which
+/// by the virial (p = rho z f d / 6 in 3D, rho z f d / 4 in 2D, z = 2d
+/// contacts of force f) means contact forces, and with unit stiffness
+/// overlaps, of k R^2 / 2. The first trap makes those [`TRAP_OVERLAP`],
+/// with R the radius the spheres fill at random close packing.
+fn trap_cluster(dim: usize, p: &mut [Vec3], params: &McmParams, run: &mut McmRun) {
+    let n = p.len() as f64;
+    let radius = if dim == 3 {
+        (n / (8.0 * 0.64)).cbrt()
+    } else {
+        (n / (4.0 * 0.82)).sqrt()
     };
-    (cluster, run)
+    let mut system = System {
+        fixed: 1,
+        trap: 2.0 * TRAP_OVERLAP / (radius * radius),
+        ..System::spheres(None, 1.0)
+    };
+    let relax = fire_params(params);
+    for _ in 0..=params.rounds {
+        let r = minimise(p, &system, &relax);
+        run.work += r.iterations;
+        run.stuck |= r.outcome == Outcome::Unconverged;
+        run.contractions += 1;
+        system.trap *= 0.5;
+    }
+    system.trap = 0.0;
+    let r = minimise(p, &system, &relax);
+    run.work += r.iterations;
+    run.stuck |= r.outcome != Outcome::Relaxed;
 }
 
 fn bounding_radius(p: &[Vec3]) -> f64 {
     p.iter().map(|q| norm2(q).sqrt()).fold(0.0, f64::max)
 }
 
-/// The pairwise sweeps of [`crate::relax::sweeps`] (the central sphere,
-/// index 0, never moves).
-fn relax(p: &mut [Vec3], params: &McmParams) -> (bool, u32) {
-    sweep(p, &None, 1.0, 1, params.overlap, params.sweeps)
+/// FIRE's stopping rules for a cluster: those of packings, with the
+/// plateau's window scaled to the cluster. A cluster 9 diameters across is
+/// crossed by sound in about 25 iterations at the largest step; 200
+/// iterations are 8 crossings (1000 are 40 for the smallest packings), and
+/// the decline allowed in them is the packings' rate, 1e-6 per iteration.
+fn fire_params(params: &McmParams) -> RelaxParams {
+    let packings = RelaxParams::default();
+    let window = 200;
+    RelaxParams {
+        overlap: params.overlap,
+        window,
+        decline: packings.decline * window as f64 / packings.window as f64,
+        ..packings
+    }
+}
+
+/// Removes the overlaps of `p` (the central sphere, index 0, fixed) by the
+/// protocol's relaxation: pairwise sweeps ([`crate::relax::sweeps`]) or
+/// FIRE to convergence ([`crate::relax`]). Returns whether every overlap
+/// was removed, and the sweeps or iterations used.
+fn relax(p: &mut [Vec3], params: &McmParams) -> (bool, u64) {
+    if params.protocol.converges() {
+        let relax = fire_params(params);
+        let system = System {
+            fixed: 1,
+            ..System::spheres(None, 1.0)
+        };
+        let r = minimise(p, &system, &relax);
+        (r.outcome == Outcome::Relaxed, r.iterations)
+    } else {
+        let (relaxed, sweeps) = sweep(p, &None, 1.0, 1, params.overlap, params.sweeps);
+        (relaxed, sweeps as u64)
+    }
 }
 
 #[cfg(test)]
@@ -135,31 +276,63 @@ mod tests {
     use crate::geom::vector::sub;
     use rand::SeedableRng;
 
+    const ALL: [Protocol; 5] = [
+        Protocol::Paper,
+        Protocol::PaperFire,
+        Protocol::HalvingSweeps,
+        Protocol::Halving,
+        Protocol::Trap,
+    ];
+
+    /// Every protocol in 3D and 2D: the central sphere stays, no overlap
+    /// is left beyond the tolerance, disks stay in the plane, and a seed
+    /// fixes the cluster.
     #[test]
     fn the_central_sphere_stays_and_no_overlap_is_left() {
-        for dim in [3, 2] {
-            let params = McmParams {
-                spheres: 120,
-                ..McmParams::defaults(3, dim)
-            };
-            let mut rng = ChaCha8Rng::seed_from_u64(3);
-            let (c, run) = mcm_cluster(dim, &params, &mut rng);
-            assert_eq!(c.centres[0], [0.0; 3]);
-            assert_eq!(c.centres.len(), 121);
-            assert!(
-                run.contractions > 10 && run.contractions < MAX_CONTRACTIONS,
-                "{run:?}"
-            );
-            for i in 0..c.centres.len() {
-                assert!(dim == 3 || c.centres[i][2] == 0.0);
-                for j in 0..i {
-                    let d = norm2(&sub(&c.centres[i], &c.centres[j])).sqrt();
-                    assert!(
-                        d >= 1.0 - params.overlap - 1e-12,
-                        "{dim}D: {i} and {j} at {d}"
-                    );
+        for protocol in ALL {
+            for dim in [3, 2] {
+                let params = McmParams {
+                    spheres: 120,
+                    protocol,
+                    ..McmParams::defaults(3, dim)
+                };
+                let (c, run) = mcm_cluster(dim, &params, &mut ChaCha8Rng::seed_from_u64(3));
+                assert_eq!(c.centres[0], [0.0; 3]);
+                assert_eq!(c.centres.len(), 121);
+                assert!(!run.stuck, "{protocol:?} {dim}D: {run:?}");
+                assert!(run.contractions > 10, "{protocol:?} {dim}D: {run:?}");
+                for i in 0..c.centres.len() {
+                    assert!(dim == 3 || c.centres[i][2] == 0.0);
+                    for j in 0..i {
+                        let d = norm2(&sub(&c.centres[i], &c.centres[j])).sqrt();
+                        assert!(
+                            d >= 1.0 - params.overlap - 1e-12,
+                            "{protocol:?} {dim}D: {i} and {j} at {d}"
+                        );
+                    }
                 }
+                let (again, _) = mcm_cluster(dim, &params, &mut ChaCha8Rng::seed_from_u64(3));
+                assert_eq!(again.centres, c.centres);
             }
+        }
+    }
+
+    /// Step reduction ends where the paper's rule would go on no further:
+    /// it keeps at least the paper's contractions' worth of compression, so
+    /// its cluster is no larger (the protocols share the start).
+    #[test]
+    fn step_reduction_compresses_at_least_as_far_as_the_paper() {
+        for dim in [3, 2] {
+            let radius = |protocol| {
+                let params = McmParams {
+                    spheres: 120,
+                    protocol,
+                    ..McmParams::defaults(3, dim)
+                };
+                let (c, _) = mcm_cluster(dim, &params, &mut ChaCha8Rng::seed_from_u64(5));
+                bounding_radius(&c.centres)
+            };
+            assert!(radius(Protocol::HalvingSweeps) <= radius(Protocol::Paper) + 1e-9);
         }
     }
 }

@@ -47,6 +47,30 @@ mod fire {
     pub const F_ALPHA: f64 = 0.99;
 }
 
+/// What is minimised: spheres of diameter `diameter` in open space or a
+/// periodic box, the first `fixed` held in place, and, in open space, a
+/// harmonic trap of stiffness `trap` pulling every moving sphere towards
+/// the origin (energy trap |p|^2 / 2; 0 for none).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct System {
+    pub sides: Sides,
+    pub diameter: f64,
+    pub fixed: usize,
+    pub trap: f64,
+}
+
+impl System {
+    /// Equal spheres, none held, no trap.
+    pub fn spheres(sides: Sides, diameter: f64) -> System {
+        System {
+            sides,
+            diameter,
+            fixed: 0,
+            trap: 0.0,
+        }
+    }
+}
+
 /// When a minimisation stops.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RelaxParams {
@@ -124,6 +148,8 @@ struct Pass {
     overlap_sum: f64,
     max_overlap: f64,
     energy: f64,
+    /// The trap's energy.
+    trapped: f64,
 }
 
 impl Pass {
@@ -136,7 +162,13 @@ impl Pass {
         self.overlap_sum += o.overlap_sum;
         self.max_overlap = self.max_overlap.max(o.max_overlap);
         self.energy += o.energy;
+        self.trapped += o.trapped;
         self
+    }
+
+    /// The whole energy FIRE descends.
+    fn potential(&self) -> f64 {
+        0.5 * self.energy + self.trapped
     }
 }
 
@@ -150,10 +182,15 @@ fn forces(
     f: &mut [Vec3],
     pair_force: &mut [Vec3],
     list: &PairList,
-    sides: &Sides,
-    d: f64,
-    fixed: usize,
+    system: &System,
 ) -> Pass {
+    let System {
+        sides,
+        diameter: d,
+        fixed,
+        trap,
+    } = *system;
+    let sides = &sides;
     // Pass 1: pair forces, and their sum on each lower end.
     let pairs_of = |c: usize| list.start[(c * CHUNK).min(p.len())] as usize;
     let mut pieces = Vec::with_capacity(p.len().div_ceil(CHUNK));
@@ -221,6 +258,12 @@ fn forces(
                     fi[k] -= g[k];
                 }
             }
+            if trap > 0.0 {
+                for k in 0..3 {
+                    fi[k] -= trap * p[i][k];
+                }
+                pass.trapped += 0.5 * trap * norm2(&p[i]);
+            }
             let f2 = norm2(fi);
             pass.power += dot(fi, &v[i]);
             pass.force2 += f2;
@@ -244,22 +287,23 @@ fn forces(
         .fold(Pass::default(), |a, b| a.join(b))
 }
 
-/// Minimises the overlap energy of `p` (see the module notes); positions
-/// of a periodic box come back wrapped into it.
-pub fn minimise(
-    p: &mut [Vec3],
-    sides: &Sides,
-    d: f64,
-    fixed: usize,
-    params: &RelaxParams,
-) -> Relaxation {
+/// Minimises the energy of `p` in `system` (see the module notes);
+/// positions of a periodic box come back wrapped into it. In a trap
+/// nothing is relaxed (the trap pulls on), so it ends jammed: at the
+/// balance of trap and contacts.
+pub fn minimise(p: &mut [Vec3], system: &System, params: &RelaxParams) -> Relaxation {
+    let fixed = system.fixed;
+    assert!(
+        system.trap == 0.0 || system.sides.is_none(),
+        "a trap is for open space"
+    );
     // Work in Hilbert order (the fixed spheres first, as given), so that
     // spheres close in space are close in memory; positions go back at the end.
     let mut order: Vec<u32> = (0..fixed as u32).collect();
     order.extend(hilbert_order(&p[fixed..]).iter().map(|&i| i + fixed as u32));
     let mut q: Vec<Vec3> = order.iter().map(|&i| p[i as usize]).collect();
-    let relaxation = minimise_in_order(&mut q, sides, d, fixed, params);
-    if let Some(l) = sides {
+    let relaxation = minimise_in_order(&mut q, system, params);
+    if let Some(l) = &system.sides {
         pair_list::wrap(&mut q, l);
     }
     for (&i, x) in order.iter().zip(q) {
@@ -268,24 +312,19 @@ pub fn minimise(
     relaxation
 }
 
-fn minimise_in_order(
-    p: &mut [Vec3],
-    sides: &Sides,
-    d: f64,
-    fixed: usize,
-    params: &RelaxParams,
-) -> Relaxation {
+fn minimise_in_order(p: &mut [Vec3], system: &System, params: &RelaxParams) -> Relaxation {
     use fire::*;
     let n = p.len();
+    let (sides, d, fixed) = (&system.sides, system.diameter, system.fixed);
     let mut list = PairList::build(p, sides, d, SKIN * d);
     let mut v = vec![[0.0; 3]; n];
     let mut f = vec![[0.0; 3]; n];
     let mut pair_force = vec![[0.0; 3]; list.upper.len()];
-    let mut pass = forces(p, &v, &mut f, &mut pair_force, &list, sides, d, fixed);
+    let mut pass = forces(p, &v, &mut f, &mut pair_force, &list, system);
     let (mut dt, mut alpha, mut uphill_free) = (DT_START, ALPHA_START, 0u32);
     let (mut iterations, mut window_energy) = (0, f64::INFINITY);
     let outcome = loop {
-        if pass.max_overlap <= params.overlap * d {
+        if system.trap == 0.0 && pass.max_overlap <= params.overlap * d {
             break Outcome::Relaxed;
         }
         let mean_force = pass.overlap_sum / pass.overlaps as f64;
@@ -293,10 +332,11 @@ fn minimise_in_order(
             break Outcome::Jammed;
         }
         if iterations % params.window == 0 {
-            if window_energy - pass.energy < params.decline * pass.energy {
+            let energy = pass.potential();
+            if window_energy - energy < params.decline * energy {
                 break Outcome::Jammed;
             }
-            window_energy = pass.energy;
+            window_energy = energy;
         }
         if iterations == params.iterations {
             break Outcome::Unconverged;
@@ -331,7 +371,7 @@ fn minimise_in_order(
             list = PairList::build(p, sides, d, SKIN * d);
             pair_force.resize(list.upper.len(), [0.0; 3]);
         }
-        pass = forces(p, &v, &mut f, &mut pair_force, &list, sides, d, fixed);
+        pass = forces(p, &v, &mut f, &mut pair_force, &list, system);
     };
     Relaxation {
         outcome,
@@ -425,7 +465,7 @@ mod tests {
         let mut p = random(n, side, 1);
         let sides = Some([side; 3]);
         let params = RelaxParams::default();
-        let r = minimise(&mut p, &sides, d, 0, &params);
+        let r = minimise(&mut p, &System::spheres(sides, d), &params);
         assert_eq!(r.outcome, Outcome::Relaxed, "{r:?}");
         assert!(largest_overlap(&p, &sides, d) <= params.overlap, "{r:?}");
         assert!(p
@@ -440,7 +480,11 @@ mod tests {
         let (n, side) = (400, 8.0f64);
         let d = (0.75 * 6.0 / std::f64::consts::PI * side.powi(3) / n as f64).cbrt();
         let mut p = random(n, side, 2);
-        let r = minimise(&mut p, &Some([side; 3]), d, 0, &RelaxParams::default());
+        let r = minimise(
+            &mut p,
+            &System::spheres(Some([side; 3]), d),
+            &RelaxParams::default(),
+        );
         assert_eq!(r.outcome, Outcome::Jammed, "{r:?}");
         assert!(r.energy > 1e-6 && r.max_overlap > 1e-3, "{r:?}");
     }
@@ -458,7 +502,11 @@ mod tests {
                 .build()
                 .unwrap();
             let mut p = start.clone();
-            let r = pool.install(|| minimise(&mut p, &None, d, 1, &RelaxParams::default()));
+            let system = System {
+                fixed: 1,
+                ..System::spheres(None, d)
+            };
+            let r = pool.install(|| minimise(&mut p, &system, &RelaxParams::default()));
             (p, r)
         };
         let (one, r1) = run(1);

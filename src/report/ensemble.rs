@@ -3,6 +3,7 @@
 use crate::analysis::packing::PackingSummary;
 use crate::analysis::stats::Estimate;
 use crate::analysis::summary::ShellSummary;
+use crate::cluster::mcm::Protocol;
 use crate::cluster::CONTACT_GAP;
 use crate::ensemble::EnsembleResult;
 use std::fmt::Write;
@@ -168,11 +169,19 @@ pub fn summary_table(result: &EnsembleResult) -> String {
             s.unsettled
         );
     }
-    if c.mcm.is_some() {
+    if let Some(m) = &c.mcm {
         let _ = writeln!(
             out,
-            "{} of {} runs ended at the sweep bound (their last contraction undone), the others by the radius rule",
-            s.stuck, s.clusters
+            "protocol {}: {} of {} runs met a relaxation that could not be completed{}",
+            serde_json::to_value(m.protocol)
+                .map_or(String::new(), |v| v.as_str().unwrap_or("").to_string()),
+            s.stuck,
+            s.clusters,
+            match m.protocol {
+                Protocol::Paper | Protocol::PaperFire =>
+                    " (their last contraction undone; the others stopped by the radius rule)",
+                _ => " (undone, the step halved)",
+            }
         );
     }
     let _ = writeln!(

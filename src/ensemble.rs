@@ -52,7 +52,7 @@ pub struct Config {
 
 /// The defaults of `vorocage ensemble --method M` in `dim` dimensions with
 /// `shells` shells (seed 1): 1000 clusters (mcm 200, whose clusters take
-/// about 0.2 s each), each method's own parameters at their defaults.
+/// about 0.15 s each on one core), each method's own parameters at their defaults.
 pub fn default_config(method: Method, dim: usize, shells: u32, clusters: Option<u64>) -> Config {
     Config {
         method,

@@ -91,7 +91,7 @@ enum Command {
         /// 3 for spheres, 2 for disks.
         #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(2..=3))]
         dim: u8,
-        /// Clusters (default 1000; mcm 200, whose clusters take 0.2 s each).
+        /// Clusters (default 1000; mcm 200, whose clusters take 0.15 s each).
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
         clusters: Option<u64>,
         #[arg(long, default_value_t = 1)]
@@ -119,7 +119,8 @@ enum Command {
         /// mcm: relative contraction per step (default 0.01).
         #[arg(long)]
         step: Option<f64>,
-        /// mcm: sweeps per relaxation before it counts as stuck (default 1000).
+        /// mcm: pairwise sweeps per relaxation before it counts as stuck
+        /// (protocols paper and halving-sweeps; default 1000).
         #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
         sweeps: Option<u32>,
         /// mcm: overlap that counts as removed (default 1e-10).
@@ -128,7 +129,8 @@ enum Command {
         /// mcm: gap below which two spheres are in contact (default 1e-4).
         #[arg(long)]
         contact_tol: Option<f64>,
-        /// mcm: when to stop and how overlaps are removed (default paper).
+        /// mcm: when to stop and how overlaps are removed (default trap, the
+        /// one whose shells are jammed; paper is the original rule).
         #[arg(long, value_enum)]
         protocol: Option<Protocol>,
         /// Also write the first N clusters' coordinates, with each sphere's

@@ -5,7 +5,9 @@
 //! there is no wall). When to stop, and how overlaps are removed, are the
 //! [`Protocol`]: the paper's rule stops as soon as the bounding radius,
 //! recomputed after relaxing, exceeds the one before the contraction; step
-//! reduction instead undoes such a contraction and halves the step.
+//! reduction instead undoes such a contraction and halves the step; the
+//! trap turns the contraction into a central load under which the cluster
+//! is relaxed to mechanical equilibrium, then unloads it.
 
 use super::{random_unit, Cluster};
 use crate::geom::vector::{norm2, scale, Vec3};
@@ -30,15 +32,26 @@ pub enum Protocol {
     HalvingSweeps,
     /// Step reduction, each contraction relaxed to convergence by FIRE.
     Halving,
-    /// The limit of small contraction steps: contracting every position by
-    /// s is a step down the potential s |p|^2 / 2, so the spheres sit in a
-    /// harmonic trap around the central one, relaxed to mechanical
-    /// equilibrium by FIRE; the trap is halved `rounds` times, then the
-    /// overlaps it leaves are removed without it.
+    /// Contraction as a load: contracting every position by s is a step
+    /// down the potential s |p|^2 / 2, so the spheres are put in a harmonic
+    /// trap around the central one and relaxed to mechanical equilibrium
+    /// in it by FIRE; the trap is lightened stage by stage, then taken away
+    /// and the small overlaps it leaves removed.
     Trap,
 }
 
 impl Protocol {
+    /// The name `--protocol` and the JSON use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Protocol::Paper => "paper",
+            Protocol::PaperFire => "paper-fire",
+            Protocol::HalvingSweeps => "halving-sweeps",
+            Protocol::Halving => "halving",
+            Protocol::Trap => "trap",
+        }
+    }
+
     fn halves(self) -> bool {
         matches!(self, Protocol::Halving | Protocol::HalvingSweeps)
     }
@@ -74,10 +87,16 @@ pub struct McmParams {
     /// Initial volume fraction of the gas (uniform in a ball). Default 0.2:
     /// dilute enough to be a gas, dense enough not to waste steps.
     pub initial_phi: f64,
+    /// Default [`Protocol::Trap`]: the only protocol whose reported shells
+    /// the jamming diagnostics find jammed (few rattlers, six or more
+    /// contacts per non-rattler, nearly all locally jammed); the paper's
+    /// rule and step reduction stop while a tenth to a third of the
+    /// spheres still rattle (the README's protocol table).
     pub protocol: Protocol,
     /// Halvings of the step (step reduction). Default 16, as for the
     /// packing: the last step, 0.01 / 2^16 of the radius (under 1e-6 of a
-    /// diameter), is below the smallest contact tolerance reported.
+    /// diameter), is below the smallest contact tolerance reported. (The
+    /// trap's stages follow from its overlaps, see [`Protocol::Trap`].)
     pub rounds: u32,
 }
 
@@ -95,7 +114,7 @@ impl McmParams {
             sweeps: 1000,
             overlap: 1e-10,
             initial_phi: 0.2,
-            protocol: Protocol::Paper,
+            protocol: Protocol::Trap,
             rounds: 16,
         }
     }
@@ -198,13 +217,28 @@ fn cluster_of(dim: usize, centres: Vec<Vec3>) -> Cluster {
 /// Largest overlap the first trap makes, in diameters: as for a
 /// contraction step, small beside a radius.
 const TRAP_OVERLAP: f64 = 0.01;
+/// The trap is divided by this from stage to stage: halved, as the
+/// packing and step reduction halve their steps. The unloading is not
+/// purely elastic (FIRE's minimisation under each load lets the cluster
+/// settle): gentler unloading keeps more contacts. Measured on 200
+/// clusters (all reported shells at 1e-4): factor 1.41, 2, 4, 8 gave
+/// contact numbers 6.75, 6.65, 6.60, 6.45 and Phi 0.6610, 0.6605, 0.6602,
+/// 0.6599.
+const TRAP_FACTOR: f64 = 2.0;
+/// The overlaps of the last trap, before it is taken away: a decade below
+/// the smallest contact tolerance reported (1e-6), so that contacts that
+/// bear the load end within that of touching.
+const TRAP_LAST_OVERLAP: f64 = 1e-7;
 
 /// The trap protocol. A trap of stiffness k on a ball of radius R at
 /// number density rho makes a pressure rho k R^2 / 2 at its centre, which
 /// by the virial (p = rho z f d / 6 in 3D, rho z f d / 4 in 2D, z = 2d
 /// contacts of force f) means contact forces, and with unit stiffness
 /// overlaps, of k R^2 / 2. The first trap makes those [`TRAP_OVERLAP`],
-/// with R the radius the spheres fill at random close packing.
+/// with R the radius the spheres fill at random close packing; the trap is
+/// lightened until its overlaps would be [`TRAP_LAST_OVERLAP`], each stage
+/// relaxed to mechanical equilibrium, then taken away and the overlaps
+/// left removed.
 fn trap_cluster(dim: usize, p: &mut [Vec3], params: &McmParams, run: &mut McmRun) {
     let n = p.len() as f64;
     let radius = if dim == 3 {
@@ -218,12 +252,17 @@ fn trap_cluster(dim: usize, p: &mut [Vec3], params: &McmParams, run: &mut McmRun
         ..System::spheres(None, 1.0)
     };
     let relax = fire_params(params);
-    for _ in 0..=params.rounds {
+    let mut overlap = TRAP_OVERLAP;
+    loop {
         let r = minimise(p, &system, &relax);
         run.work += r.iterations;
         run.stuck |= r.outcome == Outcome::Unconverged;
         run.contractions += 1;
-        system.trap *= 0.5;
+        if overlap <= TRAP_LAST_OVERLAP {
+            break;
+        }
+        system.trap /= TRAP_FACTOR;
+        overlap /= TRAP_FACTOR;
     }
     system.trap = 0.0;
     let r = minimise(p, &system, &relax);
@@ -283,6 +322,13 @@ mod tests {
         Protocol::Halving,
         Protocol::Trap,
     ];
+
+    #[test]
+    fn names_are_the_json_names() {
+        for p in ALL {
+            assert_eq!(serde_json::to_value(p).unwrap(), p.name());
+        }
+    }
 
     /// Every protocol in 3D and 2D: the central sphere stays, no overlap
     /// is left beyond the tolerance, disks stay in the plane, and a seed

@@ -322,7 +322,11 @@ fn minimise_in_order(p: &mut [Vec3], system: &System, params: &RelaxParams) -> R
     let mut pair_force = vec![[0.0; 3]; list.upper.len()];
     let mut pass = forces(p, &v, &mut f, &mut pair_force, &list, system);
     let (mut dt, mut alpha, mut uphill_free) = (DT_START, ALPHA_START, 0u32);
-    let (mut iterations, mut window_energy) = (0, f64::INFINITY);
+    // The energy every tenth of a window, the last window's worth of them,
+    // so that a plateau is seen within a tenth of a window of its start.
+    let sample = (params.window / 10).max(1);
+    let mut samples = std::collections::VecDeque::new();
+    let mut iterations = 0;
     let outcome = loop {
         if system.trap == 0.0 && pass.max_overlap <= params.overlap * d {
             break Outcome::Relaxed;
@@ -331,12 +335,15 @@ fn minimise_in_order(p: &mut [Vec3], system: &System, params: &RelaxParams) -> R
         if pass.max_force2.sqrt() <= params.balance * mean_force {
             break Outcome::Jammed;
         }
-        if iterations % params.window == 0 {
+        if iterations % sample == 0 {
             let energy = pass.potential();
-            if window_energy - energy < params.decline * energy {
-                break Outcome::Jammed;
+            if samples.len() as u64 * sample == params.window {
+                let before: f64 = samples.pop_front().expect("a full window");
+                if before - energy < params.decline * energy {
+                    break Outcome::Jammed;
+                }
             }
-            window_energy = energy;
+            samples.push_back(energy);
         }
         if iterations == params.iterations {
             break Outcome::Unconverged;

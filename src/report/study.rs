@@ -293,6 +293,38 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
         p.crystalline.fcc,
         p.crystalline.hcp
     );
+    md.push_str("## Jamming\n\n");
+    md.push_str("Over all reported shells, with the spheres beyond them held in place (the packing: every sphere, periodic), at each method's contact tolerance. A rattler has fewer than d + 1 contacts with non-rattlers (removed until none is left); a locally jammed sphere's contact directions lie in no closed hemisphere; a hypostatic cluster has fewer contacts than its free spheres have degrees of freedom (Maxwell), so it cannot be rigid. A jammed packing of frictionless spheres has few rattlers, a non-rattler contact number of 2d = 6 and every non-rattler locally jammed.\n\n");
+    md.push_str("| method | rattlers | non-rattler z | locally jammed | hypostatic clusters |\n|---|---|---|---|---|\n");
+    for (name, r) in &study.ensembles {
+        let j = &r.summary.all.jamming;
+        let label = match &r.config.mcm {
+            Some(m) => format!("{name} ({})", m.protocol.name()),
+            None => name.clone(),
+        };
+        let _ = writeln!(
+            md,
+            "| {label} | {} | {} | {} | {} of {} |",
+            show(&j.rattler_fraction, 4),
+            show(&j.nonrattler_contacts, 3),
+            show(&j.locally_jammed, 4),
+            r.summary.hypostatic,
+            r.summary.clusters
+        );
+    }
+    let j = &p.all.jamming;
+    let _ = writeln!(
+        md,
+        "| packing | {} | {} | {} | {} |\n",
+        show(&j.rattler_fraction, 4),
+        show(&j.nonrattler_contacts, 3),
+        show(&j.locally_jammed, 4),
+        if p.constraints < p.freedoms {
+            "hypostatic"
+        } else {
+            "no"
+        }
+    );
 
     let each = |f: &dyn Fn(&EnsembleResult) -> Vec<(f64, f64)>| -> Vec<Series> {
         study
@@ -474,26 +506,37 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
         "The volume fraction of the packing as the radii grow; it climbs to a plateau (the last points, where the box was enlarged and the growth step halved).",
     )?;
     let mcm = study.ensembles.iter().find(|(n, _)| n == "mcm");
-    let mut s: Vec<Series> = mcm
-        .map(|(_, r)| {
-            vec![Series {
-                name: "mcm clusters, shells 0-2".into(),
-                points: r
-                    .summary
-                    .contact_curve
-                    .iter()
-                    .filter_map(|c| c.all.map(|e| (c.tolerance, e.mean)))
-                    .collect(),
-            }]
-        })
-        .unwrap_or_default();
+    let curve = |points: &[crate::analysis::summary::CurvePoint], nonrattlers: bool| {
+        points
+            .iter()
+            .filter_map(|c| {
+                let e = if nonrattlers {
+                    c.jamming.nonrattler_contacts
+                } else {
+                    c.all
+                };
+                e.map(|e| (c.tolerance, e.mean))
+            })
+            .collect::<Vec<_>>()
+    };
+    let mut s: Vec<Series> = Vec::new();
+    if let Some((_, r)) = mcm {
+        s.push(Series {
+            name: "mcm clusters, shells 0-2".into(),
+            points: curve(&r.summary.contact_curve, false),
+        });
+        s.push(Series {
+            name: "mcm clusters, non-rattlers".into(),
+            points: curve(&r.summary.contact_curve, true),
+        });
+    }
     s.push(Series {
         name: "packing".into(),
-        points: p
-            .contact_curve
-            .iter()
-            .filter_map(|c| c.all.map(|e| (c.tolerance, e.mean)))
-            .collect(),
+        points: curve(&p.contact_curve, false),
+    });
+    s.push(Series {
+        name: "packing, non-rattlers".into(),
+        points: curve(&p.contact_curve, true),
     });
     let figure = Figure {
         title: "Contact number against the contact tolerance",
@@ -510,7 +553,7 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
         "contact-curve",
         &figure,
         &s,
-        "Contact number against the gap counted as contact, for MCM clusters and the packing.",
+        "Contact number against the gap counted as contact, for MCM clusters and the packing, over all spheres and over non-rattlers (rattlers found again at each tolerance); isostatic jammed packings have 6 non-rattler contacts at the smallest gaps.",
     )?;
 
     md.push_str("## Cost of accuracy\n\n");

@@ -1,22 +1,24 @@
 //! The one overlap relaxation of the collective methods (MCM clusters and
-//! modified MCM packings): equal spheres of diameter `d`, in open space or
-//! a periodic box, the first `fixed` of them held in place.
+//! modified MCM packings): equal spheres in open space or a periodic box,
+//! some held in place, in open space optionally in a central harmonic trap
+//! ([`System`]).
 //!
 //! [`minimise`] runs FIRE (Bitzek et al., PRL 97, 170201, 2006, in the form
 //! of FIRE 2.0: Guénolé et al., Comput. Mater. Sci. 175, 109584, 2020, with
 //! the semi-implicit Euler step) on the harmonic overlap energy
 //! U = 1/2 sum over overlapping pairs of (d - r)^2 (unit stiffness and
-//! mass; the same minima as sum (1 - r/d)^2). It ends in one of three ways:
-//! every overlap is within the tolerance (relaxed); the net force on every
-//! sphere is a vanishing fraction of the mean contact force while overlaps
-//! remain, which is a minimum of U above zero, a jammed state; or the
-//! iteration bound. Unlike pairwise moves, whose convergence slows as the
-//! box grows, FIRE's cost to a given force balance hardly depends on N.
+//! mass; the same minima as sum (1 - r/d)^2), plus the trap's. It ends in
+//! one of three ways: every overlap is within the tolerance (relaxed); the
+//! energy stops at a plateau above zero (jammed: no sphere's net force is
+//! more than a vanishing fraction of the mean contact force, or the energy
+//! no longer falls); or the iteration bound. Unlike pairwise moves, whose
+//! convergence slows as the box grows, FIRE's cost to a given force
+//! balance hardly depends on N.
 //!
-//! Forces are summed per sphere over its row of a Verlet list, in a fixed
-//! order, and every global sum is taken over fixed chunks of spheres and
-//! then in chunk order, so results are bit-identical on any number of
-//! threads. [`sweeps`] keeps the pairwise moves along lines of centres.
+//! Each pair's force is computed once, forces and every global sum are
+//! taken over fixed chunks of spheres and then in chunk order, so results
+//! are bit-identical on any number of threads. [`sweeps`] keeps the
+//! pairwise moves along lines of centres of the original MCM.
 
 pub mod pair_list;
 pub mod sweeps;
@@ -80,9 +82,12 @@ pub struct RelaxParams {
     /// the mean force of the overlapping pairs (forces balanced).
     pub balance: f64,
     /// Jammed when over the last `window` iterations the energy fell by
-    /// less than `decline` of itself: a plateau above zero.
+    /// less than `decline` of itself and no net force exceeds
+    /// `plateau_balance` of the mean contact force: a minimum reached,
+    /// above zero, if not yet to the last digit.
     pub window: u64,
     pub decline: f64,
+    pub plateau_balance: f64,
     /// Iterations after which a minimisation is given up.
     pub iterations: u64,
 }
@@ -94,18 +99,22 @@ impl Default for RelaxParams {
     /// The plateau: a window of 1000 iterations is many times the time a
     /// sound wave takes to cross the largest boxes (side 46 at N = 1e5,
     /// about 120 iterations at the largest step); a decline below 1e-3 of
-    /// the energy in it. Measured on packings of 1000 spheres (the notes):
-    /// minimisations that went on to relax never declined by less than
-    /// 5e-3 in a window, while jammed ones reach a decline below 1e-3
-    /// after a few thousand iterations and then creep on for up to 2.5e5,
-    /// finding minima lower by fractions of a per cent. 1e6 iterations:
-    /// only a bound, never reached in those runs.
+    /// the energy in it, with the net forces within 1e-3 of the contact
+    /// forces. Measured on packings of 1000 spheres (benches/README.md,
+    /// "Packings"): jammed minimisations reach such a plateau after a few
+    /// thousand iterations and then creep on for up to 2.5e5, finding
+    /// minima lower by fractions of a per cent; ones that went on to relax
+    /// can linger near a minimum too (one declined by only 5e-3 in a
+    /// window, another was taken for jammed on the decline alone), but
+    /// with forces out of balance by 7e-3 or more of the contact forces.
+    /// 1e6 iterations: only a bound, never reached in those runs.
     fn default() -> RelaxParams {
         RelaxParams {
             overlap: 1e-10,
             balance: 1e-4,
             window: 1000,
             decline: 1e-3,
+            plateau_balance: 1e-3,
             iterations: 1_000_000,
         }
     }
@@ -322,11 +331,7 @@ fn minimise_in_order(p: &mut [Vec3], system: &System, params: &RelaxParams) -> R
     let mut pair_force = vec![[0.0; 3]; list.upper.len()];
     let mut pass = forces(p, &v, &mut f, &mut pair_force, &list, system);
     let (mut dt, mut alpha, mut uphill_free) = (DT_START, ALPHA_START, 0u32);
-    // The energy every tenth of a window, the last window's worth of them,
-    // so that a plateau is seen within a tenth of a window of its start.
-    let sample = (params.window / 10).max(1);
-    let mut samples = std::collections::VecDeque::new();
-    let mut iterations = 0;
+    let (mut iterations, mut window_energy) = (0, f64::INFINITY);
     let outcome = loop {
         if system.trap == 0.0 && pass.max_overlap <= params.overlap * d {
             break Outcome::Relaxed;
@@ -335,15 +340,13 @@ fn minimise_in_order(p: &mut [Vec3], system: &System, params: &RelaxParams) -> R
         if pass.max_force2.sqrt() <= params.balance * mean_force {
             break Outcome::Jammed;
         }
-        if iterations % sample == 0 {
+        if iterations % params.window == 0 {
             let energy = pass.potential();
-            if samples.len() as u64 * sample == params.window {
-                let before: f64 = samples.pop_front().expect("a full window");
-                if before - energy < params.decline * energy {
-                    break Outcome::Jammed;
-                }
+            let balanced = pass.max_force2.sqrt() <= params.plateau_balance * mean_force;
+            if balanced && window_energy - energy < params.decline * energy {
+                break Outcome::Jammed;
             }
-            samples.push_back(energy);
+            window_energy = energy;
         }
         if iterations == params.iterations {
             break Outcome::Unconverged;

@@ -253,6 +253,16 @@ fn emit_panels(
     ))
 }
 
+/// Rattlers | non-rattler z | locally jammed, as table cells.
+fn jamming_columns(j: &crate::analysis::jamming::JammingSummary) -> String {
+    format!(
+        "{} | {} | {}",
+        show(&j.rattler_fraction, 4),
+        show(&j.nonrattler_contacts, 3),
+        show(&j.locally_jammed, 4)
+    )
+}
+
 /// Writes `report.md` and its figures into `dir`; returns the report's path.
 pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
     let p = &study.packing_summary;
@@ -304,21 +314,16 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
         };
         let _ = writeln!(
             md,
-            "| {label} | {} | {} | {} | {} of {} |",
-            show(&j.rattler_fraction, 4),
-            show(&j.nonrattler_contacts, 3),
-            show(&j.locally_jammed, 4),
+            "| {label} | {} | {} of {} |",
+            jamming_columns(j),
             r.summary.hypostatic,
             r.summary.clusters
         );
     }
-    let j = &p.all.jamming;
     let _ = writeln!(
         md,
-        "| packing | {} | {} | {} | {} |\n",
-        show(&j.rattler_fraction, 4),
-        show(&j.nonrattler_contacts, 3),
-        show(&j.locally_jammed, 4),
+        "| packing | {} | {} |\n",
+        jamming_columns(&p.all.jamming),
         if p.constraints < p.freedoms {
             "hypostatic"
         } else {

@@ -243,6 +243,7 @@ enum MethodArg {
 
 fn main() -> ExitCode {
     fixed_mmap_threshold();
+    quiet_on_closed_pipe();
     match run(Cli::parse()) {
         Ok(code) => code,
         Err(message) => {
@@ -771,6 +772,17 @@ fn fixed_mmap_threshold() {
     // other thread exists.
     unsafe {
         libc::mallopt(libc::M_MMAP_THRESHOLD, 256 << 10);
+    }
+}
+
+/// `vorocage ... | head` ends quietly when the reader goes away, as Unix
+/// tools do, instead of panicking on the failed write.
+fn quiet_on_closed_pipe() {
+    #[cfg(unix)]
+    // SAFETY: restores the default action of one signal; called before any
+    // other thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }
 

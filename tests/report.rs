@@ -26,6 +26,13 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
         assert!(md.contains(&format!("| {m} | 10 |")), "table row for {m}");
     }
     assert!(md.contains("| packing (100 spheres, periodic)"));
+    // The jamming table: a row per method (mcm with its protocol) and the
+    // packing's.
+    assert!(md.contains("## Jamming"));
+    assert_eq!(md.matches("| cage | ").count(), 2, "cage in both tables");
+    for m in ["| mcm (trap) | ", "| packing | "] {
+        assert!(md.contains(m), "jamming row {m}");
+    }
     let figures: [(&str, &[&str]); 7] = [
         ("error-time", &methods),
         (
@@ -55,7 +62,15 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
             &["cage", "mcm", "packing", "fcc", "hcp", "icosahedral", "bcc"],
         ),
         ("packing-phi", &["modified MCM"]),
-        ("contact-curve", &["mcm clusters, shells 0-2", "packing"]),
+        (
+            "contact-curve",
+            &[
+                "mcm clusters, shells 0-2",
+                "mcm clusters, non-rattlers",
+                "packing",
+                "packing, non-rattlers",
+            ],
+        ),
     ];
     for (name, labels) in figures {
         assert!(md.contains(&format!("]({name}.svg)")), "{name} is shown");

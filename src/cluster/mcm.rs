@@ -130,12 +130,14 @@ const MAX_CONTRACTIONS: u32 = 100_000;
 /// How an MCM run ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct McmRun {
-    /// Contractions kept.
+    /// Contractions kept (the trap: its stages).
     pub contractions: u32,
     /// Relaxation work: sweeps or FIRE iterations.
     pub work: u64,
     /// The paper's rule: the last contraction could not be relaxed and was
-    /// undone. Step reduction: some relaxation could not be completed.
+    /// undone. Step reduction: some relaxation could not be completed. The
+    /// trap: a stage reached the iteration bound, or the overlaps left
+    /// could not be removed.
     pub stuck: bool,
 }
 

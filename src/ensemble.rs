@@ -139,10 +139,24 @@ pub enum EnsembleError {
 /// The log format: 2 added the jamming diagnostics to the records.
 const LOG_VERSION: u32 = 2;
 
+/// The generation of the clusters' results, raised whenever a cluster
+/// grown from the same configuration comes out different (a method fixed
+/// or changed), so that no log is resumed or merged across such a change.
+/// The test `clusters_are_those_of_this_results_generation` holds a
+/// fingerprint of the first clusters of every method and fails when they
+/// change, as a reminder.
+pub const RESULTS: u32 = 1;
+
 /// The log's first line.
 #[derive(Serialize, Deserialize)]
 struct Header {
     vorocage_log: u32,
+    /// The program that wrote the log, and its results generation (absent
+    /// from logs before they were recorded).
+    #[serde(default)]
+    version: Option<String>,
+    #[serde(default)]
+    results: Option<u32>,
     config: Config,
 }
 
@@ -205,13 +219,14 @@ pub fn cluster_record(config: &Config, j: u64) -> Result<ClusterRecord, Ensemble
 
 /// Runs (or resumes) the ensemble of `config`, logging to `log`, on
 /// `threads` threads; `on_done` is called as each cluster finishes (and
-/// once per cluster found in the log). Returns the records in cluster order.
+/// once per cluster found in the log). Returns the records in cluster
+/// order, and how many of them were read from the log.
 pub fn run(
     config: &Config,
     log: &Path,
     threads: usize,
     on_done: &(dyn Fn() + Sync),
-) -> Result<Vec<ClusterRecord>, EnsembleError> {
+) -> Result<(Vec<ClusterRecord>, usize), EnsembleError> {
     let io = |source| EnsembleError::Io {
         path: log.to_path_buf(),
         source,
@@ -235,6 +250,8 @@ pub fn run(
     } else {
         let header = Header {
             vorocage_log: LOG_VERSION,
+            version: Some(env!("CARGO_PKG_VERSION").into()),
+            results: Some(RESULTS),
             config: config.clone(),
         };
         let mut line = serde_json::to_string(&header).expect("a header serialises");
@@ -243,6 +260,7 @@ pub fn run(
         Vec::new()
     };
     let done: std::collections::HashSet<u64> = records.iter().map(|r| r.index).collect();
+    let reused = records.len();
     records.iter().for_each(|_| on_done());
     let missing: Vec<u64> = config.indices().filter(|j| !done.contains(j)).collect();
     let file = std::fs::OpenOptions::new()
@@ -275,7 +293,7 @@ pub fn run(
         records.push(r?);
     }
     records.sort_by_key(|r| r.index);
-    Ok(records)
+    Ok((records, reused))
 }
 
 /// Reads a log: its configuration, its records, and the length of the part
@@ -317,6 +335,18 @@ fn read_log(path: &Path) -> Result<(Config, Vec<ClusterRecord>, u64), EnsembleEr
                     format!(
                         "a log of format {} (this vorocage writes and reads {LOG_VERSION}, whose records carry the jamming diagnostics); run again with another --out",
                         header.vorocage_log
+                    ),
+                ));
+            }
+            if header.results != Some(RESULTS) {
+                let writer = header
+                    .version
+                    .map_or("an earlier vorocage".into(), |v| format!("vorocage {v}"));
+                return Err(bad(
+                    1,
+                    format!(
+                        "written by {writer}, whose clusters differ from this vorocage's ({}, results generation {RESULTS}); delete the log or choose another --out to start afresh",
+                        env!("CARGO_PKG_VERSION")
                     ),
                 ));
             }
@@ -450,6 +480,46 @@ mod tests {
             contact_tol: None,
         }
     }
+
+    /// FNV-1a over the bits of the first clusters' centres of every method
+    /// (3D and 2D, default parameters, seed 1): a change here means that
+    /// logs of the old clusters must not be resumed. Raise [`RESULTS`] and
+    /// put in the new fingerprints.
+    #[test]
+    fn clusters_are_those_of_this_results_generation() {
+        assert_eq!(RESULTS, 1);
+        let expected: [(Method, usize, u64); 8] = FINGERPRINTS;
+        let mut found = Vec::new();
+        for (method, dim, _) in expected {
+            let config = Config {
+                seed: 1,
+                ..default_config(method, dim, 3, Some(2))
+            };
+            let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+            for j in 0..2 {
+                for p in grow_cluster(&config, j).0.centres {
+                    for x in p {
+                        for byte in x.to_bits().to_le_bytes() {
+                            hash = (hash ^ byte as u64).wrapping_mul(0x100_0000_01b3);
+                        }
+                    }
+                }
+            }
+            found.push((method, dim, hash));
+        }
+        assert_eq!(found, expected, "results changed: raise RESULTS");
+    }
+
+    const FINGERPRINTS: [(Method, usize, u64); 8] = [
+        (Method::Cage, 3, 0xaa4d22b28f748093),
+        (Method::Park, 3, 0xdf6c9b6b852567a5),
+        (Method::DropRoll, 3, 0xf1f80f72e03b487b),
+        (Method::Mcm, 3, 0xc2d007b0c4c095b0),
+        (Method::Cage, 2, 0xf44995351d74a7e8),
+        (Method::Park, 2, 0xb629a31281d015aa),
+        (Method::DropRoll, 2, 0x64976a6e009aee23),
+        (Method::Mcm, 2, 0xc2dd1cf2e352f37b),
+    ];
 
     #[test]
     fn shards_parse_and_partition() {

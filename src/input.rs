@@ -1,6 +1,8 @@
 //! Point files: one point per line, whitespace-separated coordinates; `#`
 //! starts a comment; blank lines are skipped.
 
+use crate::delaunay::{describe_problem, DelaunayError};
+use crate::voronoi::VoronoiError;
 use rayon::prelude::*;
 use std::path::Path;
 
@@ -160,9 +162,57 @@ pub fn read_points<const D: usize>(path: &Path) -> Result<Vec<[f64; D]>, InputEr
     parse_points(&text, &name)
 }
 
+/// The line number (from 1) and text of point `k` (from 0) of a point
+/// file's text: found again when a message needs it, so that no line
+/// numbers are kept for large inputs.
+pub fn point_line(text: &str, k: usize) -> Option<(usize, &str)> {
+    text.lines()
+        .enumerate()
+        .filter(|(_, raw)| !raw.split('#').next().unwrap_or("").trim().is_empty())
+        .nth(k)
+        .map(|(n, raw)| (n + 1, raw.trim()))
+}
+
+/// An error of the cell engine told in the input's terms: `place(i)` says
+/// where point i is in the input (its line and text, in the file's own
+/// numbers, not the coordinates the engine worked on).
+pub fn explain(e: &VoronoiError, periodic: bool, place: &dyn Fn(usize) -> String) -> String {
+    match e {
+        VoronoiError::Delaunay(DelaunayError::Duplicate { first, second, .. }) => format!(
+            "{} and {} are the same point{}",
+            place(*first),
+            place(*second),
+            if periodic { " in the periodic box" } else { "" }
+        ),
+        VoronoiError::Delaunay(DelaunayError::BadCoordinate { index, problem, .. }) => {
+            format!("{}: {}", place(*index), describe_problem(*problem))
+        }
+        other => other.to_string(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn places_in_the_file() {
+        let text = "# two\n1 2 3\n\n4 5 6 # b\n";
+        assert_eq!(point_line(text, 1), Some((4, "4 5 6 # b")));
+        let e = VoronoiError::Delaunay(DelaunayError::Duplicate {
+            first: 0,
+            second: 1,
+            at: [28.0; 3],
+        });
+        let place = |i: usize| {
+            let (line, text) = point_line(text, i).unwrap();
+            format!("line {line} ({text:?})")
+        };
+        assert_eq!(
+            explain(&e, false, &place),
+            "line 2 (\"1 2 3\") and line 4 (\"4 5 6 # b\") are the same point"
+        );
+    }
 
     #[test]
     fn comments_and_blank_lines() {

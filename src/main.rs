@@ -4,7 +4,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use vorocage::analysis::packing::{analyse, jamming_of_packing};
+use vorocage::analysis::packing::{analyse, bounds, inside_margin, jamming_of_packing};
 use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::Method as ClusterMethod;
 use vorocage::crosscheck::{Method, Tools};
@@ -19,7 +19,7 @@ use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
 use vorocage::sample::{common_diameter, read_sample};
 use vorocage::stability::{self, markdown, run_matrix};
-use vorocage::voronoi::{cells_by_parts, periodic_table, planar_cells, CellRows};
+use vorocage::voronoi::{cells_by_parts, periodic_table, planar_cells, CellRows, VoronoiError};
 use vorocage::{input, verify};
 
 #[derive(Parser)]
@@ -175,6 +175,13 @@ enum Command {
         /// edge of the sample are left out of the statistics.
         #[arg(long, default_value_t = 2.0)]
         margin: f64,
+        /// Ignore the file's box: analyse the spheres as a finite sample.
+        #[arg(long, conflicts_with = "sides")]
+        finite: bool,
+        /// The spheres are soft (overlaps are expected): no warning for
+        /// overlaps, and volume fractions above 1 are accepted.
+        #[arg(long)]
+        soft: bool,
         /// Also write the full result as JSON here.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -266,6 +273,9 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
         } => {
             let name = file.display().to_string();
             let side = side.as_deref().map(box_sides).transpose()?;
+            if let Some(path) = &out {
+                check_writable(path)?;
+            }
             let arithmetic = if naive_predicates {
                 Arithmetic::Naive
             } else {
@@ -299,8 +309,9 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 (_, Some(l)) => {
                     let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
                     clock.done("read");
+                    warn_outside_box(&name, &points, l);
                     let table = periodic_table(points, l, arithmetic, with_areas)
-                        .map_err(|e| format!("{name}: {e}"))?;
+                        .map_err(|e| cells_error(&file, &e, true))?;
                     clock.done("periodic cells");
                     write(&table)?;
                 }
@@ -309,7 +320,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                     clock.done("read");
                     let table =
                         cells_by_parts(points, arithmetic, with_areas, &mut |p| clock.done(p))
-                            .map_err(|e| format!("{name}: {e}"))?;
+                            .map_err(|e| cells_error(&file, &e, false))?;
                     clock.done("cells");
                     write(&table)?;
                 }
@@ -401,6 +412,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             threads,
             out,
         } => {
+            check_writable(&out)?;
             let threads = threads_or_all(threads);
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
@@ -414,8 +426,19 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             contact_tol,
             diameter,
             margin,
+            finite,
+            soft,
             out,
-        } => analyze_command(&file, sides, contact_tol, diameter, margin, out.as_deref()),
+        } => analyze_command(&AnalyzeArgs {
+            file,
+            sides,
+            contact_tol,
+            diameter,
+            margin,
+            finite,
+            soft,
+            out,
+        }),
         Command::Report {
             out,
             clusters,
@@ -423,6 +446,9 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             threads,
         } => {
             let threads = threads_or_all(threads);
+            std::fs::create_dir_all(&out)
+                .map_err(|e| format!("{}: cannot create: {e}", out.display()))?;
+            check_writable(&out.join("report.md"))?;
             let start = std::time::Instant::now();
             let study = study::gather(&out, clusters, &from, threads)?;
             let path = study::write_report(&out, &study)?;
@@ -434,6 +460,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Merge { logs, out } => {
+            check_writable(&out)?;
             let (config, records) = ensemble::merge(&logs).map_err(|e| e.to_string())?;
             let result = ensemble::result(&config, &records);
             write_json(&out, &result)?;
@@ -451,6 +478,9 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
         } => {
             if !(side.is_finite() && side > 0.0) {
                 return Err(format!("--side must be finite and positive, got {side}"));
+            }
+            if let Some(path) = &out {
+                check_writable(path)?;
             }
             let spec = Spec {
                 family,
@@ -566,6 +596,7 @@ fn ensemble_command(
         let method = format!("{:?}", config.method).to_lowercase();
         PathBuf::from(format!("ensemble-{method}-{}d{shard}.json", config.dim))
     });
+    check_writable(&out)?;
     let log = ensemble::log_path(&out);
     let total = config.indices().count() as u64;
     let bar = ProgressBar::new(total).with_style(
@@ -575,13 +606,20 @@ fn ensemble_command(
         .expect("a valid template"),
     );
     let start = std::time::Instant::now();
-    let records =
+    let (records, reused) =
         ensemble::run(config, &log, threads, &|| bar.inc(1)).map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
     let result = ensemble::result(config, &records);
     write_json(&out, &result)?;
     print!("{}", summary_table(&result));
+    if reused > 0 {
+        println!(
+            "{reused} clusters reused from the log {} (delete it to grow them again), {} grown",
+            log.display(),
+            records.len() - reused
+        );
+    }
     println!(
         "{} clusters in {seconds:.1} s on {threads} threads; result {} (log {})",
         records.len(),
@@ -696,14 +734,25 @@ fn packing_command(
     Ok(ExitCode::SUCCESS)
 }
 
-fn analyze_command(
-    file: &std::path::Path,
+struct AnalyzeArgs {
+    file: PathBuf,
     sides: Option<Vec<f64>>,
     contact_tol: f64,
     diameter: Option<f64>,
     margin: f64,
-    out: Option<&std::path::Path>,
-) -> Result<ExitCode, String> {
+    finite: bool,
+    soft: bool,
+    out: Option<PathBuf>,
+}
+
+fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
+    let AnalyzeArgs {
+        file,
+        contact_tol,
+        margin,
+        ..
+    } = args;
+    let (contact_tol, margin) = (*contact_tol, *margin);
     if !(contact_tol > 0.0 && contact_tol < 1.0) {
         return Err(format!(
             "--contact-tol must be in (0, 1), got {contact_tol}"
@@ -714,36 +763,156 @@ fn analyze_command(
             "--margin must be finite and not negative, got {margin}"
         ));
     }
+    if let Some(out) = &args.out {
+        check_writable(out)?;
+    }
+    let name = file.display();
     let sample = read_sample(file).map_err(|e| e.to_string())?;
-    let d = common_diameter(file, &sample, diameter).map_err(|e| e.to_string())?;
-    let sides = match sides.as_deref() {
-        None => sample.sides,
-        Some(given) => Some(box_sides(given)?),
+    let d = common_diameter(file, &sample, args.diameter).map_err(|e| e.to_string())?;
+    if sample.frames > 1 {
+        eprintln!(
+            "vorocage: warning: {name} holds {} frames; only the first is analysed",
+            sample.frames
+        );
+    }
+    let sides = match (args.sides.as_deref(), args.finite) {
+        (Some(given), _) => Some(box_sides(given)?),
+        (None, true) => None,
+        (None, false) => {
+            if let Some(boundary) = &sample.partly_periodic {
+                return Err(format!(
+                    "{name}: {boundary}: boxes periodic in some axes only are not supported; pass --box to treat the sample as periodic in all three, or --finite to analyse it as a finite sample"
+                ));
+            }
+            sample.sides
+        }
     };
     if let Some(l) = sides {
         if l.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
             return Err(format!("the box sides must be positive, got {l:?}"));
         }
+        warn_outside_box(&name.to_string(), &sample.positions, l);
     }
     let scaled: Vec<[f64; 3]> = sample.positions.iter().map(|p| p.map(|x| x / d)).collect();
     let scaled_sides = sides.map(|l| l.map(|x| x / d));
-    let summary = analyse(&scaled, scaled_sides, contact_tol, margin)
-        .map_err(|e| format!("{}: {e}", file.display()))?;
+    if sides.is_none() && inside_margin(&scaled, margin).is_empty() {
+        let [lo, hi] = bounds(&scaled);
+        let span = [0, 1, 2].map(|k| format!("{:.3}", hi[k] - lo[k]));
+        return Err(format!(
+            "{name}: no sphere is {margin} diameters or more from the sample's edge (its centres span {} diameters); pass a smaller --margin",
+            span.join(" x ")
+        ));
+    }
+    let explained = |e: VoronoiError| {
+        let text = std::fs::read_to_string(file).unwrap_or_default();
+        let lines: Vec<&str> = text.lines().collect();
+        let place = |i: usize| {
+            let at = sample.place(i);
+            match &sample.lines {
+                Some(l) => format!("{at} ({:?})", lines.get(l[i] - 1).map_or("", |t| t.trim())),
+                None => format!("{at} ({:?})", sample.positions[i]),
+            }
+        };
+        let scaled = if d == 1.0 {
+            String::new()
+        } else {
+            format!(" (coordinates divided by the diameter {d})")
+        };
+        format!(
+            "{name}: {}{scaled}",
+            input::explain(&e, sides.is_some(), &place)
+        )
+    };
+    let summary = analyse(&scaled, scaled_sides, contact_tol, margin).map_err(explained)?;
+    let o = summary.overlaps;
+    let phi = summary
+        .phi_global
+        .or(summary.all.phi_ratio.map(|e| e.mean))
+        .unwrap_or(0.0);
+    if !args.soft && phi > 1.0 {
+        return Err(format!(
+            "{name}: volume fraction {phi:.4} > 1: spheres of diameter {d} overlap so much that they fill more than the space ({} pairs overlap, the deepest by {:.3} diameters); is the diameter right? Pass --soft to analyse soft spheres anyway",
+            o.pairs, o.largest
+        ));
+    }
     print!(
         "{}",
-        packing_table(&file.display().to_string(), sample.format, &summary)
+        packing_table(&name.to_string(), sample.format, &summary)
     );
-    if let Some(path) = out {
+    if !args.soft && o.largest > contact_tol {
+        eprintln!(
+            "vorocage: warning: {name}: {} pairs overlap, the deepest by {:.3e} diameters (mean {:.3e}), beyond the contact tolerance {contact_tol:e}; hard spheres should not overlap: they are counted as contacts (pass --soft if the spheres are soft)",
+            o.pairs, o.largest, o.mean
+        );
+    }
+    if let Some(path) = &args.out {
         write_json(
             path,
             &serde_json::json!({
                 "schema": "vorocage-analysis/1",
-                "source": {"file": file.display().to_string(), "format": sample.format, "diameter": d, "box": sides},
+                "source": {"file": file.display().to_string(), "format": sample.format, "diameter": d, "box": sides, "soft": args.soft},
                 "summary": summary,
             }),
         )?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Fails unless a file can be written at `path`: checked before the work,
+/// so that a long run does not end in a path that cannot be created.
+fn check_writable(path: &std::path::Path) -> Result<(), String> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => std::path::Path::new("."),
+    };
+    let name = path
+        .file_name()
+        .map_or("out".into(), |n| n.to_string_lossy().into_owned());
+    if !dir.is_dir() {
+        return Err(format!(
+            "{}: the folder {} does not exist",
+            path.display(),
+            dir.display()
+        ));
+    }
+    let probe = dir.join(format!(".{name}.probe-{}", std::process::id()));
+    std::fs::write(&probe, b"")
+        .map_err(|e| format!("{}: cannot write here: {e}", path.display()))?;
+    let _ = std::fs::remove_file(&probe);
+    if path.is_dir() {
+        return Err(format!("{}: is a folder, not a file", path.display()));
+    }
+    Ok(())
+}
+
+/// An error of the cell engine about the points of `file`, told by their
+/// lines and text.
+fn cells_error(file: &std::path::Path, e: &VoronoiError, periodic: bool) -> String {
+    let text = std::fs::read_to_string(file).unwrap_or_default();
+    let place = |i: usize| match input::point_line(&text, i) {
+        Some((line, t)) => format!("line {line} ({t:?})"),
+        None => format!("point {i} (counted from 0)"),
+    };
+    format!(
+        "{}: {}",
+        file.display(),
+        input::explain(e, periodic, &place)
+    )
+}
+
+/// Warns when points lie outside the periodic box by more than its side:
+/// they are wrapped into it, which is rarely what a user meant.
+fn warn_outside_box(name: &str, points: &[[f64; 3]], sides: [f64; 3]) {
+    let outside = points
+        .iter()
+        .filter(|p| (0..3).any(|k| p[k] < -sides[k] || p[k] >= 2.0 * sides[k]))
+        .count();
+    if outside > 0 {
+        eprintln!(
+            "vorocage: warning: {name}: {outside} of {} points lie more than a box side outside the box {sides:?}; they are wrapped into it (is the box right?)",
+            points.len()
+        );
+    }
 }
 
 fn write_json(out: &std::path::Path, value: &impl serde::Serialize) -> Result<(), String> {

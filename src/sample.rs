@@ -14,6 +14,23 @@ pub struct Sample {
     pub diameters: Option<Vec<f64>>,
     pub sides: Option<[f64; 3]>,
     pub format: &'static str,
+    /// The line (from 1) each sphere was read from; None for binary records.
+    pub lines: Option<Vec<usize>>,
+    /// Frames in the file; the first is the one read.
+    pub frames: usize,
+    /// The file's boundary when periodic in some axes only (for example
+    /// `pbc="T T F"`): `sides` is then None, and the caller decides.
+    pub partly_periodic: Option<String>,
+}
+
+impl Sample {
+    /// Where sphere `i` is in the file: its line, or its record.
+    pub fn place(&self, i: usize) -> String {
+        match &self.lines {
+            Some(lines) => format!("line {}", lines[i]),
+            None => format!("record {i} (counted from 0)"),
+        }
+    }
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -70,6 +87,7 @@ fn number(path: &Path, line: usize, word: &str) -> Result<f64, SampleError> {
 fn read_columns(path: &Path, text: &str) -> Result<Sample, SampleError> {
     let mut positions = Vec::new();
     let mut diameters = Vec::new();
+    let mut lines = Vec::new();
     let mut width = None;
     for (k, raw) in text.lines().enumerate() {
         let line = raw.split('#').next().unwrap_or("").trim();
@@ -96,6 +114,7 @@ fn read_columns(path: &Path, text: &str) -> Result<Sample, SampleError> {
             .map(|w| number(path, k + 1, w))
             .collect::<Result<_, _>>()?;
         positions.push([v[0], v[1], v[2]]);
+        lines.push(k + 1);
         if v.len() == 4 {
             diameters.push(v[3]);
         }
@@ -108,12 +127,15 @@ fn read_columns(path: &Path, text: &str) -> Result<Sample, SampleError> {
         diameters: (!diameters.is_empty()).then_some(diameters),
         sides: None,
         format: "columns",
+        lines: Some(lines),
+        frames: 1,
+        partly_periodic: None,
     })
 }
 
 /// Extended XYZ (first frame): `Properties=` names the columns (pos
 /// required; radius or diameter used when present), `Lattice=` an
-/// orthorhombic periodic box.
+/// orthorhombic box, periodic unless `pbc` says otherwise.
 fn read_extended_xyz(path: &Path, text: &str) -> Result<Sample, SampleError> {
     let lines: Vec<&str> = text.lines().collect();
     let n: usize = lines[0].trim().parse().expect("checked by the caller");
@@ -163,9 +185,18 @@ fn read_extended_xyz(path: &Path, text: &str) -> Result<Sample, SampleError> {
                     "only orthorhombic Lattice=\"Lx 0 0 0 Ly 0 0 0 Lz\" boxes are supported",
                 ));
             }
-            let periodic = get("pbc").is_none_or(|p| p.split_whitespace().all(|w| w == "T"));
-            periodic.then_some([v[0], v[4], v[8]])
+            Some([v[0], v[4], v[8]])
         }
+    };
+    let pbc: Vec<bool> = get("pbc").map_or(vec![true; 3], |p| {
+        p.split_whitespace()
+            .map(|w| matches!(w, "T" | "t" | "True" | "true" | "1"))
+            .collect()
+    });
+    let (sides, partly_periodic) = match (sides, pbc.iter().filter(|&&b| b).count()) {
+        (Some(l), 3) => (Some(l), None),
+        (_, 0) | (None, _) => (None, None),
+        _ => (None, Some(format!("pbc=\"{}\"", get("pbc").unwrap_or("")))),
     };
     if lines.len() < n + 2 {
         return Err(error(
@@ -199,7 +230,21 @@ fn read_extended_xyz(path: &Path, text: &str) -> Result<Sample, SampleError> {
         diameters: size.map(|_| diameters),
         sides,
         format: "extended xyz",
+        lines: Some((3..n + 3).collect()),
+        frames: xyz_frames(&lines),
+        partly_periodic,
     })
+}
+
+/// Frames of an XYZ file: each a count line, a comment and that many lines.
+fn xyz_frames(lines: &[&str]) -> usize {
+    let mut frames = 0;
+    let mut at = 0;
+    while let Some(n) = lines.get(at).and_then(|l| l.trim().parse::<usize>().ok()) {
+        frames += 1;
+        at += n + 2;
+    }
+    frames.max(1)
 }
 
 /// `key=value` and `key="quoted value"` pairs.
@@ -225,8 +270,8 @@ fn parse_key_values(line: &str) -> Vec<(String, String)> {
 }
 
 /// A LAMMPS dump (first frame): the box from BOX BOUNDS (periodic when all
-/// three are `pp`), positions from x y z, xu yu zu or scaled xs ys zs,
-/// sizes from a radius or diameter column.
+/// three are `pp`, finite when none is), positions from x y z, xu yu zu or
+/// scaled xs ys zs, sizes from a radius or diameter column.
 fn read_lammps(path: &Path, text: &str) -> Result<Sample, SampleError> {
     let lines: Vec<&str> = text.lines().collect();
     let find = |item: &str| lines.iter().position(|l| l.starts_with(item));
@@ -245,7 +290,10 @@ fn read_lammps(path: &Path, text: &str) -> Result<Sample, SampleError> {
         ));
     }
     let flags: Vec<&str> = lines[b].split_whitespace().skip(3).collect();
-    let periodic = flags.len() == 3 && flags.iter().all(|f| *f == "pp");
+    let periodic_axes = flags.iter().filter(|f| **f == "pp").count();
+    let periodic = flags.len() == 3 && periodic_axes == 3;
+    let partly_periodic =
+        (periodic_axes > 0 && !periodic).then(|| format!("BOX BOUNDS {}", flags.join(" ")));
     let mut lo = [0.0; 3];
     let mut sides = [0.0; 3];
     for k in 0..3 {
@@ -314,6 +362,12 @@ fn read_lammps(path: &Path, text: &str) -> Result<Sample, SampleError> {
         diameters: size.map(|_| diameters),
         sides: periodic.then_some(sides),
         format: "lammps dump",
+        lines: Some((a + 2..a + 2 + n).collect()),
+        frames: lines
+            .iter()
+            .filter(|l| l.starts_with("ITEM: TIMESTEP"))
+            .count(),
+        partly_periodic,
     })
 }
 
@@ -369,6 +423,9 @@ fn read_xyzd(path: &Path) -> Result<Sample, SampleError> {
         diameters: Some(diameters),
         sides,
         format: "xyzd",
+        lines: None,
+        frames: 1,
+        partly_periodic: None,
     })
 }
 

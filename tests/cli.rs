@@ -99,12 +99,93 @@ fn malformed_line_is_named() {
     );
 }
 
+/// Duplicates are named by their lines and the file's own text, also when
+/// they meet only through the periodic box (not by a ghost image's place).
 #[test]
 fn duplicate_points_are_named() {
-    let path = temp_file("dup.txt", "0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0\n");
+    let path = temp_file("dup.txt", "# five\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0\n");
     let (ok, _, err) = vorocage(&["voronoi", path.to_str().unwrap()]);
     assert!(!ok);
-    assert!(err.contains("points 1 and 4 are duplicates"), "{err}");
+    assert!(
+        err.contains("line 3 (\"1 0 0\") and line 6 (\"1 0 0\") are the same point"),
+        "{err}"
+    );
+    let path = temp_file(
+        "wrapped.txt",
+        "0.1 0.1 0.1\n0.5 0.5 0.1\n0.5 0.1 0.5\n0.1 0.5 0.5\n1.1 1.1 -0.9\n",
+    );
+    let (ok, _, err) = vorocage(&["voronoi", path.to_str().unwrap(), "--box", "1"]);
+    assert!(!ok);
+    assert!(
+        err.contains("line 1 (\"0.1 0.1 0.1\") and line 5 (\"1.1 1.1 -0.9\") are the same point in the periodic box"),
+        "{err}"
+    );
+}
+
+/// A closed output pipe ends the program quietly, as Unix tools do: no
+/// message, and success or the default death by SIGPIPE (what `yes` or
+/// `seq` do under `| head`), never a panic.
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    use std::io::Read;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_vorocage"))
+        .args(["generate", "uniform", "--n", "300000"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 64];
+    child
+        .stdout
+        .as_mut()
+        .unwrap()
+        .read_exact(&mut first)
+        .unwrap();
+    drop(child.stdout.take());
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    let status = child.wait().unwrap();
+    assert!(err.is_empty(), "{err}");
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        assert!(
+            status.success() || status.signal() == Some(13),
+            "{status:?}"
+        );
+    }
+}
+
+/// An output that cannot be written is refused before the work starts:
+/// the work (a packing of 5000 spheres, 20 s or more here; an MCM ensemble
+/// of 1000 clusters, minutes) would come first otherwise, so the refusal's
+/// promptness (a bound far from both) is what shows it.
+#[test]
+fn a_bad_output_path_fails_before_the_work() {
+    for args in [
+        vec!["packing", "--n", "5000", "--out", "missing/p.json"],
+        vec!["ensemble", "--method", "mcm", "--out", "missing/e.json"],
+        vec!["generate", "uniform", "--out", "missing/u.txt"],
+    ] {
+        let start = std::time::Instant::now();
+        let (ok, out, err) = vorocage(&args);
+        assert!(!ok, "{args:?}");
+        assert!(out.is_empty(), "{args:?}: {out}");
+        assert!(
+            err.contains("the folder missing does not exist"),
+            "{args:?}: {err}"
+        );
+        assert!(
+            start.elapsed().as_secs_f64() < 5.0,
+            "{args:?} started the work"
+        );
+    }
 }
 
 #[test]

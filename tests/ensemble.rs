@@ -69,6 +69,36 @@ fn a_torn_log_resumes_to_the_same_result() {
     assert_eq!(read(&dir, "torn.jsonl").lines().count(), 61);
 }
 
+/// A rerun says how many clusters it reused; a log of another results
+/// generation is refused with the way to start afresh.
+#[test]
+fn reuse_is_reported_and_stale_logs_refused() {
+    let dir = fresh_dir("ensemble-reuse");
+    let mut args = PARK.to_vec();
+    args.extend(["2", "--out", "p.json"]);
+    let first = run_ok(&dir, &args);
+    assert!(!first.contains("reused"), "{first}");
+    let again = run_ok(&dir, &args);
+    assert!(
+        again.contains("60 clusters reused from the log") && again.contains(", 0 grown"),
+        "{again}"
+    );
+    let log = read(&dir, "p.jsonl");
+    let (header, records) = log.split_once('\n').unwrap();
+    let mut old: serde_json::Value = serde_json::from_str(header).unwrap();
+    assert_eq!(old["version"], env!("CARGO_PKG_VERSION"));
+    old["results"] = serde_json::json!(old["results"].as_u64().unwrap() - 1);
+    old["version"] = serde_json::json!("0.0.1");
+    std::fs::write(dir.join("p.jsonl"), format!("{old}\n{records}")).unwrap();
+    let (ok, _, err) = vorocage(&dir, &args);
+    assert!(!ok);
+    assert!(
+        err.contains("written by vorocage 0.0.1, whose clusters differ")
+            && err.contains("start afresh"),
+        "{err}"
+    );
+}
+
 #[test]
 fn a_killed_run_resumes_to_the_same_result() {
     let dir = fresh_dir("ensemble-killed");

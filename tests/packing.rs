@@ -143,3 +143,129 @@ fn analyze_refuses_what_it_cannot_read() {
         assert!(err.contains(expect), "{args:?}: {err}");
     }
 }
+
+/// A soft packing squeezed past jamming (phi 0.70, overlaps of a few per
+/// cent of a diameter): every overlapping pair is a contact, so the contact
+/// number is the brute-force count of pairs closer than d (1 + tol); the
+/// overlaps are reported, warned about for hard spheres and not for
+/// `--soft`; a diameter that fills more than the space is refused.
+#[test]
+fn overlapping_spheres_are_contacts_and_reported() {
+    use rand::{RngExt, SeedableRng};
+    use vorocage::relax::{minimise, RelaxParams, System};
+    let dir = fresh_dir("packing-overlaps");
+    let (n, side) = (300usize, 6.0f64);
+    let d = (0.70 * 6.0 / std::f64::consts::PI * side.powi(3) / n as f64).cbrt();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let mut p: Vec<[f64; 3]> = (0..n)
+        .map(|_| [0, 1, 2].map(|_| rng.random::<f64>() * side))
+        .collect();
+    let r = minimise(
+        &mut p,
+        &System::spheres(Some([side; 3]), d),
+        &RelaxParams::default(),
+    );
+    assert!(r.max_overlap > 1e-3, "{r:?}");
+    let text: String = p
+        .iter()
+        .map(|q| format!("{} {} {}\n", q[0], q[1], q[2]))
+        .collect();
+    std::fs::write(dir.join("soft.txt"), text).unwrap();
+    let tol = 1e-4;
+    let (mut contacts, mut overlapping, mut deepest) = (0usize, 0u64, 0.0f64);
+    for i in 0..n {
+        for j in 0..i {
+            let r = (0..3)
+                .map(|k| {
+                    let x = p[i][k] - p[j][k];
+                    (x - side * (x / side).round()).powi(2)
+                })
+                .sum::<f64>()
+                .sqrt();
+            if r - d <= tol * d {
+                contacts += 2;
+            }
+            if r < d {
+                overlapping += 1;
+                deepest = deepest.max(1.0 - r / d);
+            }
+        }
+    }
+    let (l, dd) = (side.to_string(), d.to_string());
+    let base = ["analyze", "soft.txt", "--box", &l, "--diameter", &dd];
+    let run = |extra: &[&str]| {
+        let mut args = base.to_vec();
+        args.extend_from_slice(extra);
+        vorocage(&dir, &args)
+    };
+    let (ok, _, err) = run(&["--out", "hard.json"]);
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("pairs overlap") && err.contains("--soft"),
+        "{err}"
+    );
+    let s = &json(&dir, "hard.json")["summary"];
+    let mean = s["all"]["contacts"]["mean"].as_f64().unwrap();
+    assert!((mean - contacts as f64 / n as f64).abs() < 1e-12, "{mean}");
+    assert_eq!(s["overlaps"]["pairs"].as_u64().unwrap(), overlapping);
+    assert!((s["overlaps"]["largest"].as_f64().unwrap() - deepest).abs() < 1e-12);
+    let (ok, _, err) = run(&["--soft"]);
+    assert!(ok && !err.contains("overlap"), "{err}");
+    let big = (1.5 * d).to_string();
+    let mut args = base.to_vec();
+    args[5] = &big;
+    let (ok, _, err) = vorocage(&dir, &args);
+    assert!(
+        !ok && err.contains("volume fraction") && err.contains("--soft"),
+        "{err}"
+    );
+    args.push("--soft");
+    let (ok, _, err) = vorocage(&dir, &args);
+    assert!(ok, "{err}");
+}
+
+/// What cannot be analysed as asked says why, with a non-zero exit: a
+/// margin that leaves no sphere, a box periodic in some axes only; and
+/// errors quote the file's own lines, not the rescaled coordinates.
+#[test]
+fn empty_results_partial_boxes_and_places_are_told() {
+    let dir = fresh_dir("packing-told");
+    std::fs::write(
+        dir.join("small.txt"),
+        "0 0 0 1\n3 0 0 1\n0 3 0 1\n0 0 3 1\n3 3 3 1\n",
+    )
+    .unwrap();
+    let (ok, _, err) = vorocage(&dir, &["analyze", "small.txt"]);
+    assert!(
+        !ok && err.contains("no sphere") && err.contains("--margin"),
+        "{err}"
+    );
+    std::fs::write(
+        dir.join("slab.xyz"),
+        "5\nLattice=\"4 0 0 0 4 0 0 0 4\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T F\"\nA 0.5 0.5 0.5 0.5\nA 2.5 0.5 0.5 0.5\nA 0.5 2.5 0.5 0.5\nA 0.5 0.5 2.5 0.5\nA 2.5 2.5 2.5 0.5\n",
+    )
+    .unwrap();
+    let (ok, _, err) = vorocage(&dir, &["analyze", "slab.xyz"]);
+    assert!(
+        !ok && err.contains("pbc=\"T T F\"") && err.contains("--finite"),
+        "{err}"
+    );
+    let (ok, _, err) = vorocage(&dir, &["analyze", "slab.xyz", "--finite", "--margin", "0"]);
+    assert!(ok, "{err}");
+    std::fs::write(
+        dir.join("dup.txt"),
+        "# spheres of diameter 0.01\n0 0 0\n0.05 0 0\n0 0.05 0\n0 0 0.05\n0.2818 0.1 0.3\n0.05 0.05 0.05\n0.2818 0.1 0.3\n",
+    )
+    .unwrap();
+    let (ok, _, err) = vorocage(
+        &dir,
+        &["analyze", "dup.txt", "--diameter", "0.01", "--margin", "0"],
+    );
+    assert!(!ok);
+    assert!(
+        err.contains(
+            "line 6 (\"0.2818 0.1 0.3\") and line 8 (\"0.2818 0.1 0.3\") are the same point"
+        ),
+        "{err}"
+    );
+}

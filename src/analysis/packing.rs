@@ -36,6 +36,37 @@ pub struct Crystallinity {
     pub hcp: f64,
 }
 
+/// The overlapping pairs of a packing (gap below zero), in diameters.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Overlaps {
+    pub pairs: u64,
+    /// The deepest overlap and the mean over the overlapping pairs (0
+    /// when none overlaps).
+    pub largest: f64,
+    pub mean: f64,
+}
+
+impl Overlaps {
+    /// Over every pair of `gaps` (each row holds both ends' pairs).
+    fn of(gaps: &[Vec<(u32, f64)>]) -> Overlaps {
+        let (mut pairs, mut sum, mut largest) = (0u64, 0.0, 0.0f64);
+        for (i, row) in gaps.iter().enumerate() {
+            for &(j, g) in row {
+                if (j as usize) > i && g < 0.0 {
+                    pairs += 1;
+                    sum += -g;
+                    largest = largest.max(-g);
+                }
+            }
+        }
+        Overlaps {
+            pairs,
+            largest,
+            mean: if pairs > 0 { sum / pairs as f64 } else { 0.0 },
+        }
+    }
+}
+
 /// The result.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PackingSummary {
@@ -45,6 +76,8 @@ pub struct PackingSummary {
     pub excluded: u64,
     pub margin: Option<f64>,
     pub contact_tol: f64,
+    /// Over all pairs of the sample; overlaps count as contacts.
+    pub overlaps: Overlaps,
     /// Periodic: spheres x v / box volume; equals phi_ratio of `all`.
     pub phi_global: Option<f64>,
     /// The analysed spheres, as one "shell" (errors over spheres).
@@ -72,6 +105,30 @@ pub fn jamming_of_packing(positions: &[Vec3], sides: [f64; 3], tol: f64) -> Diag
     diagnose(3, &contacts, bond, &vec![false; positions.len()], true)
 }
 
+/// The box that bounds the centres of a finite sample: its lowest and
+/// highest corners.
+pub fn bounds(positions: &[Vec3]) -> [Vec3; 2] {
+    let lo = [0, 1, 2].map(|k| positions.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min));
+    let hi = [0, 1, 2].map(|k| {
+        positions
+            .iter()
+            .map(|p| p[k])
+            .fold(f64::NEG_INFINITY, f64::max)
+    });
+    [lo, hi]
+}
+
+/// The spheres of a finite sample at least `margin` from the edge of the
+/// box that bounds the centres: those in its statistics.
+pub fn inside_margin(positions: &[Vec3], margin: f64) -> Vec<usize> {
+    let [lo, hi] = bounds(positions);
+    (0..positions.len())
+        .filter(|&i| {
+            (0..3).all(|k| positions[i][k] >= lo[k] + margin && positions[i][k] <= hi[k] - margin)
+        })
+        .collect()
+}
+
 /// Analyses `positions` (diameter 1) in the periodic box `sides`, or as a
 /// finite sample with `margin` when `sides` is None.
 pub fn analyse(
@@ -88,21 +145,7 @@ pub fn analyse(
             (c.cells, (0..n).collect())
         }
         None => {
-            let lo =
-                [0, 1, 2].map(|k| positions.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min));
-            let hi = [0, 1, 2].map(|k| {
-                positions
-                    .iter()
-                    .map(|p| p[k])
-                    .fold(f64::NEG_INFINITY, f64::max)
-            });
-            let inside: Vec<usize> = (0..n)
-                .filter(|&i| {
-                    (0..3).all(|k| {
-                        positions[i][k] >= lo[k] + margin && positions[i][k] <= hi[k] - margin
-                    })
-                })
-                .collect();
+            let inside = inside_margin(positions, margin);
             let dt = Delaunay3::new(positions.to_vec())?;
             let voronoi = Voronoi3::new(&dt);
             let which: Vec<u32> = inside.iter().map(|&i| i as u32).collect();
@@ -224,6 +267,7 @@ pub fn analyse(
         excluded: n as u64 - count,
         margin: sides.is_none().then_some(margin),
         contact_tol,
+        overlaps: Overlaps::of(&near),
         phi_global: box_volume.map(|vol| n as f64 * v / vol),
         all,
         voronoi_neighbours: voronoi_neighbours.estimate(),

@@ -16,7 +16,7 @@ pub enum DelaunayError {
         second: usize,
         at: [f64; 3],
     },
-    #[error("point {index} has {}: {coords:?}", describe(*problem))]
+    #[error("point {index} has {}: {coords:?}", describe_problem(*problem))]
     BadCoordinate {
         index: usize,
         coords: [f64; 3],
@@ -24,7 +24,8 @@ pub enum DelaunayError {
     },
 }
 
-fn describe(p: CoordinateProblem) -> &'static str {
+/// What is wrong with a coordinate, in words.
+pub fn describe_problem(p: CoordinateProblem) -> &'static str {
     match p {
         CoordinateProblem::NotFinite => "a NaN or infinite coordinate",
         CoordinateProblem::TooSmall => {

@@ -16,7 +16,7 @@ pub mod mesh;
 mod order;
 mod validate;
 
-pub use error::DelaunayError;
+pub use error::{describe_problem, DelaunayError};
 pub use mesh::INFINITE;
 
 use crate::epoch_map::EpochMap;

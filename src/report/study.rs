@@ -75,7 +75,11 @@ pub fn gather(
         let config = ensemble::default_config(method, 3, 3, clusters);
         eprintln!("report: {name} ensemble, {} clusters", config.clusters);
         let log = dir.join(format!("ensemble-{name}.jsonl"));
-        let records = ensemble::run(&config, &log, threads, &|| {}).map_err(|e| e.to_string())?;
+        let (records, reused) =
+            ensemble::run(&config, &log, threads, &|| {}).map_err(|e| e.to_string())?;
+        if reused > 0 {
+            eprintln!("report: {reused} of them reused from {}", log.display());
+        }
         let result = ensemble::result(&config, &records);
         let json = serde_json::to_string_pretty(&result).expect("results serialise");
         let path = dir.join(format!("ensemble-{name}.json"));

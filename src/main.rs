@@ -4,7 +4,10 @@ use clap::{Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use vorocage::analysis::packing::{analyse, bounds, inside_margin, jamming_of_packing};
+use vorocage::analysis::packing::{
+    analyse_spheres, bounds, inside_margin, jamming_of_packing, pool_frames, PackingSummary,
+    PerSphere,
+};
 use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::Method as ClusterMethod;
 use vorocage::crosscheck::{Method, Tools};
@@ -14,10 +17,11 @@ use vorocage::geom::predicates::Arithmetic;
 use vorocage::packing::{pack, PackingParams};
 use vorocage::report::cells::{write_cells, CellsFormat, CellsSource};
 use vorocage::report::chart::{speed_accuracy, speed_accuracy_csv, speed_accuracy_svg};
-use vorocage::report::ensemble::{packing_table, summary_table};
+use vorocage::report::ensemble::{frames_table, packing_table, summary_table};
+use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_rows};
 use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
-use vorocage::sample::{common_diameter, read_sample};
+use vorocage::sample::{common_diameter, FrameSelection, Frames, Sample};
 use vorocage::stability::{self, markdown, run_matrix};
 use vorocage::voronoi::{cells_by_parts, periodic_table, planar_cells, CellRows, VoronoiError};
 use vorocage::{input, verify};
@@ -182,6 +186,17 @@ enum Command {
         /// overlaps, and volume fractions above 1 are accepted.
         #[arg(long)]
         soft: bool,
+        /// Frames of a trajectory (multi-frame extended XYZ or LAMMPS
+        /// dump) to analyse: all, K, A:B or A:B:S (from 0, B excluded),
+        /// each summarised and then pooled. Default: the first.
+        #[arg(long, value_name = "SELECTION")]
+        frames: Option<FrameSelection>,
+        /// Also write one CSV row per sphere here (index, position,
+        /// diameter, cell volume, local phi, contacts, Voronoi neighbours,
+        /// Q4, Q6, weighted Q4 and Q6, rattler, locally jammed, excluded;
+        /// a first column frame with --frames).
+        #[arg(long, value_name = "FILE")]
+        per_sphere: Option<PathBuf>,
         /// Also write the full result as JSON here.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -428,6 +443,8 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             margin,
             finite,
             soft,
+            frames,
+            per_sphere,
             out,
         } => analyze_command(&AnalyzeArgs {
             file,
@@ -437,6 +454,8 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             margin,
             finite,
             soft,
+            frames,
+            per_sphere,
             out,
         }),
         Command::Report {
@@ -742,17 +761,23 @@ struct AnalyzeArgs {
     margin: f64,
     finite: bool,
     soft: bool,
+    frames: Option<FrameSelection>,
+    per_sphere: Option<PathBuf>,
     out: Option<PathBuf>,
 }
 
+/// One frame analysed: its summary and spheres, the diameter and the box.
+struct AnalysedFrame {
+    summary: PackingSummary,
+    spheres: PerSphere,
+    file_positions: Vec<[f64; 3]>,
+    diameter: f64,
+    sides: Option<[f64; 3]>,
+    format: &'static str,
+}
+
 fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
-    let AnalyzeArgs {
-        file,
-        contact_tol,
-        margin,
-        ..
-    } = args;
-    let (contact_tol, margin) = (*contact_tol, *margin);
+    let (contact_tol, margin) = (args.contact_tol, args.margin);
     if !(contact_tol > 0.0 && contact_tol < 1.0) {
         return Err(format!(
             "--contact-tol must be in (0, 1), got {contact_tol}"
@@ -763,18 +788,94 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
             "--margin must be finite and not negative, got {margin}"
         ));
     }
-    if let Some(out) = &args.out {
-        check_writable(out)?;
+    for path in args.out.iter().chain(&args.per_sphere) {
+        check_writable(path)?;
     }
-    let name = file.display();
-    let sample = read_sample(file).map_err(|e| e.to_string())?;
-    let d = common_diameter(file, &sample, args.diameter).map_err(|e| e.to_string())?;
-    if sample.frames > 1 {
-        eprintln!(
-            "vorocage: warning: {name} holds {} frames; only the first is analysed",
-            sample.frames
-        );
+    let name = args.file.display().to_string();
+    let file = Frames::open(&args.file).map_err(|e| e.to_string())?;
+    let frames = match args.frames {
+        Some(selection) => selection.indices(file.count()),
+        None => {
+            if file.count() > 1 {
+                eprintln!(
+                    "vorocage: warning: {name} holds {} frames; only the first is analysed (--frames all for every one)",
+                    file.count()
+                );
+            }
+            vec![0]
+        }
+    };
+    if frames.is_empty() {
+        return Err(format!(
+            "{name}: --frames selects none of its {} frames",
+            file.count()
+        ));
     }
+    let bar = ProgressBar::new(frames.len() as u64).with_style(
+        ProgressStyle::with_template("{bar:40} frame {pos}/{len}, {elapsed} elapsed, {eta} left")
+            .expect("a valid template"),
+    );
+    let mut done = Vec::with_capacity(frames.len());
+    for &k in &frames {
+        let sample = file.frame(k).map_err(|e| e.to_string())?;
+        let at = if args.frames.is_some() {
+            format!("{name}, frame {k}")
+        } else {
+            name.clone()
+        };
+        done.push(analyse_frame(args, &at, sample)?);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let source = |f: &AnalysedFrame| serde_json::json!({"file": name, "format": f.format, "diameter": f.diameter, "box": f.sides, "soft": args.soft});
+    let json = if args.frames.is_none() {
+        let f = &done[0];
+        print!("{}", packing_table(&name, f.format, &f.summary));
+        serde_json::json!({
+            "schema": "vorocage-analysis/1",
+            "source": source(f),
+            "summary": f.summary,
+            "spheres": per_sphere_json(&f.file_positions, f.diameter, &f.spheres),
+        })
+    } else {
+        let summaries: Vec<PackingSummary> = done.iter().map(|f| f.summary.clone()).collect();
+        let pooled = pool_frames(&summaries);
+        print!("{}", frames_table(&name, &frames, &summaries, &pooled));
+        serde_json::json!({
+            "schema": "vorocage-analysis/1",
+            "source": source(&done[0]),
+            "frames": frames.iter().zip(&done).map(|(k, f)| serde_json::json!({
+                "frame": k,
+                "summary": f.summary,
+                "spheres": per_sphere_json(&f.file_positions, f.diameter, &f.spheres),
+            })).collect::<Vec<_>>(),
+            "pooled": pooled,
+        })
+    };
+    if let Some(path) = &args.per_sphere {
+        let mut csv = per_sphere_header(args.frames.is_some());
+        for (&k, f) in frames.iter().zip(&done) {
+            let frame = args.frames.is_some().then_some(k);
+            csv.push_str(&per_sphere_rows(
+                frame,
+                &f.file_positions,
+                f.diameter,
+                &f.spheres,
+            ));
+        }
+        emit(Some(path), &csv)?;
+    }
+    if let Some(path) = &args.out {
+        write_json(path, &json)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Analyses one frame as `analyze` was asked to; `name` names it in
+/// messages.
+fn analyse_frame(args: &AnalyzeArgs, name: &str, sample: Sample) -> Result<AnalysedFrame, String> {
+    let (contact_tol, margin) = (args.contact_tol, args.margin);
+    let d = common_diameter(&args.file, &sample, args.diameter).map_err(|e| e.to_string())?;
     let sides = match (args.sides.as_deref(), args.finite) {
         (Some(given), _) => Some(box_sides(given)?),
         (None, true) => None,
@@ -791,7 +892,7 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
         if l.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
             return Err(format!("the box sides must be positive, got {l:?}"));
         }
-        warn_outside_box(&name.to_string(), &sample.positions, l);
+        warn_outside_box(name, &sample.positions, l);
     }
     let scaled: Vec<[f64; 3]> = sample.positions.iter().map(|p| p.map(|x| x / d)).collect();
     let scaled_sides = sides.map(|l| l.map(|x| x / d));
@@ -804,7 +905,7 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
         ));
     }
     let explained = |e: VoronoiError| {
-        let text = std::fs::read_to_string(file).unwrap_or_default();
+        let text = std::fs::read_to_string(&args.file).unwrap_or_default();
         let lines: Vec<&str> = text.lines().collect();
         let place = |i: usize| {
             let at = sample.place(i);
@@ -823,7 +924,8 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
             input::explain(&e, sides.is_some(), &place)
         )
     };
-    let summary = analyse(&scaled, scaled_sides, contact_tol, margin).map_err(explained)?;
+    let (summary, spheres) =
+        analyse_spheres(&scaled, scaled_sides, contact_tol, margin).map_err(explained)?;
     let o = summary.overlaps;
     let phi = summary
         .phi_global
@@ -835,27 +937,25 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
             o.pairs, o.largest
         ));
     }
-    print!(
-        "{}",
-        packing_table(&name.to_string(), sample.format, &summary)
-    );
     if !args.soft && o.largest > contact_tol {
         eprintln!(
             "vorocage: warning: {name}: {} pairs overlap, the deepest by {:.3e} diameters (mean {:.3e}), beyond the contact tolerance {contact_tol:e}; hard spheres should not overlap: they are counted as contacts (pass --soft if the spheres are soft)",
             o.pairs, o.largest, o.mean
         );
     }
-    if let Some(path) = &args.out {
-        write_json(
-            path,
-            &serde_json::json!({
-                "schema": "vorocage-analysis/1",
-                "source": {"file": file.display().to_string(), "format": sample.format, "diameter": d, "box": sides, "soft": args.soft},
-                "summary": summary,
-            }),
-        )?;
-    }
-    Ok(ExitCode::SUCCESS)
+    let file_positions = sample
+        .positions
+        .iter()
+        .map(|p| [0, 1, 2].map(|k| p[k] + sample.origin[k]))
+        .collect();
+    Ok(AnalysedFrame {
+        summary,
+        spheres,
+        file_positions,
+        diameter: d,
+        sides,
+        format: sample.format,
+    })
 }
 
 /// Fails unless a file can be written at `path`: checked before the work,

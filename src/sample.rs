@@ -21,6 +21,9 @@ pub struct Sample {
     /// The file's boundary when periodic in some axes only (for example
     /// `pbc="T T F"`): `sides` is then None, and the caller decides.
     pub partly_periodic: Option<String>,
+    /// Added to `positions` gives the file's coordinates (a LAMMPS box's
+    /// lower corner; zero otherwise).
+    pub origin: [f64; 3],
 }
 
 impl Sample {
@@ -49,23 +52,150 @@ fn error(path: &Path, line: Option<usize>, message: impl Into<String>) -> Sample
     }
 }
 
-/// Reads a packing, recognising its format from its extension and first
-/// lines.
+/// Reads a packing (the first frame of a trajectory), recognising its
+/// format from its extension and first lines.
 pub fn read_sample(path: &Path) -> Result<Sample, SampleError> {
-    if path.extension().is_some_and(|e| e == "xyzd") {
-        return read_xyzd(path);
+    let file = Frames::open(path)?;
+    let mut sample = file.frame(0)?;
+    sample.frames = file.count();
+    Ok(sample)
+}
+
+/// A packing file opened for its frames, read one at a time.
+pub struct Frames {
+    path: PathBuf,
+    kind: Kind,
+    text: String,
+    /// Where each frame starts, in lines (text formats).
+    starts: Vec<usize>,
+}
+
+enum Kind {
+    Columns,
+    ExtendedXyz,
+    Lammps,
+    Xyzd,
+}
+
+impl Frames {
+    pub fn open(path: &Path) -> Result<Frames, SampleError> {
+        if path.extension().is_some_and(|e| e == "xyzd") {
+            return Ok(Frames {
+                path: path.to_path_buf(),
+                kind: Kind::Xyzd,
+                text: String::new(),
+                starts: vec![0],
+            });
+        }
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| error(path, None, format!("cannot read: {e}")))?;
+        let lines: Vec<&str> = text.lines().collect();
+        let first = lines.first().map_or("", |l| l.trim());
+        let second = lines.get(1).copied().unwrap_or("");
+        let (kind, starts) = if first.starts_with("ITEM: TIMESTEP") {
+            (Kind::Lammps, lammps_frame_starts(&lines))
+        } else if first.parse::<usize>().is_ok() && !second.trim().is_empty() && !is_numbers(second)
+        {
+            (Kind::ExtendedXyz, xyz_frame_starts(&lines))
+        } else {
+            (Kind::Columns, vec![0])
+        };
+        Ok(Frames {
+            path: path.to_path_buf(),
+            kind,
+            text,
+            starts,
+        })
     }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| error(path, None, format!("cannot read: {e}")))?;
-    let mut lines = text.lines();
-    let first = lines.next().unwrap_or("").trim();
-    let second = lines.next().unwrap_or("");
-    if first.starts_with("ITEM: TIMESTEP") {
-        read_lammps(path, &text)
-    } else if first.parse::<usize>().is_ok() && !second.trim().is_empty() && !is_numbers(second) {
-        read_extended_xyz(path, &text)
-    } else {
-        read_columns(path, &text)
+
+    /// Frames in the file.
+    pub fn count(&self) -> usize {
+        self.starts.len()
+    }
+
+    /// Frame `k` (from 0).
+    pub fn frame(&self, k: usize) -> Result<Sample, SampleError> {
+        let path = &self.path;
+        // The frame's own lines, and the line it starts at.
+        let (o, end) = (self.starts[k], self.starts.get(k + 1).copied());
+        let lines = || -> Vec<&str> {
+            let lines = self.text.lines().skip(o);
+            match end {
+                Some(e) => lines.take(e - o).collect(),
+                None => lines.collect(),
+            }
+        };
+        match self.kind {
+            Kind::Xyzd => read_xyzd(path),
+            Kind::Columns => read_columns(path, &self.text),
+            Kind::ExtendedXyz => xyz_frame(path, &lines(), o),
+            Kind::Lammps => lammps_frame(path, &lines(), o),
+        }
+    }
+}
+
+/// Which frames of a trajectory to analyse: `all`, one frame `K`, or a
+/// range `A:B` or `A:B:S` (from 0, B excluded, every S-th; A or B may be
+/// left out), as Python slices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FrameSelection {
+    pub start: usize,
+    pub stop: Option<usize>,
+    pub step: usize,
+}
+
+impl std::str::FromStr for FrameSelection {
+    type Err = String;
+    fn from_str(s: &str) -> Result<FrameSelection, String> {
+        let bad = || format!("{s:?} is not a frame selection: all, K, A:B or A:B:S");
+        if s == "all" {
+            return Ok(FrameSelection {
+                start: 0,
+                stop: None,
+                step: 1,
+            });
+        }
+        let parts: Vec<&str> = s.split(':').collect();
+        let number = |w: &str| -> Result<Option<usize>, String> {
+            if w.is_empty() {
+                Ok(None)
+            } else {
+                w.parse().map(Some).map_err(|_| bad())
+            }
+        };
+        match parts.as_slice() {
+            [k] => {
+                let k = number(k)?.ok_or_else(bad)?;
+                Ok(FrameSelection {
+                    start: k,
+                    stop: Some(k + 1),
+                    step: 1,
+                })
+            }
+            [a, b] | [a, b, _] => {
+                let step = match parts.get(2) {
+                    Some(w) => number(w)?.unwrap_or(1),
+                    None => 1,
+                };
+                if step == 0 {
+                    return Err(bad());
+                }
+                Ok(FrameSelection {
+                    start: number(a)?.unwrap_or(0),
+                    stop: number(b)?,
+                    step,
+                })
+            }
+            _ => Err(bad()),
+        }
+    }
+}
+
+impl FrameSelection {
+    /// The selected frames of a file of `count`.
+    pub fn indices(&self, count: usize) -> Vec<usize> {
+        let stop = self.stop.unwrap_or(count).min(count);
+        (self.start..stop).step_by(self.step).collect()
     }
 }
 
@@ -130,16 +260,20 @@ fn read_columns(path: &Path, text: &str) -> Result<Sample, SampleError> {
         lines: Some(lines),
         frames: 1,
         partly_periodic: None,
+        origin: [0.0; 3],
     })
 }
 
-/// Extended XYZ (first frame): `Properties=` names the columns (pos
+/// An extended XYZ frame, `lines` from its count line on, the first of
+/// them line `o + 1` of the file: `Properties=` names the columns (pos
 /// required; radius or diameter used when present), `Lattice=` an
 /// orthorhombic box, periodic unless `pbc` says otherwise.
-fn read_extended_xyz(path: &Path, text: &str) -> Result<Sample, SampleError> {
-    let lines: Vec<&str> = text.lines().collect();
-    let n: usize = lines[0].trim().parse().expect("checked by the caller");
-    let header = parse_key_values(lines[1]);
+fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleError> {
+    let n: usize = lines[0]
+        .trim()
+        .parse()
+        .map_err(|_| error(path, Some(o + 1), "expected the number of spheres"))?;
+    let header = parse_key_values(lines.get(1).copied().unwrap_or(""));
     let get = |key: &str| {
         header
             .iter()
@@ -152,16 +286,20 @@ fn read_extended_xyz(path: &Path, text: &str) -> Result<Sample, SampleError> {
     if fields.len() % 3 != 0 {
         return Err(error(
             path,
-            Some(2),
+            Some(o + 2),
             format!("malformed Properties={properties}"),
         ));
     }
     let mut column = 0;
     let (mut pos, mut size) = (None, None);
     for f in fields.chunks(3) {
-        let count: usize = f[2]
-            .parse()
-            .map_err(|_| error(path, Some(2), format!("malformed Properties={properties}")))?;
+        let count: usize = f[2].parse().map_err(|_| {
+            error(
+                path,
+                Some(o + 2),
+                format!("malformed Properties={properties}"),
+            )
+        })?;
         match f[0].to_ascii_lowercase().as_str() {
             "pos" if count == 3 => pos = Some(column),
             "radius" if count == 1 => size = Some((column, 2.0)),
@@ -170,18 +308,18 @@ fn read_extended_xyz(path: &Path, text: &str) -> Result<Sample, SampleError> {
         }
         column += count;
     }
-    let pos = pos.ok_or_else(|| error(path, Some(2), "Properties has no pos:R:3 column"))?;
+    let pos = pos.ok_or_else(|| error(path, Some(o + 2), "Properties has no pos:R:3 column"))?;
     let sides = match get("Lattice") {
         None => None,
         Some(lattice) => {
             let v: Vec<f64> = lattice
                 .split_whitespace()
-                .map(|w| number(path, 2, w))
+                .map(|w| number(path, o + 2, w))
                 .collect::<Result<_, _>>()?;
             if v.len() != 9 || [1, 2, 3, 5, 6, 7].iter().any(|&k| v[k] != 0.0) {
                 return Err(error(
                     path,
-                    Some(2),
+                    Some(o + 2),
                     "only orthorhombic Lattice=\"Lx 0 0 0 Ly 0 0 0 Lz\" boxes are supported",
                 ));
             }
@@ -215,11 +353,11 @@ fn read_extended_xyz(path: &Path, text: &str) -> Result<Sample, SampleError> {
         if words.len() < column {
             return Err(error(
                 path,
-                Some(k + 3),
+                Some(o + k + 3),
                 format!("expected {column} columns, found {}", words.len()),
             ));
         }
-        let x = |c: usize| number(path, k + 3, words[c]);
+        let x = |c: usize| number(path, o + k + 3, words[c]);
         positions.push([x(pos)?, x(pos + 1)?, x(pos + 2)?]);
         if let Some((c, factor)) = size {
             diameters.push(factor * x(c)?);
@@ -230,21 +368,23 @@ fn read_extended_xyz(path: &Path, text: &str) -> Result<Sample, SampleError> {
         diameters: size.map(|_| diameters),
         sides,
         format: "extended xyz",
-        lines: Some((3..n + 3).collect()),
-        frames: xyz_frames(&lines),
+        lines: Some((o + 3..o + n + 3).collect()),
+        frames: 1,
         partly_periodic,
+        origin: [0.0; 3],
     })
 }
 
-/// Frames of an XYZ file: each a count line, a comment and that many lines.
-fn xyz_frames(lines: &[&str]) -> usize {
-    let mut frames = 0;
+/// Where the frames of an XYZ file start: each is a count line, a comment
+/// and that many lines.
+fn xyz_frame_starts(lines: &[&str]) -> Vec<usize> {
+    let mut starts = Vec::new();
     let mut at = 0;
     while let Some(n) = lines.get(at).and_then(|l| l.trim().parse::<usize>().ok()) {
-        frames += 1;
+        starts.push(at);
         at += n + 2;
     }
-    frames.max(1)
+    starts
 }
 
 /// `key=value` and `key="quoted value"` pairs.
@@ -269,23 +409,30 @@ fn parse_key_values(line: &str) -> Vec<(String, String)> {
     out
 }
 
-/// A LAMMPS dump (first frame): the box from BOX BOUNDS (periodic when all
-/// three are `pp`, finite when none is), positions from x y z, xu yu zu or
-/// scaled xs ys zs, sizes from a radius or diameter column.
-fn read_lammps(path: &Path, text: &str) -> Result<Sample, SampleError> {
-    let lines: Vec<&str> = text.lines().collect();
+/// Where the frames of a LAMMPS dump start (their `ITEM: TIMESTEP` lines).
+fn lammps_frame_starts(lines: &[&str]) -> Vec<usize> {
+    (0..lines.len())
+        .filter(|&k| lines[k].starts_with("ITEM: TIMESTEP"))
+        .collect()
+}
+
+/// A LAMMPS dump frame, `lines` from its TIMESTEP line on, the first of
+/// them line `o + 1` of the file: the box from BOX BOUNDS (periodic when
+/// all three are `pp`, finite when none is), positions from x y z, xu yu
+/// zu or scaled xs ys zs, sizes from a radius or diameter column.
+fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleError> {
     let find = |item: &str| lines.iter().position(|l| l.starts_with(item));
     let at = find("ITEM: NUMBER OF ATOMS")
         .ok_or_else(|| error(path, None, "no ITEM: NUMBER OF ATOMS"))?;
     let n: usize = lines
         .get(at + 1)
         .and_then(|l| l.trim().parse().ok())
-        .ok_or_else(|| error(path, Some(at + 2), "expected the number of atoms"))?;
+        .ok_or_else(|| error(path, Some(o + at + 2), "expected the number of atoms"))?;
     let b = find("ITEM: BOX BOUNDS").ok_or_else(|| error(path, None, "no ITEM: BOX BOUNDS"))?;
     if lines[b].contains("xy") {
         return Err(error(
             path,
-            Some(b + 1),
+            Some(o + b + 1),
             "triclinic boxes are not supported",
         ));
     }
@@ -301,10 +448,10 @@ fn read_lammps(path: &Path, text: &str) -> Result<Sample, SampleError> {
             .get(b + 1 + k)
             .map_or(vec![], |l| l.split_whitespace().collect());
         if words.len() < 2 {
-            return Err(error(path, Some(b + 2 + k), "expected lo hi"));
+            return Err(error(path, Some(o + b + 2 + k), "expected lo hi"));
         }
-        lo[k] = number(path, b + 2 + k, words[0])?;
-        sides[k] = number(path, b + 2 + k, words[1])? - lo[k];
+        lo[k] = number(path, o + b + 2 + k, words[0])?;
+        sides[k] = number(path, o + b + 2 + k, words[1])? - lo[k];
     }
     let a = find("ITEM: ATOMS").ok_or_else(|| error(path, None, "no ITEM: ATOMS"))?;
     let names: Vec<&str> = lines[a].split_whitespace().skip(2).collect();
@@ -318,7 +465,7 @@ fn read_lammps(path: &Path, text: &str) -> Result<Sample, SampleError> {
     } else {
         return Err(error(
             path,
-            Some(a + 1),
+            Some(o + a + 1),
             "no x y z, xu yu zu or xs ys zs columns",
         ));
     };
@@ -328,7 +475,7 @@ fn read_lammps(path: &Path, text: &str) -> Result<Sample, SampleError> {
     let mut positions = Vec::with_capacity(n);
     let mut diameters = Vec::new();
     for k in 0..n {
-        let line_number = a + 2 + k;
+        let line_number = o + a + 2 + k;
         let words: Vec<&str> = lines
             .get(a + 1 + k)
             .ok_or_else(|| {
@@ -362,12 +509,10 @@ fn read_lammps(path: &Path, text: &str) -> Result<Sample, SampleError> {
         diameters: size.map(|_| diameters),
         sides: periodic.then_some(sides),
         format: "lammps dump",
-        lines: Some((a + 2..a + 2 + n).collect()),
-        frames: lines
-            .iter()
-            .filter(|l| l.starts_with("ITEM: TIMESTEP"))
-            .count(),
+        lines: Some((o + a + 2..o + a + 2 + n).collect()),
+        frames: 1,
         partly_periodic,
+        origin: lo,
     })
 }
 
@@ -426,6 +571,7 @@ fn read_xyzd(path: &Path) -> Result<Sample, SampleError> {
         lines: None,
         frames: 1,
         partly_periodic: None,
+        origin: [0.0; 3],
     })
 }
 
@@ -514,6 +660,38 @@ mod tests {
             assert_eq!(s.positions, points, "{}", s.format);
             assert_eq!(common_diameter(path, &s, None).unwrap(), 1.0);
             assert_eq!(s.sides, (path != &cols).then_some([4.0; 3]), "{}", s.format);
+        }
+    }
+
+    /// Every frame of a two-frame extended XYZ file and LAMMPS dump, with
+    /// line numbers counted in the whole file.
+    #[test]
+    fn frames_are_read_one_by_one() {
+        let xyz = temp(
+            "two.xyz",
+            b"1\nProperties=species:S:1:pos:R:3\nA 1 2 3\n1\nProperties=species:S:1:pos:R:3\nA 4 5 6\n",
+        );
+        let dump = temp(
+            "two.dump",
+            b"ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n0 9\n0 9\n0 9\nITEM: ATOMS id x y z\n1 1 2 3\nITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n0 9\n0 9\n0 9\nITEM: ATOMS id x y z\n1 4 5 oops\n",
+        );
+        let f = Frames::open(&xyz).unwrap();
+        assert_eq!(f.count(), 2);
+        assert_eq!(f.frame(1).unwrap().positions, [[4.0, 5.0, 6.0]]);
+        assert_eq!(f.frame(1).unwrap().lines, Some(vec![6]));
+        let f = Frames::open(&dump).unwrap();
+        assert_eq!(f.count(), 2);
+        assert_eq!(f.frame(0).unwrap().positions, [[1.0, 2.0, 3.0]]);
+        let e = f.frame(1).unwrap_err().to_string();
+        assert!(e.ends_with("two.dump:20: \"oops\" is not a number"), "{e}");
+        let sel = |s: &str| s.parse::<FrameSelection>().unwrap().indices(10);
+        assert_eq!(sel("all"), (0..10).collect::<Vec<_>>());
+        assert_eq!(sel("3"), [3]);
+        assert_eq!(sel("2:8:3"), [2, 5]);
+        assert_eq!(sel(":2"), [0, 1]);
+        assert_eq!(sel("8:"), [8, 9]);
+        for bad in ["x", "1:2:0", "1:2:3:4", ""] {
+            assert!(bad.parse::<FrameSelection>().is_err(), "{bad}");
         }
     }
 

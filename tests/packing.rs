@@ -269,3 +269,134 @@ fn empty_results_partial_boxes_and_places_are_told() {
         "{err}"
     );
 }
+
+/// `--per-sphere` on the packing-generation `.xyzd` of a generated packing:
+/// one row per sphere with the documented columns, the cell volumes filling
+/// the box, the contacts averaging to the summary's; on a two-frame LAMMPS
+/// dump with `--frames all`: a frame column, both frames, pooled in the
+/// JSON. The CSV is read back by Python's csv module (CI has python3).
+#[test]
+fn per_sphere_tables_from_xyzd_and_a_trajectory() {
+    let dir = fresh_dir("packing-spheres");
+    let (ok, _, err) = vorocage(
+        &dir,
+        &["packing", "--n", "120", "--seed", "2", "--out", "p.json"],
+    );
+    assert!(ok, "{err}");
+    let p = &json(&dir, "p.json")["packing"];
+    let (side, d) = (p["side"].as_f64().unwrap(), p["diameter"].as_f64().unwrap());
+    let positions: Vec<[f64; 3]> = p["positions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|q| [0, 1, 2].map(|k| q[k].as_f64().unwrap()))
+        .collect();
+    let mut bin = Vec::new();
+    for q in &positions {
+        for x in [q[0], q[1], q[2], d] {
+            bin.extend_from_slice(&x.to_le_bytes());
+        }
+    }
+    std::fs::write(dir.join("packing.xyzd"), bin).unwrap();
+    std::fs::write(
+        dir.join("generation.conf"),
+        format!("Particles count: 120\nPacking size: {side} {side} {side}\n"),
+    )
+    .unwrap();
+    let (ok, _, err) = vorocage(
+        &dir,
+        &[
+            "analyze",
+            "packing.xyzd",
+            "--per-sphere",
+            "s.csv",
+            "--out",
+            "s.json",
+        ],
+    );
+    assert!(ok, "{err}");
+    let csv = std::fs::read_to_string(dir.join("s.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header, vorocage::report::spheres::COLUMNS);
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 120);
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let total: f64 = rows
+        .iter()
+        .map(|r| r[column("volume")].parse::<f64>().unwrap())
+        .sum();
+    assert!((total / side.powi(3) - 1.0).abs() < 1e-12, "{total}");
+    let contacts: f64 = rows
+        .iter()
+        .map(|r| r[column("contacts")].parse::<f64>().unwrap())
+        .sum::<f64>()
+        / 120.0;
+    let s = json(&dir, "s.json");
+    assert!((contacts - s["summary"]["all"]["contacts"]["mean"].as_f64().unwrap()).abs() < 1e-12);
+    assert_eq!(s["spheres"]["x"][7].as_f64().unwrap(), positions[7][0]);
+
+    // A two-frame LAMMPS dump: the packing, then the same shifted by a
+    // quarter box (the same cells, moved).
+    let mut dump = String::new();
+    for (step, shift) in [(0, 0.0), (100, 0.25 * side)] {
+        dump.push_str(&format!(
+            "ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n120\nITEM: BOX BOUNDS pp pp pp\n0 {side}\n0 {side}\n0 {side}\nITEM: ATOMS id type x y z diameter\n"
+        ));
+        for (i, q) in positions.iter().enumerate() {
+            let x = (q[0] + shift) % side;
+            dump.push_str(&format!("{} 1 {x} {} {} {d}\n", i + 1, q[1], q[2]));
+        }
+    }
+    std::fs::write(dir.join("two.dump"), dump).unwrap();
+    let (ok, table, err) = vorocage(
+        &dir,
+        &[
+            "analyze",
+            "two.dump",
+            "--frames",
+            "all",
+            "--per-sphere",
+            "t.csv",
+            "--out",
+            "t.json",
+        ],
+    );
+    assert!(ok, "{err}");
+    assert!(
+        table.contains("2 frames") && table.contains("pooled"),
+        "{table}"
+    );
+    let t = json(&dir, "t.json");
+    assert_eq!(t["frames"].as_array().unwrap().len(), 2);
+    assert_eq!(t["pooled"]["frames"], 2);
+    let phi = t["pooled"]["phi_global"]["mean"].as_f64().unwrap();
+    assert!((phi - p["phi"].as_f64().unwrap()).abs() < 1e-12);
+    let csv = std::fs::read_to_string(dir.join("t.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 240);
+    assert!(csv.starts_with("frame,index,x,"));
+    let (ok, _, err) = vorocage(&dir, &["analyze", "two.dump"]);
+    assert!(ok && err.contains("2 frames; only the first"), "{err}");
+
+    // Python's csv module reads both tables with the documented columns.
+    let script = "import csv, sys\nfor name, n in (('s.csv', 120), ('t.csv', 240)):\n    rows = list(csv.DictReader(open(name)))\n    assert len(rows) == n, (name, len(rows))\n    assert float(rows[0]['phi_local']) > 0 and rows[0]['rattler'] in ('0', '1')\nprint('ok')\n";
+    match std::process::Command::new("python3")
+        .current_dir(&dir)
+        .args(["-c", script])
+        .output()
+    {
+        Ok(out) => assert_eq!(
+            String::from_utf8_lossy(&out.stdout).trim(),
+            "ok",
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        ),
+        Err(e) => {
+            assert!(
+                std::env::var_os("VOROCAGE_REQUIRE_REFERENCES").is_none(),
+                "python3 is required here: {e}"
+            );
+            eprintln!("skipped the Python csv check: python3 not found ({e})");
+        }
+    }
+}

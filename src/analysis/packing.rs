@@ -129,6 +129,46 @@ pub fn inside_margin(positions: &[Vec3], margin: f64) -> Vec<usize> {
         .collect()
 }
 
+/// Every sphere's own values, in input order (diameter 1): what the
+/// summary averages. Cell values are None for spheres whose cell was not
+/// computed (a finite sample's edge) or is unbounded.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PerSphere {
+    /// Left out of the statistics (within the margin of a finite sample's
+    /// edge).
+    pub excluded: Vec<bool>,
+    pub volume: Vec<Option<f64>>,
+    pub phi_local: Vec<Option<f64>>,
+    /// Contacts at the contact tolerance (overlaps included).
+    pub contacts: Vec<u32>,
+    pub voronoi_neighbours: Vec<Option<u32>>,
+    pub q4: Vec<Option<f64>>,
+    pub q6: Vec<Option<f64>>,
+    pub q4_weighted: Vec<Option<f64>>,
+    pub q6_weighted: Vec<Option<f64>>,
+    /// The jamming diagnostics at the contact tolerance.
+    pub rattler: Vec<bool>,
+    pub locally_jammed: Vec<bool>,
+}
+
+impl PerSphere {
+    fn new(n: usize, excluded: Vec<bool>) -> PerSphere {
+        PerSphere {
+            excluded,
+            volume: vec![None; n],
+            phi_local: vec![None; n],
+            contacts: vec![0; n],
+            voronoi_neighbours: vec![None; n],
+            q4: vec![None; n],
+            q6: vec![None; n],
+            q4_weighted: vec![None; n],
+            q6_weighted: vec![None; n],
+            rattler: vec![false; n],
+            locally_jammed: vec![false; n],
+        }
+    }
+}
+
 /// Analyses `positions` (diameter 1) in the periodic box `sides`, or as a
 /// finite sample with `margin` when `sides` is None.
 pub fn analyse(
@@ -137,6 +177,16 @@ pub fn analyse(
     contact_tol: f64,
     margin: f64,
 ) -> Result<PackingSummary, VoronoiError> {
+    Ok(analyse_spheres(positions, sides, contact_tol, margin)?.0)
+}
+
+/// [`analyse`], with every sphere's values.
+pub fn analyse_spheres(
+    positions: &[Vec3],
+    sides: Option<[f64; 3]>,
+    contact_tol: f64,
+    margin: f64,
+) -> Result<(PackingSummary, PerSphere), VoronoiError> {
     let n = positions.len();
     let bond = |i: usize, j: usize| min_image(&positions[i], &positions[j], sides);
     let (cells, analysed): (Vec<Cell>, Vec<usize>) = match sides {
@@ -168,6 +218,13 @@ pub fn analyse(
         diagnose(3, &network(&near, tol), bond, &held, sides.is_some())
     };
     let at_tol = diagnosis(contact_tol);
+    let mut each = PerSphere::new(n, held.clone());
+    each.contacts = near
+        .iter()
+        .map(|gaps| gaps.iter().filter(|&&(_, g)| g <= contact_tol).count() as u32)
+        .collect();
+    each.rattler.clone_from(&at_tol.rattler);
+    each.locally_jammed.clone_from(&at_tol.locally_jammed);
     let by_tol: Vec<Diagnosis> = curve_tolerances().iter().map(|&t| diagnosis(t)).collect();
     let mut jamming = JammingRatios::default();
     let mut jamming_curve = vec![JammingRatios::default(); by_tol.len()];
@@ -192,10 +249,7 @@ pub fn analyse(
         let cell = cell_of(a);
         let gaps = &near[i];
         spheres.add(1.0, 1.0);
-        contacts.add(
-            gaps.iter().filter(|&&(_, g)| g <= contact_tol).count() as f64,
-            1.0,
-        );
+        contacts.add(each.contacts[i] as f64, 1.0);
         for (r, &t) in curve.iter_mut().zip(&tolerances) {
             r.add(gaps.iter().filter(|&&(_, g)| g <= t).count() as f64, 1.0);
         }
@@ -209,6 +263,9 @@ pub fn analyse(
         };
         bounded += 1;
         let local = v / vol;
+        each.volume[i] = Some(vol);
+        each.phi_local[i] = Some(local);
+        each.voronoi_neighbours[i] = Some(cell.facets.len() as u32);
         phi_mean.add(local, 1.0);
         volume.add(vol, 1.0);
         phi.add(local);
@@ -225,6 +282,10 @@ pub fn analyse(
             s.add(q, 1.0);
         }
         order.push([q4, q6, w4, w6]);
+        each.q4[i] = Some(q4);
+        each.q6[i] = Some(q6);
+        each.q4_weighted[i] = Some(w4);
+        each.q6_weighted[i] = Some(w6);
         let near = |r: [f64; 2]| (q4 - r[0]).hypot(q6 - r[1]) <= CRYSTAL_DISTANCE;
         fcc += near(REFERENCES[0].1) as u64;
         hcp += near(REFERENCES[1].1) as u64;
@@ -261,7 +322,7 @@ pub fn analyse(
         Some(l) => 0.5 * l.iter().copied().fold(f64::INFINITY, f64::min),
         None => margin,
     };
-    Ok(PackingSummary {
+    let summary = PackingSummary {
         spheres: n as u64,
         analysed: count,
         excluded: n as u64 - count,
@@ -294,7 +355,53 @@ pub fn analyse(
         },
         constraints: at_tol.constraints,
         freedoms: at_tol.freedoms,
-    })
+    };
+    Ok((summary, each))
+}
+
+/// The frames of a trajectory pooled: each value's mean over the frames,
+/// with the standard error over frames (frames, not spheres, are the
+/// independent samples, as clusters are for ensembles).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FramesPooled {
+    pub frames: u64,
+    pub phi_global: Option<Estimate>,
+    pub contacts: Option<Estimate>,
+    pub phi_mean: Option<Estimate>,
+    pub phi_ratio: Option<Estimate>,
+    pub q4: Option<Estimate>,
+    pub q6: Option<Estimate>,
+    pub rattler_fraction: Option<Estimate>,
+    pub nonrattler_contacts: Option<Estimate>,
+    pub locally_jammed: Option<Estimate>,
+    pub overlapping_pairs: Option<Estimate>,
+}
+
+/// Pools the summaries of the frames of one trajectory.
+pub fn pool_frames(frames: &[PackingSummary]) -> FramesPooled {
+    let over = |value: &dyn Fn(&PackingSummary) -> Option<f64>| {
+        let mut r = Ratio::default();
+        for s in frames {
+            if let Some(x) = value(s) {
+                r.add(x, 1.0);
+            }
+        }
+        r.estimate()
+    };
+    let mean = |e: &Option<Estimate>| e.map(|e| e.mean);
+    FramesPooled {
+        frames: frames.len() as u64,
+        phi_global: over(&|s| s.phi_global),
+        contacts: over(&|s| mean(&s.all.contacts)),
+        phi_mean: over(&|s| mean(&s.all.phi_mean)),
+        phi_ratio: over(&|s| mean(&s.all.phi_ratio)),
+        q4: over(&|s| mean(&s.all.q4)),
+        q6: over(&|s| mean(&s.all.q6)),
+        rattler_fraction: over(&|s| mean(&s.all.jamming.rattler_fraction)),
+        nonrattler_contacts: over(&|s| mean(&s.all.jamming.nonrattler_contacts)),
+        locally_jammed: over(&|s| mean(&s.all.jamming.locally_jammed)),
+        overlapping_pairs: over(&|s| Some(s.overlaps.pairs as f64)),
+    }
 }
 
 /// g(r) from the analysed spheres to all others, out to `reach`.

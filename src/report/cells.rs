@@ -29,6 +29,9 @@ pub enum CellsFormat {
     Table,
     /// per cell: volume, neighbours, facet areas
     Json,
+    /// CSV with a header row: index,volume,neighbour_count,neighbours (the
+    /// neighbours' indices separated by spaces; volume empty when unbounded)
+    Csv,
 }
 
 /// Writes the cells of `rows` to `out`. Text: `index volume neighbours` per
@@ -56,6 +59,7 @@ pub fn write_cells<R: CellRows + ?Sized>(
                 source.input, source.dim
             )?;
         }
+        CellsFormat::Csv => writeln!(out, "index,volume,neighbour_count,neighbours")?,
         CellsFormat::Json => {
             let head = serde_json::json!({
                 "input": source.input,
@@ -108,24 +112,30 @@ struct CellJson {
 
 fn format_row<R: CellRows + ?Sized>(text: &mut String, rows: &R, i: usize, format: CellsFormat) {
     match format {
-        CellsFormat::Text | CellsFormat::Table => {
+        CellsFormat::Text | CellsFormat::Table | CellsFormat::Csv => {
+            let csv = format == CellsFormat::Csv;
+            let gap = if csv { ',' } else { ' ' };
             let mut neighbours = NEIGHBOURS.take();
             neighbours.clear();
             let volume = rows.row(i, &mut |j, _| neighbours.push(j));
             let mut int = itoa::Buffer::new();
             text.push_str(int.format(i));
-            text.push(' ');
+            text.push(gap);
             match volume {
                 // The shortest decimal that reads back as the same f64.
                 Some(v) => text.push_str(zmij::Buffer::new().format(v)),
+                None if csv => {}
                 None => text.push_str("inf"),
             }
-            text.push(' ');
+            text.push(gap);
             text.push_str(int.format(neighbours.len()));
-            if format == CellsFormat::Table {
-                for &j in &neighbours {
-                    text.push(' ');
+            if format != CellsFormat::Text {
+                for (k, &j) in neighbours.iter().enumerate() {
+                    text.push(if csv && k == 0 { ',' } else { ' ' });
                     text.push_str(int.format(j));
+                }
+                if csv && neighbours.is_empty() {
+                    text.push(',');
                 }
             }
             text.push('\n');
@@ -191,6 +201,20 @@ mod tests {
         let text = written(CellsFormat::Table);
         let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
         assert_eq!(rows, ["0 0.5 1 1", "1 inf 1 0"]);
+    }
+
+    #[test]
+    fn csv_rows_have_a_header() {
+        let text = written(CellsFormat::Csv);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(
+            lines,
+            [
+                "index,volume,neighbour_count,neighbours",
+                "0,0.5,1,1",
+                "1,,1,0"
+            ]
+        );
     }
 
     #[test]

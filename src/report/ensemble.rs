@@ -1,6 +1,6 @@
 //! The readable summary table of an ensemble.
 
-use crate::analysis::packing::PackingSummary;
+use crate::analysis::packing::{FramesPooled, PackingSummary};
 use crate::analysis::stats::Estimate;
 use crate::analysis::summary::ShellSummary;
 use crate::cluster::mcm::Protocol;
@@ -17,6 +17,65 @@ fn show(e: &Option<Estimate>, digits: usize) -> String {
     }
 }
 
+/// The table of a trajectory's frames: a line per frame, then the frames
+/// pooled (mean ± standard error over frames).
+pub fn frames_table(
+    name: &str,
+    frames: &[usize],
+    summaries: &[PackingSummary],
+    pooled: &FramesPooled,
+) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{name}: {} frames; per frame, errors over spheres; pooled, over frames",
+        frames.len()
+    );
+    let _ = writeln!(
+        out,
+        "{:<10} {:>10} {:>18} {:>18} {:>18} {:>16} {:>16} {:>9}",
+        "frame", "phi", "contacts", "phi (mean)", "phi (ratio)", "Q6", "rattlers", "overlaps"
+    );
+    let phi = |x: Option<f64>| x.map_or("-".into(), |p| format!("{p:.5}"));
+    for (k, s) in frames.iter().zip(summaries) {
+        let _ = writeln!(
+            out,
+            "{:<10} {:>10} {:>18} {:>18} {:>18} {:>16} {:>16} {:>9}",
+            k,
+            phi(s.phi_global),
+            show(&s.all.contacts, 3),
+            show(&s.all.phi_mean, 4),
+            show(&s.all.phi_ratio, 4),
+            show(&s.all.q6, 4),
+            show(&s.all.jamming.rattler_fraction, 4),
+            s.overlaps.pairs
+        );
+    }
+    let p = pooled;
+    let _ = writeln!(
+        out,
+        "{:<10} {:>10} {:>18} {:>18} {:>18} {:>16} {:>16} {:>9}",
+        "pooled",
+        p.phi_global
+            .map_or("-".into(), |e| format!("{:.5}", e.mean)),
+        show(&p.contacts, 3),
+        show(&p.phi_mean, 4),
+        show(&p.phi_ratio, 4),
+        show(&p.q6, 4),
+        show(&p.rattler_fraction, 4),
+        p.overlapping_pairs
+            .map_or("-".into(), |e| format!("{:.1}", e.mean))
+    );
+    let _ = writeln!(
+        out,
+        "pooled: non-rattler contact number {}, locally jammed {}, phi (global) {}",
+        show(&p.nonrattler_contacts, 3),
+        show(&p.locally_jammed, 4),
+        show(&p.phi_global, 5)
+    );
+    out
+}
+
 /// The table of a packing's analysis.
 pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
     let mut out = String::new();
@@ -30,6 +89,14 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
     };
     if let Some(phi) = s.phi_global {
         let _ = writeln!(out, "global volume fraction {phi:.6}");
+    }
+    let o = &s.overlaps;
+    if o.pairs > 0 {
+        let _ = writeln!(
+            out,
+            "overlapping pairs {}: deepest {:.3e}, mean {:.3e} of a diameter (counted as contacts)",
+            o.pairs, o.largest, o.mean
+        );
     }
     let _ = writeln!(
         out,

@@ -4,6 +4,7 @@ pub mod cells;
 pub mod chart;
 pub mod ensemble;
 pub mod figures;
+pub mod spheres;
 pub mod study;
 
 use std::io::Write;

@@ -448,9 +448,10 @@ pub fn clusters_xyz(config: &Config, count: usize) -> String {
                 config.dim,
                 config.seed
             );
+            // "X": a neutral type (ASE's dummy atom), not an element.
             for (p, &s) in cluster.centres.iter().zip(&shells) {
                 let shell = if s == u32::MAX { -1 } else { s as i64 };
-                frame.push_str(&format!("S {} {} {} 0.5 {shell}\n", p[0], p[1], p[2]));
+                frame.push_str(&format!("X {} {} {} 0.5 {shell}\n", p[0], p[1], p[2]));
             }
             frame
         })

@@ -184,9 +184,16 @@ pub fn explain(e: &VoronoiError, periodic: bool, place: &dyn Fn(usize) -> String
             place(*second),
             if periodic { " in the periodic box" } else { "" }
         ),
-        VoronoiError::Delaunay(DelaunayError::BadCoordinate { index, problem, .. }) => {
-            format!("{}: {}", place(*index), describe_problem(*problem))
-        }
+        VoronoiError::Delaunay(DelaunayError::BadCoordinate { index, problem, .. }) => format!(
+            "{}: {}{}",
+            place(*index),
+            describe_problem(*problem),
+            if periodic {
+                ", once wrapped into the periodic box (is the box right?)"
+            } else {
+                ""
+            }
+        ),
         other => other.to_string(),
     }
 }

@@ -48,11 +48,13 @@ enum Command {
         dim: u8,
         /// Periodic box (3D): one side (cube) or three; points outside
         /// [0, L) are wrapped.
-        #[arg(long = "box", num_args = 1..=3, value_name = "L")]
+        #[arg(long = "box", num_args = 1..=3, value_name = "L", allow_negative_numbers = true)]
         side: Option<Vec<f64>>,
         /// Write here (atomically) instead of standard output.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// text: index volume neighbour-count; table: the neighbours too;
+        /// json: facet areas too; csv: with a header row.
         #[arg(long, value_enum, default_value_t = CellsFormat::Text)]
         format: CellsFormat,
         /// Print the time and peak memory of each phase on standard error.
@@ -90,22 +92,25 @@ enum Command {
     /// Finished clusters are logged beside it (FILE with extension .jsonl):
     /// run the same command again to resume an interrupted run.
     Ensemble {
+        /// How the clusters are grown.
         #[arg(long, value_enum)]
         method: MethodArg,
         /// 3 for spheres, 2 for disks.
         #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(2..=3))]
         dim: u8,
-        /// Clusters (default 1000; mcm 200, whose clusters take 0.15 s each).
-        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        /// Clusters (default 1000; mcm 200, whose clusters take 0.2 s each).
+        #[arg(long, value_parser = at_least::<1, u64>)]
         clusters: Option<u64>,
+        /// Seed of every random number: cluster j draws from stream j of
+        /// it, so the result does not depend on threads, resumes or shards.
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Shells grown; the outer one closes the cells of the one inside it
         /// and is not reported.
-        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..))]
+        #[arg(long, default_value_t = 3, value_parser = at_least::<1, u32>)]
         shells: u32,
         /// Worker threads (default: all cores). Results do not depend on it.
-        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        #[arg(long, value_parser = at_least::<1, u16>)]
         threads: Option<u16>,
         /// Grow only shard K of N (clusters j with j mod N = K - 1); merge
         /// the shards' logs with `vorocage merge`.
@@ -113,19 +118,19 @@ enum Command {
         shard: Option<Shard>,
         /// droproll: spheres dropped after the parked first shell (default
         /// 500 in 3D, 100 in 2D: where shells 0 to 2 stop changing).
-        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+        #[arg(long, value_parser = at_least::<1, u32>)]
         drops: Option<u32>,
         /// mcm: gas spheres around the central one (default 0.64 (2K+3)^3
         /// for K shells: a ball of radius K + 1.5 at random close packing;
         /// 2D 0.82 (2K+3)^2).
-        #[arg(long, value_parser = clap::value_parser!(u32).range(4..))]
+        #[arg(long, value_parser = at_least::<4, u32>)]
         gas: Option<u32>,
         /// mcm: relative contraction per step (default 0.01).
         #[arg(long)]
         step: Option<f64>,
         /// mcm: pairwise sweeps per relaxation before it counts as stuck
         /// (protocols paper and halving-sweeps; default 1000).
-        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+        #[arg(long, value_parser = at_least::<1, u32>)]
         sweeps: Option<u32>,
         /// mcm: overlap that counts as removed (default 1e-10).
         #[arg(long)]
@@ -151,13 +156,16 @@ enum Command {
     /// XYZ, for OVITO and `vorocage analyze`).
     Packing {
         /// Spheres (at least 32).
-        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(32..))]
+        #[arg(long, default_value_t = 1000, value_parser = at_least::<32, u64>)]
         n: u64,
+        /// Seed of the random start; it fixes the packing on any number of
+        /// threads.
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Worker threads (default: all cores). Results do not depend on it.
-        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        #[arg(long, value_parser = at_least::<1, u16>)]
         threads: Option<u16>,
+        /// Result file (JSON); the extended XYZ goes beside it.
         #[arg(long, default_value = "packing.json")]
         out: PathBuf,
     },
@@ -165,9 +173,10 @@ enum Command {
     /// the tolerance, g(r), Q4/Q6, crystallinity. Reads `x y z [d]` columns,
     /// extended XYZ, LAMMPS dumps and binary .xyzd.
     Analyze {
+        /// The packing: x y z [d] columns, extended XYZ, LAMMPS dump or .xyzd.
         file: PathBuf,
         /// Periodic box: one side (cube) or three; overrides the file's box.
-        #[arg(long = "box", num_args = 1..=3, value_name = "L")]
+        #[arg(long = "box", num_args = 1..=3, value_name = "L", allow_negative_numbers = true)]
         sides: Option<Vec<f64>>,
         /// Gap, in diameters, below which two spheres touch.
         #[arg(long, default_value_t = 1e-4)]
@@ -205,28 +214,36 @@ enum Command {
     /// periodic packing, run or loaded, written as DIR/report.md with SVG
     /// figures and their CSV numbers.
     Report {
+        /// Folder of the report (created; ensemble logs kept there for
+        /// reuse).
         #[arg(long, default_value = "report")]
         out: PathBuf,
         /// Clusters per method (default: each method's ensemble default).
-        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        #[arg(long, value_parser = at_least::<1, u64>)]
         clusters: Option<u64>,
         /// Saved ensemble results or a packing (JSON) to use instead of
         /// running them.
         #[arg(long, num_args = 1.., value_name = "JSON")]
         from: Vec<PathBuf>,
-        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        /// Worker threads (default: all cores). Results do not depend on it.
+        #[arg(long, value_parser = at_least::<1, u16>)]
         threads: Option<u16>,
     },
     /// Merge the logs (.jsonl) of the shards of one ensemble into its result,
     /// exactly as one unsplit run would have written it.
     Merge {
+        /// The shards' logs (FILE.jsonl beside each shard's result), in any
+        /// order.
         #[arg(required = true)]
         logs: Vec<PathBuf>,
+        /// The merged result (JSON).
         #[arg(long)]
         out: PathBuf,
     },
     /// Write a generated point set (a test input family) as a point file.
     Generate {
+        /// The input family (those of the stability matrix and the
+        /// cross-checks).
         #[arg(value_enum)]
         family: Family,
         /// Points, for the random families.
@@ -241,6 +258,7 @@ enum Command {
         /// Move each coordinate by a uniform random amount up to this.
         #[arg(long, default_value_t = 0.0)]
         perturb: f64,
+        /// Seed of the random families and of the perturbation.
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Write here (atomically) instead of standard output.
@@ -594,6 +612,18 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
     }
 }
 
+/// A whole number of at least `MIN`, refused with a message that says so
+/// (clap's ranges print their upper bound, 2^64 - 1).
+fn at_least<const MIN: u64, T: TryFrom<u64>>(s: &str) -> Result<T, String> {
+    let n: u64 = s
+        .parse()
+        .map_err(|_| format!("{s:?} is not a whole number"))?;
+    if n < MIN {
+        return Err(format!("must be at least {MIN}, got {n}"));
+    }
+    T::try_from(n).map_err(|_| format!("{n} is too large"))
+}
+
 /// `--threads`, or all cores.
 fn threads_or_all(threads: Option<u16>) -> usize {
     threads.map_or_else(
@@ -697,9 +727,10 @@ fn packing_command(
         packing.positions.len(),
         packing.phi
     );
+    // "X": a neutral type (ASE's dummy atom), not an element.
     for p in &packing.positions {
         text.push_str(&format!(
-            "S {} {} {} {}\n",
+            "X {} {} {} {}\n",
             p[0],
             p[1],
             p[2],
@@ -1021,13 +1052,19 @@ fn write_json(out: &std::path::Path, value: &impl serde::Serialize) -> Result<()
     emit(Some(out), &text)
 }
 
-/// The sides of `--box`: one (a cube) or three.
+/// The sides of `--box`: one (a cube) or three, finite and positive.
 fn box_sides(given: &[f64]) -> Result<[f64; 3], String> {
-    match given {
-        [l] => Ok([*l; 3]),
-        [a, b, c] => Ok([*a, *b, *c]),
-        _ => Err("--box takes one side or three".into()),
+    let sides = match given {
+        [l] => [*l; 3],
+        [a, b, c] => [*a, *b, *c],
+        _ => return Err("--box takes one side or three".into()),
+    };
+    if let Some(bad) = sides.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
+        return Err(format!(
+            "--box: sides must be finite and positive, got {bad}"
+        ));
     }
+    Ok(sides)
 }
 
 /// glibc raises its mmap threshold after each large free, so the buffers

@@ -57,11 +57,22 @@ pub fn cross_checks(rows: &[Row]) -> Vec<Check> {
             let name = format!("cross-check: {}", row.case.name);
             let ours = row.verdicts.iter().find(|(m, _)| *m == Method::Vorocage);
             match (row.reference, ours) {
-                (Some(reference), Some((_, verdict))) => Check::new(
-                    name,
-                    verdict.is_ok(),
-                    format!("vs {}: {}", reference.name(), verdict.text()),
-                ),
+                (Some(reference), Some((_, verdict))) => {
+                    // voro++'s own agreement, for the record: its tolerances
+                    // are known to fail on degenerate families.
+                    let voro = row
+                        .verdicts
+                        .iter()
+                        .find(|(m, _)| {
+                            *m == Method::VoroPlusPlus && reference != Method::VoroPlusPlus
+                        })
+                        .map_or(String::new(), |(_, v)| format!("; voro++: {}", v.text()));
+                    Check::new(
+                        name,
+                        verdict.is_ok(),
+                        format!("vs {}: {}{voro}", reference.name(), verdict.text()),
+                    )
+                }
                 (None, _) => {
                     let method = reference_of(&row.case);
                     let why = row

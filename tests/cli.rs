@@ -122,6 +122,31 @@ fn duplicate_points_are_named() {
     );
 }
 
+/// A bad box is blamed on the box, not on a point.
+#[test]
+fn bad_boxes_are_named() {
+    let path = temp_file(
+        "box.txt",
+        "0.1 0.1 0.1\n0.5 0.5 0.1\n0.5 0.1 0.5\n0.1 0.5 0.5\n",
+    );
+    let file = path.to_str().unwrap();
+    let (ok, _, err) = vorocage(&["voronoi", file, "--box", "-1"]);
+    assert!(
+        !ok && err.contains("--box: sides must be finite and positive, got -1"),
+        "{err}"
+    );
+    let (ok, _, err) = vorocage(&["voronoi", file, "--box", "1e-300"]);
+    assert!(
+        !ok && err.contains("once wrapped into the periodic box"),
+        "{err}"
+    );
+    let (ok, _, err) = vorocage(&["voronoi", file, "--box", "0.1"]);
+    assert!(
+        ok && err.contains("3 of 4 points lie more than a box side outside"),
+        "{err}"
+    );
+}
+
 /// A closed output pipe ends the program quietly, as Unix tools do: no
 /// message, and success or the default death by SIGPIPE (what `yes` or
 /// `seq` do under `| head`), never a panic.

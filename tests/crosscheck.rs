@@ -17,8 +17,12 @@ fn vorocage_agrees_with_the_exact_reference_on_every_family() {
             !required,
             "VOROCAGE_REQUIRE_REFERENCES=1 but validation/bin is not built"
         );
-        eprintln!(
-            "skipped: run `bash validation/build.sh` to enable the CGAL and voro++ cross-checks"
+        // Straight to the standard error, past the test harness's capture,
+        // so that a skip never reads as a pass.
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr(),
+            "SKIPPED the CGAL and voro++ cross-checks: validation/bin is not built (bash validation/build.sh)"
         );
         return;
     }

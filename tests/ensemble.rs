@@ -250,7 +250,7 @@ fn droproll_and_mcm_are_reproducible_and_saved_as_xyz() {
             assert!(comment.contains(&format!("cluster={frame}")), "{comment}");
             let rows: Vec<&str> = lines.by_ref().take(n).collect();
             assert_eq!(rows.len(), n);
-            assert_eq!(rows[0], "S 0 0 0 0.5 0", "the central sphere first");
+            assert_eq!(rows[0], "X 0 0 0 0.5 0", "the central sphere first");
             assert!(rows.iter().all(|r| r.split_whitespace().count() == 6));
             assert!(rows.iter().any(|r| r.ends_with(" 2")), "shells are written");
         }
@@ -264,7 +264,7 @@ fn bad_arguments_are_refused_with_a_clear_error() {
     for (args, expect) in [
         (
             vec!["ensemble", "--method", "cage", "--clusters", "0"],
-            "--clusters",
+            "'--clusters <CLUSTERS>': must be at least 1, got 0",
         ),
         (vec!["ensemble", "--method", "bogus"], "bogus"),
         (

@@ -4,7 +4,7 @@ use crate::analysis::packing::{FramesPooled, PackingSummary};
 use crate::analysis::stats::Estimate;
 use crate::analysis::summary::ShellSummary;
 use crate::cluster::mcm::Protocol;
-use crate::cluster::CONTACT_GAP;
+use crate::cluster::{Method, CONTACT_GAP};
 use crate::ensemble::EnsembleResult;
 use std::fmt::Write;
 
@@ -101,13 +101,13 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
     let _ = writeln!(
         out,
         "{:<14} {:>16} {:>16} {:>18} {:>18} {:>16} {:>16} {:>9}",
-        "", "spheres", "contacts", "phi (mean)", "phi (ratio)", "Q4", "Q6", "unbounded"
+        "", "analysed", "contacts", "phi (mean)", "phi (ratio)", "Q4", "Q6", "unbounded"
     );
     let a = &s.all;
     let _ = writeln!(
         out,
         "{:<14} {:>16} {:>16} {:>18} {:>18} {:>16} {:>16} {:>9}",
-        "N, Phi",
+        "all spheres",
         a.spheres.map_or(0.0, |e| e.count),
         show(&a.contacts, 3),
         show(&a.phi_mean, 4),
@@ -157,19 +157,37 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
     out
 }
 
-fn row(label: &str, s: &ShellSummary) -> String {
-    format!(
-        "{label:<14} {:>16} {:>16} {:>18} {:>18} {:>16} {:>16} {:>9} {:>10} {:>9}",
+/// The counting columns a method has: unbounded cells for all, spheres
+/// left uncageable for cage, free surfaces too small to sample for the
+/// sampled methods (cage and park).
+fn counted(method: Method) -> (bool, bool) {
+    (
+        method == Method::Cage,
+        matches!(method, Method::Cage | Method::Park),
+    )
+}
+
+/// A row of the summary table; counts per cluster.
+fn row(label: &str, s: &ShellSummary, method: Method, clusters: u64) -> String {
+    let per_cluster = |n: u64| format!("{:.2}", n as f64 / clusters.max(1) as f64);
+    let mut out = format!(
+        "{label:<14} {:>16} {:>16} {:>18} {:>18} {:>16} {:>16} {:>10}",
         show(&s.spheres, 2),
         show(&s.contacts, 3),
         show(&s.phi_mean, 4),
         show(&s.phi_ratio, 4),
         show(&s.q4, 4),
         show(&s.q6, 4),
-        s.unbounded,
-        s.uncageable,
-        s.too_small,
-    )
+        per_cluster(s.unbounded),
+    );
+    let (uncageable, too_small) = counted(method);
+    if uncageable {
+        let _ = write!(out, " {:>10}", per_cluster(s.uncageable));
+    }
+    if too_small {
+        let _ = write!(out, " {:>10}", per_cluster(s.too_small));
+    }
+    out
 }
 
 fn shell_label(shell: &str) -> String {
@@ -202,32 +220,40 @@ pub fn summary_table(result: &EnsembleResult) -> String {
         c.shells,
         show(&s.spheres_per_cluster, 1),
     );
-    let _ = writeln!(
+    let _ = write!(
         out,
-        "{:<14} {:>16} {:>16} {:>18} {:>18} {:>16} {:>16} {:>9} {:>10} {:>9}",
-        "",
-        "spheres",
-        "contacts",
-        "phi (mean)",
-        "phi (ratio)",
-        q4,
-        q6,
-        "unbounded",
-        "uncageable",
-        "too small"
+        "{:<14} {:>16} {:>16} {:>18} {:>18} {:>16} {:>16} {:>10}",
+        "", "spheres", "contacts", "phi (mean)", "phi (ratio)", q4, q6, "unbounded"
     );
-    let _ = writeln!(out, "{}", row("N, Phi", &s.all));
+    let (uncageable, too_small) = counted(c.method);
+    if uncageable {
+        let _ = write!(out, " {:>10}", "uncageable");
+    }
+    if too_small {
+        let _ = write!(out, " {:>10}", "too small");
+    }
+    let _ = writeln!(out);
+    let _ = writeln!(out, "{}", row("N, Phi", &s.all, c.method, s.clusters));
     for shell in &s.shells {
         let label = match shell.shell.as_str() {
             "0" => "Nc, Phi_c".to_string(),
             k => format!("N{k}, Phi_{k}"),
         };
-        let _ = writeln!(out, "{}", row(&label, shell));
+        let _ = writeln!(out, "{}", row(&label, shell, c.method, s.clusters));
     }
     let tol = c.contact_tol.unwrap_or(CONTACT_GAP);
     let _ = writeln!(
         out,
-        "contacts: gaps below {tol:e}; phi (mean) = mean of v/V_i, phi (ratio) = n v / sum V_i, over bounded cells; errors are standard errors over clusters"
+        "rows: N_k, Phi_k = contact number and local volume fraction of shell k (Nc, Phi_c: the central sphere; N, Phi: all reported shells); spheres: per cluster"
+    );
+    let _ = writeln!(
+        out,
+        "contacts: gaps below {tol:e}; phi (mean) = mean of v/V_i, phi (ratio) = n v / sum V_i, over bounded cells; {}: per cluster; errors are standard errors over clusters",
+        match (uncageable, too_small) {
+            (true, _) => "unbounded cells, spheres left uncageable, free surfaces too small to sample",
+            (false, true) => "unbounded cells, free surfaces too small to sample",
+            _ => "unbounded cells",
+        }
     );
     if s.unsettled > 0 {
         let _ = writeln!(

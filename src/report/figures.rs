@@ -25,7 +25,12 @@ pub struct Figure<'a> {
     pub y_max: Option<f64>,
     /// Where the legend goes (where the data leave room).
     pub legend: SeriesLabelPosition,
+    /// The first this many series are a background: drawn first, in faint
+    /// grey (a packing's many points under the ensembles' few).
+    pub background: usize,
 }
+
+const FAINT: RGBColor = RGBColor(170, 170, 170);
 
 const COLOURS: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
@@ -63,18 +68,24 @@ fn range(values: impl Iterator<Item = f64>, log: bool, from_zero: bool) -> (f64,
     }
 }
 
-/// Tick labels: powers of ten on log axes, integers as integers.
-fn tick(x: &f64, log: bool) -> String {
+/// Tick labels: powers of ten on log axes; on linear axes the same number
+/// of decimals for every tick of the axis, enough to tell ticks about a
+/// tenth of the axis apart (so that 3 and 3.5 read 3.0 and 3.5).
+fn tick(x: &f64, log: bool, decimals: usize) -> String {
     if log {
         format!("{x:.0e}")
-    } else if (x - x.round()).abs() < 1e-9 {
-        format!("{}", x.round())
-    } else if x.abs() < 0.1 {
-        // Small values (errors): four decimals, trailing zeros dropped.
-        let t = format!("{x:.4}");
-        t.trim_end_matches('0').to_string()
     } else {
-        format!("{x:.2}")
+        format!("{x:.decimals$}")
+    }
+}
+
+/// The decimals [`tick`] uses on a linear axis from `lo` to `hi`.
+fn decimals(lo: f64, hi: f64) -> usize {
+    let step = (hi - lo).abs() / 10.0;
+    if step > 0.0 && step.is_finite() {
+        (-step.log10()).ceil().clamp(0.0, 8.0) as usize
+    } else {
+        0
     }
 }
 
@@ -109,18 +120,24 @@ pub fn svg(figure: &Figure, series: &[Series]) -> String {
                 let _ = chart
                     .configure_mesh()
                     .light_line_style(WHITE)
-                    .x_label_formatter(&|x| tick(x, figure.log_x))
-                    .y_label_formatter(&|y| tick(y, false))
+                    .x_label_formatter(&|x| tick(x, figure.log_x, decimals(x0, x1)))
+                    .y_label_formatter(&|y| tick(y, false, decimals(y0, y1)))
                     .x_desc(figure.x_label)
                     .y_desc(figure.y_label)
                     .draw();
                 for (k, s) in series.iter().enumerate() {
-                    let colour = COLOURS[k % COLOURS.len()];
+                    let faint = k < figure.background;
+                    let colour = if faint {
+                        FAINT
+                    } else {
+                        COLOURS[(k - figure.background) % COLOURS.len()]
+                    };
                     let drawn = if figure.scatter {
+                        let (size, alpha) = if faint { (1, 0.5) } else { (2, 0.7) };
                         chart.draw_series(
                             s.points
                                 .iter()
-                                .map(|&p| Circle::new(p, 2, colour.mix(0.6).filled())),
+                                .map(|&p| Circle::new(p, size, colour.mix(alpha).filled())),
                         )
                     } else {
                         chart.draw_series(LineSeries::new(
@@ -206,8 +223,10 @@ pub fn cluster_svg(
 ) -> String {
     let mut out = String::new();
     {
-        let root = SVGBackend::with_string(&mut out, (640, 680)).into_drawing_area();
-        let _ = root.fill(&WHITE);
+        let canvas = SVGBackend::with_string(&mut out, (640, 720)).into_drawing_area();
+        let _ = canvas.fill(&WHITE);
+        // The legend goes in a strip below the picture, never over spheres.
+        let (root, strip) = canvas.split_vertically(680);
         let shown: Vec<usize> = (0..centres.len())
             .filter(|&i| shells[i] <= reported && (polygons.is_some() || centres[i][2] <= 0.0))
             .collect();
@@ -265,6 +284,7 @@ pub fn cluster_svg(
             }
             let _ = chart.draw_series([Circle::new(at, r, BLACK.mix(0.5).stroke_width(1))]);
         }
+        let mut x = 60;
         for k in 0..=reported {
             let c = shell_colour(k, reported);
             let name = if k == reported {
@@ -272,18 +292,11 @@ pub fn cluster_svg(
             } else {
                 format!("shell {k}")
             };
-            if let Ok(s) = chart.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>()) {
-                s.label(name)
-                    .legend(move |(x, y)| Circle::new((x + 6, y), 5, c.filled()));
-            }
+            let _ = strip.draw(&Circle::new((x, 18), 6, c.filled()));
+            let _ = strip.draw(&Text::new(name.clone(), (x + 12, 10), ("sans-serif", 15)));
+            x += 30 + 8 * name.len() as i32;
         }
-        let _ = chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw();
-        let _ = root.present();
+        let _ = canvas.present();
     }
     out
 }
@@ -325,8 +338,8 @@ pub fn panels_svg(
             let _ = chart
                 .configure_mesh()
                 .light_line_style(WHITE)
-                .x_label_formatter(&|x| tick(x, false))
-                .y_label_formatter(&|y| tick(y, false))
+                .x_label_formatter(&|x| tick(x, false, decimals(x0, x1)))
+                .y_label_formatter(&|y| tick(y, false, decimals(y0, y1)))
                 .x_desc(x_label)
                 .y_desc(y_label)
                 .draw();

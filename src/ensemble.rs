@@ -15,6 +15,7 @@
 //! written.
 
 use crate::analysis::contacts::contact_shells;
+use crate::analysis::stats::Bootstrap;
 use crate::analysis::summary::summarise;
 use crate::analysis::{measure, ClusterRecord, Summary};
 use crate::cluster::droproll::{default_drops, drop_cluster};
@@ -411,12 +412,17 @@ pub fn merge(logs: &[PathBuf]) -> Result<(Config, Vec<ClusterRecord>), EnsembleE
     Ok((config, records))
 }
 
-/// The result of a finished run.
-pub fn result(config: &Config, records: &[ClusterRecord]) -> EnsembleResult {
+/// The result of a finished run; `resamples` bootstrap resamples over
+/// clusters (0: no intervals), seeded by the ensemble's seed.
+pub fn result(config: &Config, records: &[ClusterRecord], resamples: u32) -> EnsembleResult {
+    let bootstrap = (resamples > 0).then_some(Bootstrap {
+        resamples,
+        seed: config.seed,
+    });
     EnsembleResult {
         schema: SCHEMA.into(),
         config: config.clone(),
-        summary: summarise(config.dim, records),
+        summary: summarise(config.dim, records, bootstrap),
     }
 }
 

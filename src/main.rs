@@ -8,6 +8,7 @@ use vorocage::analysis::packing::{
     analyse_spheres, bounds, inside_margin, jamming_of_packing, pool_frames, PackingSummary,
     PerSphere,
 };
+use vorocage::analysis::stats::Bootstrap;
 use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::Method as ClusterMethod;
 use vorocage::crosscheck::{Method, Tools};
@@ -146,6 +147,10 @@ enum Command {
         /// shell, as extended XYZ (FILE-clusters.xyz; OVITO opens it).
         #[arg(long, value_name = "N")]
         save_clusters: Option<usize>,
+        /// Bootstrap resamples over clusters for the 95 % percentile
+        /// intervals of the means, seeded by --seed (0: none).
+        #[arg(long, default_value_t = 1000)]
+        bootstrap: u32,
         /// Result file (default ensemble-METHOD-DIMd.json).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -206,6 +211,10 @@ enum Command {
         /// a first column frame with --frames).
         #[arg(long, value_name = "FILE")]
         per_sphere: Option<PathBuf>,
+        /// Bootstrap resamples over spheres (frames, when pooled) for the
+        /// 95 % percentile intervals of the means, seed 1 (0: none).
+        #[arg(long, default_value_t = 1000)]
+        bootstrap: u32,
         /// Also write the full result as JSON here.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -236,6 +245,10 @@ enum Command {
         /// order.
         #[arg(required = true)]
         logs: Vec<PathBuf>,
+        /// Bootstrap resamples over clusters for the 95 % percentile
+        /// intervals (0: none); as for the unsplit run.
+        #[arg(long, default_value_t = 1000)]
+        bootstrap: u32,
         /// The merged result (JSON).
         #[arg(long)]
         out: PathBuf,
@@ -377,6 +390,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             contact_tol,
             protocol,
             save_clusters,
+            bootstrap,
             out,
         } => {
             let method = match method {
@@ -437,7 +451,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 }
             }
             let threads = threads_or_all(threads);
-            ensemble_command(&config, threads, out, save_clusters)
+            ensemble_command(&config, threads, out, save_clusters, bootstrap)
         }
         Command::Packing {
             n,
@@ -463,6 +477,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             soft,
             frames,
             per_sphere,
+            bootstrap,
             out,
         } => analyze_command(&AnalyzeArgs {
             file,
@@ -474,6 +489,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             soft,
             frames,
             per_sphere,
+            bootstrap,
             out,
         }),
         Command::Report {
@@ -496,10 +512,14 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             );
             Ok(ExitCode::SUCCESS)
         }
-        Command::Merge { logs, out } => {
+        Command::Merge {
+            logs,
+            bootstrap,
+            out,
+        } => {
             check_writable(&out)?;
             let (config, records) = ensemble::merge(&logs).map_err(|e| e.to_string())?;
-            let result = ensemble::result(&config, &records);
+            let result = ensemble::result(&config, &records, bootstrap);
             write_json(&out, &result)?;
             print!("{}", summary_table(&result));
             Ok(ExitCode::SUCCESS)
@@ -637,6 +657,7 @@ fn ensemble_command(
     threads: usize,
     out: Option<PathBuf>,
     save_clusters: Option<usize>,
+    bootstrap: u32,
 ) -> Result<ExitCode, String> {
     let out = out.unwrap_or_else(|| {
         let shard = config.shard.map_or(String::new(), |s| {
@@ -659,7 +680,7 @@ fn ensemble_command(
         ensemble::run(config, &log, threads, &|| bar.inc(1)).map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
-    let result = ensemble::result(config, &records);
+    let result = ensemble::result(config, &records, bootstrap);
     write_json(&out, &result)?;
     print!("{}", summary_table(&result));
     if reused > 0 {
@@ -794,7 +815,13 @@ struct AnalyzeArgs {
     soft: bool,
     frames: Option<FrameSelection>,
     per_sphere: Option<PathBuf>,
+    bootstrap: u32,
     out: Option<PathBuf>,
+}
+
+/// The bootstrap of `analyze`: over spheres (frames, when pooled), seed 1.
+fn bootstrap(resamples: u32) -> Option<Bootstrap> {
+    (resamples > 0).then_some(Bootstrap { resamples, seed: 1 })
 }
 
 /// One frame analysed: its summary and spheres, the diameter and the box.
@@ -870,7 +897,7 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
         })
     } else {
         let summaries: Vec<PackingSummary> = done.iter().map(|f| f.summary.clone()).collect();
-        let pooled = pool_frames(&summaries);
+        let pooled = pool_frames(&summaries, bootstrap(args.bootstrap));
         print!("{}", frames_table(&name, &frames, &summaries, &pooled));
         serde_json::json!({
             "schema": "vorocage-analysis/1",
@@ -955,8 +982,14 @@ fn analyse_frame(args: &AnalyzeArgs, name: &str, sample: Sample) -> Result<Analy
             input::explain(&e, sides.is_some(), &place)
         )
     };
-    let (summary, spheres) =
-        analyse_spheres(&scaled, scaled_sides, contact_tol, margin).map_err(explained)?;
+    let (summary, spheres) = analyse_spheres(
+        &scaled,
+        scaled_sides,
+        contact_tol,
+        margin,
+        bootstrap(args.bootstrap),
+    )
+    .map_err(explained)?;
     let o = summary.overlaps;
     let phi = summary
         .phi_global

@@ -29,7 +29,12 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
     // The jamming table: a row per method (mcm with its protocol) and the
     // packing's.
     assert!(md.contains("## Jamming"));
-    assert_eq!(md.matches("| cage | ").count(), 2, "cage in both tables");
+    assert_eq!(
+        md.matches("| cage | ").count(),
+        3,
+        "cage in the means', the intervals' and the jamming table"
+    );
+    assert!(md.contains("bootstrap intervals") && md.contains("| cage | ["));
     for m in ["| mcm (trap) | ", "| packing | "] {
         assert!(md.contains(m), "jamming row {m}");
     }

@@ -12,7 +12,7 @@ use super::bond_order::{order_pair, REFERENCES};
 use super::cluster::{curve_tolerances, particle_volume, rdf_bin_volume, CURVE_WIDEST, RDF_BIN};
 use super::contacts::{gaps, network};
 use super::jamming::{diagnose, Diagnosis, JammingRatios, JammingSums};
-use super::stats::{Estimate, Histogram, Ratio};
+use super::stats::{inverse, Bootstrap, Estimate, Histogram, Ratio};
 use super::summary::{CurvePoint, RadialDistribution, ShellSummary};
 use crate::delaunay::Delaunay3;
 use crate::geom::neighbours::{min_image, within};
@@ -94,6 +94,9 @@ pub struct PackingSummary {
     /// freedom; fewer contacts than freedoms is hypostatic.
     pub constraints: u64,
     pub freedoms: u64,
+    /// The bootstrap of the intervals (over spheres), if any.
+    #[serde(default)]
+    pub bootstrap: Option<Bootstrap>,
 }
 
 /// The jamming diagnostics of a periodic packing (diameter 1) at gaps up
@@ -176,16 +179,19 @@ pub fn analyse(
     sides: Option<[f64; 3]>,
     contact_tol: f64,
     margin: f64,
+    bootstrap: Option<Bootstrap>,
 ) -> Result<PackingSummary, VoronoiError> {
-    Ok(analyse_spheres(positions, sides, contact_tol, margin)?.0)
+    Ok(analyse_spheres(positions, sides, contact_tol, margin, bootstrap)?.0)
 }
 
-/// [`analyse`], with every sphere's values.
+/// [`analyse`], with every sphere's values; with a bootstrap over the
+/// analysed spheres, the means get their intervals.
 pub fn analyse_spheres(
     positions: &[Vec3],
     sides: Option<[f64; 3]>,
     contact_tol: f64,
     margin: f64,
+    bootstrap: Option<Bootstrap>,
 ) -> Result<(PackingSummary, PerSphere), VoronoiError> {
     let n = positions.len();
     let bond = |i: usize, j: usize| min_image(&positions[i], &positions[j], sides);
@@ -290,17 +296,13 @@ pub fn analyse_spheres(
         fcc += near(REFERENCES[0].1) as u64;
         hcp += near(REFERENCES[1].1) as u64;
     }
-    let [q4, q6, q4_weighted, q6_weighted] = order_sums.map(|o| o.estimate());
-    let phi_ratio = volume.estimate().map(|e| Estimate {
-        mean: v / e.mean,
-        error: v * e.error / (e.mean * e.mean),
-        ..e
-    });
+    let [q4, q6, q4_weighted, q6_weighted] = order_sums.map(|o| o.estimate_with(bootstrap));
+    let phi_ratio = volume.estimate_with(bootstrap).map(|e| inverse(v, e));
     let all = ShellSummary {
         shell: "all".into(),
         spheres: spheres.estimate(),
-        contacts: contacts.estimate(),
-        phi_mean: phi_mean.estimate(),
+        contacts: contacts.estimate_with(bootstrap),
+        phi_mean: phi_mean.estimate_with(bootstrap),
         phi_ratio,
         q4,
         q6,
@@ -355,6 +357,7 @@ pub fn analyse_spheres(
         },
         constraints: at_tol.constraints,
         freedoms: at_tol.freedoms,
+        bootstrap,
     };
     Ok((summary, each))
 }
@@ -377,8 +380,9 @@ pub struct FramesPooled {
     pub overlapping_pairs: Option<Estimate>,
 }
 
-/// Pools the summaries of the frames of one trajectory.
-pub fn pool_frames(frames: &[PackingSummary]) -> FramesPooled {
+/// Pools the summaries of the frames of one trajectory; with a bootstrap
+/// over frames, the means get their intervals.
+pub fn pool_frames(frames: &[PackingSummary], bootstrap: Option<Bootstrap>) -> FramesPooled {
     let over = |value: &dyn Fn(&PackingSummary) -> Option<f64>| {
         let mut r = Ratio::default();
         for s in frames {
@@ -386,7 +390,7 @@ pub fn pool_frames(frames: &[PackingSummary]) -> FramesPooled {
                 r.add(x, 1.0);
             }
         }
-        r.estimate()
+        r.estimate_with(bootstrap)
     };
     let mean = |e: &Option<Estimate>| e.map(|e| e.mean);
     FramesPooled {
@@ -458,7 +462,7 @@ mod tests {
             (fcc, [l; 3], REFERENCES[0].1),
             (hcp, hcp_box, REFERENCES[1].1),
         ] {
-            let s = analyse(&points, Some(sides), 1e-9, 2.0).unwrap();
+            let s = analyse(&points, Some(sides), 1e-9, 2.0, None).unwrap();
             let phi = std::f64::consts::PI / (3.0 * 2f64.sqrt());
             assert!((s.phi_global.unwrap() - phi).abs() < 1e-12);
             assert!((s.all.phi_mean.unwrap().mean - phi).abs() < 1e-12);
@@ -505,7 +509,7 @@ mod tests {
     fn a_finite_sample_leaves_out_its_edge() {
         let a = std::f64::consts::SQRT_2;
         let points = Cubic::FaceCentred.block(6, a);
-        let s = analyse(&points, None, 1e-9, 2.0).unwrap();
+        let s = analyse(&points, None, 1e-9, 2.0, None).unwrap();
         assert!(s.excluded > 0 && s.analysed > 0);
         assert_eq!(s.all.unbounded, 0, "the margin keeps cut cells out");
         assert_eq!(s.all.contacts.unwrap().mean, 12.0);

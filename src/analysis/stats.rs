@@ -7,16 +7,49 @@
 //! many spheres carry it); its standard error over C clusters is the
 //! delta-method one, SE^2 = C / (C - 1) sum_c (x_c - R y_c)^2 / (sum_c y_c)^2.
 
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// A mean with its standard error, how many values (spheres) went into it
-/// and from how many clusters.
+/// and from how many clusters; with a bootstrap, its percentile interval.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
     pub mean: f64,
     pub error: f64,
     pub count: f64,
     pub clusters: u64,
+    /// The [`LEVEL`] percentile bootstrap interval of the mean.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interval: Option<[f64; 2]>,
+}
+
+/// Coverage of the bootstrap intervals.
+pub const LEVEL: f64 = 0.95;
+
+/// Percentile bootstrap: `resamples` resamples with replacement of the
+/// units (clusters, or spheres or frames of a packing), drawn from one
+/// seeded stream each (resample k from stream k), restarted for every
+/// quantity: every quantity of a summary is resampled over the same sets,
+/// and the intervals are reproducible on any number of threads.
+/// Where distributions are skewed (rattler fractions, counts near zero),
+/// the interval is not the mean ± 1.96 errors.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Bootstrap {
+    pub resamples: u32,
+    pub seed: u64,
+}
+
+impl Bootstrap {
+    /// What a user would pick: 1000 resamples, enough for the 2.5 and 97.5
+    /// percentiles to move by a fraction of the interval between seeds.
+    pub fn usual(seed: u64) -> Bootstrap {
+        Bootstrap {
+            resamples: 1000,
+            seed,
+        }
+    }
 }
 
 /// Accumulates per-cluster (x, y) sums for a ratio mean.
@@ -52,7 +85,57 @@ impl Ratio {
             error,
             count: sy,
             clusters: self.pairs.len() as u64,
+            interval: None,
         })
+    }
+
+    /// [`Ratio::estimate`] with the bootstrap interval, when asked for.
+    pub fn estimate_with(&self, bootstrap: Option<Bootstrap>) -> Option<Estimate> {
+        let mut e = self.estimate()?;
+        e.interval = bootstrap.and_then(|b| self.interval(b));
+        Some(e)
+    }
+
+    /// The percentile interval of the ratio over resampled units; None for
+    /// fewer than two units.
+    fn interval(&self, b: Bootstrap) -> Option<[f64; 2]> {
+        let c = self.pairs.len();
+        if c < 2 || b.resamples == 0 {
+            return None;
+        }
+        // Resample k from stream k of the seed: the same on any number of
+        // threads.
+        let mut ratios: Vec<f64> = (0..b.resamples as u64)
+            .into_par_iter()
+            .filter_map(|k| {
+                let mut rng = ChaCha8Rng::seed_from_u64(b.seed);
+                rng.set_stream(k);
+                let (mut sx, mut sy) = (0.0, 0.0);
+                for _ in 0..c {
+                    let (x, y) = self.pairs[rng.random_range(0..c)];
+                    sx += x;
+                    sy += y;
+                }
+                (sy > 0.0).then(|| sx / sy)
+            })
+            .collect();
+        if ratios.is_empty() {
+            return None;
+        }
+        ratios.sort_by(f64::total_cmp);
+        let at = |q: f64| ratios[((ratios.len() - 1) as f64 * q).round() as usize];
+        Some([at((1.0 - LEVEL) / 2.0), at((1.0 + LEVEL) / 2.0)])
+    }
+}
+
+/// `v / x` of an estimate of x (a volume fraction from a mean cell volume),
+/// its error carried through the inverse, its interval's ends swapped.
+pub fn inverse(v: f64, e: Estimate) -> Estimate {
+    Estimate {
+        mean: v / e.mean,
+        error: v * e.error / (e.mean * e.mean),
+        interval: e.interval.map(|[lo, hi]| [v / hi, v / lo]),
+        ..e
     }
 }
 
@@ -107,6 +190,40 @@ pub fn integer_histogram(values: impl IntoIterator<Item = u32>) -> Vec<u64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Intervals are reproducible (also on other thread counts), hold the
+    /// mean, come close to mean ± 1.96 errors for a symmetric
+    /// distribution and lean to the long tail of a skewed one.
+    #[test]
+    fn bootstrap_intervals() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let (mut even, mut skewed) = (Ratio::default(), Ratio::default());
+        for _ in 0..400 {
+            let u: f64 = rng.random();
+            even.add(u, 1.0);
+            // Exponential, squared: a long right tail.
+            skewed.add((-u.ln()).powi(2), 1.0);
+        }
+        let b = Bootstrap::usual(9);
+        let e = even.estimate_with(Some(b)).unwrap();
+        let [lo, hi] = e.interval.unwrap();
+        assert!(lo < e.mean && e.mean < hi);
+        for (end, normal) in [(lo, e.mean - 1.96 * e.error), (hi, e.mean + 1.96 * e.error)] {
+            assert!((end - normal).abs() < 0.15 * (hi - lo), "{end} {normal}");
+        }
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        assert_eq!(one.install(|| even.estimate_with(Some(b))), Some(e));
+        let s = skewed.estimate_with(Some(b)).unwrap();
+        let [lo, hi] = s.interval.unwrap();
+        assert!(hi - s.mean > s.mean - lo, "{lo} {} {hi}", s.mean);
+        assert_eq!(even.estimate_with(None).unwrap().interval, None);
+        let mut single = Ratio::default();
+        single.add(1.0, 1.0);
+        assert_eq!(single.estimate_with(Some(b)).unwrap().interval, None);
+    }
 
     #[test]
     fn ratio_of_equal_clusters_has_the_plain_error() {

@@ -4,7 +4,7 @@
 
 use super::cluster::{curve_tolerances, particle_volume, rdf_bin_volume, ClusterRecord, RDF_BIN};
 use super::jamming::{JammingRatios, JammingSummary};
-use super::stats::{integer_histogram, Estimate, Histogram, Ratio};
+use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
 use serde::{Deserialize, Serialize};
 
 /// Bins of the local-phi histograms over [0, 1).
@@ -84,6 +84,9 @@ pub struct Summary {
     pub hypostatic: u64,
     /// Spheres loose inside the clusters (in no shell).
     pub loose: u64,
+    /// The bootstrap of the intervals, if any.
+    #[serde(default)]
+    pub bootstrap: Option<Bootstrap>,
 }
 
 /// Contact numbers at one tolerance: per reported shell, and pooled; the
@@ -99,14 +102,15 @@ pub struct CurvePoint {
     pub hypostatic: u64,
 }
 
-/// Summarises `records` (in cluster order) of clusters in `dim` dimensions.
-pub fn summarise(dim: usize, records: &[ClusterRecord]) -> Summary {
+/// Summarises `records` (in cluster order) of clusters in `dim` dimensions;
+/// with a bootstrap over clusters, the shells' means get their intervals.
+pub fn summarise(dim: usize, records: &[ClusterRecord], bootstrap: Option<Bootstrap>) -> Summary {
     let reported = records.first().map_or(0, |r| r.shells.len());
     let shells: Vec<ShellSummary> = (0..reported)
-        .map(|k| shell_summary(k.to_string(), records, dim, &[k]))
+        .map(|k| shell_summary(k.to_string(), records, dim, &[k], bootstrap))
         .collect();
     let every: Vec<usize> = (0..reported).collect();
-    let all = shell_summary("all".into(), records, dim, &every);
+    let all = shell_summary("all".into(), records, dim, &every, bootstrap);
     let mut central_phi = Histogram::new(0.0, 1.0, PHI_BINS);
     let mut inner_phi = Histogram::new(0.0, 1.0, PHI_BINS);
     for r in records {
@@ -145,6 +149,7 @@ pub fn summarise(dim: usize, records: &[ClusterRecord]) -> Summary {
         },
         hypostatic: records.iter().filter(|r| r.excess < 0).count() as u64,
         loose: records.iter().map(|r| r.loose as u64).sum(),
+        bootstrap,
         shells,
         all,
     }
@@ -155,6 +160,7 @@ fn shell_summary(
     records: &[ClusterRecord],
     dim: usize,
     ks: &[usize],
+    bootstrap: Option<Bootstrap>,
 ) -> ShellSummary {
     let v = particle_volume(dim);
     let mut spheres = Ratio::default();
@@ -191,18 +197,14 @@ fn shell_summary(
             .map(|&k| *r.too_small.get(k).unwrap_or(&0) as u64)
             .sum::<u64>();
     }
-    let [q4, q6, q4_weighted, q6_weighted] = order.map(|o| o.estimate());
+    let [q4, q6, q4_weighted, q6_weighted] = order.map(|o| o.estimate_with(bootstrap));
     ShellSummary {
         shell: name,
-        spheres: spheres.estimate(),
-        contacts: contacts.estimate(),
-        phi_mean: phi_mean.estimate(),
+        spheres: spheres.estimate_with(bootstrap),
+        contacts: contacts.estimate_with(bootstrap),
+        phi_mean: phi_mean.estimate_with(bootstrap),
         // v / (mean cell volume), its error carried through the inverse.
-        phi_ratio: cell_volume.estimate().map(|e| Estimate {
-            mean: v / e.mean,
-            error: v * e.error / (e.mean * e.mean),
-            ..e
-        }),
+        phi_ratio: cell_volume.estimate_with(bootstrap).map(|e| inverse(v, e)),
         q4,
         q6,
         q4_weighted,
@@ -321,7 +323,7 @@ mod tests {
     fn both_kinds_of_phi_and_the_histograms() {
         let v = particle_volume(3);
         let records = [record(0, 4, 1.0), record(1, 6, 2.0)];
-        let s = summarise(3, &records);
+        let s = summarise(3, &records, None);
         let c = &s.shells[0];
         assert_eq!(c.contacts.unwrap().mean, 5.0);
         assert!((c.phi_mean.unwrap().mean - 0.75 * v).abs() < 1e-15);

@@ -1,7 +1,7 @@
 //! The readable summary table of an ensemble.
 
 use crate::analysis::packing::{FramesPooled, PackingSummary};
-use crate::analysis::stats::Estimate;
+use crate::analysis::stats::{Estimate, LEVEL};
 use crate::analysis::summary::ShellSummary;
 use crate::cluster::mcm::Protocol;
 use crate::cluster::{Method, CONTACT_GAP};
@@ -13,6 +13,14 @@ fn show(e: &Option<Estimate>, digits: usize) -> String {
     match e {
         Some(e) if e.error.is_finite() => format!("{:.*} ± {:.*}", digits, e.mean, digits, e.error),
         Some(e) => format!("{:.*}", digits, e.mean),
+        None => "-".into(),
+    }
+}
+
+/// The bootstrap interval `[lo, hi]` of an estimate, "-" without one.
+pub fn interval(e: &Option<Estimate>, digits: usize) -> String {
+    match e.and_then(|e| e.interval) {
+        Some([lo, hi]) => format!("[{lo:.digits$}, {hi:.digits$}]"),
         None => "-".into(),
     }
 }
@@ -73,6 +81,20 @@ pub fn frames_table(
         show(&p.locally_jammed, 4),
         show(&p.phi_global, 5)
     );
+    if p.phi_global
+        .or(p.contacts)
+        .is_some_and(|e| e.interval.is_some())
+    {
+        let _ = writeln!(
+            out,
+            "pooled, {:.0} % bootstrap intervals over frames: phi (global) {}, contacts {}, phi (mean) {}, rattlers {}",
+            100.0 * LEVEL,
+            interval(&p.phi_global, 5),
+            interval(&p.contacts, 3),
+            interval(&p.phi_mean, 4),
+            interval(&p.rattler_fraction, 4)
+        );
+    }
     out
 }
 
@@ -125,6 +147,19 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
         s.crystalline.distance,
         s.contact_tol
     );
+    if let Some(b) = s.bootstrap {
+        let _ = writeln!(
+            out,
+            "{:.0} % bootstrap intervals ({} resamples over spheres): contacts {}, phi (mean) {}, phi (ratio) {}, Q4 {}, Q6 {}",
+            100.0 * LEVEL,
+            b.resamples,
+            interval(&a.contacts, 3),
+            interval(&a.phi_mean, 4),
+            interval(&a.phi_ratio, 4),
+            interval(&a.q4, 4),
+            interval(&a.q6, 4)
+        );
+    }
     let j = &a.jamming;
     let _ = writeln!(
         out,
@@ -255,6 +290,30 @@ pub fn summary_table(result: &EnsembleResult) -> String {
             _ => "unbounded cells",
         }
     );
+    if let Some(b) = s.bootstrap {
+        let _ = writeln!(
+            out,
+            "{:.0} % bootstrap intervals ({} resamples over clusters, seed {}): {:>18} {:>18} {:>18} {:>18}",
+            100.0 * LEVEL,
+            b.resamples,
+            b.seed,
+            "contacts",
+            "phi (mean)",
+            "phi (ratio)",
+            q6
+        );
+        for shell in std::iter::once(&s.all).chain(&s.shells) {
+            let _ = writeln!(
+                out,
+                "{:>57} {:>18} {:>18} {:>18} {:>18}",
+                shell_label(&shell.shell),
+                interval(&shell.contacts, 3),
+                interval(&shell.phi_mean, 4),
+                interval(&shell.phi_ratio, 4),
+                interval(&shell.q6, 4)
+            );
+        }
+    }
     if s.unsettled > 0 {
         let _ = writeln!(
             out,

@@ -2,10 +2,12 @@
 //! run (or loaded from saved results), written as `report.md` with SVG
 //! figures and the CSV of each figure beside it.
 
+use super::ensemble::interval;
 use super::figures::{cluster_svg, csv, panels_svg, svg, Figure, Series, SeriesLabelPosition};
 use crate::analysis::bond_order::REFERENCES;
 use crate::analysis::contacts::contact_shells;
 use crate::analysis::packing::{analyse, PackingSummary};
+use crate::analysis::stats::Bootstrap;
 use crate::analysis::stats::{Estimate, Histogram};
 use crate::analysis::summary::summarise;
 use crate::cluster::mcm::MCM_CONTACT_TOL;
@@ -80,7 +82,7 @@ pub fn gather(
         if reused > 0 {
             eprintln!("report: {reused} of them reused from {}", log.display());
         }
-        let result = ensemble::result(&config, &records);
+        let result = ensemble::result(&config, &records, Bootstrap::usual(config.seed).resamples);
         let json = serde_json::to_string_pretty(&result).expect("results serialise");
         let path = dir.join(format!("ensemble-{name}.json"));
         write_atomic(&path, json.as_bytes()).map_err(|e| io(&path, e))?;
@@ -109,8 +111,14 @@ pub fn gather(
         .map(|q| q.map(|x| x / packing.diameter))
         .collect();
     let side = packing.side / packing.diameter;
-    let packing_summary =
-        analyse(&scaled, Some([side; 3]), MCM_CONTACT_TOL, 2.0).map_err(|e| e.to_string())?;
+    let packing_summary = analyse(
+        &scaled,
+        Some([side; 3]),
+        MCM_CONTACT_TOL,
+        2.0,
+        Some(Bootstrap::usual(1)),
+    )
+    .map_err(|e| e.to_string())?;
     Ok(Study {
         ensembles,
         packing,
@@ -137,7 +145,7 @@ fn error_against_time(study: &Study) -> Result<Vec<Series>, String> {
             records.push(ensemble::cluster_record(config, j).map_err(|e| e.to_string())?);
             let n = records.len();
             if [5, 10, 20, 50, 100, 200].contains(&n) || n as u64 == largest {
-                let summary = summarise(config.dim, &records);
+                let summary = summarise(config.dim, &records, None);
                 if let Some(e) = summary.shells[0].phi_mean {
                     points.push((start.elapsed().as_secs_f64(), e.error));
                 }
@@ -304,6 +312,31 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
         show(&p.all.contacts, 3),
         show(&p.all.phi_mean, 4),
         show(&p.all.phi_ratio, 4)
+    );
+    md.push_str("95 % percentile bootstrap intervals of the same means (1000 resamples over clusters; the packing's over spheres), beside the standard errors above: where a distribution is skewed, they are not the mean ± 1.96 errors.\n\n| method | N | Nc | N1 | N2 | Phi (mean) | Phi_c | Phi_1 | Phi_2 | Phi (ratio) |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    for (name, r) in &study.ensembles {
+        let s = &r.summary;
+        let shell = |k: usize| s.shells.get(k);
+        let _ = writeln!(
+            md,
+            "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            interval(&s.all.contacts, 3),
+            interval(&shell(0).and_then(|x| x.contacts), 3),
+            interval(&shell(1).and_then(|x| x.contacts), 3),
+            interval(&shell(2).and_then(|x| x.contacts), 3),
+            interval(&s.all.phi_mean, 4),
+            interval(&shell(0).and_then(|x| x.phi_mean), 4),
+            interval(&shell(1).and_then(|x| x.phi_mean), 4),
+            interval(&shell(2).and_then(|x| x.phi_mean), 4),
+            interval(&s.all.phi_ratio, 4),
+        );
+    }
+    let _ = writeln!(
+        md,
+        "| packing | {} | - | - | - | {} | - | - | - | {} |\n",
+        interval(&p.all.contacts, 3),
+        interval(&p.all.phi_mean, 4),
+        interval(&p.all.phi_ratio, 4)
     );
     let _ = writeln!(
         md,

@@ -15,6 +15,7 @@
 //! comparisons with CGAL and voro++. No module reaches back up this chain.
 
 pub mod analysis;
+pub mod analyze;
 pub mod cluster;
 pub mod crosscheck;
 pub mod delaunay;

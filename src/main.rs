@@ -4,11 +4,9 @@ use clap::{Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use vorocage::analysis::packing::{
-    analyse_spheres, bounds, inside_margin, jamming_of_packing, pool_frames, PackingSummary,
-    PerSphere,
-};
+use vorocage::analysis::packing::{jamming_of_packing, pool_frames, PackingSummary};
 use vorocage::analysis::stats::Bootstrap;
+use vorocage::analyze::{analyse_sample, outside_box_warning, AnalysedFrame, AnalyzeOptions};
 use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::Method as ClusterMethod;
 use vorocage::crosscheck::{Method, Tools};
@@ -22,7 +20,7 @@ use vorocage::report::ensemble::{frames_table, packing_table, summary_table};
 use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_rows};
 use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
-use vorocage::sample::{common_diameter, FrameSelection, Frames, Sample};
+use vorocage::sample::{FrameSelection, Frames};
 use vorocage::stability::{self, markdown, run_matrix};
 use vorocage::voronoi::{cells_by_parts, periodic_table, planar_cells, CellRows, VoronoiError};
 use vorocage::{input, verify};
@@ -819,21 +817,6 @@ struct AnalyzeArgs {
     out: Option<PathBuf>,
 }
 
-/// The bootstrap of `analyze`: over spheres (frames, when pooled), seed 1.
-fn bootstrap(resamples: u32) -> Option<Bootstrap> {
-    (resamples > 0).then_some(Bootstrap { resamples, seed: 1 })
-}
-
-/// One frame analysed: its summary and spheres, the diameter and the box.
-struct AnalysedFrame {
-    summary: PackingSummary,
-    spheres: PerSphere,
-    file_positions: Vec<[f64; 3]>,
-    diameter: f64,
-    sides: Option<[f64; 3]>,
-    format: &'static str,
-}
-
 fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
     let (contact_tol, margin) = (args.contact_tol, args.margin);
     if !(contact_tol > 0.0 && contact_tol < 1.0) {
@@ -849,6 +832,19 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
     for path in args.out.iter().chain(&args.per_sphere) {
         check_writable(path)?;
     }
+    let options = AnalyzeOptions {
+        sides: args.sides.as_deref().map(box_sides).transpose()?,
+        contact_tol,
+        diameter: args.diameter,
+        margin,
+        finite: args.finite,
+        soft: args.soft,
+        // Over spheres (frames, when pooled), seed 1.
+        bootstrap: (args.bootstrap > 0).then_some(Bootstrap {
+            resamples: args.bootstrap,
+            seed: 1,
+        }),
+    };
     let name = args.file.display().to_string();
     let file = Frames::open(&args.file).map_err(|e| e.to_string())?;
     let frames = match args.frames {
@@ -881,7 +877,13 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
         } else {
             name.clone()
         };
-        done.push(analyse_frame(args, &at, sample)?);
+        done.push(analyse_sample(
+            &args.file,
+            &at,
+            sample,
+            &options,
+            &mut |w| eprintln!("vorocage: warning: {w}"),
+        )?);
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -897,7 +899,7 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
         })
     } else {
         let summaries: Vec<PackingSummary> = done.iter().map(|f| f.summary.clone()).collect();
-        let pooled = pool_frames(&summaries, bootstrap(args.bootstrap));
+        let pooled = pool_frames(&summaries, options.bootstrap);
         print!("{}", frames_table(&name, &frames, &summaries, &pooled));
         serde_json::json!({
             "schema": "vorocage-analysis/1",
@@ -927,99 +929,6 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
         write_json(path, &json)?;
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// Analyses one frame as `analyze` was asked to; `name` names it in
-/// messages.
-fn analyse_frame(args: &AnalyzeArgs, name: &str, sample: Sample) -> Result<AnalysedFrame, String> {
-    let (contact_tol, margin) = (args.contact_tol, args.margin);
-    let d = common_diameter(&args.file, &sample, args.diameter).map_err(|e| e.to_string())?;
-    let sides = match (args.sides.as_deref(), args.finite) {
-        (Some(given), _) => Some(box_sides(given)?),
-        (None, true) => None,
-        (None, false) => {
-            if let Some(boundary) = &sample.partly_periodic {
-                return Err(format!(
-                    "{name}: {boundary}: boxes periodic in some axes only are not supported; pass --box to treat the sample as periodic in all three, or --finite to analyse it as a finite sample"
-                ));
-            }
-            sample.sides
-        }
-    };
-    if let Some(l) = sides {
-        if l.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
-            return Err(format!("the box sides must be positive, got {l:?}"));
-        }
-        warn_outside_box(name, &sample.positions, l);
-    }
-    let scaled: Vec<[f64; 3]> = sample.positions.iter().map(|p| p.map(|x| x / d)).collect();
-    let scaled_sides = sides.map(|l| l.map(|x| x / d));
-    if sides.is_none() && inside_margin(&scaled, margin).is_empty() {
-        let [lo, hi] = bounds(&scaled);
-        let span = [0, 1, 2].map(|k| format!("{:.3}", hi[k] - lo[k]));
-        return Err(format!(
-            "{name}: no sphere is {margin} diameters or more from the sample's edge (its centres span {} diameters); pass a smaller --margin",
-            span.join(" x ")
-        ));
-    }
-    let explained = |e: VoronoiError| {
-        let text = std::fs::read_to_string(&args.file).unwrap_or_default();
-        let lines: Vec<&str> = text.lines().collect();
-        let place = |i: usize| {
-            let at = sample.place(i);
-            match &sample.lines {
-                Some(l) => format!("{at} ({:?})", lines.get(l[i] - 1).map_or("", |t| t.trim())),
-                None => format!("{at} ({:?})", sample.positions[i]),
-            }
-        };
-        let scaled = if d == 1.0 {
-            String::new()
-        } else {
-            format!(" (coordinates divided by the diameter {d})")
-        };
-        format!(
-            "{name}: {}{scaled}",
-            input::explain(&e, sides.is_some(), &place)
-        )
-    };
-    let (summary, spheres) = analyse_spheres(
-        &scaled,
-        scaled_sides,
-        contact_tol,
-        margin,
-        bootstrap(args.bootstrap),
-    )
-    .map_err(explained)?;
-    let o = summary.overlaps;
-    let phi = summary
-        .phi_global
-        .or(summary.all.phi_ratio.map(|e| e.mean))
-        .unwrap_or(0.0);
-    if !args.soft && phi > 1.0 {
-        return Err(format!(
-            "{name}: volume fraction {phi:.4} > 1: spheres of diameter {d} overlap so much that they fill more than the space ({} pairs overlap, the deepest by {:.3} diameters); is the diameter right? Pass --soft to analyse soft spheres anyway",
-            o.pairs, o.largest
-        ));
-    }
-    if !args.soft && o.largest > contact_tol {
-        eprintln!(
-            "vorocage: warning: {name}: {} pairs overlap, the deepest by {:.3e} diameters (mean {:.3e}), beyond the contact tolerance {contact_tol:e}; hard spheres should not overlap: they are counted as contacts (pass --soft if the spheres are soft)",
-            o.pairs, o.largest, o.mean
-        );
-    }
-    let file_positions = sample
-        .positions
-        .iter()
-        .map(|p| [0, 1, 2].map(|k| p[k] + sample.origin[k]))
-        .collect();
-    Ok(AnalysedFrame {
-        summary,
-        spheres,
-        file_positions,
-        diameter: d,
-        sides,
-        format: sample.format,
-    })
 }
 
 /// Fails unless a file can be written at `path`: checked before the work,
@@ -1064,18 +973,10 @@ fn cells_error(file: &std::path::Path, e: &VoronoiError, periodic: bool) -> Stri
     )
 }
 
-/// Warns when points lie outside the periodic box by more than its side:
-/// they are wrapped into it, which is rarely what a user meant.
+/// Warns when points lie outside the periodic box by more than its side.
 fn warn_outside_box(name: &str, points: &[[f64; 3]], sides: [f64; 3]) {
-    let outside = points
-        .iter()
-        .filter(|p| (0..3).any(|k| p[k] < -sides[k] || p[k] >= 2.0 * sides[k]))
-        .count();
-    if outside > 0 {
-        eprintln!(
-            "vorocage: warning: {name}: {outside} of {} points lie more than a box side outside the box {sides:?}; they are wrapped into it (is the box right?)",
-            points.len()
-        );
+    if let Some(w) = outside_box_warning(name, points, sides) {
+        eprintln!("vorocage: warning: {w}");
     }
 }
 

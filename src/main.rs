@@ -235,6 +235,23 @@ enum Command {
         /// Worker threads (default: all cores). Results do not depend on it.
         #[arg(long, value_parser = at_least::<1, u16>)]
         threads: Option<u16>,
+        /// A reference packing (repeatable): a packing file, analysed as
+        /// `vorocage analyze FILE` does with its defaults and the file's own
+        /// box, or the JSON of `analyze --out` (for other options). Shown
+        /// beside the methods and the packing in every comparison.
+        #[arg(long, value_name = "FILE")]
+        reference: Vec<PathBuf>,
+        /// The label of each --reference, in order (default: its file stem).
+        #[arg(long, value_name = "TEXT")]
+        reference_label: Vec<String>,
+        /// A point Z:PHI (contact number, volume fraction) the second line
+        /// of phi against contacts is drawn through, for example the random
+        /// loose packing's 4:0.55.
+        #[arg(long, value_name = "Z:PHI", value_parser = point)]
+        fit_through: Option<(f64, f64)>,
+        /// Dimensions: 3, or 3,2 for the 2D ensembles' table too.
+        #[arg(long, value_delimiter = ',', default_value = "3")]
+        dim: Vec<u8>,
     },
     /// Merge the logs (.jsonl) of the shards of one ensemble into its result,
     /// exactly as one unsplit run would have written it.
@@ -495,13 +512,39 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             clusters,
             from,
             threads,
+            reference,
+            reference_label,
+            fit_through,
+            dim,
         } => {
+            if reference_label.len() > reference.len() {
+                return Err(format!(
+                    "{} --reference-label for {} --reference",
+                    reference_label.len(),
+                    reference.len()
+                ));
+            }
+            if let Some(d) = dim.iter().find(|d| !matches!(d, 2 | 3)) {
+                return Err(format!("--dim takes 3 or 3,2, got {d}"));
+            }
+            if !dim.contains(&3) {
+                return Err("--dim: the report is of the 3D study; 3,2 adds the 2D table".into());
+            }
+            let extras = study::Extras {
+                references: reference
+                    .into_iter()
+                    .enumerate()
+                    .map(|(k, r)| (r, reference_label.get(k).cloned()))
+                    .collect(),
+                fit_through,
+                with_2d: dim.contains(&2),
+            };
             let threads = threads_or_all(threads);
             std::fs::create_dir_all(&out)
                 .map_err(|e| format!("{}: cannot create: {e}", out.display()))?;
             check_writable(&out.join("report.md"))?;
             let start = std::time::Instant::now();
-            let study = study::gather(&out, clusters, &from, threads)?;
+            let study = study::gather(&out, clusters, &from, threads, &extras)?;
             let path = study::write_report(&out, &study)?;
             println!(
                 "report {} in {:.1} s",
@@ -640,6 +683,18 @@ fn at_least<const MIN: u64, T: TryFrom<u64>>(s: &str) -> Result<T, String> {
         return Err(format!("must be at least {MIN}, got {n}"));
     }
     T::try_from(n).map_err(|_| format!("{n} is too large"))
+}
+
+/// `Z:PHI`, a point of the phi-contacts plane.
+fn point(s: &str) -> Result<(f64, f64), String> {
+    let bad = || format!("{s:?} is not Z:PHI (for example 4:0.55)");
+    let (z, phi) = s.split_once(':').ok_or_else(bad)?;
+    let z: f64 = z.trim().parse().map_err(|_| bad())?;
+    let phi: f64 = phi.trim().parse().map_err(|_| bad())?;
+    if !(z.is_finite() && phi.is_finite()) {
+        return Err(bad());
+    }
+    Ok((z, phi))
 }
 
 /// `--threads`, or all cores.

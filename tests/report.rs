@@ -10,6 +10,8 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
         assert!(ok, "{args:?}: {err}");
     };
     run(&["packing", "--n", "100", "--out", "p.json"]);
+    // A second packing as the measured reference.
+    run(&["packing", "--n", "100", "--seed", "2", "--out", "q.json"]);
     run(&[
         "report",
         "--out",
@@ -18,6 +20,14 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
         "10",
         "--from",
         "p.json",
+        "--reference",
+        "q.xyz",
+        "--reference-label",
+        "beads",
+        "--fit-through",
+        "4:0.55",
+        "--dim",
+        "3,2",
     ]);
     let r = dir.join("r");
     let md = std::fs::read_to_string(r.join("report.md")).unwrap();
@@ -31,8 +41,8 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
     assert!(md.contains("## Jamming"));
     assert_eq!(
         md.matches("| cage | ").count(),
-        3,
-        "cage in the means', the intervals' and the jamming table"
+        5,
+        "cage in the tables of means (3D and 2D), intervals, phi against contacts and jamming"
     );
     assert!(md.contains("bootstrap intervals") && md.contains("| cage | ["));
     for m in ["| mcm (trap) | ", "| packing | "] {
@@ -49,6 +59,8 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
                 "mcm",
                 "central sphere",
                 "shell 1",
+                "packing (all spheres)",
+                "beads (all analysed spheres)",
             ],
         ),
         (
@@ -59,12 +71,22 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
                 "central sphere",
                 "shells 0 and 1",
                 "packing (all spheres)",
+                "beads (all analysed spheres)",
             ],
         ),
-        ("rdf", &["cage", "packing"]),
+        ("rdf", &["cage", "packing", "beads"]),
         (
             "q4q6",
-            &["cage", "mcm", "packing", "fcc", "hcp", "icosahedral", "bcc"],
+            &[
+                "cage",
+                "mcm",
+                "packing",
+                "beads",
+                "fcc",
+                "hcp",
+                "icosahedral",
+                "bcc",
+            ],
         ),
         ("packing-phi", &["modified MCM"]),
         (
@@ -94,6 +116,50 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
         let csv = std::fs::read_to_string(r.join(format!("{name}.csv"))).unwrap();
         assert!(csv.lines().count() > 2, "{name}.csv has numbers");
     }
+    // The reference in the tables; the 2D table.
+    assert!(
+        md.contains("| beads (100 spheres, 100 analysed) |"),
+        "reference row"
+    );
+    assert!(md.contains("Reference beads: q.xyz (extended xyz, periodic)"));
+    assert!(md.contains("## Disks (2D)"));
+    assert_eq!(md.matches("| droproll | 10 |").count(), 2, "3D and 2D rows");
+
+    // Phi against contacts: a point per method and packing, both lines,
+    // the least-squares one through the packings' own points.
+    let svg = std::fs::read_to_string(r.join("phi-contacts.svg")).unwrap();
+    let texts: Vec<&str> = svg.lines().map(str::trim).collect();
+    for label in methods.iter().chain(&["packing", "beads"]) {
+        assert!(texts.contains(label), "phi-contacts: no point {label}");
+    }
+    let line_named = |start: &str| texts.iter().any(|t| t.starts_with(start));
+    assert!(line_named("least squares through the packings: Phi = "));
+    assert!(line_named("through (4, 0.55) and the packings: Phi = "));
+    let points = std::fs::read_to_string(r.join("phi-contacts.csv")).unwrap();
+    let packs: Vec<(f64, f64)> = points
+        .lines()
+        .filter(|l| l.contains(",packing,"))
+        .map(|l| {
+            let w: Vec<f64> = l.split(',').skip(2).map(|x| x.parse().unwrap()).collect();
+            (w[0], w[2])
+        })
+        .collect();
+    assert_eq!(packs.len(), 2);
+    let slope = (packs[1].1 - packs[0].1) / (packs[1].0 - packs[0].0);
+    let fits = std::fs::read_to_string(r.join("phi-contacts-fits.csv")).unwrap();
+    assert_eq!(fits.lines().count(), 1 + 2 * methods.len());
+    let first: Vec<&str> = fits.lines().nth(1).unwrap().split(',').collect();
+    assert!(first[0].starts_with("least squares"));
+    let fitted: f64 = first[1].parse().unwrap();
+    assert!(
+        (fitted - slope).abs() <= 1e-9 * slope.abs().max(1.0),
+        "{fitted} {slope}"
+    );
+    assert!(md.contains("## Volume fraction against contact number"));
+    assert!(
+        md.contains("| method | z | Phi | Phi from the line least squares through the packings |")
+    );
+
     // One picture per method and dimension: spheres coloured by shell; in
     // 2D the cells drawn as polygons.
     for m in methods {

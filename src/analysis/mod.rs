@@ -5,6 +5,7 @@
 pub mod bond_order;
 pub mod cluster;
 pub mod contacts;
+pub mod fit;
 pub mod jamming;
 pub mod packing;
 pub mod stats;

@@ -12,7 +12,7 @@ use super::bond_order::{order_pair, REFERENCES};
 use super::cluster::{curve_tolerances, particle_volume, rdf_bin_volume, CURVE_WIDEST, RDF_BIN};
 use super::contacts::{gaps, network};
 use super::jamming::{diagnose, Diagnosis, JammingRatios, JammingSums};
-use super::stats::{inverse, Bootstrap, Estimate, Histogram, Ratio};
+use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
 use super::summary::{CurvePoint, RadialDistribution, ShellSummary};
 use crate::delaunay::Delaunay3;
 use crate::geom::neighbours::{min_image, within};
@@ -82,6 +82,9 @@ pub struct PackingSummary {
     pub phi_global: Option<f64>,
     /// The analysed spheres, as one "shell" (errors over spheres).
     pub all: ShellSummary,
+    /// counts[k]: analysed spheres with k contacts at `contact_tol`.
+    #[serde(default)]
+    pub contact_counts: Vec<u64>,
     pub voronoi_neighbours: Option<Estimate>,
     pub phi: Histogram,
     pub rdf: RadialDistribution,
@@ -331,6 +334,7 @@ pub fn analyse_spheres(
         margin: sides.is_none().then_some(margin),
         contact_tol,
         overlaps: Overlaps::of(&near),
+        contact_counts: integer_histogram(analysed.iter().map(|&i| each.contacts[i])),
         phi_global: box_volume.map(|vol| n as f64 * v / vol),
         all,
         voronoi_neighbours: voronoi_neighbours.estimate(),

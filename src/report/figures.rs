@@ -30,7 +30,13 @@ pub struct Figure<'a> {
     pub background: usize,
 }
 
-const FAINT: RGBColor = RGBColor(170, 170, 170);
+/// Background series: faint, each its own light colour.
+const FAINT: [RGBColor; 4] = [
+    RGBColor(170, 170, 170),
+    RGBColor(240, 190, 130),
+    RGBColor(150, 210, 220),
+    RGBColor(200, 170, 220),
+];
 
 const COLOURS: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
@@ -128,7 +134,7 @@ pub fn svg(figure: &Figure, series: &[Series]) -> String {
                 for (k, s) in series.iter().enumerate() {
                     let faint = k < figure.background;
                     let colour = if faint {
-                        FAINT
+                        FAINT[k % FAINT.len()]
                     } else {
                         COLOURS[(k - figure.background) % COLOURS.len()]
                     };
@@ -172,6 +178,114 @@ pub fn svg(figure: &Figure, series: &[Series]) -> String {
                 .build_cartesian_2d(x0..x1, y0..y1)
                 .expect("a valid chart"));
         }
+        let _ = root.present();
+    }
+    out
+}
+
+/// A point with its errors and a name, of one of two kinds (cluster
+/// ensembles, packings).
+pub struct ErrorPoint {
+    pub name: String,
+    pub x: f64,
+    pub x_error: f64,
+    pub y: f64,
+    pub y_error: f64,
+    pub packing: bool,
+}
+
+/// Points with error bars, each named beside it, and straight lines
+/// y = a + b x across the plot, each in the legend with its name.
+pub fn error_points_svg(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    points: &[ErrorPoint],
+    lines: &[(String, f64, f64)],
+    marks: &[(String, (f64, f64))],
+) -> String {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (800, 560)).into_drawing_area();
+        let _ = root.fill(&WHITE);
+        let xs = points
+            .iter()
+            .flat_map(|p| [p.x - p.x_error, p.x + p.x_error])
+            .chain(marks.iter().map(|m| m.1 .0));
+        let (x0, x1) = range(xs, false, false);
+        // Room on the right for the names.
+        let x1 = x1 + 0.08 * (x1 - x0);
+        let ys = points
+            .iter()
+            .flat_map(|p| [p.y - p.y_error, p.y + p.y_error])
+            .chain(marks.iter().map(|m| m.1 .1));
+        let (y0, y1) = range(ys, false, false);
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(14)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .expect("a valid chart");
+        let _ = chart
+            .configure_mesh()
+            .light_line_style(WHITE)
+            .x_label_formatter(&|x| tick(x, false, decimals(x0, x1)))
+            .y_label_formatter(&|y| tick(y, false, decimals(y0, y1)))
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .draw();
+        for (k, (name, a, b)) in lines.iter().enumerate() {
+            let colour = COLOURS[(k + 4) % COLOURS.len()];
+            let ends = [(x0, a + b * x0), (x1, a + b * x1)];
+            if let Ok(drawn) = chart.draw_series(LineSeries::new(ends, colour.stroke_width(2))) {
+                drawn.label(name.clone()).legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 14, y)], colour.stroke_width(2))
+                });
+            }
+        }
+        for p in points {
+            let colour = if p.packing { COLOURS[1] } else { COLOURS[0] };
+            let bar = colour.stroke_width(1);
+            let _ = chart.draw_series([ErrorBar::new_vertical(
+                p.x,
+                p.y - p.y_error,
+                p.y,
+                p.y + p.y_error,
+                bar,
+                6,
+            )]);
+            let _ = chart.draw_series([ErrorBar::new_horizontal(
+                p.y,
+                p.x - p.x_error,
+                p.x,
+                p.x + p.x_error,
+                bar,
+                6,
+            )]);
+            let at = EmptyElement::at((p.x, p.y));
+            if p.packing {
+                let _ =
+                    chart.draw_series([at + Rectangle::new([(-5, -5), (5, 5)], colour.filled())]);
+            } else {
+                let _ = chart.draw_series([at + Circle::new((0, 0), 5, colour.filled())]);
+            }
+            let _ = chart.draw_series([Text::new(
+                p.name.clone(),
+                (p.x + 0.012 * (x1 - x0), p.y + 0.012 * (y1 - y0)),
+                ("sans-serif", 14),
+            )]);
+        }
+        for (name, p) in marks {
+            let _ = chart.draw_series([Cross::new(*p, 7, BLACK.stroke_width(2))]);
+            let _ = chart.draw_series([Text::new(name.clone(), *p, ("sans-serif", 14))]);
+        }
+        let _ = chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw();
         let _ = root.present();
     }
     out
@@ -325,6 +439,13 @@ pub fn panels_svg(
         };
         let (x0, x1) = range(all().map(|p| p.0), false, false);
         let (y0, y1) = range(all().map(|p| p.1), false, true);
+        // A series keeps its colour in every panel, by its name.
+        let mut names: Vec<&str> = Vec::new();
+        for s in panels.iter().flat_map(|p| p.1.iter()) {
+            if !names.contains(&s.name.as_str()) {
+                names.push(&s.name);
+            }
+        }
         // Head room above the data for the legend.
         let y1 = y0 + 1.25 * (y1 - y0);
         for ((name, series), area) in panels.iter().zip(root.split_evenly((rows, columns))) {
@@ -343,8 +464,9 @@ pub fn panels_svg(
                 .x_desc(x_label)
                 .y_desc(y_label)
                 .draw();
-            for (k, s) in series.iter().enumerate() {
-                let colour = COLOURS[k % COLOURS.len()];
+            for s in series {
+                let colour =
+                    COLOURS[names.iter().position(|n| *n == s.name).unwrap_or(0) % COLOURS.len()];
                 if let Ok(drawn) = chart.draw_series(LineSeries::new(
                     s.points.iter().copied(),
                     colour.stroke_width(2),

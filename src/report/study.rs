@@ -3,18 +3,25 @@
 //! figures and the CSV of each figure beside it.
 
 use super::ensemble::interval;
-use super::figures::{cluster_svg, csv, panels_svg, svg, Figure, Series, SeriesLabelPosition};
+use super::figures::{
+    cluster_svg, csv, error_points_svg, panels_svg, svg, ErrorPoint, Figure, Series,
+    SeriesLabelPosition,
+};
 use crate::analysis::bond_order::REFERENCES;
 use crate::analysis::contacts::contact_shells;
+use crate::analysis::fit::{least_squares, least_squares_through, Line};
 use crate::analysis::packing::{analyse, PackingSummary};
 use crate::analysis::stats::Bootstrap;
 use crate::analysis::stats::{Estimate, Histogram};
 use crate::analysis::summary::summarise;
+use crate::analysis::summary::ShellSummary;
+use crate::analyze::{analyse_sample, AnalyzeOptions};
 use crate::cluster::mcm::MCM_CONTACT_TOL;
 use crate::cluster::Method;
 use crate::ensemble::{self, EnsembleResult};
 use crate::packing::{pack, Packing, PackingParams};
 use crate::report::write_atomic;
+use crate::sample::Frames;
 use crate::voronoi::planar_cells_with_polygons;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -31,9 +38,100 @@ pub const PACKING_SPHERES: usize = 1000;
 
 /// What the report is made of.
 pub struct Study {
+    /// The 3D ensembles, and the 2D ones when asked for.
     pub ensembles: Vec<(String, EnsembleResult)>,
+    pub ensembles_2d: Vec<(String, EnsembleResult)>,
     pub packing: Packing,
     pub packing_summary: PackingSummary,
+    pub references: Vec<Reference>,
+    /// A point (contact number, phi) the second fit line passes through.
+    pub fit_through: Option<(f64, f64)>,
+}
+
+/// A packing given as a reference (an experiment's, or any file), analysed
+/// as `vorocage analyze` does.
+pub struct Reference {
+    pub label: String,
+    /// Where it came from: the file, its format and boundary.
+    pub source: String,
+    pub summary: PackingSummary,
+}
+
+/// What the user asks the report to hold beyond its defaults.
+#[derive(Clone, Debug, Default)]
+pub struct Extras {
+    /// Reference packings: a packing file or an `analyze --out` JSON, and
+    /// its label (default: the file's stem).
+    pub references: Vec<(PathBuf, Option<String>)>,
+    pub fit_through: Option<(f64, f64)>,
+    /// Also the 2D ensembles and their table.
+    pub with_2d: bool,
+}
+
+/// Reads and analyses a reference: an `analyze --out` JSON as it is, any
+/// other file as `vorocage analyze FILE` with the defaults would (its
+/// first frame, its own box, contacts within 1e-4 as for the packing).
+fn reference(path: &Path, label: Option<&str>) -> Result<Reference, String> {
+    let label = label.map_or_else(
+        || {
+            path.file_stem()
+                .map_or("reference".into(), |s| s.to_string_lossy().into_owned())
+        },
+        String::from,
+    );
+    let is_json = path.extension().is_some_and(|e| e == "json");
+    if is_json {
+        let text = std::fs::read_to_string(path).map_err(|e| io(path, e))?;
+        let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| io(path, e))?;
+        if value["schema"] != "vorocage-analysis/1" || value.get("summary").is_none() {
+            return Err(io(
+                path,
+                "not the JSON of `vorocage analyze --out` (one frame)",
+            ));
+        }
+        let summary: PackingSummary =
+            serde_json::from_value(value["summary"].clone()).map_err(|e| io(path, e))?;
+        let source = format!(
+            "{} ({})",
+            path.display(),
+            value["source"]["format"].as_str().unwrap_or("analysis")
+        );
+        return Ok(Reference {
+            label,
+            source,
+            summary,
+        });
+    }
+    let frames = Frames::open(path).map_err(|e| e.to_string())?;
+    let sample = frames.frame(0).map_err(|e| e.to_string())?;
+    let options = AnalyzeOptions {
+        sides: None,
+        contact_tol: MCM_CONTACT_TOL,
+        diameter: None,
+        margin: 2.0,
+        finite: false,
+        soft: false,
+        bootstrap: Some(Bootstrap::usual(1)),
+    };
+    let name = path.display().to_string();
+    let done = analyse_sample(path, &name, sample, &options, &mut |w| {
+        eprintln!("report: warning: {w}")
+    })?;
+    let source = format!(
+        "{} ({}, {})",
+        path.display(),
+        done.format,
+        if done.sides.is_some() {
+            "periodic"
+        } else {
+            "finite"
+        }
+    );
+    Ok(Reference {
+        label,
+        source,
+        summary: done.summary,
+    })
 }
 
 fn io(path: &Path, e: impl std::fmt::Display) -> String {
@@ -46,7 +144,14 @@ pub fn gather(
     clusters: Option<u64>,
     from: &[PathBuf],
     threads: usize,
+    extras: &Extras,
 ) -> Result<Study, String> {
+    // The references first: a bad file fails before the ensembles run.
+    let references = extras
+        .references
+        .iter()
+        .map(|(path, label)| reference(path, label.as_deref()))
+        .collect::<Result<Vec<_>, _>>()?;
     std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
     let mut loaded: Vec<EnsembleResult> = Vec::new();
     let mut packing: Option<Packing> = None;
@@ -65,29 +170,44 @@ pub fn gather(
             _ => return Err(io(path, "neither an ensemble result nor a packing")),
         }
     }
-    let mut ensembles = Vec::new();
-    for (method, name) in METHODS {
-        if let Some(r) = loaded
-            .iter()
-            .find(|r| r.config.method == method && r.config.dim == 3)
-        {
-            ensembles.push((name.to_string(), r.clone()));
-            continue;
+    let mut by_dim = [Vec::new(), Vec::new()];
+    let dims: &[usize] = if extras.with_2d { &[3, 2] } else { &[3] };
+    for &dim in dims {
+        for (method, name) in METHODS {
+            let ensembles = &mut by_dim[3 - dim];
+            if let Some(r) = loaded
+                .iter()
+                .find(|r| r.config.method == method && r.config.dim == dim)
+            {
+                ensembles.push((name.to_string(), r.clone()));
+                continue;
+            }
+            let config = ensemble::default_config(method, dim, 3, clusters);
+            eprintln!(
+                "report: {name} ensemble, {dim}D, {} clusters",
+                config.clusters
+            );
+            // The 3D logs keep their names of before the 2D ones existed.
+            let stem = if dim == 3 {
+                format!("ensemble-{name}")
+            } else {
+                format!("ensemble-{name}-2d")
+            };
+            let log = dir.join(format!("{stem}.jsonl"));
+            let (records, reused) =
+                ensemble::run(&config, &log, threads, &|| {}).map_err(|e| e.to_string())?;
+            if reused > 0 {
+                eprintln!("report: {reused} of them reused from {}", log.display());
+            }
+            let result =
+                ensemble::result(&config, &records, Bootstrap::usual(config.seed).resamples);
+            let json = serde_json::to_string_pretty(&result).expect("results serialise");
+            let path = dir.join(format!("{stem}.json"));
+            write_atomic(&path, json.as_bytes()).map_err(|e| io(&path, e))?;
+            ensembles.push((name.to_string(), result));
         }
-        let config = ensemble::default_config(method, 3, 3, clusters);
-        eprintln!("report: {name} ensemble, {} clusters", config.clusters);
-        let log = dir.join(format!("ensemble-{name}.jsonl"));
-        let (records, reused) =
-            ensemble::run(&config, &log, threads, &|| {}).map_err(|e| e.to_string())?;
-        if reused > 0 {
-            eprintln!("report: {reused} of them reused from {}", log.display());
-        }
-        let result = ensemble::result(&config, &records, Bootstrap::usual(config.seed).resamples);
-        let json = serde_json::to_string_pretty(&result).expect("results serialise");
-        let path = dir.join(format!("ensemble-{name}.json"));
-        write_atomic(&path, json.as_bytes()).map_err(|e| io(&path, e))?;
-        ensembles.push((name.to_string(), result));
     }
+    let [ensembles, ensembles_2d] = by_dim;
     let packing = match packing {
         Some(p) => p,
         None => {
@@ -121,8 +241,11 @@ pub fn gather(
     .map_err(|e| e.to_string())?;
     Ok(Study {
         ensembles,
+        ensembles_2d,
         packing,
         packing_summary,
+        references,
+        fit_through: extras.fit_through,
     })
 }
 
@@ -265,6 +388,186 @@ fn emit_panels(
     ))
 }
 
+/// The section on volume fraction against contact number: a point per
+/// method (all reported shells) and per packing, the least-squares line
+/// through the packings and the one through the user's point, read off at
+/// each method's contact number; the figure, its CSV and the fits' CSV.
+fn phi_contacts(dir: &Path, study: &Study) -> Result<String, String> {
+    let mut md = String::from("## Volume fraction against contact number\n\n");
+    let point = |name: &str, s: &ShellSummary, packing: bool| {
+        let (z, phi) = (s.contacts?, s.phi_mean?);
+        Some(ErrorPoint {
+            name: name.to_string(),
+            x: z.mean,
+            x_error: z.error.max(0.0),
+            y: phi.mean,
+            y_error: phi.error.max(0.0),
+            packing,
+        })
+    };
+    let methods: Vec<ErrorPoint> = study
+        .ensembles
+        .iter()
+        .filter_map(|(name, r)| point(name, &r.summary.all, false))
+        .collect();
+    let packs: Vec<ErrorPoint> = packings(study)
+        .iter()
+        .filter_map(|(label, q)| point(label, &q.all, true))
+        .collect();
+    let xy: Vec<(f64, f64)> = packs.iter().map(|p| (p.x, p.y)).collect();
+    let packs_errors: Vec<f64> = packs.iter().map(|p| p.x_error).collect();
+    let mut fits: Vec<(String, Line)> = Vec::new();
+    if let Some(line) = least_squares(&xy) {
+        fits.push(("least squares through the packings".into(), line));
+    }
+    if let Some(fixed) = study.fit_through {
+        if let Some(line) = least_squares_through(&xy, fixed) {
+            fits.push((
+                format!("through ({}, {}) and the packings", fixed.0, fixed.1),
+                line,
+            ));
+        }
+    }
+    let equation = |l: &Line| {
+        let sign = if l.slope < 0.0 { '-' } else { '+' };
+        format!("Phi = {:.4} {sign} {:.4} z", l.intercept, l.slope.abs())
+    };
+    let lines: Vec<(String, f64, f64)> = fits
+        .iter()
+        .map(|(name, l)| (format!("{name}: {}", equation(l)), l.intercept, l.slope))
+        .collect();
+    let all: Vec<ErrorPoint> = methods.into_iter().chain(packs).collect();
+    let marks: Vec<(String, (f64, f64))> = study
+        .fit_through
+        .iter()
+        .map(|&(z, phi)| (format!("({z}, {phi})"), (z, phi)))
+        .collect();
+    let svg = error_points_svg(
+        "Mean local volume fraction against mean contact number",
+        "contact number z",
+        "mean local phi",
+        &all,
+        &lines,
+        &marks,
+    );
+    let path = dir.join("phi-contacts.svg");
+    write_atomic(&path, svg.as_bytes()).map_err(|e| io(&path, e))?;
+    let mut points_csv = String::from("name,kind,contacts,contacts_error,phi,phi_error\n");
+    for q in &all {
+        let kind = if q.packing { "packing" } else { "method" };
+        let _ = writeln!(
+            points_csv,
+            "{},{kind},{},{},{},{}",
+            q.name, q.x, q.x_error, q.y, q.y_error
+        );
+    }
+    let data = dir.join("phi-contacts.csv");
+    write_atomic(&data, points_csv.as_bytes()).map_err(|e| io(&data, e))?;
+    let mut fits_csv = String::from("line,slope,intercept,method,contacts,phi_at_contacts\n");
+    let mut readings = Vec::new();
+    for (name, l) in &fits {
+        for q in all.iter().filter(|q| !q.packing) {
+            let _ = writeln!(
+                fits_csv,
+                "{name},{},{},{},{},{}",
+                l.slope,
+                l.intercept,
+                q.name,
+                q.x,
+                l.at(q.x)
+            );
+        }
+        let values: Vec<String> = all
+            .iter()
+            .filter(|q| !q.packing)
+            .map(|q| format!("{} {:.4} at z = {:.3}", q.name, l.at(q.x), q.x))
+            .collect();
+        readings.push(format!("{name}, {}: {}", equation(l), values.join(", ")));
+    }
+    let data = dir.join("phi-contacts-fits.csv");
+    write_atomic(&data, fits_csv.as_bytes()).map_err(|e| io(&data, e))?;
+    // Two packings whose contact numbers differ by less than twice their
+    // combined errors do not determine a slope: say so beside the line.
+    let spread = xy.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max)
+        - xy.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let noise = packs_errors.iter().map(|e| e * e).sum::<f64>().sqrt();
+    let caution = if xy.len() >= 2 && spread < 2.0 * noise {
+        format!(" The packings' contact numbers span {spread:.3}, less than twice their combined standard error ({noise:.3}): the least-squares line through them is not determined by them, only a line through a given point is.")
+    } else {
+        String::new()
+    };
+    let fitted = if readings.is_empty() {
+        " With a single packing there is no line to fit: give reference packings (--reference) for one, and --fit-through Z:PHI for the line through a point.".to_string()
+    } else {
+        format!(
+            " Read off the lines at each method's contact number: {}.{caution}",
+            readings.join("; ")
+        )
+    };
+    let caption = format!(
+        "Mean local volume fraction (mean of v/V_i) against mean contact number, over all reported shells for each method (circles) and over all analysed spheres for each packing (squares), with standard errors.{fitted}"
+    );
+    let _ = write!(
+        md,
+        "![{caption}](phi-contacts.svg)\n\n{caption} Numbers: [phi-contacts.csv](phi-contacts.csv), [phi-contacts-fits.csv](phi-contacts-fits.csv).\n\n"
+    );
+    if !fits.is_empty() {
+        md.push_str("| method | z | Phi |");
+        for (name, _) in &fits {
+            let _ = write!(md, " Phi from the line {name} |");
+        }
+        md.push_str("\n|---|---|---|");
+        md.push_str(&"---|".repeat(fits.len()));
+        md.push('\n');
+        for q in all.iter().filter(|q| !q.packing) {
+            let _ = write!(md, "| {} | {:.3} | {:.4} |", q.name, q.x, q.y);
+            for (_, l) in &fits {
+                let _ = write!(md, " {:.4} |", l.at(q.x));
+            }
+            md.push('\n');
+        }
+        md.push('\n');
+    }
+    Ok(md)
+}
+
+/// The table of the ensembles' means: contact numbers and local volume
+/// fractions per shell (rows ended with a newline, the header first).
+fn means_table(ensembles: &[(String, EnsembleResult)]) -> String {
+    let mut md = String::from("| method | clusters | N | Nc | N1 | N2 | Phi (mean) | Phi_c | Phi_1 | Phi_2 | Phi (ratio) |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (name, r) in ensembles {
+        let s = &r.summary;
+        let shell = |k: usize| s.shells.get(k);
+        let _ = writeln!(
+            md,
+            "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            s.clusters,
+            show(&s.all.contacts, 3),
+            show(&shell(0).and_then(|x| x.contacts), 3),
+            show(&shell(1).and_then(|x| x.contacts), 3),
+            show(&shell(2).and_then(|x| x.contacts), 3),
+            show(&s.all.phi_mean, 4),
+            show(&shell(0).and_then(|x| x.phi_mean), 4),
+            show(&shell(1).and_then(|x| x.phi_mean), 4),
+            show(&shell(2).and_then(|x| x.phi_mean), 4),
+            show(&s.all.phi_ratio, 4),
+        );
+    }
+    md
+}
+
+/// The simulated packing and the references, by label.
+fn packings(study: &Study) -> Vec<(String, &PackingSummary)> {
+    std::iter::once(("packing".to_string(), &study.packing_summary))
+        .chain(
+            study
+                .references
+                .iter()
+                .map(|r| (r.label.clone(), &r.summary)),
+        )
+        .collect()
+}
+
 /// Rattlers | non-rattler z | locally jammed, as table cells.
 fn jamming_columns(j: &crate::analysis::jamming::JammingSummary) -> String {
     format!(
@@ -286,33 +589,41 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
         study.packing.side,
         study.packing.diameter
     );
-    md.push_str("| method | clusters | N | Nc | N1 | N2 | Phi (mean) | Phi_c | Phi_1 | Phi_2 | Phi (ratio) |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
-    for (name, r) in &study.ensembles {
-        let s = &r.summary;
-        let shell = |k: usize| s.shells.get(k);
-        let _ = writeln!(
-            md,
-            "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            s.clusters,
-            show(&s.all.contacts, 3),
-            show(&shell(0).and_then(|x| x.contacts), 3),
-            show(&shell(1).and_then(|x| x.contacts), 3),
-            show(&shell(2).and_then(|x| x.contacts), 3),
-            show(&s.all.phi_mean, 4),
-            show(&shell(0).and_then(|x| x.phi_mean), 4),
-            show(&shell(1).and_then(|x| x.phi_mean), 4),
-            show(&shell(2).and_then(|x| x.phi_mean), 4),
-            show(&s.all.phi_ratio, 4),
-        );
-    }
+    md += &means_table(&study.ensembles);
     let _ = writeln!(
         md,
-        "| packing ({} spheres, periodic) | - | {} | - | - | - | {} | - | - | - | {} |\n",
+        "| packing ({} spheres, periodic) | - | {} | - | - | - | {} | - | - | - | {} |",
         p.spheres,
         show(&p.all.contacts, 3),
         show(&p.all.phi_mean, 4),
         show(&p.all.phi_ratio, 4)
     );
+    for r in &study.references {
+        let q = &r.summary;
+        let _ = writeln!(
+            md,
+            "| {} ({} spheres, {} analysed) | - | {} | - | - | - | {} | - | - | - | {} |",
+            r.label,
+            q.spheres,
+            q.analysed,
+            show(&q.all.contacts, 3),
+            show(&q.all.phi_mean, 4),
+            show(&q.all.phi_ratio, 4)
+        );
+    }
+    md.push('\n');
+    for r in &study.references {
+        let _ = writeln!(
+            md,
+            "Reference {}: {}, analysed as `vorocage analyze` does (contacts: gaps below {:e}{}).\n",
+            r.label,
+            r.source,
+            r.summary.contact_tol,
+            r.summary
+                .margin
+                .map_or(String::new(), |m| format!("; finite: spheres within {m} diameters of the edge left out"))
+        );
+    }
     md.push_str("95 % percentile bootstrap intervals of the same means (1000 resamples over clusters; the packing's over spheres), beside the standard errors above: where a distribution is skewed, they are not the mean ± 1.96 errors.\n\n| method | N | Nc | N1 | N2 | Phi (mean) | Phi_c | Phi_1 | Phi_2 | Phi (ratio) |\n|---|---|---|---|---|---|---|---|---|---|\n");
     for (name, r) in &study.ensembles {
         let s = &r.summary;
@@ -331,13 +642,16 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
             interval(&s.all.phi_ratio, 4),
         );
     }
-    let _ = writeln!(
-        md,
-        "| packing | {} | - | - | - | {} | - | - | - | {} |\n",
-        interval(&p.all.contacts, 3),
-        interval(&p.all.phi_mean, 4),
-        interval(&p.all.phi_ratio, 4)
-    );
+    for (label, q) in packings(study) {
+        let _ = writeln!(
+            md,
+            "| {label} | {} | - | - | - | {} | - | - | - | {} |",
+            interval(&q.all.contacts, 3),
+            interval(&q.all.phi_mean, 4),
+            interval(&q.all.phi_ratio, 4)
+        );
+    }
+    md.push('\n');
     let _ = writeln!(
         md,
         "The packing: global volume fraction {:.5}, {} Voronoi neighbours per sphere, fcc-like {:.3}, hcp-like {:.3}.\n",
@@ -346,6 +660,12 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
         p.crystalline.fcc,
         p.crystalline.hcp
     );
+    if !study.ensembles_2d.is_empty() {
+        md.push_str("## Disks (2D)\n\n");
+        md.push_str("The same methods on disks of diameter 1: the central disk's contact number N_c, shell k's N_k, and their local area fractions Phi; contacts as in 3D.\n\n");
+        md += &means_table(&study.ensembles_2d);
+        md.push('\n');
+    }
     md.push_str("## Jamming\n\n");
     md.push_str("Over all reported shells, with the spheres beyond them held in place (the packing: every sphere, periodic), at each method's contact tolerance. A rattler has fewer than d + 1 contacts with non-rattlers (removed until none is left); a locally jammed sphere's contact directions lie in no closed hemisphere; a hypostatic cluster has fewer contacts than its free spheres have degrees of freedom (Maxwell), so it cannot be rigid. A jammed packing of frictionless spheres has few rattlers, a non-rattler contact number of 2d = 6 and every non-rattler locally jammed.\n\n");
     md.push_str("| method | rattlers | non-rattler z | locally jammed | hypostatic clusters |\n|---|---|---|---|---|\n");
@@ -363,16 +683,19 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
             r.summary.clusters
         );
     }
-    let _ = writeln!(
-        md,
-        "| packing | {} | {} |\n",
-        jamming_columns(&p.all.jamming),
-        if p.constraints < p.freedoms {
-            "hypostatic"
-        } else {
-            "no"
-        }
-    );
+    for (label, q) in packings(study) {
+        let _ = writeln!(
+            md,
+            "| {label} | {} | {} |",
+            jamming_columns(&q.all.jamming),
+            if q.constraints < q.freedoms {
+                "hypostatic"
+            } else {
+                "no"
+            }
+        );
+    }
+    md.push('\n');
 
     let each = |f: &dyn Fn(&EnsembleResult) -> Vec<(f64, f64)>| -> Vec<Series> {
         study
@@ -396,8 +719,14 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
         background: 0,
     };
 
+    md += &phi_contacts(dir, study)?;
+
     md.push_str("## Contact numbers\n\n");
-    let panels: Vec<(String, Vec<Series>)> = study
+    let packing_contacts = || Series {
+        name: "packing (all spheres)".into(),
+        points: fractions(&p.contact_counts),
+    };
+    let mut panels: Vec<(String, Vec<Series>)> = study
         .ensembles
         .iter()
         .map(|(name, r)| {
@@ -410,21 +739,34 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
                     name: "shell 1".into(),
                     points: fractions(&r.summary.shell1_contacts),
                 },
+                packing_contacts(),
             ];
             (name.clone(), series)
         })
         .collect();
+    for r in &study.references {
+        panels.push((
+            r.label.clone(),
+            vec![
+                Series {
+                    name: format!("{} (all analysed spheres)", r.label),
+                    points: fractions(&r.summary.contact_counts),
+                },
+                packing_contacts(),
+            ],
+        ));
+    }
     md += &emit_panels(
         dir,
         "contacts",
         "Contact-number distributions",
         ("contact number", "fraction of spheres"),
         &panels,
-        "Distribution of the contact number of the central sphere and of shell-1 spheres, one panel per method (park and drop and roll share the parked first shell, so their central-sphere curves are the same).",
+        "Distribution of the contact number of the central sphere and of shell-1 spheres, one panel per method, with the packing's over all its spheres in every panel (park and drop and roll share the parked first shell, so their central-sphere curves are the same); a panel per reference packing, over its analysed spheres.",
     )?;
 
     md.push_str("## Local volume fractions\n\n");
-    let panels: Vec<(String, Vec<Series>)> = study
+    let mut panels: Vec<(String, Vec<Series>)> = study
         .ensembles
         .iter()
         .map(|(name, r)| {
@@ -446,13 +788,27 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
             (name.clone(), series)
         })
         .collect();
+    for r in &study.references {
+        let mut series = vec![
+            Series {
+                name: format!("{} (all analysed spheres)", r.label),
+                points: density(&r.summary.phi),
+            },
+            Series {
+                name: "packing (all spheres)".into(),
+                points: density(&p.phi),
+            },
+        ];
+        trim(&mut series);
+        panels.push((r.label.clone(), series));
+    }
     md += &emit_panels(
         dir,
         "phi",
         "Local volume fraction distributions",
         ("local phi = v / V", "probability density"),
         &panels,
-        "Local phi of the central sphere, and of the central sphere and shell 1 together, one panel per method, with the packing's distribution over all its spheres in every panel.",
+        "Local phi of the central sphere, and of the central sphere and shell 1 together, one panel per method, with the packing's distribution over all its spheres in every panel; a panel per reference packing.",
     )?;
 
     md.push_str("## Radial distribution\n\n");
@@ -466,17 +822,19 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
             .filter(|p| p.0 <= 3.0)
             .collect()
     });
-    s.push(Series {
-        name: "packing".into(),
-        points: p
-            .rdf
-            .r
-            .iter()
-            .copied()
-            .zip(p.rdf.g.iter().copied())
-            .filter(|q| q.0 <= 3.0)
-            .collect(),
-    });
+    for (label, q) in packings(study) {
+        s.push(Series {
+            name: label,
+            points: q
+                .rdf
+                .r
+                .iter()
+                .copied()
+                .zip(q.rdf.g.iter().copied())
+                .filter(|x| x.0 <= 3.0)
+                .collect(),
+        });
+    }
     let peaks: Vec<String> = s
         .iter()
         .map(|x| {
@@ -496,17 +854,20 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
         )
     };
     let caption = format!(
-        "g(r) around the central sphere (bins of 0.02 centred on multiples of 0.02, normalised by each ensemble's number density), and the packing's g(r) over all pairs. The contact peak at r = 1 is clipped; its heights: {}.",
+        "g(r) around the central sphere (bins of 0.02 centred on multiples of 0.02, normalised by each ensemble's number density), and the packing's (and each reference's) g(r) from every sphere analysed. The contact peak at r = 1 is clipped; its heights: {}.",
         peaks.join(", ")
     );
     md += &emit(dir, "rdf", &figure, &s, &caption)?;
 
     md.push_str("## Bond order\n\n");
-    // The packing's many points first, faint, under the ensembles'.
-    let mut s = vec![Series {
-        name: "packing".into(),
-        points: p.order.iter().map(|o| (o[0], o[1])).collect(),
-    }];
+    // The packings' many points first, faint, under the ensembles'.
+    let mut s: Vec<Series> = packings(study)
+        .into_iter()
+        .map(|(label, q)| Series {
+            name: label,
+            points: q.order.iter().map(|o| (o[0], o[1])).collect(),
+        })
+        .collect();
     s.extend(each(&|r| {
         r.summary
             .central_order
@@ -527,9 +888,9 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
         marks,
         y_max: None,
         legend: SeriesLabelPosition::UpperRight,
-        background: 1,
+        background: 1 + study.references.len(),
     };
-    md += &emit(dir, "q4q6", &figure, &s, "(Q4, Q6) of each central sphere per method and, in grey underneath, of every packing sphere; crosses mark the fcc, hcp, icosahedral and bcc neighbourhoods.")?;
+    md += &emit(dir, "q4q6", &figure, &s, "(Q4, Q6) of each central sphere per method and, faint underneath, of every sphere of the packing (grey) and of each reference; crosses mark the fcc, hcp, icosahedral and bcc neighbourhoods.")?;
 
     md.push_str("## The packing\n\n");
     let s = vec![Series {

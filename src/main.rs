@@ -175,48 +175,7 @@ enum Command {
     /// Analyse a packing file: local phi from Voronoi cells, contacts against
     /// the tolerance, g(r), Q4/Q6, crystallinity. Reads `x y z [d]` columns,
     /// extended XYZ, LAMMPS dumps and binary .xyzd.
-    Analyze {
-        /// The packing: x y z [d] columns, extended XYZ, LAMMPS dump or .xyzd.
-        file: PathBuf,
-        /// Periodic box: one side (cube) or three; overrides the file's box.
-        #[arg(long = "box", num_args = 1..=3, value_name = "L", allow_negative_numbers = true)]
-        sides: Option<Vec<f64>>,
-        /// Gap, in diameters, below which two spheres touch.
-        #[arg(long, default_value_t = 1e-4)]
-        contact_tol: f64,
-        /// Sphere diameter, when the file gives none (or to override it).
-        #[arg(long)]
-        diameter: Option<f64>,
-        /// Finite samples: spheres closer than this (in diameters) to the
-        /// edge of the sample are left out of the statistics.
-        #[arg(long, default_value_t = 2.0)]
-        margin: f64,
-        /// Ignore the file's box: analyse the spheres as a finite sample.
-        #[arg(long, conflicts_with = "sides")]
-        finite: bool,
-        /// The spheres are soft (overlaps are expected): no warning for
-        /// overlaps, and volume fractions above 1 are accepted.
-        #[arg(long)]
-        soft: bool,
-        /// Frames of a trajectory (multi-frame extended XYZ or LAMMPS
-        /// dump) to analyse: all, K, A:B or A:B:S (from 0, B excluded),
-        /// each summarised and then pooled. Default: the first.
-        #[arg(long, value_name = "SELECTION")]
-        frames: Option<FrameSelection>,
-        /// Also write one CSV row per sphere here (index, position,
-        /// diameter, cell volume, local phi, contacts, Voronoi neighbours,
-        /// Q4, Q6, weighted Q4 and Q6, rattler, locally jammed, excluded;
-        /// a first column frame with --frames).
-        #[arg(long, value_name = "FILE")]
-        per_sphere: Option<PathBuf>,
-        /// Bootstrap resamples over spheres (frames, when pooled) for the
-        /// 95 % percentile intervals of the means, seed 1 (0: none).
-        #[arg(long, default_value_t = 1000)]
-        bootstrap: u32,
-        /// Also write the full result as JSON here.
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
+    Analyze(AnalyzeArgs),
     /// The whole study as a document: every cluster method (3D) and a
     /// periodic packing, run or loaded, written as DIR/report.md with SVG
     /// figures and their CSV numbers.
@@ -482,31 +441,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
             pool.install(|| packing_command(n as usize, seed, threads, &out))
         }
-        Command::Analyze {
-            file,
-            sides,
-            contact_tol,
-            diameter,
-            margin,
-            finite,
-            soft,
-            frames,
-            per_sphere,
-            bootstrap,
-            out,
-        } => analyze_command(&AnalyzeArgs {
-            file,
-            sides,
-            contact_tol,
-            diameter,
-            margin,
-            finite,
-            soft,
-            frames,
-            per_sphere,
-            bootstrap,
-            out,
-        }),
+        Command::Analyze(args) => analyze_command(&args),
         Command::Report {
             out,
             clusters,
@@ -858,17 +793,47 @@ fn packing_command(
     Ok(ExitCode::SUCCESS)
 }
 
+#[derive(clap::Args)]
 struct AnalyzeArgs {
+    /// The packing: x y z [d] columns, extended XYZ, LAMMPS dump or .xyzd.
     file: PathBuf,
+    /// Periodic box: one side (cube) or three; overrides the file's box.
+    #[arg(long = "box", num_args = 1..=3, value_name = "L", allow_negative_numbers = true)]
     sides: Option<Vec<f64>>,
+    /// Gap, in diameters, below which two spheres touch.
+    #[arg(long, default_value_t = 1e-4)]
     contact_tol: f64,
+    /// Sphere diameter, when the file gives none (or to override it).
+    #[arg(long)]
     diameter: Option<f64>,
+    /// Finite samples: spheres closer than this (in diameters) to the
+    /// edge of the sample are left out of the statistics.
+    #[arg(long, default_value_t = 2.0)]
     margin: f64,
+    /// Ignore the file's box: analyse the spheres as a finite sample.
+    #[arg(long, conflicts_with = "sides")]
     finite: bool,
+    /// The spheres are soft (overlaps are expected): no warning for
+    /// overlaps, and volume fractions above 1 are accepted.
+    #[arg(long)]
     soft: bool,
+    /// Frames of a trajectory (multi-frame extended XYZ or LAMMPS
+    /// dump) to analyse: all, K, A:B or A:B:S (from 0, B excluded),
+    /// each summarised and then pooled. Default: the first.
+    #[arg(long, value_name = "SELECTION")]
     frames: Option<FrameSelection>,
+    /// Also write one CSV row per sphere here (index, position,
+    /// diameter, cell volume, local phi, contacts, Voronoi neighbours,
+    /// Q4, Q6, weighted Q4 and Q6, rattler, locally jammed, excluded;
+    /// a first column frame with --frames).
+    #[arg(long, value_name = "FILE")]
     per_sphere: Option<PathBuf>,
+    /// Bootstrap resamples over spheres (frames, when pooled) for the
+    /// 95 % percentile intervals of the means, seed 1 (0: none).
+    #[arg(long, default_value_t = 1000)]
     bootstrap: u32,
+    /// Also write the full result as JSON here.
+    #[arg(long)]
     out: Option<PathBuf>,
 }
 

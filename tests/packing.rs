@@ -9,20 +9,15 @@ fn json(dir: &Path, name: &str) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join(name)).unwrap()).unwrap()
 }
 
-/// A packing from `vorocage packing`: no overlap beyond the tolerance, a
-/// climbing curve, cells that fill the box, so that the ratio phi (the
-/// harmonic mean of local phi) is the global volume fraction and the plain
-/// mean is larger; and the same numbers from its LAMMPS-dump conversion.
-#[test]
-fn a_generated_packing_analysed_from_two_formats() {
-    let dir = fresh_dir("packing-generated");
+/// `vorocage packing --n N --seed S --out p.json` in `dir`: what it
+/// printed, the packing's JSON, its box side, diameter and positions.
+fn packed(dir: &Path, n: &str, seed: &str) -> (String, serde_json::Value, f64, f64, Vec<[f64; 3]>) {
     let (ok, out, err) = vorocage(
-        &dir,
-        &["packing", "--n", "150", "--seed", "4", "--out", "p.json"],
+        dir,
+        &["packing", "--n", n, "--seed", seed, "--out", "p.json"],
     );
     assert!(ok, "{err}");
-    assert!(out.contains("phi = "), "{out}");
-    let p = &json(&dir, "p.json")["packing"];
+    let p = json(dir, "p.json")["packing"].clone();
     let side = p["side"].as_f64().unwrap();
     let d = p["diameter"].as_f64().unwrap();
     let positions: Vec<[f64; 3]> = p["positions"]
@@ -31,6 +26,18 @@ fn a_generated_packing_analysed_from_two_formats() {
         .iter()
         .map(|q| [0, 1, 2].map(|k| q[k].as_f64().unwrap()))
         .collect();
+    (out, p, side, d, positions)
+}
+
+/// A packing from `vorocage packing`: no overlap beyond the tolerance, a
+/// climbing curve, cells that fill the box, so that the ratio phi (the
+/// harmonic mean of local phi) is the global volume fraction and the plain
+/// mean is larger; and the same numbers from its LAMMPS-dump conversion.
+#[test]
+fn a_generated_packing_analysed_from_two_formats() {
+    let dir = fresh_dir("packing-generated");
+    let (out, p, side, d, positions) = packed(&dir, "150", "4");
+    assert!(out.contains("phi = "), "{out}");
     assert_eq!(positions.len(), 150);
     let tolerance = p["params"]["relax"]["overlap"].as_f64().unwrap();
     for i in 0..positions.len() {
@@ -230,44 +237,39 @@ fn overlapping_spheres_are_contacts_and_reported() {
 #[test]
 fn empty_results_partial_boxes_and_places_are_told() {
     let dir = fresh_dir("packing-told");
-    std::fs::write(
-        dir.join("small.txt"),
-        "0 0 0 1\n3 0 0 1\n0 3 0 1\n0 0 3 1\n3 3 3 1\n",
-    )
-    .unwrap();
-    let (ok, _, err) = vorocage(&dir, &["analyze", "small.txt"]);
-    assert!(
-        !ok && err.contains("no sphere") && err.contains("--margin"),
-        "{err}"
-    );
-    std::fs::write(
-        dir.join("slab.xyz"),
-        "5\nLattice=\"4 0 0 0 4 0 0 0 4\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T F\"\nA 0.5 0.5 0.5 0.5\nA 2.5 0.5 0.5 0.5\nA 0.5 2.5 0.5 0.5\nA 0.5 0.5 2.5 0.5\nA 2.5 2.5 2.5 0.5\n",
-    )
-    .unwrap();
-    let (ok, _, err) = vorocage(&dir, &["analyze", "slab.xyz"]);
-    assert!(
-        !ok && err.contains("pbc=\"T T F\"") && err.contains("--finite"),
-        "{err}"
-    );
+    let files = [
+        ("small.txt", "0 0 0 1\n3 0 0 1\n0 3 0 1\n0 0 3 1\n3 3 3 1\n"),
+        (
+            "slab.xyz",
+            "5\nLattice=\"4 0 0 0 4 0 0 0 4\" Properties=species:S:1:pos:R:3:radius:R:1 pbc=\"T T F\"\nA 0.5 0.5 0.5 0.5\nA 2.5 0.5 0.5 0.5\nA 0.5 2.5 0.5 0.5\nA 0.5 0.5 2.5 0.5\nA 2.5 2.5 2.5 0.5\n",
+        ),
+        (
+            "dup.txt",
+            "# spheres of diameter 0.01\n0 0 0\n0.05 0 0\n0 0.05 0\n0 0 0.05\n0.2818 0.1 0.3\n0.05 0.05 0.05\n0.2818 0.1 0.3\n",
+        ),
+    ];
+    for (name, text) in files {
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+    for (args, expect) in [
+        (vec!["analyze", "small.txt"], vec!["no sphere", "--margin"]),
+        (
+            vec!["analyze", "slab.xyz"],
+            vec!["pbc=\"T T F\"", "--finite"],
+        ),
+        (
+            vec!["analyze", "dup.txt", "--diameter", "0.01", "--margin", "0"],
+            vec!["line 6 (\"0.2818 0.1 0.3\") and line 8 (\"0.2818 0.1 0.3\") are the same point"],
+        ),
+    ] {
+        let (ok, _, err) = vorocage(&dir, &args);
+        assert!(!ok, "{args:?} was accepted");
+        for e in expect {
+            assert!(err.contains(e), "{args:?}: {err}");
+        }
+    }
     let (ok, _, err) = vorocage(&dir, &["analyze", "slab.xyz", "--finite", "--margin", "0"]);
     assert!(ok, "{err}");
-    std::fs::write(
-        dir.join("dup.txt"),
-        "# spheres of diameter 0.01\n0 0 0\n0.05 0 0\n0 0.05 0\n0 0 0.05\n0.2818 0.1 0.3\n0.05 0.05 0.05\n0.2818 0.1 0.3\n",
-    )
-    .unwrap();
-    let (ok, _, err) = vorocage(
-        &dir,
-        &["analyze", "dup.txt", "--diameter", "0.01", "--margin", "0"],
-    );
-    assert!(!ok);
-    assert!(
-        err.contains(
-            "line 6 (\"0.2818 0.1 0.3\") and line 8 (\"0.2818 0.1 0.3\") are the same point"
-        ),
-        "{err}"
-    );
 }
 
 /// `--per-sphere` on the packing-generation `.xyzd` of a generated packing:
@@ -278,19 +280,7 @@ fn empty_results_partial_boxes_and_places_are_told() {
 #[test]
 fn per_sphere_tables_from_xyzd_and_a_trajectory() {
     let dir = fresh_dir("packing-spheres");
-    let (ok, _, err) = vorocage(
-        &dir,
-        &["packing", "--n", "120", "--seed", "2", "--out", "p.json"],
-    );
-    assert!(ok, "{err}");
-    let p = &json(&dir, "p.json")["packing"];
-    let (side, d) = (p["side"].as_f64().unwrap(), p["diameter"].as_f64().unwrap());
-    let positions: Vec<[f64; 3]> = p["positions"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|q| [0, 1, 2].map(|k| q[k].as_f64().unwrap()))
-        .collect();
+    let (_, p, side, d, positions) = packed(&dir, "120", "2");
     let mut bin = Vec::new();
     for q in &positions {
         for x in [q[0], q[1], q[2], d] {

@@ -1,6 +1,7 @@
 //! Plain SVG figures (plotters, SVG backend): lines and scatter with a
 //! legend, and the CSV of the numbers drawn.
 
+use plotters::coord::types::RangedCoordf64;
 pub use plotters::prelude::SeriesLabelPosition;
 use plotters::prelude::*;
 
@@ -93,6 +94,24 @@ fn decimals(lo: f64, hi: f64) -> usize {
     } else {
         0
     }
+}
+
+/// The axes of a linear chart: labels, no minor lines, ticks with one
+/// number of decimals per axis.
+fn linear_mesh<DB: DrawingBackend>(
+    chart: &mut ChartContext<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    (x_label, y_label): (&str, &str),
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) {
+    let _ = chart
+        .configure_mesh()
+        .light_line_style(WHITE)
+        .x_label_formatter(&|x| tick(x, false, decimals(x0, x1)))
+        .y_label_formatter(&|y| tick(y, false, decimals(y0, y1)))
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .draw();
 }
 
 /// The figure as SVG text.
@@ -227,14 +246,7 @@ pub fn error_points_svg(
             .y_label_area_size(64)
             .build_cartesian_2d(x0..x1, y0..y1)
             .expect("a valid chart");
-        let _ = chart
-            .configure_mesh()
-            .light_line_style(WHITE)
-            .x_label_formatter(&|x| tick(x, false, decimals(x0, x1)))
-            .y_label_formatter(&|y| tick(y, false, decimals(y0, y1)))
-            .x_desc(x_label)
-            .y_desc(y_label)
-            .draw();
+        linear_mesh(&mut chart, (x_label, y_label), (x0, x1), (y0, y1));
         for (k, (name, a, b)) in lines.iter().enumerate() {
             let colour = COLOURS[(k + 4) % COLOURS.len()];
             let ends = [(x0, a + b * x0), (x1, a + b * x1)];
@@ -456,14 +468,7 @@ pub fn panels_svg(
                 .y_label_area_size(56)
                 .build_cartesian_2d(x0..x1, y0..y1)
                 .expect("a valid chart");
-            let _ = chart
-                .configure_mesh()
-                .light_line_style(WHITE)
-                .x_label_formatter(&|x| tick(x, false, decimals(x0, x1)))
-                .y_label_formatter(&|y| tick(y, false, decimals(y0, y1)))
-                .x_desc(x_label)
-                .y_desc(y_label)
-                .draw();
+            linear_mesh(&mut chart, (x_label, y_label), (x0, x1), (y0, y1));
             for s in series {
                 let colour =
                     COLOURS[names.iter().position(|n| *n == s.name).unwrap_or(0) % COLOURS.len()];

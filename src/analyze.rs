@@ -89,7 +89,7 @@ pub fn analyse_sample(
         let [lo, hi] = bounds(&scaled);
         let span = [0, 1, 2].map(|k| format!("{:.3}", hi[k] - lo[k]));
         return Err(format!(
-            "{name}: no sphere is {margin} diameters or more from the sample's edge (its centres span {} diameters); pass a smaller --margin",
+            "{name}: no sphere is {margin} diameters or more from the sample's edge (its centres span {} diameters); pass a smaller margin (--margin)",
             span.join(" x ")
         ));
     }
@@ -123,13 +123,13 @@ pub fn analyse_sample(
         .unwrap_or(0.0);
     if !args.soft && phi > 1.0 {
         return Err(format!(
-            "{name}: volume fraction {phi:.4} > 1: spheres of diameter {d} overlap so much that they fill more than the space ({} pairs overlap, the deepest by {:.3} diameters); is the diameter right? Pass --soft to analyse soft spheres anyway",
+            "{name}: volume fraction {phi:.4} > 1: spheres of diameter {d} overlap so much that they fill more than the space ({} pairs overlap, the deepest by {:.3} diameters); is the diameter right? Say the spheres are soft (--soft; soft=True in Python) to analyse them anyway",
             o.pairs, o.largest
         ));
     }
     if !args.soft && o.largest > contact_tol {
         warn(format!(
-            "{name}: {} pairs overlap, the deepest by {:.3e} diameters (mean {:.3e}), beyond the contact tolerance {contact_tol:e}; hard spheres should not overlap: they are counted as contacts (pass --soft if the spheres are soft)",
+            "{name}: {} pairs overlap, the deepest by {:.3e} diameters (mean {:.3e}), beyond the contact tolerance {contact_tol:e}; hard spheres should not overlap: they are counted as contacts (say the spheres are soft, --soft or soft=True in Python, if they are)",
             o.pairs, o.largest, o.mean
         ));
     }

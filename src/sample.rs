@@ -31,7 +31,8 @@ impl Sample {
     pub fn place(&self, i: usize) -> String {
         match &self.lines {
             Some(lines) => format!("line {}", lines[i]),
-            None => format!("record {i} (counted from 0)"),
+            None if self.format == "xyzd" => format!("record {i} (counted from 0)"),
+            None => format!("point {i} (counted from 0)"),
         }
     }
 }

@@ -1,0 +1,440 @@
+//! The Python extension `vorocage._vorocage`: numpy arrays in, numpy
+//! arrays and the CLI's JSON out. The Python package (`vorocage/`) checks
+//! shapes and dtypes and wraps the results; here the work runs without the
+//! GIL, on a rayon pool of the asked size, and errors become ValueError
+//! with the engine's message.
+
+use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyUserWarning, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+use vorocage::analysis::contacts::contact_shells;
+use vorocage::analysis::stats::Bootstrap;
+use vorocage::analyze::{analyse_sample, AnalyzeOptions};
+use vorocage::cluster::mcm::Protocol;
+use vorocage::cluster::Method;
+use vorocage::ensemble::{self as ensembles, Config};
+use vorocage::geom::predicates::Arithmetic;
+use vorocage::packing::{pack, PackingParams};
+use vorocage::report::spheres::per_sphere_json;
+use vorocage::sample::Sample;
+use vorocage::voronoi::{cells_by_parts, periodic_table, planar_cells, CellRows, VoronoiError};
+
+fn value_error(message: impl Into<String>) -> PyErr {
+    PyValueError::new_err(message.into())
+}
+
+/// Runs `work` on a pool of `threads` (all cores when None), without the
+/// GIL.
+fn detached<T: Send>(
+    py: Python<'_>,
+    threads: Option<usize>,
+    work: impl FnOnce() -> T + Send,
+) -> PyResult<T> {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = threads {
+        if t == 0 {
+            return Err(value_error("threads must be at least 1"));
+        }
+        pool = pool.num_threads(t);
+    }
+    let pool = pool
+        .build()
+        .map_err(|e| value_error(format!("cannot start the threads: {e}")))?;
+    Ok(py.detach(|| pool.install(work)))
+}
+
+/// An engine error with the points named by their index (from 0).
+fn cells_error(e: &VoronoiError, periodic: bool) -> PyErr {
+    let place = |i: usize| format!("point {i}");
+    value_error(vorocage::input::explain(e, periodic, &place))
+}
+
+/// Rows per parallel task of [`csr`].
+const ROWS_PER_TASK: usize = 16384;
+
+/// The rows of a cell table as CSR arrays: volumes (NaN when unbounded),
+/// offsets, neighbour indices and, `with_areas`, facet areas; built in
+/// parallel pieces of rows, joined in order.
+fn csr(rows: &(impl CellRows + ?Sized), with_areas: bool) -> Csr {
+    let n = rows.len();
+    let pieces: Vec<Csr> = (0..n.div_ceil(ROWS_PER_TASK))
+        .into_par_iter()
+        .map(|t| {
+            let range = t * ROWS_PER_TASK..((t + 1) * ROWS_PER_TASK).min(n);
+            let (mut volumes, mut ends) = (Vec::with_capacity(range.len()), Vec::new());
+            let (mut indices, mut areas) = (Vec::new(), Vec::new());
+            for i in range {
+                let v = rows.row(i, &mut |j, area| {
+                    indices.push(j as i64);
+                    if with_areas {
+                        areas.push(area.unwrap_or(f64::NAN));
+                    }
+                });
+                volumes.push(v.unwrap_or(f64::NAN));
+                ends.push(indices.len() as i64);
+            }
+            Csr {
+                volumes,
+                offsets: ends,
+                indices,
+                areas,
+            }
+        })
+        .collect();
+    let mut volumes = Vec::with_capacity(n);
+    let mut offsets = Vec::with_capacity(n + 1);
+    let total: usize = pieces.iter().map(|p| p.indices.len()).sum();
+    let (mut indices, mut areas) = (Vec::with_capacity(total), Vec::new());
+    offsets.push(0);
+    for piece in pieces {
+        let base = indices.len() as i64;
+        volumes.extend(piece.volumes);
+        offsets.extend(piece.offsets.iter().map(|e| base + e));
+        indices.extend(piece.indices);
+        areas.extend(piece.areas);
+    }
+    Csr {
+        volumes,
+        offsets,
+        indices,
+        areas,
+    }
+}
+
+/// Cells as arrays: volumes (NaN when unbounded); the neighbours of cell i
+/// at `indices[offsets[i]..offsets[i + 1]]` (a piece's offsets are the
+/// ends of its rows); facet areas in the same order, when kept.
+struct Csr {
+    volumes: Vec<f64>,
+    offsets: Vec<i64>,
+    indices: Vec<i64>,
+    areas: Vec<f64>,
+}
+
+/// Voronoi cells of `points` (n x 3 or n x 2, C-contiguous float64): a dict
+/// of `volumes`, `offsets`, `indices` and, with `areas`, `areas`.
+#[pyfunction]
+#[pyo3(signature = (points, sides=None, areas=false, threads=None))]
+fn cells<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'py, f64>,
+    sides: Option<[f64; 3]>,
+    areas: bool,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let shape = points.shape().to_vec();
+    let view = points.as_array();
+    let rows = match (shape[1], sides) {
+        (3, sides) => {
+            let p: Vec<[f64; 3]> = view
+                .rows()
+                .into_iter()
+                .map(|r| [r[0], r[1], r[2]])
+                .collect();
+            detached(py, threads, move || match sides {
+                Some(l) => periodic_table(p, l, Arithmetic::Exact, areas)
+                    .map(|t| csr(&t, areas))
+                    .map_err(|e| cells_error(&e, true)),
+                None => cells_by_parts(p, Arithmetic::Exact, areas, &mut |_| {})
+                    .map(|t| csr(&t, areas))
+                    .map_err(|e| cells_error(&e, false)),
+            })??
+        }
+        (2, None) => {
+            let p: Vec<[f64; 2]> = view.rows().into_iter().map(|r| [r[0], r[1]]).collect();
+            detached(py, threads, move || {
+                planar_cells(&p)
+                    .map(|c| csr(&c, areas))
+                    .map_err(|e| cells_error(&e, false))
+            })??
+        }
+        (2, Some(_)) => return Err(value_error("periodic 2D cells are not supported yet")),
+        (d, _) => {
+            return Err(value_error(format!(
+                "points must be n x 2 or n x 3, got n x {d}"
+            )))
+        }
+    };
+    let out = PyDict::new(py);
+    out.set_item("volumes", PyArray1::from_vec(py, rows.volumes))?;
+    out.set_item("offsets", PyArray1::from_vec(py, rows.offsets))?;
+    out.set_item("indices", PyArray1::from_vec(py, rows.indices))?;
+    if areas {
+        out.set_item("areas", PyArray1::from_vec(py, rows.areas))?;
+    }
+    Ok(out)
+}
+
+/// `vorocage analyze` on `points` (n x 3) of spheres of diameter
+/// `diameter`: the JSON text of the CLI's `--out` without its `source`
+/// (`summary` and `spheres`), the warnings raised as Python warnings.
+#[pyfunction]
+#[pyo3(signature = (points, sides=None, diameter=1.0, contact_tol=1e-4, margin=2.0, soft=false, bootstrap=1000, threads=None))]
+#[allow(clippy::too_many_arguments)]
+fn analyze(
+    py: Python<'_>,
+    points: PyReadonlyArray2<'_, f64>,
+    sides: Option<[f64; 3]>,
+    diameter: f64,
+    contact_tol: f64,
+    margin: f64,
+    soft: bool,
+    bootstrap: u32,
+    threads: Option<usize>,
+) -> PyResult<String> {
+    if points.shape()[1] != 3 {
+        return Err(value_error("analyze takes n x 3 points (spheres)"));
+    }
+    if !(contact_tol > 0.0 && contact_tol < 1.0) {
+        return Err(value_error(format!(
+            "contact_tol must be in (0, 1), got {contact_tol}"
+        )));
+    }
+    if !(margin >= 0.0 && margin.is_finite()) {
+        return Err(value_error(format!(
+            "margin must be finite and not negative, got {margin}"
+        )));
+    }
+    if let Some(l) = sides {
+        if let Some(bad) = l.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
+            return Err(value_error(format!(
+                "box sides must be finite and positive, got {bad}"
+            )));
+        }
+    }
+    let positions: Vec<[f64; 3]> = points
+        .as_array()
+        .rows()
+        .into_iter()
+        .map(|r| [r[0], r[1], r[2]])
+        .collect();
+    let sample = Sample {
+        positions,
+        diameters: None,
+        sides,
+        format: "numpy",
+        lines: None,
+        frames: 1,
+        partly_periodic: None,
+        origin: [0.0; 3],
+    };
+    let options = AnalyzeOptions {
+        sides,
+        contact_tol,
+        diameter: Some(diameter),
+        margin,
+        finite: false,
+        soft,
+        bootstrap: (bootstrap > 0).then_some(Bootstrap {
+            resamples: bootstrap,
+            seed: 1,
+        }),
+    };
+    let (done, warnings) = detached(py, threads, move || {
+        let mut warnings = Vec::new();
+        let done = analyse_sample(
+            std::path::Path::new("points"),
+            "points",
+            sample,
+            &options,
+            &mut |w| warnings.push(w),
+        );
+        (done, warnings)
+    })?;
+    for w in warnings {
+        PyErr::warn(
+            py,
+            &py.get_type::<PyUserWarning>(),
+            &std::ffi::CString::new(w).unwrap_or_default(),
+            1,
+        )?;
+    }
+    let f = done.map_err(value_error)?;
+    let json = serde_json::json!({
+        "schema": "vorocage-analysis/1",
+        "summary": f.summary,
+        "spheres": per_sphere_json(&f.file_positions, f.diameter, &f.spheres),
+    });
+    Ok(json.to_string())
+}
+
+fn method_of(name: &str) -> PyResult<Method> {
+    match name {
+        "cage" => Ok(Method::Cage),
+        "park" => Ok(Method::Park),
+        "droproll" => Ok(Method::DropRoll),
+        "mcm" => Ok(Method::Mcm),
+        _ => Err(value_error(format!(
+            "method must be cage, park, droproll or mcm, got {name:?}"
+        ))),
+    }
+}
+
+/// The ensemble configuration the CLI builds from the same arguments.
+#[allow(clippy::too_many_arguments)]
+fn config_of(
+    method: &str,
+    dim: usize,
+    clusters: Option<u64>,
+    seed: u64,
+    shells: u32,
+    protocol: Option<&str>,
+    drops: Option<u32>,
+    contact_tol: Option<f64>,
+) -> PyResult<Config> {
+    let method = method_of(method)?;
+    if !matches!(dim, 2 | 3) {
+        return Err(value_error(format!("dim must be 2 or 3, got {dim}")));
+    }
+    if shells == 0 || clusters == Some(0) {
+        return Err(value_error("shells and clusters must be at least 1"));
+    }
+    let mut config = Config {
+        seed,
+        ..ensembles::default_config(method, dim, shells, clusters)
+    };
+    if let Some(name) = protocol {
+        let p = config
+            .mcm
+            .as_mut()
+            .ok_or_else(|| value_error("protocol applies to the mcm method"))?;
+        p.protocol = <Protocol as clap::ValueEnum>::from_str(name, false)
+            .map_err(|_| value_error(format!("unknown mcm protocol {name:?}")))?;
+    }
+    if let Some(d) = drops {
+        if config.drops.is_none() || d == 0 {
+            return Err(value_error(
+                "drops (at least 1) applies to the droproll method",
+            ));
+        }
+        config.drops = Some(d);
+    }
+    if let Some(t) = contact_tol {
+        if config.mcm.is_none() || !(t > 0.0 && t < 1.0) {
+            return Err(value_error(
+                "contact_tol in (0, 1) applies to the mcm method",
+            ));
+        }
+        config.contact_tol = Some(t);
+    }
+    Ok(config)
+}
+
+/// Clusters grown between two looks at Ctrl-C.
+const BATCH: usize = 64;
+
+/// An ensemble, as `vorocage ensemble` computes it (no log): the JSON text
+/// of its result. Ctrl-C is honoured between batches of clusters.
+#[pyfunction]
+#[pyo3(signature = (method, dim=3, clusters=None, seed=1, shells=3, threads=None, bootstrap=1000, protocol=None, drops=None, contact_tol=None))]
+#[allow(clippy::too_many_arguments)]
+fn ensemble(
+    py: Python<'_>,
+    method: &str,
+    dim: usize,
+    clusters: Option<u64>,
+    seed: u64,
+    shells: u32,
+    threads: Option<usize>,
+    bootstrap: u32,
+    protocol: Option<&str>,
+    drops: Option<u32>,
+    contact_tol: Option<f64>,
+) -> PyResult<String> {
+    let config = config_of(
+        method,
+        dim,
+        clusters,
+        seed,
+        shells,
+        protocol,
+        drops,
+        contact_tol,
+    )?;
+    let indices: Vec<u64> = config.indices().collect();
+    let mut records = Vec::with_capacity(indices.len());
+    for batch in indices.chunks(BATCH) {
+        let grown = detached(py, threads, || {
+            batch
+                .par_iter()
+                .map(|&j| ensembles::cluster_record(&config, j))
+                .collect::<Result<Vec<_>, _>>()
+        })?;
+        records.extend(grown.map_err(|e| value_error(e.to_string()))?);
+        if py.check_signals().is_err() {
+            return Err(PyKeyboardInterrupt::new_err("interrupted between clusters"));
+        }
+    }
+    let result = ensembles::result(&config, &records, bootstrap);
+    Ok(serde_json::to_string(&result).expect("results serialise"))
+}
+
+/// Cluster `index` of an ensemble: its centres (n x dim) and each sphere's
+/// shell (-1: beyond the grown shells).
+#[pyfunction]
+#[pyo3(signature = (method, seed=1, index=0, dim=3, shells=3))]
+fn cluster<'py>(
+    py: Python<'py>,
+    method: &str,
+    seed: u64,
+    index: u64,
+    dim: usize,
+    shells: u32,
+) -> PyResult<Bound<'py, PyDict>> {
+    let config = config_of(method, dim, None, seed, shells, None, None, None)?;
+    let (centres, shell) = detached(py, Some(1), || {
+        let (c, _) = ensembles::grow_cluster(&config, index);
+        let s = contact_shells(&c.centres, ensembles::contact_tol(&config));
+        (c.centres, s)
+    })?;
+    let rows: Vec<Vec<f64>> = centres.iter().map(|p| p[..dim].to_vec()).collect();
+    let out = PyDict::new(py);
+    out.set_item(
+        "centres",
+        PyArray2::from_vec2(py, &rows).map_err(|e| value_error(e.to_string()))?,
+    )?;
+    let shell: Vec<i64> = shell
+        .iter()
+        .map(|&s| if s == u32::MAX { -1 } else { s as i64 })
+        .collect();
+    out.set_item("shells", PyArray1::from_vec(py, shell))?;
+    Ok(out)
+}
+
+/// A modified-MCM packing of `n` spheres, as `vorocage packing` makes it:
+/// the JSON text of its `packing` object.
+#[pyfunction]
+#[pyo3(signature = (n=1000, seed=1, threads=None))]
+fn packing(py: Python<'_>, n: usize, seed: u64, threads: Option<usize>) -> PyResult<String> {
+    if n < 32 {
+        return Err(value_error(format!("n must be at least 32, got {n}")));
+    }
+    let p = detached(py, threads, || {
+        pack(&PackingParams::new(n, seed), &|_, _| {})
+    })?;
+    Ok(serde_json::to_string(&p).expect("packings serialise"))
+}
+
+/// The built-in self-checks of `vorocage verify`: (name, passed, figure).
+#[pyfunction]
+fn verify(py: Python<'_>) -> PyResult<Vec<(String, bool, String)>> {
+    let checks = detached(py, None, vorocage::verify::run_builtin)?;
+    Ok(checks
+        .into_iter()
+        .map(|c| (c.name, c.passed, c.figure))
+        .collect())
+}
+
+#[pymodule]
+fn _vorocage(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(cells, m)?)?;
+    m.add_function(wrap_pyfunction!(analyze, m)?)?;
+    m.add_function(wrap_pyfunction!(ensemble, m)?)?;
+    m.add_function(wrap_pyfunction!(cluster, m)?)?;
+    m.add_function(wrap_pyfunction!(packing, m)?)?;
+    m.add_function(wrap_pyfunction!(verify, m)?)?;
+    Ok(())
+}

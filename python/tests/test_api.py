@@ -1,0 +1,110 @@
+"""The package's functions: results equal to the CLI's, shapes, errors."""
+
+import json
+import subprocess
+import warnings
+
+import numpy as np
+import pytest
+
+import vorocage
+
+
+def dumps(value):
+    return json.dumps(value, sort_keys=True)
+
+
+def test_analyze_equals_the_cli(tmp_path, vorocage_bin):
+    p = vorocage.packing(200, seed=3)
+    side, d = p["side"], p["diameter"]
+    rng = np.random.default_rng(0)
+    # A little noise so that the spheres overlap: warned about, as by the CLI.
+    points = p["positions"] + rng.uniform(-1e-3, 1e-3, p["positions"].shape)
+    np.savetxt(tmp_path / "p.txt", points, fmt="%.17g")
+    subprocess.run(
+        [vorocage_bin, "analyze", "p.txt", "--box", repr(side), "--diameter", repr(d),
+         "--out", "a.json"],
+        cwd=tmp_path, check=True, capture_output=True,
+    )
+    cli = json.loads((tmp_path / "a.json").read_text())
+    with pytest.warns(UserWarning, match="pairs overlap"):
+        ours = vorocage.analyze(points, box=side, diameters=d)
+    assert dumps(ours["summary"]) == dumps(cli["summary"])
+    for name, values in cli["spheres"].items():
+        expected = np.array([np.nan if v is None else v for v in values], dtype=np.float64)
+        np.testing.assert_array_equal(ours["spheres"][name].astype(np.float64), expected)
+
+
+def test_ensemble_equals_the_cli(tmp_path, vorocage_bin):
+    subprocess.run(
+        [vorocage_bin, "ensemble", "--method", "park", "--clusters", "40", "--seed", "7",
+         "--out", "e.json"],
+        cwd=tmp_path, check=True, capture_output=True,
+    )
+    cli = json.loads((tmp_path / "e.json").read_text())
+    ours = vorocage.ensemble("park", clusters=40, seed=7, threads=1)
+    assert dumps(ours) == dumps(cli)
+    assert dumps(vorocage.ensemble("park", clusters=40, seed=7, threads=2)) == dumps(cli)
+
+
+def test_cells_in_2d_and_3d():
+    grid = np.array([[x, y] for x in range(5) for y in range(5)], dtype=np.float64)
+    c = vorocage.cells(grid, areas=True)
+    centre = 12
+    assert c.volumes[centre] == pytest.approx(1.0, abs=1e-14)
+    assert sorted(c.neighbours(centre)) == [7, 11, 13, 17]
+    assert np.isnan(c.volumes[0]) and not c.bounded[0]
+    rng = np.random.default_rng(4)
+    p = rng.random((500, 3)) * 5
+    periodic = vorocage.cells(p, box=5.0, areas=True)
+    assert periodic.volumes.sum() == pytest.approx(125.0, rel=1e-12)
+    assert len(periodic.areas) == len(periodic.indices)
+    # The same box given three ways, and Fortran-ordered or integer input.
+    for box in ([5, 5, 5], np.diag([5.0, 5.0, 5.0])):
+        np.testing.assert_array_equal(vorocage.cells(p, box=box).volumes, periodic.volumes)
+    np.testing.assert_array_equal(vorocage.cells(np.asfortranarray(p), box=5).volumes,
+                                  periodic.volumes)
+    assert vorocage.cells(np.arange(30).reshape(10, 3) ** 1.5 % 7).volumes.shape == (10,)
+
+
+def test_cluster_packing_and_verify():
+    c = vorocage.cluster("cage", seed=1, index=0)
+    assert c["centres"].shape[1] == 3 and c["shells"][0] == 0
+    assert set(np.unique(c["shells"])) <= {-1, 0, 1, 2, 3}
+    two = vorocage.cluster("park", dim=2)
+    assert two["centres"].shape[1] == 2
+    p = vorocage.packing(64, seed=2)
+    assert p["positions"].shape == (64, 3) and 0.5 < p["phi"] < 0.7
+    assert all(check["passed"] for check in vorocage.verify())
+
+
+def test_bad_input_raises_the_right_error():
+    good = np.random.default_rng(1).random((20, 3))
+    with pytest.raises(TypeError, match=r"shape \(n, 2\) or \(n, 3\)"):
+        vorocage.cells(good[:, :1])
+    with pytest.raises(TypeError, match="dtype"):
+        vorocage.cells(np.array([["a", "b", "c"]] * 5))
+    with pytest.raises(TypeError, match="dtype"):
+        vorocage.cells(good.astype(complex))
+    nan = good.copy()
+    nan[7, 1] = np.nan
+    with pytest.raises(ValueError, match="point 7"):
+        vorocage.cells(nan)
+    dup = good.copy()
+    dup[13] = dup[4]
+    with pytest.raises(ValueError, match="point 4 and point 13 are the same point"):
+        vorocage.cells(dup)
+    with pytest.raises(ValueError, match="point 4 and point 13 are the same point in the periodic box"):
+        vorocage.cells(np.vstack([good[:13], good[4:5] + [1.0, 0.0, 0.0], good[14:]]), box=1.0)
+    with pytest.raises(ValueError, match="sides must be finite and positive"):
+        vorocage.cells(good, box=-1)
+    with pytest.raises(ValueError, match="triclinic"):
+        vorocage.cells(good, box=[[1, 0.1, 0], [0, 1, 0], [0, 0, 1]])
+    with pytest.raises(ValueError, match="method must be"):
+        vorocage.ensemble("bogus", clusters=1)
+    with pytest.raises(TypeError, match="unknown method options"):
+        vorocage.ensemble("cage", clusters=1, steps=3)
+    with pytest.raises(ValueError, match="volume fraction"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            vorocage.analyze(good, box=1.0, diameters=0.9)

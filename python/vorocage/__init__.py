@@ -1,0 +1,184 @@
+"""vorocage from Python: exact Voronoi cells, packing analysis and cluster
+ensembles of sphere packings, with numpy arrays in and out.
+
+The work runs in the Rust library without the GIL, on ``threads`` threads
+(all cores by default); results do not depend on the thread count. Arrays
+are copied only when they are not C-contiguous float64; bad input raises
+``TypeError`` (dtype, shape) or ``ValueError`` (values, naming the index).
+"""
+
+import json
+
+import numpy as np
+
+from . import _vorocage
+
+__version__ = _vorocage.__version__
+__all__ = ["Cells", "cells", "analyze", "ensemble", "cluster", "packing", "verify"]
+
+
+def _points(points, dims=(2, 3)):
+    arr = np.asarray(points)
+    if arr.dtype.kind not in "fiu":
+        raise TypeError(f"points must be an array of numbers, got dtype {arr.dtype}")
+    if arr.ndim != 2 or arr.shape[1] not in dims:
+        want = " or ".join(f"(n, {d})" for d in dims)
+        raise TypeError(f"points must have shape {want}, got {arr.shape}")
+    arr = np.ascontiguousarray(arr, dtype=np.float64)
+    finite = np.isfinite(arr).all(axis=1)
+    if not finite.all():
+        i = int(np.flatnonzero(~finite)[0])
+        raise ValueError(f"point {i} has a NaN or infinite coordinate: {arr[i].tolist()}")
+    return arr
+
+
+def _box(box):
+    """None, a side, three sides, a diagonal 3 x 3 matrix or a freud Box."""
+    if box is None:
+        return None
+    if hasattr(box, "Lx"):
+        tilts = [float(getattr(box, t, 0.0)) for t in ("xy", "xz", "yz")]
+        if any(tilts):
+            raise ValueError(f"triclinic boxes (tilts {tilts}) are not supported yet")
+        if getattr(box, "is2D", False):
+            raise ValueError("periodic 2D boxes are not supported yet")
+        return (float(box.Lx), float(box.Ly), float(box.Lz))
+    arr = np.asarray(box, dtype=np.float64)
+    if arr.ndim == 0:
+        sides = (float(arr),) * 3
+    elif arr.shape == (3,):
+        sides = tuple(float(x) for x in arr)
+    elif arr.shape == (3, 3):
+        if np.count_nonzero(arr - np.diag(np.diag(arr))):
+            raise ValueError("triclinic boxes (a non-diagonal matrix) are not supported yet")
+        sides = tuple(float(x) for x in np.diag(arr))
+    else:
+        raise TypeError(f"box must be a side, three sides or a 3 x 3 matrix, got shape {arr.shape}")
+    if not all(np.isfinite(s) and s > 0 for s in sides):
+        raise ValueError(f"box sides must be finite and positive, got {sides}")
+    return sides
+
+
+class Cells:
+    """Voronoi cells of n points.
+
+    ``volumes``: float64 (n,), NaN where the cell is unbounded (2D: areas);
+    ``offsets`` (n + 1,) and ``indices``: the neighbours of point i are
+    ``indices[offsets[i]:offsets[i + 1]]``; ``areas``: the facet areas (2D:
+    edge lengths) in the order of ``indices``, when asked for.
+    """
+
+    def __init__(self, raw, neighbours, areas):
+        self.volumes = raw["volumes"]
+        self.offsets = raw["offsets"] if neighbours else None
+        self.indices = raw["indices"] if neighbours else None
+        self.areas = raw.get("areas") if areas else None
+
+    def __len__(self):
+        return len(self.volumes)
+
+    @property
+    def bounded(self):
+        """Whether each cell is bounded."""
+        return np.isfinite(self.volumes)
+
+    def neighbours(self, i):
+        """The neighbours of point i."""
+        return self.indices[self.offsets[i] : self.offsets[i + 1]]
+
+    def __repr__(self):
+        return f"Cells({len(self)} cells, {int(self.bounded.sum())} bounded)"
+
+
+def cells(points, box=None, radii=None, neighbours=True, areas=False, threads=None):
+    """Exact Voronoi cells of ``points`` (n x 3, or n x 2 for disks) in open
+    space or the periodic box ``box`` (3D). ``radii``, when given, must all be
+    equal for now (power cells of equal spheres are the Voronoi cells)."""
+    p = _points(points)
+    if radii is not None:
+        r = np.asarray(radii, dtype=np.float64)
+        if r.ndim > 0 and r.size and np.ptp(r) != 0:
+            raise ValueError("unequal radii (Laguerre cells) are not supported yet")
+    raw = _vorocage.cells(p, _box(box), areas, threads)
+    return Cells(raw, neighbours, areas)
+
+
+def _spheres(columns):
+    out = {}
+    for name, values in columns.items():
+        if name in ("rattler", "locally_jammed", "excluded"):
+            out[name] = np.array(values, dtype=bool)
+        elif name in ("index", "contacts"):
+            out[name] = np.array(values, dtype=np.int64)
+        else:
+            out[name] = np.array([np.nan if v is None else v for v in values], dtype=np.float64)
+    return out
+
+
+def analyze(points, box=None, diameters=None, contact_tol=1e-4, margin=2.0, soft=False,
+            bootstrap=1000, threads=None):
+    """``vorocage analyze`` on sphere centres ``points`` (n x 3): a dict with
+    ``summary`` (the fields of the CLI's JSON) and ``spheres`` (per-sphere
+    arrays: volume, phi_local, contacts, voronoi_neighbours, q4, q6,
+    q4_weighted, q6_weighted, rattler, locally_jammed, excluded). Without a
+    box the sample is finite and spheres within ``margin`` diameters of its
+    edge are left out; overlaps count as contacts and warn unless ``soft``."""
+    p = _points(points, dims=(3,))
+    if diameters is None:
+        d = 1.0
+    else:
+        ds = np.asarray(diameters, dtype=np.float64).ravel()
+        if ds.size == 0 or np.ptp(ds) != 0:
+            raise ValueError("diameters must all be equal for now (polydisperse analysis is to come)")
+        d = float(ds[0])
+        if not (np.isfinite(d) and d > 0):
+            raise ValueError(f"the diameter must be positive, got {d}")
+    result = json.loads(
+        _vorocage.analyze(p, _box(box), d, contact_tol, margin, soft, bootstrap, threads)
+    )
+    result["spheres"] = _spheres(result["spheres"])
+    return result
+
+
+def ensemble(method, dim=3, clusters=None, seed=1, shells=3, threads=None, bootstrap=1000,
+             **method_options):
+    """A cluster ensemble as ``vorocage ensemble --method METHOD`` grows it (no
+    log): the result dict of its JSON. ``method_options``: ``protocol`` (mcm),
+    ``drops`` (droproll), ``contact_tol`` (mcm). Ctrl-C stops it between
+    clusters."""
+    allowed = {"protocol", "drops", "contact_tol"}
+    unknown = set(method_options) - allowed
+    if unknown:
+        raise TypeError(f"unknown method options {sorted(unknown)}; known: {sorted(allowed)}")
+    text = _vorocage.ensemble(
+        method, dim, clusters, seed, shells, threads, bootstrap,
+        method_options.get("protocol"), method_options.get("drops"),
+        method_options.get("contact_tol"),
+    )
+    return json.loads(text)
+
+
+def cluster(method, seed=1, index=0, dim=3, shells=3):
+    """Cluster ``index`` of the ensemble of ``method`` and ``seed``: a dict of
+    ``centres`` (n x dim) and ``shells`` (each sphere's shell; -1 beyond)."""
+    return _vorocage.cluster(method, seed, index, dim, shells)
+
+
+def packing(n=1000, seed=1, threads=None):
+    """A dense random packing of ``n`` spheres in a periodic cube by the
+    modified mechanical contraction method, as ``vorocage packing`` makes
+    it: a dict with ``positions`` (n x 3 array), ``box`` (three sides),
+    ``diameter``, ``phi`` and the rest of the CLI's ``packing`` JSON."""
+    result = json.loads(_vorocage.packing(n, seed, threads))
+    result["positions"] = np.array(result["positions"], dtype=np.float64)
+    result["box"] = (result["side"],) * 3
+    return result
+
+
+def verify():
+    """The built-in self-checks of ``vorocage verify``: a list of dicts
+    (name, passed, figure)."""
+    return [
+        {"name": name, "passed": passed, "figure": figure}
+        for name, passed, figure in _vorocage.verify()
+    ]

@@ -1,0 +1,52 @@
+from typing import Any, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+BoxLike = Union[None, float, Sequence[float], npt.ArrayLike, Any]
+
+class Cells:
+    volumes: npt.NDArray[np.float64]
+    offsets: Optional[npt.NDArray[np.int64]]
+    indices: Optional[npt.NDArray[np.int64]]
+    areas: Optional[npt.NDArray[np.float64]]
+    def __len__(self) -> int: ...
+    @property
+    def bounded(self) -> npt.NDArray[np.bool_]: ...
+    def neighbours(self, i: int) -> npt.NDArray[np.int64]: ...
+
+def cells(
+    points: npt.ArrayLike,
+    box: BoxLike = None,
+    radii: Optional[npt.ArrayLike] = None,
+    neighbours: bool = True,
+    areas: bool = False,
+    threads: Optional[int] = None,
+) -> Cells: ...
+def analyze(
+    points: npt.ArrayLike,
+    box: BoxLike = None,
+    diameters: Optional[npt.ArrayLike] = None,
+    contact_tol: float = 1e-4,
+    margin: float = 2.0,
+    soft: bool = False,
+    bootstrap: int = 1000,
+    threads: Optional[int] = None,
+) -> dict[str, Any]: ...
+def ensemble(
+    method: str,
+    dim: int = 3,
+    clusters: Optional[int] = None,
+    seed: int = 1,
+    shells: int = 3,
+    threads: Optional[int] = None,
+    bootstrap: int = 1000,
+    **method_options: Any,
+) -> dict[str, Any]: ...
+def cluster(
+    method: str, seed: int = 1, index: int = 0, dim: int = 3, shells: int = 3
+) -> dict[str, npt.NDArray[Any]]: ...
+def packing(n: int = 1000, seed: int = 1, threads: Optional[int] = None) -> dict[str, Any]: ...
+def verify() -> list[dict[str, Any]]: ...

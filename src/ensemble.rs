@@ -431,10 +431,13 @@ fn describe(c: &Config) -> String {
         format!(", shard {}/{}", s.index, s.count)
     });
     format!(
-        "{:?} {}D, {} clusters, seed {}, {} shells{shard}",
-        c.method, c.dim, c.clusters, c.seed, c.shells
+        "{} {}d, {} clusters, seed {}, {} shells{shard}",
+        c.method.name(),
+        c.dim,
+        c.clusters,
+        c.seed,
+        c.shells
     )
-    .to_lowercase()
 }
 
 /// The first `count` clusters of this run (or shard) as extended XYZ, one
@@ -450,7 +453,7 @@ pub fn clusters_xyz(config: &Config, count: usize) -> String {
             let mut frame = format!(
                 "{}\nProperties=species:S:1:pos:R:3:radius:R:1:shell:I:1 pbc=\"F F F\" cluster={j} method={} dim={} seed={}\n",
                 cluster.centres.len(),
-                format!("{:?}", config.method).to_lowercase(),
+                config.method.name(),
                 config.dim,
                 config.seed
             );

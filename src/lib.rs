@@ -14,6 +14,11 @@
 //! [`verify`], [`crosscheck`] and [`stability`] run the self-checks and the
 //! comparisons with CGAL and voro++. No module reaches back up this chain.
 
+// `!(x > 0.0)` is this crate's way of refusing NaN together with the bad
+// values (a NaN compares false): deliberate, so clippy's advice to write it
+// as a partial_cmp does not apply.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod analysis;
 pub mod analyze;
 pub mod cluster;

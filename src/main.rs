@@ -1,5 +1,8 @@
 //! The `vorocage` command line: parse, call the library, print.
 
+// `!(x > 0.0)` refuses NaN with the bad values on purpose (see lib.rs).
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use clap::{Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -20,7 +23,7 @@ use vorocage::report::ensemble::{frames_table, packing_table, summary_table};
 use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_rows};
 use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
-use vorocage::sample::{FrameSelection, Frames};
+use vorocage::sample::{is_plain_columns, FrameSelection, Frames, Sample};
 use vorocage::stability::{self, markdown, run_matrix};
 use vorocage::voronoi::{cells_by_parts, periodic_table, planar_cells, CellRows, VoronoiError};
 use vorocage::{input, verify};
@@ -326,23 +329,32 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                     clock.done("cells");
                     write(&cells)?;
                 }
-                (_, Some(l)) => {
-                    let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
+                (_, given) => {
+                    let Points3 {
+                        points,
+                        side,
+                        places,
+                    } = read_3d(&file, given)?;
                     clock.done("read");
-                    warn_outside_box(&name, &points, l);
-                    let table = periodic_table(points, l, arithmetic, with_areas)
-                        .map_err(|e| cells_error(&file, &e, true))?;
-                    clock.done("periodic cells");
-                    write(&table)?;
-                }
-                (_, None) => {
-                    let points = input::read_points::<3>(&file).map_err(|e| e.to_string())?;
-                    clock.done("read");
-                    let table =
-                        cells_by_parts(points, arithmetic, with_areas, &mut |p| clock.done(p))
-                            .map_err(|e| cells_error(&file, &e, false))?;
-                    clock.done("cells");
-                    write(&table)?;
+                    let explained = |e: VoronoiError| {
+                        format!(
+                            "{name}: {}",
+                            input::explain(&e, side.is_some(), &|i| places.of(i))
+                        )
+                    };
+                    if let Some(l) = side {
+                        warn_outside_box(&name, &points, l);
+                        let table =
+                            periodic_table(points, l, arithmetic, with_areas).map_err(explained)?;
+                        clock.done("periodic cells");
+                        write(&table)?;
+                    } else {
+                        let table =
+                            cells_by_parts(points, arithmetic, with_areas, &mut |p| clock.done(p))
+                                .map_err(explained)?;
+                        clock.done("cells");
+                        write(&table)?;
+                    }
                 }
             }
             clock.done("write");
@@ -379,7 +391,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 ..ensemble::default_config(method, dim as usize, shells, clusters)
             };
             // Method options given to another method are a mistake to report.
-            let method_name = format!("{method:?}").to_lowercase();
+            let method_name = method.name();
             let given = |name: &str, set: bool, applies: bool| -> Result<(), String> {
                 if set && !applies {
                     return Err(format!(
@@ -651,7 +663,7 @@ fn ensemble_command(
         let shard = config.shard.map_or(String::new(), |s| {
             format!("-shard-{}-of-{}", s.index, s.count)
         });
-        let method = format!("{:?}", config.method).to_lowercase();
+        let method = config.method.name();
         PathBuf::from(format!("ensemble-{method}-{}d{shard}.json", config.dim))
     });
     check_writable(&out)?;
@@ -978,19 +990,79 @@ fn check_writable(path: &std::path::Path) -> Result<(), String> {
     Ok(())
 }
 
-/// An error of the cell engine about the points of `file`, told by their
-/// lines and text.
-fn cells_error(file: &std::path::Path, e: &VoronoiError, periodic: bool) -> String {
-    let text = std::fs::read_to_string(file).unwrap_or_default();
-    let place = |i: usize| match input::point_line(&text, i) {
-        Some((line, t)) => format!("line {line} ({t:?})"),
-        None => format!("point {i} (counted from 0)"),
-    };
-    format!(
-        "{}: {}",
-        file.display(),
-        input::explain(e, periodic, &place)
-    )
+/// Where point i of an input is, told for messages: its line and text.
+enum Places {
+    /// A plain point file, its lines found again when asked.
+    Columns(PathBuf),
+    /// A packing file read by the sample reader.
+    Sample(PathBuf, Sample),
+}
+
+impl Places {
+    fn of(&self, i: usize) -> String {
+        match self {
+            Places::Columns(file) => {
+                let text = std::fs::read_to_string(file).unwrap_or_default();
+                match input::point_line(&text, i) {
+                    Some((line, t)) => format!("line {line} ({t:?})"),
+                    None => format!("point {i} (counted from 0)"),
+                }
+            }
+            Places::Sample(file, sample) => {
+                let text = std::fs::read_to_string(file).unwrap_or_default();
+                match &sample.lines {
+                    Some(lines) => {
+                        let t = text.lines().nth(lines[i] - 1).unwrap_or("").trim();
+                        format!("line {} ({t:?})", lines[i])
+                    }
+                    None => format!("{} ({:?})", sample.place(i), sample.positions[i]),
+                }
+            }
+        }
+    }
+}
+
+/// The 3D points of `file` in any format: plain columns by the fast
+/// parser, the other formats (extended XYZ, LAMMPS dump, .xyzd, a packing
+/// JSON) by the sample reader, which also gives the file's periodic box;
+/// `--box` (`given`) overrides it.
+fn read_3d(file: &std::path::Path, given: Option<[f64; 3]>) -> Result<Points3, String> {
+    let name = file.display();
+    if is_plain_columns(file).map_err(|e| e.to_string())? {
+        let points = input::read_points::<3>(file).map_err(|e| e.to_string())?;
+        return Ok(Points3 {
+            points,
+            side: given,
+            places: Places::Columns(file.to_path_buf()),
+        });
+    }
+    let frames = Frames::open(file).map_err(|e| e.to_string())?;
+    if frames.count() > 1 {
+        eprintln!(
+            "vorocage: warning: {name} holds {} frames; the cells are of the first",
+            frames.count()
+        );
+    }
+    let sample = frames.frame(0).map_err(|e| e.to_string())?;
+    if given.is_none() {
+        if let Some(boundary) = &sample.partly_periodic {
+            return Err(format!(
+                "{name}: {boundary}: boxes periodic in some axes only are not supported; pass --box to make all three periodic"
+            ));
+        }
+    }
+    Ok(Points3 {
+        points: sample.positions.clone(),
+        side: given.or(sample.sides),
+        places: Places::Sample(file.to_path_buf(), sample),
+    })
+}
+
+/// The points of a 3D input, its periodic box if any, and their places.
+struct Points3 {
+    points: Vec<[f64; 3]>,
+    side: Option<[f64; 3]>,
+    places: Places,
 }
 
 /// Warns when points lie outside the periodic box by more than its side.

@@ -1,7 +1,8 @@
 //! Packings users bring: plain `x y z [d]` lines, extended XYZ, LAMMPS dump
-//! files, and the binary `.xyzd` files of the packing-generation program
+//! files, the binary `.xyzd` files of the packing-generation program
 //! (little-endian f64 records x, y, z, d; the box from `--box` or from the
-//! `Packing size:` line of a `generation.conf` beside the file).
+//! `Packing size:` line of a `generation.conf` beside the file), and the
+//! JSON of `vorocage packing`.
 
 use crate::geom::vector::Vec3;
 use std::path::{Path, PathBuf};
@@ -32,6 +33,7 @@ impl Sample {
         match &self.lines {
             Some(lines) => format!("line {}", lines[i]),
             None if self.format == "xyzd" => format!("record {i} (counted from 0)"),
+            None if self.format == "vorocage packing" => format!("packing.positions[{i}]"),
             None => format!("point {i} (counted from 0)"),
         }
     }
@@ -71,11 +73,46 @@ pub struct Frames {
     starts: Vec<usize>,
 }
 
+#[derive(Clone, Copy, PartialEq, Eq)]
 enum Kind {
     Columns,
     ExtendedXyz,
     Lammps,
     Xyzd,
+    PackingJson,
+}
+
+/// The format of a text file from its first lines.
+fn kind_of(lines: &[&str]) -> Kind {
+    let first = lines.first().map_or("", |l| l.trim());
+    let second = lines.get(1).copied().unwrap_or("");
+    if first.starts_with("ITEM: TIMESTEP") {
+        Kind::Lammps
+    } else if first.starts_with('{') {
+        Kind::PackingJson
+    } else if first.parse::<usize>().is_ok() && !second.trim().is_empty() && !is_numbers(second) {
+        Kind::ExtendedXyz
+    } else {
+        Kind::Columns
+    }
+}
+
+/// Whether `path` is a plain point file (coordinates in columns), which
+/// the fast parallel parser of [`crate::input`] reads; the other formats
+/// go through [`Frames`]. Only the first lines are read.
+pub fn is_plain_columns(path: &Path) -> Result<bool, SampleError> {
+    use std::io::BufRead;
+    if path.extension().is_some_and(|e| e == "xyzd") {
+        return Ok(false);
+    }
+    let file =
+        std::fs::File::open(path).map_err(|e| error(path, None, format!("cannot read: {e}")))?;
+    let mut head = Vec::new();
+    for line in std::io::BufReader::new(file).lines().take(2) {
+        head.push(line.map_err(|e| error(path, None, format!("cannot read: {e}")))?);
+    }
+    let head: Vec<&str> = head.iter().map(String::as_str).collect();
+    Ok(kind_of(&head) == Kind::Columns)
 }
 
 impl Frames {
@@ -91,15 +128,10 @@ impl Frames {
         let text = std::fs::read_to_string(path)
             .map_err(|e| error(path, None, format!("cannot read: {e}")))?;
         let lines: Vec<&str> = text.lines().collect();
-        let first = lines.first().map_or("", |l| l.trim());
-        let second = lines.get(1).copied().unwrap_or("");
-        let (kind, starts) = if first.starts_with("ITEM: TIMESTEP") {
-            (Kind::Lammps, lammps_frame_starts(&lines))
-        } else if first.parse::<usize>().is_ok() && !second.trim().is_empty() && !is_numbers(second)
-        {
-            (Kind::ExtendedXyz, xyz_frame_starts(&lines))
-        } else {
-            (Kind::Columns, vec![0])
+        let (kind, starts) = match kind_of(&lines) {
+            Kind::Lammps => (Kind::Lammps, lammps_frame_starts(&lines)),
+            Kind::ExtendedXyz => (Kind::ExtendedXyz, xyz_frame_starts(&lines)),
+            other => (other, vec![0]),
         };
         Ok(Frames {
             path: path.to_path_buf(),
@@ -131,6 +163,7 @@ impl Frames {
             Kind::Columns => read_columns(path, &self.text),
             Kind::ExtendedXyz => xyz_frame(path, &lines(), o),
             Kind::Lammps => lammps_frame(path, &lines(), o),
+            Kind::PackingJson => read_packing_json(path, &self.text),
         }
     }
 }
@@ -284,7 +317,7 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
     // Column layout: name:type:count triples.
     let properties = get("Properties").unwrap_or("species:S:1:pos:R:3");
     let fields: Vec<&str> = properties.split(':').collect();
-    if fields.len() % 3 != 0 {
+    if !fields.len().is_multiple_of(3) {
         return Err(error(
             path,
             Some(o + 2),
@@ -514,6 +547,53 @@ fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleE
         frames: 1,
         partly_periodic,
         origin: lo,
+    })
+}
+
+/// The JSON `vorocage packing` writes: positions, the periodic cube's side
+/// and the diameter.
+fn read_packing_json(path: &Path, text: &str) -> Result<Sample, SampleError> {
+    let bad = |m: String| error(path, None, m);
+    let value: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| bad(format!("not JSON: {e}")))?;
+    if value["schema"] != "vorocage-packing/1" {
+        return Err(bad(
+            "a JSON file that is not a `vorocage packing` result (schema vorocage-packing/1)"
+                .into(),
+        ));
+    }
+    let p = &value["packing"];
+    let number = |key: &str| {
+        p[key]
+            .as_f64()
+            .filter(|x| x.is_finite() && *x > 0.0)
+            .ok_or_else(|| bad(format!("packing.{key} is not a positive number")))
+    };
+    let (side, diameter) = (number("side")?, number("diameter")?);
+    let positions: Vec<Vec3> = p["positions"]
+        .as_array()
+        .ok_or_else(|| bad("packing.positions is not a list".into()))?
+        .iter()
+        .enumerate()
+        .map(|(i, q)| {
+            let x = |k: usize| q.get(k).and_then(|v| v.as_f64()).filter(|x| x.is_finite());
+            match (x(0), x(1), x(2)) {
+                (Some(a), Some(b), Some(c)) => Ok([a, b, c]),
+                _ => Err(bad(format!(
+                    "packing.positions[{i}] is not three finite numbers"
+                ))),
+            }
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(Sample {
+        diameters: Some(vec![diameter; positions.len()]),
+        positions,
+        sides: Some([side; 3]),
+        format: "vorocage packing",
+        lines: None,
+        frames: 1,
+        partly_periodic: None,
+        origin: [0.0; 3],
     })
 }
 

@@ -112,6 +112,34 @@ fn a_generated_packing_analysed_from_two_formats() {
     assert!(ok, "{err}");
     assert_eq!(json(&dir, "b.json")["summary"], *s);
     assert_eq!(json(&dir, "b.json")["source"]["format"], "lammps dump");
+
+    // The packing's own JSON, read by analyze; and voronoi reads every
+    // format with the file's box: the same cells from the extended XYZ and
+    // from plain columns with --box.
+    let (ok, _, err) = vorocage(&dir, &["analyze", "p.json", "--out", "c.json"]);
+    assert!(ok, "{err}");
+    assert_eq!(json(&dir, "c.json")["summary"], *s);
+    let columns: String = xyz
+        .lines()
+        .skip(2)
+        .map(|row| {
+            let w: Vec<&str> = row.split_whitespace().collect();
+            format!("{} {} {}\n", w[1], w[2], w[3])
+        })
+        .collect();
+    std::fs::write(dir.join("p.txt"), columns).unwrap();
+    let (ok, from_xyz, err) = vorocage(&dir, &["voronoi", "p.xyz"]);
+    assert!(ok, "{err}");
+    let (ok, from_columns, err) = vorocage(&dir, &["voronoi", "p.txt", "--box", l]);
+    assert!(ok, "{err}");
+    let rows = |t: &str| -> Vec<String> {
+        t.lines()
+            .filter(|r| !r.starts_with('#'))
+            .map(String::from)
+            .collect()
+    };
+    assert_eq!(rows(&from_xyz), rows(&from_columns));
+    assert_eq!(rows(&from_xyz).len(), 150);
 }
 
 #[test]

@@ -103,10 +103,7 @@ mod tests {
         assert!(close(order_pair(3, &fcc, &areas), REFERENCES[0].1));
         let (bcc, areas) = lattice_bonds(Cubic::BodyCentred);
         assert_eq!(bcc.len(), 14);
-        assert!(close(
-            order_pair(3, &bcc, &vec![1.0; 14]),
-            [0.03637, 0.51069]
-        ));
+        assert!(close(order_pair(3, &bcc, &[1.0; 14]), [0.03637, 0.51069]));
         assert!(close(order_pair(3, &bcc, &areas), [0.22403, 0.56694]));
         let nearest: Vec<Vec3> = bcc.iter().filter(|b| norm2(b) < 0.8).copied().collect();
         assert_eq!(nearest.len(), 8);

@@ -36,6 +36,18 @@ pub enum Method {
     Mcm,
 }
 
+impl Method {
+    /// The name users type and files carry (`--method`, the JSON).
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Cage => "cage",
+            Method::Park => "park",
+            Method::DropRoll => "droproll",
+            Method::Mcm => "mcm",
+        }
+    }
+}
+
 /// The local growth rule.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -193,6 +205,14 @@ pub fn contact_directions(centre: &Vec3, others: &[Vec3]) -> Vec<Vec3> {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn method_names_are_the_json_names() {
+        for m in [Method::Cage, Method::Park, Method::DropRoll, Method::Mcm] {
+            assert_eq!(serde_json::to_value(m).unwrap(), m.name());
+        }
+    }
+
     use super::*;
     use crate::analysis::contacts::contact_shells;
     use rand::SeedableRng;

@@ -69,11 +69,11 @@ mod tests {
                         if orient3d(t[0], t[1], t[2], t[3]) != Sign::Positive {
                             continue;
                         }
-                        for e in 0..8 {
+                        for (e, corner) in corners.iter().enumerate() {
                             if [a, b, c, d].contains(&e) {
                                 continue;
                             }
-                            assert_ne!(insphere_perturbed(t, &corners[e]), Sign::Zero);
+                            assert_ne!(insphere_perturbed(t, corner), Sign::Zero);
                         }
                     }
                 }

@@ -26,12 +26,7 @@ use crate::voronoi::planar_cells_with_polygons;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
-pub const METHODS: [(Method, &str); 4] = [
-    (Method::Cage, "cage"),
-    (Method::Park, "park"),
-    (Method::DropRoll, "droproll"),
-    (Method::Mcm, "mcm"),
-];
+pub const METHODS: [Method; 4] = [Method::Cage, Method::Park, Method::DropRoll, Method::Mcm];
 
 /// Spheres of the report's packing.
 pub const PACKING_SPHERES: usize = 1000;
@@ -173,7 +168,8 @@ pub fn gather(
     let mut by_dim = [Vec::new(), Vec::new()];
     let dims: &[usize] = if extras.with_2d { &[3, 2] } else { &[3] };
     for &dim in dims {
-        for (method, name) in METHODS {
+        for method in METHODS {
+            let name = method.name();
             let ensembles = &mut by_dim[3 - dim];
             if let Some(r) = loaded
                 .iter()

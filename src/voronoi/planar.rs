@@ -27,11 +27,14 @@ pub fn planar_cells(points: &[[f64; 2]]) -> Result<Vec<Cell>, VoronoiError> {
         .collect())
 }
 
-/// The cells of `points` with their polygons (vertices counter-clockwise;
-/// `None` when unbounded), for drawing.
+/// A cell's polygon: its vertices counter-clockwise.
+pub type Polygon = Vec<[f64; 2]>;
+
+/// The cells of `points` with their polygons (`None` when unbounded), for
+/// drawing.
 pub fn planar_cells_with_polygons(
     points: &[[f64; 2]],
-) -> Result<Vec<(Cell, Option<Vec<[f64; 2]>>)>, VoronoiError> {
+) -> Result<Vec<(Cell, Option<Polygon>)>, VoronoiError> {
     check(points)?;
     let input: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p[0], p[1])).collect();
     let dt = Dt::bulk_load_stable(input).map_err(|e| VoronoiError::Planar(format!("{e:?}")))?;

@@ -211,6 +211,9 @@ impl CellTable {
 /// and periodic cells).
 pub trait CellRows: Sync {
     fn len(&self) -> usize;
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
     /// Volume (`None` when unbounded) of cell `i`; calls `facet(neighbour,
     /// area)` for each facet, the area `None` when the rows hold none.
     fn row(&self, i: usize, facet: &mut dyn FnMut(u32, Option<f64>)) -> Option<f64>;

@@ -4,8 +4,8 @@
 
 use crate::analysis::packing::{analyse_spheres, bounds, inside_margin, PackingSummary, PerSphere};
 use crate::analysis::stats::Bootstrap;
-use crate::input;
-use crate::sample::{common_diameter, Sample};
+use crate::io::points as input;
+use crate::io::sample::{common_diameter, Sample};
 use crate::voronoi::VoronoiError;
 use std::path::Path;
 

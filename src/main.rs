@@ -10,12 +10,16 @@ use std::process::ExitCode;
 use vorocage::analysis::packing::{jamming_of_packing, pool_frames, PackingSummary};
 use vorocage::analysis::stats::Bootstrap;
 use vorocage::analyze::{analyse_sample, outside_box_warning, AnalysedFrame, AnalyzeOptions};
+use vorocage::check::crosscheck::{Method, Tools};
+use vorocage::check::families::{generate, to_text, Family, Spec};
+use vorocage::check::matrix::{self, markdown, run_matrix};
+use vorocage::check::verify;
 use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::Method as ClusterMethod;
-use vorocage::crosscheck::{Method, Tools};
 use vorocage::ensemble::{self, Config, Shard};
-use vorocage::generate::{generate, to_text, Family, Spec};
 use vorocage::geom::predicates::Arithmetic;
+use vorocage::io::points as input;
+use vorocage::io::sample::{is_plain_columns, FrameSelection, Frames, Sample};
 use vorocage::packing::{pack, PackingParams};
 use vorocage::report::cells::{write_cells, CellsFormat, CellsSource};
 use vorocage::report::chart::{speed_accuracy, speed_accuracy_csv, speed_accuracy_svg};
@@ -23,10 +27,7 @@ use vorocage::report::ensemble::{frames_table, packing_table, summary_table};
 use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_rows};
 use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
-use vorocage::sample::{is_plain_columns, FrameSelection, Frames, Sample};
-use vorocage::stability::{self, markdown, run_matrix};
 use vorocage::voronoi::{cells_by_parts, periodic_table, planar_cells, CellRows, VoronoiError};
-use vorocage::{input, verify};
 
 #[derive(Parser)]
 #[command(
@@ -572,7 +573,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                         .join(format!("vorocage-verify-{}", std::process::id()));
                     let rows = run_matrix(
                         &tools,
-                        &stability::cases(largest),
+                        &matrix::cases(largest),
                         methods,
                         std::time::Duration::from_secs_f64(timeout),
                         &scratch,

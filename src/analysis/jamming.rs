@@ -10,7 +10,7 @@
 //! - A non-rattler is *locally jammed* (Donev et al.) when it cannot move
 //!   with all others fixed: its contact directions to non-rattlers lie in
 //!   no closed hemisphere, decided exactly by the caging test
-//!   ([`crate::hull`]) on the bond vectors.
+//!   ([`crate::surface::hull`]) on the bond vectors.
 //! - Maxwell's count: a rigid network needs at least as many contacts
 //!   among the free non-rattlers (and from them to held spheres) as they
 //!   have degrees of freedom, d per sphere less the d translations of a
@@ -19,7 +19,7 @@
 
 use super::stats::{Estimate, Ratio};
 use crate::geom::vector::Vec3;
-use crate::hull::{caged2, caged3};
+use crate::surface::hull::{caged2, caged3};
 use serde::{Deserialize, Serialize};
 
 /// The diagnostics at one contact tolerance.

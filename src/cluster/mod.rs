@@ -12,10 +12,10 @@
 pub mod droproll;
 pub mod mcm;
 
-use crate::free_arcs::FreeArcs;
 use crate::geom::vector::{norm2, sub, Vec3};
-use crate::hull::{caged2, caged3};
-use crate::polytope::FreeSurface;
+use crate::surface::free_arcs::FreeArcs;
+use crate::surface::hull::{caged2, caged3};
+use crate::surface::polytope::FreeSurface;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 

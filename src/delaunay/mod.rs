@@ -11,6 +11,7 @@
 //! oriented so that replacing its infinite vertex by a point beyond its hull
 //! facet gives a positive tetrahedron.
 
+mod epoch_map;
 mod error;
 pub mod mesh;
 mod order;
@@ -19,11 +20,11 @@ mod validate;
 pub use error::{describe_problem, DelaunayError};
 pub use mesh::INFINITE;
 
-use crate::epoch_map::EpochMap;
 use crate::geom::perturbed::insphere_perturbed_with;
 use crate::geom::predicates::{
     check_coordinate, collinear3d, orient3d, orient3d_with, Arithmetic, Sign,
 };
+use epoch_map::EpochMap;
 use mesh::{link, link_cell, link_face, TetMesh};
 
 /// Seed of the insertion order: fixed, so a triangulation is reproducible.

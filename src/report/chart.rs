@@ -1,7 +1,7 @@
 //! Figures as SVG (plotters' SVG backend: no system fonts or libraries).
 
-use crate::crosscheck::Method;
-use crate::stability::{Row, Verdict};
+use crate::check::crosscheck::Method;
+use crate::check::matrix::{Row, Verdict};
 use plotters::prelude::*;
 
 /// One way of computing cells on the speed-against-accuracy chart.

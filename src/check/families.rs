@@ -132,7 +132,8 @@ mod tests {
     #[test]
     fn text_reads_back_exactly() {
         let points = generate(&spec(Family::Uniform));
-        let back: Vec<[f64; 3]> = crate::input::parse_points(&to_text(&points, "t"), "t").unwrap();
+        let back: Vec<[f64; 3]> =
+            crate::io::points::parse_points(&to_text(&points, "t"), "t").unwrap();
         assert_eq!(back, points);
     }
 }

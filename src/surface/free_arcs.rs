@@ -4,7 +4,7 @@
 //!
 //! With the disk at the origin and a neighbour at a (|a| < 2), a touching
 //! disk at unit direction x overlaps it iff x . a > |a|^2 / 2, as in 3D (see
-//! [`crate::polytope`]). The free set is the unit circle cut by the polygon
+//! [`crate::surface::polytope`]). The free set is the unit circle cut by the polygon
 //! P = { x : x . a_k <= |a_k|^2 / 2 } (four far lines |x_i| <= 10 bound it);
 //! it has positive length exactly when some vertex of P lies strictly
 //! outside the unit disk. The vertices are the intersections of two lines

@@ -98,7 +98,7 @@ fn kind_of(lines: &[&str]) -> Kind {
 }
 
 /// Whether `path` is a plain point file (coordinates in columns), which
-/// the fast parallel parser of [`crate::input`] reads; the other formats
+/// the fast parallel parser of [`crate::io::points`] reads; the other formats
 /// go through [`Frames`]. Only the first lines are read.
 pub fn is_plain_columns(path: &Path) -> Result<bool, SampleError> {
     use std::io::BufRead;

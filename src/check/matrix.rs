@@ -3,8 +3,8 @@
 //! reference (CGAL with exact constructions; in a periodic box, where CGAL has
 //! no exact-construction mode, CGAL's periodic triangulation).
 
-use crate::crosscheck::{compare, run, Agreement, Method, Outcome, TableCell, Tools};
-use crate::generate::{generate, to_text, Family, Spec};
+use crate::check::crosscheck::{compare, run, Agreement, Method, Outcome, TableCell, Tools};
+use crate::check::families::{generate, to_text, Family, Spec};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 

@@ -1,9 +1,9 @@
 //! `vorocage verify`: built-in self-checks, each with the figure it measured.
 
-use crate::crosscheck::Method;
+use crate::check::crosscheck::Method;
+use crate::check::matrix::{reference_of, Row};
 use crate::delaunay::Delaunay3;
 use crate::lattice::{square_grid, triangular_lattice, Cubic};
-use crate::stability::{reference_of, Row};
 use crate::voronoi::{periodic_cells, planar_cells, Voronoi3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -6,7 +6,7 @@
 //! Only the sign of an orientation predicate is used, supplied by the caller,
 //! so the same code serves the contact directions of caging (on `robust`'s
 //! orient3d) and the polar points of the parking polytope (see
-//! [`crate::polytope`]). Coplanar points are fine: "strictly beyond" keeps the
+//! [`crate::surface::polytope`]). Coplanar points are fine: "strictly beyond" keeps the
 //! hull convex, with coplanar neighbouring triangles where a face has more
 //! than three vertices; repeated points are never beyond and are skipped.
 

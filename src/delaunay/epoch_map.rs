@@ -53,7 +53,9 @@ impl EpochMap {
         }
     }
 
-    #[inline]
+    /// The value of `key`, if any (the tests look entries up; the
+    /// triangulation only inserts and takes).
+    #[cfg(test)]
     pub fn get(&self, key: u64) -> Option<u32> {
         if self.entries.is_empty() {
             return None;

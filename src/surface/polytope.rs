@@ -21,7 +21,7 @@
 use crate::geom::integer::{cross_int, det3_int, dot_int, lowest_exponent, scaled_integer};
 use crate::geom::predicates::Sign;
 use crate::geom::vector::{add, cross, dot, norm2, scale, sub, Vec3};
-use crate::hull::hull;
+use crate::surface::hull::hull;
 use num_bigint::BigInt;
 use num_traits::{Signed, Zero};
 use rand::RngExt;

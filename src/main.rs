@@ -3,7 +3,7 @@
 // `!(x > 0.0)` refuses NaN with the bad values on purpose (see lib.rs).
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -97,7 +97,7 @@ enum Command {
     Ensemble {
         /// How the clusters are grown.
         #[arg(long, value_enum)]
-        method: MethodArg,
+        method: ClusterMethod,
         /// 3 for spheres, 2 for disks.
         #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(2..=3))]
         dim: u8,
@@ -258,20 +258,6 @@ enum Command {
     },
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum MethodArg {
-    /// Add random touching spheres until each sphere is caged.
-    Cage,
-    /// Add random touching spheres until each sphere is saturated.
-    Park,
-    /// Park the first shell, then drop spheres and roll them to rest under
-    /// a central gravity.
-    #[value(name = "droproll")]
-    DropRoll,
-    /// Contract a gas of spheres around a fixed central one.
-    Mcm,
-}
-
 fn main() -> ExitCode {
     fixed_mmap_threshold();
     quiet_on_closed_pipe();
@@ -380,12 +366,6 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             bootstrap,
             out,
         } => {
-            let method = match method {
-                MethodArg::Cage => ClusterMethod::Cage,
-                MethodArg::Park => ClusterMethod::Park,
-                MethodArg::DropRoll => ClusterMethod::DropRoll,
-                MethodArg::Mcm => ClusterMethod::Mcm,
-            };
             let mut config = Config {
                 seed,
                 shard,

@@ -16,9 +16,9 @@ use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::Method;
 use vorocage::ensemble::{self as ensembles, Config};
 use vorocage::geom::predicates::Arithmetic;
+use vorocage::io::sample::Sample;
 use vorocage::packing::{pack, PackingParams};
 use vorocage::report::spheres::per_sphere_json;
-use vorocage::sample::Sample;
 use vorocage::voronoi::{cells_by_parts, periodic_table, planar_cells, CellRows, VoronoiError};
 
 fn value_error(message: impl Into<String>) -> PyErr {
@@ -48,7 +48,7 @@ fn detached<T: Send>(
 /// An engine error with the points named by their index (from 0).
 fn cells_error(e: &VoronoiError, periodic: bool) -> PyErr {
     let place = |i: usize| format!("point {i}");
-    value_error(vorocage::input::explain(e, periodic, &place))
+    value_error(vorocage::io::points::explain(e, periodic, &place))
 }
 
 /// Rows per parallel task of [`csr`].
@@ -261,15 +261,11 @@ fn analyze(
 }
 
 fn method_of(name: &str) -> PyResult<Method> {
-    match name {
-        "cage" => Ok(Method::Cage),
-        "park" => Ok(Method::Park),
-        "droproll" => Ok(Method::DropRoll),
-        "mcm" => Ok(Method::Mcm),
-        _ => Err(value_error(format!(
+    <Method as clap::ValueEnum>::from_str(name, false).map_err(|_| {
+        value_error(format!(
             "method must be cage, park, droproll or mcm, got {name:?}"
-        ))),
-    }
+        ))
+    })
 }
 
 /// The ensemble configuration the CLI builds from the same arguments.
@@ -420,7 +416,7 @@ fn packing(py: Python<'_>, n: usize, seed: u64, threads: Option<usize>) -> PyRes
 /// The built-in self-checks of `vorocage verify`: (name, passed, figure).
 #[pyfunction]
 fn verify(py: Python<'_>) -> PyResult<Vec<(String, bool, String)>> {
-    let checks = detached(py, None, vorocage::verify::run_builtin)?;
+    let checks = detached(py, None, vorocage::check::verify::run_builtin)?;
     Ok(checks
         .into_iter()
         .map(|c| (c.name, c.passed, c.figure))

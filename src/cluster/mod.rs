@@ -26,13 +26,21 @@ pub const CONTACT_GAP: f64 = 1e-9;
 /// sampler takes over (cheap while much of the surface is free).
 const QUICK_DRAWS: usize = 32;
 
-/// How a cluster is made.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+/// How a cluster is made (also the values of `--method`).
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
+    /// Add random touching spheres until each sphere is caged.
     Cage,
+    /// Add random touching spheres until each sphere is saturated.
     Park,
+    /// Park the first shell, then drop spheres and roll them to rest under
+    /// a central gravity.
+    #[value(name = "droproll")]
     DropRoll,
+    /// Contract a gas of spheres around a fixed central one.
     Mcm,
 }
 

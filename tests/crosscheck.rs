@@ -5,8 +5,8 @@
 
 use std::path::PathBuf;
 use std::time::Duration;
-use vorocage::crosscheck::{Method, Tools};
-use vorocage::stability::{cases, run_matrix, Verdict};
+use vorocage::check::crosscheck::{Method, Tools};
+use vorocage::check::matrix::{cases, run_matrix, Verdict};
 
 #[test]
 fn vorocage_agrees_with_the_exact_reference_on_every_family() {

@@ -47,37 +47,7 @@ proptest! {
 
     #[test]
     fn facets_agree_from_both_sides(points in point_set(600)) {
-        if let Ok(dt) = Delaunay3::new(points.clone()) {
-            let all: Vec<u32> = (0..points.len() as u32).collect();
-            let cells = Voronoi3::new(&dt).cells(&all);
-            for (i, cell) in cells.iter().enumerate() {
-                if let Some(v) = cell.volume {
-                    prop_assert!(v > 0.0);
-                }
-                // A facet's area is computed from rounded circumcentres: its
-                // error is relative to the cell's facets, not to itself (exact
-                // arithmetic decides only whether it is zero), or, in a cell
-                // whose other facets are unbounded, to the squared edge (the
-                // scale of `EXACT_CHECK_BELOW`). Grid points that are
-                // cospherical in decimals but not in binary give facets of
-                // about 1e-18 that are exactly not zero.
-                let largest = cell.facets.iter().map(|f| f.area).filter(|a| a.is_finite()).fold(0.0, f64::max);
-                for f in &cell.facets {
-                    let d = [0, 1, 2].map(|k| points[f.neighbour as usize][k] - points[i][k]);
-                    let edge2 = d.iter().map(|x| x * x).sum::<f64>();
-                    let back = cells[f.neighbour as usize]
-                        .facets
-                        .iter()
-                        .find(|g| g.neighbour == i as u32);
-                    prop_assert!(back.is_some(), "{} -> {} one-sided", i, f.neighbour);
-                    let b = back.unwrap().area;
-                    prop_assert!(
-                        b == f.area || (b - f.area).abs() <= (1e-9 * largest).max(1e-10 * edge2),
-                        "{} <-> {}: {} vs {}", i, f.neighbour, f.area, b
-                    );
-                }
-            }
-        }
+        facets_agree(&points)?;
     }
 
     #[test]
@@ -87,13 +57,7 @@ proptest! {
         unique.sort_by(|a, b| a.partial_cmp(b).unwrap());
         unique.dedup();
         prop_assume!(unique.len() == scaled.len());
-        let result = periodic_cells(&scaled, side).unwrap();
-        let total: f64 = result.cells.iter().map(|c| c.volume.unwrap()).sum();
-        prop_assert!((total - side.powi(3)).abs() <= 1e-12 * side.powi(3),
-            "sum {} vs {}", total, side.powi(3));
-        // Facet areas agree from both sides: total over all facets is even.
-        let facets: usize = result.cells.iter().map(|c| c.facets.len()).sum();
-        prop_assert_eq!(facets % 2, 0);
+        periodic_volumes_fill(&scaled, side)?;
     }
 
     #[test]
@@ -101,10 +65,173 @@ proptest! {
         let mut p: Vec<[f64; 2]> = points.iter().map(|&(x, y)| [x as f64, y as f64]).collect();
         p.sort_by(|a, b| a.partial_cmp(b).unwrap());
         p.dedup();
-        if let Ok(cells) = planar_cells(&p) {
-            for c in &cells {
-                if let Some(a) = c.volume { prop_assert!(a > 0.0); }
+        // Unless all points lie on one line, the cells exist.
+        let collinear = p.len() < 3 || p.iter().all(|q| {
+            (p[1][0] - p[0][0]) * (q[1] - p[0][1]) == (p[1][1] - p[0][1]) * (q[0] - p[0][0])
+        });
+        match planar_cells(&p) {
+            Ok(cells) => {
+                prop_assert!(!collinear);
+                for c in &cells {
+                    if let Some(a) = c.volume { prop_assert!(a > 0.0); }
+                }
+            }
+            Err(e) => prop_assert!(collinear, "{:?}: {}", p, e),
+        }
+    }
+}
+
+/// Every facet is seen from both of its cells, with the same area within
+/// the rounding of its circumcentres.
+fn facets_agree(points: &[[f64; 3]]) -> Result<(), TestCaseError> {
+    if let Ok(dt) = Delaunay3::new(points.to_vec()) {
+        let all: Vec<u32> = (0..points.len() as u32).collect();
+        let cells = Voronoi3::new(&dt).cells(&all);
+        for (i, cell) in cells.iter().enumerate() {
+            if let Some(v) = cell.volume {
+                prop_assert!(v > 0.0);
+            }
+            // A facet's area is computed from rounded circumcentres: its
+            // error is relative to the cell's facets, not to itself (exact
+            // arithmetic decides only whether it is zero), or, in a cell
+            // whose other facets are unbounded, to the squared edge (the
+            // scale of `EXACT_CHECK_BELOW`). Grid points that are
+            // cospherical in decimals but not in binary give facets of
+            // about 1e-18 that are exactly not zero.
+            let largest = cell
+                .facets
+                .iter()
+                .map(|f| f.area)
+                .filter(|a| a.is_finite())
+                .fold(0.0, f64::max);
+            for f in &cell.facets {
+                let d = [0, 1, 2].map(|k| points[f.neighbour as usize][k] - points[i][k]);
+                let edge2 = d.iter().map(|x| x * x).sum::<f64>();
+                let back = cells[f.neighbour as usize]
+                    .facets
+                    .iter()
+                    .find(|g| g.neighbour == i as u32);
+                prop_assert!(back.is_some(), "{} -> {} one-sided", i, f.neighbour);
+                let b = back.unwrap().area;
+                prop_assert!(
+                    b == f.area || (b - f.area).abs() <= (1e-9 * largest).max(1e-10 * edge2),
+                    "{} <-> {}: {} vs {}",
+                    i,
+                    f.neighbour,
+                    f.area,
+                    b
+                );
             }
         }
     }
+    Ok(())
+}
+
+/// The periodic cells of `points` fill the box of side `side`, and every
+/// facet has its twin.
+fn periodic_volumes_fill(points: &[[f64; 3]], side: f64) -> Result<(), TestCaseError> {
+    let result = periodic_cells(points, side).unwrap();
+    let total: f64 = result.cells.iter().map(|c| c.volume.unwrap()).sum();
+    prop_assert!(
+        (total - side.powi(3)).abs() <= 1e-12 * side.powi(3),
+        "sum {} vs {}",
+        total,
+        side.powi(3)
+    );
+    let facets: usize = result.cells.iter().map(|c| c.facets.len()).sum();
+    prop_assert_eq!(facets % 2, 0);
+    Ok(())
+}
+
+// The shrunk failures proptest once found, kept as named tests with their
+// inputs (they are also in properties.proptest-regressions, by hash). Only
+// the inputs were recorded with the first two; the grid cases are the
+// facet-area failure described at the third.
+
+/// Four points in a box of side 3.9, far larger than their spacing, so
+/// that the cells reach across many images.
+#[test]
+fn four_sparse_points_in_a_large_periodic_box() {
+    let side = 3.899653203169012;
+    let p: Vec<[f64; 3]> = [
+        [0.0, 0.5, 0.0],
+        [0.625, 0.375, 0.875],
+        [0.75, 0.375, 0.125],
+        [0.875, 0.5, 0.75],
+    ]
+    .iter()
+    .map(|q| q.map(|x| x * side))
+    .collect();
+    periodic_volumes_fill(&p, side).unwrap();
+}
+
+/// Four points in a box of side 1.2.
+#[test]
+fn four_points_in_a_small_periodic_box() {
+    let side = 1.1965767093780189;
+    let p: Vec<[f64; 3]> = [
+        [0.625, 0.0, 0.75],
+        [0.625, 0.875, 0.625],
+        [0.75, 0.875, 0.5],
+        [0.875, 0.125, 0.625],
+    ]
+    .iter()
+    .map(|q| q.map(|x| x * side))
+    .collect();
+    periodic_volumes_fill(&p, side).unwrap();
+}
+
+/// Points on a grid of fifths: cospherical in decimals but not in binary,
+/// so some facets are about 1e-18, exactly not zero, and their rounding
+/// noise differed between the two sides (the area tolerance then had no
+/// scale in such a cell).
+#[test]
+fn grid_of_fifths_ten_points() {
+    grid_case(&[
+        [0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.4],
+        [0.0, 0.4, 0.0],
+        [0.2, 0.2, 0.8],
+        [0.2, 0.8, 0.8],
+        [0.4, 0.2, 0.4],
+        [0.4, 0.4, 0.6],
+        [0.4, 0.6, 0.6],
+        [0.6, 0.0, 0.8],
+        [0.8, 0.0, 0.0],
+    ]);
+}
+
+/// The same on 22 points of the grid of fifths.
+#[test]
+fn grid_of_fifths_twenty_two_points() {
+    grid_case(&[
+        [0.0, 0.0, 0.4],
+        [0.0, 0.0, 0.6],
+        [0.0, 0.0, 0.8],
+        [0.0, 0.2, 0.0],
+        [0.0, 0.6, 0.0],
+        [0.0, 0.6, 0.2],
+        [0.0, 0.8, 0.0],
+        [0.0, 0.8, 0.6],
+        [0.2, 0.0, 0.8],
+        [0.2, 0.2, 0.2],
+        [0.2, 0.6, 0.8],
+        [0.2, 0.8, 0.0],
+        [0.2, 0.8, 0.8],
+        [0.4, 0.4, 0.0],
+        [0.4, 0.6, 0.8],
+        [0.6, 0.0, 0.0],
+        [0.6, 0.6, 0.6],
+        [0.6, 0.8, 0.0],
+        [0.6, 0.8, 0.4],
+        [0.8, 0.0, 0.0],
+        [0.8, 0.0, 0.4],
+        [0.8, 0.2, 0.2],
+    ]);
+}
+
+/// A grid case: a valid Delaunay triangulation whose facets agree.
+fn grid_case(points: &[[f64; 3]]) {
+    assert_eq!(Delaunay3::new(points.to_vec()).unwrap().validate(), Ok(()));
+    facets_agree(points).unwrap();
 }

@@ -91,6 +91,12 @@ impl TetMesh {
 
     /// Sets one side of a link only (the other side is set later).
     #[inline]
+    /// Overwrites a cell's vertices: for tests that corrupt a mesh.
+    #[cfg(test)]
+    pub fn set_vertices(&mut self, c: u32, v: [u32; 4]) {
+        self.vertices[c as usize] = v;
+    }
+
     pub fn set_link(&mut self, c: u32, f: usize, l: u32) {
         self.links[c as usize][f] = l;
     }

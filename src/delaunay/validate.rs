@@ -101,3 +101,62 @@ pub fn validate(dt: &Delaunay3) -> Result<(), String> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::delaunay::mesh::link;
+
+    fn random(n: usize) -> Delaunay3 {
+        // A fixed scatter with no special structure.
+        let points: Vec<[f64; 3]> = (0..n)
+            .map(|k| {
+                let t = k as f64;
+                [
+                    (t * 0.618_034).fract(),
+                    (t * 0.414_214).fract(),
+                    (t * 0.732_051).fract(),
+                ]
+            })
+            .collect();
+        Delaunay3::new(points).unwrap()
+    }
+
+    /// A triangulation corrupted by hand is rejected, each corruption with
+    /// the invariant it breaks named: a one-sided link, two vertices of a
+    /// cell swapped, a vertex moved to the middle of the box (into others'
+    /// circumspheres), a vertex without an incident cell.
+    #[test]
+    fn corrupted_triangulations_are_rejected() {
+        let good = random(60);
+        assert_eq!(validate(&good), Ok(()));
+        let finite = good
+            .mesh
+            .live_cells()
+            .find(|&c| good.mesh.infinite_position(c).is_none())
+            .unwrap();
+
+        let mut dt = good.clone();
+        let other = dt.mesh.neighbour(finite, 1);
+        dt.mesh.set_link(finite, 0, link(other, 0));
+        assert!(validate(&dt).unwrap_err().contains("is not mutual"));
+
+        let mut dt = good.clone();
+        let [a, b, c, d] = dt.mesh.vertices(finite);
+        dt.mesh.set_vertices(finite, [b, a, c, d]);
+        let e = validate(&dt).unwrap_err();
+        // The faces are numbered by their opposite vertex: the swap shows
+        // first as two faces no longer matching their neighbours'.
+        assert!(e.contains("disagree on their shared face"), "{e}");
+
+        let mut dt = good.clone();
+        let v = dt.mesh.vertices(finite)[0];
+        dt.points[v as usize] = [0.5; 3];
+        let e = validate(&dt).unwrap_err();
+        assert!(e.starts_with("not Delaunay: vertex"), "a moved vertex: {e}");
+
+        let mut dt = good.clone();
+        dt.vertex_cell[3] = u32::MAX;
+        assert_eq!(validate(&dt).unwrap_err(), "vertex 3 has no incident cell");
+    }
+}

@@ -351,3 +351,33 @@ impl<'a> Voronoi3<'a> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The centre of a unit cube among its eight corners: its cell is the
+    /// octahedron |x| + |y| + |z| <= 3/4 about it (each corner's bisector
+    /// plane), of volume 4/3 (3/4)^3 = 9/16, with eight equal triangular
+    /// facets of area sqrt(3)/2 (3/4)^2; the corners' cells are unbounded.
+    #[test]
+    fn the_centre_of_a_cube_has_an_octahedral_cell() {
+        let mut points: Vec<[f64; 3]> = (0..8)
+            .map(|k| [(k & 1) as f64, ((k >> 1) & 1) as f64, ((k >> 2) & 1) as f64])
+            .collect();
+        points.push([0.5; 3]);
+        let dt = Delaunay3::new(points).unwrap();
+        let cells = Voronoi3::new(&dt).cells(&[8, 0]);
+        let centre = &cells[0];
+        assert!((centre.volume.unwrap() - 9.0 / 16.0).abs() < 1e-15);
+        assert_eq!(centre.facets.len(), 8);
+        let area = 3f64.sqrt() / 2.0 * 0.75f64.powi(2);
+        for f in &centre.facets {
+            assert!((f.area - area).abs() < 1e-15, "{}", f.area);
+        }
+        let mut neighbours: Vec<u32> = centre.facets.iter().map(|f| f.neighbour).collect();
+        neighbours.sort_unstable();
+        assert_eq!(neighbours, (0..8).collect::<Vec<u32>>());
+        assert_eq!(cells[1].volume, None);
+    }
+}

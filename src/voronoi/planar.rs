@@ -158,3 +158,31 @@ fn check(points: &[[f64; 2]]) -> Result<(), VoronoiError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 5 x 5 grid: the inner cells are unit squares with four edge
+    /// neighbours (the diagonal ones touch at a corner only, a zero-length
+    /// edge), the border cells are unbounded; collinear input is refused.
+    #[test]
+    fn cells_of_a_square_grid() {
+        let grid: Vec<[f64; 2]> = (0..25).map(|k| [(k / 5) as f64, (k % 5) as f64]).collect();
+        let cells = planar_cells(&grid).unwrap();
+        for (k, c) in cells.iter().enumerate() {
+            let (x, y) = (k / 5, k % 5);
+            let inner = (1..4).contains(&x) && (1..4).contains(&y);
+            assert_eq!(c.volume.is_some(), inner, "cell {k}");
+            if inner {
+                assert!((c.volume.unwrap() - 1.0).abs() < 1e-15);
+                let mut n: Vec<u32> = c.facets.iter().map(|f| f.neighbour).collect();
+                n.sort_unstable();
+                let k = k as u32;
+                assert_eq!(n, vec![k - 5, k - 1, k + 1, k + 5], "cell {k}");
+                assert!(c.facets.iter().all(|f| (f.area - 1.0).abs() < 1e-15));
+            }
+        }
+        assert!(planar_cells(&[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]]).is_err());
+    }
+}

@@ -22,6 +22,7 @@ use crate::ensemble::{self, EnsembleResult};
 use crate::io::sample::Frames;
 use crate::packing::{pack, Packing, PackingParams};
 use crate::report::write_atomic;
+use crate::voronoi::planar::Polygon;
 use crate::voronoi::planar_cells_with_polygons;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -41,6 +42,12 @@ pub struct Study {
     pub references: Vec<Reference>,
     /// A point (contact number, phi) the second fit line passes through.
     pub fit_through: Option<(f64, f64)>,
+    /// The standard error of Phi_c against the wall time of the first
+    /// clusters per method, measured by growing them again one after
+    /// another on one core.
+    pub error_time: Vec<Named>,
+    /// Cluster 0 of each method, 3D and 2D.
+    pub pictures: Vec<Picture>,
 }
 
 /// A packing given as a reference (an experiment's, or any file), analysed
@@ -235,6 +242,8 @@ pub fn gather(
         Some(Bootstrap::usual(1)),
     )
     .map_err(|e| e.to_string())?;
+    let error_time = error_against_time(&ensembles)?;
+    let pictures = pictures(&ensembles)?;
     Ok(Study {
         ensembles,
         ensembles_2d,
@@ -242,14 +251,74 @@ pub fn gather(
         packing_summary,
         references,
         fit_through: extras.fit_through,
+        error_time,
+        pictures,
     })
 }
 
 /// Per method: (seconds, standard error of Phi_c) after n clusters grown in
 /// order on this thread.
-fn error_against_time(study: &Study) -> Result<Vec<Series>, String> {
+/// Cluster 0 of each ensemble, in 3D and in 2D (the same method on
+/// disks, with its Voronoi cells), for the pictures.
+fn pictures(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Picture>, String> {
     let mut out = Vec::new();
-    for (name, r) in &study.ensembles {
+    for (name, r) in ensembles {
+        for dim in [3, 2] {
+            let config = if dim == 3 {
+                r.config.clone()
+            } else {
+                ensemble::default_config(r.config.method, 2, r.config.shells, None)
+            };
+            let (cluster, _) = ensemble::grow_cluster(&config, 0);
+            let shells = contact_shells(&cluster.centres, ensemble::contact_tol(&config));
+            let polygons = if dim == 2 {
+                let flat: Vec<[f64; 2]> = cluster.centres.iter().map(|p| [p[0], p[1]]).collect();
+                let cells = planar_cells_with_polygons(&flat).map_err(|e| e.to_string())?;
+                Some(cells.into_iter().map(|(_, p)| p).collect::<Vec<_>>())
+            } else {
+                None
+            };
+            out.push(Picture {
+                method: name.clone(),
+                dim,
+                centres: cluster.centres,
+                shells,
+                reported: config.shells - 1,
+                polygons,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// One cluster to picture: its centres, shells and (2D) cell polygons.
+pub struct Picture {
+    pub method: String,
+    pub dim: usize,
+    pub centres: Vec<[f64; 3]>,
+    pub shells: Vec<u32>,
+    /// The last reported shell.
+    pub reported: u32,
+    pub polygons: Option<Vec<Option<Polygon>>>,
+}
+
+/// A named series of (x, y) points, as the study keeps it.
+pub type Named = (String, Vec<(f64, f64)>);
+
+/// Named series for drawing.
+fn series_of(named: &[Named]) -> Vec<Series> {
+    named
+        .iter()
+        .map(|(name, points)| Series {
+            name: name.clone(),
+            points: points.clone(),
+        })
+        .collect()
+}
+
+fn error_against_time(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Named>, String> {
+    let mut out = Vec::new();
+    for (name, r) in ensembles {
         let config = &r.config;
         let cap = if config.method == Method::Mcm {
             50
@@ -270,10 +339,7 @@ fn error_against_time(study: &Study) -> Result<Vec<Series>, String> {
                 }
             }
         }
-        out.push(Series {
-            name: name.clone(),
-            points,
-        });
+        out.push((name.clone(), points));
     }
     Ok(out)
 }
@@ -574,7 +640,8 @@ fn jamming_columns(j: &crate::analysis::jamming::JammingSummary) -> String {
     )
 }
 
-/// Writes `report.md` and its figures into `dir`; returns the report's path.
+/// Writes `report.md` and its figures into `dir`; returns the report's
+/// path. It only presents: everything measured is in the `Study`.
 pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
     let p = &study.packing_summary;
     let mut md = String::from("# Cluster ensembles and a periodic packing\n\n");
@@ -966,7 +1033,7 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
     )?;
 
     md.push_str("## Cost of accuracy\n\n");
-    let s = error_against_time(study)?;
+    let s = series_of(&study.error_time);
     let figure = Figure {
         log_x: true,
         ..line(
@@ -979,46 +1046,32 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
 
     md.push_str("## One cluster per method\n\n");
     md.push_str("Cluster 0 of each ensemble seen from +z, coloured by shell (contact-graph distance from the central sphere); the grey shell closes the cells of the one inside it. 3D clusters are cut through the central sphere and their lower half drawn from above, far spheres first; 2D clusters (the same method on disks) with the Voronoi cells of the reported shells.\n\n");
-    for (name, r) in &study.ensembles {
-        for dim in [3, 2] {
-            let config = if dim == 3 {
-                r.config.clone()
-            } else {
-                ensemble::default_config(r.config.method, 2, r.config.shells, None)
-            };
-            let (cluster, _) = ensemble::grow_cluster(&config, 0);
-            let shells = contact_shells(&cluster.centres, ensemble::contact_tol(&config));
-            let polygons = if dim == 2 {
-                let flat: Vec<[f64; 2]> = cluster.centres.iter().map(|p| [p[0], p[1]]).collect();
-                let cells = planar_cells_with_polygons(&flat).map_err(|e| e.to_string())?;
-                Some(cells.into_iter().map(|(_, p)| p).collect::<Vec<_>>())
-            } else {
-                None
-            };
-            let title = if dim == 3 {
-                format!("{name}, 3D: cluster 0, the half z <= 0 seen from above")
-            } else {
-                format!("{name}, 2D: cluster 0 with its Voronoi cells")
-            };
-            let reported = config.shells - 1;
-            let svg = cluster_svg(
-                &title,
-                &cluster.centres,
-                &shells,
-                reported + 1,
-                polygons.as_deref(),
-            );
-            let file = format!("cluster-{name}-{dim}d");
-            let path = dir.join(format!("{file}.svg"));
-            write_atomic(&path, svg.as_bytes()).map_err(|e| io(&path, e))?;
-            let mut rows = String::from("x,y,z,shell\n");
-            for (p, s) in cluster.centres.iter().zip(&shells) {
-                let _ = writeln!(rows, "{},{},{},{}", p[0], p[1], p[2], *s as i64);
-            }
-            let data = dir.join(format!("{file}.csv"));
-            write_atomic(&data, rows.as_bytes()).map_err(|e| io(&data, e))?;
-            let _ = writeln!(md, "![{title}]({file}.svg)\n");
+    for c in &study.pictures {
+        let title = if c.dim == 3 {
+            format!(
+                "{}, 3D: cluster 0, the half z <= 0 seen from above",
+                c.method
+            )
+        } else {
+            format!("{}, 2D: cluster 0 with its Voronoi cells", c.method)
+        };
+        let svg = cluster_svg(
+            &title,
+            &c.centres,
+            &c.shells,
+            c.reported + 1,
+            c.polygons.as_deref(),
+        );
+        let file = format!("cluster-{}-{}d", c.method, c.dim);
+        let path = dir.join(format!("{file}.svg"));
+        write_atomic(&path, svg.as_bytes()).map_err(|e| io(&path, e))?;
+        let mut rows = String::from("x,y,z,shell\n");
+        for (p, s) in c.centres.iter().zip(&c.shells) {
+            let _ = writeln!(rows, "{},{},{},{}", p[0], p[1], p[2], *s as i64);
         }
+        let data = dir.join(format!("{file}.csv"));
+        write_atomic(&data, rows.as_bytes()).map_err(|e| io(&data, e))?;
+        let _ = writeln!(md, "![{title}]({file}.svg)\n");
     }
     let path = dir.join("report.md");
     write_atomic(&path, md.as_bytes()).map_err(|e| io(&path, e))?;

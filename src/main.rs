@@ -43,53 +43,10 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Voronoi cells of a point file: volume and neighbour count per point.
-    Voronoi {
-        /// One point per line, whitespace-separated coordinates; `#` comments.
-        file: PathBuf,
-        /// 3 for spheres, 2 for disks.
-        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(2..=3))]
-        dim: u8,
-        /// Periodic box (3D): one side (cube) or three; points outside
-        /// [0, L) are wrapped.
-        #[arg(long = "box", num_args = 1..=3, value_name = "L", allow_negative_numbers = true)]
-        side: Option<Vec<f64>>,
-        /// Write here (atomically) instead of standard output.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// text: index volume neighbour-count; table: the neighbours too;
-        /// json: facet areas too; csv: with a header row.
-        #[arg(long, value_enum, default_value_t = CellsFormat::Text)]
-        format: CellsFormat,
-        /// Print the time and peak memory of each phase on standard error.
-        #[arg(long)]
-        timings: bool,
-        /// Decide signs in plain f64 instead of exactly: a deliberately
-        /// fragile baseline for the stability matrix, never for results.
-        #[arg(long)]
-        naive_predicates: bool,
-    },
+    Voronoi(VoronoiArgs),
     /// Run the built-in self-checks and print what each measured; with the
     /// validation programs built, cross-check against CGAL and voro++.
-    Verify {
-        /// Where `cgal_cells` and `voro_cells` are (default: validation/bin,
-        /// when it exists).
-        #[arg(long, value_name = "DIR")]
-        against: Option<PathBuf>,
-        /// Also run every method on every family and write the stability
-        /// matrix (Markdown) here.
-        #[arg(long, value_name = "FILE")]
-        stability: Option<PathBuf>,
-        /// Also run every method on every family and draw time per cell
-        /// against the worst volume error as SVG here (CSV beside it).
-        #[arg(long, value_name = "FILE")]
-        chart: Option<PathBuf>,
-        /// Largest random input of the cross-checks.
-        #[arg(long, default_value_t = 100_000)]
-        largest: usize,
-        /// Seconds before a cross-checked run counts as a hang.
-        #[arg(long, default_value_t = 60.0)]
-        timeout: f64,
-    },
+    Verify(VerifyArgs),
     /// Grow an ensemble of clusters around a central sphere and print its
     /// shell-by-shell averages; the full result goes to --out as JSON.
     /// Finished clusters are logged beside it (FILE with extension .jsonl):
@@ -272,81 +229,7 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<ExitCode, String> {
     match cli.command {
-        Command::Voronoi {
-            file,
-            dim,
-            side,
-            out,
-            format,
-            timings,
-            naive_predicates,
-        } => {
-            let name = file.display().to_string();
-            let side = side.as_deref().map(box_sides).transpose()?;
-            if let Some(path) = &out {
-                check_writable(path)?;
-            }
-            let arithmetic = if naive_predicates {
-                Arithmetic::Naive
-            } else {
-                Arithmetic::Exact
-            };
-            let mut clock = Phases::new(timings);
-            let source = CellsSource {
-                input: &name,
-                dim: dim as usize,
-                periodic_box: side,
-            };
-            let with_areas = format == CellsFormat::Json;
-            let write = |rows: &dyn CellRows| -> Result<(), String> {
-                let stream = |w: &mut dyn std::io::Write| write_cells(w, &source, rows, format);
-                match out.as_deref() {
-                    Some(path) => write_atomic_with(path, stream)
-                        .map_err(|e| format!("{}: cannot write: {e}", path.display())),
-                    None => stream(&mut std::io::BufWriter::new(std::io::stdout().lock()))
-                        .map_err(|e| format!("standard output: {e}")),
-                }
-            };
-            match (dim, side) {
-                (2, Some(_)) => return Err("--box is not supported with --dim 2 yet".into()),
-                (2, None) => {
-                    let points = input::read_points::<2>(&file).map_err(|e| e.to_string())?;
-                    clock.done("read");
-                    let cells = planar_cells(&points).map_err(|e| format!("{name}: {e}"))?;
-                    clock.done("cells");
-                    write(&cells)?;
-                }
-                (_, given) => {
-                    let Points3 {
-                        points,
-                        side,
-                        places,
-                    } = read_3d(&file, given)?;
-                    clock.done("read");
-                    let explained = |e: VoronoiError| {
-                        format!(
-                            "{name}: {}",
-                            input::explain(&e, side.is_some(), &|i| places.of(i))
-                        )
-                    };
-                    if let Some(l) = side {
-                        warn_outside_box(&name, &points, l);
-                        let table =
-                            periodic_table(points, l, arithmetic, with_areas).map_err(explained)?;
-                        clock.done("periodic cells");
-                        write(&table)?;
-                    } else {
-                        let table =
-                            cells_by_parts(points, arithmetic, with_areas, &mut |p| clock.done(p))
-                                .map_err(explained)?;
-                        clock.done("cells");
-                        write(&table)?;
-                    }
-                }
-            }
-            clock.done("write");
-            Ok(ExitCode::SUCCESS)
-        }
+        Command::Voronoi(args) => voronoi_command(args),
         Command::Ensemble {
             method,
             dim,
@@ -520,84 +403,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             emit(out.as_deref(), &text)?;
             Ok(ExitCode::SUCCESS)
         }
-        Command::Verify {
-            against,
-            stability,
-            chart,
-            largest,
-            timeout,
-        } => {
-            let mut checks = verify::run_builtin();
-            let default_bin = PathBuf::from("validation/bin");
-            let bin = against.or_else(|| default_bin.is_dir().then_some(default_bin));
-            let skipped = match &bin {
-                Some(dir) if !dir.is_dir() => {
-                    return Err(format!("--against {}: no such directory", dir.display()))
-                }
-                Some(dir) => {
-                    let tools = Tools {
-                        vorocage: std::env::current_exe().map_err(|e| e.to_string())?,
-                        validation_bin: Some(dir.clone()),
-                    };
-                    let methods: &[Method] = if stability.is_some() || chart.is_some() {
-                        &Method::ALL
-                    } else {
-                        &[
-                            Method::Vorocage,
-                            Method::CgalExact,
-                            Method::CgalInexact,
-                            Method::VoroPlusPlus,
-                        ]
-                    };
-                    let scratch = std::env::temp_dir()
-                        .join(format!("vorocage-verify-{}", std::process::id()));
-                    let rows = run_matrix(
-                        &tools,
-                        &matrix::cases(largest),
-                        methods,
-                        std::time::Duration::from_secs_f64(timeout),
-                        &scratch,
-                        |name| eprintln!("cross-checking {name}"),
-                    )
-                    .map_err(|e| format!("{}: {e}", scratch.display()))?;
-                    let _ = std::fs::remove_dir_all(&scratch);
-                    checks.extend(verify::cross_checks(&rows));
-                    if let Some(path) = &stability {
-                        let page = markdown(&rows, methods, "bash validation/stability.sh");
-                        emit(Some(path), &page)?;
-                    }
-                    if let Some(path) = &chart {
-                        let points = speed_accuracy(&rows);
-                        emit(Some(path), &speed_accuracy_svg(&points, largest))?;
-                        emit(
-                            Some(&path.with_extension("csv")),
-                            &speed_accuracy_csv(&points),
-                        )?;
-                    }
-                    None
-                }
-                None => Some(
-                    "skipped: cross-checks against CGAL and voro++; build them with \
-                     `bash validation/build.sh` and run from the project root (or pass \
-                     --against DIR)",
-                ),
-            };
-            let width = checks.iter().map(|c| c.name.len()).max().unwrap_or(0);
-            for c in &checks {
-                let verdict = if c.passed { "ok  " } else { "FAIL" };
-                println!("{verdict} {:width$}  {}", c.name, c.figure);
-            }
-            let failed = checks.iter().filter(|c| !c.passed).count();
-            println!("{} passed, {failed} failed", checks.len() - failed);
-            if let Some(note) = skipped {
-                println!("{note}");
-            }
-            Ok(if failed == 0 {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::FAILURE
-            })
-        }
+        Command::Verify(args) => verify_command(args),
     }
 }
 
@@ -784,6 +590,212 @@ fn packing_command(
         xyz.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+#[derive(clap::Args)]
+struct VoronoiArgs {
+    /// The points: one per line, whitespace-separated coordinates, `#`
+    /// comments; or (3D) an extended XYZ file, a LAMMPS dump, a .xyzd or a
+    /// packing JSON, whose box is used unless --box is given.
+    file: PathBuf,
+    /// 3 for spheres, 2 for disks.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(2..=3))]
+    dim: u8,
+    /// Periodic box (3D): one side (cube) or three; points outside
+    /// [0, L) are wrapped.
+    #[arg(long = "box", num_args = 1..=3, value_name = "L", allow_negative_numbers = true)]
+    side: Option<Vec<f64>>,
+    /// Write here (atomically) instead of standard output.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// text: index volume neighbour-count; table: the neighbours too;
+    /// json: facet areas too; csv: with a header row.
+    #[arg(long, value_enum, default_value_t = CellsFormat::Text)]
+    format: CellsFormat,
+    /// Print the time and peak memory of each phase on standard error.
+    #[arg(long)]
+    timings: bool,
+    /// Decide signs in plain f64 instead of exactly: a deliberately
+    /// fragile baseline for the stability matrix, never for results.
+    #[arg(long)]
+    naive_predicates: bool,
+}
+
+fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
+    let VoronoiArgs {
+        file,
+        dim,
+        side,
+        out,
+        format,
+        timings,
+        naive_predicates,
+    } = args;
+    let name = file.display().to_string();
+    let side = side.as_deref().map(box_sides).transpose()?;
+    if let Some(path) = &out {
+        check_writable(path)?;
+    }
+    let arithmetic = if naive_predicates {
+        Arithmetic::Naive
+    } else {
+        Arithmetic::Exact
+    };
+    let mut clock = Phases::new(timings);
+    let source = CellsSource {
+        input: &name,
+        dim: dim as usize,
+        periodic_box: side,
+    };
+    let with_areas = format == CellsFormat::Json;
+    let write = |rows: &dyn CellRows| -> Result<(), String> {
+        let stream = |w: &mut dyn std::io::Write| write_cells(w, &source, rows, format);
+        match out.as_deref() {
+            Some(path) => write_atomic_with(path, stream)
+                .map_err(|e| format!("{}: cannot write: {e}", path.display())),
+            None => stream(&mut std::io::BufWriter::new(std::io::stdout().lock()))
+                .map_err(|e| format!("standard output: {e}")),
+        }
+    };
+    match (dim, side) {
+        (2, Some(_)) => return Err("--box is not supported with --dim 2 yet".into()),
+        (2, None) => {
+            let points = input::read_points::<2>(&file).map_err(|e| e.to_string())?;
+            clock.done("read");
+            let cells = planar_cells(&points).map_err(|e| format!("{name}: {e}"))?;
+            clock.done("cells");
+            write(&cells)?;
+        }
+        (_, given) => {
+            let Points3 {
+                points,
+                side,
+                places,
+            } = read_3d(&file, given)?;
+            clock.done("read");
+            let explained = |e: VoronoiError| {
+                format!(
+                    "{name}: {}",
+                    input::explain(&e, side.is_some(), &|i| places.of(i))
+                )
+            };
+            if let Some(l) = side {
+                warn_outside_box(&name, &points, l);
+                let table = periodic_table(points, l, arithmetic, with_areas).map_err(explained)?;
+                clock.done("periodic cells");
+                write(&table)?;
+            } else {
+                let table = cells_by_parts(points, arithmetic, with_areas, &mut |p| clock.done(p))
+                    .map_err(explained)?;
+                clock.done("cells");
+                write(&table)?;
+            }
+        }
+    }
+    clock.done("write");
+    Ok(ExitCode::SUCCESS)
+}
+
+#[derive(clap::Args)]
+struct VerifyArgs {
+    /// Where `cgal_cells` and `voro_cells` are (default: validation/bin,
+    /// when it exists).
+    #[arg(long, value_name = "DIR")]
+    against: Option<PathBuf>,
+    /// Also run every method on every family and write the stability
+    /// matrix (Markdown) here.
+    #[arg(long, value_name = "FILE")]
+    stability: Option<PathBuf>,
+    /// Also run every method on every family and draw time per cell
+    /// against the worst volume error as SVG here (CSV beside it).
+    #[arg(long, value_name = "FILE")]
+    chart: Option<PathBuf>,
+    /// Largest random input of the cross-checks.
+    #[arg(long, default_value_t = 100_000)]
+    largest: usize,
+    /// Seconds before a cross-checked run counts as a hang.
+    #[arg(long, default_value_t = 60.0)]
+    timeout: f64,
+}
+
+fn verify_command(args: VerifyArgs) -> Result<ExitCode, String> {
+    let VerifyArgs {
+        against,
+        stability,
+        chart,
+        largest,
+        timeout,
+    } = args;
+    let mut checks = verify::run_builtin();
+    let default_bin = PathBuf::from("validation/bin");
+    let bin = against.or_else(|| default_bin.is_dir().then_some(default_bin));
+    let skipped = match &bin {
+        Some(dir) if !dir.is_dir() => {
+            return Err(format!("--against {}: no such directory", dir.display()))
+        }
+        Some(dir) => {
+            let tools = Tools {
+                vorocage: std::env::current_exe().map_err(|e| e.to_string())?,
+                validation_bin: Some(dir.clone()),
+            };
+            let methods: &[Method] = if stability.is_some() || chart.is_some() {
+                &Method::ALL
+            } else {
+                &[
+                    Method::Vorocage,
+                    Method::CgalExact,
+                    Method::CgalInexact,
+                    Method::VoroPlusPlus,
+                ]
+            };
+            let scratch =
+                std::env::temp_dir().join(format!("vorocage-verify-{}", std::process::id()));
+            let rows = run_matrix(
+                &tools,
+                &matrix::cases(largest),
+                methods,
+                std::time::Duration::from_secs_f64(timeout),
+                &scratch,
+                |name| eprintln!("cross-checking {name}"),
+            )
+            .map_err(|e| format!("{}: {e}", scratch.display()))?;
+            let _ = std::fs::remove_dir_all(&scratch);
+            checks.extend(verify::cross_checks(&rows));
+            if let Some(path) = &stability {
+                let page = markdown(&rows, methods, "bash validation/stability.sh");
+                emit(Some(path), &page)?;
+            }
+            if let Some(path) = &chart {
+                let points = speed_accuracy(&rows);
+                emit(Some(path), &speed_accuracy_svg(&points, largest))?;
+                emit(
+                    Some(&path.with_extension("csv")),
+                    &speed_accuracy_csv(&points),
+                )?;
+            }
+            None
+        }
+        None => Some(
+            "skipped: cross-checks against CGAL and voro++; build them with \
+             `bash validation/build.sh` and run from the project root (or pass \
+             --against DIR)",
+        ),
+    };
+    let width = checks.iter().map(|c| c.name.len()).max().unwrap_or(0);
+    for c in &checks {
+        let verdict = if c.passed { "ok  " } else { "FAIL" };
+        println!("{verdict} {:width$}  {}", c.name, c.figure);
+    }
+    let failed = checks.iter().filter(|c| !c.passed).count();
+    println!("{} passed, {failed} failed", checks.len() - failed);
+    if let Some(note) = skipped {
+        println!("{note}");
+    }
+    Ok(if failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
 }
 
 #[derive(clap::Args)]

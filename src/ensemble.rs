@@ -19,7 +19,7 @@ use crate::analysis::stats::Bootstrap;
 use crate::analysis::summary::summarise;
 use crate::analysis::{measure, ClusterRecord, Summary};
 use crate::cluster::droproll::{default_drops, drop_cluster};
-use crate::cluster::mcm::{mcm_cluster, McmParams, MCM_CONTACT_TOL};
+use crate::cluster::mcm::{mcm_cluster, McmParams, Protocol, MCM_CONTACT_TOL};
 use crate::cluster::{grow, Cluster, Method, Outcome, Rule, CONTACT_GAP};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -53,7 +53,7 @@ pub struct Config {
 
 /// The defaults of `vorocage ensemble --method M` in `dim` dimensions with
 /// `shells` shells (seed 1): 1000 clusters (mcm 200, whose clusters take
-/// about 0.15 s each on one core), each method's own parameters at their defaults.
+/// about 0.2 s each on one core), each method's own parameters at their defaults.
 pub fn default_config(method: Method, dim: usize, shells: u32, clusters: Option<u64>) -> Config {
     Config {
         method,
@@ -98,6 +98,91 @@ impl Config {
             Some(s) => j % s.count == s.index - 1,
             None => true,
         })
+    }
+}
+
+/// Options that change a method's defaults; each applies to one method
+/// (`drops` to drop and roll, the others to MCM).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MethodOptions {
+    pub drops: Option<u32>,
+    pub gas: Option<u32>,
+    pub step: Option<f64>,
+    pub sweeps: Option<u32>,
+    pub overlap: Option<f64>,
+    pub contact_tol: Option<f64>,
+    pub protocol: Option<Protocol>,
+}
+
+/// What is wrong with the options of an ensemble (`option` as the library
+/// names it: `drops`, `contact_tol`, ...).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    #[error("{option} applies to the {applies} method, not {method}")]
+    NotForMethod {
+        option: &'static str,
+        applies: &'static str,
+        method: &'static str,
+    },
+    #[error("{option} must be in {range}, got {value}")]
+    OutOfRange {
+        option: &'static str,
+        range: &'static str,
+        value: f64,
+    },
+}
+
+impl Config {
+    /// The configuration with `options` applied to its method's defaults;
+    /// options of another method and values out of range are refused.
+    pub fn with_options(mut self, o: &MethodOptions) -> Result<Config, ConfigError> {
+        let method = self.method.name();
+        let refuse = |option: &'static str, set: bool, applies: Method| {
+            if set && self.method != applies {
+                return Err(ConfigError::NotForMethod {
+                    option,
+                    applies: applies.name(),
+                    method,
+                });
+            }
+            Ok(())
+        };
+        refuse("drops", o.drops.is_some(), Method::DropRoll)?;
+        refuse("gas", o.gas.is_some(), Method::Mcm)?;
+        refuse("step", o.step.is_some(), Method::Mcm)?;
+        refuse("sweeps", o.sweeps.is_some(), Method::Mcm)?;
+        refuse("overlap", o.overlap.is_some(), Method::Mcm)?;
+        refuse("contact_tol", o.contact_tol.is_some(), Method::Mcm)?;
+        refuse("protocol", o.protocol.is_some(), Method::Mcm)?;
+        let within = |option: &'static str, range: &'static str, value: f64, lo: f64, hi: f64| {
+            if value > lo && value < hi {
+                Ok(())
+            } else {
+                Err(ConfigError::OutOfRange {
+                    option,
+                    range,
+                    value,
+                })
+            }
+        };
+        if let Some(d) = o.drops {
+            within("drops", "[1, 2^32)", d as f64, 0.5, f64::INFINITY)?;
+            self.drops = Some(d);
+        }
+        if let Some(p) = self.mcm.as_mut() {
+            p.spheres = o.gas.unwrap_or(p.spheres);
+            p.step = o.step.unwrap_or(p.step);
+            p.sweeps = o.sweeps.unwrap_or(p.sweeps);
+            p.overlap = o.overlap.unwrap_or(p.overlap);
+            p.protocol = o.protocol.unwrap_or(p.protocol);
+            within("step", "(0, 0.5)", p.step, 0.0, 0.5)?;
+            within("overlap", "(0, 0.1)", p.overlap, 0.0, 0.1)?;
+        }
+        if let Some(t) = o.contact_tol {
+            within("contact_tol", "(0, 1)", t, 0.0, 1.0)?;
+            self.contact_tol = Some(t);
+        }
+        Ok(self)
     }
 }
 
@@ -530,6 +615,52 @@ mod tests {
         (Method::DropRoll, 2, 0x64976a6e009aee23),
         (Method::Mcm, 2, 0xc2dd1cf2e352f37b),
     ];
+
+    /// Options apply to their own method, in range, and are refused by
+    /// variant otherwise.
+    #[test]
+    fn method_options_apply_to_their_method() {
+        let defaults = |m| default_config(m, 3, 3, Some(2));
+        let drops = MethodOptions {
+            drops: Some(10),
+            ..Default::default()
+        };
+        assert_eq!(
+            defaults(Method::Cage).with_options(&drops),
+            Err(ConfigError::NotForMethod {
+                option: "drops",
+                applies: "droproll",
+                method: "cage"
+            })
+        );
+        assert_eq!(
+            defaults(Method::DropRoll)
+                .with_options(&drops)
+                .unwrap()
+                .drops,
+            Some(10)
+        );
+        let mcm = MethodOptions {
+            step: Some(0.02),
+            protocol: Some(Protocol::Paper),
+            contact_tol: Some(1e-3),
+            ..Default::default()
+        };
+        let c = defaults(Method::Mcm).with_options(&mcm).unwrap();
+        let p = c.mcm.unwrap();
+        assert_eq!(
+            (p.step, p.protocol, c.contact_tol),
+            (0.02, Protocol::Paper, Some(1e-3))
+        );
+        let steep = MethodOptions {
+            step: Some(0.7),
+            ..Default::default()
+        };
+        assert!(matches!(
+            defaults(Method::Mcm).with_options(&steep),
+            Err(ConfigError::OutOfRange { option: "step", .. })
+        ));
+    }
 
     #[test]
     fn shards_parse_and_partition() {

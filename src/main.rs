@@ -16,7 +16,7 @@ use vorocage::check::matrix::{self, markdown, run_matrix};
 use vorocage::check::verify;
 use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::Method as ClusterMethod;
-use vorocage::ensemble::{self, Config, Shard};
+use vorocage::ensemble::{self, Config, ConfigError, MethodOptions, Shard};
 use vorocage::geom::predicates::Arithmetic;
 use vorocage::io::points as input;
 use vorocage::io::sample::{is_plain_columns, FrameSelection, Frames, Sample};
@@ -249,57 +249,40 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             bootstrap,
             out,
         } => {
-            let mut config = Config {
+            let options = MethodOptions {
+                drops,
+                gas,
+                step,
+                sweeps,
+                overlap,
+                contact_tol,
+                protocol,
+            };
+            let config = Config {
                 seed,
                 shard,
                 ..ensemble::default_config(method, dim as usize, shells, clusters)
-            };
-            // Method options given to another method are a mistake to report.
-            let method_name = method.name();
-            let given = |name: &str, set: bool, applies: bool| -> Result<(), String> {
-                if set && !applies {
-                    return Err(format!(
-                        "{name} applies to --method {}, not {}",
-                        if name == "--drops" { "droproll" } else { "mcm" },
-                        method_name
-                    ));
-                }
-                Ok(())
-            };
-            given("--drops", drops.is_some(), config.drops.is_some())?;
-            let is_mcm = config.mcm.is_some();
-            given("--gas", gas.is_some(), is_mcm)?;
-            given("--step", step.is_some(), is_mcm)?;
-            given("--sweeps", sweeps.is_some(), is_mcm)?;
-            given("--overlap", overlap.is_some(), is_mcm)?;
-            given("--contact-tol", contact_tol.is_some(), is_mcm)?;
-            given("--protocol", protocol.is_some(), is_mcm)?;
-            if let Some(d) = drops {
-                config.drops = Some(d);
             }
-            if let Some(p) = config.mcm.as_mut() {
-                p.spheres = gas.unwrap_or(p.spheres);
-                p.step = step.unwrap_or(p.step);
-                p.sweeps = sweeps.unwrap_or(p.sweeps);
-                p.overlap = overlap.unwrap_or(p.overlap);
-                p.protocol = protocol.unwrap_or(p.protocol);
-            }
-            if let Some(t) = contact_tol {
-                config.contact_tol = Some(t);
-            }
-            if let Some(p) = &config.mcm {
-                if !(p.step > 0.0 && p.step < 0.5) {
-                    return Err(format!("--step must be in (0, 0.5), got {}", p.step));
-                }
-                if !(p.overlap > 0.0 && p.overlap < 0.1) {
-                    return Err(format!("--overlap must be in (0, 0.1), got {}", p.overlap));
-                }
-            }
-            if let Some(t) = config.contact_tol {
-                if !(t > 0.0 && t < 1.0) {
-                    return Err(format!("--contact-tol must be in (0, 1), got {t}"));
-                }
-            }
+            .with_options(&options)
+            .map_err(|e| match e {
+                // The library's option names, as the command line spells them.
+                ConfigError::NotForMethod {
+                    option,
+                    applies,
+                    method,
+                } => format!(
+                    "--{} applies to --method {applies}, not {method}",
+                    option.replace('_', "-")
+                ),
+                ConfigError::OutOfRange {
+                    option,
+                    range,
+                    value,
+                } => format!(
+                    "--{} must be in {range}, got {value}",
+                    option.replace('_', "-")
+                ),
+            })?;
             let threads = threads_or_all(threads);
             ensemble_command(&config, threads, out, save_clusters, bootstrap)
         }

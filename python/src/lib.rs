@@ -14,7 +14,7 @@ use vorocage::analysis::stats::Bootstrap;
 use vorocage::analyze::{analyse_sample, AnalyzeOptions};
 use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::Method;
-use vorocage::ensemble::{self as ensembles, Config};
+use vorocage::ensemble::{self as ensembles, Config, MethodOptions};
 use vorocage::geom::predicates::Arithmetic;
 use vorocage::io::sample::Sample;
 use vorocage::packing::{pack, PackingParams};
@@ -287,35 +287,24 @@ fn config_of(
     if shells == 0 || clusters == Some(0) {
         return Err(value_error("shells and clusters must be at least 1"));
     }
-    let mut config = Config {
+    let protocol = protocol
+        .map(|name| {
+            <Protocol as clap::ValueEnum>::from_str(name, false)
+                .map_err(|_| value_error(format!("unknown mcm protocol {name:?}")))
+        })
+        .transpose()?;
+    let options = MethodOptions {
+        drops,
+        contact_tol,
+        protocol,
+        ..MethodOptions::default()
+    };
+    Config {
         seed,
         ..ensembles::default_config(method, dim, shells, clusters)
-    };
-    if let Some(name) = protocol {
-        let p = config
-            .mcm
-            .as_mut()
-            .ok_or_else(|| value_error("protocol applies to the mcm method"))?;
-        p.protocol = <Protocol as clap::ValueEnum>::from_str(name, false)
-            .map_err(|_| value_error(format!("unknown mcm protocol {name:?}")))?;
     }
-    if let Some(d) = drops {
-        if config.drops.is_none() || d == 0 {
-            return Err(value_error(
-                "drops (at least 1) applies to the droproll method",
-            ));
-        }
-        config.drops = Some(d);
-    }
-    if let Some(t) = contact_tol {
-        if config.mcm.is_none() || !(t > 0.0 && t < 1.0) {
-            return Err(value_error(
-                "contact_tol in (0, 1) applies to the mcm method",
-            ));
-        }
-        config.contact_tol = Some(t);
-    }
-    Ok(config)
+    .with_options(&options)
+    .map_err(|e| value_error(e.to_string()))
 }
 
 /// Clusters grown between two looks at Ctrl-C.

@@ -94,15 +94,7 @@ pub fn analyse_sample(
         ));
     }
     let explained = |e: VoronoiError| {
-        let text = std::fs::read_to_string(path).unwrap_or_default();
-        let lines: Vec<&str> = text.lines().collect();
-        let place = |i: usize| {
-            let at = sample.place(i);
-            match &sample.lines {
-                Some(l) => format!("{at} ({:?})", lines.get(l[i] - 1).map_or("", |t| t.trim())),
-                None => format!("{at} ({:?})", sample.positions[i]),
-            }
-        };
+        let place = |i: usize| sample.describe(path, i);
         let scaled = if d == 1.0 {
             String::new()
         } else {

@@ -984,16 +984,7 @@ impl Places {
                     None => format!("point {i} (counted from 0)"),
                 }
             }
-            Places::Sample(file, sample) => {
-                let text = std::fs::read_to_string(file).unwrap_or_default();
-                match &sample.lines {
-                    Some(lines) => {
-                        let t = text.lines().nth(lines[i] - 1).unwrap_or("").trim();
-                        format!("line {} ({t:?})", lines[i])
-                    }
-                    None => format!("{} ({:?})", sample.place(i), sample.positions[i]),
-                }
-            }
+            Places::Sample(file, sample) => sample.describe(file, i),
         }
     }
 }

@@ -77,6 +77,7 @@ pub struct PackingSummary {
     pub margin: Option<f64>,
     pub contact_tol: f64,
     /// Over all pairs of the sample; overlaps count as contacts.
+    #[serde(default)]
     pub overlaps: Overlaps,
     /// Periodic: spheres x v / box volume; equals phi_ratio of `all`.
     pub phi_global: Option<f64>,

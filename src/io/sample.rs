@@ -28,6 +28,25 @@ pub struct Sample {
 }
 
 impl Sample {
+    /// Sphere `i` as the file `path` holds it, for messages: its line and
+    /// the line's text, or its record and values (the file is read again:
+    /// only messages need it).
+    pub fn describe(&self, path: &Path, i: usize) -> String {
+        match &self.lines {
+            Some(lines) => {
+                let text = std::fs::read_to_string(path).unwrap_or_default();
+                let t = text
+                    .lines()
+                    .nth(lines[i] - 1)
+                    .unwrap_or("")
+                    .trim()
+                    .to_string();
+                format!("line {} ({t:?})", lines[i])
+            }
+            None => format!("{} ({:?})", self.place(i), self.positions[i]),
+        }
+    }
+
     /// Where sphere `i` is in the file: its line, or its record.
     pub fn place(&self, i: usize) -> String {
         match &self.lines {

@@ -27,7 +27,9 @@ use vorocage::report::ensemble::{frames_table, packing_table, summary_table};
 use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_rows};
 use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
-use vorocage::voronoi::{cells_by_parts, periodic_table, planar_cells, CellRows, VoronoiError};
+use vorocage::voronoi::{
+    cells_by_parts, periodic_planar_cells, periodic_table, planar_cells, CellRows, VoronoiError,
+};
 
 #[derive(Parser)]
 #[command(
@@ -615,7 +617,21 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
         naive_predicates,
     } = args;
     let name = file.display().to_string();
-    let side = side.as_deref().map(box_sides).transpose()?;
+    // In 2D a side (a square) or two; in 3D one (a cube) or three.
+    let given = side.clone();
+    let side = match (dim, side.as_deref()) {
+        (2, Some([a, b, c])) => {
+            return Err(format!(
+                "--box with --dim 2 takes one side or two, got {a} {b} {c}"
+            ))
+        }
+        (2, Some(_)) | (_, None) => None,
+        (_, Some(l)) => Some(box_sides(l)?),
+    };
+    let planar_box = match (dim, given.as_deref()) {
+        (2, Some(l)) => Some(planar_sides(l)?),
+        _ => None,
+    };
     if let Some(path) = &out {
         check_writable(path)?;
     }
@@ -628,7 +644,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
     let source = CellsSource {
         input: &name,
         dim: dim as usize,
-        periodic_box: side,
+        periodic_box: side.map(|l| l.to_vec()).or(planar_box.map(|l| l.to_vec())),
     };
     let with_areas = format == CellsFormat::Json;
     let write = |rows: &dyn CellRows| -> Result<(), String> {
@@ -641,11 +657,14 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
         }
     };
     match (dim, side) {
-        (2, Some(_)) => return Err("--box is not supported with --dim 2 yet".into()),
-        (2, None) => {
+        (2, _) => {
             let points = input::read_points::<2>(&file).map_err(|e| e.to_string())?;
             clock.done("read");
-            let cells = planar_cells(&points).map_err(|e| format!("{name}: {e}"))?;
+            let cells = match planar_box {
+                Some(l) => periodic_planar_cells(&points, l),
+                None => planar_cells(&points),
+            }
+            .map_err(|e| format!("{name}: {e}"))?;
             clock.done("cells");
             write(&cells)?;
         }
@@ -1043,6 +1062,21 @@ fn write_json(out: &std::path::Path, value: &impl serde::Serialize) -> Result<()
     let mut text = serde_json::to_string_pretty(value).expect("results serialise");
     text.push('\n');
     emit(Some(out), &text)
+}
+
+/// The sides of `--box` in 2D: one (a square) or two, finite and positive.
+fn planar_sides(given: &[f64]) -> Result<[f64; 2], String> {
+    let sides = match given {
+        [l] => [*l; 2],
+        [a, b] => [*a, *b],
+        _ => return Err("--box with --dim 2 takes one side or two".into()),
+    };
+    if let Some(bad) = sides.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
+        return Err(format!(
+            "--box: sides must be finite and positive, got {bad}"
+        ));
+    }
+    Ok(sides)
 }
 
 /// The sides of `--box`: one (a cube) or three, finite and positive.

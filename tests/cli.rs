@@ -86,6 +86,35 @@ fn planar_cells_from_the_command_line() {
         "{out}"
     );
     assert!(out.lines().any(|l| l == "0 inf 2"), "{out}");
+    // In a periodic square of side 4 every cell is a unit square.
+    let (ok, out, err) = vorocage(&[
+        "voronoi",
+        path.to_str().unwrap(),
+        "--dim",
+        "2",
+        "--box",
+        "4",
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.starts_with("# vorocage voronoi: 16 cells"), "{out}");
+    let rows: Vec<&str> = out.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows.len(), 16);
+    assert!(
+        rows.iter()
+            .all(|r| r.split(' ').nth(1) == Some("1.0") && r.ends_with(" 4")),
+        "{out}"
+    );
+    let (ok, _, err) = vorocage(&[
+        "voronoi",
+        path.to_str().unwrap(),
+        "--dim",
+        "2",
+        "--box",
+        "4",
+        "4",
+        "4",
+    ]);
+    assert!(!ok && err.contains("takes one side or two"), "{err}");
 }
 
 #[test]

@@ -19,7 +19,9 @@ use vorocage::geom::predicates::Arithmetic;
 use vorocage::io::sample::Sample;
 use vorocage::packing::{pack, PackingParams};
 use vorocage::report::spheres::per_sphere_json;
-use vorocage::voronoi::{cells_by_parts, periodic_table, planar_cells, CellRows, VoronoiError};
+use vorocage::voronoi::{
+    cells_by_parts, periodic_planar_cells, periodic_table, planar_cells, CellRows, VoronoiError,
+};
 
 fn value_error(message: impl Into<String>) -> PyErr {
     PyValueError::new_err(message.into())
@@ -120,14 +122,15 @@ struct Csr {
 fn cells<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
-    sides: Option<[f64; 3]>,
+    sides: Option<Vec<f64>>,
     areas: bool,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let shape = points.shape().to_vec();
     let view = points.as_array();
-    let rows = match (shape[1], sides) {
-        (3, sides) => {
+    let rows = match (shape[1], sides.as_deref()) {
+        (3, None | Some([_, _, _])) => {
+            let sides = sides.as_deref().map(|l| [l[0], l[1], l[2]]);
             let p: Vec<[f64; 3]> = view
                 .rows()
                 .into_iter()
@@ -142,15 +145,25 @@ fn cells<'py>(
                     .map_err(|e| cells_error(&e, false)),
             })??
         }
-        (2, None) => {
+        (2, None | Some([_, _])) => {
             let p: Vec<[f64; 2]> = view.rows().into_iter().map(|r| [r[0], r[1]]).collect();
+            let sides = sides.as_deref().map(|l| [l[0], l[1]]);
             detached(py, threads, move || {
-                planar_cells(&p)
-                    .map(|c| csr(&c, areas))
-                    .map_err(|e| cells_error(&e, false))
+                match sides {
+                    Some(l) => periodic_planar_cells(&p, l),
+                    None => planar_cells(&p),
+                }
+                .map(|c| csr(&c, areas))
+                .map_err(|e| cells_error(&e, sides.is_some()))
             })??
         }
-        (2, Some(_)) => return Err(value_error("periodic 2D cells are not supported yet")),
+        (_, Some(l)) => {
+            return Err(value_error(format!(
+                "a box of {} sides for points of {} coordinates",
+                l.len(),
+                shape[1]
+            )))
+        }
         (d, _) => {
             return Err(value_error(format!(
                 "points must be n x 2 or n x 3, got n x {d}"

@@ -54,6 +54,9 @@ def test_cells_in_2d_and_3d():
     assert c.volumes[centre] == pytest.approx(1.0, abs=1e-14)
     assert sorted(c.neighbours(centre)) == [7, 11, 13, 17]
     assert np.isnan(c.volumes[0]) and not c.bounded[0]
+    periodic_2d = vorocage.cells(grid, box=5.0)
+    np.testing.assert_allclose(periodic_2d.volumes, 1.0, atol=1e-14)
+    assert vorocage.cells(np.random.default_rng(3).random((50, 2)) * [2, 3], box=[2, 3]).volumes.sum() == pytest.approx(6.0, rel=1e-12)
     rng = np.random.default_rng(4)
     p = rng.random((500, 3)) * 5
     periodic = vorocage.cells(p, box=5.0, areas=True)

@@ -32,28 +32,30 @@ def _points(points, dims=(2, 3)):
     return arr
 
 
-def _box(box):
-    """None, a side, three sides, a diagonal 3 x 3 matrix or a freud Box."""
+def _box(box, dim=3):
+    """None, a side, ``dim`` sides, a diagonal dim x dim matrix or a freud Box."""
     if box is None:
         return None
     if hasattr(box, "Lx"):
         tilts = [float(getattr(box, t, 0.0)) for t in ("xy", "xz", "yz")]
         if any(tilts):
             raise ValueError(f"triclinic boxes (tilts {tilts}) are not supported yet")
-        if getattr(box, "is2D", False):
-            raise ValueError("periodic 2D boxes are not supported yet")
-        return (float(box.Lx), float(box.Ly), float(box.Lz))
+        if bool(getattr(box, "is2D", False)) != (dim == 2):
+            raise ValueError(f"a {'2D' if dim == 3 else '3D'} box for {dim}D points")
+        box = (float(box.Lx), float(box.Ly), float(box.Lz))[:dim]
     arr = np.asarray(box, dtype=np.float64)
     if arr.ndim == 0:
-        sides = (float(arr),) * 3
-    elif arr.shape == (3,):
+        sides = (float(arr),) * dim
+    elif arr.shape == (dim,):
         sides = tuple(float(x) for x in arr)
-    elif arr.shape == (3, 3):
+    elif arr.shape == (dim, dim):
         if np.count_nonzero(arr - np.diag(np.diag(arr))):
             raise ValueError("triclinic boxes (a non-diagonal matrix) are not supported yet")
         sides = tuple(float(x) for x in np.diag(arr))
     else:
-        raise TypeError(f"box must be a side, three sides or a 3 x 3 matrix, got shape {arr.shape}")
+        raise TypeError(
+            f"box must be a side, {dim} sides or a {dim} x {dim} matrix, got shape {arr.shape}"
+        )
     if not all(np.isfinite(s) and s > 0 for s in sides):
         raise ValueError(f"box sides must be finite and positive, got {sides}")
     return sides
@@ -92,14 +94,14 @@ class Cells:
 
 def cells(points, box=None, radii=None, neighbours=True, areas=False, threads=None):
     """Exact Voronoi cells of ``points`` (n x 3, or n x 2 for disks) in open
-    space or the periodic box ``box`` (3D). ``radii``, when given, must all be
+    space or the periodic box ``box``. ``radii``, when given, must all be
     equal for now (power cells of equal spheres are the Voronoi cells)."""
     p = _points(points)
     if radii is not None:
         r = np.asarray(radii, dtype=np.float64)
         if r.ndim > 0 and r.size and np.ptp(r) != 0:
             raise ValueError("unequal radii (Laguerre cells) are not supported yet")
-    raw = _vorocage.cells(p, _box(box), areas, threads)
+    raw = _vorocage.cells(p, _box(box, p.shape[1]), areas, threads)
     return Cells(raw, neighbours, areas)
 
 

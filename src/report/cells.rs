@@ -16,7 +16,8 @@ pub struct CellsSource<'a> {
     pub input: &'a str,
     pub dim: usize,
     /// The sides of the periodic box, if periodic.
-    pub periodic_box: Option<[f64; 3]>,
+    /// The sides of the periodic box (two in 2D), if periodic.
+    pub periodic_box: Option<Vec<f64>>,
 }
 
 /// How the rows are written (also the values of `vorocage voronoi
@@ -48,9 +49,13 @@ pub fn write_cells<R: CellRows + ?Sized>(
     match format {
         CellsFormat::Text | CellsFormat::Table => {
             let what = if source.dim == 2 { "area" } else { "volume" };
-            let geometry = match source.periodic_box {
+            let geometry = match source.periodic_box.as_deref() {
                 Some([a, b, c]) if a == b && b == c => format!("periodic cube of side {a}"),
-                Some([a, b, c]) => format!("periodic box {a} x {b} x {c}"),
+                Some([a, b]) if a == b => format!("periodic square of side {a}"),
+                Some(sides) => {
+                    let sides: Vec<String> = sides.iter().map(|x| x.to_string()).collect();
+                    format!("periodic box {}", sides.join(" x "))
+                }
                 None => "free boundary".to_string(),
             };
             writeln!(

@@ -11,7 +11,7 @@ pub mod table;
 pub use cells::{Cell, Facet, Voronoi3};
 pub use parts::cells_by_parts;
 pub use periodic::{periodic_cells, periodic_cells_with, periodic_table, PeriodicCells};
-pub use planar::{planar_cells, planar_cells_with_polygons};
+pub use planar::{periodic_planar_cells, planar_cells, planar_cells_with_polygons};
 pub use table::{CellRows, CellTable};
 
 /// Why cells could not be computed.

@@ -47,6 +47,76 @@ pub fn planar_cells_with_polygons(
     Ok(dt.vertices().map(|v| cell(v.out_edges())).collect())
 }
 
+/// The Voronoi cells of `points` (disks) in the periodic rectangle
+/// [0, lx) x [0, ly): points are wrapped into it, and images of the points
+/// within a margin of its edges are triangulated with them. A cell is
+/// complete when every point that could cut it is there: its farthest
+/// vertex is at r from its point, so only points within 2 r matter, and the
+/// images reach `margin` beyond the rectangle; while some cell has 2 r above
+/// the margin, the margin is doubled. Neighbours are numbered by the
+/// original points (a cell may meet two images of one point).
+pub fn periodic_planar_cells(
+    points: &[[f64; 2]],
+    sides: [f64; 2],
+) -> Result<Vec<Cell>, VoronoiError> {
+    if let Some(&bad) = sides.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
+        return Err(VoronoiError::BadBox(bad));
+    }
+    let wrapped: Vec<[f64; 2]> = points
+        .iter()
+        .map(|p| [0, 1].map(|k| super::periodic::wrap(p[k], sides[k])))
+        .collect();
+    check(&wrapped)?;
+    let n = wrapped.len();
+    // A first margin of three mean spacings: enough for random points.
+    let mut margin = 3.0 * (sides[0] * sides[1] / n as f64).sqrt();
+    loop {
+        let mut all = wrapped.clone();
+        let mut origin: Vec<u32> = (0..n as u32).collect();
+        let reach = [0, 1].map(|k| (margin / sides[k]).ceil() as i64);
+        for (i, p) in wrapped.iter().enumerate() {
+            for a in -reach[0]..=reach[0] {
+                for b in -reach[1]..=reach[1] {
+                    if a == 0 && b == 0 {
+                        continue;
+                    }
+                    let q = [p[0] + a as f64 * sides[0], p[1] + b as f64 * sides[1]];
+                    let inside = (0..2).all(|k| q[k] >= -margin && q[k] < sides[k] + margin);
+                    if inside {
+                        all.push(q);
+                        origin.push(i as u32);
+                    }
+                }
+            }
+        }
+        let input: Vec<Point2<f64>> = all.iter().map(|p| Point2::new(p[0], p[1])).collect();
+        let dt = Dt::bulk_load_stable(input).map_err(|e| VoronoiError::Planar(format!("{e:?}")))?;
+        let mut cells = Vec::with_capacity(n);
+        let mut complete = true;
+        for v in dt.vertices().take(n) {
+            let (mut c, polygon) = cell(v.out_edges());
+            let p = wrapped[v.index()];
+            let reach = polygon.as_ref().map_or(f64::INFINITY, |poly| {
+                poly.iter()
+                    .map(|q| (q[0] - p[0]).hypot(q[1] - p[1]))
+                    .fold(0.0, f64::max)
+            });
+            if !(2.0 * reach <= margin) {
+                complete = false;
+                break;
+            }
+            for f in &mut c.facets {
+                f.neighbour = origin[f.neighbour as usize];
+            }
+            cells.push(c);
+        }
+        if complete {
+            return Ok(cells);
+        }
+        margin *= 2.0;
+    }
+}
+
 /// A cell and, when bounded, its polygon.
 fn cell<'a>(out_edges: impl Iterator<Item = Edge<'a>>) -> (Cell, Option<Vec<[f64; 2]>>) {
     let mut facets = Vec::new();
@@ -184,5 +254,77 @@ mod tests {
             }
         }
         assert!(planar_cells(&[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]]).is_err());
+    }
+
+    /// Periodic cells: a square lattice (unit squares, four neighbours,
+    /// the diagonal images meeting at corners only), a triangular lattice
+    /// (hexagons of area sqrt(3)/2, six neighbours), and random points,
+    /// whose cells fill the box and equal those of the middle copy of the
+    /// points tiled three by three in the plane.
+    #[test]
+    fn periodic_cells_in_a_rectangle() {
+        let square: Vec<[f64; 2]> = (0..20).map(|k| [(k % 4) as f64, (k / 4) as f64]).collect();
+        for c in periodic_planar_cells(&square, [4.0, 5.0]).unwrap() {
+            assert!((c.volume.unwrap() - 1.0).abs() < 1e-14);
+            assert_eq!(c.facets.len(), 4);
+        }
+        let h = 3f64.sqrt() / 2.0;
+        let triangular: Vec<[f64; 2]> = (0..30)
+            .map(|k| {
+                let (i, j) = (k % 5, k / 5);
+                [i as f64 + 0.5 * (j % 2) as f64, j as f64 * h]
+            })
+            .collect();
+        for c in periodic_planar_cells(&triangular, [5.0, 6.0 * h]).unwrap() {
+            assert!((c.volume.unwrap() - h).abs() < 1e-13, "{:?}", c.volume);
+            assert_eq!(c.facets.len(), 6);
+        }
+        let (lx, ly) = (3.0, 2.0);
+        let random: Vec<[f64; 2]> = (0..40)
+            .map(|k| {
+                let t = k as f64;
+                [
+                    (t * 0.618_034).fract() * lx,
+                    (t * 0.414_214 + 0.1).fract() * ly,
+                ]
+            })
+            .collect();
+        let cells = periodic_planar_cells(&random, [lx, ly]).unwrap();
+        let total: f64 = cells.iter().map(|c| c.volume.unwrap()).sum();
+        assert!((total - lx * ly).abs() < 1e-12 * lx * ly, "{total}");
+        for (i, c) in cells.iter().enumerate() {
+            for f in &c.facets {
+                assert!(cells[f.neighbour as usize]
+                    .facets
+                    .iter()
+                    .any(|g| g.neighbour == i as u32));
+            }
+        }
+        let mut tiled = random.clone();
+        for a in -1..=1 {
+            for b in -1..=1 {
+                if (a, b) != (0, 0) {
+                    tiled.extend(
+                        random
+                            .iter()
+                            .map(|p| [p[0] + a as f64 * lx, p[1] + b as f64 * ly]),
+                    );
+                }
+            }
+        }
+        let free = planar_cells(&tiled).unwrap();
+        for (i, c) in cells.iter().enumerate() {
+            let f = &free[i];
+            assert!(
+                (c.volume.unwrap() - f.volume.unwrap()).abs() < 1e-12,
+                "cell {i}"
+            );
+            assert_eq!(c.facets.len(), f.facets.len(), "cell {i}");
+            let mut a: Vec<u32> = c.facets.iter().map(|x| x.neighbour).collect();
+            let mut b: Vec<u32> = f.facets.iter().map(|x| x.neighbour % 40).collect();
+            a.sort_unstable();
+            b.sort_unstable();
+            assert_eq!(a, b, "cell {i}");
+        }
     }
 }

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Voronoi cells of the same uniform random points by vorocage, CGAL (exact
 # predicates, inexact constructions) and voro++, in one run, several
-# repetitions: median wall time of each phase, peak memory, and ratios.
+# repetitions: median wall time of each phase, peak memory and bytes a
+# point, and the ratios both ways: one thread against one thread (vorocage
+# with RAYON_NUM_THREADS=1; the peers are single-threaded) and all of
+# vorocage's threads against the peers' best.
 #
 #   bash benches/compare.sh [N ...]          (default: 100000 1000000)
 #   REPS=5 bash benches/compare.sh 100000
@@ -52,29 +55,36 @@ for n in $SIZES; do
     for rep in $(seq "$REPS"); do
         echo "N = $n, repetition $rep of $REPS" >&2
         run vorocage free "$n" "$VOROCAGE" voronoi "$pts" --timings --format table
+        run vorocage-1t free "$n" env RAYON_NUM_THREADS=1 "$VOROCAGE" voronoi "$pts" --timings --format table
         run cgal free "$n" "$BIN/cgal_cells" "$pts"
         run voro++ free "$n" "$BIN/voro_cells" --clip "$pts"
         run vorocage periodic "$n" "$VOROCAGE" voronoi "$pts" --box "$side" --timings --format table
+        run vorocage-1t periodic "$n" env RAYON_NUM_THREADS=1 "$VOROCAGE" voronoi "$pts" --box "$side" --timings --format table
         run cgal periodic "$n" "$BIN/cgal_cells" --box "$side" "$pts"
         run voro++ periodic "$n" "$BIN/voro_cells" --box "$side" "$pts"
     done
 done
 
 echo
-echo "Medians of $REPS runs (s; peak resident memory in MiB); ratio = peer / vorocage wall time"
-printf '%-9s %-9s %-8s %-12s %-10s %-10s %-9s %s\n' N mode tool triangulate cells wall peak ratio
+echo "Medians of $REPS runs (s; peak resident memory in MiB and bytes a point); ratios are the"
+echo "peer's wall time over vorocage's: on one thread each (1t), and over vorocage on all $(nproc) cores (all)"
+printf '%-9s %-9s %-12s %-12s %-10s %-10s %-9s %-8s %-9s %s\n' N mode tool triangulate cells wall peak B/point ratio_1t ratio_all
 for n in $SIZES; do
     for mode in free periodic; do
-        ours=$(awk -v n="$n" -v m="$mode" '$1 == "vorocage" && $2 == m && $3 == n && $4 == "wall" {print $5}' "$WORK/rows" | median)
-        for tool in vorocage cgal voro++; do
+        wall_of() { awk -v t="$1" -v n="$n" -v m="$mode" '$1 == t && $2 == m && $3 == n && $4 == "wall" {print $5}' "$WORK/rows" | median; }
+        ours=$(wall_of vorocage)
+        ours1=$(wall_of vorocage-1t)
+        for tool in vorocage vorocage-1t cgal voro++; do
             get() { awk -v t="$tool" -v n="$n" -v m="$mode" -v p="$1" '$1 == t && $2 == m && $3 == n && $4 == p {print $5}' "$WORK/rows" | median; }
             tri=$(get triangulate)
             [ "$tri" = "-" ] && tri=$(get insert)
             cells=$(get cells)
             [ "$cells" = "-" ] && cells=$(get periodic_cells)
             wall=$(get wall)
-            ratio=$(awk -v a="$wall" -v b="$ours" 'BEGIN {if (a == "-" || b == "-" || b == 0) print "-"; else printf "%.2f", a / b}')
-            printf '%-9s %-9s %-8s %-12s %-10s %-10s %-9s %s\n' "$n" "$mode" "$tool" "$tri" "$cells" "$wall" "$(get peak_MiB)" "$ratio"
+            peak=$(get peak_MiB)
+            ratio() { awk -v a="$wall" -v b="$1" 'BEGIN {if (a == "-" || b == "-" || b == 0) print "-"; else printf "%.2f", a / b}'; }
+            bytes=$(awk -v p="$peak" -v n="$n" 'BEGIN {if (p == "-") print "-"; else printf "%.0f", p * 1048576 / n}')
+            printf '%-9s %-9s %-12s %-12s %-10s %-10s %-9s %-8s %-9s %s\n' "$n" "$mode" "$tool" "$tri" "$cells" "$wall" "$peak" "$bytes" "$(ratio "$ours1")" "$(ratio "$ours")"
         done
     done
 done

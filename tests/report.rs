@@ -182,3 +182,22 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
         }
     }
 }
+
+/// A reference the report cannot analyse with its defaults fails before
+/// any ensemble runs, saying how to give it options.
+#[test]
+fn a_reference_without_diameters_says_how_to_give_them() {
+    let dir = common::fresh_dir("report-bad-reference");
+    std::fs::write(dir.join("bare.txt"), "0 0 0\n3 0 0\n0 3 0\n0 0 3\n3 3 3\n").unwrap();
+    let (ok, _, err) =
+        common::vorocage_in(&dir, &["report", "--out", "r", "--reference", "bare.txt"]);
+    assert!(!ok);
+    assert!(
+        err.contains("no diameters") && err.contains("--out FILE.json"),
+        "{err}"
+    );
+    assert!(
+        !dir.join("r").join("ensemble-cage.jsonl").exists(),
+        "no ensemble ran"
+    );
+}

@@ -118,6 +118,12 @@ fn reference(path: &Path, label: Option<&str>) -> Result<Reference, String> {
     let name = path.display().to_string();
     let done = analyse_sample(path, &name, sample, &options, &mut |w| {
         eprintln!("report: warning: {w}")
+    })
+    .map_err(|e| {
+        // The report takes no analysis options: say how to give them.
+        format!(
+            "{e} (for a reference that needs options, run `vorocage analyze {name} ... --out FILE.json` and give FILE.json to --reference)"
+        )
     })?;
     let source = format!(
         "{} ({}, {})",

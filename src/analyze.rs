@@ -4,6 +4,7 @@
 
 use crate::analysis::packing::{analyse_spheres, bounds, inside_margin, PackingSummary, PerSphere};
 use crate::analysis::stats::Bootstrap;
+use crate::cluster::mcm::MCM_CONTACT_TOL;
 use crate::io::points as input;
 use crate::io::sample::{common_diameter, Sample};
 use crate::voronoi::VoronoiError;
@@ -23,6 +24,23 @@ pub struct AnalyzeOptions {
     /// Soft spheres: overlaps expected, phi above 1 accepted.
     pub soft: bool,
     pub bootstrap: Option<Bootstrap>,
+}
+
+impl Default for AnalyzeOptions {
+    /// The defaults of `vorocage analyze`: contacts within 1e-4 of a
+    /// diameter (the packing's and MCM clusters' tolerance), a margin of
+    /// two diameters for finite samples, the usual bootstrap with seed 1.
+    fn default() -> AnalyzeOptions {
+        AnalyzeOptions {
+            sides: None,
+            contact_tol: MCM_CONTACT_TOL,
+            diameter: None,
+            margin: 2.0,
+            finite: false,
+            soft: false,
+            bootstrap: Some(Bootstrap::usual(1)),
+        }
+    }
 }
 
 /// One frame analysed: its summary and spheres, the diameter and the box.

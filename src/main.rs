@@ -8,7 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use vorocage::analysis::packing::{jamming_of_packing, pool_frames, PackingSummary};
-use vorocage::analysis::stats::Bootstrap;
+use vorocage::analysis::stats::{Bootstrap, USUAL_RESAMPLES};
 use vorocage::analyze::{analyse_sample, outside_box_warning, AnalysedFrame, AnalyzeOptions};
 use vorocage::check::crosscheck::{Method, Tools};
 use vorocage::check::families::{generate, to_text, Family, Spec};
@@ -110,7 +110,7 @@ enum Command {
         save_clusters: Option<usize>,
         /// Bootstrap resamples over clusters for the 95 % percentile
         /// intervals of the means, seeded by --seed (0: none).
-        #[arg(long, default_value_t = 1000)]
+        #[arg(long, default_value_t = USUAL_RESAMPLES)]
         bootstrap: u32,
         /// Result file (default ensemble-METHOD-DIMd.json).
         #[arg(long)]
@@ -184,7 +184,7 @@ enum Command {
         logs: Vec<PathBuf>,
         /// Bootstrap resamples over clusters for the 95 % percentile
         /// intervals (0: none); as for the unsplit run.
-        #[arg(long, default_value_t = 1000)]
+        #[arg(long, default_value_t = USUAL_RESAMPLES)]
         bootstrap: u32,
         /// The merged result (JSON).
         #[arg(long)]
@@ -808,14 +808,14 @@ struct AnalyzeArgs {
     #[arg(long = "box", num_args = 1..=3, value_name = "L", allow_negative_numbers = true)]
     sides: Option<Vec<f64>>,
     /// Gap, in diameters, below which two spheres touch.
-    #[arg(long, default_value_t = 1e-4)]
+    #[arg(long, default_value_t = AnalyzeOptions::default().contact_tol)]
     contact_tol: f64,
     /// Sphere diameter, when the file gives none (or to override it).
     #[arg(long)]
     diameter: Option<f64>,
     /// Finite samples: spheres closer than this (in diameters) to the
     /// edge of the sample are left out of the statistics.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = AnalyzeOptions::default().margin)]
     margin: f64,
     /// Ignore the file's box: analyse the spheres as a finite sample.
     #[arg(long, conflicts_with = "sides")]
@@ -837,7 +837,7 @@ struct AnalyzeArgs {
     per_sphere: Option<PathBuf>,
     /// Bootstrap resamples over spheres (frames, when pooled) for the
     /// 95 % percentile intervals of the means, seed 1 (0: none).
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = USUAL_RESAMPLES)]
     bootstrap: u32,
     /// Also write the full result as JSON here.
     #[arg(long)]

@@ -41,12 +41,15 @@ pub struct Bootstrap {
     pub seed: u64,
 }
 
+/// What a user would pick: 1000 resamples, enough for the 2.5 and 97.5
+/// percentiles to move by a fraction of the interval between seeds.
+pub const USUAL_RESAMPLES: u32 = 1000;
+
 impl Bootstrap {
-    /// What a user would pick: 1000 resamples, enough for the 2.5 and 97.5
-    /// percentiles to move by a fraction of the interval between seeds.
+    /// [`USUAL_RESAMPLES`] resamples from `seed`.
     pub fn usual(seed: u64) -> Bootstrap {
         Bootstrap {
-            resamples: 1000,
+            resamples: USUAL_RESAMPLES,
             seed,
         }
     }

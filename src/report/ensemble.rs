@@ -9,7 +9,7 @@ use crate::ensemble::EnsembleResult;
 use std::fmt::Write;
 
 /// `mean ± error` with `digits` decimals; "-" when nothing was measured.
-fn show(e: &Option<Estimate>, digits: usize) -> String {
+pub fn show(e: &Option<Estimate>, digits: usize) -> String {
     match e {
         Some(e) if e.error.is_finite() => format!("{:.*} ± {:.*}", digits, e.mean, digits, e.error),
         Some(e) => format!("{:.*}", digits, e.mean),

@@ -2,7 +2,7 @@
 //! run (or loaded from saved results), written as `report.md` with SVG
 //! figures and the CSV of each figure beside it.
 
-use super::ensemble::interval;
+use super::ensemble::{interval, show};
 use super::figures::{
     cluster_svg, csv, error_points_svg, panels_svg, svg, ErrorPoint, Figure, Series,
     SeriesLabelPosition,
@@ -12,7 +12,7 @@ use crate::analysis::contacts::contact_shells;
 use crate::analysis::fit::{least_squares, least_squares_through, Line};
 use crate::analysis::packing::{analyse, PackingSummary};
 use crate::analysis::stats::Bootstrap;
-use crate::analysis::stats::{Estimate, Histogram};
+use crate::analysis::stats::Histogram;
 use crate::analysis::summary::summarise;
 use crate::analysis::summary::ShellSummary;
 use crate::analyze::{analyse_sample, AnalyzeOptions};
@@ -106,15 +106,7 @@ fn reference(path: &Path, label: Option<&str>) -> Result<Reference, String> {
     }
     let frames = Frames::open(path).map_err(|e| e.to_string())?;
     let sample = frames.frame(0).map_err(|e| e.to_string())?;
-    let options = AnalyzeOptions {
-        sides: None,
-        contact_tol: MCM_CONTACT_TOL,
-        diameter: None,
-        margin: 2.0,
-        finite: false,
-        soft: false,
-        bootstrap: Some(Bootstrap::usual(1)),
-    };
+    let options = AnalyzeOptions::default();
     let name = path.display().to_string();
     let done = analyse_sample(path, &name, sample, &options, &mut |w| {
         eprintln!("report: warning: {w}")
@@ -348,14 +340,6 @@ fn error_against_time(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Name
         out.push((name.clone(), points));
     }
     Ok(out)
-}
-
-fn show(e: &Option<Estimate>, digits: usize) -> String {
-    match e {
-        Some(e) if e.error.is_finite() => format!("{:.*} ± {:.*}", digits, e.mean, digits, e.error),
-        Some(e) => format!("{:.*}", digits, e.mean),
-        None => "-".into(),
-    }
 }
 
 /// Normalised histogram as a density curve (bin centres).

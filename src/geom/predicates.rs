@@ -114,13 +114,12 @@ pub fn orient3d_value(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3]) ->
 pub fn insphere(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3], e: &[f64; 3]) -> Sign {
     let det = lifted_determinant(a, b, c, d, e);
     let (ae, be, ce, de) = (sub(a, e), sub(b, e), sub(c, e), sub(d, e));
-    let m = [0, 1, 2].map(|k| {
-        ae[k]
-            .abs()
-            .max(be[k].abs())
-            .max(ce[k].abs())
-            .max(de[k].abs())
-    });
+    // Written out, with plain comparisons (the coordinates are finite, so
+    // `f64::max`'s care for NaN is not needed): this is the hottest function
+    // of a triangulation.
+    let max = |x: f64, y: f64| if x > y { x } else { y };
+    let largest = |k: usize| max(max(ae[k].abs(), be[k].abs()), max(ce[k].abs(), de[k].abs()));
+    let m = [largest(0), largest(1), largest(2)];
     // Each of the permanent's four groups is at most 3 * 2 mx my mz times a
     // lifted norm of at most mx^2 + my^2 + mz^2; the factor above 24 covers
     // the rounding of this bound and of the permanent.
@@ -244,6 +243,14 @@ pub fn lexicographic<const D: usize>(a: &[f64; D], b: &[f64; D]) -> Ordering {
         }
     }
     Ordering::Equal
+}
+
+/// `a` before `b` in the [`lexicographic`] order, for finite coordinates;
+/// with few branches, for the hot loops that order cells' vertices and
+/// facets.
+#[inline]
+pub fn lexicographic_less(a: &[f64; 3], b: &[f64; 3]) -> bool {
+    a[0] < b[0] || (a[0] == b[0] && (a[1] < b[1] || (a[1] == b[1] && a[2] < b[2])))
 }
 
 #[cfg(test)]

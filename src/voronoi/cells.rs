@@ -20,7 +20,7 @@
 use crate::delaunay::mesh::{link_cell, link_face};
 use crate::delaunay::{Delaunay3, INFINITE};
 use crate::geom::circumcentre::{centres_collinear, circumcentre};
-use crate::geom::predicates::{insphere_with, Sign};
+use crate::geom::predicates::{insphere_with, lexicographic_less, Sign};
 use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
 use rayon::prelude::*;
 
@@ -51,6 +51,12 @@ pub struct Cell {
 /// vertices' cells.
 pub struct Voronoi3<'a> {
     dt: &'a Delaunay3,
+    /// Vertex v is point `names[v]` of a larger set (a part, or ghost
+    /// images of a periodic box); without names, vertex v is point v.
+    names: Option<&'a [u32]>,
+    /// When positive: facets of area at most this times |p_j - p_i|^2 are
+    /// zero, by the computed area alone (see [`zero_below`](Self::zero_below)).
+    zero_below: f64,
 }
 
 /// Buffers reused from one cell to the next (one per thread).
@@ -68,6 +74,14 @@ pub struct Scratch {
     /// Recently computed circumcentres, direct-mapped by cell index: stars
     /// visited in locality order share most of their cells.
     recent: Vec<(u32, Vec3)>,
+    /// The ring of the current edge: per cell, the link vertex it starts at
+    /// and its circumcentre.
+    ring_links: Vec<u32>,
+    ring_centres: Vec<Vec3>,
+    /// The current cell's facets (vertex, area, distance to it), and their
+    /// canonical order (name << 32 | position).
+    facets: Vec<(u32, f64, f64)>,
+    order: Vec<u64>,
 }
 
 impl Scratch {
@@ -95,6 +109,26 @@ fn position(v: &[u32; 4], w: u32) -> usize {
     usize::from(v[1] == w) | (usize::from(v[2] == w) << 1) | (3 * usize::from(v[3] == w))
 }
 
+/// Twice the vector area of the polygon `corners`, summed from triangles
+/// fanned from `m`, in the order given.
+#[inline]
+fn fan<'c>(mut corners: impl Iterator<Item = &'c Vec3>, m: &Vec3) -> Vec3 {
+    let start = sub(corners.next().expect("a ring has three cells"), m);
+    let mut previous = start;
+    let mut sum = [0.0; 3];
+    let mut add = |previous: &Vec3, x: &Vec3| {
+        let t = cross(previous, x);
+        sum = [sum[0] + t[0], sum[1] + t[1], sum[2] + t[2]];
+    };
+    for c in corners {
+        let x = sub(c, m);
+        add(&previous, &x);
+        previous = x;
+    }
+    add(&previous, &start);
+    sum
+}
+
 /// Most entries of the circumcentre cache (2 MiB per thread); a small mesh
 /// gets one entry per cell slot, rounded up to a power of two.
 const RECENT_CENTRES: usize = 1 << 16;
@@ -115,14 +149,57 @@ pub struct StarSummary {
 
 impl<'a> Voronoi3<'a> {
     pub fn new(dt: &'a Delaunay3) -> Self {
-        Voronoi3 { dt }
+        Voronoi3 {
+            dt,
+            names: None,
+            zero_below: 0.0,
+        }
+    }
+
+    /// The diagram of a triangulation whose vertex v is point `names[v]`:
+    /// facets name their neighbours so, and the canonical order (see
+    /// [`visit`](Self::visit)) follows the names.
+    pub fn named(dt: &'a Delaunay3, names: &'a [u32]) -> Self {
+        Voronoi3 {
+            dt,
+            names: Some(names),
+            zero_below: 0.0,
+        }
+    }
+
+    /// The diagram in which a facet of area at most `relative` |p_j - p_i|^2
+    /// is zero, decided by the computed area alone instead of exactly: for
+    /// periodic images that are not exact translates, among which the exact
+    /// test would find the rounding's tiny facets. The threshold is the same
+    /// from both sides of a facet, so a facet is kept by both or by neither
+    /// (up to the rounding of an area at the threshold itself).
+    pub(crate) fn zero_below(mut self, relative: f64) -> Self {
+        self.zero_below = relative;
+        self
+    }
+
+    /// The point vertex `v` stands for.
+    #[inline(always)]
+    pub fn name(&self, v: u32) -> u32 {
+        match self.names {
+            Some(names) => names[v as usize],
+            None => v,
+        }
+    }
+
+    /// Whether vertex `v` comes before `w` in the canonical order: by name,
+    /// and images of one point (periodic ghosts) by their coordinates.
+    #[inline(always)]
+    fn before(&self, v: u32, w: u32) -> bool {
+        let (a, b) = (self.name(v), self.name(w));
+        a < b || (a == b && lexicographic_less(self.dt.point(v), self.dt.point(w)))
     }
 
     pub fn triangulation(&self) -> &Delaunay3 {
         self.dt
     }
 
-    /// The cell of vertex `i`.
+    /// The cell of vertex `i`, its facets in the order of the neighbours.
     pub fn cell(&self, i: u32, scratch: &mut Scratch) -> Cell {
         let mut facets = Vec::new();
         let summary = self.visit(i, scratch, |neighbour, area| {
@@ -168,13 +245,22 @@ impl<'a> Voronoi3<'a> {
     }
 
     /// Walks the cell of vertex `i`, calling `on_facet(j, area)` for each facet
-    /// of positive area.
+    /// of positive area, j the neighbour's name, in the canonical order.
     ///
     /// The star of `i` is explored by its edges: the ring of cells around
     /// the edge (i, j) gives the facet dual to it and the vertices next to j
     /// around `i`, whose edges are walked in turn (the link of a vertex is
     /// connected, without the infinite vertex too). A cell belongs to the
     /// rings of its three edges at `i`; it counts for the star in the first.
+    ///
+    /// Every sum runs in an order fixed by the points and their names alone
+    /// (by name, images of one point by coordinates), never by how the
+    /// triangulation numbers its vertices and cells: circumcentres from
+    /// their vertices so ordered, facets fanned from their first link vertex
+    /// (see [`ring_area`]), the volume summed over the neighbours so ordered.
+    /// So a point's cell is the same to the last bit in every triangulation
+    /// that holds its star: cells computed in parts, in blocks or in one
+    /// piece agree exactly.
     pub fn visit(
         &self,
         i: u32,
@@ -183,32 +269,26 @@ impl<'a> Voronoi3<'a> {
     ) -> StarSummary {
         let pi = self.dt.point(i);
         self.start_star(i, s);
+        s.facets.clear();
         let mut bounded = true;
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
-        let mut volume = 0.0;
         let mut next = 0;
         while next < s.edges.len() {
             let (j, start) = s.edges[next];
             let rank = next as u32;
             next += 1;
-            let pj = self.dt.point(j);
-            let m = midpoint(pi, pj);
-            // Twice the facet's vector area, fanned from the edge midpoint.
-            let mut sum = [0.0; 3];
-            let mut first: Option<Vec3> = None;
-            let mut previous: Option<Vec3> = None;
+            s.ring_links.clear();
+            s.ring_centres.clear();
             let mut open = false;
             self.ring(i, j, start, |c, _, a, b| {
                 let (rank_a, rank_b) = (s.discover(a, c), s.discover(b, c));
-                let new = (rank_a > rank) & (rank_b > rank);
                 if a == INFINITE || b == INFINITE {
                     open = true;
-                    bounded = false;
                     return;
                 }
                 let centre = self.centre(c, s);
-                if new {
+                if (rank_a > rank) & (rank_b > rank) {
                     let r = norm2(&sub(&centre, pi)).sqrt();
                     for k in 0..3 {
                         lo[k] = lo[k].min(centre[k] - r);
@@ -216,35 +296,90 @@ impl<'a> Voronoi3<'a> {
                     }
                     s.centres.push(centre);
                 }
-                let x = sub(&centre, &m);
-                if let Some(p) = previous {
-                    let t = cross(&p, &x);
-                    sum = [sum[0] + t[0], sum[1] + t[1], sum[2] + t[2]];
-                } else {
-                    first = Some(x);
-                }
-                previous = Some(x);
+                s.ring_links.push(a);
+                s.ring_centres.push(centre);
             });
+            let pj = self.dt.point(j);
+            let height = norm2(&sub(pj, pi)).sqrt();
             if open {
-                on_facet(j, f64::INFINITY);
+                bounded = false;
+                s.facets.push((j, f64::INFINITY, height));
                 continue;
             }
-            let t = cross(&previous.unwrap(), &first.unwrap());
-            let area_vector = [sum[0] + t[0], sum[1] + t[1], sum[2] + t[2]];
-            let d = sub(pj, pi);
-            let scale = norm2(&d);
-            let area = 0.5 * dot(&area_vector, &d).abs() / scale.sqrt();
-            if area > EXACT_CHECK_BELOW * scale || self.facet_has_area(i, j, start) {
-                on_facet(j, area);
-                // Pyramid: area x height (|d| / 2) / 3.
-                volume += area * scale.sqrt() / 6.0;
+            let area = self.ring_area(pi, pj, &s.ring_links, &s.ring_centres);
+            let scale = height * height;
+            let kept = if self.zero_below > 0.0 {
+                area > self.zero_below * scale
+            } else {
+                area > EXACT_CHECK_BELOW * scale || self.facet_has_area(i, j, start)
+            };
+            if kept {
+                s.facets.push((j, area, height));
             }
+        }
+        // The facets by name (a primitive sort), then images of one point
+        // by coordinates (tiny periodic boxes only).
+        s.order.clear();
+        s.order.extend(
+            s.facets
+                .iter()
+                .enumerate()
+                .map(|(k, f)| (u64::from(self.name(f.0)) << 32) | k as u64),
+        );
+        s.order.sort_unstable();
+        if s.order.windows(2).any(|w| w[0] >> 32 == w[1] >> 32) {
+            let facets = &s.facets;
+            s.order.sort_by(|&x, &y| {
+                let (v, w) = (facets[x as u32 as usize].0, facets[y as u32 as usize].0);
+                if self.before(v, w) {
+                    std::cmp::Ordering::Less
+                } else {
+                    std::cmp::Ordering::Greater
+                }
+            });
+        }
+        let mut volume = 0.0;
+        for &k in &s.order {
+            let (j, area, height) = s.facets[k as u32 as usize];
+            on_facet(self.name(j), area);
+            // Pyramid: area x height (|p_j - p_i| / 2) / 3.
+            volume += area * height / 6.0;
         }
         StarSummary {
             volume: bounded.then_some(volume),
             sphere_lo: lo,
             sphere_hi: hi,
         }
+    }
+
+    /// Area of the facet dual to edge (i, j), whose ring of circumcentres is
+    /// `centres`, cell k running from link vertex `links[k]` to `links[k + 1]`:
+    /// twice the vector area is summed from triangles fanned from the edge
+    /// midpoint, starting at the first link vertex in the canonical order
+    /// and turning towards the earlier of its two neighbours. The same sum,
+    /// in the same order, from either end of the edge and in any
+    /// triangulation.
+    fn ring_area(&self, pi: &Vec3, pj: &Vec3, links: &[u32], centres: &[Vec3]) -> f64 {
+        let n = links.len();
+        let mut first = 0;
+        for k in 1..n {
+            if self.before(links[k], links[first]) {
+                first = k;
+            }
+        }
+        let after = if first + 1 == n { 0 } else { first + 1 };
+        let before = if first == 0 { n - 1 } else { first - 1 };
+        // Forward: cells first, first + 1, ...; backward: first - 1, first - 2, ...
+        let forward = self.before(links[after], links[before]);
+        let m = midpoint(pi, pj);
+        let (head, tail) = centres.split_at(if forward { first } else { before + 1 });
+        let sum = if forward {
+            fan(tail.iter().chain(head), &m)
+        } else {
+            fan(head.iter().rev().chain(tail.iter().rev()), &m)
+        };
+        let d = sub(pj, pi);
+        0.5 * dot(&sum, &d).abs() / norm2(&d).sqrt()
     }
 
     /// The circumspheres (centre, radius) of the finite cells around `i`,
@@ -292,11 +427,20 @@ impl<'a> Voronoi3<'a> {
     }
 
     /// The circumcentre of finite cell `c`, from the cache when it is there.
+    #[inline(always)]
     fn centre(&self, c: u32, s: &mut Scratch) -> Vec3 {
         let mask = s.recent.len() - 1;
         let entry = &mut s.recent[c as usize & mask];
         if entry.0 != c {
-            let q = self.dt.mesh().vertices(c).map(|w| self.dt.point(w));
+            // In the canonical order: the rounding then does not depend on
+            // the order the cell lists its vertices in.
+            let mut v = self.dt.mesh().vertices(c);
+            for (a, b) in [(0, 1), (2, 3), (0, 2), (1, 3), (1, 2)] {
+                if self.before(v[b], v[a]) {
+                    v.swap(a, b);
+                }
+            }
+            let q = v.map(|w| self.dt.point(w));
             *entry = (c, circumcentre(q[0], q[1], q[2], q[3]));
         }
         entry.1

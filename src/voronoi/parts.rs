@@ -192,7 +192,7 @@ impl Part {
         let mut all = Vec::new();
         loop {
             let (made, failed) = {
-                let voronoi = Voronoi3::new(dt);
+                let voronoi = Voronoi3::named(dt, &self.names);
                 let present = &self.present;
                 // Refused with the left-out points in (or, to the slack, on)
                 // a sphere of the star.
@@ -234,9 +234,7 @@ impl Part {
                 pieces(
                     &voronoi,
                     &pending,
-                    Some(&self.names),
                     with_areas,
-                    0.0,
                     reject,
                 )
             };
@@ -467,39 +465,17 @@ impl Bins {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::voronoi::CellRows;
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    /// Cells by parts against one triangulation: the same neighbours, and
-    /// volumes and areas equal up to summation order.
+    /// Cells by parts against one triangulation: the same to the last bit
+    /// (each cell is computed in a canonical order, whichever triangulation
+    /// holds it).
     fn agree(points: Vec<Vec3>) {
         let dt = Delaunay3::new(points.clone()).unwrap();
         let whole = CellTable::new(&Voronoi3::new(&dt), true);
         let parts = cells_by_parts(points, Arithmetic::Exact, true, &mut |_| {}).unwrap();
-        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(1e-300) || a == b;
-        for i in 0..whole.len() {
-            let mut a = Vec::new();
-            let mut b = Vec::new();
-            let va = whole.row(i, &mut |j, area| a.push((j, area.unwrap())));
-            let vb = parts.row(i, &mut |j, area| b.push((j, area.unwrap())));
-            a.sort_by(|x, y| x.partial_cmp(y).unwrap());
-            b.sort_by(|x, y| x.partial_cmp(y).unwrap());
-            // Small facets round relative to the cell's largest.
-            let largest = a
-                .iter()
-                .map(|f| f.1)
-                .filter(|x| x.is_finite())
-                .fold(0.0, f64::max);
-            let area_close = |x: f64, y: f64| x == y || (x - y).abs() <= 1e-12 * largest;
-            let same = va.is_some() == vb.is_some()
-                && va.zip(vb).is_none_or(|(x, y)| close(x, y))
-                && a.len() == b.len()
-                && a.iter()
-                    .zip(&b)
-                    .all(|(x, y)| x.0 == y.0 && area_close(x.1, y.1));
-            assert!(same, "cell {i}: {va:?} {a:?} vs {vb:?} {b:?}");
-        }
+        assert_eq!(whole.to_cells(), parts.to_cells());
     }
 
     #[test]

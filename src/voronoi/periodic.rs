@@ -17,7 +17,7 @@
 //! triangulated in parallel with its own points and every image within the
 //! margin of its box; the argument above holds box by box.
 
-use super::cells::{Cell, Scratch, StarSummary, Voronoi3};
+use super::cells::{Cell, Scratch, StarSummary, Voronoi3, EXACT_CHECK_BELOW};
 use super::parts::{halves, Aabb, Bins, PARTS, PARTS_FROM};
 use super::table::{pieces, CellTable, Piece};
 use super::VoronoiError;
@@ -40,11 +40,13 @@ const LOCAL_ROUNDS: usize = 3;
 const CONTAINMENT_SLACK: f64 = 1e-6;
 /// When a ghost coordinate p + kL had to be rounded, the ghosts are not exact
 /// translates and a facet that is zero in the true periodic set can come out
-/// with an area of the order of the rounding (about 1e-16 of the cell's
-/// facets). Such facets, below this fraction of the cell's largest facet, are
-/// dropped. With exact translates (e.g. L and the coordinates on a binary
-/// grid) the exact rule of the open case alone decides.
-const ROUNDED_GHOST_AREA: f64 = 1e-12;
+/// with an area of the order of the rounding. Facets of area at most this
+/// times |p_j - p_i|^2 then count as zero: the threshold below which the
+/// open case asks the exact test, i.e. below which a computed area is not
+/// trusted to decide (see [`EXACT_CHECK_BELOW`]). With exact translates
+/// (e.g. L and the coordinates on a binary grid) the exact rule of the open
+/// case decides.
+const ROUNDED_GHOST_AREA: f64 = EXACT_CHECK_BELOW;
 
 /// Cells of a periodic point set.
 #[derive(Clone, Debug)]
@@ -271,7 +273,12 @@ fn part_cells(
     let mut added: HashSet<(u32, [i32; 3])> = HashSet::new();
     let mut local_rounds = 0;
     loop {
-        let voronoi = Voronoi3::new(&dt);
+        // Cells made while every image is an exact translate keep the exact
+        // rule: an image added later is not among their neighbours.
+        let voronoi = match rounded {
+            true => Voronoi3::named(&dt, &origin_of).zero_below(ROUNDED_GHOST_AREA),
+            false => Voronoi3::named(&dt, &origin_of),
+        };
         let slack = CONTAINMENT_SLACK * margin;
         let padded_now = padded(margin);
         // Each pending cell, when complete (its stars' spheres inside the
@@ -289,17 +296,7 @@ fn part_cells(
             let complete = inside(&padded_now) || regions.iter().any(inside);
             (!complete).then_some([s.sphere_lo, s.sphere_hi])
         };
-        // Cells made while every image is an exact translate need no filter:
-        // an image added later is not among their neighbours.
-        let least = if rounded { ROUNDED_GHOST_AREA } else { 0.0 };
-        let (made, left) = pieces(
-            &voronoi,
-            &pending,
-            Some(&origin_of),
-            with_areas,
-            least,
-            reject,
-        );
+        let (made, left) = pieces(&voronoi, &pending, with_areas, reject);
         done.extend(made);
         let (still, failed): (Vec<u32>, Vec<Aabb>) = left.into_iter().unzip();
         pending = still;
@@ -569,17 +566,10 @@ mod tests {
             .collect();
         let whole = periodic_cells_in(&points, sides, Arithmetic::Exact, FIRST_MARGIN, 1).unwrap();
         let parts = periodic_cells_in(&points, sides, Arithmetic::Exact, FIRST_MARGIN, 2).unwrap();
-        let mut total = 0.0;
-        for (a, b) in whole.cells.iter().zip(&parts.cells) {
-            let (va, vb) = (a.volume.unwrap(), b.volume.unwrap());
-            assert!((va - vb).abs() <= 1e-12 * va);
-            let mut na: Vec<u32> = a.facets.iter().map(|f| f.neighbour).collect();
-            let mut nb: Vec<u32> = b.facets.iter().map(|f| f.neighbour).collect();
-            na.sort_unstable();
-            nb.sort_unstable();
-            assert_eq!(na, nb);
-            total += vb;
-        }
+        // The same to the last bit: each cell is computed in a canonical
+        // order, whichever triangulation holds it.
+        assert_eq!(whole.cells, parts.cells);
+        let total: f64 = parts.cells.iter().map(|c| c.volume.unwrap()).sum();
         assert!((total / 60000.0 - 1.0).abs() < 1e-12);
     }
 

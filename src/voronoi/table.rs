@@ -39,23 +39,19 @@ pub struct CellRef<'t> {
 }
 
 /// The cells of the vertices `which` of `voronoi`'s triangulation, in
-/// parallel, vertex v named `names[v]` (v itself without names). They are
+/// parallel, named as `voronoi` names them. They are
 /// computed in the order of `which`, which should keep neighbours close
 /// (neighbouring stars share the cache): vertices numbered along a Hilbert
 /// curve in index order, others as `Voronoi3::each_local` orders them.
-/// Facets of less than `least_area` times the largest of their cell are left
-/// out (none when it is 0). `reject(i, summary, scratch)` may refuse a cell (the scratch holds
+/// `reject(i, summary, scratch)` may refuse a cell (the scratch holds
 /// its star, see [`Voronoi3::star_spheres`]): the cell is left out, and its
 /// vertex returned with the refusal.
 pub(crate) fn pieces<F: Send>(
     voronoi: &Voronoi3,
     which: &[u32],
-    names: Option<&[u32]>,
     with_areas: bool,
-    least_area: f64,
     reject: impl Fn(u32, &StarSummary, &Scratch) -> Option<F> + Sync,
 ) -> (Vec<Piece>, Vec<(u32, F)>) {
-    let name = |v: u32| names.map_or(v, |names| names[v as usize]);
     let done: Vec<(Piece, Vec<(u32, F)>)> = which
         .par_chunks(PIECE)
         .map_init(Default::default, |scratch, chunk| {
@@ -76,7 +72,7 @@ pub(crate) fn pieces<F: Send>(
                 let start = piece.neighbours.len();
                 areas.clear();
                 let summary = voronoi.visit(i, scratch, |j, area| {
-                    piece.neighbours.push(name(j));
+                    piece.neighbours.push(j);
                     areas.push(area);
                 });
                 if let Some(why) = reject(i, &summary, scratch) {
@@ -84,23 +80,10 @@ pub(crate) fn pieces<F: Send>(
                     left.push((i, why));
                     continue;
                 }
-                if least_area > 0.0 {
-                    let largest = areas.iter().copied().fold(0.0, f64::max);
-                    let mut kept = 0;
-                    for k in 0..areas.len() {
-                        if areas[k] > least_area * largest {
-                            piece.neighbours[start + kept] = piece.neighbours[start + k];
-                            areas[kept] = areas[k];
-                            kept += 1;
-                        }
-                    }
-                    piece.neighbours.truncate(start + kept);
-                    areas.truncate(kept);
-                }
                 if with_areas {
                     piece.areas.extend(&areas);
                 }
-                piece.points.push(name(i));
+                piece.points.push(voronoi.name(i));
                 piece.volumes.push(summary.volume.unwrap_or(f64::INFINITY));
                 piece.starts.push(piece.neighbours.len() as u32);
             }
@@ -128,7 +111,7 @@ impl CellTable {
         let n = dt.points().len();
         let mut all: Vec<u32> = (0..n as u32).collect();
         all.sort_unstable_by_key(|&i| dt.vertex_cell(i));
-        let (pieces, _) = pieces(voronoi, &all, None, with_areas, 0.0, |_, _, _| None::<()>);
+        let (pieces, _) = pieces(voronoi, &all, with_areas, |_, _, _| None::<()>);
         CellTable::from_pieces(n, pieces, with_areas)
     }
 
@@ -250,6 +233,7 @@ impl CellRows for Vec<Cell> {
 mod tests {
     use super::*;
     use crate::delaunay::Delaunay3;
+    use crate::geom::vector::{norm2, sub};
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -283,19 +267,26 @@ mod tests {
                 assert_eq!(row.areas, with_areas.then_some(&areas[..]));
             }
         }
-        // Back to cells, and small facets left out as periodic cells do.
+        // Back to cells, and small facets counted as zero as periodic cells
+        // with rounded images do.
         assert_eq!(CellTable::new(&voronoi, true).to_cells(), cells);
-        let (pieces, _) = pieces(&voronoi, &all, None, true, 0.5, |_, _, _| None::<()>);
-        let table = CellTable::from_pieces(all.len(), pieces, true);
+        let relative = 0.05;
+        let coarse = CellTable::new(&Voronoi3::new(&dt).zero_below(relative), true);
         let filtered: Vec<Cell> = cells
             .iter()
-            .map(|c| {
-                let largest = c.facets.iter().map(|f| f.area).fold(0.0, f64::max);
+            .enumerate()
+            .map(|(i, c)| {
                 let mut c = c.clone();
-                c.facets.retain(|f| f.area > 0.5 * largest);
+                let pi = dt.point(i as u32);
+                let height = |f: &Facet| norm2(&sub(dt.point(f.neighbour), pi)).sqrt();
+                c.facets.retain(|f| f.area > relative * height(f) * height(f));
+                // The volume of what is left, summed as the walk sums it.
+                let volume = c.facets.iter().fold(0.0, |v, f| v + f.area * height(f) / 6.0);
+                c.volume = c.volume.map(|_| volume);
                 c
             })
             .collect();
+        let table = coarse;
         assert_eq!(table.to_cells(), filtered);
     }
 }

@@ -1,13 +1,14 @@
 //! All cells of a large point set from independent triangulations of its
-//! parts, built in parallel.
+//! parts, a few at a time, so that memory is bounded by the part size.
 //!
-//! The bounding box of the points is cut in two at the median of its longest
-//! axis, and each half again, into [`PARTS`] boxes. Each part triangulates
-//! its own points, then adds every other point within a margin of its box
-//! (the padded box) and the convex-hull vertices of the other parts, so that
-//! its hull is the hull of all points. Around an own point, a finite cell of
-//! the part's triangulation is a cell of the whole Delaunay triangulation
-//! when no left-out point lies in (or, to a slack above rounding, on) its
+//! The bounding box of the points is cut at a quantile of its longest axis,
+//! and each piece again, into as many boxes as asked ([`parts_for`]: about
+//! [`PART_POINTS`] points each). Each part triangulates its own points, every
+//! other point within a margin of its box (the padded box) and every point on
+//! the convex hull of the whole set ([`hull_points`]), so that its hull is
+//! the hull of all points. Around an own point, a finite cell of the part's
+//! triangulation is a cell of the whole Delaunay triangulation when no
+//! left-out point lies in (or, to a slack above rounding, on) its
 //! circumsphere; left-out points lie in the bounding box of all points
 //! outside the padded box, so a sphere that misses that region passes at
 //! once, and the few that reach it are checked against the left-out points
@@ -17,13 +18,12 @@
 //! spheres, and its cell is computed again, until it passes (each round
 //! adds a point, so this ends).
 //!
-//! The parts are fixed by the points alone, not by the number of threads, so
-//! results are the same on any number of threads; they agree with one
-//! triangulation of all points up to the rounding of sums taken in another
-//! order.
+//! Cells are computed in a canonical order (see [`Voronoi3::visit`]), so they
+//! are the same to the last bit however the set is cut: in parts, in the
+//! blocks of a job array ([`Partition::cells`] of one part) or in one piece.
 
 use super::cells::{Scratch, StarSummary, Voronoi3};
-use super::table::{pieces, CellTable, Piece};
+use super::table::{pieces, CellRows, CellTable, Piece};
 use super::VoronoiError;
 use crate::delaunay::{Delaunay3, DelaunayError, INFINITE};
 use crate::geom::hilbert::hilbert_order;
@@ -31,114 +31,256 @@ use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::{norm2, sub, Vec3};
 use rayon::prelude::*;
 
-/// Parts (a power of two): two keep both cores of a two-core machine busy,
-/// and each further cut adds seam points to triangulate.
+/// Parts at least, when there are parts: two keep both cores of a two-core
+/// machine busy.
 pub const PARTS: usize = 2;
 /// Below this many points one triangulation is faster than the seams.
 pub const PARTS_FROM: usize = 50_000;
+/// Points per part of a large set: a part's triangulation takes some
+/// 300-400 bytes a point, so a part in flight per thread stays under a GiB,
+/// while the padding (a margin of 2.5 spacings around some 128 spacings a
+/// side) adds about 12 % of points.
+pub const PART_POINTS: usize = 1 << 21;
 /// Margin of the padded box, in mean spacings ((V / n)^(1/3)): random
 /// points' Delaunay spheres rarely reach further than about two spacings.
 const MARGIN: f64 = 2.5;
 /// Conservative slack of the containment test, relative to the margin, to
 /// cover rounding of the circumcentres.
 const CONTAINMENT_SLACK: f64 = 1e-6;
+/// A point whose neighbourhood of bins holds more points than this is kept
+/// as a hull candidate without the point-by-point test (which would cost
+/// the square of a dense neighbourhood).
+const OCTANT_SEARCH_MOST: usize = 4096;
 
 pub(crate) type Aabb = [Vec3; 2];
 
-/// All cells of `points` (facet areas only `with_areas`): by parts when
-/// there are at least [`PARTS_FROM`] points, otherwise (or when a part is
-/// degenerate, e.g. flat) from one triangulation. `phase("triangulate")` is
-/// called when the triangulations are built (the parts' own points, and the
-/// points that join them), before the cells.
+/// The parts for `n` free points: one below [`PARTS_FROM`], else at least
+/// [`PARTS`] of at most about [`PART_POINTS`] points. A function of n alone,
+/// not of the threads.
+pub fn parts_for(n: usize) -> usize {
+    if n < PARTS_FROM {
+        1
+    } else {
+        n.div_ceil(PART_POINTS).max(PARTS)
+    }
+}
+
+/// All cells of `points` (facet areas only `with_areas`), computed in
+/// [`parts_for`] parts. `phase(name)` is called as phases end.
 pub fn cells_by_parts(
     points: Vec<Vec3>,
     arithmetic: Arithmetic,
     with_areas: bool,
     phase: &mut dyn FnMut(&str),
 ) -> Result<CellTable, VoronoiError> {
-    let mut whole = |points: Vec<Vec3>| -> Result<CellTable, VoronoiError> {
-        let dt = Delaunay3::with_arithmetic(points, arithmetic)?;
-        phase("triangulate");
-        Ok(CellTable::new(&Voronoi3::new(&dt), with_areas))
-    };
     let n = points.len();
-    let bbox = bounding_box(&points);
-    let volume: f64 = (0..3).map(|k| bbox[1][k] - bbox[0][k]).product();
-    if n < PARTS_FROM || !(volume > 0.0) || points.iter().flatten().any(|x| !x.is_finite()) {
-        return whole(points);
+    let count = parts_for(n);
+    if count == 1 || degenerate(&points) {
+        return whole(points, arithmetic, with_areas);
     }
-    let spacing = (volume / n as f64).cbrt();
-    let margin = MARGIN * spacing;
-    let mut parts = split(&points, bbox, PARTS);
-    // Own points first, to learn each part's hull.
-    let first: Vec<Result<Delaunay3, DelaunayError>> = parts
-        .par_iter()
-        .map(|part| {
-            let own: Vec<Vec3> = part.names.iter().map(|&i| points[i as usize]).collect();
-            Delaunay3::with_arithmetic(own, arithmetic)
-        })
-        .collect();
-    let mut triangulations = Vec::new();
-    for (part, result) in parts.iter().zip(first) {
-        match result {
-            Ok(dt) => triangulations.push(dt),
-            Err(DelaunayError::Duplicate { first, second, at }) => {
-                return Err(renamed(first, second, at, &part.names))
-            }
-            // A flat or tiny part: the whole set decides.
-            Err(_) => return whole(points),
-        }
-    }
-    let hulls: Vec<Vec<u32>> = parts
-        .iter()
-        .zip(&triangulations)
-        .map(|(part, dt)| hull_vertices(dt, &part.names))
-        .collect();
-    let bins = Bins::new(&points, bbox, spacing);
-    let paddings: Vec<Aabb> = parts
-        .iter()
-        .map(|part| {
-            [
-                part.own[0].map(|x| x - margin),
-                part.own[1].map(|x| x + margin),
-            ]
-        })
-        .collect();
-    parts
-        .par_iter_mut()
-        .zip(triangulations.par_iter_mut())
-        .enumerate()
-        .map(|(p, (part, dt))| {
-            let mut extra = Vec::new();
-            bins.each_in_box(&points, &paddings[p], |i| extra.push(i));
-            for (q, hull) in hulls.iter().enumerate() {
-                if q != p {
-                    extra.extend(hull);
-                }
-            }
-            part.add(dt, &points, extra)
-        })
-        .collect::<Result<Vec<usize>, VoronoiError>>()?;
-    phase("triangulate");
-    let done: Vec<Result<Vec<Piece>, VoronoiError>> = parts
-        .par_iter_mut()
-        .zip(triangulations.par_iter_mut())
-        .zip(&paddings)
-        .map(|((part, dt), &padded)| {
-            part.cells(dt, &points, &bins, bbox, padded, spacing, with_areas)
-        })
-        .collect();
+    let partition = Partition::new(&points, count)?;
+    phase("hull");
     let mut all = Vec::new();
-    for pieces in done {
-        all.extend(pieces?);
-    }
+    partition.each_part(arithmetic, with_areas, |part| {
+        all.extend(part.pieces);
+        Ok::<(), VoronoiError>(())
+    })?;
+    phase("cells");
     Ok(CellTable::from_pieces(n, all, with_areas))
 }
 
-/// One part: its box and the points of its triangulation.
+/// The cells of `points` from one triangulation of them all.
+pub fn whole(
+    points: Vec<Vec3>,
+    arithmetic: Arithmetic,
+    with_areas: bool,
+) -> Result<CellTable, VoronoiError> {
+    let dt = Delaunay3::with_arithmetic(points, arithmetic)?;
+    Ok(CellTable::new(&Voronoi3::new(&dt), with_areas))
+}
+
+/// Whether parts cannot be cut: a flat bounding box or a coordinate that is
+/// not finite (one triangulation then reports the problem).
+fn degenerate(points: &[Vec3]) -> bool {
+    let bbox = bounding_box(points);
+    let volume: f64 = (0..3).map(|k| bbox[1][k] - bbox[0][k]).product();
+    !(volume > 0.0) || points.iter().flatten().any(|x| !x.is_finite())
+}
+
+/// A point set cut into parts whose cells are computed part by part.
+pub struct Partition<'p> {
+    points: &'p [Vec3],
+    /// Per part: the box its own points fill, and those points (Hilbert
+    /// order).
+    parts: Vec<(Aabb, Vec<u32>)>,
+    /// Every point on the convex hull of all points (index order).
+    hull: Vec<u32>,
+    bins: Bins,
+    bbox: Aabb,
+    spacing: f64,
+}
+
+/// The cells of one part's own points.
+pub struct PartCells {
+    pieces: Vec<Piece>,
+    /// The own points in index order, each with its piece and place in it.
+    rows: Vec<(u32, u32, u32)>,
+    with_areas: bool,
+}
+
+impl<'p> Partition<'p> {
+    /// `points` cut into `count` parts (at most one per point). Refused
+    /// for a flat set, and for coordinates that are not finite, with the
+    /// error one triangulation gives.
+    pub fn new(points: &'p [Vec3], count: usize) -> Result<Self, VoronoiError> {
+        let n = points.len();
+        let refused = || -> VoronoiError {
+            match Delaunay3::new(points.to_vec()) {
+                Err(e) => e.into(),
+                Ok(_) => DelaunayError::TooFewPoints(n).into(),
+            }
+        };
+        if degenerate(points) {
+            return Err(refused());
+        }
+        let count = count.clamp(1, n);
+        let bbox = bounding_box(points);
+        let volume: f64 = (0..3).map(|k| bbox[1][k] - bbox[0][k]).product();
+        let spacing = (volume / n as f64).cbrt();
+        let bins = Bins::new(points, bbox, spacing);
+        let hull = match count {
+            1 => Vec::new(),
+            _ => hull_points(points, &bins).ok_or_else(refused)?,
+        };
+        Ok(Partition {
+            points,
+            parts: halves(points, bbox, count),
+            hull,
+            bins,
+            bbox,
+            spacing,
+        })
+    }
+
+    /// How many parts.
+    pub fn len(&self) -> usize {
+        self.parts.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.parts.is_empty()
+    }
+
+    /// Points on the hull of the whole set, which every part holds.
+    pub fn hull_len(&self) -> usize {
+        self.hull.len()
+    }
+
+    /// The cells of part `k`'s own points.
+    pub fn cells(
+        &self,
+        k: usize,
+        arithmetic: Arithmetic,
+        with_areas: bool,
+    ) -> Result<PartCells, VoronoiError> {
+        let points = self.points;
+        let (own_box, own) = &self.parts[k];
+        let margin = MARGIN * self.spacing;
+        let padded = [own_box[0].map(|x| x - margin), own_box[1].map(|x| x + margin)];
+        let mut part = Part {
+            own_count: own.len(),
+            names: own.clone(),
+            present: vec![false; points.len()],
+        };
+        for &i in own {
+            part.present[i as usize] = true;
+        }
+        let mut extra = self.hull.clone();
+        self.bins.each_in_box(points, &padded, |i| extra.push(i));
+        extra.sort_unstable();
+        extra.dedup();
+        extra.retain(|&i| !part.present[i as usize]);
+        for &i in &extra {
+            part.present[i as usize] = true;
+        }
+        part.names.extend(&extra);
+        let coords: Vec<Vec3> = part.names.iter().map(|&i| points[i as usize]).collect();
+        let mut dt = Delaunay3::with_arithmetic(coords, arithmetic).map_err(|e| part.renamed(e))?;
+        let pieces = part.cells(
+            &mut dt,
+            points,
+            &self.bins,
+            self.bbox,
+            padded,
+            self.spacing,
+            with_areas,
+        )?;
+        Ok(PartCells::new(pieces, with_areas))
+    }
+
+    /// Calls `done` with the cells of each part in part order, computing as
+    /// many parts at a time as there are threads (each part's triangulation
+    /// on one thread), so that at most that many are in memory.
+    pub fn each_part<E: From<VoronoiError>>(
+        &self,
+        arithmetic: Arithmetic,
+        with_areas: bool,
+        mut done: impl FnMut(PartCells) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let at_once = rayon::current_num_threads().max(1);
+        let all: Vec<usize> = (0..self.len()).collect();
+        for batch in all.chunks(at_once) {
+            let cells: Vec<Result<PartCells, VoronoiError>> = batch
+                .par_iter()
+                .map(|&k| self.cells(k, arithmetic, with_areas))
+                .collect();
+            for part in cells {
+                done(part?)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl PartCells {
+    fn new(pieces: Vec<Piece>, with_areas: bool) -> PartCells {
+        let mut rows: Vec<(u32, u32, u32)> = pieces
+            .iter()
+            .enumerate()
+            .flat_map(|(p, piece)| {
+                piece
+                    .points()
+                    .iter()
+                    .enumerate()
+                    .map(move |(k, &i)| (i, p as u32, k as u32))
+            })
+            .collect();
+        rows.sort_unstable();
+        PartCells {
+            pieces,
+            rows,
+            with_areas,
+        }
+    }
+}
+
+impl CellRows for PartCells {
+    fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    fn index(&self, row: usize) -> usize {
+        self.rows[row].0 as usize
+    }
+
+    fn row(&self, row: usize, facet: &mut dyn FnMut(u32, Option<f64>)) -> Option<f64> {
+        let (_, p, k) = self.rows[row];
+        self.pieces[p as usize].row(k as usize, self.with_areas, facet)
+    }
+}
+
+/// One part: the points of its triangulation.
 struct Part {
-    /// The box this part's own points fill.
-    own: Aabb,
     /// How many of `names` are own points (they come first).
     own_count: usize,
     /// Vertex v of the part's triangulation is point `names[v]`.
@@ -163,13 +305,18 @@ impl Part {
         }
         let coords: Vec<Vec3> = candidates.iter().map(|&i| points[i as usize]).collect();
         self.names.extend(&candidates);
-        dt.extend(&coords).map_err(|e| match e {
+        dt.extend(&coords).map_err(|e| self.renamed(e))?;
+        Ok(candidates.len())
+    }
+
+    /// A triangulation's error, in the points' own indices.
+    fn renamed(&self, e: DelaunayError) -> VoronoiError {
+        match e {
             DelaunayError::Duplicate { first, second, at } => {
                 renamed(first, second, at, &self.names)
             }
             other => other.into(),
-        })?;
-        Ok(candidates.len())
+        }
     }
 
     /// The cells of the own points. A cell whose spheres reach a box of
@@ -275,30 +422,40 @@ fn distance(p: &Vec3, b: &Aabb) -> f64 {
         .sqrt()
 }
 
-/// Splits the points of `bbox` into `count` boxes (a power of two) by
-/// halving boxes at the median of their longest side: each box with its
+/// Splits the points of `bbox` into `count` boxes (at most one per point) by
+/// cutting boxes across their longest side, at the quantile that shares the
+/// points in proportion to the parts on either side: each box with its
 /// points, in Hilbert order.
 pub(crate) fn halves(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<(Aabb, Vec<u32>)> {
-    let mut parts: Vec<(Aabb, Vec<u32>)> = vec![(bbox, (0..points.len() as u32).collect())];
-    while parts.len() < count {
-        parts = parts
-            .into_iter()
-            .flat_map(|(own, mut names)| {
-                let axis = (0..3)
-                    .max_by(|&a, &b| (own[1][a] - own[0][a]).total_cmp(&(own[1][b] - own[0][b])))
-                    .unwrap();
-                let key = |&i: &u32| (points[i as usize][axis], i);
-                let half = names.len() / 2;
-                names.select_nth_unstable_by(half, |a, b| key(a).partial_cmp(&key(b)).unwrap());
-                let cut = points[names[half] as usize][axis];
-                let upper = names.split_off(half);
-                let (mut below, mut above) = (own, own);
-                below[1][axis] = cut;
-                above[0][axis] = cut;
-                [(below, names), (above, upper)]
-            })
-            .collect();
+    fn cut(
+        points: &[Vec3],
+        own: Aabb,
+        mut names: Vec<u32>,
+        count: usize,
+        out: &mut Vec<(Aabb, Vec<u32>)>,
+    ) {
+        if count <= 1 {
+            out.push((own, names));
+            return;
+        }
+        let axis = (0..3)
+            .max_by(|&a, &b| (own[1][a] - own[0][a]).total_cmp(&(own[1][b] - own[0][b])))
+            .unwrap();
+        let key = |&i: &u32| (points[i as usize][axis], i);
+        let lower = count / 2;
+        let at = names.len() * lower / count;
+        names.select_nth_unstable_by(at, |a, b| key(a).partial_cmp(&key(b)).unwrap());
+        let plane = points[names[at] as usize][axis];
+        let upper = names.split_off(at);
+        let (mut below, mut above) = (own, own);
+        below[1][axis] = plane;
+        above[0][axis] = plane;
+        cut(points, below, names, lower, out);
+        cut(points, above, upper, count - lower, out);
     }
+    let mut parts = Vec::with_capacity(count);
+    let count = count.clamp(1, points.len().max(1));
+    cut(points, bbox, (0..points.len() as u32).collect(), count, &mut parts);
     // Along a Hilbert curve: neighbours in space become neighbours in the
     // triangulation's arrays.
     parts
@@ -314,41 +471,63 @@ pub(crate) fn halves(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<(Aabb, Ve
         .collect()
 }
 
-/// The parts of the points, each with its own points only.
-fn split(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<Part> {
-    halves(points, bbox, count)
-        .into_iter()
-        .map(|(own, names)| {
-            let mut present = vec![false; points.len()];
-            for &i in &names {
-                present[i as usize] = true;
-            }
-            Part {
-                own,
-                own_count: names.len(),
-                names,
-                present,
-            }
+/// Every point on the convex hull of `points` (its vertices, and the points
+/// on its edges and faces), in index order; `None` when they do not span a
+/// solid (the set is flat).
+///
+/// A point with another point strictly beyond it in each of the eight open
+/// octants around it is not on the hull: a supporting plane through it
+/// would have, in the octant of its normal's signs, a point strictly on its
+/// outer side. Whole bins are cleared at once when a non-empty bin lies
+/// strictly beyond them in every octant (bin indices are monotone in the
+/// coordinates); a point of the other bins is cleared when its 27
+/// neighbouring bins hold a point in each octant the bins left open. The
+/// remaining candidates (near the faces of the bounding box) hold the hull,
+/// so the hull points of their triangulation are those of the whole set.
+pub(crate) fn hull_points(points: &[Vec3], bins: &Bins) -> Option<Vec<u32>> {
+    let beyond = bins.octants_beyond();
+    let candidates: Vec<u32> = (0..beyond.len())
+        .into_par_iter()
+        .flat_map_iter(|b| {
+            let open = !beyond[b];
+            let own: &[u32] = if open == 0 { &[] } else { bins.items_of(b) };
+            let near = if own.is_empty() { Vec::new() } else { bins.around(b) };
+            let crowded = near.iter().map(|&n| bins.items_of(n).len()).sum::<usize>()
+                > OCTANT_SEARCH_MOST;
+            own.iter().copied().filter(move |&i| {
+                if crowded {
+                    return true;
+                }
+                let p = &points[i as usize];
+                let mut seen = 0u8;
+                for &n in &near {
+                    for &j in bins.items_of(n) {
+                        let q = &points[j as usize];
+                        if (0..3).all(|k| q[k] != p[k]) {
+                            let octant = usize::from(q[0] > p[0])
+                                | usize::from(q[1] > p[1]) << 1
+                                | usize::from(q[2] > p[2]) << 2;
+                            seen |= 1 << octant;
+                        }
+                    }
+                }
+                open & !seen != 0
+            })
         })
-        .collect()
-}
-
-/// The points that are vertices of the triangulation's hull.
-fn hull_vertices(dt: &Delaunay3, names: &[u32]) -> Vec<u32> {
+        .collect();
+    let coords: Vec<Vec3> = candidates.iter().map(|&i| points[i as usize]).collect();
+    let dt = Delaunay3::new(coords).ok()?;
     let mesh = dt.mesh();
     let mut hull: Vec<u32> = mesh
         .live_cells()
-        .flat_map(|c| {
-            let v = mesh.vertices(c);
-            let infinite = v.contains(&INFINITE);
-            v.into_iter()
-                .filter(move |&w| infinite && w != INFINITE)
-                .map(|w| names[w as usize])
-        })
+        .filter(|&c| mesh.vertices(c).contains(&INFINITE))
+        .flat_map(|c| mesh.vertices(c))
+        .filter(|&v| v != INFINITE)
+        .map(|v| candidates[v as usize])
         .collect();
     hull.sort_unstable();
     hull.dedup();
-    hull
+    Some(hull)
 }
 
 fn bounding_box(points: &[Vec3]) -> Aabb {
@@ -418,6 +597,70 @@ impl Bins {
     fn bin(&self, p: &Vec3) -> usize {
         let c = [0, 1, 2].map(|k| self.axis(k, p[k]));
         (c[0] * self.dims[1] + c[1]) * self.dims[2] + c[2]
+    }
+
+    /// The points of bin `b`.
+    fn items_of(&self, b: usize) -> &[u32] {
+        &self.items[self.starts[b] as usize..self.starts[b + 1] as usize]
+    }
+
+    /// Bin `b` and its neighbours (up to 27).
+    fn around(&self, b: usize) -> Vec<usize> {
+        let [nx, ny, nz] = self.dims;
+        let (x, y, z) = (b / (ny * nz), (b / nz) % ny, b % nz);
+        let span = |c: usize, n: usize| c.saturating_sub(1)..=(c + 1).min(n - 1);
+        let mut out = Vec::with_capacity(27);
+        for a in span(x, nx) {
+            for c in span(y, ny) {
+                for d in span(z, nz) {
+                    out.push((a * ny + c) * nz + d);
+                }
+            }
+        }
+        out
+    }
+
+    /// Per bin, bit s (s = sx + 2 sy + 4 sz, 1 for the upper side of an
+    /// axis) set when a non-empty bin lies strictly beyond it on every axis
+    /// in octant s.
+    fn octants_beyond(&self) -> Vec<u8> {
+        let [nx, ny, nz] = self.dims;
+        let stride = [ny * nz, nz, 1];
+        let size = [nx, ny, nz];
+        // First whether a non-empty bin lies beyond or level on every axis.
+        let mut reach: Vec<u8> = (0..nx * ny * nz)
+            .map(|b| if self.items_of(b).is_empty() { 0 } else { 0xff })
+            .collect();
+        for k in 0..3 {
+            let upper: u8 = (0..8u8).filter(|s| s >> k & 1 == 1).fold(0, |m, s| m | 1 << s);
+            for b in (0..reach.len()).rev() {
+                if (b / stride[k]) % size[k] + 1 < size[k] {
+                    reach[b] |= reach[b + stride[k]] & upper;
+                }
+            }
+            for b in 0..reach.len() {
+                if (b / stride[k]) % size[k] > 0 {
+                    reach[b] |= reach[b - stride[k]] & !upper;
+                }
+            }
+        }
+        // Strictly beyond: the reach of the diagonal neighbour.
+        (0..reach.len())
+            .map(|b| {
+                let at = [b / stride[0], (b / stride[1]) % ny, b % nz];
+                (0..8u8).fold(0, |bits, s| {
+                    let mut next = 0;
+                    for k in 0..3 {
+                        let c = if s >> k & 1 == 1 { at[k] + 1 } else { at[k].wrapping_sub(1) };
+                        if c >= size[k] {
+                            return bits;
+                        }
+                        next += c * stride[k];
+                    }
+                    bits | (reach[next] & 1 << s)
+                })
+            })
+            .collect()
     }
 
     /// Calls `found(i)` for each point i in the closed box `b`.

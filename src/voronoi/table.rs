@@ -103,6 +103,29 @@ pub(crate) fn pieces<F: Send>(
     (pieces, all_left)
 }
 
+impl Piece {
+    /// The points whose cells this piece holds, in its order.
+    pub(crate) fn points(&self) -> &[u32] {
+        &self.points
+    }
+
+    /// Volume of cell `k` of the piece (`None` when unbounded); calls
+    /// `facet(neighbour, area)` per facet, areas when `with_areas`.
+    pub(crate) fn row(
+        &self,
+        k: usize,
+        with_areas: bool,
+        facet: &mut dyn FnMut(u32, Option<f64>),
+    ) -> Option<f64> {
+        let range = self.starts[k] as usize..self.starts[k + 1] as usize;
+        for f in range {
+            facet(self.neighbours[f], with_areas.then(|| self.areas[f]));
+        }
+        let volume = self.volumes[k];
+        volume.is_finite().then_some(volume)
+    }
+}
+
 impl CellTable {
     /// All cells of `voronoi`'s triangulation, in parallel; facet areas kept
     /// only `with_areas`. The cells are exactly those of [`Voronoi3::cell`].
@@ -196,6 +219,11 @@ pub trait CellRows: Sync {
     fn len(&self) -> usize;
     fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+    /// The index of the point of row `row` (the row itself unless the rows
+    /// hold a subset, as a block does).
+    fn index(&self, row: usize) -> usize {
+        row
     }
     /// Volume (`None` when unbounded) of cell `i`; calls `facet(neighbour,
     /// area)` for each facet, the area `None` when the rows hold none.

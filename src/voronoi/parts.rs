@@ -366,8 +366,7 @@ impl Part {
                             ];
                             // Bins are pruned by distance with a wide margin
                             // (they are clamped at the grid's edges).
-                            let near = |b: &Aabb| distance(&c, b) <= r + spacing;
-                            bins.each_in(points, &reach, near, |j| {
+                            bins.each_in(points, &reach, &c, r + spacing, |j| {
                                 if !present[j as usize]
                                     && norm2(&sub(&points[j as usize], &c)).sqrt() <= r + slack
                                 {
@@ -665,35 +664,55 @@ impl Bins {
 
     /// Calls `found(i)` for each point i in the closed box `b`.
     pub(crate) fn each_in_box(&self, points: &[Vec3], b: &Aabb, found: impl FnMut(u32)) {
-        self.each_in(points, b, |_| true, found);
+        self.each_in(points, b, &b[0], f64::INFINITY, found);
     }
 
     /// Calls `found(i)` for each point i in the closed box `b` whose bin
-    /// passes `bin_wanted(bin's box)`.
+    /// comes within `reach` of `centre` (every bin when `reach` is
+    /// infinite). Only the bins that do are visited, column by column: the
+    /// spheres of flat tetrahedra at the hull are huge, and the part of them
+    /// inside the points' box a thin cap.
     fn each_in(
         &self,
         points: &[Vec3],
         b: &Aabb,
-        bin_wanted: impl Fn(&Aabb) -> bool,
+        centre: &Vec3,
+        reach: f64,
         mut found: impl FnMut(u32),
     ) {
         let first = [0, 1, 2].map(|k| self.axis(k, b[0][k]));
         let last = [0, 1, 2].map(|k| self.axis(k, b[1][k]));
-        for x in first[0]..=last[0] {
-            for y in first[1]..=last[1] {
-                for z in first[2]..=last[2] {
-                    let at = [x, y, z];
-                    let bin_box = [
-                        [0, 1, 2].map(|k| self.origin[k] + at[k] as f64 * self.width[k]),
-                        [0, 1, 2].map(|k| self.origin[k] + (at[k] + 1) as f64 * self.width[k]),
-                    ];
-                    if !bin_wanted(&bin_box) {
+        // Squared distance from the centre to bin slab `at` of axis k.
+        let gap2 = |k: usize, at: usize| {
+            let lo = self.origin[k] + at as f64 * self.width[k];
+            let hi = lo + self.width[k];
+            let d = (lo - centre[k]).max(centre[k] - hi).max(0.0);
+            d * d
+        };
+        // The bins of axis k within `r` of the centre, inside `first..=last`.
+        let span = |k: usize, r2: f64| {
+            let r = r2.sqrt();
+            let lo = self.axis(k, centre[k] - r).max(first[k]);
+            let hi = self.axis(k, centre[k] + r).min(last[k]);
+            lo..=hi
+        };
+        let r2 = reach * reach;
+        for x in span(0, r2) {
+            let rx2 = r2 - gap2(0, x);
+            if !(rx2 >= 0.0) {
+                continue;
+            }
+            for y in span(1, rx2) {
+                let ry2 = rx2 - gap2(1, y);
+                if !(ry2 >= 0.0) {
+                    continue;
+                }
+                for z in span(2, ry2) {
+                    if !(ry2 - gap2(2, z) >= 0.0) {
                         continue;
                     }
                     let bin = (x * self.dims[1] + y) * self.dims[2] + z;
-                    let items =
-                        &self.items[self.starts[bin] as usize..self.starts[bin + 1] as usize];
-                    for &i in items {
+                    for &i in self.items_of(bin) {
                         let p = &points[i as usize];
                         if (0..3).all(|k| p[k] >= b[0][k] && p[k] <= b[1][k]) {
                             found(i);

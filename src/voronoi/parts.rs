@@ -82,7 +82,7 @@ pub fn cells_by_parts(
     phase("hull");
     let mut all = Vec::new();
     partition.each_part(arithmetic, with_areas, |part| {
-        all.extend(part.pieces);
+        all.extend(part.into_pieces());
         Ok::<(), VoronoiError>(())
     })?;
     phase("cells");
@@ -243,7 +243,7 @@ impl<'p> Partition<'p> {
 }
 
 impl PartCells {
-    fn new(pieces: Vec<Piece>, with_areas: bool) -> PartCells {
+    pub(crate) fn new(pieces: Vec<Piece>, with_areas: bool) -> PartCells {
         let mut rows: Vec<(u32, u32, u32)> = pieces
             .iter()
             .enumerate()
@@ -261,6 +261,11 @@ impl PartCells {
             rows,
             with_areas,
         }
+    }
+
+    /// The pieces, to join the parts into one table.
+    pub(crate) fn into_pieces(self) -> Vec<Piece> {
+        self.pieces
     }
 }
 

@@ -18,8 +18,8 @@
 //! margin of its box; the argument above holds box by box.
 
 use super::cells::{Cell, Scratch, StarSummary, Voronoi3, EXACT_CHECK_BELOW};
-use super::parts::{halves, Aabb, Bins, PARTS, PARTS_FROM};
-use super::table::{pieces, CellTable, Piece};
+use super::parts::{halves, parts_for, Aabb, Bins, PartCells};
+use super::table::{pieces, CellTable};
 use super::VoronoiError;
 use crate::delaunay::{Delaunay3, DelaunayError};
 use crate::geom::hilbert::hilbert_order;
@@ -90,17 +90,6 @@ pub fn periodic_cells_with(
     periodic_cells_in(points, sides, arithmetic, FIRST_MARGIN, count)
 }
 
-/// Boxes for `n` points: large sets are cut and triangulated in parallel
-/// (see `parts`); the cut depends on the points only, so results do not
-/// depend on the number of threads.
-fn parts_for(n: usize) -> usize {
-    if n >= PARTS_FROM {
-        PARTS
-    } else {
-        1
-    }
-}
-
 /// [`periodic_cells_with`] from a first margin of `first_margin` spacings,
 /// the box cut into `count` parts.
 fn periodic_cells_in(
@@ -145,66 +134,155 @@ pub fn periodic_table(
 /// The cells of [`periodic_cells_in`] as a table, facet areas kept only
 /// `with_areas`.
 fn periodic_table_in(
-    mut points: Vec<[f64; 3]>,
+    points: Vec<[f64; 3]>,
     sides: [f64; 3],
     arithmetic: Arithmetic,
     first_margin: f64,
     count: usize,
     with_areas: bool,
 ) -> Result<PeriodicTable, VoronoiError> {
-    if let Some(&bad) = sides.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
-        return Err(VoronoiError::BadBox(bad));
-    }
     let n = points.len();
-    if n == 0 {
-        return Err(DelaunayError::TooFewPoints(0).into());
-    }
-    for (i, p) in points.iter().enumerate() {
-        if p.iter().any(|x| !x.is_finite()) {
-            return Err(DelaunayError::BadCoordinate {
-                index: i,
-                coords: *p,
-                problem: crate::geom::predicates::CoordinateProblem::NotFinite,
-            }
-            .into());
-        }
-    }
-    for p in &mut points {
-        *p = [0, 1, 2].map(|k| wrap(p[k], sides[k]));
-    }
-    let wrapped = points;
-    let spacing = (sides[0] * sides[1] * sides[2] / n as f64).cbrt();
-    let done: Vec<Result<PartCells, VoronoiError>> = halves(&wrapped, [[0.0; 3], sides], count)
-        .into_par_iter()
-        .map(|(own_box, own)| {
-            part_cells(
-                &wrapped,
-                sides,
-                own_box,
-                &own,
-                first_margin * spacing,
-                spacing,
-                arithmetic,
-                with_areas,
-            )
-        })
-        .collect();
+    let partition = PeriodicPartition::new(points, sides, count)?.first_margin(first_margin);
     let (mut margin, mut ghosts, mut local_rounds) = (0.0f64, 0, 0);
     let mut all = Vec::new();
-    for part in done {
-        let part = part?;
-        all.extend(part.pieces);
+    partition.each_part(arithmetic, with_areas, |part| {
+        all.extend(part.cells.into_pieces());
         margin = margin.max(part.margin);
         ghosts += part.ghosts;
         local_rounds = local_rounds.max(part.local_rounds);
-    }
+        Ok::<(), VoronoiError>(())
+    })?;
     Ok(PeriodicTable {
         table: CellTable::from_pieces(n, all, with_areas),
-        points: wrapped,
+        points: partition.wrapped,
         margin,
         ghosts,
         local_rounds,
     })
+}
+
+/// A periodic point set, wrapped into its box and cut into parts whose
+/// cells are computed part by part (as [`Partition`](super::parts::Partition)
+/// does for free points).
+pub struct PeriodicPartition {
+    wrapped: Vec<Vec3>,
+    sides: [f64; 3],
+    /// Per part: its box and its own points (Hilbert order).
+    parts: Vec<(Aabb, Vec<u32>)>,
+    bins: Bins,
+    spacing: f64,
+    first_margin: f64,
+}
+
+/// The cells of one part of a periodic set, with how they were completed.
+pub struct PeriodicPart {
+    pub cells: PartCells,
+    /// Final margin of ghost images around the part's box.
+    pub margin: f64,
+    /// Vertices of the part's triangulation besides its own points.
+    pub ghosts: usize,
+    /// Rounds that added images only around incomplete cells.
+    pub local_rounds: usize,
+}
+
+impl PeriodicPartition {
+    /// `points` wrapped into the box [0, sides) and cut into `count` parts
+    /// (at most one per point). Refused for a bad box or a coordinate that
+    /// is not finite.
+    pub fn new(
+        mut points: Vec<Vec3>,
+        sides: [f64; 3],
+        count: usize,
+    ) -> Result<PeriodicPartition, VoronoiError> {
+        if let Some(&bad) = sides.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
+            return Err(VoronoiError::BadBox(bad));
+        }
+        let n = points.len();
+        if n == 0 {
+            return Err(DelaunayError::TooFewPoints(0).into());
+        }
+        for (i, p) in points.iter().enumerate() {
+            if p.iter().any(|x| !x.is_finite()) {
+                return Err(DelaunayError::BadCoordinate {
+                    index: i,
+                    coords: *p,
+                    problem: crate::geom::predicates::CoordinateProblem::NotFinite,
+                }
+                .into());
+            }
+        }
+        for p in &mut points {
+            *p = [0, 1, 2].map(|k| wrap(p[k], sides[k]));
+        }
+        let spacing = (sides[0] * sides[1] * sides[2] / n as f64).cbrt();
+        let whole_box = [[0.0; 3], sides];
+        Ok(PeriodicPartition {
+            parts: halves(&points, whole_box, count),
+            bins: Bins::new(&points, whole_box, spacing),
+            wrapped: points,
+            sides,
+            spacing,
+            first_margin: FIRST_MARGIN,
+        })
+    }
+
+    /// The same, starting from a first margin of `spacings` mean spacings.
+    fn first_margin(mut self, spacings: f64) -> Self {
+        self.first_margin = spacings;
+        self
+    }
+
+    /// How many parts.
+    pub fn len(&self) -> usize {
+        self.parts.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.parts.is_empty()
+    }
+
+    /// The cells of part `k`'s own points.
+    pub fn cells(
+        &self,
+        k: usize,
+        arithmetic: Arithmetic,
+        with_areas: bool,
+    ) -> Result<PeriodicPart, VoronoiError> {
+        let (own_box, own) = &self.parts[k];
+        part_cells(
+            &self.wrapped,
+            &self.bins,
+            self.sides,
+            *own_box,
+            own,
+            self.first_margin * self.spacing,
+            self.spacing,
+            arithmetic,
+            with_areas,
+        )
+    }
+
+    /// Calls `done` with the cells of each part in part order, as many
+    /// parts at a time as there are threads.
+    pub fn each_part<E: From<VoronoiError>>(
+        &self,
+        arithmetic: Arithmetic,
+        with_areas: bool,
+        mut done: impl FnMut(PeriodicPart) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let at_once = rayon::current_num_threads().max(1);
+        let all: Vec<usize> = (0..self.len()).collect();
+        for batch in all.chunks(at_once) {
+            let parts: Vec<Result<PeriodicPart, VoronoiError>> = batch
+                .par_iter()
+                .map(|&k| self.cells(k, arithmetic, with_areas))
+                .collect();
+            for part in parts {
+                done(part?)?;
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The cells of a periodic set as a table, with what [`PeriodicCells`]
@@ -217,15 +295,6 @@ struct PeriodicTable {
     local_rounds: usize,
 }
 
-/// The cells of one box's own points.
-struct PartCells {
-    pieces: Vec<Piece>,
-    margin: f64,
-    /// Vertices of the box's triangulation besides its own points.
-    ghosts: usize,
-    local_rounds: usize,
-}
-
 /// The periodic cells of the points `own` (indices into `wrapped`), which
 /// fill `own_box` inside the periodic box: the own points and every image
 /// within `margin` of the box are triangulated and completed as the module
@@ -233,6 +302,7 @@ struct PartCells {
 #[allow(clippy::too_many_arguments)]
 fn part_cells(
     wrapped: &[Vec3],
+    bins: &Bins,
     sides: [f64; 3],
     own_box: Aabb,
     own: &[u32],
@@ -240,7 +310,7 @@ fn part_cells(
     spacing: f64,
     arithmetic: Arithmetic,
     with_areas: bool,
-) -> Result<PartCells, VoronoiError> {
+) -> Result<PeriodicPart, VoronoiError> {
     let padded = |m: f64| [own_box[0].map(|x| x - m), own_box[1].map(|x| x + m)];
     let mut is_own = vec![false; wrapped.len()];
     for &i in own {
@@ -251,16 +321,16 @@ fn part_cells(
     let mut all: Vec<Vec3> = own.iter().map(|&i| wrapped[i as usize]).collect();
     let mut rounded = false;
     let skip_own = |i: u32, shift: [i32; 3]| shift == [0; 3] && is_own[i as usize];
-    let ghosts = images(
+    let ghosts = images_near(
         wrapped,
+        bins,
         sides,
         padded(margin),
-        None,
         skip_own,
         &mut origin_of,
         &mut rounded,
     );
-    // The ghosts along a Hilbert curve too (they come in index order).
+    // The ghosts along a Hilbert curve too.
     let order = hilbert_order(&ghosts);
     let ghost_origins = origin_of.split_off(own.len());
     all.extend(order.iter().map(|&k| ghosts[k as usize]));
@@ -323,6 +393,7 @@ fn part_cells(
                 local_rounds += 1;
                 let more = images_in_boxes(
                     wrapped,
+                    bins,
                     sides,
                     padded_now,
                     &boxes,
@@ -350,8 +421,8 @@ fn part_cells(
         };
         dt.extend(&more).map_err(|e| rename(e, &origin_of))?;
     }
-    Ok(PartCells {
-        pieces: done,
+    Ok(PeriodicPart {
+        cells: PartCells::new(done, with_areas),
         margin,
         ghosts: origin_of.len() - own.len(),
         local_rounds,
@@ -404,11 +475,59 @@ fn images(
     out
 }
 
+/// The images of `points` (shifts included, the zero shift too) in the box
+/// `outer`, leaving out those `skip` names: those of [`images`] without an
+/// inner box, found through the bins (a part's images are a small share of
+/// all points). Recorded as [`images`] records them.
+fn images_near(
+    points: &[[f64; 3]],
+    bins: &Bins,
+    sides: [f64; 3],
+    outer: Aabb,
+    skip: impl Fn(u32, [i32; 3]) -> bool,
+    origin_of: &mut Vec<u32>,
+    rounded: &mut bool,
+) -> Vec<[f64; 3]> {
+    let first = [0, 1, 2].map(|k| (outer[0][k] / sides[k]).floor() as i32);
+    let last = [0, 1, 2].map(|k| (outer[1][k] / sides[k]).floor() as i32);
+    let mut out = Vec::new();
+    let mut found = Vec::new();
+    for a in first[0]..=last[0] {
+        for b in first[1]..=last[1] {
+            for c in first[2]..=last[2] {
+                let shift = [a, b, c];
+                // The box moved back by the shift, widened by far more than
+                // the shift's rounding; the test below is images' own.
+                let back = |x: &Vec3, out: f64| {
+                    [0, 1, 2].map(|k| x[k] - shift[k] as f64 * sides[k] + out * 1e-9 * sides[k])
+                };
+                found.clear();
+                bins.each_in_box(points, &[back(&outer[0], -1.0), back(&outer[1], 1.0)], |i| {
+                    found.push(i)
+                });
+                found.sort_unstable();
+                for &i in &found {
+                    let p = &points[i as usize];
+                    let q = [0, 1, 2].map(|k| p[k] + shift[k] as f64 * sides[k]);
+                    if (0..3).all(|k| q[k] >= outer[0][k] && q[k] < outer[1][k]) && !skip(i, shift) {
+                        *rounded |= !exact_image(p, shift, sides, &q);
+                        out.push(q);
+                        origin_of.push(i);
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
 /// The images of `points` in any of `boxes` that are neither in `padded`
 /// (all present) nor in `added`; records them in `added` and `origin_of`
 /// (see [`images`]). Each box is narrower than the periodic box.
+#[allow(clippy::too_many_arguments)]
 fn images_in_boxes(
     points: &[[f64; 3]],
+    bins: &Bins,
     sides: [f64; 3],
     padded: Aabb,
     boxes: &[Aabb],
@@ -436,8 +555,6 @@ fn images_in_boxes(
         }
     }
     let in_padded = |q: &Vec3| (0..3).all(|k| q[k] >= padded[0][k] && q[k] < padded[1][k]);
-    let spacing = (sides[0] * sides[1] * sides[2] / points.len() as f64).cbrt();
-    let bins = Bins::new(points, [[0.0; 3], sides], spacing);
     let mut out = Vec::new();
     for (shift, piece) in &pieces {
         let mut found = Vec::new();
@@ -561,7 +678,7 @@ mod tests {
         use rand::{RngExt, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
         let sides = [30.0, 40.0, 50.0];
-        let points: Vec<[f64; 3]> = (0..PARTS_FROM)
+        let points: Vec<[f64; 3]> = (0..crate::voronoi::parts::PARTS_FROM)
             .map(|_| [0, 1, 2].map(|k| rng.random::<f64>() * sides[k]))
             .collect();
         let whole = periodic_cells_in(&points, sides, Arithmetic::Exact, FIRST_MARGIN, 1).unwrap();

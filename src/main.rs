@@ -21,7 +21,8 @@ use vorocage::geom::predicates::Arithmetic;
 use vorocage::io::points as input;
 use vorocage::io::sample::{is_plain_columns, FrameSelection, Frames, Sample};
 use vorocage::packing::{pack, PackingParams};
-use vorocage::report::cells::{write_cells, CellsFormat, CellsSource};
+use vorocage::report::blocks::merge_blocks;
+use vorocage::report::cells::{write_cells, write_parts, CellsFormat, CellsSource, Parts, PartsError};
 use vorocage::report::chart::{speed_accuracy, speed_accuracy_csv, speed_accuracy_svg};
 use vorocage::report::ensemble::{frames_table, packing_table, summary_table};
 use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_rows};
@@ -189,6 +190,17 @@ enum Command {
         /// The merged result (JSON).
         #[arg(long)]
         out: PathBuf,
+    },
+    /// Join the blocks of `voronoi --block K/N` into the cells of all
+    /// points, checking that every block and every cell is there once: the
+    /// file `voronoi` writes without blocks, byte for byte.
+    MergeCells {
+        /// The N block files, in any order.
+        #[arg(required = true)]
+        blocks: Vec<PathBuf>,
+        /// Write here (atomically) instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Write a generated point set (a test input family) as a point file.
     Generate {
@@ -359,6 +371,23 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             let result = ensemble::result(&config, &records, bootstrap);
             write_json(&out, &result)?;
             print!("{}", summary_table(&result));
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::MergeCells { blocks, out } => {
+            match out {
+                Some(path) => {
+                    check_writable(&path)?;
+                    let mut failed = None;
+                    write_atomic_with(&path, |w| {
+                        merge_blocks(&blocks, w).map_err(|e| {
+                            failed = Some(e.clone());
+                            std::io::Error::other(e)
+                        })
+                    })
+                    .map_err(|e| failed.unwrap_or(format!("{}: cannot write: {e}", path.display())))?
+                }
+                None => merge_blocks(&blocks, &mut std::io::BufWriter::new(std::io::stdout().lock()))?,
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Generate {
@@ -604,6 +633,40 @@ struct VoronoiArgs {
     /// fragile baseline for the stability matrix, never for results.
     #[arg(long)]
     naive_predicates: bool,
+    /// 3D: write the cells as the spatial parts finish, part by part (each
+    /// part's rows in index order, every row with its index), holding a
+    /// part per thread instead of all cells: for sets too large to hold.
+    #[arg(long)]
+    stream: bool,
+    /// 3D: only block K of N (1 <= K <= N; a job array's task), the K-th of
+    /// N spatial parts, its rows in index order (text or table format).
+    /// `vorocage merge-cells` joins the N blocks into the file a run
+    /// without blocks writes, byte for byte.
+    #[arg(long, value_name = "K/N", conflicts_with = "stream")]
+    block: Option<Block>,
+}
+
+/// Block K of N, 1-based as job arrays count.
+#[derive(Clone, Copy, Debug)]
+struct Block {
+    index: usize,
+    count: usize,
+}
+
+impl std::str::FromStr for Block {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Block, String> {
+        let bad = || format!("block must be K/N with 1 <= K <= N, e.g. 2/8; got {s:?}");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if index < 1 || index > count {
+            return Err(bad());
+        }
+        Ok(Block { index, count })
+    }
 }
 
 fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
@@ -615,8 +678,16 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
         format,
         timings,
         naive_predicates,
+        stream,
+        block,
     } = args;
     let name = file.display().to_string();
+    if dim == 2 && (stream || block.is_some()) {
+        return Err("--stream and --block are for 3D cells".into());
+    }
+    if block.is_some() && !matches!(format, CellsFormat::Text | CellsFormat::Table) {
+        return Err("--block writes text or table rows (the formats merge-cells joins)".into());
+    }
     // In 2D a side (a square) or two; in 3D one (a cube) or three.
     let given = side.clone();
     let side = match (dim, side.as_deref()) {
@@ -683,6 +754,47 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
             };
             if let Some(l) = side {
                 warn_outside_box(&name, &points, l);
+            }
+            let parts = match (stream, block) {
+                (_, Some(b)) if b.count > points.len() => {
+                    return Err(format!(
+                        "--block {}/{}: {name} has only {} points",
+                        b.index,
+                        b.count,
+                        points.len()
+                    ))
+                }
+                (_, Some(b)) => Some(Parts::Block {
+                    index: b.index,
+                    count: b.count,
+                }),
+                (true, None) => Some(Parts::Streamed),
+                (false, None) => None,
+            };
+            if let Some(parts) = parts {
+                let mut failed = None;
+                let by_parts = |w: &mut dyn std::io::Write| {
+                    write_parts(w, &source, points, side, arithmetic, format, parts).map_err(|e| {
+                        let message = match e {
+                            PartsError::Cells(e) => explained(e),
+                            PartsError::Write(e) => format!("cannot write: {e}"),
+                        };
+                        failed = Some(message.clone());
+                        std::io::Error::other(message)
+                    })
+                };
+                let written = match out.as_deref() {
+                    Some(path) => write_atomic_with(path, by_parts),
+                    None => by_parts(&mut std::io::BufWriter::new(std::io::stdout().lock())),
+                };
+                if let Err(e) = written {
+                    return Err(failed.unwrap_or_else(|| match out.as_deref() {
+                        Some(path) => format!("{}: cannot write: {e}", path.display()),
+                        None => format!("standard output: {e}"),
+                    }));
+                }
+                clock.done("cells");
+            } else if let Some(l) = side {
                 let table = periodic_table(points, l, arithmetic, with_areas).map_err(explained)?;
                 clock.done("periodic cells");
                 write(&table)?;

@@ -2,7 +2,11 @@
 //! formatted in parallel and streamed (a million cells never sit in memory
 //! as text).
 
-use crate::voronoi::CellRows;
+use crate::geom::predicates::Arithmetic;
+use crate::geom::vector::Vec3;
+use crate::voronoi::parts::{in_batches, parts_for, PartCells, Partition};
+use crate::voronoi::periodic::PeriodicPartition;
+use crate::voronoi::{CellRows, VoronoiError};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::io::{self, Write};
@@ -35,68 +39,218 @@ pub enum CellsFormat {
     Csv,
 }
 
-/// Writes the cells of `rows` to `out`. Text: `index volume neighbours` per
-/// line, `inf` for an unbounded cell; the table adds the neighbours' indices
-/// after the count (the table every cross-checked program prints). JSON: the
-/// source, then one cell object per line.
+/// Which rows a file holds, as its header says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RowsOf {
+    /// Every point, in input order.
+    All,
+    /// Every point, part by part (`voronoi --stream`): each row carries
+    /// its index.
+    Parts(usize),
+    /// Block `index` (1-based) of `count` (`voronoi --block K/N`), in index
+    /// order: `merge-cells` joins the blocks into the rows of all points.
+    Block { index: usize, count: usize, rows: usize },
+}
+
+/// Writes the cells of `rows` to `out`. Text:
+/// `index volume neighbours` per line, `inf` for an unbounded cell; the
+/// table adds the neighbours' indices after the count (the table every
+/// cross-checked program prints). JSON: the source, then one cell object
+/// per line.
 pub fn write_cells<R: CellRows + ?Sized>(
     out: &mut dyn Write,
     source: &CellsSource,
     rows: &R,
     format: CellsFormat,
 ) -> io::Result<()> {
-    let n = rows.len();
-    match format {
-        CellsFormat::Text | CellsFormat::Table => {
-            let what = if source.dim == 2 { "area" } else { "volume" };
-            let geometry = match source.periodic_box.as_deref() {
-                Some([a, b, c]) if a == b && b == c => format!("periodic cube of side {a}"),
-                Some([a, b]) if a == b => format!("periodic square of side {a}"),
-                Some(sides) => {
-                    let sides: Vec<String> = sides.iter().map(|x| x.to_string()).collect();
-                    format!("periodic box {}", sides.join(" x "))
+    let mut writer = CellsWriter::start(out, source, rows.len(), RowsOf::All, format)?;
+    writer.rows(rows)?;
+    writer.finish()
+}
+
+/// Writes cells as they come (a part at a time): the header, the rows of
+/// each [`rows`](Self::rows) call, the end.
+pub struct CellsWriter<'w> {
+    out: &'w mut dyn Write,
+    format: CellsFormat,
+    written: usize,
+}
+
+impl<'w> CellsWriter<'w> {
+    /// Writes the header of `n` cells in all (the rows of a block are fewer).
+    pub fn start(
+        out: &'w mut dyn Write,
+        source: &CellsSource,
+        n: usize,
+        of: RowsOf,
+        format: CellsFormat,
+    ) -> io::Result<Self> {
+        match format {
+            CellsFormat::Text | CellsFormat::Table => {
+                let what = if source.dim == 2 { "area" } else { "volume" };
+                let geometry = match source.periodic_box.as_deref() {
+                    Some([a, b, c]) if a == b && b == c => format!("periodic cube of side {a}"),
+                    Some([a, b]) if a == b => format!("periodic square of side {a}"),
+                    Some(sides) => {
+                        let sides: Vec<String> = sides.iter().map(|x| x.to_string()).collect();
+                        format!("periodic box {}", sides.join(" x "))
+                    }
+                    None => "free boundary".to_string(),
+                };
+                let cells = match of {
+                    RowsOf::All | RowsOf::Parts(_) => format!("{n} cells"),
+                    RowsOf::Block { index, count, rows } => {
+                        format!("block {index} of {count}: {rows} of the {n} cells")
+                    }
+                };
+                writeln!(
+                    out,
+                    "# vorocage voronoi: {cells} of {} ({}D, {geometry})",
+                    source.input, source.dim
+                )?;
+                if let RowsOf::Parts(count) = of {
+                    writeln!(
+                        out,
+                        "# rows part by part ({count} spatial parts), each part's in index order"
+                    )?;
                 }
-                None => "free boundary".to_string(),
+                writeln!(out, "# index {what} neighbours")?;
+            }
+            CellsFormat::Csv => writeln!(out, "index,volume,neighbour_count,neighbours")?,
+            CellsFormat::Json => {
+                let head = serde_json::json!({
+                    "input": source.input,
+                    "dim": source.dim,
+                    "box": source.periodic_box,
+                })
+                .to_string();
+                // The same object with "cells" appended as the last key.
+                write!(out, "{},\"cells\":[", head.trim_end_matches('}'))?;
+            }
+        }
+        Ok(CellsWriter {
+            out,
+            format,
+            written: 0,
+        })
+    }
+
+    /// Writes the rows of `rows`, formatted in parallel.
+    pub fn rows<R: CellRows + ?Sized>(&mut self, rows: &R) -> io::Result<()> {
+        let n = rows.len();
+        let tasks = n.div_ceil(ROWS_PER_TASK);
+        let (format, before) = (self.format, self.written);
+        for batch in (0..tasks).collect::<Vec<_>>().chunks(TASKS_PER_BATCH) {
+            let texts: Vec<String> = batch
+                .par_iter()
+                .map(|&t| {
+                    let rows_of_task = t * ROWS_PER_TASK..((t + 1) * ROWS_PER_TASK).min(n);
+                    let mut text = String::new();
+                    for r in rows_of_task {
+                        format_row(&mut text, rows, r, before + r == 0, format);
+                    }
+                    text
+                })
+                .collect();
+            for text in texts {
+                self.out.write_all(text.as_bytes())?;
+            }
+        }
+        self.written += n;
+        Ok(())
+    }
+
+    /// Writes the end and flushes.
+    pub fn finish(self) -> io::Result<()> {
+        if self.format == CellsFormat::Json {
+            writeln!(self.out, "\n]}}")?;
+        }
+        self.out.flush()
+    }
+}
+
+/// Which parts of a 3D point set to write ([`write_parts`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Parts {
+    /// All of them, in part order, as they finish ([`parts_for`] parts).
+    Streamed,
+    /// Only block `index` (1-based) of `count`.
+    Block { index: usize, count: usize },
+}
+
+/// Why [`write_parts`] failed.
+#[derive(Debug, thiserror::Error)]
+pub enum PartsError {
+    #[error(transparent)]
+    Cells(#[from] VoronoiError),
+    #[error(transparent)]
+    Write(#[from] io::Error),
+}
+
+/// Writes the 3D cells of `points` (free, or in the periodic box `sides`)
+/// part by part, as `which` says: memory is bounded by the parts being
+/// computed, not by the whole set, and every cell is the one a single run
+/// gives, to the last bit.
+pub fn write_parts(
+    out: &mut dyn Write,
+    source: &CellsSource,
+    points: Vec<Vec3>,
+    sides: Option<[f64; 3]>,
+    arithmetic: Arithmetic,
+    format: CellsFormat,
+    which: Parts,
+) -> Result<(), PartsError> {
+    let n = points.len();
+    let with_areas = format == CellsFormat::Json;
+    let count = match which {
+        Parts::Streamed => parts_for(n),
+        Parts::Block { count, .. } => count,
+    };
+    match sides {
+        Some(sides) => {
+            let partition = PeriodicPartition::new(points, sides, count)?;
+            write_each(out, source, n, format, which, partition.len(), |k| {
+                partition.cells(k, arithmetic, with_areas).map(|p| p.cells)
+            })
+        }
+        None => {
+            let partition = Partition::new(&points, count)?;
+            write_each(out, source, n, format, which, partition.len(), |k| {
+                partition.cells(k, arithmetic, with_areas)
+            })
+        }
+    }
+}
+
+/// Computes the parts `which` asks for (a thread's worth at a time when
+/// streaming) and writes them.
+fn write_each(
+    out: &mut dyn Write,
+    source: &CellsSource,
+    n: usize,
+    format: CellsFormat,
+    which: Parts,
+    parts: usize,
+    cells: impl Fn(usize) -> Result<PartCells, VoronoiError> + Sync,
+) -> Result<(), PartsError> {
+    match which {
+        Parts::Block { index, count } => {
+            let rows = cells(index - 1)?;
+            let of = RowsOf::Block {
+                index,
+                count,
+                rows: rows.len(),
             };
-            writeln!(
-                out,
-                "# vorocage voronoi: {n} cells of {} ({}D, {geometry})\n# index {what} neighbours",
-                source.input, source.dim
-            )?;
+            let mut writer = CellsWriter::start(out, source, n, of, format)?;
+            writer.rows(&rows)?;
+            Ok(writer.finish()?)
         }
-        CellsFormat::Csv => writeln!(out, "index,volume,neighbour_count,neighbours")?,
-        CellsFormat::Json => {
-            let head = serde_json::json!({
-                "input": source.input,
-                "dim": source.dim,
-                "box": source.periodic_box,
-            })
-            .to_string();
-            // The same object with "cells" appended as the last key.
-            write!(out, "{},\"cells\":[", head.trim_end_matches('}'))?;
+        Parts::Streamed => {
+            let mut writer = CellsWriter::start(out, source, n, RowsOf::Parts(parts), format)?;
+            in_batches(parts, cells, |rows| writer.rows(&rows).map_err(PartsError::from))?;
+            Ok(writer.finish()?)
         }
     }
-    let tasks = n.div_ceil(ROWS_PER_TASK);
-    for batch in (0..tasks).collect::<Vec<_>>().chunks(TASKS_PER_BATCH) {
-        let texts: Vec<String> = batch
-            .par_iter()
-            .map(|&t| {
-                let rows_of_task = t * ROWS_PER_TASK..((t + 1) * ROWS_PER_TASK).min(n);
-                let mut text = String::new();
-                for i in rows_of_task {
-                    format_row(&mut text, rows, i, format);
-                }
-                text
-            })
-            .collect();
-        for text in texts {
-            out.write_all(text.as_bytes())?;
-        }
-    }
-    if format == CellsFormat::Json {
-        writeln!(out, "\n]}}")?;
-    }
-    out.flush()
 }
 
 thread_local! {
@@ -115,14 +269,22 @@ struct CellJson {
     areas: Vec<Option<f64>>,
 }
 
-fn format_row<R: CellRows + ?Sized>(text: &mut String, rows: &R, i: usize, format: CellsFormat) {
+/// Row `r` of `rows` (`first` of the file, for JSON's commas).
+fn format_row<R: CellRows + ?Sized>(
+    text: &mut String,
+    rows: &R,
+    r: usize,
+    first: bool,
+    format: CellsFormat,
+) {
+    let i = rows.index(r);
     match format {
         CellsFormat::Text | CellsFormat::Table | CellsFormat::Csv => {
             let csv = format == CellsFormat::Csv;
             let gap = if csv { ',' } else { ' ' };
             let mut neighbours = NEIGHBOURS.take();
             neighbours.clear();
-            let volume = rows.row(i, &mut |j, _| neighbours.push(j));
+            let volume = rows.row(r, &mut |j, _| neighbours.push(j));
             let mut int = itoa::Buffer::new();
             text.push_str(int.format(i));
             text.push(gap);
@@ -153,11 +315,11 @@ fn format_row<R: CellRows + ?Sized>(text: &mut String, rows: &R, i: usize, forma
                 neighbours: Vec::new(),
                 areas: Vec::new(),
             };
-            cell.volume = rows.row(i, &mut |j, area| {
+            cell.volume = rows.row(r, &mut |j, area| {
                 cell.neighbours.push(j);
                 cell.areas.push(area.filter(|a| a.is_finite()));
             });
-            if i > 0 {
+            if !first {
                 text.push(',');
             }
             text.push('\n');

@@ -1,5 +1,6 @@
 //! Presenting results: text tables and JSON, written atomically.
 
+pub mod blocks;
 pub mod cells;
 pub mod chart;
 pub mod ensemble;

@@ -81,12 +81,32 @@ pub fn cells_by_parts(
     let partition = Partition::new(&points, count)?;
     phase("hull");
     let mut all = Vec::new();
-    partition.each_part(arithmetic, with_areas, |part| {
+    let cells = |k| partition.cells(k, arithmetic, with_areas);
+    in_batches(partition.len(), cells, |part| {
         all.extend(part.into_pieces());
         Ok::<(), VoronoiError>(())
     })?;
     phase("cells");
     Ok(CellTable::from_pieces(n, all, with_areas))
+}
+
+/// Calls `done` with `compute(k)` for k = 0..count in order, computing as
+/// many at a time as there are threads (each on one thread, the parallel
+/// work inside it shared), so that at most that many parts are in memory.
+pub fn in_batches<T: Send, E: From<VoronoiError>>(
+    count: usize,
+    compute: impl Fn(usize) -> Result<T, VoronoiError> + Sync,
+    mut done: impl FnMut(T) -> Result<(), E>,
+) -> Result<(), E> {
+    let at_once = rayon::current_num_threads().max(1);
+    let all: Vec<usize> = (0..count).collect();
+    for batch in all.chunks(at_once) {
+        let computed: Vec<Result<T, VoronoiError>> = batch.par_iter().map(|&k| compute(k)).collect();
+        for part in computed {
+            done(part?)?;
+        }
+    }
+    Ok(())
 }
 
 /// The cells of `points` from one triangulation of them all.
@@ -218,28 +238,6 @@ impl<'p> Partition<'p> {
         Ok(PartCells::new(pieces, with_areas))
     }
 
-    /// Calls `done` with the cells of each part in part order, computing as
-    /// many parts at a time as there are threads (each part's triangulation
-    /// on one thread), so that at most that many are in memory.
-    pub fn each_part<E: From<VoronoiError>>(
-        &self,
-        arithmetic: Arithmetic,
-        with_areas: bool,
-        mut done: impl FnMut(PartCells) -> Result<(), E>,
-    ) -> Result<(), E> {
-        let at_once = rayon::current_num_threads().max(1);
-        let all: Vec<usize> = (0..self.len()).collect();
-        for batch in all.chunks(at_once) {
-            let cells: Vec<Result<PartCells, VoronoiError>> = batch
-                .par_iter()
-                .map(|&k| self.cells(k, arithmetic, with_areas))
-                .collect();
-            for part in cells {
-                done(part?)?;
-            }
-        }
-        Ok(())
-    }
 }
 
 impl PartCells {

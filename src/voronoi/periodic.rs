@@ -18,14 +18,13 @@
 //! margin of its box; the argument above holds box by box.
 
 use super::cells::{Cell, Scratch, StarSummary, Voronoi3, EXACT_CHECK_BELOW};
-use super::parts::{halves, parts_for, Aabb, Bins, PartCells};
+use super::parts::{halves, in_batches, parts_for, Aabb, Bins, PartCells};
 use super::table::{pieces, CellTable};
 use super::VoronoiError;
 use crate::delaunay::{Delaunay3, DelaunayError};
 use crate::geom::hilbert::hilbert_order;
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::Vec3;
-use rayon::prelude::*;
 use std::collections::HashSet;
 
 /// First margin, in mean spacings ((V / n)^(1/3)): random points' Delaunay
@@ -145,7 +144,8 @@ fn periodic_table_in(
     let partition = PeriodicPartition::new(points, sides, count)?.first_margin(first_margin);
     let (mut margin, mut ghosts, mut local_rounds) = (0.0f64, 0, 0);
     let mut all = Vec::new();
-    partition.each_part(arithmetic, with_areas, |part| {
+    let cells = |k| partition.cells(k, arithmetic, with_areas);
+    in_batches(partition.len(), cells, |part: PeriodicPart| {
         all.extend(part.cells.into_pieces());
         margin = margin.max(part.margin);
         ghosts += part.ghosts;
@@ -262,27 +262,6 @@ impl PeriodicPartition {
         )
     }
 
-    /// Calls `done` with the cells of each part in part order, as many
-    /// parts at a time as there are threads.
-    pub fn each_part<E: From<VoronoiError>>(
-        &self,
-        arithmetic: Arithmetic,
-        with_areas: bool,
-        mut done: impl FnMut(PeriodicPart) -> Result<(), E>,
-    ) -> Result<(), E> {
-        let at_once = rayon::current_num_threads().max(1);
-        let all: Vec<usize> = (0..self.len()).collect();
-        for batch in all.chunks(at_once) {
-            let parts: Vec<Result<PeriodicPart, VoronoiError>> = batch
-                .par_iter()
-                .map(|&k| self.cells(k, arithmetic, with_areas))
-                .collect();
-            for part in parts {
-                done(part?)?;
-            }
-        }
-        Ok(())
-    }
 }
 
 /// The cells of a periodic set as a table, with what [`PeriodicCells`]

@@ -22,7 +22,9 @@ use vorocage::io::points as input;
 use vorocage::io::sample::{is_plain_columns, FrameSelection, Frames, Sample};
 use vorocage::packing::{pack, PackingParams};
 use vorocage::report::blocks::merge_blocks;
-use vorocage::report::cells::{write_cells, write_parts, CellsFormat, CellsSource, Parts, PartsError};
+use vorocage::report::cells::{
+    write_cells, write_parts, CellsFormat, CellsSource, Parts, PartsError,
+};
 use vorocage::report::chart::{speed_accuracy, speed_accuracy_csv, speed_accuracy_svg};
 use vorocage::report::ensemble::{frames_table, packing_table, summary_table};
 use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_rows};
@@ -384,9 +386,14 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                             std::io::Error::other(e)
                         })
                     })
-                    .map_err(|e| failed.unwrap_or(format!("{}: cannot write: {e}", path.display())))?
+                    .map_err(|e| {
+                        failed.unwrap_or(format!("{}: cannot write: {e}", path.display()))
+                    })?
                 }
-                None => merge_blocks(&blocks, &mut std::io::BufWriter::new(std::io::stdout().lock()))?,
+                None => merge_blocks(
+                    &blocks,
+                    &mut std::io::BufWriter::new(std::io::stdout().lock()),
+                )?,
             }
             Ok(ExitCode::SUCCESS)
         }

@@ -310,3 +310,91 @@ fn voronoi_takes_a_rectangular_box() {
     assert!(!ok);
     assert!(err.contains("--box takes one side or three"), "{err}");
 }
+
+/// Four blocks of a job array, joined, are the file of one run, byte for
+/// byte: free and periodic, on random points and on a lattice (cospherical
+/// everywhere, the cuts on planes of points). Blocks given in another
+/// order are joined the same; a missing or repeated block is refused.
+#[test]
+fn blocks_join_into_the_file_of_one_run() {
+    let mut random = String::new();
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 10.0
+    };
+    for _ in 0..3000 {
+        random.push_str(&format!("{} {} {}\n", next(), next(), next()));
+    }
+    let mut lattice = String::new();
+    for p in vorocage::lattice::Cubic::FaceCentred.block(6, 1.0) {
+        lattice.push_str(&format!("{} {} {}\n", p[0], p[1], p[2]));
+    }
+    for (name, text, periodic) in [
+        ("random", &random, None),
+        ("random", &random, Some("10")),
+        ("fcc", &lattice, None),
+        ("fcc", &lattice, Some("6")),
+    ] {
+        let input = temp_file(&format!("{name}.txt"), text);
+        let input = input.to_str().unwrap();
+        let mut args = vec!["voronoi", input, "--format", "table"];
+        if let Some(side) = periodic {
+            args.extend(["--box", side]);
+        }
+        let (ok, whole, err) = vorocage(&args);
+        assert!(ok, "{err}");
+        let mut blocks = Vec::new();
+        for k in 1..=4 {
+            let block = format!("{k}/4");
+            let path = temp_file(&format!("{name}-{k}-{periodic:?}.txt"), "");
+            let mut a = args.clone();
+            a.extend(["--block", &block, "--out", path.to_str().unwrap()]);
+            let (ok, _, err) = vorocage(&a);
+            assert!(ok, "{err}");
+            blocks.push(path.to_str().unwrap().to_string());
+        }
+        let given = [&blocks[2], &blocks[0], &blocks[3], &blocks[1]];
+        let mut merge = vec!["merge-cells"];
+        merge.extend(given.iter().map(|b| b.as_str()));
+        let (ok, joined, err) = vorocage(&merge);
+        assert!(ok, "{err}");
+        assert!(
+            joined == whole,
+            "{name} {periodic:?}: the joined blocks differ"
+        );
+        let (ok, _, err) = vorocage(&["merge-cells", &blocks[0], &blocks[1], &blocks[3]]);
+        assert!(!ok && err.contains("missing of the 4 blocks: 3"), "{err}");
+        let (ok, _, err) = vorocage(&[
+            "merge-cells",
+            &blocks[0],
+            &blocks[1],
+            &blocks[1],
+            &blocks[3],
+        ]);
+        assert!(!ok && err.contains("both block 2 of 4"), "{err}");
+    }
+    // Streamed: the same rows, part by part.
+    let input = temp_file("random.txt", &random);
+    let (_, whole, _) = vorocage(&["voronoi", input.to_str().unwrap(), "--format", "table"]);
+    let (ok, streamed, err) = vorocage(&[
+        "voronoi",
+        input.to_str().unwrap(),
+        "--format",
+        "table",
+        "--stream",
+    ]);
+    assert!(ok, "{err}");
+    let rows = |text: &str| {
+        let mut rows: Vec<String> = text
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(String::from)
+            .collect();
+        rows.sort_by_key(|r| r.split(' ').next().unwrap().parse::<usize>().unwrap());
+        rows
+    };
+    assert_eq!(rows(&streamed), rows(&whole));
+}

@@ -43,6 +43,9 @@ pub enum InputError {
 /// Bytes of text parsed per parallel task.
 const CHUNK: usize = 1 << 20;
 
+/// Bytes of text read and parsed at a time.
+const READ_BLOCK: usize = 64 << 20;
+
 /// Parses points of dimension `D` from `text`; `source_name` names the input
 /// in errors. Large texts are parsed in parallel, in chunks of whole lines;
 /// the first error in the file is the one reported.
@@ -58,13 +61,30 @@ fn parse_in_chunks<const D: usize>(
     source_name: &str,
     chunk_size: usize,
 ) -> Result<Vec<[f64; D]>, InputError> {
+    let points = parse_from(text, source_name, chunk_size, 1)?;
+    if points.is_empty() {
+        return Err(InputError::Empty {
+            source_name: source_name.to_string(),
+        });
+    }
+    Ok(points)
+}
+
+/// The points of `text`, whose first line is line `first_line` of the
+/// source, parsed in chunks in parallel.
+fn parse_from<const D: usize>(
+    text: &str,
+    source_name: &str,
+    chunk_size: usize,
+    first_line: usize,
+) -> Result<Vec<[f64; D]>, InputError> {
     let chunks = line_chunks(text, chunk_size);
     // The line number each chunk starts at.
     let mut first_lines: Vec<usize> = chunks
         .par_iter()
         .map(|c| c.bytes().filter(|&b| b == b'\n').count())
         .collect();
-    let mut line = 1;
+    let mut line = first_line;
     for count in &mut first_lines {
         (*count, line) = (line, line + *count);
     }
@@ -76,11 +96,6 @@ fn parse_in_chunks<const D: usize>(
     let mut points = Vec::with_capacity(parsed.iter().flatten().map(Vec::len).sum());
     for chunk in parsed {
         points.extend(chunk?);
-    }
-    if points.is_empty() {
-        return Err(InputError::Empty {
-            source_name: source_name.to_string(),
-        });
     }
     Ok(points)
 }
@@ -154,12 +169,58 @@ fn parse_lines<const D: usize>(
 
 /// Reads and parses a point file.
 pub fn read_points<const D: usize>(path: &Path) -> Result<Vec<[f64; D]>, InputError> {
+    read_in_blocks(path, READ_BLOCK)
+}
+
+/// [`read_points`], `block` bytes of text read at a time.
+fn read_in_blocks<const D: usize>(path: &Path, block: usize) -> Result<Vec<[f64; D]>, InputError> {
+    use std::io::Read;
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| InputError::Read {
+    let failed = |e: std::io::Error| InputError::Read {
         source_name: name.clone(),
         message: e.to_string(),
-    })?;
-    parse_points(&text, &name)
+    };
+    let mut file = std::fs::File::open(path).map_err(failed)?;
+    // A block of text at a time (cut after a newline), so that a file of
+    // 1e8 points never sits in memory as text.
+    let mut points = Vec::new();
+    let mut pending: Vec<u8> = Vec::new();
+    let mut line = 1;
+    loop {
+        let start = pending.len();
+        pending.resize(start + block, 0);
+        let mut got = 0;
+        while start + got < pending.len() {
+            match file.read(&mut pending[start + got..]) {
+                Ok(0) => break,
+                Ok(k) => got += k,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(e) => return Err(failed(e)),
+            }
+        }
+        pending.truncate(start + got);
+        let end = got == 0;
+        let cut = match pending.iter().rposition(|&b| b == b'\n') {
+            _ if end => pending.len(),
+            Some(k) => k + 1,
+            // One line longer than a block: read on.
+            None => continue,
+        };
+        let text = std::str::from_utf8(&pending[..cut]).map_err(|_| InputError::Read {
+            source_name: name.clone(),
+            message: format!("not UTF-8 text (after line {line})"),
+        })?;
+        points.extend(parse_from(text, &name, CHUNK, line)?);
+        line += text.bytes().filter(|&b| b == b'\n').count();
+        pending.drain(..cut);
+        if end {
+            break;
+        }
+    }
+    if points.is_empty() {
+        return Err(InputError::Empty { source_name: name });
+    }
+    Ok(points)
 }
 
 /// The line number (from 1) and text of point `k` (from 0) of a point
@@ -261,5 +322,32 @@ mod tests {
             e.to_string(),
             "p:51: expected 2 coordinates, found 3: \"1 2 3\""
         );
+    }
+
+    /// A file read a few bytes at a time: lines cut by the blocks, a last
+    /// line without newline, and an error's line number counted across
+    /// blocks.
+    #[test]
+    fn blocks_keep_points_and_line_numbers() {
+        let dir = std::env::temp_dir().join(format!("vorocage-points-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("p.txt");
+        let text: String = (0..50).map(|k| format!("{k} {}\n", 2 * k)).collect();
+        std::fs::write(&path, format!("{text}7 7")).unwrap();
+        let whole: Vec<[f64; 2]> = parse_in_chunks(&format!("{text}7 7"), "p", 1 << 20).unwrap();
+        for block in [1, 5, 64, 1 << 20] {
+            assert_eq!(read_in_blocks::<2>(&path, block).unwrap(), whole);
+        }
+        std::fs::write(&path, format!("{text}1 2 3\n")).unwrap();
+        let e = read_in_blocks::<2>(&path, 9).unwrap_err().to_string();
+        assert!(
+            e.ends_with(":51: expected 2 coordinates, found 3: \"1 2 3\""),
+            "{e}"
+        );
+        std::fs::write(&path, "# nothing\n").unwrap();
+        assert!(matches!(
+            read_in_blocks::<2>(&path, 4),
+            Err(InputError::Empty { .. })
+        ));
     }
 }

@@ -196,7 +196,11 @@ impl Block {
         let line = line.map_err(|e| format!("{}: line {}: {e}", self.path.display(), self.line))?;
         let fields: Vec<&str> = line.split_ascii_whitespace().collect();
         let bad = |why: &str| {
-            format!("{}: line {} ({line:?}): {why}", self.path.display(), self.line)
+            format!(
+                "{}: line {} ({line:?}): {why}",
+                self.path.display(),
+                self.line
+            )
         };
         let index: usize = fields
             .first()

@@ -49,7 +49,11 @@ pub enum RowsOf {
     Parts(usize),
     /// Block `index` (1-based) of `count` (`voronoi --block K/N`), in index
     /// order: `merge-cells` joins the blocks into the rows of all points.
-    Block { index: usize, count: usize, rows: usize },
+    Block {
+        index: usize,
+        count: usize,
+        rows: usize,
+    },
 }
 
 /// Writes the cells of `rows` to `out`. Text:
@@ -247,7 +251,9 @@ fn write_each(
         }
         Parts::Streamed => {
             let mut writer = CellsWriter::start(out, source, n, RowsOf::Parts(parts), format)?;
-            in_batches(parts, cells, |rows| writer.rows(&rows).map_err(PartsError::from))?;
+            in_batches(parts, cells, |rows| {
+                writer.rows(&rows).map_err(PartsError::from)
+            })?;
             Ok(writer.finish()?)
         }
     }

@@ -101,7 +101,8 @@ pub fn in_batches<T: Send, E: From<VoronoiError>>(
     let at_once = rayon::current_num_threads().max(1);
     let all: Vec<usize> = (0..count).collect();
     for batch in all.chunks(at_once) {
-        let computed: Vec<Result<T, VoronoiError>> = batch.par_iter().map(|&k| compute(k)).collect();
+        let computed: Vec<Result<T, VoronoiError>> =
+            batch.par_iter().map(|&k| compute(k)).collect();
         for part in computed {
             done(part?)?;
         }
@@ -206,7 +207,10 @@ impl<'p> Partition<'p> {
         let points = self.points;
         let (own_box, own) = &self.parts[k];
         let margin = MARGIN * self.spacing;
-        let padded = [own_box[0].map(|x| x - margin), own_box[1].map(|x| x + margin)];
+        let padded = [
+            own_box[0].map(|x| x - margin),
+            own_box[1].map(|x| x + margin),
+        ];
         let mut part = Part {
             own_count: own.len(),
             names: own.clone(),
@@ -237,7 +241,6 @@ impl<'p> Partition<'p> {
         )?;
         Ok(PartCells::new(pieces, with_areas))
     }
-
 }
 
 impl PartCells {
@@ -380,12 +383,7 @@ impl Part {
                     }
                     (!inside.is_empty()).then_some(inside)
                 };
-                pieces(
-                    &voronoi,
-                    &pending,
-                    with_areas,
-                    reject,
-                )
+                pieces(&voronoi, &pending, with_areas, reject)
             };
             all.extend(made);
             if failed.is_empty() {
@@ -457,7 +455,13 @@ pub(crate) fn halves(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<(Aabb, Ve
     }
     let mut parts = Vec::with_capacity(count);
     let count = count.clamp(1, points.len().max(1));
-    cut(points, bbox, (0..points.len() as u32).collect(), count, &mut parts);
+    cut(
+        points,
+        bbox,
+        (0..points.len() as u32).collect(),
+        count,
+        &mut parts,
+    );
     // Along a Hilbert curve: neighbours in space become neighbours in the
     // triangulation's arrays.
     parts
@@ -493,9 +497,13 @@ pub(crate) fn hull_points(points: &[Vec3], bins: &Bins) -> Option<Vec<u32>> {
         .flat_map_iter(|b| {
             let open = !beyond[b];
             let own: &[u32] = if open == 0 { &[] } else { bins.items_of(b) };
-            let near = if own.is_empty() { Vec::new() } else { bins.around(b) };
-            let crowded = near.iter().map(|&n| bins.items_of(n).len()).sum::<usize>()
-                > OCTANT_SEARCH_MOST;
+            let near = if own.is_empty() {
+                Vec::new()
+            } else {
+                bins.around(b)
+            };
+            let crowded =
+                near.iter().map(|&n| bins.items_of(n).len()).sum::<usize>() > OCTANT_SEARCH_MOST;
             own.iter().copied().filter(move |&i| {
                 if crowded {
                     return true;
@@ -634,7 +642,9 @@ impl Bins {
             .map(|b| if self.items_of(b).is_empty() { 0 } else { 0xff })
             .collect();
         for k in 0..3 {
-            let upper: u8 = (0..8u8).filter(|s| s >> k & 1 == 1).fold(0, |m, s| m | 1 << s);
+            let upper: u8 = (0..8u8)
+                .filter(|s| s >> k & 1 == 1)
+                .fold(0, |m, s| m | 1 << s);
             for b in (0..reach.len()).rev() {
                 if (b / stride[k]) % size[k] + 1 < size[k] {
                     reach[b] |= reach[b + stride[k]] & upper;
@@ -653,7 +663,11 @@ impl Bins {
                 (0..8u8).fold(0, |bits, s| {
                     let mut next = 0;
                     for k in 0..3 {
-                        let c = if s >> k & 1 == 1 { at[k] + 1 } else { at[k].wrapping_sub(1) };
+                        let c = if s >> k & 1 == 1 {
+                            at[k] + 1
+                        } else {
+                            at[k].wrapping_sub(1)
+                        };
                         if c >= size[k] {
                             return bits;
                         }
@@ -741,6 +755,71 @@ mod tests {
         let whole = CellTable::new(&Voronoi3::new(&dt), true);
         let parts = cells_by_parts(points, Arithmetic::Exact, true, &mut |_| {}).unwrap();
         assert_eq!(whole.to_cells(), parts.to_cells());
+    }
+
+    /// The octant filter keeps every point on the hull: the hull points are
+    /// those of one triangulation of all points, on a random cloud, a
+    /// lattice (flat faces full of points) and points on a sphere (all on
+    /// the hull).
+    #[test]
+    fn hull_points_are_those_of_one_triangulation() {
+        let mut rng = ChaCha8Rng::seed_from_u64(24);
+        let cloud: Vec<Vec3> = (0..20_000)
+            .map(|_| [rng.random(), rng.random(), rng.random()])
+            .collect();
+        let lattice = crate::lattice::Cubic::FaceCentred.block(12, 1.0);
+        let sphere: Vec<Vec3> = (0..3000)
+            .map(|_| {
+                let v: Vec3 = [0.0; 3].map(|_: f64| rng.random::<f64>() - 0.5);
+                let r = norm2(&v).sqrt();
+                v.map(|x| x / r)
+            })
+            .collect();
+        for points in [cloud, lattice, sphere] {
+            let dt = Delaunay3::new(points.clone()).unwrap();
+            let mesh = dt.mesh();
+            let mut expected: Vec<u32> = mesh
+                .live_cells()
+                .filter(|&c| mesh.vertices(c).contains(&INFINITE))
+                .flat_map(|c| mesh.vertices(c))
+                .filter(|&v| v != INFINITE)
+                .collect();
+            expected.sort_unstable();
+            expected.dedup();
+            let bbox = bounding_box(&points);
+            let volume: f64 = (0..3).map(|k| bbox[1][k] - bbox[0][k]).product();
+            let bins = Bins::new(&points, bbox, (volume / points.len() as f64).cbrt());
+            assert_eq!(hull_points(&points, &bins).unwrap(), expected);
+        }
+    }
+
+    /// Any number of parts, down to a handful of points each, gives the
+    /// cells of one triangulation.
+    #[test]
+    fn any_number_of_parts_gives_the_same_cells() {
+        let mut rng = ChaCha8Rng::seed_from_u64(25);
+        let points: Vec<Vec3> = (0..4000)
+            .map(|_| [rng.random(), rng.random(), rng.random()])
+            .collect();
+        let dt = Delaunay3::new(points.clone()).unwrap();
+        let whole = CellTable::new(&Voronoi3::new(&dt), true).to_cells();
+        for count in [3, 7, 64] {
+            let partition = Partition::new(&points, count).unwrap();
+            assert_eq!(partition.len(), count);
+            let mut all = Vec::new();
+            for k in 0..count {
+                all.extend(
+                    partition
+                        .cells(k, Arithmetic::Exact, true)
+                        .unwrap()
+                        .into_pieces(),
+                );
+            }
+            assert_eq!(
+                CellTable::from_pieces(points.len(), all, true).to_cells(),
+                whole
+            );
+        }
     }
 
     #[test]

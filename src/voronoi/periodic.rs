@@ -261,7 +261,6 @@ impl PeriodicPartition {
             with_areas,
         )
     }
-
 }
 
 /// The cells of a periodic set as a table, with what [`PeriodicCells`]
@@ -481,14 +480,17 @@ fn images_near(
                     [0, 1, 2].map(|k| x[k] - shift[k] as f64 * sides[k] + out * 1e-9 * sides[k])
                 };
                 found.clear();
-                bins.each_in_box(points, &[back(&outer[0], -1.0), back(&outer[1], 1.0)], |i| {
-                    found.push(i)
-                });
+                bins.each_in_box(
+                    points,
+                    &[back(&outer[0], -1.0), back(&outer[1], 1.0)],
+                    |i| found.push(i),
+                );
                 found.sort_unstable();
                 for &i in &found {
                     let p = &points[i as usize];
                     let q = [0, 1, 2].map(|k| p[k] + shift[k] as f64 * sides[k]);
-                    if (0..3).all(|k| q[k] >= outer[0][k] && q[k] < outer[1][k]) && !skip(i, shift) {
+                    if (0..3).all(|k| q[k] >= outer[0][k] && q[k] < outer[1][k]) && !skip(i, shift)
+                    {
                         *rounded |= !exact_image(p, shift, sides, &q);
                         out.push(q);
                         origin_of.push(i);

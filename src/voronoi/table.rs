@@ -307,9 +307,13 @@ mod tests {
                 let mut c = c.clone();
                 let pi = dt.point(i as u32);
                 let height = |f: &Facet| norm2(&sub(dt.point(f.neighbour), pi)).sqrt();
-                c.facets.retain(|f| f.area > relative * height(f) * height(f));
+                c.facets
+                    .retain(|f| f.area > relative * height(f) * height(f));
                 // The volume of what is left, summed as the walk sums it.
-                let volume = c.facets.iter().fold(0.0, |v, f| v + f.area * height(f) / 6.0);
+                let volume = c
+                    .facets
+                    .iter()
+                    .fold(0.0, |v, f| v + f.area * height(f) / 6.0);
                 c.volume = c.volume.map(|_| volume);
                 c
             })

@@ -36,10 +36,10 @@ use rayon::prelude::*;
 pub const PARTS: usize = 2;
 /// Below this many points one triangulation is faster than the seams.
 pub const PARTS_FROM: usize = 50_000;
-/// Points per part of a large set: a part's triangulation takes some
+/// Most points per part of a large set: a part's triangulation takes some
 /// 300-400 bytes a point, so a part in flight per thread stays under a GiB,
-/// while the padding (a margin of 2.5 spacings around some 128 spacings a
-/// side) adds about 12 % of points.
+/// while the padding (a margin of 2.5 spacings around some 100 spacings a
+/// side) adds about 15 % of points.
 pub const PART_POINTS: usize = 1 << 21;
 /// Margin of the padded box, in mean spacings ((V / n)^(1/3)): random
 /// points' Delaunay spheres rarely reach further than about two spacings.
@@ -54,14 +54,16 @@ const OCTANT_SEARCH_MOST: usize = 4096;
 
 pub(crate) type Aabb = [Vec3; 2];
 
-/// The parts for `n` free points: one below [`PARTS_FROM`], else at least
-/// [`PARTS`] of at most about [`PART_POINTS`] points. A function of n alone,
-/// not of the threads.
+/// The parts for `n` points: one below [`PARTS_FROM`], else at least
+/// [`PARTS`] of at most [`PART_POINTS`] points, a power of two so that any
+/// power-of-two number of threads finishes its batches together. A
+/// function of n alone, not of the threads (a streamed file's row order
+/// follows the parts).
 pub fn parts_for(n: usize) -> usize {
     if n < PARTS_FROM {
         1
     } else {
-        n.div_ceil(PART_POINTS).max(PARTS)
+        n.div_ceil(PART_POINTS).next_power_of_two().max(PARTS)
     }
 }
 

@@ -85,6 +85,26 @@ pub struct Scratch {
 }
 
 impl Scratch {
+    /// One scratch per thread of the pool, for [`of_thread`](Self::of_thread):
+    /// a scratch holds arrays as long as the triangulation's vertices, so
+    /// one made per parallel task (as `map_init` does) costs, summed over a
+    /// large triangulation's tasks, the square of its size.
+    pub(crate) fn per_thread() -> Vec<std::sync::Mutex<Scratch>> {
+        (0..rayon::current_num_threads().max(1))
+            .map(|_| Default::default())
+            .collect()
+    }
+
+    /// The calling thread's scratch of `scratches`. The lock is never
+    /// contended: a thread holds only its own, and the work done with it
+    /// calls no parallel work that could run another task on the thread.
+    pub(crate) fn of_thread(
+        scratches: &[std::sync::Mutex<Scratch>],
+    ) -> std::sync::MutexGuard<'_, Scratch> {
+        let k = rayon::current_thread_index().unwrap_or(0) % scratches.len();
+        scratches[k].lock().expect("a cell computation panicked")
+    }
+
     /// The position of vertex `w` among the current star's neighbours,
     /// adding it (reached through cell `c`) when it is new; the infinite
     /// vertex comes after all.
@@ -236,9 +256,10 @@ impl<'a> Voronoi3<'a> {
         }
         let mut order: Vec<u32> = (0..which.len() as u32).collect();
         order.sort_unstable_by_key(|&k| self.dt.vertex_cell(which[k as usize]));
+        let scratches = Scratch::per_thread();
         let mut computed: Vec<(u32, T)> = order
             .par_iter()
-            .map_init(Scratch::default, |s, &k| (k, f(which[k as usize], s)))
+            .map(|&k| (k, f(which[k as usize], &mut Scratch::of_thread(&scratches))))
             .collect();
         computed.sort_unstable_by_key(|e| e.0);
         computed.into_iter().map(|e| e.1).collect()

@@ -47,6 +47,9 @@ const MARGIN: f64 = 2.5;
 /// Conservative slack of the containment test, relative to the margin, to
 /// cover rounding of the circumcentres.
 const CONTAINMENT_SLACK: f64 = 1e-6;
+/// Points sampled to place a cut: enough that the parts' sizes differ by
+/// well under a per cent.
+const CUT_SAMPLE: usize = 1 << 16;
 /// A point whose neighbourhood of bins holds more points than this is kept
 /// as a hull candidate without the point-by-point test (which would cost
 /// the square of a dense neighbourhood).
@@ -426,44 +429,39 @@ fn distance(p: &Vec3, b: &Aabb) -> f64 {
 
 /// Splits the points of `bbox` into `count` boxes (at most one per point) by
 /// cutting boxes across their longest side, at the quantile that shares the
-/// points in proportion to the parts on either side: each box with its
-/// points, in Hilbert order.
+/// points in proportion to the parts on either side (the quantile of an
+/// evenly spaced sample of at most [`CUT_SAMPLE`] of them): each box with
+/// its points, in Hilbert order. The points are split by a stable pass, so
+/// each box's stay in index order and are read in memory order.
 pub(crate) fn halves(points: &[Vec3], bbox: Aabb, count: usize) -> Vec<(Aabb, Vec<u32>)> {
-    fn cut(
-        points: &[Vec3],
-        own: Aabb,
-        mut names: Vec<u32>,
-        count: usize,
-        out: &mut Vec<(Aabb, Vec<u32>)>,
-    ) {
+    fn cut(points: &[Vec3], own: Aabb, names: Vec<u32>, count: usize) -> Vec<(Aabb, Vec<u32>)> {
         if count <= 1 {
-            out.push((own, names));
-            return;
+            return vec![(own, names)];
         }
         let axis = (0..3)
             .max_by(|&a, &b| (own[1][a] - own[0][a]).total_cmp(&(own[1][b] - own[0][b])))
             .unwrap();
-        let key = |&i: &u32| (points[i as usize][axis], i);
+        let key = |i: u32| (points[i as usize][axis], i);
         let lower = count / 2;
-        let at = names.len() * lower / count;
-        names.select_nth_unstable_by(at, |a, b| key(a).partial_cmp(&key(b)).unwrap());
-        let plane = points[names[at] as usize][axis];
-        let upper = names.split_off(at);
+        let step = names.len().div_ceil(CUT_SAMPLE).max(1);
+        let mut sample: Vec<u32> = names.iter().step_by(step).copied().collect();
+        let at = (sample.len() * lower / count).min(sample.len() - 1);
+        sample.select_nth_unstable_by(at, |&a, &b| key(a).partial_cmp(&key(b)).unwrap());
+        let pivot = key(sample[at]);
+        let (below_names, above_names): (Vec<u32>, Vec<u32>) =
+            names.into_iter().partition(|&i| key(i) < pivot);
         let (mut below, mut above) = (own, own);
-        below[1][axis] = plane;
-        above[0][axis] = plane;
-        cut(points, below, names, lower, out);
-        cut(points, above, upper, count - lower, out);
+        below[1][axis] = pivot.0;
+        above[0][axis] = pivot.0;
+        let (mut first, second) = rayon::join(
+            || cut(points, below, below_names, lower),
+            || cut(points, above, above_names, count - lower),
+        );
+        first.extend(second);
+        first
     }
-    let mut parts = Vec::with_capacity(count);
     let count = count.clamp(1, points.len().max(1));
-    cut(
-        points,
-        bbox,
-        (0..points.len() as u32).collect(),
-        count,
-        &mut parts,
-    );
+    let parts = cut(points, bbox, (0..points.len() as u32).collect(), count);
     // Along a Hilbert curve: neighbours in space become neighbours in the
     // triangulation's arrays.
     parts

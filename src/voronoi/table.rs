@@ -52,9 +52,11 @@ pub(crate) fn pieces<F: Send>(
     with_areas: bool,
     reject: impl Fn(u32, &StarSummary, &Scratch) -> Option<F> + Sync,
 ) -> (Vec<Piece>, Vec<(u32, F)>) {
+    let scratches = Scratch::per_thread();
     let done: Vec<(Piece, Vec<(u32, F)>)> = which
         .par_chunks(PIECE)
-        .map_init(Default::default, |scratch, chunk| {
+        .map(|chunk| {
+            let scratch: &mut Scratch = &mut Scratch::of_thread(&scratches);
             let mut piece = Piece {
                 points: Vec::with_capacity(chunk.len()),
                 volumes: Vec::with_capacity(chunk.len()),

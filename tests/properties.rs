@@ -209,6 +209,26 @@ fn a_rounding_facet_is_dropped_by_both_its_cells() {
     periodic_volumes_fill(&p, side).unwrap();
 }
 
+/// Five random points in a box of side 0.5 (rounded ghost translates): a
+/// real facet of 2.5e-12 (6e-11 of the squared distance of its points) that
+/// a threshold of 1e-10 |d|^2 dropped from both cells, leaving the volumes
+/// 1.2e-12 short of the box.
+#[test]
+fn a_tiny_real_facet_with_rounded_ghosts_is_kept() {
+    let side = 0.5;
+    let p: Vec<[f64; 3]> = [
+        [0.5143407568219949, 0.7082289700461076, 0.6225972696722384],
+        [0.7464406408287417, 0.7717386031906699, 0.3750163544042043],
+        [0.7747630498216832, 0.6025083981446898, 0.6771619254040596],
+        [0.7843808480341757, 0.5603160536043048, 0.558701537412034],
+        [0.8195101029495999, 0.7209101514080465, 0.7052926620809096],
+    ]
+    .iter()
+    .map(|q| q.map(|x| x * side))
+    .collect();
+    periodic_volumes_fill(&p, side).unwrap();
+}
+
 /// Four points in a box of side 3.9, far larger than their spacing, so
 /// that the cells reach across many images.
 #[test]

@@ -17,7 +17,7 @@
 //! triangulated in parallel with its own points and every image within the
 //! margin of its box; the argument above holds box by box.
 
-use super::cells::{Cell, Scratch, StarSummary, Voronoi3, EXACT_CHECK_BELOW};
+use super::cells::{Cell, Scratch, StarSummary, Voronoi3};
 use super::parts::{halves, in_batches, parts_for, Aabb, Bins, PartCells};
 use super::table::{pieces, CellTable};
 use super::VoronoiError;
@@ -40,12 +40,14 @@ const CONTAINMENT_SLACK: f64 = 1e-6;
 /// When a ghost coordinate p + kL had to be rounded, the ghosts are not exact
 /// translates and a facet that is zero in the true periodic set can come out
 /// with an area of the order of the rounding. Facets of area at most this
-/// times |p_j - p_i|^2 then count as zero: the threshold below which the
-/// open case asks the exact test, i.e. below which a computed area is not
-/// trusted to decide (see [`EXACT_CHECK_BELOW`]). With exact translates
-/// (e.g. L and the coordinates on a binary grid) the exact rule of the open
-/// case decides.
-const ROUNDED_GHOST_AREA: f64 = EXACT_CHECK_BELOW;
+/// times |p_j - p_i|^2 then count as zero, by the same rule from both sides.
+/// The rounding of circumcentres gave such facets of 2.6e-13 |d|^2 (about
+/// 1000 eps: ill-conditioned tetrahedra), and real facets of 6e-11 |d|^2
+/// occur among a few random points (both kept as named tests); 1e-11 lies
+/// between, 40 times above the one and 6 below the other. With exact
+/// translates (e.g. L and the coordinates on a binary grid) the exact rule of
+/// the open case decides.
+const ROUNDED_GHOST_AREA: f64 = 1e-11;
 
 /// Cells of a periodic point set.
 #[derive(Clone, Debug)]

@@ -78,17 +78,24 @@ pub struct Shard {
 impl std::str::FromStr for Shard {
     type Err = String;
     fn from_str(s: &str) -> Result<Shard, String> {
-        let bad = || format!("shard must be K/N with 1 <= K <= N, e.g. 2/8; got {s:?}");
-        let (k, n) = s.split_once('/').ok_or_else(bad)?;
-        let (index, count) = (
-            k.trim().parse().map_err(|_| bad())?,
-            n.trim().parse().map_err(|_| bad())?,
-        );
-        if index < 1 || index > count {
-            return Err(bad());
-        }
+        let (index, count) = k_of_n(s, "shard")?;
         Ok(Shard { index, count })
     }
+}
+
+/// `K/N` with 1 <= K <= N, as job arrays number their tasks (`what` names
+/// the option in the message).
+pub fn k_of_n(s: &str, what: &str) -> Result<(u64, u64), String> {
+    let bad = || format!("{what} must be K/N with 1 <= K <= N, e.g. 2/8; got {s:?}");
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (index, count) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if index < 1 || index > count {
+        return Err(bad());
+    }
+    Ok((index, count))
 }
 
 impl Config {

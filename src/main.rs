@@ -663,16 +663,11 @@ struct Block {
 impl std::str::FromStr for Block {
     type Err = String;
     fn from_str(s: &str) -> Result<Block, String> {
-        let bad = || format!("block must be K/N with 1 <= K <= N, e.g. 2/8; got {s:?}");
-        let (k, n) = s.split_once('/').ok_or_else(bad)?;
-        let (index, count) = (
-            k.trim().parse().map_err(|_| bad())?,
-            n.trim().parse().map_err(|_| bad())?,
-        );
-        if index < 1 || index > count {
-            return Err(bad());
-        }
-        Ok(Block { index, count })
+        let (index, count) = ensemble::k_of_n(s, "block")?;
+        Ok(Block {
+            index: index as usize,
+            count: count as usize,
+        })
     }
 }
 

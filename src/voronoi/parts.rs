@@ -197,11 +197,6 @@ impl<'p> Partition<'p> {
         self.parts.is_empty()
     }
 
-    /// Points on the hull of the whole set, which every part holds.
-    pub fn hull_len(&self) -> usize {
-        self.hull.len()
-    }
-
     /// The cells of part `k`'s own points.
     pub fn cells(
         &self,

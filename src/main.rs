@@ -376,25 +376,12 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             Ok(ExitCode::SUCCESS)
         }
         Command::MergeCells { blocks, out } => {
-            match out {
-                Some(path) => {
-                    check_writable(&path)?;
-                    let mut failed = None;
-                    write_atomic_with(&path, |w| {
-                        merge_blocks(&blocks, w).map_err(|e| {
-                            failed = Some(e.clone());
-                            std::io::Error::other(e)
-                        })
-                    })
-                    .map_err(|e| {
-                        failed.unwrap_or(format!("{}: cannot write: {e}", path.display()))
-                    })?
-                }
-                None => merge_blocks(
-                    &blocks,
-                    &mut std::io::BufWriter::new(std::io::stdout().lock()),
-                )?,
+            if let Some(path) = &out {
+                check_writable(path)?;
             }
+            write_out(out.as_deref(), |w| {
+                merge_blocks(&blocks, w).map_err(Failure::Said)
+            })?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Generate {
@@ -721,13 +708,9 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
     };
     let with_areas = format == CellsFormat::Json;
     let write = |rows: &dyn CellRows| -> Result<(), String> {
-        let stream = |w: &mut dyn std::io::Write| write_cells(w, &source, rows, format);
-        match out.as_deref() {
-            Some(path) => write_atomic_with(path, stream)
-                .map_err(|e| format!("{}: cannot write: {e}", path.display())),
-            None => stream(&mut std::io::BufWriter::new(std::io::stdout().lock()))
-                .map_err(|e| format!("standard output: {e}")),
-        }
+        write_out(out.as_deref(), |w| {
+            Ok(write_cells(w, &source, rows, format)?)
+        })
     };
     match (dim, side) {
         (2, _) => {
@@ -774,27 +757,14 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
                 (false, None) => None,
             };
             if let Some(parts) = parts {
-                let mut failed = None;
-                let by_parts = |w: &mut dyn std::io::Write| {
+                write_out(out.as_deref(), |w| {
                     write_parts(w, &source, points, side, arithmetic, format, parts).map_err(|e| {
-                        let message = match e {
-                            PartsError::Cells(e) => explained(e),
-                            PartsError::Write(e) => format!("cannot write: {e}"),
-                        };
-                        failed = Some(message.clone());
-                        std::io::Error::other(message)
+                        match e {
+                            PartsError::Cells(e) => Failure::Said(explained(e)),
+                            PartsError::Write(e) => Failure::Io(e),
+                        }
                     })
-                };
-                let written = match out.as_deref() {
-                    Some(path) => write_atomic_with(path, by_parts),
-                    None => by_parts(&mut std::io::BufWriter::new(std::io::stdout().lock())),
-                };
-                if let Err(e) = written {
-                    return Err(failed.unwrap_or_else(|| match out.as_deref() {
-                        Some(path) => format!("{}: cannot write: {e}", path.display()),
-                        None => format!("standard output: {e}"),
-                    }));
-                }
+                })?;
                 clock.done("cells");
             } else if let Some(l) = side {
                 let table = periodic_table(points, l, arithmetic, with_areas).map_err(explained)?;
@@ -1234,6 +1204,46 @@ fn quiet_on_closed_pipe() {
 }
 
 /// Writes `text` atomically to `out`, or to standard output.
+/// Why a [`write_out`] writer stopped: a failed write (told with where it
+/// went), or its own message (told as it is).
+enum Failure {
+    Io(std::io::Error),
+    Said(String),
+}
+
+impl From<std::io::Error> for Failure {
+    fn from(e: std::io::Error) -> Failure {
+        Failure::Io(e)
+    }
+}
+
+/// Runs `write` on `out`, written atomically, or on standard output.
+fn write_out(
+    out: Option<&std::path::Path>,
+    write: impl FnOnce(&mut dyn std::io::Write) -> Result<(), Failure>,
+) -> Result<(), String> {
+    let mut said = None;
+    let io = |w: &mut dyn std::io::Write| {
+        write(w).map_err(|f| match f {
+            Failure::Io(e) => e,
+            Failure::Said(message) => {
+                said = Some(message.clone());
+                std::io::Error::other(message)
+            }
+        })
+    };
+    let written = match out {
+        Some(path) => write_atomic_with(path, io),
+        None => io(&mut std::io::BufWriter::new(std::io::stdout().lock())),
+    };
+    written.map_err(|e| {
+        said.unwrap_or_else(|| match out {
+            Some(path) => format!("{}: cannot write: {e}", path.display()),
+            None => format!("standard output: {e}"),
+        })
+    })
+}
+
 fn emit(out: Option<&std::path::Path>, text: &str) -> Result<(), String> {
     match out {
         Some(path) => write_atomic(path, text.as_bytes())

@@ -80,7 +80,7 @@ pub fn cells_by_parts(
 ) -> Result<CellTable, VoronoiError> {
     let n = points.len();
     let count = parts_for(n);
-    if count == 1 || degenerate(&points) {
+    if count == 1 || solid_box(&points).is_none() {
         return whole(points, arithmetic, with_areas);
     }
     let partition = Partition::new(&points, count)?;
@@ -125,12 +125,14 @@ pub fn whole(
     Ok(CellTable::new(&Voronoi3::new(&dt), with_areas))
 }
 
-/// Whether parts cannot be cut: a flat bounding box or a coordinate that is
-/// not finite (one triangulation then reports the problem).
-fn degenerate(points: &[Vec3]) -> bool {
+/// The bounding box of the points and its volume, unless parts cannot be
+/// cut: a flat box or a coordinate that is not finite (one triangulation
+/// then reports the problem).
+fn solid_box(points: &[Vec3]) -> Option<(Aabb, f64)> {
     let bbox = bounding_box(points);
     let volume: f64 = (0..3).map(|k| bbox[1][k] - bbox[0][k]).product();
-    !(volume > 0.0) || points.iter().flatten().any(|x| !x.is_finite())
+    let finite = points.iter().flatten().all(|x| x.is_finite());
+    (volume > 0.0 && finite).then_some((bbox, volume))
 }
 
 /// A point set cut into parts whose cells are computed part by part.
@@ -166,12 +168,10 @@ impl<'p> Partition<'p> {
                 Ok(_) => DelaunayError::TooFewPoints(n).into(),
             }
         };
-        if degenerate(points) {
+        let Some((bbox, volume)) = solid_box(points) else {
             return Err(refused());
-        }
+        };
         let count = count.clamp(1, n);
-        let bbox = bounding_box(points);
-        let volume: f64 = (0..3).map(|k| bbox[1][k] - bbox[0][k]).product();
         let spacing = (volume / n as f64).cbrt();
         let bins = Bins::new(points, bbox, spacing);
         let hull = match count {

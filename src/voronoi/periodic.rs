@@ -468,40 +468,45 @@ fn images_near(
     origin_of: &mut Vec<u32>,
     rounded: &mut bool,
 ) -> Vec<[f64; 3]> {
-    let first = [0, 1, 2].map(|k| (outer[0][k] / sides[k]).floor() as i32);
-    let last = [0, 1, 2].map(|k| (outer[1][k] / sides[k]).floor() as i32);
     let mut out = Vec::new();
     let mut found = Vec::new();
-    for a in first[0]..=last[0] {
-        for b in first[1]..=last[1] {
-            for c in first[2]..=last[2] {
-                let shift = [a, b, c];
-                // The box moved back by the shift, widened by far more than
-                // the shift's rounding; the test below is images' own.
-                let back = |x: &Vec3, out: f64| {
-                    [0, 1, 2].map(|k| x[k] - shift[k] as f64 * sides[k] + out * 1e-9 * sides[k])
-                };
-                found.clear();
-                bins.each_in_box(
-                    points,
-                    &[back(&outer[0], -1.0), back(&outer[1], 1.0)],
-                    |i| found.push(i),
-                );
-                found.sort_unstable();
-                for &i in &found {
-                    let p = &points[i as usize];
-                    let q = [0, 1, 2].map(|k| p[k] + shift[k] as f64 * sides[k]);
-                    if (0..3).all(|k| q[k] >= outer[0][k] && q[k] < outer[1][k]) && !skip(i, shift)
-                    {
-                        *rounded |= !exact_image(p, shift, sides, &q);
-                        out.push(q);
-                        origin_of.push(i);
-                    }
-                }
+    for (shift, piece) in translates(&outer, sides) {
+        found.clear();
+        bins.each_in_box(points, &piece, |i| found.push(i));
+        found.sort_unstable();
+        for &i in &found {
+            let p = &points[i as usize];
+            let q = [0, 1, 2].map(|k| p[k] + shift[k] as f64 * sides[k]);
+            // The test of `images`, on the computed image.
+            if (0..3).all(|k| q[k] >= outer[0][k] && q[k] < outer[1][k]) && !skip(i, shift) {
+                *rounded |= !exact_image(p, shift, sides, &q);
+                out.push(q);
+                origin_of.push(i);
             }
         }
     }
     out
+}
+
+/// The box `b` as the translates of the primary box it overlaps: per shift,
+/// the part of `b` moved back into the primary box, widened by far more
+/// than the rounding of the shift.
+fn translates(b: &Aabb, sides: [f64; 3]) -> Vec<([i32; 3], Aabb)> {
+    let first = [0, 1, 2].map(|k| (b[0][k] / sides[k]).floor() as i32);
+    let last = [0, 1, 2].map(|k| (b[1][k] / sides[k]).floor() as i32);
+    let mut pieces = Vec::new();
+    for x in first[0]..=last[0] {
+        for y in first[1]..=last[1] {
+            for z in first[2]..=last[2] {
+                let shift = [x, y, z];
+                let back = |p: &Vec3, out: f64| {
+                    [0, 1, 2].map(|k| p[k] - shift[k] as f64 * sides[k] + out * 1e-9 * sides[k])
+                };
+                pieces.push((shift, [back(&b[0], -1.0), back(&b[1], 1.0)]));
+            }
+        }
+    }
+    pieces
 }
 
 /// The images of `points` in any of `boxes` that are neither in `padded`
@@ -518,25 +523,7 @@ fn images_in_boxes(
     origin_of: &mut Vec<u32>,
     rounded: &mut bool,
 ) -> Vec<[f64; 3]> {
-    // Each box as the translates of the primary box it overlaps: (shift,
-    // the part of the box moved back into the primary box).
-    let mut pieces: Vec<([i32; 3], Aabb)> = Vec::new();
-    for [lo, hi] in boxes {
-        let first = [0, 1, 2].map(|k| (lo[k] / sides[k]).floor() as i32);
-        let last = [0, 1, 2].map(|k| (hi[k] / sides[k]).floor() as i32);
-        for a in first[0]..=last[0] {
-            for b in first[1]..=last[1] {
-                for c in first[2]..=last[2] {
-                    let shift = [a, b, c];
-                    // Widened by far more than the rounding of the shift.
-                    let back = |x: &Vec3, out: f64| {
-                        [0, 1, 2].map(|k| x[k] - shift[k] as f64 * sides[k] + out * 1e-9 * sides[k])
-                    };
-                    pieces.push((shift, [back(lo, -1.0), back(hi, 1.0)]));
-                }
-            }
-        }
-    }
+    let pieces: Vec<([i32; 3], Aabb)> = boxes.iter().flat_map(|b| translates(b, sides)).collect();
     let in_padded = |q: &Vec3| (0..3).all(|k| q[k] >= padded[0][k] && q[k] < padded[1][k]);
     let mut out = Vec::new();
     for (shift, piece) in &pieces {

@@ -6,7 +6,7 @@ use crate::analysis::packing::{analyse_spheres, bounds, inside_margin, PackingSu
 use crate::analysis::stats::Bootstrap;
 use crate::cluster::mcm::MCM_CONTACT_TOL;
 use crate::io::points as input;
-use crate::io::sample::{common_diameter, Sample};
+use crate::io::sample::{common_diameter, DiameterError, Sample};
 use crate::voronoi::VoronoiError;
 use std::path::Path;
 
@@ -54,18 +54,93 @@ pub struct AnalysedFrame {
     pub format: &'static str,
 }
 
-/// Points more than a box side outside the periodic box, said in words:
-/// they are wrapped into it, which is rarely what a user meant.
-pub fn outside_box_warning(name: &str, points: &[[f64; 3]], sides: [f64; 3]) -> Option<String> {
+/// Why a frame could not be analysed; `name` names the input. The
+/// messages name no option: the caller says how to give one (the CLI's
+/// flags, Python's arguments; [`AnalyzeError::remedy`] names the option).
+#[derive(Debug, thiserror::Error)]
+pub enum AnalyzeError {
+    #[error("{name}: {source}")]
+    Diameter { name: String, source: DiameterError },
+    #[error("{name}: {boundary}: boxes periodic in some axes only are not supported; give a box to treat the sample as periodic in all three, or analyse it as a finite sample")]
+    PartlyPeriodic { name: String, boundary: String },
+    #[error("the box sides must be positive, got {0:?}")]
+    BadBox([f64; 3]),
+    #[error("{name}: no sphere is {margin} diameters or more from the sample's edge (its centres span {:.3} x {:.3} x {:.3} diameters); give a smaller margin", span[0], span[1], span[2])]
+    NoSphereInside {
+        name: String,
+        margin: f64,
+        span: [f64; 3],
+    },
+    /// The cells failed; `explanation` says where in the input's terms
+    /// (lines and their text).
+    #[error("{name}: {explanation}")]
+    Cells { name: String, explanation: String },
+    #[error("{name}: volume fraction {phi:.4} > 1: spheres of diameter {diameter} overlap so much that they fill more than the space ({pairs} pairs overlap, the deepest by {deepest:.3} diameters); is the diameter right? Say the spheres are soft to analyse them anyway")]
+    Overfull {
+        name: String,
+        phi: f64,
+        diameter: f64,
+        pairs: u64,
+        deepest: f64,
+    },
+}
+
+/// The option of `analyze` that would get past an error.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Remedy {
+    Diameter,
+    BoxOrFinite,
+    Margin,
+    Soft,
+}
+
+impl AnalyzeError {
+    /// The option that gets past this error, if one does.
+    pub fn remedy(&self) -> Option<Remedy> {
+        match self {
+            AnalyzeError::Diameter { .. } => Some(Remedy::Diameter),
+            AnalyzeError::PartlyPeriodic { .. } => Some(Remedy::BoxOrFinite),
+            AnalyzeError::NoSphereInside { .. } => Some(Remedy::Margin),
+            AnalyzeError::Overfull { .. } => Some(Remedy::Soft),
+            AnalyzeError::BadBox(_) | AnalyzeError::Cells { .. } => None,
+        }
+    }
+}
+
+/// What is doubtful in an input but not wrong.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum Warning {
+    /// Points more than a box side outside the periodic box: they are
+    /// wrapped into it, which is rarely what a user meant.
+    #[error("{name}: {outside} of {total} points lie more than a box side outside the box {sides:?}; they are wrapped into it (is the box right?)")]
+    OutsideBox {
+        name: String,
+        outside: usize,
+        total: usize,
+        sides: [f64; 3],
+    },
+    /// Hard spheres that overlap beyond the contact tolerance.
+    #[error("{name}: {pairs} pairs overlap, the deepest by {deepest:.3e} diameters (mean {mean:.3e}), beyond the contact tolerance {tolerance:e}; hard spheres should not overlap: they are counted as contacts (say the spheres are soft if they are)")]
+    Overlaps {
+        name: String,
+        pairs: u64,
+        deepest: f64,
+        mean: f64,
+        tolerance: f64,
+    },
+}
+
+/// The warning for points more than a box side outside the box, if any.
+pub fn outside_box_warning(name: &str, points: &[[f64; 3]], sides: [f64; 3]) -> Option<Warning> {
     let outside = points
         .iter()
         .filter(|p| (0..3).any(|k| p[k] < -sides[k] || p[k] >= 2.0 * sides[k]))
         .count();
-    (outside > 0).then(|| {
-        format!(
-            "{name}: {outside} of {} points lie more than a box side outside the box {sides:?}; they are wrapped into it (is the box right?)",
-            points.len()
-        )
+    (outside > 0).then(|| Warning::OutsideBox {
+        name: name.into(),
+        outside,
+        total: points.len(),
+        sides,
     })
 }
 
@@ -77,25 +152,29 @@ pub fn analyse_sample(
     name: &str,
     sample: Sample,
     args: &AnalyzeOptions,
-    warn: &mut dyn FnMut(String),
-) -> Result<AnalysedFrame, String> {
+    warn: &mut dyn FnMut(Warning),
+) -> Result<AnalysedFrame, AnalyzeError> {
     let (contact_tol, margin) = (args.contact_tol, args.margin);
-    let d = common_diameter(path, &sample, args.diameter).map_err(|e| e.to_string())?;
+    let d = common_diameter(&sample, args.diameter).map_err(|source| AnalyzeError::Diameter {
+        name: name.into(),
+        source,
+    })?;
     let sides = match (args.sides, args.finite) {
         (Some(given), _) => Some(given),
         (None, true) => None,
         (None, false) => {
             if let Some(boundary) = &sample.partly_periodic {
-                return Err(format!(
-                    "{name}: {boundary}: boxes periodic in some axes only are not supported; pass --box to treat the sample as periodic in all three, or --finite to analyse it as a finite sample"
-                ));
+                return Err(AnalyzeError::PartlyPeriodic {
+                    name: name.into(),
+                    boundary: boundary.clone(),
+                });
             }
             sample.sides
         }
     };
     if let Some(l) = sides {
         if l.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
-            return Err(format!("the box sides must be positive, got {l:?}"));
+            return Err(AnalyzeError::BadBox(l));
         }
         if let Some(w) = outside_box_warning(name, &sample.positions, l) {
             warn(w);
@@ -105,11 +184,11 @@ pub fn analyse_sample(
     let scaled_sides = sides.map(|l| l.map(|x| x / d));
     if sides.is_none() && inside_margin(&scaled, margin).is_empty() {
         let [lo, hi] = bounds(&scaled);
-        let span = [0, 1, 2].map(|k| format!("{:.3}", hi[k] - lo[k]));
-        return Err(format!(
-            "{name}: no sphere is {margin} diameters or more from the sample's edge (its centres span {} diameters); pass a smaller margin (--margin)",
-            span.join(" x ")
-        ));
+        return Err(AnalyzeError::NoSphereInside {
+            name: name.into(),
+            margin,
+            span: [0, 1, 2].map(|k| hi[k] - lo[k]),
+        });
     }
     let explained = |e: VoronoiError| {
         let place = |i: usize| sample.describe(path, i);
@@ -118,10 +197,10 @@ pub fn analyse_sample(
         } else {
             format!(" (coordinates divided by the diameter {d})")
         };
-        format!(
-            "{name}: {}{scaled}",
-            input::explain(&e, sides.is_some(), &place)
-        )
+        AnalyzeError::Cells {
+            name: name.into(),
+            explanation: format!("{}{scaled}", input::explain(&e, sides.is_some(), &place)),
+        }
     };
     let (summary, spheres) =
         analyse_spheres(&scaled, scaled_sides, contact_tol, margin, args.bootstrap)
@@ -132,16 +211,22 @@ pub fn analyse_sample(
         .or(summary.all.phi_ratio.map(|e| e.mean))
         .unwrap_or(0.0);
     if !args.soft && phi > 1.0 {
-        return Err(format!(
-            "{name}: volume fraction {phi:.4} > 1: spheres of diameter {d} overlap so much that they fill more than the space ({} pairs overlap, the deepest by {:.3} diameters); is the diameter right? Say the spheres are soft (--soft; soft=True in Python) to analyse them anyway",
-            o.pairs, o.largest
-        ));
+        return Err(AnalyzeError::Overfull {
+            name: name.into(),
+            phi,
+            diameter: d,
+            pairs: o.pairs,
+            deepest: o.largest,
+        });
     }
     if !args.soft && o.largest > contact_tol {
-        warn(format!(
-            "{name}: {} pairs overlap, the deepest by {:.3e} diameters (mean {:.3e}), beyond the contact tolerance {contact_tol:e}; hard spheres should not overlap: they are counted as contacts (say the spheres are soft, --soft or soft=True in Python, if they are)",
-            o.pairs, o.largest, o.mean
-        ));
+        warn(Warning::Overlaps {
+            name: name.into(),
+            pairs: o.pairs,
+            deepest: o.largest,
+            mean: o.mean,
+            tolerance: contact_tol,
+        });
     }
     let file_positions = sample
         .positions

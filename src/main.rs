@@ -9,7 +9,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use vorocage::analysis::packing::{jamming_of_packing, pool_frames, PackingSummary};
 use vorocage::analysis::stats::{Bootstrap, USUAL_RESAMPLES};
-use vorocage::analyze::{analyse_sample, outside_box_warning, AnalysedFrame, AnalyzeOptions};
+use vorocage::analyze::{
+    analyse_sample, outside_box_warning, AnalysedFrame, AnalyzeError, AnalyzeOptions, Remedy,
+    Warning,
+};
 use vorocage::check::crosscheck::{Method, Tools};
 use vorocage::check::families::{generate, to_text, Family, Spec};
 use vorocage::check::matrix::{self, markdown, run_matrix};
@@ -25,7 +28,8 @@ use vorocage::report::blocks::merge_blocks;
 use vorocage::report::cells::{
     write_cells, write_parts, CellsFormat, CellsSource, Parts, PartsError,
 };
-use vorocage::report::chart::{speed_accuracy, speed_accuracy_csv, speed_accuracy_svg};
+use vorocage::check::matrix::{speed_accuracy, speed_accuracy_csv};
+use vorocage::report::figures::speed_accuracy_svg;
 use vorocage::report::ensemble::{frames_table, packing_table, summary_table};
 use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_rows};
 use vorocage::report::study;
@@ -354,8 +358,9 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 .map_err(|e| format!("{}: cannot create: {e}", out.display()))?;
             check_writable(&out.join("report.md"))?;
             let start = std::time::Instant::now();
-            let study = study::gather(&out, clusters, &from, threads, &extras)?;
-            let path = study::write_report(&out, &study)?;
+            let study =
+                study::gather(&out, clusters, &from, threads, &extras).map_err(report_message)?;
+            let path = study::write_report(&out, &study).map_err(report_message)?;
             println!(
                 "report {} in {:.1} s",
                 path.display(),
@@ -853,7 +858,8 @@ fn verify_command(args: VerifyArgs) -> Result<ExitCode, String> {
             }
             if let Some(path) = &chart {
                 let points = speed_accuracy(&rows);
-                emit(Some(path), &speed_accuracy_svg(&points, largest))?;
+                let chart = speed_accuracy_svg(&points, largest).map_err(|e| e.to_string())?;
+                emit(Some(path), &chart)?;
                 emit(
                     Some(&path.with_extension("csv")),
                     &speed_accuracy_csv(&points),
@@ -993,8 +999,9 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
             &at,
             sample,
             &options,
-            &mut |w| eprintln!("vorocage: warning: {w}"),
-        )?);
+            &mut |w| eprintln!("vorocage: warning: {}", with_flag(&w)),
+        )
+        .map_err(|e| analyze_message(&e))?);
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -1133,6 +1140,46 @@ struct Points3 {
     points: Vec<[f64; 3]>,
     side: Option<[f64; 3]>,
     places: Places,
+}
+
+/// The options of `analyze` as the command line spells them.
+fn flag(remedy: Remedy) -> &'static str {
+    match remedy {
+        Remedy::Diameter => "--diameter D",
+        Remedy::BoxOrFinite => "--box L or --finite",
+        Remedy::Margin => "--margin",
+        Remedy::Soft => "--soft",
+    }
+}
+
+/// An analysis error with the flag that gets past it.
+fn analyze_message(e: &AnalyzeError) -> String {
+    match e.remedy() {
+        Some(r) => format!("{e} ({})", flag(r)),
+        None => e.to_string(),
+    }
+}
+
+/// A report error, with the way to give a reference the options it needs.
+fn report_message(e: study::ReportError) -> String {
+    match e {
+        study::ReportError::Reference { path, source } => {
+            let name = path.display();
+            format!(
+                "{} (for a reference that needs options, run `vorocage analyze {name} ... --out FILE.json` and give FILE.json to --reference)",
+                analyze_message(&source)
+            )
+        }
+        e => e.to_string(),
+    }
+}
+
+/// A warning with the flag that silences it.
+fn with_flag(w: &Warning) -> String {
+    match w {
+        Warning::Overlaps { .. } => format!("{w} ({})", flag(Remedy::Soft)),
+        Warning::OutsideBox { .. } => w.to_string(),
+    }
 }
 
 /// Warns when points lie outside the periodic box by more than its side.

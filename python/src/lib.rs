@@ -11,7 +11,7 @@ use pyo3::types::PyDict;
 use rayon::prelude::*;
 use vorocage::analysis::contacts::contact_shells;
 use vorocage::analysis::stats::Bootstrap;
-use vorocage::analyze::{analyse_sample, AnalyzeOptions};
+use vorocage::analyze::{analyse_sample, AnalyzeOptions, Remedy};
 use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::Method;
 use vorocage::ensemble::{self as ensembles, Config, MethodOptions};
@@ -23,8 +23,18 @@ use vorocage::voronoi::{
     cells_by_parts, periodic_planar_cells, periodic_table, planar_cells, CellRows, VoronoiError,
 };
 
-fn value_error(message: impl Into<String>) -> PyErr {
-    PyValueError::new_err(message.into())
+fn value_error(message: impl ToString) -> PyErr {
+    PyValueError::new_err(message.to_string())
+}
+
+/// The argument of `analyze` that gets past an analysis error.
+fn argument(remedy: Remedy) -> &'static str {
+    match remedy {
+        Remedy::Diameter => "diameters=",
+        Remedy::BoxOrFinite => "box=",
+        Remedy::Margin => "margin=",
+        Remedy::Soft => "soft=True",
+    }
 }
 
 /// Runs `work` on a pool of `threads` (all cores when None), without the
@@ -252,7 +262,7 @@ fn analyze(
             "points",
             sample,
             &options,
-            &mut |w| warnings.push(w),
+            &mut |w| warnings.push(w.to_string()),
         );
         (done, warnings)
     })?;
@@ -264,7 +274,10 @@ fn analyze(
             1,
         )?;
     }
-    let f = done.map_err(value_error)?;
+    let f = done.map_err(|e| match e.remedy() {
+        Some(r) => value_error(format!("{e} ({})", argument(r))),
+        None => value_error(e),
+    })?;
     let json = serde_json::json!({
         "schema": "vorocage-analysis/1",
         "summary": f.summary,

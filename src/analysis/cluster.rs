@@ -9,11 +9,8 @@ use super::jamming::{diagnose, Diagnosis, JammingSums};
 use crate::delaunay::Delaunay3;
 use crate::geom::vector::{norm2, sub, Vec3};
 use crate::voronoi::{planar_cells, Cell, Voronoi3, VoronoiError};
+use super::rdf;
 use serde::{Deserialize, Serialize};
-
-/// Width of the g(r) bins, in diameters. Bin k is centred on k x RDF_BIN,
-/// so that contacts (distance 1 up to rounding) fall in one bin.
-pub const RDF_BIN: f64 = 0.02;
 
 /// The contact tolerances of the contact-number curve: 1e-6 to 1e-1 in
 /// steps of half a decade.
@@ -60,7 +57,7 @@ pub struct ClusterRecord {
     /// Local phi of the bounded cells of shells 0 and 1.
     pub inner_phi: Vec<f64>,
     /// Spheres other than the central one per bin of distance from it
-    /// (bin k centred on k x [`RDF_BIN`]), out to `reported + 1` diameters.
+    /// (bin k centred on k x [`rdf::BIN`]), out to `reported + 1` diameters.
     pub radial: Vec<u32>,
     /// Per shell grown around: spheres that could not be caged, and free
     /// surfaces too small to sample.
@@ -87,18 +84,6 @@ pub struct ClusterRecord {
     /// Spheres in no shell (no contact path to the central one) but no
     /// farther out than the reported shells: loose inside the cluster.
     pub loose: u32,
-}
-
-/// The volume (2D: area) of g(r) bin `b`: the shell between its edges,
-/// (b -+ 1/2) x RDF_BIN (the first bin starts at 0).
-pub fn rdf_bin_volume(dim: usize, b: usize) -> f64 {
-    let centre = b as f64 * RDF_BIN;
-    let (lo, hi) = ((centre - 0.5 * RDF_BIN).max(0.0), centre + 0.5 * RDF_BIN);
-    if dim == 3 {
-        4.0 / 3.0 * std::f64::consts::PI * (hi.powi(3) - lo.powi(3))
-    } else {
-        std::f64::consts::PI * (hi * hi - lo * lo)
-    }
 }
 
 /// Volume of a sphere of diameter 1 (3D) or area of such a disk (2D).
@@ -242,10 +227,10 @@ fn cells_of(dim: usize, centres: &[Vec3], which: &[u32]) -> Result<Vec<Cell>, Vo
 }
 
 fn radial_counts(centres: &[Vec3], reported: u32) -> Vec<u32> {
-    let bins = ((reported as f64 + 1.0) / RDF_BIN).round() as usize;
+    let bins = ((reported as f64 + 1.0) / rdf::BIN).round() as usize;
     let mut counts = vec![0; bins];
     for p in &centres[1..] {
-        let bin = (norm2(p).sqrt() / RDF_BIN + 0.5) as usize;
+        let bin = rdf::bin_of(norm2(p).sqrt());
         if bin < bins {
             counts[bin] += 1;
         }
@@ -279,7 +264,7 @@ mod tests {
         assert_eq!(r.shells[1].unbounded, 0);
         assert!((r.shells[1].phi / 12.0 - phi).abs() < 1e-12);
         // g(r): the 12 contacts in the one bin centred on distance 1.
-        let one = (1.0 / RDF_BIN).round() as usize;
+        let one = rdf::bin_of(1.0);
         assert_eq!(r.radial[one], 12);
         assert_eq!(r.radial[..one].iter().sum::<u32>(), 0);
     }

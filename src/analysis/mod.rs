@@ -8,6 +8,7 @@ pub mod contacts;
 pub mod fit;
 pub mod jamming;
 pub mod packing;
+pub mod rdf;
 pub mod stats;
 pub mod summary;
 

@@ -9,11 +9,12 @@
 //! cells are cut by the sample's edge.
 
 use super::bond_order::{order_pair, REFERENCES};
-use super::cluster::{curve_tolerances, particle_volume, rdf_bin_volume, CURVE_WIDEST, RDF_BIN};
+use super::cluster::{curve_tolerances, particle_volume, CURVE_WIDEST};
+use super::rdf::{self, RadialDistribution};
 use super::contacts::{gaps, network};
 use super::jamming::{diagnose, Diagnosis, JammingRatios, JammingSums};
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
-use super::summary::{CurvePoint, RadialDistribution, ShellSummary};
+use super::summary::{CurvePoint, ShellSummary};
 use crate::delaunay::Delaunay3;
 use crate::geom::neighbours::{min_image, within};
 use crate::geom::predicates::Arithmetic;
@@ -413,7 +414,8 @@ pub fn pool_frames(frames: &[PackingSummary], bootstrap: Option<Bootstrap>) -> F
     }
 }
 
-/// g(r) from the analysed spheres to all others, out to `reach`.
+/// g(r) from the analysed spheres to all others, out to `reach`, with the
+/// Poisson error of each bin's count.
 fn radial_distribution(
     p: &[Vec3],
     sides: Option<[f64; 3]>,
@@ -421,33 +423,20 @@ fn radial_distribution(
     reach: f64,
     density: f64,
 ) -> RadialDistribution {
-    let bins = (reach / RDF_BIN).floor() as usize;
-    let near = within(p, sides, reach.max(RDF_BIN));
-    let mut counts = vec![0u64; bins + 1];
+    let bins = (reach / rdf::BIN).floor() as usize;
+    let near = within(p, sides, reach.max(rdf::BIN));
+    let mut counts = vec![0u64; bins];
     for &i in analysed {
         for &j in &near[i] {
-            let bin = (norm2(&min_image(&p[i], &p[j], sides)).sqrt() / RDF_BIN + 0.5) as usize;
-            if bin < counts.len() {
+            let bin = rdf::bin_of(norm2(&min_image(&p[i], &p[j], sides)).sqrt());
+            if bin < bins {
                 counts[bin] += 1;
             }
         }
     }
-    let c = analysed.len().max(1) as f64;
-    let (mut r, mut g, mut error) = (Vec::new(), Vec::new(), Vec::new());
-    for (b, &count) in counts.iter().enumerate().take(bins) {
-        let norm = c * rdf_bin_volume(3, b) * density;
-        r.push(b as f64 * RDF_BIN);
-        g.push(count as f64 / norm);
-        // Poisson error of the count.
-        error.push((count as f64).sqrt() / norm);
-    }
-    RadialDistribution {
-        bin_width: RDF_BIN,
-        density,
-        r,
-        g,
-        error,
-    }
+    let centres = analysed.len().max(1) as f64;
+    let counts = counts.iter().map(|&n| (n as f64, (n as f64).sqrt()));
+    RadialDistribution::from_counts(3, density, centres, counts)
 }
 
 #[cfg(test)]
@@ -481,8 +470,8 @@ mod tests {
             );
             assert_eq!(s.crystalline.fcc + s.crystalline.hcp, 1.0);
             // g(r): the 12 neighbours at distance 1.
-            let one = (1.0 / RDF_BIN).round() as usize;
-            let shell = rdf_bin_volume(3, one);
+            let one = rdf::bin_of(1.0);
+            let shell = rdf::bin_volume(3, one);
             assert!((s.rdf.g[one] * shell * s.rdf.density - 12.0).abs() < 1e-9);
         }
     }

@@ -2,7 +2,8 @@
 //! standard errors (see [`super::stats`]), histograms, g(r) and the
 //! central spheres' (Q4, Q6) pairs.
 
-use super::cluster::{curve_tolerances, particle_volume, rdf_bin_volume, ClusterRecord, RDF_BIN};
+use super::cluster::{curve_tolerances, particle_volume, ClusterRecord};
+pub use super::rdf::RadialDistribution;
 use super::jamming::{JammingRatios, JammingSummary};
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
 use serde::{Deserialize, Serialize};
@@ -39,19 +40,6 @@ pub struct ShellSummary {
     /// Rattler fraction, non-rattler contact number, locally jammed
     /// fraction (see [`super::jamming`]).
     pub jamming: JammingSummary,
-}
-
-/// g(r) around the central sphere: mean count per bin over clusters,
-/// divided by the bin's shell volume (area) and the number density.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RadialDistribution {
-    pub bin_width: f64,
-    /// Number density used: phi_ratio of all reported shells / v.
-    pub density: f64,
-    /// Bin centres, g and its standard error.
-    pub r: Vec<f64>,
-    pub g: Vec<f64>,
-    pub error: Vec<f64>,
 }
 
 /// The ensemble result.
@@ -254,30 +242,18 @@ fn contact_curve(records: &[ClusterRecord], reported: usize) -> Vec<CurvePoint> 
         .collect()
 }
 
+/// g(r) around the central sphere: the mean count per bin over clusters
+/// and its standard error.
 fn radial_distribution(dim: usize, records: &[ClusterRecord], density: f64) -> RadialDistribution {
     let bins = records.first().map_or(0, |r| r.radial.len());
     let c = records.len() as f64;
-    let mut r = Vec::with_capacity(bins);
-    let mut g = Vec::with_capacity(bins);
-    let mut error = Vec::with_capacity(bins);
-    for b in 0..bins {
-        let centre = b as f64 * RDF_BIN;
-        let shell = rdf_bin_volume(dim, b);
+    let counts = (0..bins).map(|b| {
         let counts: Vec<f64> = records.iter().map(|x| x.radial[b] as f64).collect();
         let mean = counts.iter().sum::<f64>() / c;
         let var = counts.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (c - 1.0).max(1.0);
-        let norm = shell * density;
-        r.push(centre);
-        g.push(mean / norm);
-        error.push((var / c).sqrt() / norm);
-    }
-    RadialDistribution {
-        bin_width: RDF_BIN,
-        density,
-        r,
-        g,
-        error,
-    }
+        (mean, (var / c).sqrt())
+    });
+    RadialDistribution::from_counts(dim, density, 1.0, counts)
 }
 
 #[cfg(test)]

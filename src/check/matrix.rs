@@ -290,6 +290,102 @@ pub fn markdown(rows: &[Row], methods: &[Method], command: &str) -> String {
     out
 }
 
+/// One way of computing cells on the speed-against-accuracy chart.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpeedAccuracy {
+    pub method: Method,
+    /// Seconds per cell on the largest uniform random input (whole process).
+    pub seconds_per_cell: f64,
+    /// Worst per-cell relative volume error over the non-periodic families
+    /// against the exact reference (CGAL, exact constructions).
+    pub worst_error: f64,
+    /// Families where it gave no cells (crash, hang, refusal) or wrong ones.
+    pub failed: usize,
+    pub families: usize,
+}
+
+/// The points of the chart from the stability matrix.
+pub fn speed_accuracy(rows: &[Row]) -> Vec<SpeedAccuracy> {
+    let free: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.case.periodic.is_none() && r.reference == Some(Method::CgalExact))
+        .collect();
+    let timing_row = free
+        .iter()
+        .filter(|r| r.case.name.starts_with("uniform"))
+        .max_by_key(|r| r.case.spec.n);
+    let mut out = Vec::new();
+    for method in [
+        Method::Vorocage,
+        Method::VorocageNaive,
+        Method::CgalInexact,
+        Method::VoroPlusPlus,
+    ] {
+        let verdicts: Vec<&Verdict> = free
+            .iter()
+            .filter_map(|r| {
+                r.verdicts
+                    .iter()
+                    .find(|(m, _)| *m == method)
+                    .map(|(_, v)| v)
+            })
+            .collect();
+        if verdicts.is_empty() {
+            continue;
+        }
+        let mut worst: f64 = 0.0;
+        let mut failed = 0;
+        for v in &verdicts {
+            match v {
+                Verdict::Ok { agreement, .. } => worst = worst.max(agreement.worst_relative_volume),
+                Verdict::Wrong { agreement, .. } => {
+                    worst = worst.max(agreement.worst_relative_volume);
+                    failed += 1;
+                }
+                _ => failed += 1,
+            }
+        }
+        let seconds = timing_row.and_then(|r| {
+            r.verdicts
+                .iter()
+                .find(|(m, _)| *m == method)
+                .and_then(|(_, v)| match v {
+                    Verdict::Ok { seconds, .. } | Verdict::Wrong { seconds, .. } => {
+                        Some(*seconds / r.case.spec.n as f64)
+                    }
+                    _ => None,
+                })
+        });
+        if let Some(seconds_per_cell) = seconds {
+            out.push(SpeedAccuracy {
+                method,
+                seconds_per_cell,
+                worst_error: worst,
+                failed,
+                families: verdicts.len(),
+            });
+        }
+    }
+    out
+}
+
+/// The numbers behind the chart.
+pub fn speed_accuracy_csv(points: &[SpeedAccuracy]) -> String {
+    let mut out =
+        String::from("method,seconds_per_cell,worst_relative_error,failed_families,families\n");
+    for p in points {
+        out.push_str(&format!(
+            "{},{:e},{:e},{},{}\n",
+            p.method.name(),
+            p.seconds_per_cell,
+            p.worst_error,
+            p.failed,
+            p.families
+        ));
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

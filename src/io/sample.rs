@@ -675,46 +675,48 @@ fn read_xyzd(path: &Path) -> Result<Sample, SampleError> {
     })
 }
 
+/// What is wrong with the spheres' diameter.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum DiameterError {
+    #[error("the diameter given must be positive, got {0}")]
+    NotPositive(f64),
+    #[error("the file gives no diameters; give the diameter")]
+    NoneInFile,
+    #[error("sphere {index} has diameter {diameter}, sphere 0 {first}: only equal sizes are supported for now")]
+    Unequal {
+        index: usize,
+        diameter: f64,
+        first: f64,
+    },
+}
+
 /// The common diameter of a sample: `given`, else the file's (all equal
 /// within 1e-12 relative, else an error: only monodisperse packings are
 /// analysed for now).
-pub fn common_diameter(
-    path: &Path,
-    sample: &Sample,
-    given: Option<f64>,
-) -> Result<f64, SampleError> {
+pub fn common_diameter(sample: &Sample, given: Option<f64>) -> Result<f64, DiameterError> {
     if let Some(d) = given {
         if !(d.is_finite() && d > 0.0) {
-            return Err(error(
-                path,
-                None,
-                format!("--diameter must be positive, got {d}"),
-            ));
+            return Err(DiameterError::NotPositive(d));
         }
         return Ok(d);
     }
-    let ds = sample
-        .diameters
-        .as_ref()
-        .ok_or_else(|| error(path, None, "the file gives no diameters; pass --diameter D"))?;
-    let d = ds[0];
-    if !(d > 0.0) {
-        return Err(error(path, None, format!("sphere 0 has diameter {d}")));
+    let ds = sample.diameters.as_ref().ok_or(DiameterError::NoneInFile)?;
+    let first = ds[0];
+    if !(first > 0.0) {
+        return Err(DiameterError::NotPositive(first));
     }
-    if let Some((i, x)) = ds
+    if let Some((index, &diameter)) = ds
         .iter()
         .enumerate()
-        .find(|(_, x)| ((*x - d) / d).abs() > 1e-12)
+        .find(|(_, x)| ((*x - first) / first).abs() > 1e-12)
     {
-        return Err(error(
-            path,
-            None,
-            format!(
-                "sphere {i} has diameter {x}, sphere 0 {d}: only equal sizes are supported for now"
-            ),
-        ));
+        return Err(DiameterError::Unequal {
+            index,
+            diameter,
+            first,
+        });
     }
-    Ok(d)
+    Ok(first)
 }
 
 #[cfg(test)]
@@ -758,7 +760,7 @@ mod tests {
         for path in [&cols, &xyz, &dump, &xyzd] {
             let s = read_sample(path).unwrap();
             assert_eq!(s.positions, points, "{}", s.format);
-            assert_eq!(common_diameter(path, &s, None).unwrap(), 1.0);
+            assert_eq!(common_diameter(&s, None).unwrap(), 1.0);
             assert_eq!(s.sides, (path != &cols).then_some([4.0; 3]), "{}", s.format);
         }
     }
@@ -804,10 +806,14 @@ mod tests {
             .ends_with("bad.txt:2: \"oops\" is not a number"));
         let p = temp("mixed.txt", b"0 0 0 1\n2 2 2 1.5\n");
         let s = read_sample(&p).unwrap();
-        assert!(common_diameter(&p, &s, None)
-            .unwrap_err()
-            .to_string()
-            .contains("only equal sizes"));
+        assert_eq!(
+            common_diameter(&s, None),
+            Err(DiameterError::Unequal {
+                index: 1,
+                diameter: 1.5,
+                first: 1.0
+            })
+        );
         let p = temp("short.xyzd", &[0u8; 40]);
         assert!(read_sample(&p).unwrap_err().to_string().contains("32-byte"));
     }

@@ -1,9 +1,17 @@
-//! Plain SVG figures (plotters, SVG backend): lines and scatter with a
-//! legend, and the CSV of the numbers drawn.
+//! Every figure, as SVG (plotters' SVG backend: no system fonts or
+//! libraries): lines, scatter and error bars with a legend, panels, the
+//! cluster pictures, the speed-against-accuracy chart; and the CSV of the
+//! numbers drawn.
 
 use plotters::coord::types::RangedCoordf64;
 pub use plotters::prelude::SeriesLabelPosition;
+use crate::check::matrix::SpeedAccuracy;
 use plotters::prelude::*;
+
+/// A figure plotters could not draw.
+#[derive(Debug, thiserror::Error)]
+#[error("drawing a figure: {0}")]
+pub struct PlotError(#[from] DrawingAreaErrorKind<std::io::Error>);
 
 /// One named series of (x, y) points.
 pub struct Series {
@@ -103,23 +111,23 @@ fn linear_mesh<DB: DrawingBackend>(
     (x_label, y_label): (&str, &str),
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
-) {
-    let _ = chart
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    chart
         .configure_mesh()
         .light_line_style(WHITE)
         .x_label_formatter(&|x| tick(x, false, decimals(x0, x1)))
         .y_label_formatter(&|y| tick(y, false, decimals(y0, y1)))
         .x_desc(x_label)
         .y_desc(y_label)
-        .draw();
+        .draw()
 }
 
 /// The figure as SVG text.
-pub fn svg(figure: &Figure, series: &[Series]) -> String {
+pub fn svg(figure: &Figure, series: &[Series]) -> Result<String, PlotError> {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (800, 520)).into_drawing_area();
-        let _ = root.fill(&WHITE);
+        root.fill(&WHITE)?;
         let all = || {
             series
                 .iter()
@@ -142,14 +150,14 @@ pub fn svg(figure: &Figure, series: &[Series]) -> String {
         macro_rules! draw {
             ($chart:expr) => {{
                 let mut chart = $chart;
-                let _ = chart
+                chart
                     .configure_mesh()
                     .light_line_style(WHITE)
                     .x_label_formatter(&|x| tick(x, figure.log_x, decimals(x0, x1)))
                     .y_label_formatter(&|y| tick(y, false, decimals(y0, y1)))
                     .x_desc(figure.x_label)
                     .y_desc(figure.y_label)
-                    .draw();
+                    .draw()?;
                 for (k, s) in series.iter().enumerate() {
                     let faint = k < figure.background;
                     let colour = if faint {
@@ -170,36 +178,34 @@ pub fn svg(figure: &Figure, series: &[Series]) -> String {
                             colour.stroke_width(2),
                         ))
                     };
-                    if let Ok(drawn) = drawn {
-                        drawn.label(s.name.clone()).legend(move |(x, y)| {
-                            Rectangle::new([(x, y - 4), (x + 14, y + 4)], colour.filled())
-                        });
-                    }
+                    drawn?.label(s.name.clone()).legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 4), (x + 14, y + 4)], colour.filled())
+                    });
                 }
                 for (name, p) in &figure.marks {
-                    let _ = chart.draw_series([Cross::new(*p, 7, BLACK.stroke_width(2))]);
-                    let _ = chart.draw_series([Text::new(name.clone(), *p, ("sans-serif", 14))]);
+                    chart.draw_series([Cross::new(*p, 7, BLACK.stroke_width(2))])?;
+                    chart.draw_series([Text::new(name.clone(), *p, ("sans-serif", 14))])?;
                 }
-                let _ = chart
+                chart
                     .configure_series_labels()
                     .position(figure.legend.clone())
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
-                    .draw();
+                    .draw()?;
             }};
         }
         if figure.log_x {
             draw!(builder
                 .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
-                .expect("a valid chart"));
+                ?);
         } else {
             draw!(builder
                 .build_cartesian_2d(x0..x1, y0..y1)
-                .expect("a valid chart"));
+                ?);
         }
-        let _ = root.present();
+        root.present()?;
     }
-    out
+    Ok(out)
 }
 
 /// A point with its errors and a name, of one of two kinds (cluster
@@ -222,11 +228,11 @@ pub fn error_points_svg(
     points: &[ErrorPoint],
     lines: &[(String, f64, f64)],
     marks: &[(String, (f64, f64))],
-) -> String {
+) -> Result<String, PlotError> {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (800, 560)).into_drawing_area();
-        let _ = root.fill(&WHITE);
+        root.fill(&WHITE)?;
         let xs = points
             .iter()
             .flat_map(|p| [p.x - p.x_error, p.x + p.x_error])
@@ -245,62 +251,62 @@ pub fn error_points_svg(
             .x_label_area_size(44)
             .y_label_area_size(64)
             .build_cartesian_2d(x0..x1, y0..y1)
-            .expect("a valid chart");
-        linear_mesh(&mut chart, (x_label, y_label), (x0, x1), (y0, y1));
+            ?;
+        linear_mesh(&mut chart, (x_label, y_label), (x0, x1), (y0, y1))?;
         for (k, (name, a, b)) in lines.iter().enumerate() {
             let colour = COLOURS[(k + 4) % COLOURS.len()];
             let ends = [(x0, a + b * x0), (x1, a + b * x1)];
-            if let Ok(drawn) = chart.draw_series(LineSeries::new(ends, colour.stroke_width(2))) {
-                drawn.label(name.clone()).legend(move |(x, y)| {
+            chart
+                .draw_series(LineSeries::new(ends, colour.stroke_width(2)))?
+                .label(name.clone())
+                .legend(move |(x, y)| {
                     PathElement::new([(x, y), (x + 14, y)], colour.stroke_width(2))
                 });
-            }
         }
         for p in points {
             let colour = if p.packing { COLOURS[1] } else { COLOURS[0] };
             let bar = colour.stroke_width(1);
-            let _ = chart.draw_series([ErrorBar::new_vertical(
+            chart.draw_series([ErrorBar::new_vertical(
                 p.x,
                 p.y - p.y_error,
                 p.y,
                 p.y + p.y_error,
                 bar,
                 6,
-            )]);
-            let _ = chart.draw_series([ErrorBar::new_horizontal(
+            )])?;
+            chart.draw_series([ErrorBar::new_horizontal(
                 p.y,
                 p.x - p.x_error,
                 p.x,
                 p.x + p.x_error,
                 bar,
                 6,
-            )]);
+            )])?;
             let at = EmptyElement::at((p.x, p.y));
             if p.packing {
-                let _ =
-                    chart.draw_series([at + Rectangle::new([(-5, -5), (5, 5)], colour.filled())]);
+                chart.draw_series([at + Rectangle::new([(-5, -5), (5, 5)], colour.filled())])?;
             } else {
-                let _ = chart.draw_series([at + Circle::new((0, 0), 5, colour.filled())]);
+                chart.draw_series([at + Circle::new((0, 0), 5, colour.filled())])?;
             }
-            let _ = chart.draw_series([Text::new(
+            chart.draw_series([Text::new(
                 p.name.clone(),
                 (p.x + 0.012 * (x1 - x0), p.y + 0.012 * (y1 - y0)),
                 ("sans-serif", 14),
-            )]);
+            )])?;
         }
         for (name, p) in marks {
-            let _ = chart.draw_series([Cross::new(*p, 7, BLACK.stroke_width(2))]);
-            let _ = chart.draw_series([Text::new(name.clone(), *p, ("sans-serif", 14))]);
+            chart.draw_series([Cross::new(*p, 7, BLACK.stroke_width(2))])?;
+            chart.draw_series([Text::new(name.clone(), *p, ("sans-serif", 14))])?;
         }
-        let _ = chart
+        chart
             .configure_series_labels()
             .position(SeriesLabelPosition::LowerRight)
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
-            .draw();
-        let _ = root.present();
+            .draw()?;
+        root.present()?;
     }
-    out
+    Ok(out)
 }
 
 /// The numbers drawn: `series,x,y` rows.
@@ -346,11 +352,11 @@ pub fn cluster_svg(
     shells: &[u32],
     reported: u32,
     polygons: Option<&[Option<Vec<[f64; 2]>>]>,
-) -> String {
+) -> Result<String, PlotError> {
     let mut out = String::new();
     {
         let canvas = SVGBackend::with_string(&mut out, (640, 720)).into_drawing_area();
-        let _ = canvas.fill(&WHITE);
+        canvas.fill(&WHITE)?;
         // The legend goes in a strip below the picture, never over spheres.
         let (root, strip) = canvas.split_vertically(680);
         let shown: Vec<usize> = (0..centres.len())
@@ -367,13 +373,13 @@ pub fn cluster_svg(
             .x_label_area_size(30)
             .y_label_area_size(40)
             .build_cartesian_2d(-reach..reach, -reach..reach)
-            .expect("a valid chart");
-        let _ = chart
+            ?;
+        chart
             .configure_mesh()
             .disable_mesh()
             .x_desc("x (diameters)")
             .y_desc("y (diameters)")
-            .draw();
+            .draw()?;
         let (px, _) = chart.plotting_area().get_pixel_range();
         let radius = 0.5 * (px.end - px.start) as f64 / (2.0 * reach);
         if let Some(polygons) = polygons {
@@ -384,11 +390,10 @@ pub fn cluster_svg(
                 if let Some(Some(poly)) = polygons.get(i) {
                     let colour = shell_colour(shells[i], reported);
                     let points: Vec<(f64, f64)> = poly.iter().map(|p| (p[0], p[1])).collect();
-                    let _ =
-                        chart.draw_series([Polygon::new(points.clone(), lighter(colour).filled())]);
+                    chart.draw_series([Polygon::new(points.clone(), lighter(colour).filled())])?;
                     let mut ring = points;
                     ring.push(ring[0]);
-                    let _ = chart.draw_series([PathElement::new(ring, colour.stroke_width(1))]);
+                    chart.draw_series([PathElement::new(ring, colour.stroke_width(1))])?;
                 }
             }
         }
@@ -398,17 +403,17 @@ pub fn cluster_svg(
         for &i in &order {
             let c = shell_colour(shells[i], reported);
             let at = (centres[i][0], centres[i][1]);
-            let _ = chart.draw_series([Circle::new(at, r, c.filled())]);
+            chart.draw_series([Circle::new(at, r, c.filled())])?;
             if polygons.is_none() {
                 // A highlight towards the upper left shades the sphere.
                 let spot = (at.0 - 0.15, at.1 + 0.15);
-                let _ = chart.draw_series([Circle::new(
+                chart.draw_series([Circle::new(
                     spot,
                     (radius * 0.35) as i32,
                     lighter(c).filled(),
-                )]);
+                )])?;
             }
-            let _ = chart.draw_series([Circle::new(at, r, BLACK.mix(0.5).stroke_width(1))]);
+            chart.draw_series([Circle::new(at, r, BLACK.mix(0.5).stroke_width(1))])?;
         }
         let mut x = 60;
         for k in 0..=reported {
@@ -418,13 +423,13 @@ pub fn cluster_svg(
             } else {
                 format!("shell {k}")
             };
-            let _ = strip.draw(&Circle::new((x, 18), 6, c.filled()));
-            let _ = strip.draw(&Text::new(name.clone(), (x + 12, 10), ("sans-serif", 15)));
+            strip.draw(&Circle::new((x, 18), 6, c.filled()))?;
+            strip.draw(&Text::new(name.clone(), (x + 12, 10), ("sans-serif", 15)))?;
             x += 30 + 8 * name.len() as i32;
         }
-        let _ = canvas.present();
+        canvas.present()?;
     }
-    out
+    Ok(out)
 }
 
 /// One panel per entry of `panels` (title, series), in a grid, sharing the
@@ -434,15 +439,15 @@ pub fn panels_svg(
     x_label: &str,
     y_label: &str,
     panels: &[(String, Vec<Series>)],
-) -> String {
+) -> Result<String, PlotError> {
     let mut out = String::new();
     {
         let columns = 2;
         let rows = panels.len().div_ceil(columns);
         let root =
             SVGBackend::with_string(&mut out, (900, 360 * rows as u32 + 40)).into_drawing_area();
-        let _ = root.fill(&WHITE);
-        let root = root.titled(title, ("sans-serif", 22)).unwrap_or(root);
+        root.fill(&WHITE)?;
+        let root = root.titled(title, ("sans-serif", 22))?;
         let all = || {
             panels
                 .iter()
@@ -467,28 +472,139 @@ pub fn panels_svg(
                 .x_label_area_size(36)
                 .y_label_area_size(56)
                 .build_cartesian_2d(x0..x1, y0..y1)
-                .expect("a valid chart");
-            linear_mesh(&mut chart, (x_label, y_label), (x0, x1), (y0, y1));
+                ?;
+            linear_mesh(&mut chart, (x_label, y_label), (x0, x1), (y0, y1))?;
             for s in series {
                 let colour =
                     COLOURS[names.iter().position(|n| *n == s.name).unwrap_or(0) % COLOURS.len()];
-                if let Ok(drawn) = chart.draw_series(LineSeries::new(
-                    s.points.iter().copied(),
-                    colour.stroke_width(2),
-                )) {
-                    drawn.label(s.name.clone()).legend(move |(x, y)| {
+                chart
+                    .draw_series(LineSeries::new(
+                        s.points.iter().copied(),
+                        colour.stroke_width(2),
+                    ))?
+                    .label(s.name.clone())
+                    .legend(move |(x, y)| {
                         Rectangle::new([(x, y - 4), (x + 14, y + 4)], colour.filled())
                     });
-                }
             }
-            let _ = chart
+            chart
                 .configure_series_labels()
                 .position(SeriesLabelPosition::UpperRight)
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
-                .draw();
+                .draw()?;
         }
-        let _ = root.present();
+        root.present()?;
     }
-    out
+    Ok(out)
+}
+
+/// Errors below this (exact agreement) are drawn on it.
+const ERROR_FLOOR: f64 = 1e-17;
+
+/// The chart: time per cell against the worst relative volume error, log
+/// scales, one point per method.
+pub fn speed_accuracy_svg(points: &[SpeedAccuracy], largest: usize) -> Result<String, PlotError> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (760, 520)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let x_lo = points
+            .iter()
+            .map(|p| p.seconds_per_cell)
+            .fold(f64::INFINITY, f64::min)
+            / 3.0;
+        let x_hi = points
+            .iter()
+            .map(|p| p.seconds_per_cell)
+            .fold(0.0, f64::max)
+            * 3.0;
+        let y_hi = points.iter().map(|p| p.worst_error).fold(1.0, f64::max) * 100.0;
+        let mut chart = ChartBuilder::on(&root)
+            .caption("Voronoi cells: speed against accuracy", ("sans-serif", 22))
+            .margin(16)
+            .x_label_area_size(48)
+            .y_label_area_size(80)
+            .build_cartesian_2d(
+                (x_lo..x_hi).log_scale(),
+                (ERROR_FLOOR / 10.0..y_hi).log_scale(),
+            )
+            ?;
+        chart
+            .configure_mesh()
+            .light_line_style(WHITE)
+            .x_labels(5)
+            .y_labels(12)
+            .x_desc(format!(
+                "wall time per cell, uniform random {largest} points (s)"
+            ))
+            .y_desc(format!(
+                "worst relative cell-volume error over {} families",
+                points.first().map_or(0, |p| p.families)
+            ))
+            .y_label_formatter(&|y| format!("{y:.0e}"))
+            .x_label_formatter(&|x| format!("{x:.0e}"))
+            .draw()?;
+        let colours = [BLUE, RED, GREEN, MAGENTA];
+        for (p, colour) in points.iter().zip(colours) {
+            let y = p.worst_error.max(ERROR_FLOOR);
+            let label = format!(
+                "{}: worst {:.1e}, fails {} of {} families",
+                p.method.name(),
+                p.worst_error,
+                p.failed,
+                p.families
+            );
+            chart
+                .draw_series([Circle::new((p.seconds_per_cell, y), 7, colour.filled())])?
+                .label(label)
+                .legend(move |(x, y)| Circle::new((x, y), 5, colour.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()?;
+        root.present()?;
+    }
+    Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check::crosscheck::Method;
+    use crate::check::matrix::speed_accuracy_csv;
+
+    #[test]
+    fn the_chart_has_a_point_and_a_legend_entry_per_method() {
+        let points = vec![
+            SpeedAccuracy {
+                method: Method::Vorocage,
+                seconds_per_cell: 1.5e-5,
+                worst_error: 1.6e-14,
+                failed: 0,
+                families: 15,
+            },
+            SpeedAccuracy {
+                method: Method::VoroPlusPlus,
+                seconds_per_cell: 5.8e-5,
+                worst_error: 1.0,
+                failed: 5,
+                families: 15,
+            },
+        ];
+        let svg = speed_accuracy_svg(&points, 100_000).unwrap();
+        assert!(svg.starts_with("<svg"));
+        assert_eq!(
+            svg.matches("<circle").count(),
+            4,
+            "a point and a legend mark each"
+        );
+        assert!(svg.contains("vorocage (exact): worst 1.6e-14, fails 0 of 15 families"));
+        assert!(svg.contains("wall time per cell"));
+        let csv = speed_accuracy_csv(&points);
+        assert_eq!(csv.lines().count(), 3);
+    }
 }

@@ -2,7 +2,6 @@
 
 pub mod blocks;
 pub mod cells;
-pub mod chart;
 pub mod ensemble;
 pub mod figures;
 pub mod spheres;

@@ -4,7 +4,7 @@
 
 use super::ensemble::{interval, show};
 use super::figures::{
-    cluster_svg, csv, error_points_svg, panels_svg, svg, ErrorPoint, Figure, Series,
+    cluster_svg, csv, error_points_svg, panels_svg, svg, ErrorPoint, Figure, PlotError, Series,
     SeriesLabelPosition,
 };
 use crate::analysis::bond_order::REFERENCES;
@@ -15,17 +15,75 @@ use crate::analysis::stats::Bootstrap;
 use crate::analysis::stats::Histogram;
 use crate::analysis::summary::summarise;
 use crate::analysis::summary::ShellSummary;
-use crate::analyze::{analyse_sample, AnalyzeOptions};
+use crate::analyze::{analyse_sample, AnalyzeError, AnalyzeOptions};
 use crate::cluster::mcm::MCM_CONTACT_TOL;
 use crate::cluster::Method;
-use crate::ensemble::{self, EnsembleResult};
-use crate::io::sample::Frames;
+use crate::ensemble::{self, EnsembleError, EnsembleResult};
+use crate::io::sample::{Frames, SampleError};
 use crate::packing::{pack, Packing, PackingParams};
 use crate::report::write_atomic;
 use crate::voronoi::planar::Polygon;
-use crate::voronoi::planar_cells_with_polygons;
+use crate::voronoi::{planar_cells_with_polygons, VoronoiError};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
+
+/// Why the report could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{}: {source}", path.display())]
+    Json {
+        path: PathBuf,
+        source: serde_json::Error,
+    },
+    #[error("{}: neither an ensemble result nor a packing", .0.display())]
+    NotAResult(PathBuf),
+    #[error("{}: not the JSON of `vorocage analyze --out` (one frame)", .0.display())]
+    NotAnAnalysis(PathBuf),
+    #[error("{}: {source}", path.display())]
+    Draw { path: PathBuf, source: PlotError },
+    #[error(transparent)]
+    Ensemble(#[from] EnsembleError),
+    #[error(transparent)]
+    Sample(#[from] SampleError),
+    /// A reference packing the defaults cannot analyse.
+    #[error("{source}")]
+    Reference { path: PathBuf, source: AnalyzeError },
+    #[error("the report's packing: {0}")]
+    Packing(VoronoiError),
+    #[error("the 2D cells of {method}'s cluster 0: {source}")]
+    Cells {
+        method: String,
+        source: VoronoiError,
+    },
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> ReportError + '_ {
+    move |source| ReportError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn json(path: &Path) -> impl FnOnce(serde_json::Error) -> ReportError + '_ {
+    move |source| ReportError::Json {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Writes a figure's SVG, drawn by `draw`, to `path`.
+fn write_svg(path: &Path, draw: Result<String, PlotError>) -> Result<(), ReportError> {
+    let svg = draw.map_err(|source| ReportError::Draw {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    write_atomic(path, svg.as_bytes()).map_err(io(path))
+}
 
 pub const METHODS: [Method; 4] = [Method::Cage, Method::Park, Method::DropRoll, Method::Mcm];
 
@@ -73,7 +131,7 @@ pub struct Extras {
 /// Reads and analyses a reference: an `analyze --out` JSON as it is, any
 /// other file as `vorocage analyze FILE` with the defaults would (its
 /// first frame, its own box, contacts within 1e-4 as for the packing).
-fn reference(path: &Path, label: Option<&str>) -> Result<Reference, String> {
+fn reference(path: &Path, label: Option<&str>) -> Result<Reference, ReportError> {
     let label = label.map_or_else(
         || {
             path.file_stem()
@@ -83,16 +141,13 @@ fn reference(path: &Path, label: Option<&str>) -> Result<Reference, String> {
     );
     let is_json = path.extension().is_some_and(|e| e == "json");
     if is_json {
-        let text = std::fs::read_to_string(path).map_err(|e| io(path, e))?;
-        let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| io(path, e))?;
+        let text = std::fs::read_to_string(path).map_err(io(path))?;
+        let value: serde_json::Value = serde_json::from_str(&text).map_err(json(path))?;
         if value["schema"] != "vorocage-analysis/1" || value.get("summary").is_none() {
-            return Err(io(
-                path,
-                "not the JSON of `vorocage analyze --out` (one frame)",
-            ));
+            return Err(ReportError::NotAnAnalysis(path.into()));
         }
         let summary: PackingSummary =
-            serde_json::from_value(value["summary"].clone()).map_err(|e| io(path, e))?;
+            serde_json::from_value(value["summary"].clone()).map_err(json(path))?;
         let source = format!(
             "{} ({})",
             path.display(),
@@ -104,18 +159,16 @@ fn reference(path: &Path, label: Option<&str>) -> Result<Reference, String> {
             summary,
         });
     }
-    let frames = Frames::open(path).map_err(|e| e.to_string())?;
-    let sample = frames.frame(0).map_err(|e| e.to_string())?;
+    let frames = Frames::open(path)?;
+    let sample = frames.frame(0)?;
     let options = AnalyzeOptions::default();
     let name = path.display().to_string();
     let done = analyse_sample(path, &name, sample, &options, &mut |w| {
         eprintln!("report: warning: {w}")
     })
-    .map_err(|e| {
-        // The report takes no analysis options: say how to give them.
-        format!(
-            "{e} (for a reference that needs options, run `vorocage analyze {name} ... --out FILE.json` and give FILE.json to --reference)"
-        )
+    .map_err(|source| ReportError::Reference {
+        path: path.into(),
+        source,
     })?;
     let source = format!(
         "{} ({}, {})",
@@ -134,10 +187,6 @@ fn reference(path: &Path, label: Option<&str>) -> Result<Reference, String> {
     })
 }
 
-fn io(path: &Path, e: impl std::fmt::Display) -> String {
-    format!("{}: {e}", path.display())
-}
-
 /// Runs what `from` does not provide; results and logs go to `dir`.
 pub fn gather(
     dir: &Path,
@@ -145,29 +194,25 @@ pub fn gather(
     from: &[PathBuf],
     threads: usize,
     extras: &Extras,
-) -> Result<Study, String> {
+) -> Result<Study, ReportError> {
     // The references first: a bad file fails before the ensembles run.
     let references = extras
         .references
         .iter()
         .map(|(path, label)| reference(path, label.as_deref()))
         .collect::<Result<Vec<_>, _>>()?;
-    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
     let mut loaded: Vec<EnsembleResult> = Vec::new();
     let mut packing: Option<Packing> = None;
     for path in from {
-        let text = std::fs::read_to_string(path).map_err(|e| io(path, e))?;
-        let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| io(path, e))?;
+        let text = std::fs::read_to_string(path).map_err(io(path))?;
+        let value: serde_json::Value = serde_json::from_str(&text).map_err(json(path))?;
         match value["schema"].as_str() {
-            Some(ensemble::SCHEMA) => {
-                loaded.push(serde_json::from_value(value).map_err(|e| io(path, e))?)
-            }
+            Some(ensemble::SCHEMA) => loaded.push(serde_json::from_value(value).map_err(json(path))?),
             Some("vorocage-packing/1") => {
-                packing = Some(
-                    serde_json::from_value(value["packing"].clone()).map_err(|e| io(path, e))?,
-                )
+                packing = Some(serde_json::from_value(value["packing"].clone()).map_err(json(path))?)
             }
-            _ => return Err(io(path, "neither an ensemble result nor a packing")),
+            _ => return Err(ReportError::NotAResult(path.into())),
         }
     }
     let mut by_dim = [Vec::new(), Vec::new()];
@@ -196,7 +241,7 @@ pub fn gather(
             };
             let log = dir.join(format!("{stem}.jsonl"));
             let (records, reused) =
-                ensemble::run(&config, &log, threads, &|| {}).map_err(|e| e.to_string())?;
+                ensemble::run(&config, &log, threads, &|| {})?;
             if reused > 0 {
                 eprintln!("report: {reused} of them reused from {}", log.display());
             }
@@ -204,7 +249,7 @@ pub fn gather(
                 ensemble::result(&config, &records, Bootstrap::usual(config.seed).resamples);
             let json = serde_json::to_string_pretty(&result).expect("results serialise");
             let path = dir.join(format!("{stem}.json"));
-            write_atomic(&path, json.as_bytes()).map_err(|e| io(&path, e))?;
+            write_atomic(&path, json.as_bytes()).map_err(io(&path))?;
             ensembles.push((name.to_string(), result));
         }
     }
@@ -222,7 +267,7 @@ pub fn gather(
                     .expect("serialises")
                     .as_bytes(),
             )
-            .map_err(|e| io(&path, e))?;
+            .map_err(io(&path))?;
             p
         }
     };
@@ -239,7 +284,7 @@ pub fn gather(
         2.0,
         Some(Bootstrap::usual(1)),
     )
-    .map_err(|e| e.to_string())?;
+    .map_err(ReportError::Packing)?;
     let error_time = error_against_time(&ensembles)?;
     let pictures = pictures(&ensembles)?;
     Ok(Study {
@@ -258,7 +303,7 @@ pub fn gather(
 /// order on this thread.
 /// Cluster 0 of each ensemble, in 3D and in 2D (the same method on
 /// disks, with its Voronoi cells), for the pictures.
-fn pictures(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Picture>, String> {
+fn pictures(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Picture>, ReportError> {
     let mut out = Vec::new();
     for (name, r) in ensembles {
         for dim in [3, 2] {
@@ -271,7 +316,11 @@ fn pictures(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Picture>, Stri
             let shells = contact_shells(&cluster.centres, ensemble::contact_tol(&config));
             let polygons = if dim == 2 {
                 let flat: Vec<[f64; 2]> = cluster.centres.iter().map(|p| [p[0], p[1]]).collect();
-                let cells = planar_cells_with_polygons(&flat).map_err(|e| e.to_string())?;
+                let cells =
+                    planar_cells_with_polygons(&flat).map_err(|source| ReportError::Cells {
+                        method: name.clone(),
+                        source,
+                    })?;
                 Some(cells.into_iter().map(|(_, p)| p).collect::<Vec<_>>())
             } else {
                 None
@@ -314,7 +363,7 @@ fn series_of(named: &[Named]) -> Vec<Series> {
         .collect()
 }
 
-fn error_against_time(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Named>, String> {
+fn error_against_time(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Named>, ReportError> {
     let mut out = Vec::new();
     for (name, r) in ensembles {
         let config = &r.config;
@@ -328,7 +377,7 @@ fn error_against_time(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Name
         let mut records = Vec::new();
         let mut points = Vec::new();
         for j in 0..largest {
-            records.push(ensemble::cluster_record(config, j).map_err(|e| e.to_string())?);
+            records.push(ensemble::cluster_record(config, j)?);
             let n = records.len();
             if [5, 10, 20, 50, 100, 200].contains(&n) || n as u64 == largest {
                 let summary = summarise(config.dim, &records, None);
@@ -395,15 +444,15 @@ fn emit(
     figure: &Figure,
     series: &[Series],
     caption: &str,
-) -> Result<String, String> {
+) -> Result<String, ReportError> {
     let path = dir.join(format!("{name}.svg"));
-    write_atomic(&path, svg(figure, series).as_bytes()).map_err(|e| io(&path, e))?;
+    write_svg(&path, svg(figure, series))?;
     let data = dir.join(format!("{name}.csv"));
     write_atomic(
         &data,
         csv(figure.x_label, figure.y_label, series).as_bytes(),
     )
-    .map_err(|e| io(&data, e))?;
+    .map_err(io(&data))?;
     Ok(format!(
         "![{caption}]({name}.svg)\n\n{caption} Numbers: [{name}.csv]({name}.csv).\n\n"
     ))
@@ -417,13 +466,9 @@ fn emit_panels(
     (x_label, y_label): (&str, &str),
     panels: &[(String, Vec<Series>)],
     caption: &str,
-) -> Result<String, String> {
+) -> Result<String, ReportError> {
     let path = dir.join(format!("{name}.svg"));
-    write_atomic(
-        &path,
-        panels_svg(title, x_label, y_label, panels).as_bytes(),
-    )
-    .map_err(|e| io(&path, e))?;
+    write_svg(&path, panels_svg(title, x_label, y_label, panels))?;
     let flat: Vec<Series> = panels
         .iter()
         .flat_map(|(panel, series)| {
@@ -434,7 +479,7 @@ fn emit_panels(
         })
         .collect();
     let data = dir.join(format!("{name}.csv"));
-    write_atomic(&data, csv(x_label, y_label, &flat).as_bytes()).map_err(|e| io(&data, e))?;
+    write_atomic(&data, csv(x_label, y_label, &flat).as_bytes()).map_err(io(&data))?;
     Ok(format!(
         "![{caption}]({name}.svg)\n\n{caption} Numbers: [{name}.csv]({name}.csv).\n\n"
     ))
@@ -444,7 +489,7 @@ fn emit_panels(
 /// method (all reported shells) and per packing, the least-squares line
 /// through the packings and the one through the user's point, read off at
 /// each method's contact number; the figure, its CSV and the fits' CSV.
-fn phi_contacts(dir: &Path, study: &Study) -> Result<String, String> {
+fn phi_contacts(dir: &Path, study: &Study) -> Result<String, ReportError> {
     let mut md = String::from("## Volume fraction against contact number\n\n");
     let point = |name: &str, s: &ShellSummary, packing: bool| {
         let (z, phi) = (s.contacts?, s.phi_mean?);
@@ -503,7 +548,7 @@ fn phi_contacts(dir: &Path, study: &Study) -> Result<String, String> {
         &marks,
     );
     let path = dir.join("phi-contacts.svg");
-    write_atomic(&path, svg.as_bytes()).map_err(|e| io(&path, e))?;
+    write_svg(&path, svg)?;
     let mut points_csv = String::from("name,kind,contacts,contacts_error,phi,phi_error\n");
     for q in &all {
         let kind = if q.packing { "packing" } else { "method" };
@@ -514,7 +559,7 @@ fn phi_contacts(dir: &Path, study: &Study) -> Result<String, String> {
         );
     }
     let data = dir.join("phi-contacts.csv");
-    write_atomic(&data, points_csv.as_bytes()).map_err(|e| io(&data, e))?;
+    write_atomic(&data, points_csv.as_bytes()).map_err(io(&data))?;
     let mut fits_csv = String::from("line,slope,intercept,method,contacts,phi_at_contacts\n");
     let mut readings = Vec::new();
     for (name, l) in &fits {
@@ -537,7 +582,7 @@ fn phi_contacts(dir: &Path, study: &Study) -> Result<String, String> {
         readings.push(format!("{name}, {}: {}", equation(l), values.join(", ")));
     }
     let data = dir.join("phi-contacts-fits.csv");
-    write_atomic(&data, fits_csv.as_bytes()).map_err(|e| io(&data, e))?;
+    write_atomic(&data, fits_csv.as_bytes()).map_err(io(&data))?;
     // Two packings whose contact numbers differ by less than twice their
     // combined errors do not determine a slope: say so beside the line.
     let spread = xy.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max)
@@ -632,7 +677,7 @@ fn jamming_columns(j: &crate::analysis::jamming::JammingSummary) -> String {
 
 /// Writes `report.md` and its figures into `dir`; returns the report's
 /// path. It only presents: everything measured is in the `Study`.
-pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
+pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, ReportError> {
     let mut md = tables(study);
     md += &jamming(study);
     md += &phi_contacts(dir, study)?;
@@ -640,7 +685,7 @@ pub fn write_report(dir: &Path, study: &Study) -> Result<PathBuf, String> {
     md += &packing_figures(dir, study)?;
     md += &cost_and_clusters(dir, study)?;
     let path = dir.join("report.md");
-    write_atomic(&path, md.as_bytes()).map_err(|e| io(&path, e))?;
+    write_atomic(&path, md.as_bytes()).map_err(io(&path))?;
     Ok(path)
 }
 
@@ -774,7 +819,7 @@ fn jamming(study: &Study) -> String {
 }
 
 /// The contact-number, local-phi, g(r) and (Q4, Q6) figures.
-fn distributions(dir: &Path, study: &Study) -> Result<String, String> {
+fn distributions(dir: &Path, study: &Study) -> Result<String, ReportError> {
     let p = &study.packing_summary;
     let mut md = String::new();
     md.push_str("## Contact numbers\n\n");
@@ -952,7 +997,7 @@ fn distributions(dir: &Path, study: &Study) -> Result<String, String> {
 }
 
 /// The packing's figures: phi against radius, contacts against the tolerance.
-fn packing_figures(dir: &Path, study: &Study) -> Result<String, String> {
+fn packing_figures(dir: &Path, study: &Study) -> Result<String, ReportError> {
     let p = &study.packing_summary;
     let mut md = String::new();
     md.push_str("## The packing\n\n");
@@ -1036,7 +1081,7 @@ fn packing_figures(dir: &Path, study: &Study) -> Result<String, String> {
 }
 
 /// Error against time, and one cluster per method.
-fn cost_and_clusters(dir: &Path, study: &Study) -> Result<String, String> {
+fn cost_and_clusters(dir: &Path, study: &Study) -> Result<String, ReportError> {
     let mut md = String::new();
     md.push_str("## Cost of accuracy\n\n");
     let s = series_of(&study.error_time);
@@ -1070,13 +1115,13 @@ fn cost_and_clusters(dir: &Path, study: &Study) -> Result<String, String> {
         );
         let file = format!("cluster-{}-{}d", c.method, c.dim);
         let path = dir.join(format!("{file}.svg"));
-        write_atomic(&path, svg.as_bytes()).map_err(|e| io(&path, e))?;
+        write_svg(&path, svg)?;
         let mut rows = String::from("x,y,z,shell\n");
         for (p, s) in c.centres.iter().zip(&c.shells) {
             let _ = writeln!(rows, "{},{},{},{}", p[0], p[1], p[2], *s as i64);
         }
         let data = dir.join(format!("{file}.csv"));
-        write_atomic(&data, rows.as_bytes()).map_err(|e| io(&data, e))?;
+        write_atomic(&data, rows.as_bytes()).map_err(io(&data))?;
         let _ = writeln!(md, "![{title}]({file}.svg)\n");
     }
     Ok(md)

@@ -18,9 +18,9 @@ use crate::analysis::contacts::contact_shells;
 use crate::analysis::stats::Bootstrap;
 use crate::analysis::summary::summarise;
 use crate::analysis::{measure, ClusterRecord, Summary};
-use crate::cluster::droproll::{default_drops, drop_cluster};
-use crate::cluster::mcm::{mcm_cluster, McmParams, Protocol, MCM_CONTACT_TOL};
-use crate::cluster::{grow, Cluster, Method, Outcome, Rule, CONTACT_GAP};
+use crate::cluster::droproll::DropRoll;
+use crate::cluster::mcm::{Mcm, McmParams, Protocol};
+use crate::cluster::{Cluster, Method, MethodConfig, Outcome};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -31,24 +31,94 @@ use std::sync::Mutex;
 
 /// Everything that fixes an ensemble's result.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(into = "ConfigRecord", try_from = "ConfigRecord")]
 pub struct Config {
-    pub method: Method,
+    pub method: MethodConfig,
     pub dim: usize,
     pub clusters: u64,
     pub seed: u64,
     pub shells: u32,
     /// This run grows clusters j with j % count == index - 1 only.
     pub shard: Option<Shard>,
+}
+
+/// A [`Config`] as logs and results carry it: a method's parameters are
+/// present for that method only.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct ConfigRecord {
+    method: Method,
+    dim: usize,
+    clusters: u64,
+    seed: u64,
+    shells: u32,
+    shard: Option<Shard>,
     /// Drop and roll: spheres dropped after the first shell is parked.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub drops: Option<u32>,
+    drops: Option<u32>,
     /// MCM: the contraction's parameters.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mcm: Option<McmParams>,
-    /// Gap below which spheres are in contact; by default CONTACT_GAP,
-    /// since cage, park and drop and roll place contacts exactly.
+    mcm: Option<McmParams>,
+    /// MCM: the gap below which spheres are in contact.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub contact_tol: Option<f64>,
+    contact_tol: Option<f64>,
+}
+
+impl From<Config> for ConfigRecord {
+    fn from(c: Config) -> ConfigRecord {
+        let (drops, mcm, contact_tol) = match c.method {
+            MethodConfig::Cage | MethodConfig::Park => (None, None, None),
+            MethodConfig::DropRoll(d) => (Some(d.drops), None, None),
+            MethodConfig::Mcm(m) => (None, Some(m.params), Some(m.contact_tol)),
+        };
+        ConfigRecord {
+            method: c.method.kind(),
+            dim: c.dim,
+            clusters: c.clusters,
+            seed: c.seed,
+            shells: c.shells,
+            shard: c.shard,
+            drops,
+            mcm,
+            contact_tol,
+        }
+    }
+}
+
+impl TryFrom<ConfigRecord> for Config {
+    type Error = String;
+    /// A method's parameters missing from the record take their defaults;
+    /// another method's are refused.
+    fn try_from(r: ConfigRecord) -> Result<Config, String> {
+        let foreign = match r.method {
+            Method::Cage | Method::Park => r.drops.is_some() || r.mcm.is_some(),
+            Method::DropRoll => r.mcm.is_some() || r.contact_tol.is_some(),
+            Method::Mcm => r.drops.is_some(),
+        } || (r.method != Method::Mcm && r.contact_tol.is_some());
+        if foreign {
+            return Err(format!(
+                "parameters of another method in a {} configuration",
+                r.method.name()
+            ));
+        }
+        let method = match MethodConfig::defaults(r.method, r.dim, r.shells) {
+            MethodConfig::DropRoll(d) => MethodConfig::DropRoll(DropRoll {
+                drops: r.drops.unwrap_or(d.drops),
+            }),
+            MethodConfig::Mcm(m) => MethodConfig::Mcm(Mcm {
+                params: r.mcm.unwrap_or(m.params),
+                contact_tol: r.contact_tol.unwrap_or(m.contact_tol),
+            }),
+            local => local,
+        };
+        Ok(Config {
+            method,
+            dim: r.dim,
+            clusters: r.clusters,
+            seed: r.seed,
+            shells: r.shells,
+            shard: r.shard,
+        })
+    }
 }
 
 /// The defaults of `vorocage ensemble --method M` in `dim` dimensions with
@@ -56,15 +126,12 @@ pub struct Config {
 /// about 0.2 s each on one core), each method's own parameters at their defaults.
 pub fn default_config(method: Method, dim: usize, shells: u32, clusters: Option<u64>) -> Config {
     Config {
-        method,
+        method: MethodConfig::defaults(method, dim, shells),
         dim,
         clusters: clusters.unwrap_or(if method == Method::Mcm { 200 } else { 1000 }),
         seed: 1,
         shells,
         shard: None,
-        drops: (method == Method::DropRoll).then_some(default_drops(dim)),
-        mcm: (method == Method::Mcm).then(|| McmParams::defaults(shells, dim)),
-        contact_tol: (method == Method::Mcm).then_some(MCM_CONTACT_TOL),
     }
 }
 
@@ -143,13 +210,13 @@ impl Config {
     /// The configuration with `options` applied to its method's defaults;
     /// options of another method and values out of range are refused.
     pub fn with_options(mut self, o: &MethodOptions) -> Result<Config, ConfigError> {
-        let method = self.method.name();
+        let kind = self.method.kind();
         let refuse = |option: &'static str, set: bool, applies: Method| {
-            if set && self.method != applies {
+            if set && kind != applies {
                 return Err(ConfigError::NotForMethod {
                     option,
                     applies: applies.name(),
-                    method,
+                    method: kind.name(),
                 });
             }
             Ok(())
@@ -172,22 +239,28 @@ impl Config {
                 })
             }
         };
-        if let Some(d) = o.drops {
-            within("drops", "[1, 2^32)", d as f64, 0.5, f64::INFINITY)?;
-            self.drops = Some(d);
-        }
-        if let Some(p) = self.mcm.as_mut() {
-            p.spheres = o.gas.unwrap_or(p.spheres);
-            p.step = o.step.unwrap_or(p.step);
-            p.sweeps = o.sweeps.unwrap_or(p.sweeps);
-            p.overlap = o.overlap.unwrap_or(p.overlap);
-            p.protocol = o.protocol.unwrap_or(p.protocol);
-            within("step", "(0, 0.5)", p.step, 0.0, 0.5)?;
-            within("overlap", "(0, 0.1)", p.overlap, 0.0, 0.1)?;
-        }
-        if let Some(t) = o.contact_tol {
-            within("contact_tol", "(0, 1)", t, 0.0, 1.0)?;
-            self.contact_tol = Some(t);
+        match &mut self.method {
+            MethodConfig::DropRoll(d) => {
+                if let Some(drops) = o.drops {
+                    within("drops", "[1, 2^32)", drops as f64, 0.5, f64::INFINITY)?;
+                    d.drops = drops;
+                }
+            }
+            MethodConfig::Mcm(m) => {
+                let p = &mut m.params;
+                p.spheres = o.gas.unwrap_or(p.spheres);
+                p.step = o.step.unwrap_or(p.step);
+                p.sweeps = o.sweeps.unwrap_or(p.sweeps);
+                p.overlap = o.overlap.unwrap_or(p.overlap);
+                p.protocol = o.protocol.unwrap_or(p.protocol);
+                within("step", "(0, 0.5)", p.step, 0.0, 0.5)?;
+                within("overlap", "(0, 0.1)", p.overlap, 0.0, 0.1)?;
+                if let Some(t) = o.contact_tol {
+                    within("contact_tol", "(0, 1)", t, 0.0, 1.0)?;
+                    m.contact_tol = t;
+                }
+            }
+            MethodConfig::Cage | MethodConfig::Park => {}
         }
         Ok(self)
     }
@@ -253,40 +326,24 @@ struct Header {
     config: Config,
 }
 
-/// Grows cluster `j` of the ensemble; for MCM also whether the run ended
-/// stuck.
-pub fn grow_cluster(config: &Config, j: u64) -> (Cluster, bool) {
+/// Grows cluster `j` of the ensemble.
+pub fn grow_cluster(config: &Config, j: u64) -> Cluster {
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     rng.set_stream(j);
-    match config.method {
-        Method::Cage => (grow(Rule::Cage, config.dim, config.shells, &mut rng), false),
-        Method::Park => (grow(Rule::Park, config.dim, config.shells, &mut rng), false),
-        Method::DropRoll => (
-            drop_cluster(
-                config.dim,
-                config.drops.unwrap_or(default_drops(config.dim)),
-                &mut rng,
-            ),
-            false,
-        ),
-        Method::Mcm => {
-            let params = config
-                .mcm
-                .unwrap_or_else(|| McmParams::defaults(config.shells, config.dim));
-            let (cluster, run) = mcm_cluster(config.dim, &params, &mut rng);
-            (cluster, run.stuck)
-        }
-    }
+    config
+        .method
+        .grower()
+        .grow(config.dim, config.shells, &mut rng)
 }
 
 /// The contact tolerance of the ensemble.
 pub fn contact_tol(config: &Config) -> f64 {
-    config.contact_tol.unwrap_or(CONTACT_GAP)
+    config.method.grower().contact_tol()
 }
 
 /// Grows and measures cluster `j`.
 pub fn cluster_record(config: &Config, j: u64) -> Result<ClusterRecord, EnsembleError> {
-    let (cluster, stuck) = grow_cluster(config, j);
+    let cluster = grow_cluster(config, j);
     let tol = contact_tol(config);
     let mut record = measure(j, config.dim, &cluster.centres, config.shells, tol).map_err(|e| {
         EnsembleError::Cluster {
@@ -304,7 +361,7 @@ pub fn cluster_record(config: &Config, j: u64) -> Result<ClusterRecord, Ensemble
         counts
     };
     record.unsettled = cluster.unsettled;
-    record.stuck = stuck as u32;
+    record.stuck = cluster.stuck as u32;
     record.uncageable = per_shell(Outcome::Uncageable);
     record.too_small = per_shell(Outcome::TooSmallToSample);
     Ok(record)
@@ -540,7 +597,7 @@ pub fn clusters_xyz(config: &Config, count: usize) -> String {
     let frames: Vec<String> = chosen
         .par_iter()
         .map(|&j| {
-            let (cluster, _) = grow_cluster(config, j);
+            let cluster = grow_cluster(config, j);
             let shells = contact_shells(&cluster.centres, contact_tol(config));
             let mut frame = format!(
                 "{}\nProperties=species:S:1:pos:R:3:radius:R:1:shell:I:1 pbc=\"F F F\" cluster={j} method={} dim={} seed={}\n",
@@ -571,15 +628,12 @@ mod tests {
 
     fn config(clusters: u64, shard: Option<Shard>) -> Config {
         Config {
-            method: Method::Cage,
+            method: MethodConfig::Cage,
             dim: 3,
             clusters,
             seed: 5,
             shells: 2,
             shard,
-            drops: None,
-            mcm: None,
-            contact_tol: None,
         }
     }
 
@@ -599,7 +653,7 @@ mod tests {
             };
             let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
             for j in 0..2 {
-                for p in grow_cluster(&config, j).0.centres {
+                for p in grow_cluster(&config, j).centres {
                     for x in p {
                         for byte in x.to_bits().to_le_bytes() {
                             hash = (hash ^ byte as u64).wrapping_mul(0x100_0000_01b3);
@@ -641,11 +695,8 @@ mod tests {
             })
         );
         assert_eq!(
-            defaults(Method::DropRoll)
-                .with_options(&drops)
-                .unwrap()
-                .drops,
-            Some(10)
+            defaults(Method::DropRoll).with_options(&drops).unwrap().method,
+            MethodConfig::DropRoll(DropRoll { drops: 10 })
         );
         let mcm = MethodOptions {
             step: Some(0.02),
@@ -653,11 +704,12 @@ mod tests {
             contact_tol: Some(1e-3),
             ..Default::default()
         };
-        let c = defaults(Method::Mcm).with_options(&mcm).unwrap();
-        let p = c.mcm.unwrap();
+        let MethodConfig::Mcm(m) = defaults(Method::Mcm).with_options(&mcm).unwrap().method else {
+            panic!("an mcm configuration")
+        };
         assert_eq!(
-            (p.step, p.protocol, c.contact_tol),
-            (0.02, Protocol::Paper, Some(1e-3))
+            (m.params.step, m.params.protocol, m.contact_tol),
+            (0.02, Protocol::Paper, 1e-3)
         );
         let steep = MethodOptions {
             step: Some(0.7),
@@ -667,6 +719,23 @@ mod tests {
             defaults(Method::Mcm).with_options(&steep),
             Err(ConfigError::OutOfRange { option: "step", .. })
         ));
+    }
+
+    /// A configuration is written flat, each method's parameters beside
+    /// the others, and read back the same; another method's parameters
+    /// are refused.
+    #[test]
+    fn configurations_round_trip_and_refuse_foreign_parameters() {
+        for method in Method::ALL {
+            let c = default_config(method, 3, 3, None);
+            let text = serde_json::to_string(&c).unwrap();
+            assert_eq!(serde_json::from_str::<Config>(&text).unwrap(), c);
+            assert_eq!(text.contains("\"drops\""), method == Method::DropRoll);
+            assert_eq!(text.contains("\"mcm\""), method == Method::Mcm);
+        }
+        let cage_with_drops = r#"{"method":"cage","dim":3,"clusters":1,"seed":1,"shells":3,"shard":null,"drops":5}"#;
+        let err = serde_json::from_str::<Config>(cage_with_drops).unwrap_err();
+        assert!(err.to_string().contains("another method"), "{err}");
     }
 
     #[test]
@@ -701,13 +770,12 @@ mod tests {
         };
         for (dim, clusters) in [(3, 30), (2, 60)] {
             let with = |drops| Config {
-                method: Method::DropRoll,
+                method: MethodConfig::DropRoll(DropRoll { drops }),
                 dim,
-                drops: Some(drops),
                 shells: 3,
                 ..config(clusters, None)
             };
-            let m = default_drops(dim);
+            let m = crate::cluster::droproll::default_drops(dim);
             let (mut changed_later, mut changed_before) = (0, 0);
             for j in 0..clusters {
                 let at = cluster_record(&with(m), j).unwrap();

@@ -396,7 +396,7 @@ fn cluster<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let config = config_of(method, dim, None, seed, shells, None, None, None)?;
     let (centres, shell) = detached(py, Some(1), || {
-        let (c, _) = ensembles::grow_cluster(&config, index);
+        let c = ensembles::grow_cluster(&config, index);
         let s = contact_shells(&c.centres, ensembles::contact_tol(&config));
         (c.centres, s)
     })?;

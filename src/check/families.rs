@@ -1,7 +1,7 @@
 //! Test inputs by family: what the cross-checks and the stability matrix run
 //! on. Every family is fixed by its parameters and seed.
 
-use crate::cluster::{grow, Rule};
+use crate::cluster::local::{grow, Rule};
 use crate::lattice::Cubic;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -18,7 +18,8 @@
 //! of a quadratic), solved in closed form: touching a new sphere, a support's
 //! reaction reaching zero, or the lowest point of the path.
 
-use super::{grow, random_unit, Cluster, Rule};
+use super::local::{grow, Rule};
+use super::{random_unit, Cluster, ClusterMethod};
 use crate::geom::vector::{add, cross, dot, norm2, scale, sub, Vec3};
 use rand_chacha::ChaCha8Rng;
 
@@ -36,6 +37,19 @@ pub fn default_drops(dim: usize) -> u32 {
         100
     }
 }
+/// Drop and roll with its number of drops.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DropRoll {
+    pub drops: u32,
+}
+
+impl ClusterMethod for DropRoll {
+    /// The drops fix how far the cluster grows, so `shells` is not used.
+    fn grow(&self, dim: usize, _shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
+        drop_cluster(dim, self.drops, rng)
+    }
+}
+
 /// Events after which a sphere that has not come to rest is given up.
 pub const MAX_EVENTS: usize = 1000;
 /// Relative size below which a reaction or a velocity counts as zero: far

@@ -9,7 +9,7 @@
 //! trap turns the contraction into a central load under which the cluster
 //! is relaxed to mechanical equilibrium, then unloads it.
 
-use super::{random_unit, Cluster};
+use super::{random_unit, Cluster, ClusterMethod};
 use crate::geom::vector::{norm2, scale, Vec3};
 use crate::relax::sweeps::sweep;
 use crate::relax::{minimise, Outcome, RelaxParams, System};
@@ -120,8 +120,30 @@ impl McmParams {
     }
 }
 
-/// Default contact tolerance of MCM clusters (see `--contact-tol`).
+/// Default contact tolerance of MCM clusters: relaxations leave gaps, not
+/// exact contacts.
 pub const MCM_CONTACT_TOL: f64 = 1e-4;
+
+/// The mechanical contraction method: its parameters and the gap below
+/// which its spheres count as in contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mcm {
+    pub params: McmParams,
+    pub contact_tol: f64,
+}
+
+impl ClusterMethod for Mcm {
+    /// The contraction's own parameters fix the gas, so `shells` is not used.
+    fn grow(&self, dim: usize, _shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
+        let (mut cluster, run) = mcm_cluster(dim, &self.params, rng);
+        cluster.stuck = run.stuck;
+        cluster
+    }
+
+    fn contact_tol(&self) -> f64 {
+        self.contact_tol
+    }
+}
 
 /// Contractions after which a run is cut off (it always stopped far
 /// earlier in practice; this only guarantees termination).
@@ -213,6 +235,7 @@ fn cluster_of(dim: usize, centres: Vec<Vec3>) -> Cluster {
         centres,
         outcomes: Vec::new(),
         unsettled: 0,
+        stuck: false,
     }
 }
 

@@ -3,9 +3,9 @@
 use crate::analysis::packing::{FramesPooled, PackingSummary};
 use crate::analysis::stats::{Estimate, LEVEL};
 use crate::analysis::summary::ShellSummary;
-use crate::cluster::mcm::Protocol;
-use crate::cluster::{Method, CONTACT_GAP};
-use crate::ensemble::EnsembleResult;
+use crate::cluster::mcm::{Mcm, Protocol};
+use crate::cluster::{Method, MethodConfig};
+use crate::ensemble::{contact_tol, EnsembleResult};
 use std::fmt::Write;
 
 /// `mean ± error` with `digits` decimals; "-" when nothing was measured.
@@ -247,7 +247,7 @@ pub fn summary_table(result: &EnsembleResult) -> String {
     let _ = writeln!(
         out,
         "{:?} clusters, {}D: {} clusters, seed {}, shells 0..{} reported ({} grown); {} spheres per cluster",
-        c.method,
+        c.method.kind(),
         c.dim,
         s.clusters,
         c.seed,
@@ -260,7 +260,7 @@ pub fn summary_table(result: &EnsembleResult) -> String {
         "{:<14} {:>16} {:>16} {:>18} {:>18} {:>16} {:>16} {:>10}",
         "", "spheres", "contacts", "phi (mean)", "phi (ratio)", q4, q6, "unbounded"
     );
-    let (uncageable, too_small) = counted(c.method);
+    let (uncageable, too_small) = counted(c.method.kind());
     if uncageable {
         let _ = write!(out, " {:>10}", "uncageable");
     }
@@ -268,15 +268,15 @@ pub fn summary_table(result: &EnsembleResult) -> String {
         let _ = write!(out, " {:>10}", "too small");
     }
     let _ = writeln!(out);
-    let _ = writeln!(out, "{}", row("N, Phi", &s.all, c.method, s.clusters));
+    let _ = writeln!(out, "{}", row("N, Phi", &s.all, c.method.kind(), s.clusters));
     for shell in &s.shells {
         let label = match shell.shell.as_str() {
             "0" => "Nc, Phi_c".to_string(),
             k => format!("N{k}, Phi_{k}"),
         };
-        let _ = writeln!(out, "{}", row(&label, shell, c.method, s.clusters));
+        let _ = writeln!(out, "{}", row(&label, shell, c.method.kind(), s.clusters));
     }
-    let tol = c.contact_tol.unwrap_or(CONTACT_GAP);
+    let tol = contact_tol(c);
     let _ = writeln!(
         out,
         "rows: N_k, Phi_k = contact number and local volume fraction of shell k (Nc, Phi_c: the central sphere; N, Phi: all reported shells); spheres: per cluster"
@@ -321,7 +321,7 @@ pub fn summary_table(result: &EnsembleResult) -> String {
             s.unsettled
         );
     }
-    if let Some(m) = &c.mcm {
+    if let MethodConfig::Mcm(Mcm { params: m, .. }) = &c.method {
         let _ = writeln!(
             out,
             "protocol {}: {} of {} runs met a relaxation that could not be completed{}",
@@ -363,7 +363,7 @@ pub fn summary_table(result: &EnsembleResult) -> String {
         s.clusters,
         s.loose
     );
-    if c.contact_tol.is_some() {
+    if matches!(c.method, MethodConfig::Mcm(_)) {
         let _ = writeln!(
             out,
             "contact number against the contact tolerance (shells fixed at {tol:e}; non-rattler z, rattlers and hypostatic clusters over all reported shells):"

@@ -17,7 +17,7 @@ use crate::analysis::summary::summarise;
 use crate::analysis::summary::ShellSummary;
 use crate::analyze::{analyse_sample, AnalyzeError, AnalyzeOptions};
 use crate::cluster::mcm::MCM_CONTACT_TOL;
-use crate::cluster::Method;
+use crate::cluster::{Method, MethodConfig};
 use crate::ensemble::{self, EnsembleError, EnsembleResult};
 use crate::io::sample::{Frames, SampleError};
 use crate::packing::{pack, Packing, PackingParams};
@@ -85,7 +85,6 @@ fn write_svg(path: &Path, draw: Result<String, PlotError>) -> Result<(), ReportE
     write_atomic(path, svg.as_bytes()).map_err(io(path))
 }
 
-pub const METHODS: [Method; 4] = [Method::Cage, Method::Park, Method::DropRoll, Method::Mcm];
 
 /// Spheres of the report's packing.
 pub const PACKING_SPHERES: usize = 1000;
@@ -218,12 +217,12 @@ pub fn gather(
     let mut by_dim = [Vec::new(), Vec::new()];
     let dims: &[usize] = if extras.with_2d { &[3, 2] } else { &[3] };
     for &dim in dims {
-        for method in METHODS {
+        for method in Method::ALL {
             let name = method.name();
             let ensembles = &mut by_dim[3 - dim];
             if let Some(r) = loaded
                 .iter()
-                .find(|r| r.config.method == method && r.config.dim == dim)
+                .find(|r| r.config.method.kind() == method && r.config.dim == dim)
             {
                 ensembles.push((name.to_string(), r.clone()));
                 continue;
@@ -310,9 +309,9 @@ fn pictures(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Picture>, Repo
             let config = if dim == 3 {
                 r.config.clone()
             } else {
-                ensemble::default_config(r.config.method, 2, r.config.shells, None)
+                ensemble::default_config(r.config.method.kind(), 2, r.config.shells, None)
             };
-            let (cluster, _) = ensemble::grow_cluster(&config, 0);
+            let cluster = ensemble::grow_cluster(&config, 0);
             let shells = contact_shells(&cluster.centres, ensemble::contact_tol(&config));
             let polygons = if dim == 2 {
                 let flat: Vec<[f64; 2]> = cluster.centres.iter().map(|p| [p[0], p[1]]).collect();
@@ -367,7 +366,7 @@ fn error_against_time(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Name
     let mut out = Vec::new();
     for (name, r) in ensembles {
         let config = &r.config;
-        let cap = if config.method == Method::Mcm {
+        let cap = if config.method.kind() == Method::Mcm {
             50
         } else {
             200
@@ -789,9 +788,9 @@ fn jamming(study: &Study) -> String {
     md.push_str("| method | rattlers | non-rattler z | locally jammed | hypostatic clusters |\n|---|---|---|---|---|\n");
     for (name, r) in &study.ensembles {
         let j = &r.summary.all.jamming;
-        let label = match &r.config.mcm {
-            Some(m) => format!("{name} ({})", m.protocol.name()),
-            None => name.clone(),
+        let label = match &r.config.method {
+            MethodConfig::Mcm(m) => format!("{name} ({})", m.params.protocol.name()),
+            _ => name.clone(),
         };
         let _ = writeln!(
             md,

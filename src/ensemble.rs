@@ -21,6 +21,7 @@ use crate::analysis::{measure, ClusterRecord, Summary};
 use crate::cluster::droproll::DropRoll;
 use crate::cluster::mcm::{Mcm, McmParams, Protocol};
 use crate::cluster::{Cluster, Method, MethodConfig, Outcome};
+use crate::voronoi::VoronoiError;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -277,29 +278,70 @@ pub struct EnsembleResult {
 
 pub const SCHEMA: &str = "vorocage-ensemble/1";
 
+/// Why an ensemble could not be run, resumed or merged. Messages name
+/// no option: the command line adds its flags.
 #[derive(Debug, thiserror::Error)]
 pub enum EnsembleError {
-    #[error("{path}: {source}")]
+    #[error("{}: {source}", path.display())]
     Io {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("{path}, line {line}: {message}")]
-    BadLog {
+    #[error("{}, line 1: not a vorocage ensemble log header: {source}", path.display())]
+    NotALog {
+        path: PathBuf,
+        source: serde_json::Error,
+    },
+    #[error("{}, line 1: a log of format {found} (this vorocage writes and reads {LOG_VERSION}, whose records carry the jamming diagnostics); run again with another output file", path.display())]
+    LogFormat { path: PathBuf, found: u32 },
+    #[error("{}, line 1: written by {}, whose clusters differ from this vorocage's ({}, results generation {RESULTS}); delete the log or choose another output file to start afresh", path.display(), writer.as_ref().map_or("an earlier vorocage".into(), |v| format!("vorocage {v}")), env!("CARGO_PKG_VERSION"))]
+    OtherGeneration {
+        path: PathBuf,
+        /// The version that wrote the log, when it says.
+        writer: Option<String>,
+    },
+    #[error("{}, line {line}: not a cluster record: {source}", path.display())]
+    BadRecord {
         path: PathBuf,
         line: usize,
-        message: String,
+        source: serde_json::Error,
     },
-    #[error("{path} was written by a different run ({theirs}); this run is {ours}. Resume with the same arguments, or choose another --out")]
+    #[error("{}, line {line}: cluster {index} appears twice", path.display())]
+    RepeatedCluster {
+        path: PathBuf,
+        line: usize,
+        index: u64,
+    },
+    #[error("{}: an empty log", .0.display())]
+    EmptyLog(PathBuf),
+    #[error("{} was written by a different run ({}); this run is {}. Resume with the same arguments, or choose another output file", path.display(), describe(theirs), describe(ours))]
     OtherRun {
         path: PathBuf,
-        theirs: String,
-        ours: String,
+        theirs: Box<Config>,
+        ours: Box<Config>,
     },
-    #[error("cluster {index}: {message}")]
-    Cluster { index: u64, message: String },
-    #[error("{0}")]
-    Merge(String),
+    #[error("cluster {index}: {source}")]
+    Cluster { index: u64, source: VoronoiError },
+    #[error("cannot start the threads: {0}")]
+    Threads(#[from] rayon::ThreadPoolBuildError),
+    #[error("no logs to merge")]
+    NoLogs,
+    #[error("cluster {0} is in more than one log")]
+    InTwoLogs(u64),
+    #[error("the logs hold {found} of the {total} clusters; finish the missing shards first")]
+    Incomplete { found: u64, total: u64 },
+}
+
+impl EnsembleError {
+    /// Whether choosing another output file gets past this error.
+    pub fn another_output_helps(&self) -> bool {
+        matches!(
+            self,
+            EnsembleError::LogFormat { .. }
+                | EnsembleError::OtherGeneration { .. }
+                | EnsembleError::OtherRun { .. }
+        )
+    }
 }
 
 /// The log format: 2 added the jamming diagnostics to the records.
@@ -345,12 +387,8 @@ pub fn contact_tol(config: &Config) -> f64 {
 pub fn cluster_record(config: &Config, j: u64) -> Result<ClusterRecord, EnsembleError> {
     let cluster = grow_cluster(config, j);
     let tol = contact_tol(config);
-    let mut record = measure(j, config.dim, &cluster.centres, config.shells, tol).map_err(|e| {
-        EnsembleError::Cluster {
-            index: j,
-            message: e.to_string(),
-        }
-    })?;
+    let mut record = measure(j, config.dim, &cluster.centres, config.shells, tol)
+        .map_err(|source| EnsembleError::Cluster { index: j, source })?;
     let per_shell = |which: Outcome| {
         let mut counts = vec![0u32; config.shells as usize];
         for &(i, outcome) in &cluster.outcomes {
@@ -386,8 +424,8 @@ pub fn run(
         if &found != config {
             return Err(EnsembleError::OtherRun {
                 path: log.to_path_buf(),
-                theirs: describe(&found),
-                ours: describe(config),
+                theirs: Box::new(found),
+                ours: Box::new(config.clone()),
             });
         }
         // Drop a torn last line before appending.
@@ -420,8 +458,7 @@ pub fn run(
     let writer = Mutex::new(file);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
-        .build()
-        .map_err(|e| EnsembleError::Merge(format!("cannot start {threads} threads: {e}")))?;
+        .build()?;
     let fresh: Vec<Result<ClusterRecord, EnsembleError>> = pool.install(|| {
         missing
             .par_iter()
@@ -453,11 +490,7 @@ fn read_log(path: &Path) -> Result<(Config, Vec<ClusterRecord>, u64), EnsembleEr
         path: path.to_path_buf(),
         source,
     };
-    let bad = |line: usize, message: String| EnsembleError::BadLog {
-        path: path.to_path_buf(),
-        line,
-        message,
-    };
+    let path_buf = || path.to_path_buf();
     let file = std::fs::File::open(path).map_err(io)?;
     let mut reader = std::io::BufReader::new(file);
     let mut config: Option<Config> = None;
@@ -477,44 +510,43 @@ fn read_log(path: &Path) -> Result<(Config, Vec<ClusterRecord>, u64), EnsembleEr
         }
         let text = buffer.trim_end();
         if line_number == 1 {
-            let header: Header = serde_json::from_str(text)
-                .map_err(|e| bad(1, format!("not a vorocage ensemble log header: {e}")))?;
+            let header: Header =
+                serde_json::from_str(text).map_err(|source| EnsembleError::NotALog {
+                    path: path_buf(),
+                    source,
+                })?;
             if header.vorocage_log != LOG_VERSION {
-                return Err(bad(
-                    1,
-                    format!(
-                        "a log of format {} (this vorocage writes and reads {LOG_VERSION}, whose records carry the jamming diagnostics); run again with another --out",
-                        header.vorocage_log
-                    ),
-                ));
+                return Err(EnsembleError::LogFormat {
+                    path: path_buf(),
+                    found: header.vorocage_log,
+                });
             }
             if header.results != Some(RESULTS) {
-                let writer = header
-                    .version
-                    .map_or("an earlier vorocage".into(), |v| format!("vorocage {v}"));
-                return Err(bad(
-                    1,
-                    format!(
-                        "written by {writer}, whose clusters differ from this vorocage's ({}, results generation {RESULTS}); delete the log or choose another --out to start afresh",
-                        env!("CARGO_PKG_VERSION")
-                    ),
-                ));
+                return Err(EnsembleError::OtherGeneration {
+                    path: path_buf(),
+                    writer: header.version,
+                });
             }
             config = Some(header.config);
         } else {
-            let record: ClusterRecord = serde_json::from_str(text)
-                .map_err(|e| bad(line_number, format!("not a cluster record: {e}")))?;
+            let record: ClusterRecord =
+                serde_json::from_str(text).map_err(|source| EnsembleError::BadRecord {
+                    path: path_buf(),
+                    line: line_number,
+                    source,
+                })?;
             if !seen.insert(record.index) {
-                return Err(bad(
-                    line_number,
-                    format!("cluster {} appears twice", record.index),
-                ));
+                return Err(EnsembleError::RepeatedCluster {
+                    path: path_buf(),
+                    line: line_number,
+                    index: record.index,
+                });
             }
             records.push(record);
         }
         good += n as u64;
     }
-    let config = config.ok_or_else(|| bad(1, "empty log".into()))?;
+    let config = config.ok_or_else(|| EnsembleError::EmptyLog(path_buf()))?;
     Ok((config, records, good))
 }
 
@@ -534,29 +566,25 @@ pub fn merge(logs: &[PathBuf]) -> Result<(Config, Vec<ClusterRecord>), EnsembleE
             Some(w) if *w != unsharded => {
                 return Err(EnsembleError::OtherRun {
                     path: log.clone(),
-                    theirs: describe(&config),
-                    ours: describe(w),
+                    theirs: Box::new(config),
+                    ours: Box::new(w.clone()),
                 })
             }
             Some(_) => {}
         }
         records.extend(found);
     }
-    let config = whole.ok_or_else(|| EnsembleError::Merge("no logs to merge".into()))?;
+    let config = whole.ok_or(EnsembleError::NoLogs)?;
     records.sort_by_key(|r| r.index);
     if let Some(w) = records.windows(2).find(|w| w[0].index == w[1].index) {
-        return Err(EnsembleError::Merge(format!(
-            "cluster {} is in more than one log",
-            w[0].index
-        )));
+        return Err(EnsembleError::InTwoLogs(w[0].index));
     }
     let missing = config.clusters - records.len() as u64;
     if missing > 0 || records.iter().any(|r| r.index >= config.clusters) {
-        return Err(EnsembleError::Merge(format!(
-            "the logs hold {} of the {} clusters; finish the missing shards first",
-            records.len(),
-            config.clusters
-        )));
+        return Err(EnsembleError::Incomplete {
+            found: records.len() as u64,
+            total: config.clusters,
+        });
     }
     Ok((config, records))
 }
@@ -695,7 +723,10 @@ mod tests {
             })
         );
         assert_eq!(
-            defaults(Method::DropRoll).with_options(&drops).unwrap().method,
+            defaults(Method::DropRoll)
+                .with_options(&drops)
+                .unwrap()
+                .method,
             MethodConfig::DropRoll(DropRoll { drops: 10 })
         );
         let mcm = MethodOptions {
@@ -733,9 +764,41 @@ mod tests {
             assert_eq!(text.contains("\"drops\""), method == Method::DropRoll);
             assert_eq!(text.contains("\"mcm\""), method == Method::Mcm);
         }
-        let cage_with_drops = r#"{"method":"cage","dim":3,"clusters":1,"seed":1,"shells":3,"shard":null,"drops":5}"#;
+        let cage_with_drops =
+            r#"{"method":"cage","dim":3,"clusters":1,"seed":1,"shells":3,"shard":null,"drops":5}"#;
         let err = serde_json::from_str::<Config>(cage_with_drops).unwrap_err();
         assert!(err.to_string().contains("another method"), "{err}");
+    }
+
+    /// Merging and resuming refuse what does not belong together, by
+    /// variant: too few shards, a shard twice, no logs, a foreign file, a
+    /// log of another run.
+    #[test]
+    fn merges_and_resumes_are_refused_by_variant() {
+        let dir = std::env::temp_dir().join(format!("vorocage-merge-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let log = dir.join("half.jsonl");
+        let half = config(4, Some(Shard { index: 1, count: 2 }));
+        run(&half, &log, 1, &|| {}).unwrap();
+        assert!(matches!(
+            merge(std::slice::from_ref(&log)),
+            Err(EnsembleError::Incomplete { found: 2, total: 4 })
+        ));
+        assert!(matches!(
+            merge(&[log.clone(), log.clone()]),
+            Err(EnsembleError::InTwoLogs(0))
+        ));
+        assert!(matches!(merge(&[]), Err(EnsembleError::NoLogs)));
+        let other = config(5, None);
+        let e = run(&other, &log, 1, &|| {}).unwrap_err();
+        assert!(matches!(e, EnsembleError::OtherRun { .. }) && e.another_output_helps());
+        let foreign = dir.join("foreign.jsonl");
+        std::fs::write(&foreign, "{\"not\": \"a log\"}\n").unwrap();
+        assert!(matches!(
+            merge(&[foreign]),
+            Err(EnsembleError::NotALog { .. })
+        ));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -16,6 +16,7 @@ use vorocage::analyze::{
 use vorocage::check::crosscheck::{Method, Tools};
 use vorocage::check::families::{generate, to_text, Family, Spec};
 use vorocage::check::matrix::{self, markdown, run_matrix};
+use vorocage::check::matrix::{speed_accuracy, speed_accuracy_csv};
 use vorocage::check::verify;
 use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::Method as ClusterMethod;
@@ -28,9 +29,8 @@ use vorocage::report::blocks::merge_blocks;
 use vorocage::report::cells::{
     write_cells, write_parts, CellsFormat, CellsSource, Parts, PartsError,
 };
-use vorocage::check::matrix::{speed_accuracy, speed_accuracy_csv};
-use vorocage::report::figures::speed_accuracy_svg;
 use vorocage::report::ensemble::{frames_table, packing_table, summary_table};
+use vorocage::report::figures::speed_accuracy_svg;
 use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_rows};
 use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
@@ -374,7 +374,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             out,
         } => {
             check_writable(&out)?;
-            let (config, records) = ensemble::merge(&logs).map_err(|e| e.to_string())?;
+            let (config, records) = ensemble::merge(&logs).map_err(|e| ensemble_message(&e))?;
             let result = ensemble::result(&config, &records, bootstrap);
             write_json(&out, &result)?;
             print!("{}", summary_table(&result));
@@ -477,7 +477,7 @@ fn ensemble_command(
     );
     let start = std::time::Instant::now();
     let (records, reused) =
-        ensemble::run(config, &log, threads, &|| bar.inc(1)).map_err(|e| e.to_string())?;
+        ensemble::run(config, &log, threads, &|| bar.inc(1)).map_err(|e| ensemble_message(&e))?;
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
     let result = ensemble::result(config, &records, bootstrap);
@@ -725,7 +725,14 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
                 Some(l) => periodic_planar_cells(&points, l),
                 None => planar_cells(&points),
             }
-            .map_err(|e| format!("{name}: {e}"))?;
+            .map_err(|e| {
+                let places = Places::Columns(file.clone());
+                let place = |i: usize| places.of(i);
+                format!(
+                    "{name}: {}",
+                    input::explain(&e, planar_box.is_some(), &place)
+                )
+            })?;
             clock.done("cells");
             write(&cells)?;
         }
@@ -994,14 +1001,12 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
         } else {
             name.clone()
         };
-        done.push(analyse_sample(
-            &args.file,
-            &at,
-            sample,
-            &options,
-            &mut |w| eprintln!("vorocage: warning: {}", with_flag(&w)),
-        )
-        .map_err(|e| analyze_message(&e))?);
+        done.push(
+            analyse_sample(&args.file, &at, sample, &options, &mut |w| {
+                eprintln!("vorocage: warning: {}", with_flag(&w))
+            })
+            .map_err(|e| analyze_message(&e))?,
+        );
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -1170,7 +1175,17 @@ fn report_message(e: study::ReportError) -> String {
                 analyze_message(&source)
             )
         }
+        study::ReportError::Ensemble(e) => ensemble_message(&e),
         e => e.to_string(),
+    }
+}
+
+/// An ensemble error, with the flag that chooses another output file.
+fn ensemble_message(e: &ensemble::EnsembleError) -> String {
+    if e.another_output_helps() {
+        format!("{e} (--out)")
+    } else {
+        e.to_string()
     }
 }
 

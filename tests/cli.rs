@@ -149,6 +149,13 @@ fn duplicate_points_are_named() {
         err.contains("line 1 (\"0.1 0.1 0.1\") and line 5 (\"1.1 1.1 -0.9\") are the same point in the periodic box"),
         "{err}"
     );
+    // Disks too.
+    let path = temp_file("dup2.txt", "0 0\n1 0\n0 1\n# again\n1 0\n");
+    let (ok, _, err) = vorocage(&["voronoi", path.to_str().unwrap(), "--dim", "2"]);
+    assert!(
+        !ok && err.contains("line 2 (\"1 0\") and line 5 (\"1 0\") are the same point"),
+        "{err}"
+    );
 }
 
 /// A bad box is blamed on the box, not on a point.

@@ -6,10 +6,10 @@
 use super::bond_order::order_pair;
 use super::contacts::{gaps, network, shells};
 use super::jamming::{diagnose, Diagnosis, JammingSums};
+use super::rdf;
 use crate::delaunay::Delaunay3;
 use crate::geom::vector::{norm2, sub, Vec3};
 use crate::voronoi::{planar_cells, Cell, Voronoi3, VoronoiError};
-use super::rdf;
 use serde::{Deserialize, Serialize};
 
 /// The contact tolerances of the contact-number curve: 1e-6 to 1e-1 in

@@ -10,9 +10,9 @@
 
 use super::bond_order::{order_pair, REFERENCES};
 use super::cluster::{curve_tolerances, particle_volume, CURVE_WIDEST};
-use super::rdf::{self, RadialDistribution};
 use super::contacts::{gaps, network};
 use super::jamming::{diagnose, Diagnosis, JammingRatios, JammingSums};
+use super::rdf::{self, RadialDistribution};
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
 use super::summary::{CurvePoint, ShellSummary};
 use crate::delaunay::Delaunay3;

@@ -3,8 +3,8 @@
 //! central spheres' (Q4, Q6) pairs.
 
 use super::cluster::{curve_tolerances, particle_volume, ClusterRecord};
-pub use super::rdf::RadialDistribution;
 use super::jamming::{JammingRatios, JammingSummary};
+pub use super::rdf::RadialDistribution;
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
 use serde::{Deserialize, Serialize};
 

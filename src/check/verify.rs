@@ -133,7 +133,7 @@ fn delaunay_check(name: &str, points: Vec<[f64; 3]>) -> Check {
                 true,
                 format!("{n} points, {} cells, valid", dt.mesh().live_count()),
             ),
-            Err(e) => Check::new(name, false, e),
+            Err(e) => Check::new(name, false, e.to_string()),
         },
         Err(e) => Check::new(name, false, e.to_string()),
     }

@@ -15,7 +15,7 @@ mod epoch_map;
 mod error;
 pub mod mesh;
 mod order;
-mod validate;
+pub mod validate;
 
 pub use error::{describe_problem, DelaunayError};
 pub use mesh::INFINITE;
@@ -157,7 +157,7 @@ impl Delaunay3 {
     }
 
     /// Checks every invariant exactly; see [`validate`].
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), validate::Invalid> {
         validate::validate(self)
     }
 

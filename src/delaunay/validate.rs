@@ -5,6 +5,41 @@ use super::mesh::{link_cell, link_face, INFINITE};
 use super::Delaunay3;
 use crate::geom::predicates::{orient3d, Arithmetic, Sign};
 
+/// The invariant a triangulation breaks (cells and vertices by index).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum Invalid {
+    #[error("cell {cell} repeats a vertex: {vertices:?}")]
+    RepeatedVertex { cell: u32, vertices: [u32; 4] },
+    #[error("cell {cell} face {face} links to dead cell {to}")]
+    DeadLink { cell: u32, face: usize, to: u32 },
+    #[error("link {cell}.{face} -> {to}.{back} is not mutual")]
+    OneSidedLink {
+        cell: u32,
+        face: usize,
+        to: u32,
+        back: usize,
+    },
+    #[error("cells {0} and {1} disagree on their shared face")]
+    FaceMismatch(u32, u32),
+    #[error("not Delaunay: vertex {vertex} of cell {of} lies in the circumsphere of cell {cell}")]
+    NotDelaunay { vertex: u32, of: u32, cell: u32 },
+    #[error("cell {cell} {vertices:?} is not positively oriented")]
+    Flat { cell: u32, vertices: [u32; 4] },
+    #[error("hull facet of cell {0} has no finite cell behind it")]
+    HullWithoutCell(u32),
+    #[error("infinite cell {cell} {vertices:?} is not oriented outwards")]
+    InwardHull { cell: u32, vertices: [u32; 4] },
+    #[error("vertex {0} has no incident cell")]
+    NoIncidentCell(u32),
+    #[error("Euler's relation fails: V={vertices} E={edges} F={faces} C={cells}")]
+    Euler {
+        vertices: usize,
+        edges: usize,
+        faces: usize,
+        cells: usize,
+    },
+}
+
 /// Checks, exactly (whatever arithmetic built the triangulation):
 /// - every live cell has four distinct vertices, at most one infinite;
 /// - links are symmetric and both sides of a face have the same vertices;
@@ -14,7 +49,7 @@ use crate::geom::predicates::{orient3d, Arithmetic, Sign};
 ///   circumsphere (locally Delaunay, hence Delaunay);
 /// - every vertex is inserted and its recorded incident cell holds it;
 /// - the counts obey Euler's relation for a triangulated 3-sphere.
-pub fn validate(dt: &Delaunay3) -> Result<(), String> {
+pub fn validate(dt: &Delaunay3) -> Result<(), Invalid> {
     let mesh = dt.mesh();
     let mut cells = 0usize;
     let mut faces_twice = 0usize;
@@ -24,7 +59,10 @@ pub fn validate(dt: &Delaunay3) -> Result<(), String> {
         for i in 0..4 {
             for j in i + 1..4 {
                 if v[i] == v[j] {
-                    return Err(format!("cell {c} repeats a vertex: {v:?}"));
+                    return Err(Invalid::RepeatedVertex {
+                        cell: c,
+                        vertices: v,
+                    });
                 }
             }
         }
@@ -32,42 +70,57 @@ pub fn validate(dt: &Delaunay3) -> Result<(), String> {
             let l = mesh.link(c, f);
             let (n, g) = (link_cell(l), link_face(l));
             if !mesh.is_alive(n) {
-                return Err(format!("cell {c} face {f} links to dead cell {n}"));
+                return Err(Invalid::DeadLink {
+                    cell: c,
+                    face: f,
+                    to: n,
+                });
             }
             let back = mesh.link(n, g);
             if link_cell(back) != c || link_face(back) != f {
-                return Err(format!("link {c}.{f} -> {n}.{g} is not mutual"));
+                return Err(Invalid::OneSidedLink {
+                    cell: c,
+                    face: f,
+                    to: n,
+                    back: g,
+                });
             }
             if mesh.face_key(c, f) != mesh.face_key(n, g) {
-                return Err(format!("cells {c} and {n} disagree on their shared face"));
+                return Err(Invalid::FaceMismatch(c, n));
             }
             faces_twice += 1;
             let w = mesh.vertices(n)[g];
             if w != INFINITE && dt.in_conflict_with(Arithmetic::Exact, c, dt.point(w)) {
-                return Err(format!(
-                    "not Delaunay: vertex {w} of cell {n} lies in the circumsphere of cell {c}"
-                ));
+                return Err(Invalid::NotDelaunay {
+                    vertex: w,
+                    of: n,
+                    cell: c,
+                });
             }
         }
         let q = dt.coords_or_origin(c);
         match mesh.infinite_position(c) {
             None => {
                 if orient3d(q[0], q[1], q[2], q[3]) != Sign::Positive {
-                    return Err(format!("cell {c} {v:?} is not positively oriented"));
+                    return Err(Invalid::Flat {
+                        cell: c,
+                        vertices: v,
+                    });
                 }
             }
             Some(k) => {
                 let n = mesh.neighbour(c, k);
                 if mesh.is_infinite(n) {
-                    return Err(format!(
-                        "hull facet of cell {c} has no finite cell behind it"
-                    ));
+                    return Err(Invalid::HullWithoutCell(c));
                 }
                 let inner = dt.point(mesh.vertices(n)[link_face(mesh.link(c, k))]);
                 let mut q = q;
                 q[k] = inner;
                 if orient3d(q[0], q[1], q[2], q[3]) != Sign::Negative {
-                    return Err(format!("infinite cell {c} {v:?} is not oriented outwards"));
+                    return Err(Invalid::InwardHull {
+                        cell: c,
+                        vertices: v,
+                    });
                 }
             }
         }
@@ -76,7 +129,7 @@ pub fn validate(dt: &Delaunay3) -> Result<(), String> {
     for v in 0..vertices as u32 {
         let c = dt.vertex_cell(v);
         if c == u32::MAX || !mesh.is_alive(c) || mesh.position(c, v).is_none() {
-            return Err(format!("vertex {v} has no incident cell"));
+            return Err(Invalid::NoIncidentCell(v));
         }
     }
     // Euler: V - E + F - C = 0 on the 3-sphere (V counts infinity). With
@@ -94,10 +147,12 @@ pub fn validate(dt: &Delaunay3) -> Result<(), String> {
     edges.dedup();
     let (e, f) = (edges.len(), faces_twice / 2);
     if vertices + 1 + f != e + cells {
-        return Err(format!(
-            "Euler's relation fails: V={} E={e} F={f} C={cells}",
-            vertices + 1
-        ));
+        return Err(Invalid::Euler {
+            vertices: vertices + 1,
+            edges: e,
+            faces: f,
+            cells,
+        });
     }
     Ok(())
 }
@@ -139,24 +194,25 @@ mod tests {
         let mut dt = good.clone();
         let other = dt.mesh.neighbour(finite, 1);
         dt.mesh.set_link(finite, 0, link(other, 0));
-        assert!(validate(&dt).unwrap_err().contains("is not mutual"));
+        assert!(matches!(
+            validate(&dt),
+            Err(Invalid::OneSidedLink { cell, face: 0, .. }) if cell == finite
+        ));
 
         let mut dt = good.clone();
         let [a, b, c, d] = dt.mesh.vertices(finite);
         dt.mesh.set_vertices(finite, [b, a, c, d]);
-        let e = validate(&dt).unwrap_err();
         // The faces are numbered by their opposite vertex: the swap shows
         // first as two faces no longer matching their neighbours'.
-        assert!(e.contains("disagree on their shared face"), "{e}");
+        assert!(matches!(validate(&dt), Err(Invalid::FaceMismatch(..))));
 
         let mut dt = good.clone();
         let v = dt.mesh.vertices(finite)[0];
         dt.points[v as usize] = [0.5; 3];
-        let e = validate(&dt).unwrap_err();
-        assert!(e.starts_with("not Delaunay: vertex"), "a moved vertex: {e}");
+        assert!(matches!(validate(&dt), Err(Invalid::NotDelaunay { .. })));
 
         let mut dt = good.clone();
         dt.vertex_cell[3] = u32::MAX;
-        assert_eq!(validate(&dt).unwrap_err(), "vertex 3 has no incident cell");
+        assert_eq!(validate(&dt), Err(Invalid::NoIncidentCell(3)));
     }
 }

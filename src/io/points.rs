@@ -2,6 +2,8 @@
 //! starts a comment; blank lines are skipped.
 
 use crate::delaunay::{describe_problem, DelaunayError};
+use crate::geom::predicates::CoordinateProblem;
+use crate::voronoi::planar::PlanarError;
 use crate::voronoi::VoronoiError;
 use rayon::prelude::*;
 use std::path::Path;
@@ -238,23 +240,35 @@ pub fn point_line(text: &str, k: usize) -> Option<(usize, &str)> {
 /// where point i is in the input (its line and text, in the file's own
 /// numbers, not the coordinates the engine worked on).
 pub fn explain(e: &VoronoiError, periodic: bool, place: &dyn Fn(usize) -> String) -> String {
-    match e {
-        VoronoiError::Delaunay(DelaunayError::Duplicate { first, second, .. }) => format!(
+    let same = |first: usize, second: usize| {
+        format!(
             "{} and {} are the same point{}",
-            place(*first),
-            place(*second),
+            place(first),
+            place(second),
             if periodic { " in the periodic box" } else { "" }
-        ),
-        VoronoiError::Delaunay(DelaunayError::BadCoordinate { index, problem, .. }) => format!(
+        )
+    };
+    let bad = |index: usize, problem: CoordinateProblem| {
+        format!(
             "{}: {}{}",
-            place(*index),
-            describe_problem(*problem),
+            place(index),
+            describe_problem(problem),
             if periodic {
                 ", once wrapped into the periodic box (is the box right?)"
             } else {
                 ""
             }
-        ),
+        )
+    };
+    match e {
+        VoronoiError::Delaunay(DelaunayError::Duplicate { first, second, .. })
+        | VoronoiError::Planar(PlanarError::Duplicate { first, second, .. }) => {
+            same(*first, *second)
+        }
+        VoronoiError::Delaunay(DelaunayError::BadCoordinate { index, problem, .. })
+        | VoronoiError::Planar(PlanarError::BadCoordinate { index, problem, .. }) => {
+            bad(*index, *problem)
+        }
         other => other.to_string(),
     }
 }

@@ -268,7 +268,11 @@ pub fn summary_table(result: &EnsembleResult) -> String {
         let _ = write!(out, " {:>10}", "too small");
     }
     let _ = writeln!(out);
-    let _ = writeln!(out, "{}", row("N, Phi", &s.all, c.method.kind(), s.clusters));
+    let _ = writeln!(
+        out,
+        "{}",
+        row("N, Phi", &s.all, c.method.kind(), s.clusters)
+    );
     for shell in &s.shells {
         let label = match shell.shell.as_str() {
             "0" => "Nc, Phi_c".to_string(),

@@ -3,9 +3,9 @@
 //! cluster pictures, the speed-against-accuracy chart; and the CSV of the
 //! numbers drawn.
 
+use crate::check::matrix::SpeedAccuracy;
 use plotters::coord::types::RangedCoordf64;
 pub use plotters::prelude::SeriesLabelPosition;
-use crate::check::matrix::SpeedAccuracy;
 use plotters::prelude::*;
 
 /// A figure plotters could not draw.
@@ -195,13 +195,9 @@ pub fn svg(figure: &Figure, series: &[Series]) -> Result<String, PlotError> {
             }};
         }
         if figure.log_x {
-            draw!(builder
-                .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
-                ?);
+            draw!(builder.build_cartesian_2d((x0..x1).log_scale(), y0..y1)?);
         } else {
-            draw!(builder
-                .build_cartesian_2d(x0..x1, y0..y1)
-                ?);
+            draw!(builder.build_cartesian_2d(x0..x1, y0..y1)?);
         }
         root.present()?;
     }
@@ -250,8 +246,7 @@ pub fn error_points_svg(
             .margin(14)
             .x_label_area_size(44)
             .y_label_area_size(64)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            ?;
+            .build_cartesian_2d(x0..x1, y0..y1)?;
         linear_mesh(&mut chart, (x_label, y_label), (x0, x1), (y0, y1))?;
         for (k, (name, a, b)) in lines.iter().enumerate() {
             let colour = COLOURS[(k + 4) % COLOURS.len()];
@@ -372,8 +367,7 @@ pub fn cluster_svg(
             .margin(12)
             .x_label_area_size(30)
             .y_label_area_size(40)
-            .build_cartesian_2d(-reach..reach, -reach..reach)
-            ?;
+            .build_cartesian_2d(-reach..reach, -reach..reach)?;
         chart
             .configure_mesh()
             .disable_mesh()
@@ -471,8 +465,7 @@ pub fn panels_svg(
                 .margin(10)
                 .x_label_area_size(36)
                 .y_label_area_size(56)
-                .build_cartesian_2d(x0..x1, y0..y1)
-                ?;
+                .build_cartesian_2d(x0..x1, y0..y1)?;
             linear_mesh(&mut chart, (x_label, y_label), (x0, x1), (y0, y1))?;
             for s in series {
                 let colour =
@@ -528,8 +521,7 @@ pub fn speed_accuracy_svg(points: &[SpeedAccuracy], largest: usize) -> Result<St
             .build_cartesian_2d(
                 (x_lo..x_hi).log_scale(),
                 (ERROR_FLOOR / 10.0..y_hi).log_scale(),
-            )
-            ?;
+            )?;
         chart
             .configure_mesh()
             .light_line_style(WHITE)

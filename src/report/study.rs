@@ -85,7 +85,6 @@ fn write_svg(path: &Path, draw: Result<String, PlotError>) -> Result<(), ReportE
     write_atomic(path, svg.as_bytes()).map_err(io(path))
 }
 
-
 /// Spheres of the report's packing.
 pub const PACKING_SPHERES: usize = 1000;
 
@@ -207,9 +206,12 @@ pub fn gather(
         let text = std::fs::read_to_string(path).map_err(io(path))?;
         let value: serde_json::Value = serde_json::from_str(&text).map_err(json(path))?;
         match value["schema"].as_str() {
-            Some(ensemble::SCHEMA) => loaded.push(serde_json::from_value(value).map_err(json(path))?),
+            Some(ensemble::SCHEMA) => {
+                loaded.push(serde_json::from_value(value).map_err(json(path))?)
+            }
             Some("vorocage-packing/1") => {
-                packing = Some(serde_json::from_value(value["packing"].clone()).map_err(json(path))?)
+                packing =
+                    Some(serde_json::from_value(value["packing"].clone()).map_err(json(path))?)
             }
             _ => return Err(ReportError::NotAResult(path.into())),
         }
@@ -239,8 +241,7 @@ pub fn gather(
                 format!("ensemble-{name}-2d")
             };
             let log = dir.join(format!("{stem}.jsonl"));
-            let (records, reused) =
-                ensemble::run(&config, &log, threads, &|| {})?;
+            let (records, reused) = ensemble::run(&config, &log, threads, &|| {})?;
             if reused > 0 {
                 eprintln!("report: {reused} of them reused from {}", log.display());
             }

@@ -21,6 +21,6 @@ pub enum VoronoiError {
     Delaunay(#[from] crate::delaunay::DelaunayError),
     #[error("box side must be finite and positive, got {0}")]
     BadBox(f64),
-    #[error("{0}")]
-    Planar(String),
+    #[error(transparent)]
+    Planar(#[from] planar::PlanarError),
 }

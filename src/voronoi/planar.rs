@@ -9,8 +9,9 @@
 
 use super::cells::EXACT_CHECK_BELOW;
 use super::{Cell, Facet, VoronoiError};
+use crate::delaunay::describe_problem;
 use crate::geom::circumcentre::circumcentre2;
-use crate::geom::predicates::{check_coordinate, incircle, lexicographic, Sign};
+use crate::geom::predicates::{check_coordinate, incircle, lexicographic, CoordinateProblem, Sign};
 use spade::handles::{DirectedEdgeHandle, FaceHandle, PossiblyOuterTag};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
@@ -27,6 +28,29 @@ pub fn planar_cells(points: &[[f64; 2]]) -> Result<Vec<Cell>, VoronoiError> {
         .collect())
 }
 
+/// Why 2D cells could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanarError {
+    #[error("2D cells need at least 3 points, got {0}")]
+    TooFewPoints(usize),
+    #[error("all {0} points lie on one line: no 2D cells exist")]
+    Collinear(usize),
+    #[error("points {first} and {second} are duplicates (both at {at:?})")]
+    Duplicate {
+        first: usize,
+        second: usize,
+        at: [f64; 2],
+    },
+    #[error("point {index} has {}: {coords:?}", describe_problem(*problem))]
+    BadCoordinate {
+        index: usize,
+        coords: [f64; 2],
+        problem: CoordinateProblem,
+    },
+    #[error("the 2D triangulation (spade) refused a point: {0}")]
+    Spade(spade::InsertionError),
+}
+
 /// A cell's polygon: its vertices counter-clockwise.
 pub type Polygon = Vec<[f64; 2]>;
 
@@ -37,12 +61,9 @@ pub fn planar_cells_with_polygons(
 ) -> Result<Vec<(Cell, Option<Polygon>)>, VoronoiError> {
     check(points)?;
     let input: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p[0], p[1])).collect();
-    let dt = Dt::bulk_load_stable(input).map_err(|e| VoronoiError::Planar(format!("{e:?}")))?;
+    let dt = Dt::bulk_load_stable(input).map_err(PlanarError::Spade)?;
     if dt.num_inner_faces() == 0 {
-        return Err(VoronoiError::Planar(format!(
-            "all {} points lie on one line: no 2D cells exist",
-            points.len()
-        )));
+        return Err(PlanarError::Collinear(points.len()).into());
     }
     Ok(dt.vertices().map(|v| cell(v.out_edges())).collect())
 }
@@ -90,7 +111,7 @@ pub fn periodic_planar_cells(
             }
         }
         let input: Vec<Point2<f64>> = all.iter().map(|p| Point2::new(p[0], p[1])).collect();
-        let dt = Dt::bulk_load_stable(input).map_err(|e| VoronoiError::Planar(format!("{e:?}")))?;
+        let dt = Dt::bulk_load_stable(input).map_err(PlanarError::Spade)?;
         let mut cells = Vec::with_capacity(n);
         let mut complete = true;
         for v in dt.vertices().take(n) {
@@ -202,28 +223,28 @@ fn cocircular(left: Face, right: Face) -> bool {
 /// Coordinates in range, at least three points, no duplicates.
 fn check(points: &[[f64; 2]]) -> Result<(), VoronoiError> {
     if points.len() < 3 {
-        return Err(VoronoiError::Planar(format!(
-            "2D cells need at least 3 points, got {}",
-            points.len()
-        )));
+        return Err(PlanarError::TooFewPoints(points.len()).into());
     }
     for (i, p) in points.iter().enumerate() {
-        if p.iter().any(|&x| check_coordinate(x).is_err()) {
-            return Err(VoronoiError::Planar(format!(
-                "point {i} has a NaN, infinite or out-of-range coordinate: {p:?}"
-            )));
+        if let Some(problem) = p.iter().find_map(|&x| check_coordinate(x).err()) {
+            return Err(PlanarError::BadCoordinate {
+                index: i,
+                coords: *p,
+                problem,
+            }
+            .into());
         }
     }
     let mut order: Vec<usize> = (0..points.len()).collect();
     order.sort_unstable_by(|&a, &b| lexicographic(&points[a], &points[b]).then(a.cmp(&b)));
     for w in order.windows(2) {
         if points[w[0]] == points[w[1]] {
-            return Err(VoronoiError::Planar(format!(
-                "points {} and {} are duplicates (both at {:?})",
-                w[0].min(w[1]),
-                w[0].max(w[1]),
-                points[w[0]]
-            )));
+            return Err(PlanarError::Duplicate {
+                first: w[0].min(w[1]),
+                second: w[0].max(w[1]),
+                at: points[w[0]],
+            }
+            .into());
         }
     }
     Ok(())

@@ -385,7 +385,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                 check_writable(path)?;
             }
             write_out(out.as_deref(), |w| {
-                merge_blocks(&blocks, w).map_err(Failure::Said)
+                merge_blocks(&blocks, w).map_err(|e| Failure::Said(e.to_string()))
             })?;
             Ok(ExitCode::SUCCESS)
         }

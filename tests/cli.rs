@@ -269,7 +269,7 @@ fn verify_passes() {
 #[test]
 fn voronoi_by_parts_is_the_same_on_any_number_of_threads() {
     let dir = common::fresh_dir("parts");
-    let n = vorocage::voronoi::parts::PARTS_FROM + 5000;
+    let n = vorocage::voronoi::tuning::PARTS_FROM + 5000;
     let points = dir.join("u.txt");
     let (ok, _, err) = vorocage(&[
         "generate",

@@ -7,6 +7,7 @@ use super::bond_order::order_pair;
 use super::contacts::{gaps, network, shells};
 use super::jamming::{diagnose, Diagnosis, JammingSums};
 use super::rdf;
+use crate::analysis::tuning::{CURVE_WIDEST, RDF_BIN};
 use crate::delaunay::Delaunay3;
 use crate::geom::vector::{norm2, sub, Vec3};
 use crate::voronoi::{planar_cells, Cell, Voronoi3, VoronoiError};
@@ -19,9 +20,6 @@ pub fn curve_tolerances() -> Vec<f64> {
         .map(|k| 10f64.powf(-6.0 + 0.5 * k as f64))
         .collect()
 }
-
-/// The largest tolerance of the curve.
-pub const CURVE_WIDEST: f64 = 0.1;
 
 /// Sums over the spheres of one shell of one cluster.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -57,7 +55,7 @@ pub struct ClusterRecord {
     /// Local phi of the bounded cells of shells 0 and 1.
     pub inner_phi: Vec<f64>,
     /// Spheres other than the central one per bin of distance from it
-    /// (bin k centred on k x [`rdf::BIN`]), out to `reported + 1` diameters.
+    /// (bin k centred on k x [`RDF_BIN`]), out to `reported + 1` diameters.
     pub radial: Vec<u32>,
     /// Per shell grown around: spheres that could not be caged, and free
     /// surfaces too small to sample.
@@ -227,7 +225,7 @@ fn cells_of(dim: usize, centres: &[Vec3], which: &[u32]) -> Result<Vec<Cell>, Vo
 }
 
 fn radial_counts(centres: &[Vec3], reported: u32) -> Vec<u32> {
-    let bins = ((reported as f64 + 1.0) / rdf::BIN).round() as usize;
+    let bins = ((reported as f64 + 1.0) / RDF_BIN).round() as usize;
     let mut counts = vec![0; bins];
     for p in &centres[1..] {
         let bin = rdf::bin_of(norm2(p).sqrt());

@@ -11,6 +11,7 @@ pub mod packing;
 pub mod rdf;
 pub mod stats;
 pub mod summary;
+pub mod tuning;
 
 pub use cluster::{measure, ClusterRecord, ShellSums};
 pub use summary::Summary;

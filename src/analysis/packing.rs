@@ -9,26 +9,19 @@
 //! cells are cut by the sample's edge.
 
 use super::bond_order::{order_pair, REFERENCES};
-use super::cluster::{curve_tolerances, particle_volume, CURVE_WIDEST};
+use super::cluster::{curve_tolerances, particle_volume};
 use super::contacts::{gaps, network};
 use super::jamming::{diagnose, Diagnosis, JammingRatios, JammingSums};
 use super::rdf::{self, RadialDistribution};
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
 use super::summary::{CurvePoint, ShellSummary};
+use crate::analysis::tuning::{CRYSTAL_DISTANCE, CURVE_WIDEST, PHI_BINS, RDF_BIN};
 use crate::delaunay::Delaunay3;
 use crate::geom::neighbours::{min_image, within};
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::{norm2, Vec3};
 use crate::voronoi::{periodic_cells_with, Cell, Voronoi3, VoronoiError};
 use serde::{Deserialize, Serialize};
-
-/// (Q4, Q6) within this distance of the fcc or hcp reference counts as
-/// crystalline: random packings sit about 0.2 away, thermal crystals
-/// within a few hundredths.
-pub const CRYSTAL_DISTANCE: f64 = 0.05;
-
-/// Bins of the local-phi histogram over [0, 1).
-const PHI_BINS: usize = 200;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Crystallinity {
@@ -423,8 +416,8 @@ fn radial_distribution(
     reach: f64,
     density: f64,
 ) -> RadialDistribution {
-    let bins = (reach / rdf::BIN).floor() as usize;
-    let near = within(p, sides, reach.max(rdf::BIN));
+    let bins = (reach / RDF_BIN).floor() as usize;
+    let near = within(p, sides, reach.max(RDF_BIN));
     let mut counts = vec![0u64; bins];
     for &i in analysed {
         for &j in &near[i] {

@@ -2,22 +2,19 @@
 //! normalisation, shared by clusters (around the central sphere) and
 //! packings (around every analysed sphere).
 
+use crate::analysis::tuning::RDF_BIN;
 use serde::{Deserialize, Serialize};
 
-/// Width of the g(r) bins, in diameters. Bin k is centred on k x BIN, so
-/// that contacts (distance 1 up to rounding) fall in one bin.
-pub const BIN: f64 = 0.02;
-
-/// The bin of distance `r`: the nearest multiple of [`BIN`].
+/// The bin of distance `r`: the nearest multiple of [`RDF_BIN`].
 pub fn bin_of(r: f64) -> usize {
-    (r / BIN + 0.5) as usize
+    (r / RDF_BIN + 0.5) as usize
 }
 
 /// The volume (2D: area) of bin `b`: the shell between its edges,
-/// (b -+ 1/2) x BIN (the first bin starts at 0).
+/// (b -+ 1/2) x RDF_BIN (the first bin starts at 0).
 pub fn bin_volume(dim: usize, b: usize) -> f64 {
-    let centre = b as f64 * BIN;
-    let (lo, hi) = ((centre - 0.5 * BIN).max(0.0), centre + 0.5 * BIN);
+    let centre = b as f64 * RDF_BIN;
+    let (lo, hi) = ((centre - 0.5 * RDF_BIN).max(0.0), centre + 0.5 * RDF_BIN);
     if dim == 3 {
         4.0 / 3.0 * std::f64::consts::PI * (hi.powi(3) - lo.powi(3))
     } else {
@@ -50,12 +47,12 @@ impl RadialDistribution {
         let (mut r, mut g, mut error) = (Vec::new(), Vec::new(), Vec::new());
         for (b, (count, count_error)) in counts.into_iter().enumerate() {
             let norm = centres * bin_volume(dim, b) * density;
-            r.push(b as f64 * BIN);
+            r.push(b as f64 * RDF_BIN);
             g.push(count / norm);
             error.push(count_error / norm);
         }
         RadialDistribution {
-            bin_width: BIN,
+            bin_width: RDF_BIN,
             density,
             r,
             g,
@@ -77,14 +74,14 @@ mod tests {
             let counts = (0..50).map(|b| (3.0 * density * bin_volume(dim, b), 0.0));
             let rdf = RadialDistribution::from_counts(dim, density, 3.0, counts);
             assert!(rdf.g.iter().all(|g| (g - 1.0).abs() < 1e-12));
-            assert_eq!(rdf.r[1], BIN);
+            assert_eq!(rdf.r[1], RDF_BIN);
         }
     }
 
     #[test]
     fn bins_are_centred_on_multiples_of_the_width() {
-        assert_eq!(bin_of(1.0), (1.0 / BIN).round() as usize);
-        assert_eq!(bin_of(0.5 * BIN - 1e-12), 0);
-        assert_eq!(bin_of(0.5 * BIN + 1e-12), 1);
+        assert_eq!(bin_of(1.0), (1.0 / RDF_BIN).round() as usize);
+        assert_eq!(bin_of(0.5 * RDF_BIN - 1e-12), 0);
+        assert_eq!(bin_of(0.5 * RDF_BIN + 1e-12), 1);
     }
 }

@@ -6,10 +6,8 @@ use super::cluster::{curve_tolerances, particle_volume, ClusterRecord};
 use super::jamming::{JammingRatios, JammingSummary};
 pub use super::rdf::RadialDistribution;
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
+use crate::analysis::tuning::PHI_BINS;
 use serde::{Deserialize, Serialize};
-
-/// Bins of the local-phi histograms over [0, 1).
-const PHI_BINS: usize = 200;
 
 /// Averages over one shell, or over all reported shells pooled.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

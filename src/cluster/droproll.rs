@@ -20,6 +20,7 @@
 
 use super::local::{grow, Rule};
 use super::{random_unit, Cluster, ClusterMethod};
+use crate::cluster::tuning::{MAX_EVENTS, TIE, TOUCH};
 use crate::geom::vector::{add, cross, dot, norm2, scale, sub, Vec3};
 use rand_chacha::ChaCha8Rng;
 
@@ -49,15 +50,6 @@ impl ClusterMethod for DropRoll {
         drop_cluster(dim, self.drops, rng)
     }
 }
-
-/// Events after which a sphere that has not come to rest is given up.
-pub const MAX_EVENTS: usize = 1000;
-/// Relative size below which a reaction or a velocity counts as zero: far
-/// above the rounding of these few operations on unit vectors, far below
-/// any real reaction.
-const TIE: f64 = 1e-12;
-/// Distance from 1 within which a sphere touches the rolling one.
-const TOUCH: f64 = 1e-9;
 
 /// What happened along the way (for tests and diagnostics).
 #[derive(Clone, Debug, PartialEq)]

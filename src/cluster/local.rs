@@ -7,15 +7,12 @@
 //! runs out before it is caged is flagged uncageable.
 
 use super::{contact_directions, random_unit, Cluster, ClusterMethod, Outcome};
+use crate::cluster::tuning::QUICK_DRAWS;
 use crate::geom::vector::{norm2, sub, Vec3};
 use crate::surface::free_arcs::FreeArcs;
 use crate::surface::hull::{caged2, caged3};
 use crate::surface::polytope::FreeSurface;
 use rand_chacha::ChaCha8Rng;
-
-/// Uniform draws on the whole contact sphere before the exact free-surface
-/// sampler takes over (cheap while much of the surface is free).
-const QUICK_DRAWS: usize = 32;
 
 /// The local growth rule: cage or park.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

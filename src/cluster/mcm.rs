@@ -10,6 +10,7 @@
 //! is relaxed to mechanical equilibrium, then unloads it.
 
 use super::{random_unit, Cluster, ClusterMethod};
+use crate::cluster::tuning::{MAX_CONTRACTIONS, TRAP_FACTOR, TRAP_LAST_OVERLAP, TRAP_OVERLAP};
 use crate::geom::vector::{norm2, scale, Vec3};
 use crate::relax::sweeps::sweep;
 use crate::relax::{minimise, Outcome, RelaxParams, System};
@@ -145,10 +146,6 @@ impl ClusterMethod for Mcm {
     }
 }
 
-/// Contractions after which a run is cut off (it always stopped far
-/// earlier in practice; this only guarantees termination).
-const MAX_CONTRACTIONS: u32 = 100_000;
-
 /// How an MCM run ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct McmRun {
@@ -238,22 +235,6 @@ fn cluster_of(dim: usize, centres: Vec<Vec3>) -> Cluster {
         stuck: false,
     }
 }
-
-/// Largest overlap the first trap makes, in diameters: as for a
-/// contraction step, small beside a radius.
-const TRAP_OVERLAP: f64 = 0.01;
-/// The trap is divided by this from stage to stage: halved, as the
-/// packing and step reduction halve their steps. The unloading is not
-/// purely elastic (FIRE's minimisation under each load lets the cluster
-/// settle): gentler unloading keeps more contacts. Measured on 200
-/// clusters (all reported shells at 1e-4): factor 1.41, 2, 4, 8 gave
-/// contact numbers 6.75, 6.65, 6.60, 6.45 and Phi 0.6610, 0.6605, 0.6602,
-/// 0.6599.
-const TRAP_FACTOR: f64 = 2.0;
-/// The overlaps of the last trap, before it is taken away: a decade below
-/// the smallest contact tolerance reported (1e-6), so that contacts that
-/// bear the load end within that of touching.
-const TRAP_LAST_OVERLAP: f64 = 1e-7;
 
 /// The trap protocol. A trap of stiffness k on a ball of radius R at
 /// number density rho makes a pressure rho k R^2 / 2 at its centre, which

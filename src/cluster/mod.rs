@@ -11,6 +11,7 @@
 pub mod droproll;
 pub mod local;
 pub mod mcm;
+pub mod tuning;
 
 use crate::geom::vector::{norm2, sub, Vec3};
 use droproll::{default_drops, DropRoll};

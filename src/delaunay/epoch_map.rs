@@ -2,6 +2,8 @@
 //! emptied in O(1) by bumping an epoch. Made for maps rebuilt thousands of
 //! times a second with a few dozen entries each: the new faces of a cavity.
 
+use crate::delaunay::tuning::INITIAL_SLOTS;
+
 #[derive(Clone, Debug, Default)]
 pub struct EpochMap {
     /// (epoch, key, value); an entry of an older epoch is empty.
@@ -9,9 +11,6 @@ pub struct EpochMap {
     epoch: u32,
     len: usize,
 }
-
-/// Slots of a fresh map: enough for a typical star or cavity without growing.
-const INITIAL_SLOTS: usize = 128;
 
 impl EpochMap {
     /// Empties the map.

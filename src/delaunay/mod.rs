@@ -15,20 +15,19 @@ mod epoch_map;
 mod error;
 pub mod mesh;
 mod order;
+pub mod tuning;
 pub mod validate;
 
 pub use error::{describe_problem, DelaunayError};
 pub use mesh::INFINITE;
 
+use crate::delaunay::tuning::ORDER_SEED;
 use crate::geom::perturbed::insphere_perturbed_with;
 use crate::geom::predicates::{
     check_coordinate, collinear3d, orient3d, orient3d_with, Arithmetic, Sign,
 };
 use epoch_map::EpochMap;
 use mesh::{link, link_cell, link_face, TetMesh};
-
-/// Seed of the insertion order: fixed, so a triangulation is reproducible.
-const ORDER_SEED: u64 = 0x766f_726f_6361_6765;
 
 /// A Delaunay tetrahedralization of a point set.
 #[derive(Clone, Debug)]

@@ -3,20 +3,12 @@
 //! (short walks, warm caches) while the rounds keep the randomness that bounds
 //! the expected work.
 
+use crate::delaunay::tuning::{ORDER_PARALLEL_FROM, ROUND_RATIO, SMALLEST_ROUND};
 use crate::geom::hilbert::hilbert_keys;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-
-/// Each round holds this fraction of the points inserted so far, the rest
-/// going to the next; 1/8 gives long Hilbert runs with enough randomness.
-const ROUND_RATIO: usize = 8;
-/// From this many points keys are computed and sorted in parallel (small
-/// sets, such as clusters, stay on the calling thread).
-const PARALLEL_FROM: usize = 1 << 15;
-/// Below this many points a round is not split further.
-const SMALLEST_ROUND: usize = 64;
 
 /// The insertion order of `points`: a permutation of 0..n, fixed by `seed`.
 pub fn brio_hilbert(points: &[[f64; 3]], seed: u64) -> Vec<u32> {
@@ -39,7 +31,7 @@ fn sort_rounds(order: &mut [u32], keys: &[u64]) {
     }
     // Ties broken by index: the order is the same whichever sort runs.
     let round = &mut order[split..];
-    if round.len() >= PARALLEL_FROM {
+    if round.len() >= ORDER_PARALLEL_FROM {
         round.par_sort_unstable_by_key(|&i| (keys[i as usize], i));
     } else {
         round.sort_unstable_by_key(|&i| (keys[i as usize], i));

@@ -15,14 +15,10 @@ use super::double_double::Dd;
 use super::integer::{cross_int, dot_int, lowest_exponent, scaled_integer};
 use super::predicates::{orient2d_value, orient3d_value};
 use super::vector::{add, cross, dot, norm2, scale, sub, Vec3};
+use crate::geom::tuning::{DOUBLE_DOUBLE_UP_TO, PLAIN_UP_TO};
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::ToPrimitive;
-
-/// Flatness up to which plain f64 is accurate enough.
-const PLAIN_UP_TO: f64 = 1e3;
-/// Flatness up to which double-double is accurate enough.
-const DOUBLE_DOUBLE_UP_TO: f64 = 1e19;
 
 /// Centre of the sphere through a, b, c, d (a tetrahedron of non-zero volume).
 pub fn circumcentre(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> Vec3 {

@@ -1,13 +1,8 @@
 //! Positions along a 3D Hilbert curve: an order that keeps points close in
 //! space close in memory (insertion orders, parts, relaxation arrays).
 
+use crate::geom::tuning::{HILBERT_BITS, HILBERT_PARALLEL_FROM};
 use rayon::prelude::*;
-
-/// Bits per axis of the Hilbert key (3 x 21 = 63 bits).
-const HILBERT_BITS: u32 = 21;
-/// From this many points keys are computed and sorted in parallel (small
-/// sets, such as clusters, stay on the calling thread).
-const PARALLEL_FROM: usize = 1 << 15;
 
 /// The points sorted along a Hilbert curve over their bounding box: an order
 /// that keeps neighbours close in memory.
@@ -39,7 +34,7 @@ pub fn hilbert_keys(points: &[[f64; 3]]) -> Vec<u64> {
         let q = [0, 1, 2].map(|k| ((p[k] - lo[k]) * scale) as u32);
         hilbert_key(q, HILBERT_BITS)
     };
-    if points.len() >= PARALLEL_FROM {
+    if points.len() >= HILBERT_PARALLEL_FROM {
         points.par_iter().map(key).collect()
     } else {
         points.iter().map(key).collect()

@@ -8,6 +8,7 @@ pub mod integer;
 pub mod neighbours;
 pub mod perturbed;
 pub mod predicates;
+pub mod tuning;
 pub mod vector;
 
 pub use predicates::{incircle, insphere, orient2d, orient3d, Sign};

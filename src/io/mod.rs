@@ -4,3 +4,4 @@
 
 pub mod points;
 pub mod sample;
+pub mod tuning;

@@ -3,6 +3,7 @@
 
 use crate::delaunay::{describe_problem, DelaunayError};
 use crate::geom::predicates::CoordinateProblem;
+use crate::io::tuning::{PARSE_CHUNK, READ_BLOCK};
 use crate::voronoi::planar::PlanarError;
 use crate::voronoi::VoronoiError;
 use rayon::prelude::*;
@@ -42,12 +43,6 @@ pub enum InputError {
     Empty { source_name: String },
 }
 
-/// Bytes of text parsed per parallel task.
-const CHUNK: usize = 1 << 20;
-
-/// Bytes of text read and parsed at a time.
-const READ_BLOCK: usize = 64 << 20;
-
 /// Parses points of dimension `D` from `text`; `source_name` names the input
 /// in errors. Large texts are parsed in parallel, in chunks of whole lines;
 /// the first error in the file is the one reported.
@@ -55,7 +50,7 @@ pub fn parse_points<const D: usize>(
     text: &str,
     source_name: &str,
 ) -> Result<Vec<[f64; D]>, InputError> {
-    parse_in_chunks(text, source_name, CHUNK)
+    parse_in_chunks(text, source_name, PARSE_CHUNK)
 }
 
 fn parse_in_chunks<const D: usize>(
@@ -212,7 +207,7 @@ fn read_in_blocks<const D: usize>(path: &Path, block: usize) -> Result<Vec<[f64;
             source_name: name.clone(),
             message: format!("not UTF-8 text (after line {line})"),
         })?;
-        points.extend(parse_from(text, &name, CHUNK, line)?);
+        points.extend(parse_from(text, &name, PARSE_CHUNK, line)?);
         line += text.bytes().filter(|&b| b == b'\n').count();
         pending.drain(..cut);
         if end {

@@ -22,17 +22,13 @@
 
 pub mod pair_list;
 pub mod sweeps;
+pub mod tuning;
 
 use crate::geom::hilbert::hilbert_order;
 use crate::geom::vector::{dot, norm2, Vec3};
-use pair_list::{separation, PairList, Sides, CHUNK};
+use crate::relax::tuning::{CHUNK, RELAX_PARALLEL_FROM, SKIN};
+use pair_list::{separation, PairList, Sides};
 use serde::{Deserialize, Serialize};
-
-/// Verlet skin, in diameters. Each pair is listed once, about 4.5 a
-/// sphere near jamming (9 neighbours within 1.1 diameters, of which 6 in
-/// contact), and the list is rebuilt after some sphere has moved 0.05:
-/// a few hundred times per packing of 1000. A skin of 0.05 cost the same.
-pub const SKIN: f64 = 0.1;
 
 /// FIRE's constants: those of FIRE 2.0 (Guénolé et al., table 1), with the
 /// largest time step just below the stability bound 2 / sqrt(lambda_max)
@@ -239,7 +235,7 @@ fn forces(
         }
         pass
     };
-    let parallel = p.len() >= pair_list::PARALLEL_FROM;
+    let parallel = p.len() >= RELAX_PARALLEL_FROM;
     let first: Vec<Pass> = if parallel {
         use rayon::prelude::*;
         pieces.into_par_iter().map(lower_ends).collect()
@@ -418,7 +414,7 @@ fn step(
         }
         stale
     };
-    let stale: Vec<bool> = if p.len() >= pair_list::PARALLEL_FROM {
+    let stale: Vec<bool> = if p.len() >= RELAX_PARALLEL_FROM {
         use rayon::prelude::*;
         p.par_chunks_mut(CHUNK)
             .zip(v.par_chunks_mut(CHUNK))
@@ -496,7 +492,7 @@ mod tests {
     /// a system large enough to run in parallel.
     #[test]
     fn fixed_spheres_stay_and_threads_do_not_matter() {
-        let (n, side) = (3 * pair_list::PARALLEL_FROM / 2, 16.0f64);
+        let (n, side) = (3 * RELAX_PARALLEL_FROM / 2, 16.0f64);
         let d = (0.55 * 6.0 / std::f64::consts::PI * side.powi(3) / n as f64).cbrt();
         let start = random(n, side, 3);
         let run = |threads: usize| {

@@ -8,14 +8,8 @@
 //! needs one comparison per axis instead of a rounding.
 
 use crate::geom::vector::{norm2, sub, Vec3};
+use crate::relax::tuning::{CHUNK, RELAX_PARALLEL_FROM};
 use rayon::prelude::*;
-
-/// Spheres per parallel task: fixed, so the work (and every sum built on
-/// it) is split the same way on any number of threads.
-pub const CHUNK: usize = 1024;
-
-/// Below this many spheres everything runs on the calling thread.
-pub const PARALLEL_FROM: usize = 4 * CHUNK;
 
 /// Open space (`None`) or a periodic box with these sides.
 pub type Sides = Option<[f64; 3]>;
@@ -148,7 +142,7 @@ impl PairList {
 }
 
 /// Runs `work` over the fixed chunks of 0..n (in parallel from
-/// [`PARALLEL_FROM`] spheres), returning the results in chunk order.
+/// [`RELAX_PARALLEL_FROM`] spheres), returning the results in chunk order.
 pub fn chunks<T: Send>(
     n: usize,
     work: impl Fn(std::ops::Range<usize>) -> T + Sync + Send,
@@ -156,7 +150,7 @@ pub fn chunks<T: Send>(
     let ranges: Vec<std::ops::Range<usize>> = (0..n.div_ceil(CHUNK))
         .map(|c| c * CHUNK..((c + 1) * CHUNK).min(n))
         .collect();
-    if n >= PARALLEL_FROM {
+    if n >= RELAX_PARALLEL_FROM {
         ranges.into_par_iter().map(work).collect()
     } else {
         ranges.into_iter().map(work).collect()

@@ -8,10 +8,7 @@
 
 use super::pair_list::{separation, PairList, Sides};
 use crate::geom::vector::{norm2, Vec3};
-
-/// Extra reach of the pair list, in diameters: sweeps move spheres by up
-/// to a contraction step at a time, so the list is rebuilt rarely.
-const SKIN: f64 = 0.4;
+use crate::relax::tuning::SWEEP_SKIN;
 
 /// Sweeps until every overlap is at most `overlap` x `d`; returns whether
 /// it got there and the sweeps used. The first `fixed` spheres stay.
@@ -24,7 +21,7 @@ pub fn sweep(
     max_sweeps: u32,
 ) -> (bool, u32) {
     let tol = overlap * d;
-    let mut list = PairList::build(p, sides, d, SKIN * d);
+    let mut list = PairList::build(p, sides, d, SWEEP_SKIN * d);
     for sweep in 1..=max_sweeps {
         let mut worst: f64 = 0.0;
         for i in 0..p.len() {
@@ -60,7 +57,7 @@ pub fn sweep(
             return (true, sweep);
         }
         if list.stale(p) {
-            list = PairList::build(p, sides, d, SKIN * d);
+            list = PairList::build(p, sides, d, SWEEP_SKIN * d);
         }
     }
     (false, max_sweeps)

@@ -4,16 +4,13 @@
 
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::Vec3;
+use crate::report::tuning::{ROWS_PER_TASK, TASKS_PER_BATCH};
 use crate::voronoi::parts::{in_batches, parts_for, PartCells, Partition};
 use crate::voronoi::periodic::PeriodicPartition;
 use crate::voronoi::{CellRows, VoronoiError};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::io::{self, Write};
-
-/// Rows formatted per parallel task, and tasks per batch written at once.
-const ROWS_PER_TASK: usize = 8192;
-const TASKS_PER_BATCH: usize = 16;
 
 /// What the cells were computed from, for the header and the JSON.
 pub struct CellsSource<'a> {

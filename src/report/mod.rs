@@ -6,6 +6,7 @@ pub mod ensemble;
 pub mod figures;
 pub mod spheres;
 pub mod study;
+pub mod tuning;
 
 use std::io::Write;
 use std::path::Path;

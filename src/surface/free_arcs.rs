@@ -15,14 +15,11 @@
 //! length.
 
 use crate::geom::integer::{lowest_exponent, scaled_integer};
+use crate::surface::tuning::{ARC_DRAWS, ARC_FILTER, FAR};
 use num_bigint::BigInt;
 use num_traits::{Signed, Zero};
 use rand::RngExt;
 use std::f64::consts::TAU;
-
-const FAR: f64 = 10.0;
-/// Draws in the computed gaps before a free set is declared too small.
-const MAX_DRAWS: usize = 1000;
 
 struct Line {
     a: [f64; 2],
@@ -115,7 +112,7 @@ impl FreeArcs {
             return None;
         }
         let real = &self.lines[..self.neighbours];
-        for _ in 0..MAX_DRAWS {
+        for _ in 0..ARC_DRAWS {
             let mut pick = rng.random::<f64>() * total;
             let mut angle = gaps[gaps.len() - 1].1;
             for &(from, to) in &gaps {
@@ -191,15 +188,11 @@ struct Vertex<'a> {
     lines: [&'a Line; 2],
 }
 
-/// Relative size below which an f64 comparison is redone exactly; the
-/// rounding of these few products is below 1e-14 of the magnitudes.
-const FILTER: f64 = 1e-12;
-
 impl<'a> Vertex<'a> {
     fn new(p: &'a Line, q: &'a Line) -> Option<Vertex<'a>> {
         let det = p.a[0] * q.a[1] - p.a[1] * q.a[0];
         let det_abs = (p.a[0] * q.a[1]).abs() + (p.a[1] * q.a[0]).abs();
-        let parallel = if det.abs() > FILTER * det_abs {
+        let parallel = if det.abs() > ARC_FILTER * det_abs {
             false
         } else {
             let (x, y) = (&p.exact, &q.exact);
@@ -243,7 +236,7 @@ impl<'a> Vertex<'a> {
         let lhs = self.n[0] * self.n[0] + self.n[1] * self.n[1];
         let rhs = 4.0 * self.det * self.det;
         let bound = self.n_abs[0].powi(2) + self.n_abs[1].powi(2) + 4.0 * self.det_abs.powi(2);
-        if (lhs - rhs).abs() > FILTER * bound {
+        if (lhs - rhs).abs() > ARC_FILTER * bound {
             return lhs > rhs;
         }
         let (n, det) = self.exact();
@@ -256,7 +249,7 @@ impl<'a> Vertex<'a> {
         let rhs = l.r * self.det;
         let bound =
             l.a[0].abs() * self.n_abs[0] + l.a[1].abs() * self.n_abs[1] + l.r * self.det_abs;
-        if (lhs - rhs).abs() > FILTER * bound {
+        if (lhs - rhs).abs() > ARC_FILTER * bound {
             return lhs <= rhs;
         }
         let (n, det) = self.exact();

@@ -6,3 +6,4 @@
 pub mod free_arcs;
 pub mod hull;
 pub mod polytope;
+pub mod tuning;

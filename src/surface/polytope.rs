@@ -22,14 +22,10 @@ use crate::geom::integer::{cross_int, det3_int, dot_int, lowest_exponent, scaled
 use crate::geom::predicates::Sign;
 use crate::geom::vector::{add, cross, dot, norm2, scale, sub, Vec3};
 use crate::surface::hull::hull;
+use crate::surface::tuning::{FAR, SURFACE_DRAWS};
 use num_bigint::BigInt;
 use num_traits::{Signed, Zero};
 use rand::RngExt;
-
-/// Bound of the far planes; any value above 1 never blocks.
-const FAR: f64 = 10.0;
-/// Rejection draws before a free region is declared too small to sample.
-pub const MAX_DRAWS: usize = 200_000;
 
 /// A neighbour's plane x . a <= |a|^2 / 2, in f64 and exactly (scaled by a
 /// common power of two to integers).
@@ -142,7 +138,7 @@ impl FreeSurface {
 
     /// A uniformly random free direction (a unit vector), or `None` when the
     /// surface is saturated, or the free part is too small to hit in
-    /// [`MAX_DRAWS`] draws.
+    /// [`SURFACE_DRAWS`] draws.
     ///
     /// In the cone over face k of P only plane k can block, and there the
     /// free directions project radially onto the part of the face outside
@@ -185,7 +181,7 @@ impl FreeSurface {
         if triangles.is_empty() || !(total > 0.0) {
             return None;
         }
-        for _ in 0..MAX_DRAWS {
+        for _ in 0..SURFACE_DRAWS {
             let mut pick = rng.random::<f64>() * total;
             let mut chosen = triangles.len() - 1;
             for (i, t) in triangles.iter().enumerate() {

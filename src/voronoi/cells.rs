@@ -22,10 +22,8 @@ use crate::delaunay::{Delaunay3, INFINITE};
 use crate::geom::circumcentre::{centres_collinear, circumcentre};
 use crate::geom::predicates::{insphere_with, lexicographic_less, Sign};
 use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
+use crate::voronoi::tuning::{CELLS_PARALLEL_FROM, EXACT_CHECK_BELOW, RECENT_CENTRES};
 use rayon::prelude::*;
-
-/// Relative facet area below which the exact test decides.
-pub const EXACT_CHECK_BELOW: f64 = 1e-10;
 
 /// One facet of a cell: the Voronoi neighbour across it and its area
 /// (`f64::INFINITY` when unbounded).
@@ -149,14 +147,6 @@ fn fan<'c>(mut corners: impl Iterator<Item = &'c Vec3>, m: &Vec3) -> Vec3 {
     sum
 }
 
-/// Most entries of the circumcentre cache (2 MiB per thread); a small mesh
-/// gets one entry per cell slot, rounded up to a power of two.
-const RECENT_CENTRES: usize = 1 << 16;
-/// Below this many cells a set is computed on the calling thread: splitting
-/// a cluster's few dozen cells over threads costs more than it saves, and the
-/// callers (ensembles) already run clusters in parallel.
-const PARALLEL_FROM: usize = 1024;
-
 /// What [`Voronoi3::visit`] found besides the facets.
 pub struct StarSummary {
     pub volume: Option<f64>,
@@ -250,7 +240,7 @@ impl<'a> Voronoi3<'a> {
         which: &[u32],
         f: impl Fn(u32, &mut Scratch) -> T + Sync,
     ) -> Vec<T> {
-        if which.len() < PARALLEL_FROM {
+        if which.len() < CELLS_PARALLEL_FROM {
             let mut s = Scratch::default();
             return which.iter().map(|&i| f(i, &mut s)).collect();
         }

@@ -7,6 +7,7 @@ pub mod parts;
 pub mod periodic;
 pub mod planar;
 pub mod table;
+pub mod tuning;
 
 pub use cells::{Cell, Facet, Voronoi3};
 pub use parts::cells_by_parts;

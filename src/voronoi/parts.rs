@@ -29,31 +29,10 @@ use crate::delaunay::{Delaunay3, DelaunayError, INFINITE};
 use crate::geom::hilbert::hilbert_order;
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::{norm2, sub, Vec3};
+use crate::voronoi::tuning::{
+    CONTAINMENT_SLACK, CUT_SAMPLE, OCTANT_SEARCH_MOST, PARTS, PARTS_FROM, PART_MARGIN, PART_POINTS,
+};
 use rayon::prelude::*;
-
-/// Parts at least, when there are parts: two keep both cores of a two-core
-/// machine busy.
-pub const PARTS: usize = 2;
-/// Below this many points one triangulation is faster than the seams.
-pub const PARTS_FROM: usize = 50_000;
-/// Most points per part of a large set: a part's triangulation takes some
-/// 300-400 bytes a point, so a part in flight per thread stays under a GiB,
-/// while the padding (a margin of 2.5 spacings around some 100 spacings a
-/// side) adds about 15 % of points.
-pub const PART_POINTS: usize = 1 << 21;
-/// Margin of the padded box, in mean spacings ((V / n)^(1/3)): random
-/// points' Delaunay spheres rarely reach further than about two spacings.
-const MARGIN: f64 = 2.5;
-/// Conservative slack of the containment test, relative to the margin, to
-/// cover rounding of the circumcentres.
-const CONTAINMENT_SLACK: f64 = 1e-6;
-/// Points sampled to place a cut: enough that the parts' sizes differ by
-/// well under a per cent.
-const CUT_SAMPLE: usize = 1 << 16;
-/// A point whose neighbourhood of bins holds more points than this is kept
-/// as a hull candidate without the point-by-point test (which would cost
-/// the square of a dense neighbourhood).
-const OCTANT_SEARCH_MOST: usize = 4096;
 
 pub(crate) type Aabb = [Vec3; 2];
 
@@ -206,7 +185,7 @@ impl<'p> Partition<'p> {
     ) -> Result<PartCells, VoronoiError> {
         let points = self.points;
         let (own_box, own) = &self.parts[k];
-        let margin = MARGIN * self.spacing;
+        let margin = PART_MARGIN * self.spacing;
         let padded = [
             own_box[0].map(|x| x - margin),
             own_box[1].map(|x| x + margin),
@@ -339,7 +318,7 @@ impl Part {
         spacing: f64,
         with_areas: bool,
     ) -> Result<Vec<Piece>, VoronoiError> {
-        let slack = CONTAINMENT_SLACK * MARGIN * spacing;
+        let slack = CONTAINMENT_SLACK * PART_MARGIN * spacing;
         let missing = outside(bbox, padded);
         let mut pending: Vec<u32> = (0..self.own_count as u32).collect();
         let mut all = Vec::new();

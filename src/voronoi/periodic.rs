@@ -25,29 +25,8 @@ use crate::delaunay::{Delaunay3, DelaunayError};
 use crate::geom::hilbert::hilbert_order;
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::Vec3;
+use crate::voronoi::tuning::{CONTAINMENT_SLACK, FIRST_MARGIN, LOCAL_ROUNDS, ROUNDED_GHOST_AREA};
 use std::collections::HashSet;
-
-/// First margin, in mean spacings ((V / n)^(1/3)): random points' Delaunay
-/// spheres rarely reach further than about two spacings.
-const FIRST_MARGIN: f64 = 2.5;
-/// Rounds in which only the images around incomplete cells are added, before
-/// the margin is widened everywhere: a handful of cells at the box's faces
-/// with unusually large Delaunay spheres should not double the ghosts.
-const LOCAL_ROUNDS: usize = 3;
-/// Conservative slack of the containment test, relative to the margin, to
-/// cover rounding of the circumcentres.
-const CONTAINMENT_SLACK: f64 = 1e-6;
-/// When a ghost coordinate p + kL had to be rounded, the ghosts are not exact
-/// translates and a facet that is zero in the true periodic set can come out
-/// with an area of the order of the rounding. Facets of area at most this
-/// times |p_j - p_i|^2 then count as zero, by the same rule from both sides.
-/// The rounding of circumcentres gave such facets of 2.6e-13 |d|^2 (about
-/// 1000 eps: ill-conditioned tetrahedra), and real facets of 6e-11 |d|^2
-/// occur among a few random points (both kept as named tests); 1e-11 lies
-/// between, 40 times above the one and 6 below the other. With exact
-/// translates (e.g. L and the coordinates on a binary grid) the exact rule of
-/// the open case decides.
-const ROUNDED_GHOST_AREA: f64 = 1e-11;
 
 /// Cells of a periodic point set.
 #[derive(Clone, Debug)]
@@ -648,7 +627,7 @@ mod tests {
         use rand::{RngExt, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
         let sides = [30.0, 40.0, 50.0];
-        let points: Vec<[f64; 3]> = (0..crate::voronoi::parts::PARTS_FROM)
+        let points: Vec<[f64; 3]> = (0..crate::voronoi::tuning::PARTS_FROM)
             .map(|_| [0, 1, 2].map(|k| rng.random::<f64>() * sides[k]))
             .collect();
         let whole = periodic_cells_in(&points, sides, Arithmetic::Exact, FIRST_MARGIN, 1).unwrap();

@@ -7,7 +7,7 @@
 //! exactly when the four points are cocircular (the exact in-circle test, run
 //! when the computed length is tiny), and then w is not a neighbour.
 
-use super::cells::EXACT_CHECK_BELOW;
+use super::tuning::EXACT_CHECK_BELOW;
 use super::{Cell, Facet, VoronoiError};
 use crate::delaunay::describe_problem;
 use crate::geom::circumcentre::circumcentre2;

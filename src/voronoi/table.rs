@@ -3,10 +3,8 @@
 //! (no per-cell allocation, facet areas only when asked for).
 
 use super::cells::{Cell, Facet, Scratch, StarSummary, Voronoi3};
+use crate::voronoi::tuning::PIECE;
 use rayon::prelude::*;
-
-/// Vertices computed per parallel task.
-const PIECE: usize = 4096;
 
 /// Cells of a run of vertices, in the order they were computed.
 pub(crate) struct Piece {

@@ -1,0 +1,17 @@
+//! The analysis' tunables: the histograms' and g(r)'s bins, the widest
+//! gap the contact curve reads, the crystallinity threshold.
+
+/// Bins of the local-phi histogram over [0, 1).
+pub const PHI_BINS: usize = 200;
+
+/// (Q4, Q6) within this distance of the fcc or hcp reference counts as
+/// crystalline: random packings sit about 0.2 away, thermal crystals
+/// within a few hundredths.
+pub const CRYSTAL_DISTANCE: f64 = 0.05;
+
+/// The largest tolerance of the curve.
+pub const CURVE_WIDEST: f64 = 0.1;
+
+/// Width of the g(r) bins, in diameters. Bin k is centred on k x BIN, so
+/// that contacts (distance 1 up to rounding) fall in one bin.
+pub const RDF_BIN: f64 = 0.02;

@@ -1,0 +1,72 @@
+//! The Voronoi engine's tunables: how points are split into parts, how far
+//! ghosts and halos reach, when a computed area is checked exactly, and
+//! from what size work is spread over threads. Each says why it has its
+//! value. All but [`ROUNDED_GHOST_AREA`] change only what cells cost, never
+//! the cells (parts and margins are proven complete whatever their size,
+//! and areas below [`EXACT_CHECK_BELOW`] are decided exactly).
+
+/// Parts at least, when there are parts: two keep both cores of a two-core
+/// machine busy.
+pub const PARTS: usize = 2;
+
+/// Below this many points one triangulation is faster than the seams.
+pub const PARTS_FROM: usize = 50_000;
+
+/// Most points per part of a large set: a part's triangulation takes some
+/// 300-400 bytes a point, so a part in flight per thread stays under a GiB,
+/// while the padding (a margin of 2.5 spacings around some 100 spacings a
+/// side) adds about 15 % of points.
+pub const PART_POINTS: usize = 1 << 21;
+
+/// Margin of the padded box, in mean spacings ((V / n)^(1/3)): random
+/// points' Delaunay spheres rarely reach further than about two spacings.
+pub const PART_MARGIN: f64 = 2.5;
+
+/// Conservative slack of the containment test, relative to the margin, to
+/// cover rounding of the circumcentres.
+pub const CONTAINMENT_SLACK: f64 = 1e-6;
+
+/// Points sampled to place a cut: enough that the parts' sizes differ by
+/// well under a per cent.
+pub const CUT_SAMPLE: usize = 1 << 16;
+
+/// A point whose neighbourhood of bins holds more points than this is kept
+/// as a hull candidate without the point-by-point test (which would cost
+/// the square of a dense neighbourhood).
+pub const OCTANT_SEARCH_MOST: usize = 4096;
+
+/// Relative facet area below which the exact test decides.
+pub const EXACT_CHECK_BELOW: f64 = 1e-10;
+
+/// Most entries of the circumcentre cache (2 MiB per thread); a small mesh
+/// gets one entry per cell slot, rounded up to a power of two.
+pub const RECENT_CENTRES: usize = 1 << 16;
+
+/// Below this many cells a set is computed on the calling thread: splitting
+/// a cluster's few dozen cells over threads costs more than it saves, and the
+/// callers (ensembles) already run clusters in parallel.
+pub const CELLS_PARALLEL_FROM: usize = 1024;
+
+/// First margin, in mean spacings ((V / n)^(1/3)): random points' Delaunay
+/// spheres rarely reach further than about two spacings.
+pub const FIRST_MARGIN: f64 = 2.5;
+
+/// Rounds in which only the images around incomplete cells are added, before
+/// the margin is widened everywhere: a handful of cells at the box's faces
+/// with unusually large Delaunay spheres should not double the ghosts.
+pub const LOCAL_ROUNDS: usize = 3;
+
+/// When a ghost coordinate p + kL had to be rounded, the ghosts are not exact
+/// translates and a facet that is zero in the true periodic set can come out
+/// with an area of the order of the rounding. Facets of area at most this
+/// times |p_j - p_i|^2 then count as zero, by the same rule from both sides.
+/// The rounding of circumcentres gave such facets of 2.6e-13 |d|^2 (about
+/// 1000 eps: ill-conditioned tetrahedra), and real facets of 6e-11 |d|^2
+/// occur among a few random points (both kept as named tests); 1e-11 lies
+/// between, 40 times above the one and 6 below the other. With exact
+/// translates (e.g. L and the coordinates on a binary grid) the exact rule of
+/// the open case decides.
+pub const ROUNDED_GHOST_AREA: f64 = 1e-11;
+
+/// Vertices computed per parallel task.
+pub const PIECE: usize = 4096;

@@ -19,7 +19,7 @@
 
 use super::stats::{Estimate, Ratio};
 use crate::geom::vector::Vec3;
-use crate::surface::hull::{caged2, caged3};
+use crate::surface::caged;
 use serde::{Deserialize, Serialize};
 
 /// The diagnostics at one contact tolerance.
@@ -90,11 +90,7 @@ pub fn diagnose(
         let bonds: Vec<Vec3> = kept.clone().map(|j| bond(i, j)).collect();
         // Each contact between two free spheres is seen from both ends.
         constraints += kept.map(|j| if held[j] { 2 } else { 1 }).sum::<u64>();
-        locally_jammed[i] = if dim == 3 {
-            caged3(&bonds)
-        } else {
-            caged2(&bonds.iter().map(|b| [b[0], b[1]]).collect::<Vec<_>>())
-        };
+        locally_jammed[i] = caged(dim, &bonds);
     }
     let translations = if periodic && free > 0 { dim as u64 } else { 0 };
     Diagnosis {

@@ -9,9 +9,7 @@
 use super::{contact_directions, random_unit, Cluster, ClusterMethod, Outcome};
 use crate::cluster::tuning::QUICK_DRAWS;
 use crate::geom::vector::{norm2, sub, Vec3};
-use crate::surface::free_arcs::FreeArcs;
-use crate::surface::hull::{caged2, caged3};
-use crate::surface::polytope::FreeSurface;
+use crate::surface::{caged, FreeSurface};
 use rand_chacha::ChaCha8Rng;
 
 /// The local growth rule: cage or park.
@@ -69,26 +67,15 @@ fn grow_around(
             .filter(|&(j, c)| j != i as usize && norm2(&sub(c, &centre)) < 4.0 + 1e-9)
             .map(|(_, c)| *c)
             .collect();
-        let caged = |dirs: Vec<Vec3>| match cluster.dim {
-            3 => caged3(&dirs),
-            _ => caged2(&dirs.iter().map(|d| [d[0], d[1]]).collect::<Vec<_>>()),
-        };
-        if rule == Rule::Cage && caged(contact_directions(&centre, &near)) {
+        if rule == Rule::Cage && caged(cluster.dim, &contact_directions(&centre, &near)) {
             return Outcome::Done;
         }
         let direction = match quick_draw(cluster.dim, &centre, &near, rng) {
             Some(x) => x,
             None => {
                 // None when saturated, else the sampler's draw.
-                let free = if cluster.dim == 3 {
-                    let surface = FreeSurface::new(&centre, &near);
-                    (!surface.saturated()).then(|| surface.sample_unsaturated(rng))
-                } else {
-                    let flat: Vec<[f64; 2]> = near.iter().map(|p| [p[0], p[1]]).collect();
-                    let arcs = FreeArcs::new(&[centre[0], centre[1]], &flat);
-                    (!arcs.saturated())
-                        .then(|| arcs.sample_unsaturated(rng).map(|x| [x[0], x[1], 0.0]))
-                };
+                let surface = FreeSurface::new(cluster.dim, &centre, &near);
+                let free = (!surface.saturated()).then(|| surface.sample_unsaturated(rng));
                 match free {
                     None if rule == Rule::Park => return Outcome::Done,
                     None => return Outcome::Uncageable,
@@ -140,23 +127,12 @@ mod tests {
         }
     }
 
-    fn caged(c: &Cluster, i: usize) -> bool {
-        let dirs = contact_directions(&c.centres[i], &c.centres);
-        match c.dim {
-            3 => caged3(&dirs),
-            _ => caged2(&dirs.iter().map(|d| [d[0], d[1]]).collect::<Vec<_>>()),
-        }
+    fn caged_at(c: &Cluster, i: usize) -> bool {
+        caged(c.dim, &contact_directions(&c.centres[i], &c.centres))
     }
 
     fn saturated(c: &Cluster, i: usize) -> bool {
-        let p = c.centres[i];
-        match c.dim {
-            3 => FreeSurface::new(&p, &c.centres).saturated(),
-            _ => {
-                let flat: Vec<[f64; 2]> = c.centres.iter().map(|q| [q[0], q[1]]).collect();
-                FreeArcs::new(&[p[0], p[1]], &flat).saturated()
-            }
-        }
+        FreeSurface::new(c.dim, &c.centres[i], &c.centres).saturated()
     }
 
     #[test]
@@ -168,8 +144,8 @@ mod tests {
             for &(i, outcome) in &c.outcomes {
                 let i = i as usize;
                 match outcome {
-                    Outcome::Done => assert!(caged(&c, i), "sphere {i} reported caged"),
-                    Outcome::Uncageable => assert!(!caged(&c, i) && saturated(&c, i)),
+                    Outcome::Done => assert!(caged_at(&c, i), "sphere {i} reported caged"),
+                    Outcome::Uncageable => assert!(!caged_at(&c, i) && saturated(&c, i)),
                     Outcome::TooSmallToSample => {}
                 }
             }

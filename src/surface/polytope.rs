@@ -36,7 +36,7 @@ struct Plane {
 }
 
 /// The free surface of one sphere.
-pub struct FreeSurface {
+pub struct FreePolytope {
     planes: Vec<Plane>,
     /// Scale: exact = 2^shift x true.
     shift: i32,
@@ -46,10 +46,10 @@ pub struct FreeSurface {
     points: Vec<[f64; 3]>,
 }
 
-impl FreeSurface {
+impl FreePolytope {
     /// The free surface of the sphere at `centre` among `others` (only those
     /// closer than 2 matter).
-    pub fn new(centre: &[f64; 3], others: &[[f64; 3]]) -> FreeSurface {
+    pub fn new(centre: &[f64; 3], others: &[[f64; 3]]) -> FreePolytope {
         let near: Vec<&[f64; 3]> = others
             .iter()
             .filter(|o| {
@@ -93,7 +93,7 @@ impl FreeSurface {
             .iter()
             .map(|f| solve(&planes[f[0]], &planes[f[1]], &planes[f[2]]))
             .collect();
-        FreeSurface {
+        FreePolytope {
             planes,
             shift,
             vertices,
@@ -384,7 +384,7 @@ mod tests {
 
     #[test]
     fn an_alone_sphere_is_free_everywhere() {
-        let s = FreeSurface::new(&[0.0; 3], &[]);
+        let s = FreePolytope::new(&[0.0; 3], &[]);
         assert!(!s.saturated());
         assert_eq!(s.neighbours(), 0);
         let mut rng = ChaCha8Rng::seed_from_u64(1);
@@ -402,10 +402,10 @@ mod tests {
                 octahedron.push(p);
             }
         }
-        assert!(FreeSurface::new(&[0.0; 3], &octahedron).saturated());
+        assert!(FreePolytope::new(&[0.0; 3], &octahedron).saturated());
         // Without (1, 0, 0) a square hole opens around it: x . e <= 1/2 for
         // the four others, at most 45 degrees from (1, 0, 0).
-        let s = FreeSurface::new(&[0.0; 3], &octahedron[1..]);
+        let s = FreePolytope::new(&[0.0; 3], &octahedron[1..]);
         assert!(!s.saturated());
         let mut rng = ChaCha8Rng::seed_from_u64(2);
         for _ in 0..100 {
@@ -423,12 +423,12 @@ mod tests {
                 fcc.push(p);
             }
         }
-        assert!(FreeSurface::new(&[0.0; 3], &fcc).saturated());
+        assert!(FreePolytope::new(&[0.0; 3], &fcc).saturated());
         // Shifted away from the origin the decision is the same.
         let centre = [3.25, -1.5, 0.75];
         let moved: Vec<[f64; 3]> = octahedron.iter().map(|p| add(p, &centre)).collect();
-        assert!(FreeSurface::new(&centre, &moved).saturated());
-        assert!(!FreeSurface::new(&centre, &moved[1..]).saturated());
+        assert!(FreePolytope::new(&centre, &moved).saturated());
+        assert!(!FreePolytope::new(&centre, &moved[1..]).saturated());
     }
 
     /// A saturated sphere has no free point: dense probing finds none.
@@ -440,7 +440,7 @@ mod tests {
             // Park at random until saturated, by the sampler.
             let mut others: Vec<[f64; 3]> = Vec::new();
             loop {
-                let s = FreeSurface::new(&[0.0; 3], &others);
+                let s = FreePolytope::new(&[0.0; 3], &others);
                 match s.sample(&mut rng) {
                     Some(x) => {
                         assert!(others.iter().all(|o| norm(&sub(&x, o)) >= 1.0 - 1e-12));
@@ -477,7 +477,7 @@ mod tests {
         let mut others: Vec<[f64; 3]> = ring(third + 1e-3).to_vec();
         others.extend(ring(2.0 * third));
         others.push([-1.0, 0.0, 0.0]);
-        let s = FreeSurface::new(&[0.0; 3], &others);
+        let s = FreePolytope::new(&[0.0; 3], &others);
         assert!(!s.saturated());
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         // Quadrants of the hole, split by the diagonals y = +-z.
@@ -534,7 +534,7 @@ mod tests {
             [0.1, -0.2, -1.3],
             [-1.0, -0.9, 0.2],
         ];
-        let s = FreeSurface::new(&[0.0; 3], &others);
+        let s = FreePolytope::new(&[0.0; 3], &others);
         let mut rng = ChaCha8Rng::seed_from_u64(4);
         let octant = |x: &[f64; 3]| {
             (x[0] > 0.0) as usize + 2 * (x[1] > 0.0) as usize + 4 * (x[2] > 0.0) as usize

@@ -6,6 +6,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use vorocage::cluster::Method;
 use vorocage::ensemble::{cluster_record, default_config};
+use vorocage::geom::Dim;
 
 fn clusters(c: &mut Criterion) {
     let mut group = c.benchmark_group("cluster");
@@ -15,7 +16,7 @@ fn clusters(c: &mut Criterion) {
         ("droproll", Method::DropRoll),
         ("mcm", Method::Mcm),
     ] {
-        let config = default_config(method, 3, 3, None);
+        let config = default_config(method, Dim::Three, 3, None);
         group.sample_size(if method == Method::Mcm { 10 } else { 30 });
         let mut j = 0;
         group.bench_function(name, |b| {

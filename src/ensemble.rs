@@ -21,6 +21,7 @@ use crate::analysis::{measure, ClusterRecord, Summary};
 use crate::cluster::droproll::DropRoll;
 use crate::cluster::mcm::{Mcm, McmParams, Protocol};
 use crate::cluster::{Cluster, Method, MethodConfig, Outcome};
+use crate::geom::Dim;
 use crate::voronoi::VoronoiError;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -35,7 +36,7 @@ use std::sync::Mutex;
 #[serde(into = "ConfigRecord", try_from = "ConfigRecord")]
 pub struct Config {
     pub method: MethodConfig,
-    pub dim: usize,
+    pub dim: Dim,
     pub clusters: u64,
     pub seed: u64,
     pub shells: u32,
@@ -48,7 +49,7 @@ pub struct Config {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct ConfigRecord {
     method: Method,
-    dim: usize,
+    dim: Dim,
     clusters: u64,
     seed: u64,
     shells: u32,
@@ -125,7 +126,7 @@ impl TryFrom<ConfigRecord> for Config {
 /// The defaults of `vorocage ensemble --method M` in `dim` dimensions with
 /// `shells` shells (seed 1): 1000 clusters (mcm 200, whose clusters take
 /// about 0.2 s each on one core), each method's own parameters at their defaults.
-pub fn default_config(method: Method, dim: usize, shells: u32, clusters: Option<u64>) -> Config {
+pub fn default_config(method: Method, dim: Dim, shells: u32, clusters: Option<u64>) -> Config {
     Config {
         method: MethodConfig::defaults(method, dim, shells),
         dim,
@@ -657,7 +658,7 @@ mod tests {
     fn config(clusters: u64, shard: Option<Shard>) -> Config {
         Config {
             method: MethodConfig::Cage,
-            dim: 3,
+            dim: Dim::Three,
             clusters,
             seed: 5,
             shells: 2,
@@ -672,7 +673,7 @@ mod tests {
     #[test]
     fn clusters_are_those_of_this_results_generation() {
         assert_eq!(RESULTS, 1);
-        let expected: [(Method, usize, u64); 8] = FINGERPRINTS;
+        let expected: [(Method, Dim, u64); 8] = FINGERPRINTS;
         let mut found = Vec::new();
         for (method, dim, _) in expected {
             let config = Config {
@@ -694,22 +695,22 @@ mod tests {
         assert_eq!(found, expected, "results changed: raise RESULTS");
     }
 
-    const FINGERPRINTS: [(Method, usize, u64); 8] = [
-        (Method::Cage, 3, 0xaa4d22b28f748093),
-        (Method::Park, 3, 0xdf6c9b6b852567a5),
-        (Method::DropRoll, 3, 0xf1f80f72e03b487b),
-        (Method::Mcm, 3, 0xc2d007b0c4c095b0),
-        (Method::Cage, 2, 0xf44995351d74a7e8),
-        (Method::Park, 2, 0xb629a31281d015aa),
-        (Method::DropRoll, 2, 0x64976a6e009aee23),
-        (Method::Mcm, 2, 0xc2dd1cf2e352f37b),
+    const FINGERPRINTS: [(Method, Dim, u64); 8] = [
+        (Method::Cage, Dim::Three, 0xaa4d22b28f748093),
+        (Method::Park, Dim::Three, 0xdf6c9b6b852567a5),
+        (Method::DropRoll, Dim::Three, 0xf1f80f72e03b487b),
+        (Method::Mcm, Dim::Three, 0xc2d007b0c4c095b0),
+        (Method::Cage, Dim::Two, 0xf44995351d74a7e8),
+        (Method::Park, Dim::Two, 0xb629a31281d015aa),
+        (Method::DropRoll, Dim::Two, 0x64976a6e009aee23),
+        (Method::Mcm, Dim::Two, 0xc2dd1cf2e352f37b),
     ];
 
     /// Options apply to their own method, in range, and are refused by
     /// variant otherwise.
     #[test]
     fn method_options_apply_to_their_method() {
-        let defaults = |m| default_config(m, 3, 3, Some(2));
+        let defaults = |m| default_config(m, Dim::Three, 3, Some(2));
         let drops = MethodOptions {
             drops: Some(10),
             ..Default::default()
@@ -758,7 +759,7 @@ mod tests {
     #[test]
     fn configurations_round_trip_and_refuse_foreign_parameters() {
         for method in Method::ALL {
-            let c = default_config(method, 3, 3, None);
+            let c = default_config(method, Dim::Three, 3, None);
             let text = serde_json::to_string(&c).unwrap();
             assert_eq!(serde_json::from_str::<Config>(&text).unwrap(), c);
             assert_eq!(text.contains("\"drops\""), method == Method::DropRoll);
@@ -831,7 +832,7 @@ mod tests {
                     && (x.phi - y.phi).abs() <= 1e-9 * x.phi
             })
         };
-        for (dim, clusters) in [(3, 30), (2, 60)] {
+        for (dim, clusters) in [(Dim::Three, 30), (Dim::Two, 60)] {
             let with = |drops| Config {
                 method: MethodConfig::DropRoll(DropRoll { drops }),
                 dim,

@@ -22,6 +22,7 @@ use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::Method as ClusterMethod;
 use vorocage::ensemble::{self, Config, ConfigError, MethodOptions, Shard};
 use vorocage::geom::predicates::Arithmetic;
+use vorocage::geom::Dim;
 use vorocage::io::points as input;
 use vorocage::io::sample::{is_plain_columns, FrameSelection, Frames, Sample};
 use vorocage::packing::{pack, PackingParams};
@@ -65,8 +66,8 @@ enum Command {
         #[arg(long, value_enum)]
         method: ClusterMethod,
         /// 3 for spheres, 2 for disks.
-        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(2..=3))]
-        dim: u8,
+        #[arg(long, default_value = "3")]
+        dim: Dim,
         /// Clusters (default 1000; mcm 200, whose clusters take 0.2 s each).
         #[arg(long, value_parser = at_least::<1, u64>)]
         clusters: Option<u64>,
@@ -180,7 +181,7 @@ enum Command {
         fit_through: Option<(f64, f64)>,
         /// Dimensions: 3, or 3,2 for the 2D ensembles' table too.
         #[arg(long, value_delimiter = ',', default_value = "3")]
-        dim: Vec<u8>,
+        dim: Vec<Dim>,
     },
     /// Merge the logs (.jsonl) of the shards of one ensemble into its result,
     /// exactly as one unsplit run would have written it.
@@ -281,7 +282,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             let config = Config {
                 seed,
                 shard,
-                ..ensemble::default_config(method, dim as usize, shells, clusters)
+                ..ensemble::default_config(method, dim, shells, clusters)
             }
             .with_options(&options)
             .map_err(|e| match e {
@@ -338,10 +339,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                     reference.len()
                 ));
             }
-            if let Some(d) = dim.iter().find(|d| !matches!(d, 2 | 3)) {
-                return Err(format!("--dim takes 3 or 3,2, got {d}"));
-            }
-            if !dim.contains(&3) {
+            if !dim.contains(&Dim::Three) {
                 return Err("--dim: the report is of the 3D study; 3,2 adds the 2D table".into());
             }
             let extras = study::Extras {
@@ -351,7 +349,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
                     .map(|(k, r)| (r, reference_label.get(k).cloned()))
                     .collect(),
                 fit_through,
-                with_2d: dim.contains(&2),
+                with_2d: dim.contains(&Dim::Two),
             };
             let threads = threads_or_all(threads);
             std::fs::create_dir_all(&out)
@@ -612,8 +610,8 @@ struct VoronoiArgs {
     /// packing JSON, whose box is used unless --box is given.
     file: PathBuf,
     /// 3 for spheres, 2 for disks.
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(2..=3))]
-    dim: u8,
+    #[arg(long, default_value = "3")]
+    dim: Dim,
     /// Periodic box (3D): one side (cube) or three; points outside
     /// [0, L) are wrapped.
     #[arg(long = "box", num_args = 1..=3, value_name = "L", allow_negative_numbers = true)]
@@ -676,7 +674,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
         block,
     } = args;
     let name = file.display().to_string();
-    if dim == 2 && (stream || block.is_some()) {
+    if dim == Dim::Two && (stream || block.is_some()) {
         return Err("--stream and --block are for 3D cells".into());
     }
     if block.is_some() && !matches!(format, CellsFormat::Text | CellsFormat::Table) {
@@ -685,16 +683,16 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
     // In 2D a side (a square) or two; in 3D one (a cube) or three.
     let given = side.clone();
     let side = match (dim, side.as_deref()) {
-        (2, Some([a, b, c])) => {
+        (Dim::Two, Some([a, b, c])) => {
             return Err(format!(
                 "--box with --dim 2 takes one side or two, got {a} {b} {c}"
             ))
         }
-        (2, Some(_)) | (_, None) => None,
+        (Dim::Two, Some(_)) | (_, None) => None,
         (_, Some(l)) => Some(box_sides(l)?),
     };
     let planar_box = match (dim, given.as_deref()) {
-        (2, Some(l)) => Some(planar_sides(l)?),
+        (Dim::Two, Some(l)) => Some(planar_sides(l)?),
         _ => None,
     };
     if let Some(path) = &out {
@@ -708,7 +706,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
     let mut clock = Phases::new(timings);
     let source = CellsSource {
         input: &name,
-        dim: dim as usize,
+        dim,
         periodic_box: side.map(|l| l.to_vec()).or(planar_box.map(|l| l.to_vec())),
     };
     let with_areas = format == CellsFormat::Json;
@@ -718,7 +716,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
         })
     };
     match (dim, side) {
-        (2, _) => {
+        (Dim::Two, _) => {
             let points = input::read_points::<2>(&file).map_err(|e| e.to_string())?;
             clock.done("read");
             let cells = match planar_box {

@@ -16,6 +16,7 @@ use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::Method;
 use vorocage::ensemble::{self as ensembles, Config, MethodOptions};
 use vorocage::geom::predicates::Arithmetic;
+use vorocage::geom::Dim;
 use vorocage::io::sample::Sample;
 use vorocage::packing::{pack, PackingParams};
 use vorocage::report::spheres::per_sphere_json;
@@ -307,9 +308,8 @@ fn config_of(
     contact_tol: Option<f64>,
 ) -> PyResult<Config> {
     let method = method_of(method)?;
-    if !matches!(dim, 2 | 3) {
-        return Err(value_error(format!("dim must be 2 or 3, got {dim}")));
-    }
+    let dim =
+        Dim::try_from(dim).map_err(|_| value_error(format!("dim must be 2 or 3, got {dim}")))?;
     if shells == 0 || clusters == Some(0) {
         return Err(value_error("shells and clusters must be at least 1"));
     }

@@ -6,6 +6,7 @@
 //! psi_l = |sum_a w_a exp(i l theta_a)| / sum w.
 
 use crate::geom::vector::{dot, norm2, Vec3};
+use crate::geom::Dim;
 
 /// Legendre polynomials P_4 and P_6.
 fn legendre(l: u32, x: f64) -> f64 {
@@ -48,8 +49,8 @@ pub fn psi_l(l: u32, bonds: &[Vec3], weights: &[f64]) -> f64 {
 }
 
 /// (Q4, Q6) in 3D or (psi4, psi6) in 2D.
-pub fn order_pair(dim: usize, bonds: &[Vec3], weights: &[f64]) -> [f64; 2] {
-    let f = if dim == 3 { q_l } else { psi_l };
+pub fn order_pair(dim: Dim, bonds: &[Vec3], weights: &[f64]) -> [f64; 2] {
+    let f = if dim == Dim::Three { q_l } else { psi_l };
     [f(4, bonds, weights), f(6, bonds, weights)]
 }
 
@@ -99,20 +100,29 @@ mod tests {
         let (fcc, areas) = lattice_bonds(Cubic::FaceCentred);
         assert_eq!(fcc.len(), 12, "the 6 zero-area facets are not neighbours");
         let ones = vec![1.0; 12];
-        assert!(close(order_pair(3, &fcc, &ones), REFERENCES[0].1));
-        assert!(close(order_pair(3, &fcc, &areas), REFERENCES[0].1));
+        assert!(close(order_pair(Dim::Three, &fcc, &ones), REFERENCES[0].1));
+        assert!(close(order_pair(Dim::Three, &fcc, &areas), REFERENCES[0].1));
         let (bcc, areas) = lattice_bonds(Cubic::BodyCentred);
         assert_eq!(bcc.len(), 14);
-        assert!(close(order_pair(3, &bcc, &[1.0; 14]), [0.03637, 0.51069]));
-        assert!(close(order_pair(3, &bcc, &areas), [0.22403, 0.56694]));
+        assert!(close(
+            order_pair(Dim::Three, &bcc, &[1.0; 14]),
+            [0.03637, 0.51069]
+        ));
+        assert!(close(
+            order_pair(Dim::Three, &bcc, &areas),
+            [0.22403, 0.56694]
+        ));
         let nearest: Vec<Vec3> = bcc.iter().filter(|b| norm2(b) < 0.8).copied().collect();
         assert_eq!(nearest.len(), 8);
         assert!(close(
-            order_pair(3, &nearest, &[1.0; 8]),
+            order_pair(Dim::Three, &nearest, &[1.0; 8]),
             [0.50918, 0.62854]
         ));
         let (sc, _) = lattice_bonds(Cubic::Simple);
-        assert!(close(order_pair(3, &sc, &[1.0; 6]), [0.76376, 0.35355]));
+        assert!(close(
+            order_pair(Dim::Three, &sc, &[1.0; 6]),
+            [0.76376, 0.35355]
+        ));
     }
 
     #[test]
@@ -131,7 +141,10 @@ mod tests {
             hcp.push([r * t.cos(), r * t.sin(), h]);
             hcp.push([r * t.cos(), r * t.sin(), -h]);
         }
-        assert!(close(order_pair(3, &hcp, &[1.0; 12]), REFERENCES[1].1));
+        assert!(close(
+            order_pair(Dim::Three, &hcp, &[1.0; 12]),
+            REFERENCES[1].1
+        ));
         let g = (1.0 + 5.0f64.sqrt()) / 2.0;
         let mut ico = Vec::new();
         for a in [1.0, -1.0] {
@@ -139,7 +152,10 @@ mod tests {
                 ico.extend([[0.0, a, b], [a, b, 0.0], [b, 0.0, a]]);
             }
         }
-        assert!(close(order_pair(3, &ico, &[1.0; 12]), REFERENCES[2].1));
+        assert!(close(
+            order_pair(Dim::Three, &ico, &[1.0; 12]),
+            REFERENCES[2].1
+        ));
     }
 
     #[test]
@@ -150,7 +166,7 @@ mod tests {
                 [t.cos(), t.sin(), 0.0]
             })
             .collect();
-        let [psi4, psi6] = order_pair(2, &hexagon, &[1.0; 6]);
+        let [psi4, psi6] = order_pair(Dim::Two, &hexagon, &[1.0; 6]);
         assert!(psi4 < 1e-12 && (psi6 - 1.0).abs() < 1e-12);
         let square = [
             [1.0, 0.0, 0.0],
@@ -158,7 +174,7 @@ mod tests {
             [-1.0, 0.0, 0.0],
             [0.0, -1.0, 0.0],
         ];
-        let [psi4, psi6] = order_pair(2, &square, &[1.0; 4]);
+        let [psi4, psi6] = order_pair(Dim::Two, &square, &[1.0; 4]);
         assert!((psi4 - 1.0).abs() < 1e-12 && psi6 < 1e-12);
     }
 }

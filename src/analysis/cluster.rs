@@ -10,6 +10,7 @@ use super::rdf;
 use crate::analysis::tuning::{CURVE_WIDEST, RDF_BIN};
 use crate::delaunay::Delaunay3;
 use crate::geom::vector::{norm2, sub, Vec3};
+use crate::geom::Dim;
 use crate::voronoi::{planar_cells, Cell, Voronoi3, VoronoiError};
 use serde::{Deserialize, Serialize};
 
@@ -85,8 +86,8 @@ pub struct ClusterRecord {
 }
 
 /// Volume of a sphere of diameter 1 (3D) or area of such a disk (2D).
-pub fn particle_volume(dim: usize) -> f64 {
-    if dim == 3 {
+pub fn particle_volume(dim: Dim) -> f64 {
+    if dim == Dim::Three {
         std::f64::consts::PI / 6.0
     } else {
         std::f64::consts::PI / 4.0
@@ -101,7 +102,7 @@ pub fn particle_volume(dim: usize) -> f64 {
 /// in no shell lying farther out than the reported ones).
 pub fn measure(
     index: u64,
-    dim: usize,
+    dim: Dim,
     centres: &[Vec3],
     reported: u32,
     contact_tol: f64,
@@ -208,8 +209,8 @@ pub fn measure(
 }
 
 /// The Voronoi cells of `which` among all `centres`.
-fn cells_of(dim: usize, centres: &[Vec3], which: &[u32]) -> Result<Vec<Cell>, VoronoiError> {
-    if dim == 3 {
+fn cells_of(dim: Dim, centres: &[Vec3], which: &[u32]) -> Result<Vec<Cell>, VoronoiError> {
+    if dim == Dim::Three {
         let dt = Delaunay3::new(centres.to_vec())?;
         let mut scratch = Default::default();
         let voronoi = Voronoi3::new(&dt);
@@ -251,7 +252,7 @@ mod tests {
         points.sort_by(|p, q| norm2(&sub(p, &centre)).total_cmp(&norm2(&sub(q, &centre))));
         let centred: Vec<Vec3> = points.iter().map(|p| sub(p, &centre)).collect();
         assert_eq!(centred[0], [0.0; 3]);
-        let r = measure(0, 3, &centred, 2, 1e-9).unwrap();
+        let r = measure(0, Dim::Three, &centred, 2, 1e-9).unwrap();
         assert_eq!(r.central_contacts, 12);
         let phi = std::f64::consts::PI / (3.0 * 2f64.sqrt());
         assert!((r.central_phi.unwrap() - phi).abs() < 1e-12);
@@ -277,7 +278,7 @@ mod tests {
         let centre = points[points.len() / 2 + 6];
         points.sort_by(|p, q| norm2(&sub(p, &centre)).total_cmp(&norm2(&sub(q, &centre))));
         let centred: Vec<Vec3> = points.iter().map(|p| sub(p, &centre)).collect();
-        let r = measure(0, 2, &centred, 2, 1e-9).unwrap();
+        let r = measure(0, Dim::Two, &centred, 2, 1e-9).unwrap();
         assert_eq!(r.central_contacts, 6);
         let phi = std::f64::consts::PI / (2.0 * 3f64.sqrt());
         assert!((r.central_phi.unwrap() - phi).abs() < 1e-12);

@@ -19,6 +19,7 @@
 
 use super::stats::{Estimate, Ratio};
 use crate::geom::vector::Vec3;
+use crate::geom::Dim;
 use crate::surface::caged;
 use serde::{Deserialize, Serialize};
 
@@ -48,14 +49,14 @@ impl Diagnosis {
 /// vector from i to j, `held[i]` marks spheres never removed, `periodic`
 /// takes the box's translations off the degrees of freedom.
 pub fn diagnose(
-    dim: usize,
+    dim: Dim,
     contacts: &[Vec<u32>],
     bond: impl Fn(usize, usize) -> Vec3,
     held: &[bool],
     periodic: bool,
 ) -> Diagnosis {
     let n = contacts.len();
-    let needed = dim as u32 + 1;
+    let needed = dim.count() as u32 + 1;
     let mut count: Vec<u32> = contacts.iter().map(|c| c.len() as u32).collect();
     let mut rattler = vec![false; n];
     let mut queue: Vec<usize> = (0..n).filter(|&i| !held[i] && count[i] < needed).collect();
@@ -92,13 +93,17 @@ pub fn diagnose(
         constraints += kept.map(|j| if held[j] { 2 } else { 1 }).sum::<u64>();
         locally_jammed[i] = caged(dim, &bonds);
     }
-    let translations = if periodic && free > 0 { dim as u64 } else { 0 };
+    let translations = if periodic && free > 0 {
+        dim.count() as u64
+    } else {
+        0
+    };
     Diagnosis {
         rattler,
         contacts: count,
         locally_jammed,
         constraints: constraints / 2,
-        freedoms: dim as u64 * free - translations,
+        freedoms: dim.count() as u64 * free - translations,
     }
 }
 
@@ -198,7 +203,7 @@ mod tests {
         let sides = Some([4.0 * a; 3]);
         let c = network(&p, sides, 1e-9);
         let d = diagnose(
-            3,
+            Dim::Three,
             &c,
             |i, j| min_image(&p[i], &p[j], sides),
             &vec![false; p.len()],
@@ -230,7 +235,7 @@ mod tests {
         let c: Vec<Vec<u32>> = vec![vec![1, 2, 3, 4], vec![0], vec![0], vec![0], vec![0]];
         let bond = |i: usize, j: usize| sub(&p[j], &p[i]);
         let pinned = [false, false, true, true, true];
-        let d = diagnose(3, &c, bond, &pinned, false);
+        let d = diagnose(Dim::Three, &c, bond, &pinned, false);
         assert_eq!(d.rattler, vec![true, true, false, false, false]);
         assert_eq!(d.freedoms, 0);
         // With a fourth held sphere opposite, S stays (4 contacts) and is
@@ -241,7 +246,7 @@ mod tests {
         let c4: Vec<Vec<u32>> = vec![vec![2, 3, 4, 5], vec![], vec![0], vec![0], vec![0], vec![0]];
         let bond4 = |i: usize, j: usize| sub(&p4[j], &p4[i]);
         let d4 = diagnose(
-            3,
+            Dim::Three,
             &c4,
             bond4,
             &[false, false, true, true, true, true],
@@ -266,7 +271,13 @@ mod tests {
         p.extend(dirs);
         let c: Vec<Vec<u32>> = vec![vec![1, 2, 3, 4], vec![0], vec![0], vec![0], vec![0]];
         let bond = |i: usize, j: usize| sub(&p[j], &p[i]);
-        let d = diagnose(3, &c, bond, &[false, true, true, true, true], false);
+        let d = diagnose(
+            Dim::Three,
+            &c,
+            bond,
+            &[false, true, true, true, true],
+            false,
+        );
         assert!(!d.rattler[0] && !d.locally_jammed[0]);
     }
 
@@ -283,7 +294,7 @@ mod tests {
         let sides = Some([3.0 * a; 3]);
         let c = network(&p, sides, 1e-9);
         let bond = |i: usize, j: usize| min_image(&p[i], &p[j], sides);
-        let d = diagnose(3, &c, bond, &vec![false; p.len()], true);
+        let d = diagnose(Dim::Three, &c, bond, &vec![false; p.len()], true);
         assert!(d.contacts.iter().all(|&k| k == 4));
         assert!(d.rattler.iter().all(|&r| !r));
         assert!(d.locally_jammed.iter().all(|&j| j));
@@ -306,7 +317,7 @@ mod tests {
         let sides = Some([6.0 * s3, 12.0, 1e3]);
         let c = network(&h, sides, 1e-9);
         let bond = |i: usize, j: usize| min_image(&h[i], &h[j], sides);
-        let d = diagnose(2, &c, bond, &vec![false; h.len()], true);
+        let d = diagnose(Dim::Two, &c, bond, &vec![false; h.len()], true);
         assert!(d.contacts.iter().all(|&k| k == 3), "{:?}", d.contacts);
         assert!(d.rattler.iter().all(|&r| !r));
         assert!(d.locally_jammed.iter().all(|&j| j));

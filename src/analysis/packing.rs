@@ -20,6 +20,7 @@ use crate::delaunay::Delaunay3;
 use crate::geom::neighbours::{min_image, within};
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::{norm2, Vec3};
+use crate::geom::Dim;
 use crate::voronoi::{periodic_cells_with, Cell, Voronoi3, VoronoiError};
 use serde::{Deserialize, Serialize};
 
@@ -103,7 +104,13 @@ pub fn jamming_of_packing(positions: &[Vec3], sides: [f64; 3], tol: f64) -> Diag
     let sides = Some(sides);
     let contacts = network(&gaps(positions, sides, tol), tol);
     let bond = |i: usize, j: usize| min_image(&positions[i], &positions[j], sides);
-    diagnose(3, &contacts, bond, &vec![false; positions.len()], true)
+    diagnose(
+        Dim::Three,
+        &contacts,
+        bond,
+        &vec![false; positions.len()],
+        true,
+    )
 }
 
 /// The box that bounds the centres of a finite sample: its lowest and
@@ -210,7 +217,7 @@ pub fn analyse_spheres(
         Some(_) => &cells[analysed[a]],
         None => &cells[a],
     };
-    let v = particle_volume(3);
+    let v = particle_volume(Dim::Three);
     let near = gaps(positions, sides, contact_tol.max(CURVE_WIDEST));
     // The sample's edge is held, as the rest of the packing would hold it.
     let mut held = vec![sides.is_none(); n];
@@ -219,7 +226,13 @@ pub fn analyse_spheres(
     }
     let diagnosis = |tol: f64| {
         let bond = |i: usize, j: usize| bond(i, j);
-        diagnose(3, &network(&near, tol), bond, &held, sides.is_some())
+        diagnose(
+            Dim::Three,
+            &network(&near, tol),
+            bond,
+            &held,
+            sides.is_some(),
+        )
     };
     let at_tol = diagnosis(contact_tol);
     let mut each = PerSphere::new(n, held.clone());
@@ -280,8 +293,8 @@ pub fn analyse_spheres(
             .map(|f| bond(i, f.neighbour as usize))
             .collect();
         let areas: Vec<f64> = cell.facets.iter().map(|f| f.area).collect();
-        let [q4, q6] = order_pair(3, &bonds, &vec![1.0; bonds.len()]);
-        let [w4, w6] = order_pair(3, &bonds, &areas);
+        let [q4, q6] = order_pair(Dim::Three, &bonds, &vec![1.0; bonds.len()]);
+        let [w4, w6] = order_pair(Dim::Three, &bonds, &areas);
         for (s, q) in order_sums.iter_mut().zip([q4, q6, w4, w6]) {
             s.add(q, 1.0);
         }
@@ -429,7 +442,7 @@ fn radial_distribution(
     }
     let centres = analysed.len().max(1) as f64;
     let counts = counts.iter().map(|&n| (n as f64, (n as f64).sqrt()));
-    RadialDistribution::from_counts(3, density, centres, counts)
+    RadialDistribution::from_counts(Dim::Three, density, centres, counts)
 }
 
 #[cfg(test)]
@@ -464,7 +477,7 @@ mod tests {
             assert_eq!(s.crystalline.fcc + s.crystalline.hcp, 1.0);
             // g(r): the 12 neighbours at distance 1.
             let one = rdf::bin_of(1.0);
-            let shell = rdf::bin_volume(3, one);
+            let shell = rdf::bin_volume(Dim::Three, one);
             assert!((s.rdf.g[one] * shell * s.rdf.density - 12.0).abs() < 1e-9);
         }
     }

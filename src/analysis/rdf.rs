@@ -3,6 +3,7 @@
 //! packings (around every analysed sphere).
 
 use crate::analysis::tuning::RDF_BIN;
+use crate::geom::Dim;
 use serde::{Deserialize, Serialize};
 
 /// The bin of distance `r`: the nearest multiple of [`RDF_BIN`].
@@ -12,10 +13,10 @@ pub fn bin_of(r: f64) -> usize {
 
 /// The volume (2D: area) of bin `b`: the shell between its edges,
 /// (b -+ 1/2) x RDF_BIN (the first bin starts at 0).
-pub fn bin_volume(dim: usize, b: usize) -> f64 {
+pub fn bin_volume(dim: Dim, b: usize) -> f64 {
     let centre = b as f64 * RDF_BIN;
     let (lo, hi) = ((centre - 0.5 * RDF_BIN).max(0.0), centre + 0.5 * RDF_BIN);
-    if dim == 3 {
+    if dim == Dim::Three {
         4.0 / 3.0 * std::f64::consts::PI * (hi.powi(3) - lo.powi(3))
     } else {
         std::f64::consts::PI * (hi * hi - lo * lo)
@@ -39,7 +40,7 @@ impl RadialDistribution {
     /// g(r) from each bin's count of neighbours around `centres` centres
     /// and the count's standard error, in `dim` dimensions at `density`.
     pub fn from_counts(
-        dim: usize,
+        dim: Dim,
         density: f64,
         centres: f64,
         counts: impl IntoIterator<Item = (f64, f64)>,
@@ -69,7 +70,7 @@ mod tests {
     /// volume, in 3D and 2D.
     #[test]
     fn an_ideal_gas_has_g_one() {
-        for dim in [3, 2] {
+        for dim in [Dim::Three, Dim::Two] {
             let density = 0.7;
             let counts = (0..50).map(|b| (3.0 * density * bin_volume(dim, b), 0.0));
             let rdf = RadialDistribution::from_counts(dim, density, 3.0, counts);

@@ -7,6 +7,7 @@ use super::jamming::{JammingRatios, JammingSummary};
 pub use super::rdf::RadialDistribution;
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
 use crate::analysis::tuning::PHI_BINS;
+use crate::geom::Dim;
 use serde::{Deserialize, Serialize};
 
 /// Averages over one shell, or over all reported shells pooled.
@@ -90,7 +91,7 @@ pub struct CurvePoint {
 
 /// Summarises `records` (in cluster order) of clusters in `dim` dimensions;
 /// with a bootstrap over clusters, the shells' means get their intervals.
-pub fn summarise(dim: usize, records: &[ClusterRecord], bootstrap: Option<Bootstrap>) -> Summary {
+pub fn summarise(dim: Dim, records: &[ClusterRecord], bootstrap: Option<Bootstrap>) -> Summary {
     let reported = records.first().map_or(0, |r| r.shells.len());
     let shells: Vec<ShellSummary> = (0..reported)
         .map(|k| shell_summary(k.to_string(), records, dim, &[k], bootstrap))
@@ -144,7 +145,7 @@ pub fn summarise(dim: usize, records: &[ClusterRecord], bootstrap: Option<Bootst
 fn shell_summary(
     name: String,
     records: &[ClusterRecord],
-    dim: usize,
+    dim: Dim,
     ks: &[usize],
     bootstrap: Option<Bootstrap>,
 ) -> ShellSummary {
@@ -242,7 +243,7 @@ fn contact_curve(records: &[ClusterRecord], reported: usize) -> Vec<CurvePoint> 
 
 /// g(r) around the central sphere: the mean count per bin over clusters
 /// and its standard error.
-fn radial_distribution(dim: usize, records: &[ClusterRecord], density: f64) -> RadialDistribution {
+fn radial_distribution(dim: Dim, records: &[ClusterRecord], density: f64) -> RadialDistribution {
     let bins = records.first().map_or(0, |r| r.radial.len());
     let c = records.len() as f64;
     let counts = (0..bins).map(|b| {
@@ -260,7 +261,7 @@ mod tests {
     use crate::analysis::ShellSums;
 
     fn record(index: u64, contacts: u32, volume: f64) -> ClusterRecord {
-        let v = particle_volume(3);
+        let v = particle_volume(Dim::Three);
         let central = ShellSums {
             spheres: 1,
             contacts,
@@ -295,9 +296,9 @@ mod tests {
 
     #[test]
     fn both_kinds_of_phi_and_the_histograms() {
-        let v = particle_volume(3);
+        let v = particle_volume(Dim::Three);
         let records = [record(0, 4, 1.0), record(1, 6, 2.0)];
-        let s = summarise(3, &records, None);
+        let s = summarise(Dim::Three, &records, None);
         let c = &s.shells[0];
         assert_eq!(c.contacts.unwrap().mean, 5.0);
         assert!((c.phi_mean.unwrap().mean - 0.75 * v).abs() < 1e-15);

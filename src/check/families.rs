@@ -2,6 +2,7 @@
 //! on. Every family is fixed by its parameters and seed.
 
 use crate::cluster::local::{grow, Rule};
+use crate::geom::Dim;
 use crate::lattice::Cubic;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -66,7 +67,7 @@ pub fn generate(spec: &Spec) -> Vec<[f64; 3]> {
             }
             p
         }
-        Family::CageCluster => grow(Rule::Cage, 3, 3, &mut rng).centres,
+        Family::CageCluster => grow(Rule::Cage, Dim::Three, 3, &mut rng).centres,
         Family::NearDuplicates => {
             let mut p = Vec::with_capacity(2 * spec.n);
             for _ in 0..spec.n {

@@ -22,6 +22,7 @@ use super::local::{grow, Rule};
 use super::{random_unit, Cluster, ClusterMethod};
 use crate::cluster::tuning::{MAX_EVENTS, TIE, TOUCH};
 use crate::geom::vector::{add, cross, dot, norm2, scale, sub, Vec3};
+use crate::geom::Dim;
 use rand_chacha::ChaCha8Rng;
 
 /// Spheres dropped per cluster by default: the smallest number, scanned in
@@ -31,8 +32,8 @@ use rand_chacha::ChaCha8Rng;
 /// 2D: 80 drops left 1 and 4 of 1000 clusters (seeds 1 and 5) changing by
 /// 400 drops, 100 none.
 /// Checked by a test in `ensemble.rs`.
-pub fn default_drops(dim: usize) -> u32 {
-    if dim == 3 {
+pub fn default_drops(dim: Dim) -> u32 {
+    if dim == Dim::Three {
         500
     } else {
         100
@@ -46,7 +47,7 @@ pub struct DropRoll {
 
 impl ClusterMethod for DropRoll {
     /// The drops fix how far the cluster grows, so `shells` is not used.
-    fn grow(&self, dim: usize, _shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
+    fn grow(&self, dim: Dim, _shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
         drop_cluster(dim, self.drops, rng)
     }
 }
@@ -81,7 +82,7 @@ pub enum Unsettled {
 /// shell parked to saturation, then `drops` spheres dropped from uniformly
 /// random directions and rolled to rest. Spheres that do not settle are
 /// counted in `unsettled` and not kept.
-pub fn drop_cluster(dim: usize, drops: u32, rng: &mut ChaCha8Rng) -> Cluster {
+pub fn drop_cluster(dim: Dim, drops: u32, rng: &mut ChaCha8Rng) -> Cluster {
     let mut cluster = grow(Rule::Park, dim, 1, rng);
     for _ in 0..drops {
         let direction = random_unit(dim, rng);
@@ -501,7 +502,12 @@ mod tests {
     #[test]
     fn dropped_spheres_rest_stably_without_overlap() {
         use rand::SeedableRng;
-        for (dim, stream) in [(3, 0), (3, 1), (2, 0), (2, 1)] {
+        for (dim, stream) in [
+            (Dim::Three, 0),
+            (Dim::Three, 1),
+            (Dim::Two, 0),
+            (Dim::Two, 1),
+        ] {
             let mut rng = ChaCha8Rng::seed_from_u64(21);
             rng.set_stream(stream);
             let c = drop_cluster(dim, 120, &mut rng);
@@ -518,10 +524,10 @@ mod tests {
                 let supports: Vec<usize> = (0..i)
                     .filter(|&k| (norm2(&sub(&p, &below[k])).sqrt() - 1.0).abs() <= 1e-9)
                     .collect();
-                assert!(supports.len() >= dim, "sphere {i} on {supports:?}");
+                assert!(supports.len() >= dim.count(), "sphere {i} on {supports:?}");
                 let held = (0..supports.len()).any(|a| {
                     (a + 1..supports.len()).any(|b| {
-                        if dim == 2 {
+                        if dim == Dim::Two {
                             return stable(&p, below, &[supports[a], supports[b]]);
                         }
                         (b + 1..supports.len())
@@ -544,7 +550,7 @@ mod tests {
         use rand::SeedableRng;
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         rng.set_stream(11);
-        let c = drop_cluster(3, 500, &mut rng);
+        let c = drop_cluster(Dim::Three, 500, &mut rng);
         for i in 0..c.centres.len() {
             for j in 0..i {
                 let d = norm2(&sub(&c.centres[i], &c.centres[j])).sqrt();

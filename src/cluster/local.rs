@@ -9,6 +9,7 @@
 use super::{contact_directions, random_unit, Cluster, ClusterMethod, Outcome};
 use crate::cluster::tuning::QUICK_DRAWS;
 use crate::geom::vector::{norm2, sub, Vec3};
+use crate::geom::Dim;
 use crate::surface::{caged, FreeSurface};
 use rand_chacha::ChaCha8Rng;
 
@@ -21,7 +22,7 @@ pub enum Rule {
 }
 
 impl ClusterMethod for Rule {
-    fn grow(&self, dim: usize, shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
+    fn grow(&self, dim: Dim, shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
         grow(*self, dim, shells, rng)
     }
 }
@@ -29,8 +30,11 @@ impl ClusterMethod for Rule {
 /// Grows a cluster in `dim` (3 or 2) dimensions by `rule` to `shells`
 /// shells (shell `shells` is the last one added; it closes the cells of the
 /// one inside it).
-pub fn grow(rule: Rule, dim: usize, shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
-    assert!(dim == 2 || dim == 3, "clusters are 2D or 3D");
+pub fn grow(rule: Rule, dim: Dim, shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
+    assert!(
+        dim == Dim::Two || dim == Dim::Three,
+        "clusters are 2D or 3D"
+    );
     let mut cluster = Cluster {
         dim,
         centres: vec![[0.0; 3]],
@@ -93,7 +97,7 @@ fn grow_around(
 
 /// A uniform random unit vector that places a free touching sphere, from a
 /// few plain draws; `None` if they all overlap.
-fn quick_draw(dim: usize, centre: &Vec3, near: &[Vec3], rng: &mut ChaCha8Rng) -> Option<Vec3> {
+fn quick_draw(dim: Dim, centre: &Vec3, near: &[Vec3], rng: &mut ChaCha8Rng) -> Option<Vec3> {
     for _ in 0..QUICK_DRAWS {
         let x = random_unit(dim, rng);
         let p = [0, 1, 2].map(|k| centre[k] + x[k]);
@@ -137,10 +141,18 @@ mod tests {
 
     #[test]
     fn cage_clusters_are_caged_and_do_not_overlap() {
-        for (dim, stream) in [(3, 0), (3, 1), (3, 2), (3, 3), (2, 0), (2, 1), (2, 2)] {
+        for (dim, stream) in [
+            (Dim::Three, 0),
+            (Dim::Three, 1),
+            (Dim::Three, 2),
+            (Dim::Three, 3),
+            (Dim::Two, 0),
+            (Dim::Two, 1),
+            (Dim::Two, 2),
+        ] {
             let c = grow(Rule::Cage, dim, 3, &mut rng(stream));
             no_overlaps(&c);
-            assert!(c.centres.iter().all(|p| dim == 3 || p[2] == 0.0));
+            assert!(c.centres.iter().all(|p| dim == Dim::Three || p[2] == 0.0));
             for &(i, outcome) in &c.outcomes {
                 let i = i as usize;
                 match outcome {
@@ -161,7 +173,13 @@ mod tests {
 
     #[test]
     fn parked_spheres_are_exactly_saturated_and_shells_are_graph_distances() {
-        for (dim, shells, stream) in [(3, 2, 0), (3, 2, 1), (3, 2, 2), (2, 3, 0), (2, 3, 1)] {
+        for (dim, shells, stream) in [
+            (Dim::Three, 2, 0),
+            (Dim::Three, 2, 1),
+            (Dim::Three, 2, 2),
+            (Dim::Two, 3, 0),
+            (Dim::Two, 3, 1),
+        ] {
             let c = grow(Rule::Park, dim, shells, &mut rng(stream));
             no_overlaps(&c);
             for &(i, outcome) in &c.outcomes {
@@ -179,10 +197,10 @@ mod tests {
 
     #[test]
     fn a_seed_and_stream_fix_the_cluster() {
-        let a = grow(Rule::Cage, 3, 2, &mut rng(7));
-        let b = grow(Rule::Cage, 3, 2, &mut rng(7));
+        let a = grow(Rule::Cage, Dim::Three, 2, &mut rng(7));
+        let b = grow(Rule::Cage, Dim::Three, 2, &mut rng(7));
         assert_eq!(a.centres, b.centres);
-        let c = grow(Rule::Cage, 3, 2, &mut rng(8));
+        let c = grow(Rule::Cage, Dim::Three, 2, &mut rng(8));
         assert_ne!(a.centres, c.centres);
     }
 }

@@ -12,6 +12,7 @@
 use super::{random_unit, Cluster, ClusterMethod};
 use crate::cluster::tuning::{MAX_CONTRACTIONS, TRAP_FACTOR, TRAP_LAST_OVERLAP, TRAP_OVERLAP};
 use crate::geom::vector::{norm2, scale, Vec3};
+use crate::geom::Dim;
 use crate::relax::sweeps::sweep;
 use crate::relax::{minimise, Outcome, RelaxParams, System};
 use rand::RngExt;
@@ -102,9 +103,9 @@ pub struct McmParams {
 }
 
 impl McmParams {
-    pub fn defaults(shells: u32, dim: usize) -> McmParams {
+    pub fn defaults(shells: u32, dim: Dim) -> McmParams {
         let side = 2.0 * shells as f64 + 3.0;
-        let spheres = if dim == 3 {
+        let spheres = if dim == Dim::Three {
             0.64 * side.powi(3)
         } else {
             0.82 * side * side
@@ -135,7 +136,7 @@ pub struct Mcm {
 
 impl ClusterMethod for Mcm {
     /// The contraction's own parameters fix the gas, so `shells` is not used.
-    fn grow(&self, dim: usize, _shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
+    fn grow(&self, dim: Dim, _shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
         let (mut cluster, run) = mcm_cluster(dim, &self.params, rng);
         cluster.stuck = run.stuck;
         cluster
@@ -161,14 +162,18 @@ pub struct McmRun {
 }
 
 /// An MCM cluster in `dim` dimensions.
-pub fn mcm_cluster(dim: usize, params: &McmParams, rng: &mut ChaCha8Rng) -> (Cluster, McmRun) {
+pub fn mcm_cluster(dim: Dim, params: &McmParams, rng: &mut ChaCha8Rng) -> (Cluster, McmRun) {
     let n = params.spheres as usize + 1;
-    let ball = if dim == 3 { 1.0 / 8.0 } else { 1.0 / 4.0 }; // (d / 2)^dim
-    let radius = (n as f64 * ball / params.initial_phi).powf(1.0 / dim as f64);
+    let ball = if dim == Dim::Three {
+        1.0 / 8.0
+    } else {
+        1.0 / 4.0
+    }; // (d / 2)^dim
+    let radius = (n as f64 * ball / params.initial_phi).powf(1.0 / dim.count() as f64);
     let mut p: Vec<Vec3> = vec![[0.0; 3]];
     for _ in 1..n {
         // Uniform in the ball (disk): direction times radius u^(1/dim).
-        let r = radius * rng.random::<f64>().powf(1.0 / dim as f64);
+        let r = radius * rng.random::<f64>().powf(1.0 / dim.count() as f64);
         p.push(scale(&random_unit(dim, rng), r));
     }
     let mut run = McmRun {
@@ -225,7 +230,7 @@ pub fn mcm_cluster(dim: usize, params: &McmParams, rng: &mut ChaCha8Rng) -> (Clu
     (cluster_of(dim, p), run)
 }
 
-fn cluster_of(dim: usize, centres: Vec<Vec3>) -> Cluster {
+fn cluster_of(dim: Dim, centres: Vec<Vec3>) -> Cluster {
     Cluster {
         dim,
         built_shell: vec![u32::MAX; centres.len()],
@@ -245,9 +250,9 @@ fn cluster_of(dim: usize, centres: Vec<Vec3>) -> Cluster {
 /// lightened until its overlaps would be [`TRAP_LAST_OVERLAP`], each stage
 /// relaxed to mechanical equilibrium, then taken away and the overlaps
 /// left removed.
-fn trap_cluster(dim: usize, p: &mut [Vec3], params: &McmParams, run: &mut McmRun) {
+fn trap_cluster(dim: Dim, p: &mut [Vec3], params: &McmParams, run: &mut McmRun) {
     let n = p.len() as f64;
-    let radius = if dim == 3 {
+    let radius = if dim == Dim::Three {
         (n / (8.0 * 0.64)).cbrt()
     } else {
         (n / (4.0 * 0.82)).sqrt()
@@ -342,7 +347,7 @@ mod tests {
     #[test]
     fn the_central_sphere_stays_and_no_overlap_is_left() {
         for protocol in ALL {
-            for dim in [3, 2] {
+            for dim in [Dim::Three, Dim::Two] {
                 let params = McmParams {
                     spheres: 120,
                     protocol,
@@ -354,7 +359,7 @@ mod tests {
                 assert!(!run.stuck, "{protocol:?} {dim}D: {run:?}");
                 assert!(run.contractions > 10, "{protocol:?} {dim}D: {run:?}");
                 for i in 0..c.centres.len() {
-                    assert!(dim == 3 || c.centres[i][2] == 0.0);
+                    assert!(dim == Dim::Three || c.centres[i][2] == 0.0);
                     for j in 0..i {
                         let d = norm2(&sub(&c.centres[i], &c.centres[j])).sqrt();
                         assert!(
@@ -374,7 +379,7 @@ mod tests {
     /// its cluster is no larger (the protocols share the start).
     #[test]
     fn step_reduction_compresses_at_least_as_far_as_the_paper() {
-        for dim in [3, 2] {
+        for dim in [Dim::Three, Dim::Two] {
             let radius = |protocol| {
                 let params = McmParams {
                     spheres: 120,

@@ -14,6 +14,7 @@ pub mod mcm;
 pub mod tuning;
 
 use crate::geom::vector::{norm2, sub, Vec3};
+use crate::geom::Dim;
 use droproll::{default_drops, DropRoll};
 use local::Rule;
 use mcm::{Mcm, McmParams, MCM_CONTACT_TOL};
@@ -29,7 +30,7 @@ pub trait ClusterMethod: Sync {
     /// Grows a cluster in `dim` (3 or 2) dimensions with `shells` shells
     /// around the central sphere (shell `shells` closes the cells of the
     /// one inside it), drawing from `rng` alone.
-    fn grow(&self, dim: usize, shells: u32, rng: &mut ChaCha8Rng) -> Cluster;
+    fn grow(&self, dim: Dim, shells: u32, rng: &mut ChaCha8Rng) -> Cluster;
 
     /// The gap below which its spheres are in contact.
     fn contact_tol(&self) -> f64 {
@@ -82,7 +83,7 @@ pub enum MethodConfig {
 impl MethodConfig {
     /// `method` with its default parameters for `shells` shells in `dim`
     /// dimensions.
-    pub fn defaults(method: Method, dim: usize, shells: u32) -> MethodConfig {
+    pub fn defaults(method: Method, dim: Dim, shells: u32) -> MethodConfig {
         match method {
             Method::Cage => MethodConfig::Cage,
             Method::Park => MethodConfig::Park,
@@ -137,7 +138,7 @@ pub enum Outcome {
 #[derive(Clone, Debug)]
 pub struct Cluster {
     /// 3 or 2.
-    pub dim: usize,
+    pub dim: Dim,
     pub centres: Vec<Vec3>,
     /// Construction shell of each sphere.
     pub built_shell: Vec<u32>,
@@ -150,8 +151,8 @@ pub struct Cluster {
 }
 
 /// Uniform on the unit sphere (3D) or circle (2D, z = 0).
-pub fn random_unit(dim: usize, rng: &mut ChaCha8Rng) -> Vec3 {
-    if dim == 3 {
+pub fn random_unit(dim: Dim, rng: &mut ChaCha8Rng) -> Vec3 {
+    if dim == Dim::Three {
         random_direction(rng)
     } else {
         let t = std::f64::consts::TAU * rng.random::<f64>();
@@ -191,7 +192,7 @@ mod tests {
     fn method_names_are_the_json_names() {
         for m in Method::ALL {
             assert_eq!(serde_json::to_value(m).unwrap(), m.name());
-            assert_eq!(MethodConfig::defaults(m, 3, 3).kind(), m);
+            assert_eq!(MethodConfig::defaults(m, Dim::Three, 3).kind(), m);
         }
     }
 }

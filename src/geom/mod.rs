@@ -2,6 +2,7 @@
 //! small vector helpers.
 
 pub mod circumcentre;
+pub mod dim;
 mod double_double;
 pub mod hilbert;
 pub mod integer;
@@ -11,4 +12,5 @@ pub mod predicates;
 pub mod tuning;
 pub mod vector;
 
+pub use dim::Dim;
 pub use predicates::{incircle, insphere, orient2d, orient3d, Sign};

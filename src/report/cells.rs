@@ -4,6 +4,7 @@
 
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::Vec3;
+use crate::geom::Dim;
 use crate::report::tuning::{ROWS_PER_TASK, TASKS_PER_BATCH};
 use crate::voronoi::parts::{in_batches, parts_for, PartCells, Partition};
 use crate::voronoi::periodic::PeriodicPartition;
@@ -15,7 +16,7 @@ use std::io::{self, Write};
 /// What the cells were computed from, for the header and the JSON.
 pub struct CellsSource<'a> {
     pub input: &'a str,
-    pub dim: usize,
+    pub dim: Dim,
     /// The sides of the periodic box, if periodic.
     /// The sides of the periodic box (two in 2D), if periodic.
     pub periodic_box: Option<Vec<f64>>,
@@ -88,7 +89,11 @@ impl<'w> CellsWriter<'w> {
     ) -> io::Result<Self> {
         match format {
             CellsFormat::Text | CellsFormat::Table => {
-                let what = if source.dim == 2 { "area" } else { "volume" };
+                let what = if source.dim == Dim::Two {
+                    "area"
+                } else {
+                    "volume"
+                };
                 let geometry = match source.periodic_box.as_deref() {
                     Some([a, b, c]) if a == b && b == c => format!("periodic cube of side {a}"),
                     Some([a, b]) if a == b => format!("periodic square of side {a}"),
@@ -358,7 +363,7 @@ mod tests {
     fn written(format: CellsFormat) -> String {
         let source = CellsSource {
             input: "in.txt",
-            dim: 3,
+            dim: Dim::Three,
             periodic_box: None,
         };
         let mut out = Vec::new();

@@ -6,6 +6,7 @@ use crate::analysis::summary::ShellSummary;
 use crate::cluster::mcm::{Mcm, Protocol};
 use crate::cluster::{Method, MethodConfig};
 use crate::ensemble::{contact_tol, EnsembleResult};
+use crate::geom::Dim;
 use std::fmt::Write;
 
 /// `mean ± error` with `digits` decimals; "-" when nothing was measured.
@@ -238,7 +239,7 @@ fn shell_label(shell: &str) -> String {
 pub fn summary_table(result: &EnsembleResult) -> String {
     let c = &result.config;
     let s = &result.summary;
-    let (q4, q6) = if c.dim == 3 {
+    let (q4, q6) = if c.dim == Dim::Three {
         ("Q4", "Q6")
     } else {
         ("psi4", "psi6")

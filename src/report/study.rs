@@ -19,6 +19,7 @@ use crate::analyze::{analyse_sample, AnalyzeError, AnalyzeOptions};
 use crate::cluster::mcm::MCM_CONTACT_TOL;
 use crate::cluster::{Method, MethodConfig};
 use crate::ensemble::{self, EnsembleError, EnsembleResult};
+use crate::geom::Dim;
 use crate::io::sample::{Frames, SampleError};
 use crate::packing::{pack, Packing, PackingParams};
 use crate::report::write_atomic;
@@ -217,11 +218,15 @@ pub fn gather(
         }
     }
     let mut by_dim = [Vec::new(), Vec::new()];
-    let dims: &[usize] = if extras.with_2d { &[3, 2] } else { &[3] };
+    let dims: &[Dim] = if extras.with_2d {
+        &[Dim::Three, Dim::Two]
+    } else {
+        &[Dim::Three]
+    };
     for &dim in dims {
         for method in Method::ALL {
             let name = method.name();
-            let ensembles = &mut by_dim[3 - dim];
+            let ensembles = &mut by_dim[(dim == Dim::Two) as usize];
             if let Some(r) = loaded
                 .iter()
                 .find(|r| r.config.method.kind() == method && r.config.dim == dim)
@@ -235,7 +240,7 @@ pub fn gather(
                 config.clusters
             );
             // The 3D logs keep their names of before the 2D ones existed.
-            let stem = if dim == 3 {
+            let stem = if dim == Dim::Three {
                 format!("ensemble-{name}")
             } else {
                 format!("ensemble-{name}-2d")
@@ -306,15 +311,15 @@ pub fn gather(
 fn pictures(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Picture>, ReportError> {
     let mut out = Vec::new();
     for (name, r) in ensembles {
-        for dim in [3, 2] {
-            let config = if dim == 3 {
+        for dim in [Dim::Three, Dim::Two] {
+            let config = if dim == Dim::Three {
                 r.config.clone()
             } else {
-                ensemble::default_config(r.config.method.kind(), 2, r.config.shells, None)
+                ensemble::default_config(r.config.method.kind(), Dim::Two, r.config.shells, None)
             };
             let cluster = ensemble::grow_cluster(&config, 0);
             let shells = contact_shells(&cluster.centres, ensemble::contact_tol(&config));
-            let polygons = if dim == 2 {
+            let polygons = if dim == Dim::Two {
                 let flat: Vec<[f64; 2]> = cluster.centres.iter().map(|p| [p[0], p[1]]).collect();
                 let cells =
                     planar_cells_with_polygons(&flat).map_err(|source| ReportError::Cells {
@@ -341,7 +346,7 @@ fn pictures(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Picture>, Repo
 /// One cluster to picture: its centres, shells and (2D) cell polygons.
 pub struct Picture {
     pub method: String,
-    pub dim: usize,
+    pub dim: Dim,
     pub centres: Vec<[f64; 3]>,
     pub shells: Vec<u32>,
     /// The last reported shell.
@@ -1098,7 +1103,7 @@ fn cost_and_clusters(dir: &Path, study: &Study) -> Result<String, ReportError> {
     md.push_str("## One cluster per method\n\n");
     md.push_str("Cluster 0 of each ensemble seen from +z, coloured by shell (contact-graph distance from the central sphere); the grey shell closes the cells of the one inside it. 3D clusters are cut through the central sphere and their lower half drawn from above, far spheres first; 2D clusters (the same method on disks) with the Voronoi cells of the reported shells.\n\n");
     for c in &study.pictures {
-        let title = if c.dim == 3 {
+        let title = if c.dim == Dim::Three {
             format!(
                 "{}, 3D: cluster 0, the half z <= 0 seen from above",
                 c.method

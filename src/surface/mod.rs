@@ -10,12 +10,13 @@ pub mod polytope;
 pub mod tuning;
 
 use crate::geom::vector::Vec3;
+use crate::geom::Dim;
 use rand::RngExt;
 
 /// Whether unit `directions` (z = 0 in 2D) lie in no closed hemisphere
 /// (half-circle): the origin strictly inside their convex hull, exactly.
-pub fn caged(dim: usize, directions: &[Vec3]) -> bool {
-    if dim == 3 {
+pub fn caged(dim: Dim, directions: &[Vec3]) -> bool {
+    if dim == Dim::Three {
         hull::caged3(directions)
     } else {
         let flat: Vec<[f64; 2]> = directions.iter().map(|d| [d[0], d[1]]).collect();
@@ -32,8 +33,8 @@ pub enum FreeSurface {
 
 impl FreeSurface {
     /// The free surface of the sphere at `centre` among `others`.
-    pub fn new(dim: usize, centre: &Vec3, others: &[Vec3]) -> FreeSurface {
-        if dim == 3 {
+    pub fn new(dim: Dim, centre: &Vec3, others: &[Vec3]) -> FreeSurface {
+        if dim == Dim::Three {
             FreeSurface::Sphere(polytope::FreePolytope::new(centre, others))
         } else {
             let flat: Vec<[f64; 2]> = others.iter().map(|p| [p[0], p[1]]).collect();

@@ -58,19 +58,79 @@ impl Sample {
     }
 }
 
+/// What is wrong with a packing file, and where (the line, from 1, when
+/// one line is to blame).
 #[derive(Debug, thiserror::Error)]
-#[error("{}{}: {message}", path.display(), line.map_or(String::new(), |l| format!(":{l}")))]
+#[error("{}{}: {problem}", path.display(), line.map_or(String::new(), |l| format!(":{l}")))]
 pub struct SampleError {
     pub path: PathBuf,
     pub line: Option<usize>,
-    pub message: String,
+    pub problem: Problem,
 }
 
-fn error(path: &Path, line: Option<usize>, message: impl Into<String>) -> SampleError {
+/// What is wrong in a packing file (words quoted from the file as they are).
+#[derive(Debug, thiserror::Error)]
+pub enum Problem {
+    #[error("cannot read: {0}")]
+    Read(std::io::Error),
+    #[error("{0:?} is not a number")]
+    NotANumber(String),
+    #[error("{0:?} is not finite")]
+    NotFinite(String),
+    #[error("expected x y z or x y z d, found {0} values")]
+    ColumnCount(usize),
+    #[error("every line must have as many values as the first")]
+    RaggedColumns,
+    #[error("no spheres")]
+    NoSpheres,
+    #[error("expected the number of {0}")]
+    NoCount(&'static str),
+    #[error("malformed Properties={0}")]
+    BadProperties(String),
+    #[error("Properties has no pos:R:3 column")]
+    NoPositions,
+    #[error("only orthorhombic Lattice=\"Lx 0 0 0 Ly 0 0 0 Lz\" boxes are supported")]
+    SkewLattice,
+    #[error("the header says {said} {what}, the file has {found}")]
+    CountMismatch {
+        said: usize,
+        found: usize,
+        what: &'static str,
+    },
+    #[error("expected {expected} columns{}", found.map_or(String::new(), |f| format!(", found {f}")))]
+    RowWidth {
+        expected: usize,
+        found: Option<usize>,
+    },
+    #[error("no ITEM: {0}")]
+    NoItem(&'static str),
+    #[error("triclinic boxes are not supported")]
+    Triclinic,
+    #[error("expected lo hi")]
+    NotLoHi,
+    #[error("no x y z, xu yu zu or xs ys zs columns")]
+    NoCoordinates,
+    #[error("not JSON: {0}")]
+    NotJson(serde_json::Error),
+    #[error("a JSON file that is not a `vorocage packing` result (schema vorocage-packing/1)")]
+    NotAPacking,
+    #[error("packing.{0} is not a positive number")]
+    NotPositive(&'static str),
+    #[error("packing.positions is not a list")]
+    PositionsNotAList,
+    #[error("packing.positions[{0}] is not three finite numbers")]
+    BadPosition(usize),
+    #[error("{0} bytes is not a whole number of 32-byte (x, y, z, d) records")]
+    RecordSize(usize),
+    #[error("record {0} has a non-finite value")]
+    NonFiniteRecord(usize),
+}
+
+fn error(path: &Path, line: Option<usize>, problem: Problem) -> SampleError {
     SampleError {
         path: path.to_path_buf(),
         line,
-        message: message.into(),
+        problem,
     }
 }
 
@@ -124,11 +184,10 @@ pub fn is_plain_columns(path: &Path) -> Result<bool, SampleError> {
     if path.extension().is_some_and(|e| e == "xyzd") {
         return Ok(false);
     }
-    let file =
-        std::fs::File::open(path).map_err(|e| error(path, None, format!("cannot read: {e}")))?;
+    let file = std::fs::File::open(path).map_err(|e| error(path, None, Problem::Read(e)))?;
     let mut head = Vec::new();
     for line in std::io::BufReader::new(file).lines().take(2) {
-        head.push(line.map_err(|e| error(path, None, format!("cannot read: {e}")))?);
+        head.push(line.map_err(|e| error(path, None, Problem::Read(e)))?);
     }
     let head: Vec<&str> = head.iter().map(String::as_str).collect();
     Ok(kind_of(&head) == Kind::Columns)
@@ -144,8 +203,8 @@ impl Frames {
                 starts: vec![0],
             });
         }
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| error(path, None, format!("cannot read: {e}")))?;
+        let text =
+            std::fs::read_to_string(path).map_err(|e| error(path, None, Problem::Read(e)))?;
         let lines: Vec<&str> = text.lines().collect();
         let (kind, starts) = match kind_of(&lines) {
             Kind::Lammps => (Kind::Lammps, lammps_frame_starts(&lines)),
@@ -259,9 +318,9 @@ fn is_numbers(line: &str) -> bool {
 fn number(path: &Path, line: usize, word: &str) -> Result<f64, SampleError> {
     let x: f64 = word
         .parse()
-        .map_err(|_| error(path, Some(line), format!("{word:?} is not a number")))?;
+        .map_err(|_| error(path, Some(line), Problem::NotANumber(word.into())))?;
     if !x.is_finite() {
-        return Err(error(path, Some(line), format!("{word:?} is not finite")));
+        return Err(error(path, Some(line), Problem::NotFinite(word.into())));
     }
     Ok(x)
 }
@@ -279,18 +338,10 @@ fn read_columns(path: &Path, text: &str) -> Result<Sample, SampleError> {
         }
         let words: Vec<&str> = line.split_whitespace().collect();
         if words.len() != 3 && words.len() != 4 {
-            return Err(error(
-                path,
-                Some(k + 1),
-                format!("expected x y z or x y z d, found {} values", words.len()),
-            ));
+            return Err(error(path, Some(k + 1), Problem::ColumnCount(words.len())));
         }
         if *width.get_or_insert(words.len()) != words.len() {
-            return Err(error(
-                path,
-                Some(k + 1),
-                "every line must have as many values as the first",
-            ));
+            return Err(error(path, Some(k + 1), Problem::RaggedColumns));
         }
         let v: Vec<f64> = words
             .iter()
@@ -303,7 +354,7 @@ fn read_columns(path: &Path, text: &str) -> Result<Sample, SampleError> {
         }
     }
     if positions.is_empty() {
-        return Err(error(path, None, "no spheres"));
+        return Err(error(path, None, Problem::NoSpheres));
     }
     Ok(Sample {
         positions,
@@ -325,7 +376,7 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
     let n: usize = lines[0]
         .trim()
         .parse()
-        .map_err(|_| error(path, Some(o + 1), "expected the number of spheres"))?;
+        .map_err(|_| error(path, Some(o + 1), Problem::NoCount("spheres")))?;
     let header = parse_key_values(lines.get(1).copied().unwrap_or(""));
     let get = |key: &str| {
         header
@@ -340,19 +391,15 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
         return Err(error(
             path,
             Some(o + 2),
-            format!("malformed Properties={properties}"),
+            Problem::BadProperties(properties.into()),
         ));
     }
     let mut column = 0;
     let (mut pos, mut size) = (None, None);
     for f in fields.chunks(3) {
-        let count: usize = f[2].parse().map_err(|_| {
-            error(
-                path,
-                Some(o + 2),
-                format!("malformed Properties={properties}"),
-            )
-        })?;
+        let count: usize = f[2]
+            .parse()
+            .map_err(|_| error(path, Some(o + 2), Problem::BadProperties(properties.into())))?;
         match f[0].to_ascii_lowercase().as_str() {
             "pos" if count == 3 => pos = Some(column),
             "radius" if count == 1 => size = Some((column, 2.0)),
@@ -361,7 +408,7 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
         }
         column += count;
     }
-    let pos = pos.ok_or_else(|| error(path, Some(o + 2), "Properties has no pos:R:3 column"))?;
+    let pos = pos.ok_or_else(|| error(path, Some(o + 2), Problem::NoPositions))?;
     let sides = match get("Lattice") {
         None => None,
         Some(lattice) => {
@@ -370,11 +417,7 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
                 .map(|w| number(path, o + 2, w))
                 .collect::<Result<_, _>>()?;
             if v.len() != 9 || [1, 2, 3, 5, 6, 7].iter().any(|&k| v[k] != 0.0) {
-                return Err(error(
-                    path,
-                    Some(o + 2),
-                    "only orthorhombic Lattice=\"Lx 0 0 0 Ly 0 0 0 Lz\" boxes are supported",
-                ));
+                return Err(error(path, Some(o + 2), Problem::SkewLattice));
             }
             Some([v[0], v[4], v[8]])
         }
@@ -393,10 +436,11 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
         return Err(error(
             path,
             None,
-            format!(
-                "the header says {n} spheres, the file has {}",
-                lines.len().saturating_sub(2)
-            ),
+            Problem::CountMismatch {
+                said: n,
+                found: lines.len().saturating_sub(2),
+                what: "spheres",
+            },
         ));
     }
     let mut positions = Vec::with_capacity(n);
@@ -407,7 +451,10 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
             return Err(error(
                 path,
                 Some(o + k + 3),
-                format!("expected {column} columns, found {}", words.len()),
+                Problem::RowWidth {
+                    expected: column,
+                    found: Some(words.len()),
+                },
             ));
         }
         let x = |c: usize| number(path, o + k + 3, words[c]);
@@ -476,18 +523,15 @@ fn lammps_frame_starts(lines: &[&str]) -> Vec<usize> {
 fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleError> {
     let find = |item: &str| lines.iter().position(|l| l.starts_with(item));
     let at = find("ITEM: NUMBER OF ATOMS")
-        .ok_or_else(|| error(path, None, "no ITEM: NUMBER OF ATOMS"))?;
+        .ok_or_else(|| error(path, None, Problem::NoItem("NUMBER OF ATOMS")))?;
     let n: usize = lines
         .get(at + 1)
         .and_then(|l| l.trim().parse().ok())
-        .ok_or_else(|| error(path, Some(o + at + 2), "expected the number of atoms"))?;
-    let b = find("ITEM: BOX BOUNDS").ok_or_else(|| error(path, None, "no ITEM: BOX BOUNDS"))?;
+        .ok_or_else(|| error(path, Some(o + at + 2), Problem::NoCount("atoms")))?;
+    let b =
+        find("ITEM: BOX BOUNDS").ok_or_else(|| error(path, None, Problem::NoItem("BOX BOUNDS")))?;
     if lines[b].contains("xy") {
-        return Err(error(
-            path,
-            Some(o + b + 1),
-            "triclinic boxes are not supported",
-        ));
+        return Err(error(path, Some(o + b + 1), Problem::Triclinic));
     }
     let flags: Vec<&str> = lines[b].split_whitespace().skip(3).collect();
     let periodic_axes = flags.iter().filter(|f| **f == "pp").count();
@@ -501,12 +545,12 @@ fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleE
             .get(b + 1 + k)
             .map_or(vec![], |l| l.split_whitespace().collect());
         if words.len() < 2 {
-            return Err(error(path, Some(o + b + 2 + k), "expected lo hi"));
+            return Err(error(path, Some(o + b + 2 + k), Problem::NotLoHi));
         }
         lo[k] = number(path, o + b + 2 + k, words[0])?;
         sides[k] = number(path, o + b + 2 + k, words[1])? - lo[k];
     }
-    let a = find("ITEM: ATOMS").ok_or_else(|| error(path, None, "no ITEM: ATOMS"))?;
+    let a = find("ITEM: ATOMS").ok_or_else(|| error(path, None, Problem::NoItem("ATOMS")))?;
     let names: Vec<&str> = lines[a].split_whitespace().skip(2).collect();
     let col = |name: &str| names.iter().position(|c| *c == name);
     let (xyz, scaled) = if let (Some(x), Some(y), Some(z)) = (col("x"), col("y"), col("z")) {
@@ -516,11 +560,7 @@ fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleE
     } else if let (Some(x), Some(y), Some(z)) = (col("xs"), col("ys"), col("zs")) {
         ([x, y, z], true)
     } else {
-        return Err(error(
-            path,
-            Some(o + a + 1),
-            "no x y z, xu yu zu or xs ys zs columns",
-        ));
+        return Err(error(path, Some(o + a + 1), Problem::NoCoordinates));
     };
     let size = col("diameter")
         .map(|c| (c, 1.0))
@@ -535,7 +575,11 @@ fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleE
                 error(
                     path,
                     None,
-                    format!("the header says {n} atoms, the file has {k}"),
+                    Problem::CountMismatch {
+                        said: n,
+                        found: k,
+                        what: "atoms",
+                    },
                 )
             })?
             .split_whitespace()
@@ -544,7 +588,10 @@ fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleE
             return Err(error(
                 path,
                 Some(line_number),
-                format!("expected {} columns", names.len()),
+                Problem::RowWidth {
+                    expected: names.len(),
+                    found: None,
+                },
             ));
         }
         let mut p = [0.0; 3];
@@ -572,35 +619,30 @@ fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleE
 /// The JSON `vorocage packing` writes: positions, the periodic cube's side
 /// and the diameter.
 fn read_packing_json(path: &Path, text: &str) -> Result<Sample, SampleError> {
-    let bad = |m: String| error(path, None, m);
+    let bad = |problem| error(path, None, problem);
     let value: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| bad(format!("not JSON: {e}")))?;
+        serde_json::from_str(text).map_err(|e| bad(Problem::NotJson(e)))?;
     if value["schema"] != "vorocage-packing/1" {
-        return Err(bad(
-            "a JSON file that is not a `vorocage packing` result (schema vorocage-packing/1)"
-                .into(),
-        ));
+        return Err(bad(Problem::NotAPacking));
     }
     let p = &value["packing"];
-    let number = |key: &str| {
+    let number = |key: &'static str| {
         p[key]
             .as_f64()
             .filter(|x| x.is_finite() && *x > 0.0)
-            .ok_or_else(|| bad(format!("packing.{key} is not a positive number")))
+            .ok_or_else(|| bad(Problem::NotPositive(key)))
     };
     let (side, diameter) = (number("side")?, number("diameter")?);
     let positions: Vec<Vec3> = p["positions"]
         .as_array()
-        .ok_or_else(|| bad("packing.positions is not a list".into()))?
+        .ok_or_else(|| bad(Problem::PositionsNotAList))?
         .iter()
         .enumerate()
         .map(|(i, q)| {
             let x = |k: usize| q.get(k).and_then(|v| v.as_f64()).filter(|x| x.is_finite());
             match (x(0), x(1), x(2)) {
                 (Some(a), Some(b), Some(c)) => Ok([a, b, c]),
-                _ => Err(bad(format!(
-                    "packing.positions[{i}] is not three finite numbers"
-                ))),
+                _ => Err(bad(Problem::BadPosition(i))),
             }
         })
         .collect::<Result<_, _>>()?;
@@ -618,16 +660,9 @@ fn read_packing_json(path: &Path, text: &str) -> Result<Sample, SampleError> {
 
 /// Binary x, y, z, d records; the box from a `generation.conf` beside it.
 fn read_xyzd(path: &Path) -> Result<Sample, SampleError> {
-    let bytes = std::fs::read(path).map_err(|e| error(path, None, format!("cannot read: {e}")))?;
+    let bytes = std::fs::read(path).map_err(|e| error(path, None, Problem::Read(e)))?;
     if bytes.is_empty() || bytes.len() % 32 != 0 {
-        return Err(error(
-            path,
-            None,
-            format!(
-                "{} bytes is not a whole number of 32-byte (x, y, z, d) records",
-                bytes.len()
-            ),
-        ));
+        return Err(error(path, None, Problem::RecordSize(bytes.len())));
     }
     let value = |k: usize| f64::from_le_bytes(bytes[8 * k..8 * k + 8].try_into().expect("8 bytes"));
     let n = bytes.len() / 32;
@@ -641,11 +676,7 @@ fn read_xyzd(path: &Path) -> Result<Sample, SampleError> {
             value(4 * i + 3),
         ];
         if r.iter().any(|x| !x.is_finite()) {
-            return Err(error(
-                path,
-                None,
-                format!("record {i} has a non-finite value"),
-            ));
+            return Err(error(path, None, Problem::NonFiniteRecord(i)));
         }
         positions.push([r[0], r[1], r[2]]);
         diameters.push(r[3]);
@@ -800,8 +831,9 @@ mod tests {
     #[test]
     fn bad_files_name_the_place() {
         let p = temp("bad.txt", b"0 0 0 1\n1 1 oops 1\n");
-        assert!(read_sample(&p)
-            .unwrap_err()
+        let e = read_sample(&p).unwrap_err();
+        assert!(matches!((e.line, &e.problem), (Some(2), Problem::NotANumber(w)) if w == "oops"));
+        assert!(e
             .to_string()
             .ends_with("bad.txt:2: \"oops\" is not a number"));
         let p = temp("mixed.txt", b"0 0 0 1\n2 2 2 1.5\n");

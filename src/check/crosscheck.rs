@@ -183,14 +183,25 @@ pub fn run(mut cmd: Command, limit: Duration) -> Outcome {
     }
 }
 
+/// A line of a tool's table that is not a row of cells (line from 1).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("line {line}: {text:?}")]
+pub struct BadRow {
+    pub line: usize,
+    pub text: String,
+}
+
 /// Reads `index volume count neighbour...` rows.
-pub fn parse_table(text: &str) -> Result<Vec<TableCell>, String> {
+pub fn parse_table(text: &str) -> Result<Vec<TableCell>, BadRow> {
     let mut cells = Vec::new();
     for (k, line) in text.lines().enumerate() {
         if line.starts_with('#') || line.trim().is_empty() {
             continue;
         }
-        let bad = || format!("line {}: {line:?}", k + 1);
+        let bad = || BadRow {
+            line: k + 1,
+            text: line.into(),
+        };
         let words: Vec<&str> = line.split_whitespace().collect();
         if words.len() < 3 || words[0].parse::<usize>().map_err(|_| bad())? != cells.len() {
             return Err(bad());
@@ -203,7 +214,7 @@ pub fn parse_table(text: &str) -> Result<Vec<TableCell>, String> {
         let mut neighbours = words[3..]
             .iter()
             .map(|w| w.parse::<u32>().map_err(|_| bad()))
-            .collect::<Result<Vec<u32>, String>>()?;
+            .collect::<Result<Vec<u32>, BadRow>>()?;
         if neighbours.len() != count {
             return Err(bad());
         }

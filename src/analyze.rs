@@ -5,7 +5,6 @@
 use crate::analysis::packing::{analyse_spheres, bounds, inside_margin, PackingSummary, PerSphere};
 use crate::analysis::stats::Bootstrap;
 use crate::cluster::mcm::MCM_CONTACT_TOL;
-use crate::io::points as input;
 use crate::io::sample::{common_diameter, DiameterError, Sample};
 use crate::voronoi::VoronoiError;
 use std::path::Path;
@@ -199,7 +198,7 @@ pub fn analyse_sample(
         };
         AnalyzeError::Cells {
             name: name.into(),
-            explanation: format!("{}{scaled}", input::explain(&e, sides.is_some(), &place)),
+            explanation: format!("{}{scaled}", e.explain(sides.is_some(), &place)),
         }
     };
     let (summary, spheres) =

@@ -726,10 +726,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
             .map_err(|e| {
                 let places = Places::Columns(file.clone());
                 let place = |i: usize| places.of(i);
-                format!(
-                    "{name}: {}",
-                    input::explain(&e, planar_box.is_some(), &place)
-                )
+                format!("{name}: {}", e.explain(planar_box.is_some(), &place))
             })?;
             clock.done("cells");
             write(&cells)?;
@@ -742,10 +739,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
             } = read_3d(&file, given)?;
             clock.done("read");
             let explained = |e: VoronoiError| {
-                format!(
-                    "{name}: {}",
-                    input::explain(&e, side.is_some(), &|i| places.of(i))
-                )
+                format!("{name}: {}", e.explain(side.is_some(), &|i| places.of(i)))
             };
             if let Some(l) = side {
                 warn_outside_box(&name, &points, l);

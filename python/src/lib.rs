@@ -61,7 +61,7 @@ fn detached<T: Send>(
 /// An engine error with the points named by their index (from 0).
 fn cells_error(e: &VoronoiError, periodic: bool) -> PyErr {
     let place = |i: usize| format!("point {i}");
-    value_error(vorocage::io::points::explain(e, periodic, &place))
+    value_error(e.explain(periodic, &place))
 }
 
 /// Rows per parallel task of [`csr`].

@@ -1,11 +1,7 @@
 //! Point files: one point per line, whitespace-separated coordinates; `#`
 //! starts a comment; blank lines are skipped.
 
-use crate::delaunay::{describe_problem, DelaunayError};
-use crate::geom::predicates::CoordinateProblem;
 use crate::io::tuning::{PARSE_CHUNK, READ_BLOCK};
-use crate::voronoi::planar::PlanarError;
-use crate::voronoi::VoronoiError;
 use rayon::prelude::*;
 use std::path::Path;
 
@@ -231,49 +227,14 @@ pub fn point_line(text: &str, k: usize) -> Option<(usize, &str)> {
         .map(|(n, raw)| (n + 1, raw.trim()))
 }
 
-/// An error of the cell engine told in the input's terms: `place(i)` says
-/// where point i is in the input (its line and text, in the file's own
-/// numbers, not the coordinates the engine worked on).
-pub fn explain(e: &VoronoiError, periodic: bool, place: &dyn Fn(usize) -> String) -> String {
-    let same = |first: usize, second: usize| {
-        format!(
-            "{} and {} are the same point{}",
-            place(first),
-            place(second),
-            if periodic { " in the periodic box" } else { "" }
-        )
-    };
-    let bad = |index: usize, problem: CoordinateProblem| {
-        format!(
-            "{}: {}{}",
-            place(index),
-            describe_problem(problem),
-            if periodic {
-                ", once wrapped into the periodic box (is the box right?)"
-            } else {
-                ""
-            }
-        )
-    };
-    match e {
-        VoronoiError::Delaunay(DelaunayError::Duplicate { first, second, .. })
-        | VoronoiError::Planar(PlanarError::Duplicate { first, second, .. }) => {
-            same(*first, *second)
-        }
-        VoronoiError::Delaunay(DelaunayError::BadCoordinate { index, problem, .. })
-        | VoronoiError::Planar(PlanarError::BadCoordinate { index, problem, .. }) => {
-            bad(*index, *problem)
-        }
-        other => other.to_string(),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn places_in_the_file() {
+        use crate::delaunay::DelaunayError;
+        use crate::voronoi::VoronoiError;
         let text = "# two\n1 2 3\n\n4 5 6 # b\n";
         assert_eq!(point_line(text, 1), Some((4, "4 5 6 # b")));
         let e = VoronoiError::Delaunay(DelaunayError::Duplicate {
@@ -286,7 +247,7 @@ mod tests {
             format!("line {line} ({text:?})")
         };
         assert_eq!(
-            explain(&e, false, &place),
+            e.explain(false, &place),
             "line 2 (\"1 2 3\") and line 4 (\"4 5 6 # b\") are the same point"
         );
     }

@@ -15,6 +15,10 @@ pub use periodic::{periodic_cells, periodic_cells_with, periodic_table, Periodic
 pub use planar::{periodic_planar_cells, planar_cells, planar_cells_with_polygons};
 pub use table::{CellRows, CellTable};
 
+use crate::delaunay::{describe_problem, DelaunayError};
+use crate::geom::predicates::CoordinateProblem;
+use planar::PlanarError;
+
 /// Why cells could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum VoronoiError {
@@ -24,4 +28,43 @@ pub enum VoronoiError {
     BadBox(f64),
     #[error(transparent)]
     Planar(#[from] planar::PlanarError),
+}
+
+impl VoronoiError {
+    /// An error of the cell engine told in the input's terms: `place(i)` says
+    /// where point i is in the input (its line and text, in the file's own
+    /// numbers, not the coordinates the engine worked on).
+    pub fn explain(&self, periodic: bool, place: &dyn Fn(usize) -> String) -> String {
+        let same = |first: usize, second: usize| {
+            format!(
+                "{} and {} are the same point{}",
+                place(first),
+                place(second),
+                if periodic { " in the periodic box" } else { "" }
+            )
+        };
+        let bad = |index: usize, problem: CoordinateProblem| {
+            format!(
+                "{}: {}{}",
+                place(index),
+                describe_problem(problem),
+                if periodic {
+                    ", once wrapped into the periodic box (is the box right?)"
+                } else {
+                    ""
+                }
+            )
+        };
+        match self {
+            VoronoiError::Delaunay(DelaunayError::Duplicate { first, second, .. })
+            | VoronoiError::Planar(PlanarError::Duplicate { first, second, .. }) => {
+                same(*first, *second)
+            }
+            VoronoiError::Delaunay(DelaunayError::BadCoordinate { index, problem, .. })
+            | VoronoiError::Planar(PlanarError::BadCoordinate { index, problem, .. }) => {
+                bad(*index, *problem)
+            }
+            other => other.to_string(),
+        }
+    }
 }

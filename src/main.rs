@@ -19,7 +19,6 @@ use vorocage::check::matrix::{self, markdown, run_matrix};
 use vorocage::check::matrix::{speed_accuracy, speed_accuracy_csv};
 use vorocage::check::verify;
 use vorocage::cluster::mcm::Protocol;
-use vorocage::cluster::Method as ClusterMethod;
 use vorocage::ensemble::{self, Config, ConfigError, MethodOptions, Shard};
 use vorocage::geom::predicates::Arithmetic;
 use vorocage::geom::Dim;
@@ -61,88 +60,12 @@ enum Command {
     /// shell-by-shell averages; the full result goes to --out as JSON.
     /// Finished clusters are logged beside it (FILE with extension .jsonl):
     /// run the same command again to resume an interrupted run.
-    Ensemble {
-        /// How the clusters are grown.
-        #[arg(long, value_enum)]
-        method: ClusterMethod,
-        /// 3 for spheres, 2 for disks.
-        #[arg(long, default_value = "3")]
-        dim: Dim,
-        /// Clusters (default 1000; mcm 200, whose clusters take 0.2 s each).
-        #[arg(long, value_parser = at_least::<1, u64>)]
-        clusters: Option<u64>,
-        /// Seed of every random number: cluster j draws from stream j of
-        /// it, so the result does not depend on threads, resumes or shards.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Shells grown; the outer one closes the cells of the one inside it
-        /// and is not reported.
-        #[arg(long, default_value_t = 3, value_parser = at_least::<1, u32>)]
-        shells: u32,
-        /// Worker threads (default: all cores). Results do not depend on it.
-        #[arg(long, value_parser = at_least::<1, u16>)]
-        threads: Option<u16>,
-        /// Grow only shard K of N (clusters j with j mod N = K - 1); merge
-        /// the shards' logs with `vorocage merge`.
-        #[arg(long, value_name = "K/N")]
-        shard: Option<Shard>,
-        /// droproll: spheres dropped after the parked first shell (default
-        /// 500 in 3D, 100 in 2D: where shells 0 to 2 stop changing).
-        #[arg(long, value_parser = at_least::<1, u32>)]
-        drops: Option<u32>,
-        /// mcm: gas spheres around the central one (default 0.64 (2K+3)^3
-        /// for K shells: a ball of radius K + 1.5 at random close packing;
-        /// 2D 0.82 (2K+3)^2).
-        #[arg(long, value_parser = at_least::<4, u32>)]
-        gas: Option<u32>,
-        /// mcm: relative contraction per step (default 0.01).
-        #[arg(long)]
-        step: Option<f64>,
-        /// mcm: pairwise sweeps per relaxation before it counts as stuck
-        /// (protocols paper and halving-sweeps; default 1000).
-        #[arg(long, value_parser = at_least::<1, u32>)]
-        sweeps: Option<u32>,
-        /// mcm: overlap that counts as removed (default 1e-10).
-        #[arg(long)]
-        overlap: Option<f64>,
-        /// mcm: gap below which two spheres are in contact (default 1e-4).
-        #[arg(long)]
-        contact_tol: Option<f64>,
-        /// mcm: when to stop and how overlaps are removed (default trap, the
-        /// one whose shells are jammed; paper is the original rule).
-        #[arg(long, value_enum)]
-        protocol: Option<Protocol>,
-        /// Also write the first N clusters' coordinates, with each sphere's
-        /// shell, as extended XYZ (FILE-clusters.xyz; OVITO opens it).
-        #[arg(long, value_name = "N")]
-        save_clusters: Option<usize>,
-        /// Bootstrap resamples over clusters for the 95 % percentile
-        /// intervals of the means, seeded by --seed (0: none).
-        #[arg(long, default_value_t = USUAL_RESAMPLES)]
-        bootstrap: u32,
-        /// Result file (default ensemble-METHOD-DIMd.json).
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
+    Ensemble(EnsembleArgs),
     /// A dense random packing in a periodic cube by the modified mechanical
     /// contraction method. Writes FILE (JSON: positions, box, diameter, the
     /// volume fraction against the diameter) and FILE-stem.xyz (extended
     /// XYZ, for OVITO and `vorocage analyze`).
-    Packing {
-        /// Spheres (at least 32).
-        #[arg(long, default_value_t = 1000, value_parser = at_least::<32, u64>)]
-        n: u64,
-        /// Seed of the random start; it fixes the packing on any number of
-        /// threads.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Worker threads (default: all cores). Results do not depend on it.
-        #[arg(long, value_parser = at_least::<1, u16>)]
-        threads: Option<u16>,
-        /// Result file (JSON); the extended XYZ goes beside it.
-        #[arg(long, default_value = "packing.json")]
-        out: PathBuf,
-    },
+    Packing(PackingArgs),
     /// Analyse a packing file: local phi from Voronoi cells, contacts against
     /// the tolerance, g(r), Q4/Q6, crystallinity. Reads `x y z [d]` columns,
     /// extended XYZ, LAMMPS dumps and binary .xyzd.
@@ -150,90 +73,16 @@ enum Command {
     /// The whole study as a document: every cluster method (3D) and a
     /// periodic packing, run or loaded, written as DIR/report.md with SVG
     /// figures and their CSV numbers.
-    Report {
-        /// Folder of the report (created; ensemble logs kept there for
-        /// reuse).
-        #[arg(long, default_value = "report")]
-        out: PathBuf,
-        /// Clusters per method (default: each method's ensemble default).
-        #[arg(long, value_parser = at_least::<1, u64>)]
-        clusters: Option<u64>,
-        /// Saved ensemble results or a packing (JSON) to use instead of
-        /// running them.
-        #[arg(long, num_args = 1.., value_name = "JSON")]
-        from: Vec<PathBuf>,
-        /// Worker threads (default: all cores). Results do not depend on it.
-        #[arg(long, value_parser = at_least::<1, u16>)]
-        threads: Option<u16>,
-        /// A reference packing (repeatable): a packing file, analysed as
-        /// `vorocage analyze FILE` does with its defaults and the file's own
-        /// box, or the JSON of `analyze --out` (for other options). Shown
-        /// beside the methods and the packing in every comparison.
-        #[arg(long, value_name = "FILE")]
-        reference: Vec<PathBuf>,
-        /// The label of each --reference, in order (default: its file stem).
-        #[arg(long, value_name = "TEXT")]
-        reference_label: Vec<String>,
-        /// A point Z:PHI (contact number, volume fraction) the second line
-        /// of phi against contacts is drawn through, for example the random
-        /// loose packing's 4:0.55.
-        #[arg(long, value_name = "Z:PHI", value_parser = point)]
-        fit_through: Option<(f64, f64)>,
-        /// Dimensions: 3, or 3,2 for the 2D ensembles' table too.
-        #[arg(long, value_delimiter = ',', default_value = "3")]
-        dim: Vec<Dim>,
-    },
+    Report(ReportArgs),
     /// Merge the logs (.jsonl) of the shards of one ensemble into its result,
     /// exactly as one unsplit run would have written it.
-    Merge {
-        /// The shards' logs (FILE.jsonl beside each shard's result), in any
-        /// order.
-        #[arg(required = true)]
-        logs: Vec<PathBuf>,
-        /// Bootstrap resamples over clusters for the 95 % percentile
-        /// intervals (0: none); as for the unsplit run.
-        #[arg(long, default_value_t = USUAL_RESAMPLES)]
-        bootstrap: u32,
-        /// The merged result (JSON).
-        #[arg(long)]
-        out: PathBuf,
-    },
+    Merge(MergeArgs),
     /// Join the blocks of `voronoi --block K/N` into the cells of all
     /// points, checking that every block and every cell is there once: the
     /// file `voronoi` writes without blocks, byte for byte.
-    MergeCells {
-        /// The N block files, in any order.
-        #[arg(required = true)]
-        blocks: Vec<PathBuf>,
-        /// Write here (atomically) instead of standard output.
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
+    MergeCells(MergeCellsArgs),
     /// Write a generated point set (a test input family) as a point file.
-    Generate {
-        /// The input family (those of the stability matrix and the
-        /// cross-checks).
-        #[arg(value_enum)]
-        family: Family,
-        /// Points, for the random families.
-        #[arg(long, default_value_t = 1000)]
-        n: usize,
-        /// Unit cells per side, for the lattices.
-        #[arg(long, default_value_t = 5)]
-        cells: usize,
-        /// Side of the cube the points fill.
-        #[arg(long, default_value_t = 1.0)]
-        side: f64,
-        /// Move each coordinate by a uniform random amount up to this.
-        #[arg(long, default_value_t = 0.0)]
-        perturb: f64,
-        /// Seed of the random families and of the perturbation.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Write here (atomically) instead of standard output.
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
+    Generate(GenerateArgs),
 }
 
 fn main() -> ExitCode {
@@ -251,171 +100,355 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<ExitCode, String> {
     match cli.command {
         Command::Voronoi(args) => voronoi_command(args),
-        Command::Ensemble {
-            method,
-            dim,
-            clusters,
-            seed,
-            shells,
-            threads,
-            shard,
-            drops,
-            gas,
-            step,
-            sweeps,
-            overlap,
-            contact_tol,
-            protocol,
-            save_clusters,
-            bootstrap,
-            out,
-        } => {
-            let options = MethodOptions {
-                drops,
-                gas,
-                step,
-                sweeps,
-                overlap,
-                contact_tol,
-                protocol,
-            };
-            let config = Config {
-                seed,
-                shard,
-                ..ensemble::default_config(method, dim, shells, clusters)
-            }
-            .with_options(&options)
-            .map_err(|e| match e {
-                // The library's option names, as the command line spells them.
-                ConfigError::NotForMethod {
-                    option,
-                    applies,
-                    method,
-                } => format!(
-                    "--{} applies to --method {applies}, not {method}",
-                    option.replace('_', "-")
-                ),
-                ConfigError::OutOfRange {
-                    option,
-                    range,
-                    value,
-                } => format!(
-                    "--{} must be in {range}, got {value}",
-                    option.replace('_', "-")
-                ),
-            })?;
-            let threads = threads_or_all(threads);
-            ensemble_command(&config, threads, out, save_clusters, bootstrap)
-        }
-        Command::Packing {
-            n,
-            seed,
-            threads,
-            out,
-        } => {
-            check_writable(&out)?;
-            let threads = threads_or_all(threads);
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
-            pool.install(|| packing_command(n as usize, seed, threads, &out))
-        }
+        Command::Ensemble(args) => ensemble_command(args),
+        Command::Packing(args) => packing_command(args),
         Command::Analyze(args) => analyze_command(&args),
-        Command::Report {
-            out,
-            clusters,
-            from,
-            threads,
-            reference,
-            reference_label,
-            fit_through,
-            dim,
-        } => {
-            if reference_label.len() > reference.len() {
-                return Err(format!(
-                    "{} --reference-label for {} --reference",
-                    reference_label.len(),
-                    reference.len()
-                ));
-            }
-            if !dim.contains(&Dim::Three) {
-                return Err("--dim: the report is of the 3D study; 3,2 adds the 2D table".into());
-            }
-            let extras = study::Extras {
-                references: reference
-                    .into_iter()
-                    .enumerate()
-                    .map(|(k, r)| (r, reference_label.get(k).cloned()))
-                    .collect(),
-                fit_through,
-                with_2d: dim.contains(&Dim::Two),
-            };
-            let threads = threads_or_all(threads);
-            std::fs::create_dir_all(&out)
-                .map_err(|e| format!("{}: cannot create: {e}", out.display()))?;
-            check_writable(&out.join("report.md"))?;
-            let start = std::time::Instant::now();
-            let study =
-                study::gather(&out, clusters, &from, threads, &extras).map_err(report_message)?;
-            let path = study::write_report(&out, &study).map_err(report_message)?;
-            println!(
-                "report {} in {:.1} s",
-                path.display(),
-                start.elapsed().as_secs_f64()
-            );
-            Ok(ExitCode::SUCCESS)
-        }
-        Command::Merge {
-            logs,
-            bootstrap,
-            out,
-        } => {
-            check_writable(&out)?;
-            let (config, records) = ensemble::merge(&logs).map_err(|e| ensemble_message(&e))?;
-            let result = ensemble::result(&config, &records, bootstrap);
-            write_json(&out, &result)?;
-            print!("{}", summary_table(&result));
-            Ok(ExitCode::SUCCESS)
-        }
-        Command::MergeCells { blocks, out } => {
-            if let Some(path) = &out {
-                check_writable(path)?;
-            }
-            write_out(out.as_deref(), |w| {
-                merge_blocks(&blocks, w).map_err(|e| Failure::Said(e.to_string()))
-            })?;
-            Ok(ExitCode::SUCCESS)
-        }
-        Command::Generate {
-            family,
-            n,
-            cells,
-            side,
-            perturb,
-            seed,
-            out,
-        } => {
-            if !(side.is_finite() && side > 0.0) {
-                return Err(format!("--side must be finite and positive, got {side}"));
-            }
-            if let Some(path) = &out {
-                check_writable(path)?;
-            }
-            let spec = Spec {
-                family,
-                n,
-                cells,
-                side,
-                perturb,
-                seed,
-            };
-            let text = to_text(&generate(&spec), &format!("vorocage generate {spec:?}"));
-            emit(out.as_deref(), &text)?;
-            Ok(ExitCode::SUCCESS)
-        }
+        Command::Report(args) => report_command(args),
+        Command::Merge(args) => merge_command(args),
+        Command::MergeCells(args) => merge_cells_command(args),
+        Command::Generate(args) => generate_command(args),
         Command::Verify(args) => verify_command(args),
     }
+}
+
+#[derive(clap::Args)]
+struct EnsembleArgs {
+    /// How the clusters are grown.
+    #[arg(long, value_enum)]
+    method: vorocage::cluster::Method,
+    /// 3 for spheres, 2 for disks.
+    #[arg(long, default_value = "3")]
+    dim: Dim,
+    /// Clusters (default 1000; mcm 200, whose clusters take 0.2 s each).
+    #[arg(long, value_parser = at_least::<1, u64>)]
+    clusters: Option<u64>,
+    /// Seed of every random number: cluster j draws from stream j of
+    /// it, so the result does not depend on threads, resumes or shards.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Shells grown; the outer one closes the cells of the one inside it
+    /// and is not reported.
+    #[arg(long, default_value_t = 3, value_parser = at_least::<1, u32>)]
+    shells: u32,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_parser = at_least::<1, u16>)]
+    threads: Option<u16>,
+    /// Grow only shard K of N (clusters j with j mod N = K - 1); merge
+    /// the shards' logs with `vorocage merge`.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<Shard>,
+    /// droproll: spheres dropped after the parked first shell (default
+    /// 500 in 3D, 100 in 2D: where shells 0 to 2 stop changing).
+    #[arg(long, value_parser = at_least::<1, u32>)]
+    drops: Option<u32>,
+    /// mcm: gas spheres around the central one (default 0.64 (2K+3)^3
+    /// for K shells: a ball of radius K + 1.5 at random close packing;
+    /// 2D 0.82 (2K+3)^2).
+    #[arg(long, value_parser = at_least::<4, u32>)]
+    gas: Option<u32>,
+    /// mcm: relative contraction per step (default 0.01).
+    #[arg(long)]
+    step: Option<f64>,
+    /// mcm: pairwise sweeps per relaxation before it counts as stuck
+    /// (protocols paper and halving-sweeps; default 1000).
+    #[arg(long, value_parser = at_least::<1, u32>)]
+    sweeps: Option<u32>,
+    /// mcm: overlap that counts as removed (default 1e-10).
+    #[arg(long)]
+    overlap: Option<f64>,
+    /// mcm: gap below which two spheres are in contact (default 1e-4).
+    #[arg(long)]
+    contact_tol: Option<f64>,
+    /// mcm: when to stop and how overlaps are removed (default trap, the
+    /// one whose shells are jammed; paper is the original rule).
+    #[arg(long, value_enum)]
+    protocol: Option<Protocol>,
+    /// Also write the first N clusters' coordinates, with each sphere's
+    /// shell, as extended XYZ (FILE-clusters.xyz; OVITO opens it).
+    #[arg(long, value_name = "N")]
+    save_clusters: Option<usize>,
+    /// Bootstrap resamples over clusters for the 95 % percentile
+    /// intervals of the means, seeded by --seed (0: none).
+    #[arg(long, default_value_t = USUAL_RESAMPLES)]
+    bootstrap: u32,
+    /// Result file (default ensemble-METHOD-DIMd.json).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct PackingArgs {
+    /// Spheres (at least 32).
+    #[arg(long, default_value_t = 1000, value_parser = at_least::<32, u64>)]
+    n: u64,
+    /// Seed of the random start; it fixes the packing on any number of
+    /// threads.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_parser = at_least::<1, u16>)]
+    threads: Option<u16>,
+    /// Result file (JSON); the extended XYZ goes beside it.
+    #[arg(long, default_value = "packing.json")]
+    out: PathBuf,
+}
+
+#[derive(clap::Args)]
+struct ReportArgs {
+    /// Folder of the report (created; ensemble logs kept there for
+    /// reuse).
+    #[arg(long, default_value = "report")]
+    out: PathBuf,
+    /// Clusters per method (default: each method's ensemble default).
+    #[arg(long, value_parser = at_least::<1, u64>)]
+    clusters: Option<u64>,
+    /// Saved ensemble results or a packing (JSON) to use instead of
+    /// running them.
+    #[arg(long, num_args = 1.., value_name = "JSON")]
+    from: Vec<PathBuf>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_parser = at_least::<1, u16>)]
+    threads: Option<u16>,
+    /// A reference packing (repeatable): a packing file, analysed as
+    /// `vorocage analyze FILE` does with its defaults and the file's own
+    /// box, or the JSON of `analyze --out` (for other options). Shown
+    /// beside the methods and the packing in every comparison.
+    #[arg(long, value_name = "FILE")]
+    reference: Vec<PathBuf>,
+    /// The label of each --reference, in order (default: its file stem).
+    #[arg(long, value_name = "TEXT")]
+    reference_label: Vec<String>,
+    /// A point Z:PHI (contact number, volume fraction) the second line
+    /// of phi against contacts is drawn through, for example the random
+    /// loose packing's 4:0.55.
+    #[arg(long, value_name = "Z:PHI", value_parser = point)]
+    fit_through: Option<(f64, f64)>,
+    /// Dimensions: 3, or 3,2 for the 2D ensembles' table too.
+    #[arg(long, value_delimiter = ',', default_value = "3")]
+    dim: Vec<Dim>,
+}
+
+#[derive(clap::Args)]
+struct MergeArgs {
+    /// The shards' logs (FILE.jsonl beside each shard's result), in any
+    /// order.
+    #[arg(required = true)]
+    logs: Vec<PathBuf>,
+    /// Bootstrap resamples over clusters for the 95 % percentile
+    /// intervals (0: none); as for the unsplit run.
+    #[arg(long, default_value_t = USUAL_RESAMPLES)]
+    bootstrap: u32,
+    /// The merged result (JSON).
+    #[arg(long)]
+    out: PathBuf,
+}
+
+#[derive(clap::Args)]
+struct MergeCellsArgs {
+    /// The N block files, in any order.
+    #[arg(required = true)]
+    blocks: Vec<PathBuf>,
+    /// Write here (atomically) instead of standard output.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct GenerateArgs {
+    /// The input family (those of the stability matrix and the
+    /// cross-checks).
+    #[arg(value_enum)]
+    family: Family,
+    /// Points, for the random families.
+    #[arg(long, default_value_t = 1000)]
+    n: usize,
+    /// Unit cells per side, for the lattices.
+    #[arg(long, default_value_t = 5)]
+    cells: usize,
+    /// Side of the cube the points fill.
+    #[arg(long, default_value_t = 1.0)]
+    side: f64,
+    /// Move each coordinate by a uniform random amount up to this.
+    #[arg(long, default_value_t = 0.0)]
+    perturb: f64,
+    /// Seed of the random families and of the perturbation.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Write here (atomically) instead of standard output.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+fn ensemble_command(args: EnsembleArgs) -> Result<ExitCode, String> {
+    let EnsembleArgs {
+        method,
+        dim,
+        clusters,
+        seed,
+        shells,
+        threads,
+        shard,
+        drops,
+        gas,
+        step,
+        sweeps,
+        overlap,
+        contact_tol,
+        protocol,
+        save_clusters,
+        bootstrap,
+        out,
+    } = args;
+    let options = MethodOptions {
+        drops,
+        gas,
+        step,
+        sweeps,
+        overlap,
+        contact_tol,
+        protocol,
+    };
+    let config = Config {
+        seed,
+        shard,
+        ..ensemble::default_config(method, dim, shells, clusters)
+    }
+    .with_options(&options)
+    .map_err(|e| match e {
+        // The library's option names, as the command line spells them.
+        ConfigError::NotForMethod {
+            option,
+            applies,
+            method,
+        } => format!(
+            "--{} applies to --method {applies}, not {method}",
+            option.replace('_', "-")
+        ),
+        ConfigError::OutOfRange {
+            option,
+            range,
+            value,
+        } => format!(
+            "--{} must be in {range}, got {value}",
+            option.replace('_', "-")
+        ),
+    })?;
+    let threads = threads_or_all(threads);
+    run_ensemble(&config, threads, out, save_clusters, bootstrap)
+}
+
+fn packing_command(args: PackingArgs) -> Result<ExitCode, String> {
+    let PackingArgs {
+        n,
+        seed,
+        threads,
+        out,
+    } = args;
+    check_writable(&out)?;
+    let threads = threads_or_all(threads);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
+    pool.install(|| run_packing(n as usize, seed, threads, &out))
+}
+
+fn report_command(args: ReportArgs) -> Result<ExitCode, String> {
+    let ReportArgs {
+        out,
+        clusters,
+        from,
+        threads,
+        reference,
+        reference_label,
+        fit_through,
+        dim,
+    } = args;
+    if reference_label.len() > reference.len() {
+        return Err(format!(
+            "{} --reference-label for {} --reference",
+            reference_label.len(),
+            reference.len()
+        ));
+    }
+    if !dim.contains(&Dim::Three) {
+        return Err("--dim: the report is of the 3D study; 3,2 adds the 2D table".into());
+    }
+    let extras = study::Extras {
+        references: reference
+            .into_iter()
+            .enumerate()
+            .map(|(k, r)| (r, reference_label.get(k).cloned()))
+            .collect(),
+        fit_through,
+        with_2d: dim.contains(&Dim::Two),
+    };
+    let threads = threads_or_all(threads);
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: cannot create: {e}", out.display()))?;
+    check_writable(&out.join("report.md"))?;
+    let start = std::time::Instant::now();
+    let study = study::gather(&out, clusters, &from, threads, &extras).map_err(report_message)?;
+    let path = study::write_report(&out, &study).map_err(report_message)?;
+    println!(
+        "report {} in {:.1} s",
+        path.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn merge_command(args: MergeArgs) -> Result<ExitCode, String> {
+    let MergeArgs {
+        logs,
+        bootstrap,
+        out,
+    } = args;
+    check_writable(&out)?;
+    let (config, records) = ensemble::merge(&logs).map_err(|e| ensemble_message(&e))?;
+    let result = ensemble::result(&config, &records, bootstrap);
+    write_json(&out, &result)?;
+    print!("{}", summary_table(&result));
+    Ok(ExitCode::SUCCESS)
+}
+
+fn merge_cells_command(args: MergeCellsArgs) -> Result<ExitCode, String> {
+    let MergeCellsArgs { blocks, out } = args;
+    if let Some(path) = &out {
+        check_writable(path)?;
+    }
+    write_out(out.as_deref(), |w| {
+        merge_blocks(&blocks, w).map_err(|e| Failure::Said(e.to_string()))
+    })?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn generate_command(args: GenerateArgs) -> Result<ExitCode, String> {
+    let GenerateArgs {
+        family,
+        n,
+        cells,
+        side,
+        perturb,
+        seed,
+        out,
+    } = args;
+    if !(side.is_finite() && side > 0.0) {
+        return Err(format!("--side must be finite and positive, got {side}"));
+    }
+    if let Some(path) = &out {
+        check_writable(path)?;
+    }
+    let spec = Spec {
+        family,
+        n,
+        cells,
+        side,
+        perturb,
+        seed,
+    };
+    let text = to_text(&generate(&spec), &format!("vorocage generate {spec:?}"));
+    emit(out.as_deref(), &text)?;
+    Ok(ExitCode::SUCCESS)
 }
 
 /// A whole number of at least `MIN`, refused with a message that says so
@@ -450,7 +483,7 @@ fn threads_or_all(threads: Option<u16>) -> usize {
     )
 }
 
-fn ensemble_command(
+fn run_ensemble(
     config: &Config,
     threads: usize,
     out: Option<PathBuf>,
@@ -514,7 +547,7 @@ fn ensemble_command(
     Ok(ExitCode::SUCCESS)
 }
 
-fn packing_command(
+fn run_packing(
     n: usize,
     seed: u64,
     threads: usize,

@@ -26,24 +26,9 @@ pub mod tuning;
 
 use crate::geom::hilbert::hilbert_order;
 use crate::geom::vector::{dot, norm2, Vec3};
-use crate::relax::tuning::{CHUNK, RELAX_PARALLEL_FROM, SKIN};
+use crate::relax::tuning::{fire, CHUNK, RELAX_PARALLEL_FROM, SKIN};
 use pair_list::{separation, PairList, Sides};
 use serde::{Deserialize, Serialize};
-
-/// FIRE's constants: those of FIRE 2.0 (Guénolé et al., table 1), with the
-/// largest time step just below the stability bound 2 / sqrt(lambda_max)
-/// of the semi-implicit Euler step for the stiffest sphere there can be:
-/// 12 unit-stiffness contacts, lambda_max <= 2 x 12 (Gershgorin), 0.41.
-mod fire {
-    pub const DT_MAX: f64 = 0.4;
-    pub const DT_START: f64 = 0.1 * DT_MAX;
-    pub const DT_MIN: f64 = 0.02 * DT_START;
-    pub const DELAY: u32 = 20;
-    pub const F_INC: f64 = 1.1;
-    pub const F_DEC: f64 = 0.5;
-    pub const ALPHA_START: f64 = 0.25;
-    pub const F_ALPHA: f64 = 0.99;
-}
 
 /// What is minimised: spheres of diameter `diameter` in open space or a
 /// periodic box, the first `fixed` held in place, and, in open space, a

@@ -1,5 +1,6 @@
 //! The relaxation's tunables: the pair lists' skins and the chunks that
-//! fix the order of every sum (the FIRE parameters are `RelaxParams`).
+//! fix the order of every sum, FIRE's constants (when a minimisation stops
+//! is `RelaxParams`).
 
 /// Verlet skin, in diameters. Each pair is listed once, about 4.5 a
 /// sphere near jamming (9 neighbours within 1.1 diameters, of which 6 in
@@ -17,3 +18,18 @@ pub const CHUNK: usize = 1024;
 
 /// Below this many spheres everything runs on the calling thread.
 pub const RELAX_PARALLEL_FROM: usize = 4 * CHUNK;
+
+/// FIRE's constants: those of FIRE 2.0 (Guénolé et al., table 1), with the
+/// largest time step just below the stability bound 2 / sqrt(lambda_max)
+/// of the semi-implicit Euler step for the stiffest sphere there can be:
+/// 12 unit-stiffness contacts, lambda_max <= 2 x 12 (Gershgorin), 0.41.
+pub mod fire {
+    pub const DT_MAX: f64 = 0.4;
+    pub const DT_START: f64 = 0.1 * DT_MAX;
+    pub const DT_MIN: f64 = 0.02 * DT_START;
+    pub const DELAY: u32 = 20;
+    pub const F_INC: f64 = 1.1;
+    pub const F_DEC: f64 = 0.5;
+    pub const ALPHA_START: f64 = 0.25;
+    pub const F_ALPHA: f64 = 0.99;
+}

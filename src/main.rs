@@ -35,7 +35,8 @@ use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_r
 use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
 use vorocage::voronoi::{
-    cells_by_parts, periodic_planar_cells, periodic_table, planar_cells, CellRows, VoronoiError,
+    cells_by_parts, periodic_parallelogram_cells, periodic_table, planar_cells, CellRows,
+    VoronoiError,
 };
 
 #[derive(Parser)]
@@ -649,6 +650,15 @@ struct VoronoiArgs {
     /// [0, L) are wrapped.
     #[arg(long = "box", num_args = 1..=3, value_name = "L", allow_negative_numbers = true)]
     side: Option<Vec<f64>>,
+    /// 2D: the periodic box's tilt XY (LAMMPS's xy): the parallelogram
+    /// spanned by (LX, 0) and (XY, LY) instead of the rectangle.
+    #[arg(
+        long,
+        value_name = "XY",
+        requires = "side",
+        allow_negative_numbers = true
+    )]
+    tilt: Option<f64>,
     /// Write here (atomically) instead of standard output.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -699,6 +709,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
         file,
         dim,
         side,
+        tilt,
         out,
         format,
         timings,
@@ -709,6 +720,14 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
     let name = file.display().to_string();
     if dim == Dim::Two && (stream || block.is_some()) {
         return Err("--stream and --block are for 3D cells".into());
+    }
+    if let Some(xy) = tilt {
+        if dim == Dim::Three {
+            return Err("--tilt: tilted (triclinic) boxes are 2D only for now".into());
+        }
+        if !xy.is_finite() {
+            return Err(format!("--tilt must be finite, got {xy}"));
+        }
     }
     if block.is_some() && !matches!(format, CellsFormat::Text | CellsFormat::Table) {
         return Err("--block writes text or table rows (the formats merge-cells joins)".into());
@@ -741,6 +760,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
         input: &name,
         dim,
         periodic_box: side.map(|l| l.to_vec()).or(planar_box.map(|l| l.to_vec())),
+        tilt,
     };
     let with_areas = format == CellsFormat::Json;
     let write = |rows: &dyn CellRows| -> Result<(), String> {
@@ -753,7 +773,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
             let points = input::read_points::<2>(&file).map_err(|e| e.to_string())?;
             clock.done("read");
             let cells = match planar_box {
-                Some(l) => periodic_planar_cells(&points, l),
+                Some(l) => periodic_parallelogram_cells(&points, l, tilt.unwrap_or(0.0)),
                 None => planar_cells(&points),
             }
             .map_err(|e| {

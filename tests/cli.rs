@@ -149,7 +149,23 @@ fn duplicate_points_are_named() {
         err.contains("line 1 (\"0.1 0.1 0.1\") and line 5 (\"1.1 1.1 -0.9\") are the same point in the periodic box"),
         "{err}"
     );
-    // Disks too.
+    // Disks too, and in a tilted box the image through the tilt.
+    let path = temp_file("tilted.txt", "0 0\n1 0\n0 1\n1 1\n0.5 2\n");
+    let (ok, _, err) = vorocage(&[
+        "voronoi",
+        path.to_str().unwrap(),
+        "--dim",
+        "2",
+        "--box",
+        "2",
+        "2",
+        "--tilt",
+        "0.5",
+    ]);
+    assert!(
+        !ok && err.contains("line 1 (\"0 0\") and line 5 (\"0.5 2\") are the same point in the periodic box"),
+        "{err}"
+    );
     let path = temp_file("dup2.txt", "0 0\n1 0\n0 1\n# again\n1 0\n");
     let (ok, _, err) = vorocage(&["voronoi", path.to_str().unwrap(), "--dim", "2"]);
     assert!(

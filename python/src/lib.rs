@@ -21,7 +21,8 @@ use vorocage::io::sample::Sample;
 use vorocage::packing::{pack, PackingParams};
 use vorocage::report::spheres::per_sphere_json;
 use vorocage::voronoi::{
-    cells_by_parts, periodic_planar_cells, periodic_table, planar_cells, CellRows, VoronoiError,
+    cells_by_parts, periodic_parallelogram_cells, periodic_table, planar_cells, CellRows,
+    VoronoiError,
 };
 
 fn value_error(message: impl ToString) -> PyErr {
@@ -156,12 +157,17 @@ fn cells<'py>(
                     .map_err(|e| cells_error(&e, false)),
             })??
         }
-        (2, None | Some([_, _])) => {
+        (2, None | Some([_, _] | [_, _, _])) => {
             let p: Vec<[f64; 2]> = view.rows().into_iter().map(|r| [r[0], r[1]]).collect();
+            // Two sides, and a parallelogram's tilt xy as a third number.
+            let tilt = sides
+                .as_deref()
+                .and_then(|l| l.get(2).copied())
+                .unwrap_or(0.0);
             let sides = sides.as_deref().map(|l| [l[0], l[1]]);
             detached(py, threads, move || {
                 match sides {
-                    Some(l) => periodic_planar_cells(&p, l),
+                    Some(l) => periodic_parallelogram_cells(&p, l, tilt),
                     None => planar_cells(&p),
                 }
                 .map(|c| csr(&c, areas))

@@ -65,6 +65,11 @@ def test_cells_in_2d_and_3d():
     # The same box given three ways, and Fortran-ordered or integer input.
     for box in ([5, 5, 5], np.diag([5.0, 5.0, 5.0])):
         np.testing.assert_array_equal(vorocage.cells(p, box=box).volumes, periodic.volumes)
+    # A parallelogram: the square grid in the box spanned by (4, 0) and (1, 4).
+    sheared = vorocage.cells(np.array([[i, j] for j in range(4) for i in range(4)], float),
+                             box=[[4.0, 1.0], [0.0, 4.0]])
+    np.testing.assert_allclose(sheared.volumes, 1.0, rtol=1e-14)
+    assert sheared.neighbours(0).tolist() == [1, 4, 3, 13]
     np.testing.assert_array_equal(vorocage.cells(np.asfortranarray(p), box=5).volumes,
                                   periodic.volumes)
     assert vorocage.cells(np.arange(30).reshape(10, 3) ** 1.5 % 7).volumes.shape == (10,)

@@ -33,15 +33,20 @@ def _points(points, dims=(2, 3)):
 
 
 def _box(box, dim=3):
-    """None, a side, ``dim`` sides, a diagonal dim x dim matrix or a freud Box."""
+    """None, a side, ``dim`` sides, a dim x dim matrix whose columns are the
+    box vectors (diagonal; in 2D upper triangular too: a parallelogram) or a
+    freud Box. A tilted 2D box comes back as (Lx, Ly, xy), xy the length
+    LAMMPS calls so (freud's tilt factor times Ly)."""
     if box is None:
         return None
+    tilt = 0.0
     if hasattr(box, "Lx"):
         tilts = [float(getattr(box, t, 0.0)) for t in ("xy", "xz", "yz")]
-        if any(tilts):
-            raise ValueError(f"triclinic boxes (tilts {tilts}) are not supported yet")
         if bool(getattr(box, "is2D", False)) != (dim == 2):
             raise ValueError(f"a {'2D' if dim == 3 else '3D'} box for {dim}D points")
+        if dim == 3 and any(tilts):
+            raise ValueError(f"triclinic 3D boxes (tilts {tilts}) are not supported yet")
+        tilt = tilts[0] * float(box.Ly)
         box = (float(box.Lx), float(box.Ly), float(box.Lz))[:dim]
     arr = np.asarray(box, dtype=np.float64)
     if arr.ndim == 0:
@@ -49,8 +54,11 @@ def _box(box, dim=3):
     elif arr.shape == (dim,):
         sides = tuple(float(x) for x in arr)
     elif arr.shape == (dim, dim):
-        if np.count_nonzero(arr - np.diag(np.diag(arr))):
-            raise ValueError("triclinic boxes (a non-diagonal matrix) are not supported yet")
+        off = arr - np.diag(np.diag(arr))
+        if dim == 2 and off[1, 0] == 0:
+            tilt = float(off[0, 1])
+        elif np.count_nonzero(off):
+            raise ValueError("triclinic 3D boxes (a non-diagonal matrix) are not supported yet")
         sides = tuple(float(x) for x in np.diag(arr))
     else:
         raise TypeError(
@@ -58,7 +66,9 @@ def _box(box, dim=3):
         )
     if not all(np.isfinite(s) and s > 0 for s in sides):
         raise ValueError(f"box sides must be finite and positive, got {sides}")
-    return sides
+    if not np.isfinite(tilt):
+        raise ValueError(f"the box's tilt must be finite, got {tilt}")
+    return sides + (tilt,) if tilt else sides
 
 
 class Cells:

@@ -17,9 +17,10 @@ use std::io::{self, Write};
 pub struct CellsSource<'a> {
     pub input: &'a str,
     pub dim: Dim,
-    /// The sides of the periodic box, if periodic.
     /// The sides of the periodic box (two in 2D), if periodic.
     pub periodic_box: Option<Vec<f64>>,
+    /// 2D: the periodic box's tilt xy (a parallelogram), if tilted.
+    pub tilt: Option<f64>,
 }
 
 /// How the rows are written (also the values of `vorocage voronoi
@@ -95,6 +96,10 @@ impl<'w> CellsWriter<'w> {
                     "volume"
                 };
                 let geometry = match source.periodic_box.as_deref() {
+                    Some([a, b]) if source.tilt.is_some() => format!(
+                        "periodic parallelogram spanned by ({a}, 0) and ({}, {b})",
+                        source.tilt.unwrap_or(0.0)
+                    ),
                     Some([a, b, c]) if a == b && b == c => format!("periodic cube of side {a}"),
                     Some([a, b]) if a == b => format!("periodic square of side {a}"),
                     Some(sides) => {
@@ -124,12 +129,15 @@ impl<'w> CellsWriter<'w> {
             }
             CellsFormat::Csv => writeln!(out, "index,volume,neighbour_count,neighbours")?,
             CellsFormat::Json => {
-                let head = serde_json::json!({
+                let mut head = serde_json::json!({
                     "input": source.input,
                     "dim": source.dim,
                     "box": source.periodic_box,
-                })
-                .to_string();
+                });
+                if let Some(xy) = source.tilt {
+                    head["tilt"] = xy.into();
+                }
+                let head = head.to_string();
                 // The same object with "cells" appended as the last key.
                 write!(out, "{},\"cells\":[", head.trim_end_matches('}'))?;
             }
@@ -365,6 +373,7 @@ mod tests {
             input: "in.txt",
             dim: Dim::Three,
             periodic_box: None,
+            tilt: None,
         };
         let mut out = Vec::new();
         write_cells(&mut out, &source, &two_cells(), format).unwrap();

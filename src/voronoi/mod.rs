@@ -12,7 +12,9 @@ pub mod tuning;
 pub use cells::{Cell, Facet, Voronoi3};
 pub use parts::cells_by_parts;
 pub use periodic::{periodic_cells, periodic_cells_with, periodic_table, PeriodicCells};
-pub use planar::{periodic_planar_cells, planar_cells, planar_cells_with_polygons};
+pub use planar::{
+    periodic_parallelogram_cells, periodic_planar_cells, planar_cells, planar_cells_with_polygons,
+};
 pub use table::{CellRows, CellTable};
 
 use crate::delaunay::{describe_problem, DelaunayError};

@@ -69,40 +69,71 @@ pub fn planar_cells_with_polygons(
 }
 
 /// The Voronoi cells of `points` (disks) in the periodic rectangle
-/// [0, lx) x [0, ly): points are wrapped into it, and images of the points
-/// within a margin of its edges are triangulated with them. A cell is
-/// complete when every point that could cut it is there: its farthest
-/// vertex is at r from its point, so only points within 2 r matter, and the
-/// images reach `margin` beyond the rectangle; while some cell has 2 r above
-/// the margin, the margin is doubled. Neighbours are numbered by the
-/// original points (a cell may meet two images of one point).
+/// [0, lx) x [0, ly); see [`periodic_parallelogram_cells`], of which it is
+/// the case without tilt.
 pub fn periodic_planar_cells(
     points: &[[f64; 2]],
     sides: [f64; 2],
 ) -> Result<Vec<Cell>, VoronoiError> {
+    periodic_parallelogram_cells(points, sides, 0.0)
+}
+
+/// The Voronoi cells of `points` (disks) in the periodic parallelogram
+/// spanned by a = (lx, 0) and b = (xy, ly) (LAMMPS's 2D box with tilt xy;
+/// xy = 0 is the rectangle [0, lx) x [0, ly)): points are wrapped into it
+/// (0 <= y < ly, 0 <= x - y xy / ly < lx), and the images p + i a + j b
+/// within a margin of it are triangulated with them. An image is taken
+/// when it lies within `margin` of the box's two pairs of parallel edges
+/// (a parallelogram around the box that holds every point within `margin`
+/// of it). A cell is complete when every point that could cut it is there:
+/// its farthest vertex is at r from its point, so only points within 2 r
+/// matter; while some cell has 2 r above the margin, the margin is doubled.
+/// Neighbours are numbered by the original points (a cell may meet two
+/// images of one point).
+pub fn periodic_parallelogram_cells(
+    points: &[[f64; 2]],
+    sides: [f64; 2],
+    xy: f64,
+) -> Result<Vec<Cell>, VoronoiError> {
     if let Some(&bad) = sides.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
         return Err(VoronoiError::BadBox(bad));
     }
+    if !xy.is_finite() {
+        return Err(VoronoiError::BadBox(xy));
+    }
+    let [lx, ly] = sides;
+    // s, the coordinate along a: x less the tilt's share at height y.
+    let along = |q: &[f64; 2]| q[0] - q[1] * xy / ly;
     let wrapped: Vec<[f64; 2]> = points
         .iter()
-        .map(|p| [0, 1].map(|k| super::periodic::wrap(p[k], sides[k])))
+        .map(|p| {
+            let y = super::periodic::wrap(p[1], ly);
+            let x = p[0] - ((p[1] - y) / ly).round() * xy;
+            let s = along(&[x, y]);
+            [super::periodic::wrap(s, lx) + (x - s), y]
+        })
         .collect();
     check(&wrapped)?;
     let n = wrapped.len();
+    // The distance from an edge parallel to b, per unit of s.
+    let slant = xy.hypot(ly) / ly;
     // A first margin of three mean spacings: enough for random points.
-    let mut margin = 3.0 * (sides[0] * sides[1] / n as f64).sqrt();
+    let mut margin = 3.0 * (lx * ly / n as f64).sqrt();
     loop {
         let mut all = wrapped.clone();
         let mut origin: Vec<u32> = (0..n as u32).collect();
-        let reach = [0, 1].map(|k| (margin / sides[k]).ceil() as i64);
+        let wide = margin * slant;
+        let reach = [(wide / lx).ceil() as i64, (margin / ly).ceil() as i64];
         for (i, p) in wrapped.iter().enumerate() {
             for a in -reach[0]..=reach[0] {
                 for b in -reach[1]..=reach[1] {
                     if a == 0 && b == 0 {
                         continue;
                     }
-                    let q = [p[0] + a as f64 * sides[0], p[1] + b as f64 * sides[1]];
-                    let inside = (0..2).all(|k| q[k] >= -margin && q[k] < sides[k] + margin);
+                    let q = [p[0] + a as f64 * lx + b as f64 * xy, p[1] + b as f64 * ly];
+                    let s = along(&q);
+                    let inside =
+                        s >= -wide && s < lx + wide && q[1] >= -margin && q[1] < ly + margin;
                     if inside {
                         all.push(q);
                         origin.push(i as u32);
@@ -341,6 +372,78 @@ mod tests {
                 "cell {i}"
             );
             assert_eq!(c.facets.len(), f.facets.len(), "cell {i}");
+            let mut a: Vec<u32> = c.facets.iter().map(|x| x.neighbour).collect();
+            let mut b: Vec<u32> = f.facets.iter().map(|x| x.neighbour % 40).collect();
+            a.sort_unstable();
+            b.sort_unstable();
+            assert_eq!(a, b, "cell {i}");
+        }
+    }
+
+    /// A parallelogram box: the square lattice in the box spanned by (4, 0)
+    /// and (1, 4) (a period of the lattice: unit squares, four neighbours,
+    /// the cocircular corners decided exactly), the triangular lattice in
+    /// the box spanned by (4, 0) and (2, 4 h) (hexagons), and random points
+    /// whose cells fill the box and equal those of the middle copy of a
+    /// tiling by the lattice vectors, computed in the free plane; points
+    /// given outside the box are wrapped by the lattice vectors.
+    #[test]
+    fn periodic_cells_in_a_parallelogram() {
+        let square: Vec<[f64; 2]> = (0..16).map(|k| [(k % 4) as f64, (k / 4) as f64]).collect();
+        let cells = periodic_parallelogram_cells(&square, [4.0, 4.0], 1.0).unwrap();
+        for c in &cells {
+            assert!((c.volume.unwrap() - 1.0).abs() < 1e-14);
+            assert_eq!(c.facets.len(), 4);
+        }
+        let h = 3f64.sqrt() / 2.0;
+        let triangular: Vec<[f64; 2]> = (0..16)
+            .map(|k| {
+                let (i, j) = (k % 4, k / 4);
+                [i as f64 + 0.5 * j as f64, j as f64 * h]
+            })
+            .collect();
+        for c in periodic_parallelogram_cells(&triangular, [4.0, 4.0 * h], 2.0).unwrap() {
+            assert!((c.volume.unwrap() - h).abs() < 1e-13, "{:?}", c.volume);
+            assert_eq!(c.facets.len(), 6);
+        }
+        let (lx, ly, xy) = (3.0, 2.0, 1.3);
+        let random: Vec<[f64; 2]> = (0..40)
+            .map(|k| {
+                let t = k as f64;
+                let (u, v) = ((t * 0.618_034).fract(), (t * 0.414_214 + 0.1).fract());
+                [u * lx + v * xy, v * ly]
+            })
+            .collect();
+        let cells = periodic_parallelogram_cells(&random, [lx, ly], xy).unwrap();
+        let total: f64 = cells.iter().map(|c| c.volume.unwrap()).sum();
+        assert!((total - lx * ly).abs() < 1e-12 * lx * ly, "{total}");
+        let shifted: Vec<[f64; 2]> = random
+            .iter()
+            .map(|p| [p[0] - 2.0 * lx + 3.0 * xy, p[1] + 3.0 * ly])
+            .collect();
+        let again = periodic_parallelogram_cells(&shifted, [lx, ly], xy).unwrap();
+        for (c, d) in cells.iter().zip(&again) {
+            assert!((c.volume.unwrap() - d.volume.unwrap()).abs() < 1e-12);
+        }
+        let mut tiled = random.clone();
+        for a in -1..=1 {
+            for b in -1..=1 {
+                if (a, b) != (0, 0) {
+                    tiled.extend(
+                        random
+                            .iter()
+                            .map(|p| [p[0] + a as f64 * lx + b as f64 * xy, p[1] + b as f64 * ly]),
+                    );
+                }
+            }
+        }
+        let free = planar_cells(&tiled).unwrap();
+        for (i, c) in cells.iter().enumerate() {
+            let f = &free[i];
+            assert!(
+                (c.volume.unwrap() - f.volume.unwrap()).abs() < 1e-12,
+                "cell {i}"
+            );
             let mut a: Vec<u32> = c.facets.iter().map(|x| x.neighbour).collect();
             let mut b: Vec<u32> = f.facets.iter().map(|x| x.neighbour % 40).collect();
             a.sort_unstable();

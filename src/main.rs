@@ -35,8 +35,8 @@ use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_r
 use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
 use vorocage::voronoi::{
-    cells_by_parts, periodic_parallelogram_cells, periodic_table, planar_cells, CellRows,
-    VoronoiError,
+    cells_by_parts, periodic_parallelogram_cells, periodic_table, planar_cells, triclinic_cells,
+    CellRows, Triclinic, VoronoiError,
 };
 
 #[derive(Parser)]
@@ -646,19 +646,21 @@ struct VoronoiArgs {
     /// 3 for spheres, 2 for disks.
     #[arg(long, default_value = "3")]
     dim: Dim,
-    /// Periodic box (3D): one side (cube) or three; points outside
-    /// [0, L) are wrapped.
+    /// Periodic box: one side (cube, square) or three (2D two); points
+    /// outside are wrapped.
     #[arg(long = "box", num_args = 1..=3, value_name = "L", allow_negative_numbers = true)]
     side: Option<Vec<f64>>,
-    /// 2D: the periodic box's tilt XY (LAMMPS's xy): the parallelogram
-    /// spanned by (LX, 0) and (XY, LY) instead of the rectangle.
+    /// The periodic box's tilts, as LAMMPS gives them: 2D one, XY (the
+    /// parallelogram spanned by (LX, 0) and (XY, LY)); 3D three, XY XZ YZ
+    /// (the triclinic box spanned by (LX, 0, 0), (XY, LY, 0), (XZ, YZ, LZ)).
     #[arg(
         long,
-        value_name = "XY",
+        num_args = 1..=3,
+        value_name = "T",
         requires = "side",
         allow_negative_numbers = true
     )]
-    tilt: Option<f64>,
+    tilt: Option<Vec<f64>>,
     /// Write here (atomically) instead of standard output.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -721,12 +723,24 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
     if dim == Dim::Two && (stream || block.is_some()) {
         return Err("--stream and --block are for 3D cells".into());
     }
-    if let Some(xy) = tilt {
-        if dim == Dim::Three {
-            return Err("--tilt: tilted (triclinic) boxes are 2D only for now".into());
+    if let Some(t) = &tilt {
+        if t.len() != dim.count() * (dim.count() - 1) / 2 {
+            return Err(format!(
+                "--tilt takes {} in {dim}D (XY{}), got {}",
+                if dim == Dim::Two {
+                    "one tilt"
+                } else {
+                    "three tilts"
+                },
+                if dim == Dim::Two { "" } else { " XZ YZ" },
+                t.len()
+            ));
         }
-        if !xy.is_finite() {
-            return Err(format!("--tilt must be finite, got {xy}"));
+        if let Some(bad) = t.iter().find(|x| !x.is_finite()) {
+            return Err(format!("--tilt must be finite, got {bad}"));
+        }
+        if stream || block.is_some() {
+            return Err("--stream and --block are for untilted boxes".into());
         }
     }
     if block.is_some() && !matches!(format, CellsFormat::Text | CellsFormat::Table) {
@@ -760,7 +774,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
         input: &name,
         dim,
         periodic_box: side.map(|l| l.to_vec()).or(planar_box.map(|l| l.to_vec())),
-        tilt,
+        tilt: tilt.clone(),
     };
     let with_areas = format == CellsFormat::Json;
     let write = |rows: &dyn CellRows| -> Result<(), String> {
@@ -773,7 +787,10 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
             let points = input::read_points::<2>(&file).map_err(|e| e.to_string())?;
             clock.done("read");
             let cells = match planar_box {
-                Some(l) => periodic_parallelogram_cells(&points, l, tilt.unwrap_or(0.0)),
+                Some(l) => {
+                    let xy = tilt.as_ref().map_or(0.0, |t| t[0]);
+                    periodic_parallelogram_cells(&points, l, xy)
+                }
                 None => planar_cells(&points),
             }
             .map_err(|e| {
@@ -794,6 +811,14 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
             let explained = |e: VoronoiError| {
                 format!("{name}: {}", e.explain(side.is_some(), &|i| places.of(i)))
             };
+            if let (Some(l), Some(t)) = (side, &tilt) {
+                let cell = Triclinic::new(l, [t[0], t[1], t[2]]).map_err(explained)?;
+                let cells = triclinic_cells(&points, &cell).map_err(explained)?;
+                clock.done("cells");
+                write(&cells)?;
+                clock.done("write");
+                return Ok(ExitCode::SUCCESS);
+            }
             if let Some(l) = side {
                 warn_outside_box(&name, &points, l);
             }

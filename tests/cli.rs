@@ -163,7 +163,9 @@ fn duplicate_points_are_named() {
         "0.5",
     ]);
     assert!(
-        !ok && err.contains("line 1 (\"0 0\") and line 5 (\"0.5 2\") are the same point in the periodic box"),
+        !ok && err.contains(
+            "line 1 (\"0 0\") and line 5 (\"0.5 2\") are the same point in the periodic box"
+        ),
         "{err}"
     );
     let path = temp_file("dup2.txt", "0 0\n1 0\n0 1\n# again\n1 0\n");
@@ -420,4 +422,64 @@ fn blocks_join_into_the_file_of_one_run() {
         rows
     };
     assert_eq!(rows(&streamed), rows(&whole));
+}
+
+/// A triclinic box (`--box` with `--tilt XY XZ YZ`): the cells fill its
+/// volume; zero tilts give the orthorhombic box's cells; a wrong number of
+/// tilts is refused.
+#[test]
+fn tilted_boxes_are_filled_by_their_cells() {
+    let text: String = (0..300)
+        .map(|k| {
+            let t = k as f64;
+            format!(
+                "{} {} {}\n",
+                (t * 0.618_034).fract() * 4.0,
+                (t * 0.414_214).fract() * 3.0,
+                (t * 0.732_051).fract() * 5.0
+            )
+        })
+        .collect();
+    let path = temp_file("tilted3.txt", &text);
+    let file = path.to_str().unwrap();
+    let rows = |out: &str| -> Vec<(f64, usize)> {
+        out.lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(|l| {
+                let w: Vec<&str> = l.split_whitespace().collect();
+                (w[1].parse().unwrap(), w[2].parse().unwrap())
+            })
+            .collect()
+    };
+    let box_of = ["--box", "4", "3", "5"];
+    let mut args = vec!["voronoi", file];
+    args.extend(box_of);
+    let (ok, plain, err) = vorocage(&args);
+    assert!(ok, "{err}");
+    let mut untilted = args.clone();
+    untilted.extend(["--tilt", "0", "0", "0"]);
+    let (ok, zero, err) = vorocage(&untilted);
+    assert!(ok, "{err}");
+    for ((a, n), (b, m)) in rows(&plain).into_iter().zip(rows(&zero)) {
+        assert!((a - b).abs() <= 1e-12 * a && n == m);
+    }
+    let mut tilted = args.clone();
+    tilted.extend(["--tilt", "1.5", "-0.5", "2"]);
+    let (ok, out, err) = vorocage(&tilted);
+    assert!(ok, "{err}");
+    assert!(
+        out.starts_with("# vorocage voronoi: 300 cells of")
+            && out.contains(
+                "periodic triclinic box spanned by (4, 0, 0), (1.5, 3, 0) and (-0.5, 2, 5)"
+            )
+    );
+    let total: f64 = rows(&out).iter().map(|r| r.0).sum();
+    assert!((total - 60.0).abs() < 1e-10, "{total}");
+    let mut wrong = args.clone();
+    wrong.extend(["--tilt", "1.5"]);
+    let (ok, _, err) = vorocage(&wrong);
+    assert!(
+        !ok && err.contains("--tilt takes three tilts in 3D"),
+        "{err}"
+    );
 }

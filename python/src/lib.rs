@@ -21,8 +21,8 @@ use vorocage::io::sample::Sample;
 use vorocage::packing::{pack, PackingParams};
 use vorocage::report::spheres::per_sphere_json;
 use vorocage::voronoi::{
-    cells_by_parts, periodic_parallelogram_cells, periodic_table, planar_cells, CellRows,
-    VoronoiError,
+    cells_by_parts, periodic_parallelogram_cells, periodic_table, planar_cells, triclinic_cells,
+    CellRows, Triclinic, VoronoiError,
 };
 
 fn value_error(message: impl ToString) -> PyErr {
@@ -141,18 +141,27 @@ fn cells<'py>(
     let shape = points.shape().to_vec();
     let view = points.as_array();
     let rows = match (shape[1], sides.as_deref()) {
-        (3, None | Some([_, _, _])) => {
+        (3, None | Some([_, _, _] | [_, _, _, _, _, _])) => {
+            // Three sides, and a triclinic box's tilts xy xz yz after them.
+            let tilts = sides
+                .as_deref()
+                .and_then(|l| l.get(3..6))
+                .map(|t| [t[0], t[1], t[2]]);
             let sides = sides.as_deref().map(|l| [l[0], l[1], l[2]]);
             let p: Vec<[f64; 3]> = view
                 .rows()
                 .into_iter()
                 .map(|r| [r[0], r[1], r[2]])
                 .collect();
-            detached(py, threads, move || match sides {
-                Some(l) => periodic_table(p, l, Arithmetic::Exact, areas)
+            detached(py, threads, move || match (sides, tilts) {
+                (Some(l), Some(t)) => Triclinic::new(l, t)
+                    .and_then(|cell| triclinic_cells(&p, &cell))
+                    .map(|c| csr(&c, areas))
+                    .map_err(|e| cells_error(&e, true)),
+                (Some(l), None) => periodic_table(p, l, Arithmetic::Exact, areas)
                     .map(|t| csr(&t, areas))
                     .map_err(|e| cells_error(&e, true)),
-                None => cells_by_parts(p, Arithmetic::Exact, areas, &mut |_| {})
+                (None, _) => cells_by_parts(p, Arithmetic::Exact, areas, &mut |_| {})
                     .map(|t| csr(&t, areas))
                     .map_err(|e| cells_error(&e, false)),
             })??

@@ -65,6 +65,9 @@ def test_cells_in_2d_and_3d():
     # The same box given three ways, and Fortran-ordered or integer input.
     for box in ([5, 5, 5], np.diag([5.0, 5.0, 5.0])):
         np.testing.assert_array_equal(vorocage.cells(p, box=box).volumes, periodic.volumes)
+    # A triclinic box (columns: the box vectors): its cells fill it.
+    skew = np.array([[5.0, 1.0, -0.5], [0.0, 5.0, 0.8], [0.0, 0.0, 5.0]])
+    assert vorocage.cells(p, box=skew).volumes.sum() == pytest.approx(125.0, rel=1e-12)
     # A parallelogram: the square grid in the box spanned by (4, 0) and (1, 4).
     sheared = vorocage.cells(np.array([[i, j] for j in range(4) for i in range(4)], float),
                              box=[[4.0, 1.0], [0.0, 4.0]])
@@ -106,8 +109,10 @@ def test_bad_input_raises_the_right_error():
         vorocage.cells(np.vstack([good[:13], good[4:5] + [1.0, 0.0, 0.0], good[14:]]), box=1.0)
     with pytest.raises(ValueError, match="sides must be finite and positive"):
         vorocage.cells(good, box=-1)
+    with pytest.raises(ValueError, match="upper triangular"):
+        vorocage.cells(good, box=[[1, 0, 0], [0.1, 1, 0], [0, 0, 1]])
     with pytest.raises(ValueError, match="triclinic"):
-        vorocage.cells(good, box=[[1, 0.1, 0], [0, 1, 0], [0, 0, 1]])
+        vorocage.analyze(good, box=[[1, 0.1, 0], [0, 1, 0], [0, 0, 1]])
     with pytest.raises(ValueError, match="method must be"):
         vorocage.ensemble("bogus", clusters=1)
     with pytest.raises(TypeError, match="unknown method options"):

@@ -32,43 +32,45 @@ def _points(points, dims=(2, 3)):
     return arr
 
 
-def _box(box, dim=3):
-    """None, a side, ``dim`` sides, a dim x dim matrix whose columns are the
-    box vectors (diagonal; in 2D upper triangular too: a parallelogram) or a
-    freud Box. A tilted 2D box comes back as (Lx, Ly, xy), xy the length
-    LAMMPS calls so (freud's tilt factor times Ly)."""
+def _box(box, dim=3, tilted=True):
+    """None, a side, ``dim`` sides, a dim x dim upper triangular matrix whose
+    columns are the box vectors, or a freud Box. A tilted box comes back as
+    its sides and then its tilts as LAMMPS gives them: (Lx, Ly, xy) in 2D,
+    (Lx, Ly, Lz, xy, xz, yz) in 3D (lengths: freud's tilt factors times Ly
+    or Lz). ``tilted=False`` refuses tilts (analyze: orthorhombic only)."""
     if box is None:
         return None
-    tilt = 0.0
+    tilts = (0.0,) * (dim * (dim - 1) // 2)
     if hasattr(box, "Lx"):
-        tilts = [float(getattr(box, t, 0.0)) for t in ("xy", "xz", "yz")]
         if bool(getattr(box, "is2D", False)) != (dim == 2):
             raise ValueError(f"a {'2D' if dim == 3 else '3D'} box for {dim}D points")
-        if dim == 3 and any(tilts):
-            raise ValueError(f"triclinic 3D boxes (tilts {tilts}) are not supported yet")
-        tilt = tilts[0] * float(box.Ly)
-        box = (float(box.Lx), float(box.Ly), float(box.Lz))[:dim]
+        xy, xz, yz = (float(getattr(box, t, 0.0)) for t in ("xy", "xz", "yz"))
+        ly, lz = float(box.Ly), float(box.Lz)
+        tilts = (xy * ly,) if dim == 2 else (xy * ly, xz * lz, yz * lz)
+        box = (float(box.Lx), ly, lz)[:dim]
     arr = np.asarray(box, dtype=np.float64)
     if arr.ndim == 0:
         sides = (float(arr),) * dim
     elif arr.shape == (dim,):
         sides = tuple(float(x) for x in arr)
     elif arr.shape == (dim, dim):
-        off = arr - np.diag(np.diag(arr))
-        if dim == 2 and off[1, 0] == 0:
-            tilt = float(off[0, 1])
-        elif np.count_nonzero(off):
-            raise ValueError("triclinic 3D boxes (a non-diagonal matrix) are not supported yet")
+        if np.count_nonzero(np.tril(arr, -1)):
+            raise ValueError("a box matrix must be upper triangular (LAMMPS's restricted triclinic form)")
         sides = tuple(float(x) for x in np.diag(arr))
+        tilts = (float(arr[0, 1]),) if dim == 2 else (float(arr[0, 1]), float(arr[0, 2]), float(arr[1, 2]))
     else:
         raise TypeError(
             f"box must be a side, {dim} sides or a {dim} x {dim} matrix, got shape {arr.shape}"
         )
     if not all(np.isfinite(s) and s > 0 for s in sides):
         raise ValueError(f"box sides must be finite and positive, got {sides}")
-    if not np.isfinite(tilt):
-        raise ValueError(f"the box's tilt must be finite, got {tilt}")
-    return sides + (tilt,) if tilt else sides
+    if not all(np.isfinite(t) for t in tilts):
+        raise ValueError(f"the box's tilts must be finite, got {tilts}")
+    if not any(tilts):
+        return sides
+    if not tilted:
+        raise ValueError(f"triclinic boxes (tilts {tilts}) are not supported here yet")
+    return sides + tilts
 
 
 class Cells:
@@ -146,7 +148,7 @@ def analyze(points, box=None, diameters=None, contact_tol=1e-4, margin=2.0, soft
         if not (np.isfinite(d) and d > 0):
             raise ValueError(f"the diameter must be positive, got {d}")
     result = json.loads(
-        _vorocage.analyze(p, _box(box), d, contact_tol, margin, soft, bootstrap, threads)
+        _vorocage.analyze(p, _box(box, tilted=False), d, contact_tol, margin, soft, bootstrap, threads)
     )
     result["spheres"] = _spheres(result["spheres"])
     return result

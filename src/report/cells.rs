@@ -19,8 +19,8 @@ pub struct CellsSource<'a> {
     pub dim: Dim,
     /// The sides of the periodic box (two in 2D), if periodic.
     pub periodic_box: Option<Vec<f64>>,
-    /// 2D: the periodic box's tilt xy (a parallelogram), if tilted.
-    pub tilt: Option<f64>,
+    /// The periodic box's tilts (2D xy; 3D xy xz yz), if tilted.
+    pub tilt: Option<Vec<f64>>,
 }
 
 /// How the rows are written (also the values of `vorocage voronoi
@@ -98,8 +98,15 @@ impl<'w> CellsWriter<'w> {
                 let geometry = match source.periodic_box.as_deref() {
                     Some([a, b]) if source.tilt.is_some() => format!(
                         "periodic parallelogram spanned by ({a}, 0) and ({}, {b})",
-                        source.tilt.unwrap_or(0.0)
+                        source.tilt.as_ref().map_or(0.0, |t| t[0])
                     ),
+                    Some([a, b, c]) if source.tilt.is_some() => {
+                        let t = source.tilt.as_deref().unwrap_or(&[0.0; 3]);
+                        format!(
+                            "periodic triclinic box spanned by ({a}, 0, 0), ({}, {b}, 0) and ({}, {}, {c})",
+                            t[0], t[1], t[2]
+                        )
+                    }
                     Some([a, b, c]) if a == b && b == c => format!("periodic cube of side {a}"),
                     Some([a, b]) if a == b => format!("periodic square of side {a}"),
                     Some(sides) => {
@@ -134,8 +141,8 @@ impl<'w> CellsWriter<'w> {
                     "dim": source.dim,
                     "box": source.periodic_box,
                 });
-                if let Some(xy) = source.tilt {
-                    head["tilt"] = xy.into();
+                if let Some(t) = &source.tilt {
+                    head["tilt"] = t.clone().into();
                 }
                 let head = head.to_string();
                 // The same object with "cells" appended as the last key.

@@ -7,6 +7,7 @@ pub mod parts;
 pub mod periodic;
 pub mod planar;
 pub mod table;
+pub mod triclinic;
 pub mod tuning;
 
 pub use cells::{Cell, Facet, Voronoi3};
@@ -16,6 +17,7 @@ pub use planar::{
     periodic_parallelogram_cells, periodic_planar_cells, planar_cells, planar_cells_with_polygons,
 };
 pub use table::{CellRows, CellTable};
+pub use triclinic::{triclinic_cells, Triclinic};
 
 use crate::delaunay::{describe_problem, DelaunayError};
 use crate::geom::predicates::CoordinateProblem;

@@ -1,0 +1,296 @@
+//! Cells in a periodic triclinic box, LAMMPS's restricted form: edge
+//! vectors a = (lx, 0, 0), b = (xy, ly, 0), c = (xz, yz, lz) (the tilts xy,
+//! xz, yz; all zero is the orthorhombic box).
+//!
+//! The points are wrapped into the box (fractional coordinates in [0, 1)),
+//! and their images p + i a + j b + k c within a margin of it are
+//! triangulated with them in one free triangulation. An image is taken when,
+//! for each pair of parallel faces, it lies within the margin beyond them:
+//! a box around the cell that holds every point within the margin of it. A
+//! cell is complete when every point that could cut it is there: its
+//! farthest vertex is at r from its point, so only points within 2 r
+//! matter, and those lie within 2 r of the box; while some cell has 2 r
+//! above the margin, the margin is doubled. The images are rounded
+//! translates, so facets of area at most `ROUNDED_GHOST_AREA` |d|^2 count
+//! as zero from both sides (as for rounded images of the orthorhombic
+//! engine). Neighbours are numbered by the original points.
+
+use super::cells::{Cell, Scratch, Voronoi3};
+use super::tuning::{FIRST_MARGIN, ROUNDED_GHOST_AREA};
+use super::VoronoiError;
+use crate::delaunay::{Delaunay3, DelaunayError};
+use crate::geom::predicates::Arithmetic;
+use crate::geom::vector::Vec3;
+
+/// A triclinic box: its sides lx, ly, lz and tilts xy, xz, yz.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Triclinic {
+    pub sides: [f64; 3],
+    pub tilts: [f64; 3],
+}
+
+impl Triclinic {
+    /// The box, refused unless the sides are finite and positive and the
+    /// tilts finite.
+    pub fn new(sides: [f64; 3], tilts: [f64; 3]) -> Result<Triclinic, VoronoiError> {
+        if let Some(&bad) = sides.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
+            return Err(VoronoiError::BadBox(bad));
+        }
+        if let Some(&bad) = tilts.iter().find(|t| !t.is_finite()) {
+            return Err(VoronoiError::BadBox(bad));
+        }
+        Ok(Triclinic { sides, tilts })
+    }
+
+    /// The box's volume, lx ly lz.
+    pub fn volume(&self) -> f64 {
+        self.sides.iter().product()
+    }
+
+    /// The fractional coordinates of `p`: p = s0 a + s1 b + s2 c.
+    fn fractional(&self, p: &Vec3) -> Vec3 {
+        let ([lx, ly, lz], [xy, xz, yz]) = (self.sides, self.tilts);
+        let s2 = p[2] / lz;
+        let s1 = (p[1] - yz * s2) / ly;
+        let s0 = (p[0] - xy * s1 - xz * s2) / lx;
+        [s0, s1, s2]
+    }
+
+    /// `p` moved by `n` lattice vectors: p + n0 a + n1 b + n2 c.
+    fn shifted(&self, p: &Vec3, n: [f64; 3]) -> Vec3 {
+        let ([lx, ly, lz], [xy, xz, yz]) = (self.sides, self.tilts);
+        [
+            p[0] + n[0] * lx + n[1] * xy + n[2] * xz,
+            p[1] + n[1] * ly + n[2] * yz,
+            p[2] + n[2] * lz,
+        ]
+    }
+
+    /// The box's thickness across each pair of parallel faces (the faces
+    /// s_k = 0 and s_k = 1 lie that far apart).
+    fn thickness(&self) -> Vec3 {
+        let ([lx, ly, lz], [xy, xz, yz]) = (self.sides, self.tilts);
+        // The rows of the inverse of the upper triangular matrix (a b c).
+        let rows = [
+            [
+                1.0 / lx,
+                -xy / (lx * ly),
+                (xy * yz - xz * ly) / (lx * ly * lz),
+            ],
+            [0.0, 1.0 / ly, -yz / (ly * lz)],
+            [0.0, 0.0, 1.0 / lz],
+        ];
+        rows.map(|r| 1.0 / (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt())
+    }
+
+    /// `p` wrapped into the box by whole lattice vectors.
+    pub fn wrap(&self, p: &Vec3) -> Vec3 {
+        let n = self.fractional(p).map(|s| -s.floor());
+        self.shifted(p, n)
+    }
+}
+
+/// The Voronoi cells of `points` in the periodic triclinic box `cell` (see
+/// the module notes); facets name the original index of their neighbour.
+pub fn triclinic_cells(points: &[Vec3], cell: &Triclinic) -> Result<Vec<Cell>, VoronoiError> {
+    let wrapped: Vec<Vec3> = points.iter().map(|p| cell.wrap(p)).collect();
+    let n = wrapped.len();
+    let thickness = cell.thickness();
+    let mut margin = FIRST_MARGIN * (cell.volume() / n.max(1) as f64).cbrt();
+    loop {
+        let mut all = wrapped.clone();
+        let mut origin: Vec<u32> = (0..n as u32).collect();
+        let beyond = thickness.map(|h| margin / h);
+        let reach = beyond.map(|b| b.ceil() as i64);
+        for (i, p) in wrapped.iter().enumerate() {
+            let s = cell.fractional(p);
+            for a in -reach[0]..=reach[0] {
+                for b in -reach[1]..=reach[1] {
+                    for c in -reach[2]..=reach[2] {
+                        let shift = [a, b, c].map(|x| x as f64);
+                        let near = (0..3).all(|k| {
+                            let t = s[k] + shift[k];
+                            t >= -beyond[k] && t < 1.0 + beyond[k]
+                        });
+                        if (a, b, c) != (0, 0, 0) && near {
+                            all.push(cell.shifted(p, shift));
+                            origin.push(i as u32);
+                        }
+                    }
+                }
+            }
+        }
+        let dt = Delaunay3::with_arithmetic(all, Arithmetic::Exact)
+            .map_err(|e| in_the_box(e, &origin))?;
+        let voronoi = Voronoi3::named(&dt, &origin).zero_below(ROUNDED_GHOST_AREA);
+        let own: Vec<u32> = (0..n as u32).collect();
+        let found: Vec<(Cell, f64)> = voronoi.each_local(&own, |i, s: &mut Scratch| {
+            let c = voronoi.cell(i, s);
+            let r = voronoi.star_spheres(i, s).map(|x| x.1).fold(0.0, f64::max);
+            (c, r)
+        });
+        if found
+            .iter()
+            .all(|(c, r)| c.volume.is_some() && 2.0 * r <= margin)
+        {
+            return Ok(found.into_iter().map(|x| x.0).collect());
+        }
+        margin *= 2.0;
+    }
+}
+
+/// A triangulation's error in the points' own indices (images named by
+/// the point they are of).
+fn in_the_box(e: DelaunayError, origin: &[u32]) -> VoronoiError {
+    match e {
+        DelaunayError::Duplicate { first, second, at } => {
+            let (a, b) = (origin[first], origin[second]);
+            VoronoiError::Delaunay(DelaunayError::Duplicate {
+                first: a.min(b) as usize,
+                second: a.max(b) as usize,
+                at,
+            })
+        }
+        DelaunayError::BadCoordinate {
+            index,
+            coords,
+            problem,
+        } => VoronoiError::Delaunay(DelaunayError::BadCoordinate {
+            index: origin[index] as usize,
+            coords,
+            problem,
+        }),
+        other => other.into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::voronoi::periodic_cells_with;
+
+    fn scatter(n: usize, seed: f64) -> Vec<Vec3> {
+        (0..n)
+            .map(|k| {
+                let t = k as f64 + seed;
+                [
+                    (t * 0.618_034).fract(),
+                    (t * 0.414_214).fract(),
+                    (t * 0.732_051).fract(),
+                ]
+            })
+            .collect()
+    }
+
+    fn sorted(c: &Cell) -> Vec<u32> {
+        let mut v: Vec<u32> = c.facets.iter().map(|f| f.neighbour).collect();
+        v.sort_unstable();
+        v
+    }
+
+    /// Without tilts the cells are those of the orthorhombic engine.
+    #[test]
+    fn an_untilted_box_gives_the_orthorhombic_cells() {
+        let sides = [3.0, 2.5, 2.0];
+        let p: Vec<Vec3> = scatter(150, 0.5)
+            .iter()
+            .map(|q| [0, 1, 2].map(|k| q[k] * sides[k]))
+            .collect();
+        let ours = triclinic_cells(&p, &Triclinic::new(sides, [0.0; 3]).unwrap()).unwrap();
+        let theirs = periodic_cells_with(&p, sides, Arithmetic::Exact).unwrap();
+        for (i, (a, b)) in ours.iter().zip(&theirs.cells).enumerate() {
+            let (va, vb) = (a.volume.unwrap(), b.volume.unwrap());
+            assert!((va - vb).abs() <= 1e-12 * vb, "cell {i}: {va} {vb}");
+            assert_eq!(sorted(a), sorted(b), "cell {i}");
+        }
+    }
+
+    /// Random points in a sheared box: the cells fill it, the neighbour
+    /// relation is symmetric, the cells are those of the middle copy of a
+    /// 3 x 3 x 3 tiling computed in open space, and points given outside
+    /// the box are wrapped by whole lattice vectors.
+    #[test]
+    fn a_sheared_box_is_tiled_by_its_cells() {
+        let cell = Triclinic::new([2.0, 1.8, 1.6], [0.7, -0.4, 0.5]).unwrap();
+        let p: Vec<Vec3> = scatter(60, 0.25)
+            .iter()
+            .map(|s| cell.shifted(&[0.0; 3], *s))
+            .collect();
+        let cells = triclinic_cells(&p, &cell).unwrap();
+        let total: f64 = cells.iter().map(|c| c.volume.unwrap()).sum();
+        assert!(
+            (total - cell.volume()).abs() < 1e-12 * cell.volume(),
+            "{total}"
+        );
+        for (i, c) in cells.iter().enumerate() {
+            for f in &c.facets {
+                assert!(cells[f.neighbour as usize]
+                    .facets
+                    .iter()
+                    .any(|g| g.neighbour == i as u32));
+            }
+        }
+        let mut tiled = p.clone();
+        for a in -1..=1 {
+            for b in -1..=1 {
+                for c in -1..=1 {
+                    if (a, b, c) != (0, 0, 0) {
+                        let n = [a as f64, b as f64, c as f64];
+                        tiled.extend(p.iter().map(|q| cell.shifted(q, n)));
+                    }
+                }
+            }
+        }
+        let dt = Delaunay3::new(tiled).unwrap();
+        let free = Voronoi3::new(&dt).cells(&(0..p.len() as u32).collect::<Vec<_>>());
+        for (i, (c, f)) in cells.iter().zip(&free).enumerate() {
+            let (vc, vf) = (c.volume.unwrap(), f.volume.unwrap());
+            assert!((vc - vf).abs() < 1e-12 * vf, "cell {i}: {vc} {vf}");
+            let theirs: Vec<u32> = {
+                let mut v: Vec<u32> = f
+                    .facets
+                    .iter()
+                    .filter(|x| x.area > 1e-9)
+                    .map(|x| x.neighbour % p.len() as u32)
+                    .collect();
+                v.sort_unstable();
+                v
+            };
+            let ours: Vec<u32> = {
+                let mut v: Vec<u32> = c
+                    .facets
+                    .iter()
+                    .filter(|x| x.area > 1e-9)
+                    .map(|x| x.neighbour)
+                    .collect();
+                v.sort_unstable();
+                v
+            };
+            assert_eq!(ours, theirs, "cell {i}");
+        }
+        let moved: Vec<Vec3> = p
+            .iter()
+            .map(|q| cell.shifted(q, [2.0, -3.0, 1.0]))
+            .collect();
+        for (a, b) in triclinic_cells(&moved, &cell).unwrap().iter().zip(&cells) {
+            assert!((a.volume.unwrap() - b.volume.unwrap()).abs() < 1e-12);
+        }
+    }
+
+    /// fcc given by its primitive (rhombohedral) cell, one point per box:
+    /// the cell is the rhombic dodecahedron, of the box's volume, with 12
+    /// facets, every one to the point itself (its images).
+    #[test]
+    fn fcc_in_its_primitive_cell() {
+        // a = (1, 0, 0) h, b = (1/2, sqrt 3 / 2, 0) h, c = (1/2, 1/(2 sqrt 3),
+        // sqrt(2/3)) h: the primitive vectors of fcc with nearest distance h.
+        let s3 = 3f64.sqrt();
+        let cell =
+            Triclinic::new([1.0, s3 / 2.0, (2.0f64 / 3.0).sqrt()], [0.5, 0.5, 0.5 / s3]).unwrap();
+        let cells = triclinic_cells(&[[0.1, 0.2, 0.3]], &cell).unwrap();
+        let c = &cells[0];
+        assert!((c.volume.unwrap() - cell.volume()).abs() < 1e-12);
+        assert_eq!(c.facets.len(), 12);
+        assert!(c.facets.iter().all(|f| f.neighbour == 0));
+    }
+}

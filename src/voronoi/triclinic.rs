@@ -9,8 +9,11 @@
 //! a box around the cell that holds every point within the margin of it. A
 //! cell is complete when every point that could cut it is there: its
 //! farthest vertex is at r from its point, so only points within 2 r
-//! matter, and those lie within 2 r of the box; while some cell has 2 r
-//! above the margin, the margin is doubled. The images are rounded
+//! matter, and those lie within 2 r of the box. While some cell has 2 r
+//! above the margin, the images out to the largest such 2 r are added to
+//! the triangulation (twice the margin for an unbounded cell) and those
+//! cells computed again; the others cannot change, the new images lying
+//! outside every sphere of their stars. The images are rounded
 //! translates, so facets of area at most `ROUNDED_GHOST_AREA` |d|^2 count
 //! as zero from both sides (as for rounded images of the orthorhombic
 //! engine). Neighbours are numbered by the original points.
@@ -95,47 +98,93 @@ impl Triclinic {
 pub fn triclinic_cells(points: &[Vec3], cell: &Triclinic) -> Result<Vec<Cell>, VoronoiError> {
     let wrapped: Vec<Vec3> = points.iter().map(|p| cell.wrap(p)).collect();
     let n = wrapped.len();
-    let thickness = cell.thickness();
     let mut margin = FIRST_MARGIN * (cell.volume() / n.max(1) as f64).cbrt();
+    let mut origin: Vec<u32> = (0..n as u32).collect();
+    let mut all = wrapped.clone();
+    images(cell, &wrapped, 0.0, margin, &mut all, &mut origin);
+    let mut dt =
+        Delaunay3::with_arithmetic(all, Arithmetic::Exact).map_err(|e| in_the_box(e, &origin))?;
+    let mut cells: Vec<Option<Cell>> = vec![None; n];
+    let mut pending: Vec<u32> = (0..n as u32).collect();
     loop {
-        let mut all = wrapped.clone();
-        let mut origin: Vec<u32> = (0..n as u32).collect();
-        let beyond = thickness.map(|h| margin / h);
-        let reach = beyond.map(|b| b.ceil() as i64);
-        for (i, p) in wrapped.iter().enumerate() {
-            let s = cell.fractional(p);
-            for a in -reach[0]..=reach[0] {
-                for b in -reach[1]..=reach[1] {
-                    for c in -reach[2]..=reach[2] {
-                        let shift = [a, b, c].map(|x| x as f64);
-                        let near = (0..3).all(|k| {
-                            let t = s[k] + shift[k];
-                            t >= -beyond[k] && t < 1.0 + beyond[k]
-                        });
-                        if (a, b, c) != (0, 0, 0) && near {
-                            all.push(cell.shifted(p, shift));
-                            origin.push(i as u32);
-                        }
+        // The farthest reach 2 r of an incomplete cell (infinite when
+        // unbounded).
+        let mut needed: f64 = 0.0;
+        {
+            let voronoi = Voronoi3::named(&dt, &origin).zero_below(ROUNDED_GHOST_AREA);
+            let found: Vec<(Cell, f64)> = voronoi.each_local(&pending, |i, s: &mut Scratch| {
+                let c = voronoi.cell(i, s);
+                let r = voronoi.star_spheres(i, s).map(|x| x.1).fold(0.0, f64::max);
+                (c, r)
+            });
+            let mut still = Vec::new();
+            for (&i, (c, r)) in pending.iter().zip(found) {
+                if c.volume.is_some() && 2.0 * r <= margin {
+                    cells[i as usize] = Some(c);
+                } else {
+                    needed = needed.max(if c.volume.is_some() {
+                        2.0 * r
+                    } else {
+                        f64::INFINITY
+                    });
+                    still.push(i);
+                }
+            }
+            pending = still;
+        }
+        if pending.is_empty() {
+            return Ok(cells
+                .into_iter()
+                .map(|c| c.expect("every cell made"))
+                .collect());
+        }
+        // Images out to the reach the incomplete cells need (a cell only
+        // shrinks as points are added; 1 % over it for the rounding), or
+        // twice as far for an unbounded one. Complete cells stay so: the new
+        // images lie beyond 2 r of them, outside every sphere of their star.
+        let wider = if needed.is_finite() {
+            (1.01 * needed).max(margin)
+        } else {
+            2.0 * margin
+        };
+        let mut more = Vec::new();
+        images(cell, &wrapped, margin, wider, &mut more, &mut origin);
+        dt.extend(&more).map_err(|e| in_the_box(e, &origin))?;
+        margin = wider;
+    }
+}
+
+/// Adds to `all` (and their points to `origin`) the images of `points`
+/// within `outer` of the box's faces but not within `inner` (`inner` 0:
+/// every image within `outer`, the points themselves excepted).
+fn images(
+    cell: &Triclinic,
+    points: &[Vec3],
+    inner: f64,
+    outer: f64,
+    all: &mut Vec<Vec3>,
+    origin: &mut Vec<u32>,
+) {
+    let thickness = cell.thickness();
+    let beyond = |m: f64| thickness.map(|h| m / h);
+    let (near, far) = (beyond(inner), beyond(outer));
+    let within = |t: &Vec3, b: &Vec3| (0..3).all(|k| t[k] >= -b[k] && t[k] < 1.0 + b[k]);
+    let reach = far.map(|b| b.ceil() as i64);
+    for (i, p) in points.iter().enumerate() {
+        let s = cell.fractional(p);
+        for a in -reach[0]..=reach[0] {
+            for b in -reach[1]..=reach[1] {
+                for c in -reach[2]..=reach[2] {
+                    let shift = [a, b, c].map(|x| x as f64);
+                    let t = [0, 1, 2].map(|k| s[k] + shift[k]);
+                    let taken = (a, b, c) == (0, 0, 0) || (inner > 0.0 && within(&t, &near));
+                    if !taken && within(&t, &far) {
+                        all.push(cell.shifted(p, shift));
+                        origin.push(i as u32);
                     }
                 }
             }
         }
-        let dt = Delaunay3::with_arithmetic(all, Arithmetic::Exact)
-            .map_err(|e| in_the_box(e, &origin))?;
-        let voronoi = Voronoi3::named(&dt, &origin).zero_below(ROUNDED_GHOST_AREA);
-        let own: Vec<u32> = (0..n as u32).collect();
-        let found: Vec<(Cell, f64)> = voronoi.each_local(&own, |i, s: &mut Scratch| {
-            let c = voronoi.cell(i, s);
-            let r = voronoi.star_spheres(i, s).map(|x| x.1).fold(0.0, f64::max);
-            (c, r)
-        });
-        if found
-            .iter()
-            .all(|(c, r)| c.volume.is_some() && 2.0 * r <= margin)
-        {
-            return Ok(found.into_iter().map(|x| x.0).collect());
-        }
-        margin *= 2.0;
     }
 }
 

@@ -84,3 +84,22 @@ def test_a_perturbed_fcc_crystal():
     one_sided = sum(1 for i in range(len(p)) for j in theirs[i] if i not in theirs[j])
     print(f"freud on fcc perturbed by 1e-4: {fewer} cells with fewer than 12 neighbours, "
           f"{one_sided} one-sided pairs; vorocage: none")
+
+
+def test_a_triclinic_box_against_freud():
+    """5,000 random points in a box with all three tilts, given as a freud
+    Box: freud (voro++, float32) agrees on every cell's volume to float32's
+    precision and never lists a neighbour vorocage lacks."""
+    rng = np.random.default_rng(5)
+    n = 5000
+    side = float(n) ** (1 / 3)
+    box = freud.box.Box(Lx=side, Ly=side, Lz=side, xy=0.3, xz=-0.2, yz=0.25)
+    p = np.asarray(box.make_absolute(rng.random((n, 3))), dtype=np.float64)
+    ours = vorocage.cells(p, box=box)
+    assert ours.volumes.sum() == pytest.approx(side**3, rel=1e-6)
+    v = freud.locality.Voronoi()
+    v.compute((box, p))
+    assert np.max(np.abs(ours.volumes - v.volumes) / v.volumes) < 1e-5
+    theirs = neighbour_sets(v.nlist.query_point_indices, v.nlist.point_indices, n)
+    mine = [set(ours.neighbours(i).tolist()) for i in range(n)]
+    assert all(theirs[i] <= mine[i] for i in range(n))

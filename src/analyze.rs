@@ -64,6 +64,8 @@ pub enum AnalyzeError {
     PartlyPeriodic { name: String, boundary: String },
     #[error("the box sides must be positive, got {0:?}")]
     BadBox([f64; 3]),
+    #[error("{name}: a triclinic box (tilts xy xz yz = {tilts:?}): analyze takes orthorhombic boxes only for now; analyse the sample as a finite one")]
+    Triclinic { name: String, tilts: [f64; 3] },
     #[error("{name}: no sphere is {margin} diameters or more from the sample's edge (its centres span {:.3} x {:.3} x {:.3} diameters); give a smaller margin", span[0], span[1], span[2])]
     NoSphereInside {
         name: String,
@@ -89,6 +91,7 @@ pub enum AnalyzeError {
 pub enum Remedy {
     Diameter,
     BoxOrFinite,
+    Finite,
     Margin,
     Soft,
 }
@@ -99,6 +102,7 @@ impl AnalyzeError {
         match self {
             AnalyzeError::Diameter { .. } => Some(Remedy::Diameter),
             AnalyzeError::PartlyPeriodic { .. } => Some(Remedy::BoxOrFinite),
+            AnalyzeError::Triclinic { .. } => Some(Remedy::Finite),
             AnalyzeError::NoSphereInside { .. } => Some(Remedy::Margin),
             AnalyzeError::Overfull { .. } => Some(Remedy::Soft),
             AnalyzeError::BadBox(_) | AnalyzeError::Cells { .. } => None,
@@ -166,6 +170,12 @@ pub fn analyse_sample(
                 return Err(AnalyzeError::PartlyPeriodic {
                     name: name.into(),
                     boundary: boundary.clone(),
+                });
+            }
+            if let (Some(tilts), Some(_)) = (sample.tilts, sample.sides) {
+                return Err(AnalyzeError::Triclinic {
+                    name: name.into(),
+                    tilts,
                 });
             }
             sample.sides

@@ -770,16 +770,18 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
         Arithmetic::Exact
     };
     let mut clock = Phases::new(timings);
-    let source = CellsSource {
+    // The header says the box the cells were computed in (read from the
+    // file when --box is not given).
+    let source = |sides: Option<Vec<f64>>, tilt: Option<Vec<f64>>| CellsSource {
         input: &name,
         dim,
-        periodic_box: side.map(|l| l.to_vec()).or(planar_box.map(|l| l.to_vec())),
-        tilt: tilt.clone(),
+        periodic_box: sides,
+        tilt,
     };
     let with_areas = format == CellsFormat::Json;
-    let write = |rows: &dyn CellRows| -> Result<(), String> {
+    let write = |source: &CellsSource, rows: &dyn CellRows| -> Result<(), String> {
         write_out(out.as_deref(), |w| {
-            Ok(write_cells(w, &source, rows, format)?)
+            Ok(write_cells(w, source, rows, format)?)
         })
     };
     match (dim, side) {
@@ -799,23 +801,32 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
                 format!("{name}: {}", e.explain(planar_box.is_some(), &place))
             })?;
             clock.done("cells");
-            write(&cells)?;
+            write(
+                &source(planar_box.map(|l| l.to_vec()), tilt.clone()),
+                &cells,
+            )?;
         }
         (_, given) => {
             let Points3 {
                 points,
                 side,
+                tilts,
                 places,
             } = read_3d(&file, given)?;
+            let tilts = tilt.as_ref().map(|t| [t[0], t[1], t[2]]).or(tilts);
+            let source = source(side.map(|l| l.to_vec()), tilts.map(|t| t.to_vec()));
             clock.done("read");
             let explained = |e: VoronoiError| {
                 format!("{name}: {}", e.explain(side.is_some(), &|i| places.of(i)))
             };
-            if let (Some(l), Some(t)) = (side, &tilt) {
-                let cell = Triclinic::new(l, [t[0], t[1], t[2]]).map_err(explained)?;
+            if let (Some(l), Some(t)) = (side, tilts) {
+                if stream || block.is_some() {
+                    return Err("--stream and --block are for untilted boxes".into());
+                }
+                let cell = Triclinic::new(l, t).map_err(explained)?;
                 let cells = triclinic_cells(&points, &cell).map_err(explained)?;
                 clock.done("cells");
-                write(&cells)?;
+                write(&source, &cells)?;
                 clock.done("write");
                 return Ok(ExitCode::SUCCESS);
             }
@@ -851,12 +862,12 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
             } else if let Some(l) = side {
                 let table = periodic_table(points, l, arithmetic, with_areas).map_err(explained)?;
                 clock.done("periodic cells");
-                write(&table)?;
+                write(&source, &table)?;
             } else {
                 let table = cells_by_parts(points, arithmetic, with_areas, &mut |p| clock.done(p))
                     .map_err(explained)?;
                 clock.done("cells");
-                write(&table)?;
+                write(&source, &table)?;
             }
         }
     }
@@ -1156,7 +1167,7 @@ enum Places {
     /// A plain point file, its lines found again when asked.
     Columns(PathBuf),
     /// A packing file read by the sample reader.
-    Sample(PathBuf, Sample),
+    Sample(PathBuf, Box<Sample>),
 }
 
 impl Places {
@@ -1185,6 +1196,7 @@ fn read_3d(file: &std::path::Path, given: Option<[f64; 3]>) -> Result<Points3, S
         return Ok(Points3 {
             points,
             side: given,
+            tilts: None,
             places: Places::Columns(file.to_path_buf()),
         });
     }
@@ -1203,17 +1215,22 @@ fn read_3d(file: &std::path::Path, given: Option<[f64; 3]>) -> Result<Points3, S
             ));
         }
     }
+    // A box given on the command line replaces the file's, tilts and all.
+    let tilts = if given.is_some() { None } else { sample.tilts };
     Ok(Points3 {
         points: sample.positions.clone(),
         side: given.or(sample.sides),
-        places: Places::Sample(file.to_path_buf(), sample),
+        tilts: tilts.filter(|_| sample.sides.is_some()),
+        places: Places::Sample(file.to_path_buf(), Box::new(sample)),
     })
 }
 
-/// The points of a 3D input, its periodic box if any, and their places.
+/// The points of a 3D input, its periodic box (and tilts) if any, and
+/// their places.
 struct Points3 {
     points: Vec<[f64; 3]>,
     side: Option<[f64; 3]>,
+    tilts: Option<[f64; 3]>,
     places: Places,
 }
 
@@ -1222,6 +1239,7 @@ fn flag(remedy: Remedy) -> &'static str {
     match remedy {
         Remedy::Diameter => "--diameter D",
         Remedy::BoxOrFinite => "--box L or --finite",
+        Remedy::Finite => "--finite",
         Remedy::Margin => "--margin",
         Remedy::Soft => "--soft",
     }

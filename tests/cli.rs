@@ -483,3 +483,124 @@ fn tilted_boxes_are_filled_by_their_cells() {
         "{err}"
     );
 }
+
+/// A triclinic box read from the file: a LAMMPS dump (BOX BOUNDS xy xz yz,
+/// absolute and scaled coordinates) and an extended XYZ Lattice give the
+/// cells of the plain columns with --box and --tilt; analyze refuses the
+/// tilted box and says how to analyse the sample as a finite one.
+#[test]
+fn triclinic_boxes_are_read_from_lammps_and_extended_xyz() {
+    let (l, t) = ([4.0, 3.0, 5.0], [1.5, -0.5, 1.0]);
+    let frac: Vec<[f64; 3]> = (0..120)
+        .map(|k| {
+            let s = k as f64;
+            [
+                (s * 0.618_034).fract(),
+                (s * 0.414_214).fract(),
+                (s * 0.732_051).fract(),
+            ]
+        })
+        .collect();
+    let at = |f: &[f64; 3]| {
+        [
+            f[0] * l[0] + f[1] * t[0] + f[2] * t[1],
+            f[1] * l[1] + f[2] * t[2],
+            f[2] * l[2],
+        ]
+    };
+    let columns: String = frac
+        .iter()
+        .map(|f| {
+            let p = at(f);
+            format!("{} {} {}\n", p[0], p[1], p[2])
+        })
+        .collect();
+    // LAMMPS: the bounds hold the tilted box (xlo_bound = xlo + min(0, xy,
+    // xz, xy + xz), ...), here with the box's corner at (1, 2, 3).
+    let lo = [1.0, 2.0, 3.0];
+    let (xmin, xmax) = (
+        [0.0, t[0], t[1], t[0] + t[1]]
+            .into_iter()
+            .fold(0.0, f64::min),
+        [0.0, t[0], t[1], t[0] + t[1]]
+            .into_iter()
+            .fold(0.0, f64::max),
+    );
+    let head = format!(
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS xy xz yz pp pp pp\n{} {} {}\n{} {} {}\n{} {} {}\n",
+        frac.len(),
+        lo[0] + xmin,
+        lo[0] + l[0] + xmax,
+        t[0],
+        lo[1] + t[2].min(0.0),
+        lo[1] + l[1] + t[2].max(0.0),
+        t[1],
+        lo[2],
+        lo[2] + l[2],
+        t[2]
+    );
+    let mut absolute = head.clone() + "ITEM: ATOMS id x y z\n";
+    let mut scaled = head + "ITEM: ATOMS id xs ys zs\n";
+    let mut xyz = format!(
+        "{}\nLattice=\"{} 0 0 {} {} 0 {} {} {}\" Properties=species:S:1:pos:R:3 pbc=\"T T T\"\n",
+        frac.len(),
+        l[0],
+        t[0],
+        l[1],
+        t[1],
+        t[2],
+        l[2]
+    );
+    for (k, f) in frac.iter().enumerate() {
+        let p = at(f);
+        absolute.push_str(&format!(
+            "{} {} {} {}\n",
+            k + 1,
+            p[0] + lo[0],
+            p[1] + lo[1],
+            p[2] + lo[2]
+        ));
+        scaled.push_str(&format!("{} {} {} {}\n", k + 1, f[0], f[1], f[2]));
+        xyz.push_str(&format!("X {} {} {}\n", p[0], p[1], p[2]));
+    }
+    let volumes = |args: &[&str]| -> Vec<f64> {
+        let (ok, out, err) = vorocage(args);
+        assert!(ok, "{err}");
+        assert!(out.contains("periodic triclinic box"), "{out}");
+        out.lines()
+            .filter(|r| !r.starts_with('#'))
+            .map(|r| r.split_whitespace().nth(1).unwrap().parse().unwrap())
+            .collect()
+    };
+    let plain = temp_file("tri.txt", &columns);
+    let reference = volumes(&[
+        "voronoi",
+        plain.to_str().unwrap(),
+        "--box",
+        "4",
+        "3",
+        "5",
+        "--tilt",
+        "1.5",
+        "-0.5",
+        "1",
+    ]);
+    assert!((reference.iter().sum::<f64>() - 60.0).abs() < 1e-10);
+    for (name, text) in [
+        ("tri.dump", &absolute),
+        ("tri-s.dump", &scaled),
+        ("tri.xyz", &xyz),
+    ] {
+        let path = temp_file(name, text);
+        let got = volumes(&["voronoi", path.to_str().unwrap()]);
+        for (a, b) in got.iter().zip(&reference) {
+            assert!((a - b).abs() <= 1e-9 * b, "{name}: {a} against {b}");
+        }
+    }
+    let path = temp_file("tri-a.dump", &absolute);
+    let (ok, _, err) = vorocage(&["analyze", path.to_str().unwrap(), "--diameter", "0.3"]);
+    assert!(
+        !ok && err.contains("triclinic box") && err.contains("(--finite)"),
+        "{err}"
+    );
+}

@@ -34,6 +34,7 @@ fn argument(remedy: Remedy) -> &'static str {
     match remedy {
         Remedy::Diameter => "diameters=",
         Remedy::BoxOrFinite => "box=",
+        Remedy::Finite => "box=None",
         Remedy::Margin => "margin=",
         Remedy::Soft => "soft=True",
     }
@@ -258,6 +259,7 @@ fn analyze(
         frames: 1,
         partly_periodic: None,
         origin: [0.0; 3],
+        tilts: None,
     };
     let options = AnalyzeOptions {
         sides,

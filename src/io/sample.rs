@@ -25,6 +25,10 @@ pub struct Sample {
     /// Added to `positions` gives the file's coordinates (a LAMMPS box's
     /// lower corner; zero otherwise).
     pub origin: [f64; 3],
+    /// A triclinic box's tilts xy, xz, yz (LAMMPS's restricted form: the
+    /// box spanned by (lx, 0, 0), (xy, ly, 0), (xz, yz, lz), `sides` being
+    /// lx, ly, lz); None when the box is orthorhombic.
+    pub tilts: Option<[f64; 3]>,
 }
 
 impl Sample {
@@ -89,7 +93,7 @@ pub enum Problem {
     BadProperties(String),
     #[error("Properties has no pos:R:3 column")]
     NoPositions,
-    #[error("only orthorhombic Lattice=\"Lx 0 0 0 Ly 0 0 0 Lz\" boxes are supported")]
+    #[error("a Lattice must be \"ax 0 0 bx by 0 cx cy cz\" (a along x, b in the xy plane, as LAMMPS's boxes are); rotate the sample into that form")]
     SkewLattice,
     #[error("the header says {said} {what}, the file has {found}")]
     CountMismatch {
@@ -104,8 +108,6 @@ pub enum Problem {
     },
     #[error("no ITEM: {0}")]
     NoItem(&'static str),
-    #[error("triclinic boxes are not supported")]
-    Triclinic,
     #[error("expected lo hi")]
     NotLoHi,
     #[error("no x y z, xu yu zu or xs ys zs columns")]
@@ -365,6 +367,7 @@ fn read_columns(path: &Path, text: &str) -> Result<Sample, SampleError> {
         frames: 1,
         partly_periodic: None,
         origin: [0.0; 3],
+        tilts: None,
     })
 }
 
@@ -409,17 +412,23 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
         column += count;
     }
     let pos = pos.ok_or_else(|| error(path, Some(o + 2), Problem::NoPositions))?;
-    let sides = match get("Lattice") {
-        None => None,
+    // Lattice="ax ay az bx by bz cx cy cz": the box vectors, taken in
+    // LAMMPS's restricted form (a along x, b in the xy plane).
+    let (sides, tilts) = match get("Lattice") {
+        None => (None, None),
         Some(lattice) => {
             let v: Vec<f64> = lattice
                 .split_whitespace()
                 .map(|w| number(path, o + 2, w))
                 .collect::<Result<_, _>>()?;
-            if v.len() != 9 || [1, 2, 3, 5, 6, 7].iter().any(|&k| v[k] != 0.0) {
+            if v.len() != 9 || [1, 2, 5].iter().any(|&k| v[k] != 0.0) {
                 return Err(error(path, Some(o + 2), Problem::SkewLattice));
             }
-            Some([v[0], v[4], v[8]])
+            let tilts = [v[3], v[6], v[7]];
+            (
+                Some([v[0], v[4], v[8]]),
+                tilts.iter().any(|&t| t != 0.0).then_some(tilts),
+            )
         }
     };
     let pbc: Vec<bool> = get("pbc").map_or(vec![true; 3], |p| {
@@ -472,6 +481,7 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
         frames: 1,
         partly_periodic,
         origin: [0.0; 3],
+        tilts,
     })
 }
 
@@ -530,26 +540,45 @@ fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleE
         .ok_or_else(|| error(path, Some(o + at + 2), Problem::NoCount("atoms")))?;
     let b =
         find("ITEM: BOX BOUNDS").ok_or_else(|| error(path, None, Problem::NoItem("BOX BOUNDS")))?;
-    if lines[b].contains("xy") {
-        return Err(error(path, Some(o + b + 1), Problem::Triclinic));
-    }
-    let flags: Vec<&str> = lines[b].split_whitespace().skip(3).collect();
+    // "ITEM: BOX BOUNDS [xy xz yz] pp pp pp": a triclinic box gives each
+    // line a third number, its tilt, and bounds that hold the whole box.
+    let triclinic = lines[b].contains("xy");
+    let flags: Vec<&str> = lines[b]
+        .split_whitespace()
+        .skip(3)
+        .filter(|w| !matches!(*w, "xy" | "xz" | "yz"))
+        .collect();
     let periodic_axes = flags.iter().filter(|f| **f == "pp").count();
     let periodic = flags.len() == 3 && periodic_axes == 3;
     let partly_periodic =
         (periodic_axes > 0 && !periodic).then(|| format!("BOX BOUNDS {}", flags.join(" ")));
     let mut lo = [0.0; 3];
-    let mut sides = [0.0; 3];
+    let mut hi = [0.0; 3];
+    let mut t = [0.0; 3];
     for k in 0..3 {
         let words: Vec<&str> = lines
             .get(b + 1 + k)
             .map_or(vec![], |l| l.split_whitespace().collect());
-        if words.len() < 2 {
+        if words.len() < 2 + triclinic as usize {
             return Err(error(path, Some(o + b + 2 + k), Problem::NotLoHi));
         }
         lo[k] = number(path, o + b + 2 + k, words[0])?;
-        sides[k] = number(path, o + b + 2 + k, words[1])? - lo[k];
+        hi[k] = number(path, o + b + 2 + k, words[1])?;
+        if triclinic {
+            t[k] = number(path, o + b + 2 + k, words[2])?;
+        }
     }
+    // The bounds of a tilted box reach over its tilts (LAMMPS's howto on
+    // triclinic boxes): xlo = xlo_bound - min(0, xy, xz, xy + xz), and so on.
+    let [xy, xz, yz] = t;
+    let below = |v: &[f64]| v.iter().copied().fold(0.0, f64::min);
+    let above = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    lo[0] -= below(&[xy, xz, xy + xz]);
+    hi[0] -= above(&[xy, xz, xy + xz]);
+    lo[1] -= below(&[yz]);
+    hi[1] -= above(&[yz]);
+    let sides = [0, 1, 2].map(|k| hi[k] - lo[k]);
+    let tilts = (triclinic && t.iter().any(|&x| x != 0.0)).then_some(t);
     let a = find("ITEM: ATOMS").ok_or_else(|| error(path, None, Problem::NoItem("ATOMS")))?;
     let names: Vec<&str> = lines[a].split_whitespace().skip(2).collect();
     let col = |name: &str| names.iter().position(|c| *c == name);
@@ -594,11 +623,20 @@ fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleE
                 },
             ));
         }
-        let mut p = [0.0; 3];
+        let mut v = [0.0; 3];
         for d in 0..3 {
-            let v = number(path, line_number, words[xyz[d]])?;
-            p[d] = if scaled { v * sides[d] } else { v - lo[d] };
+            v[d] = number(path, line_number, words[xyz[d]])?;
         }
+        let p = if scaled {
+            // Fractional coordinates of the (tilted) box.
+            [
+                v[0] * sides[0] + v[1] * xy + v[2] * xz,
+                v[1] * sides[1] + v[2] * yz,
+                v[2] * sides[2],
+            ]
+        } else {
+            [0, 1, 2].map(|d| v[d] - lo[d])
+        };
         positions.push(p);
         if let Some((c, factor)) = size {
             diameters.push(factor * number(path, line_number, words[c])?);
@@ -613,6 +651,7 @@ fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleE
         frames: 1,
         partly_periodic,
         origin: lo,
+        tilts,
     })
 }
 
@@ -655,6 +694,7 @@ fn read_packing_json(path: &Path, text: &str) -> Result<Sample, SampleError> {
         frames: 1,
         partly_periodic: None,
         origin: [0.0; 3],
+        tilts: None,
     })
 }
 
@@ -703,6 +743,7 @@ fn read_xyzd(path: &Path) -> Result<Sample, SampleError> {
         frames: 1,
         partly_periodic: None,
         origin: [0.0; 3],
+        tilts: None,
     })
 }
 

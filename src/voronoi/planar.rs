@@ -331,82 +331,15 @@ mod tests {
             assert!((c.volume.unwrap() - h).abs() < 1e-13, "{:?}", c.volume);
             assert_eq!(c.facets.len(), 6);
         }
-        let (lx, ly) = (3.0, 2.0);
-        let random: Vec<[f64; 2]> = (0..40)
-            .map(|k| {
-                let t = k as f64;
-                [
-                    (t * 0.618_034).fract() * lx,
-                    (t * 0.414_214 + 0.1).fract() * ly,
-                ]
-            })
-            .collect();
-        let cells = periodic_planar_cells(&random, [lx, ly]).unwrap();
-        let total: f64 = cells.iter().map(|c| c.volume.unwrap()).sum();
-        assert!((total - lx * ly).abs() < 1e-12 * lx * ly, "{total}");
-        for (i, c) in cells.iter().enumerate() {
-            for f in &c.facets {
-                assert!(cells[f.neighbour as usize]
-                    .facets
-                    .iter()
-                    .any(|g| g.neighbour == i as u32));
-            }
-        }
-        let mut tiled = random.clone();
-        for a in -1..=1 {
-            for b in -1..=1 {
-                if (a, b) != (0, 0) {
-                    tiled.extend(
-                        random
-                            .iter()
-                            .map(|p| [p[0] + a as f64 * lx, p[1] + b as f64 * ly]),
-                    );
-                }
-            }
-        }
-        let free = planar_cells(&tiled).unwrap();
-        for (i, c) in cells.iter().enumerate() {
-            let f = &free[i];
-            assert!(
-                (c.volume.unwrap() - f.volume.unwrap()).abs() < 1e-12,
-                "cell {i}"
-            );
-            assert_eq!(c.facets.len(), f.facets.len(), "cell {i}");
-            let mut a: Vec<u32> = c.facets.iter().map(|x| x.neighbour).collect();
-            let mut b: Vec<u32> = f.facets.iter().map(|x| x.neighbour % 40).collect();
-            a.sort_unstable();
-            b.sort_unstable();
-            assert_eq!(a, b, "cell {i}");
-        }
+        tiles_the_plane(3.0, 2.0, 0.0);
     }
 
-    /// A parallelogram box: the square lattice in the box spanned by (4, 0)
-    /// and (1, 4) (a period of the lattice: unit squares, four neighbours,
-    /// the cocircular corners decided exactly), the triangular lattice in
-    /// the box spanned by (4, 0) and (2, 4 h) (hexagons), and random points
-    /// whose cells fill the box and equal those of the middle copy of a
-    /// tiling by the lattice vectors, computed in the free plane; points
-    /// given outside the box are wrapped by the lattice vectors.
-    #[test]
-    fn periodic_cells_in_a_parallelogram() {
-        let square: Vec<[f64; 2]> = (0..16).map(|k| [(k % 4) as f64, (k / 4) as f64]).collect();
-        let cells = periodic_parallelogram_cells(&square, [4.0, 4.0], 1.0).unwrap();
-        for c in &cells {
-            assert!((c.volume.unwrap() - 1.0).abs() < 1e-14);
-            assert_eq!(c.facets.len(), 4);
-        }
-        let h = 3f64.sqrt() / 2.0;
-        let triangular: Vec<[f64; 2]> = (0..16)
-            .map(|k| {
-                let (i, j) = (k % 4, k / 4);
-                [i as f64 + 0.5 * j as f64, j as f64 * h]
-            })
-            .collect();
-        for c in periodic_parallelogram_cells(&triangular, [4.0, 4.0 * h], 2.0).unwrap() {
-            assert!((c.volume.unwrap() - h).abs() < 1e-13, "{:?}", c.volume);
-            assert_eq!(c.facets.len(), 6);
-        }
-        let (lx, ly, xy) = (3.0, 2.0, 1.3);
+    /// 40 random points in the periodic parallelogram spanned by (lx, 0)
+    /// and (xy, ly): the cells fill it, the neighbour relation is symmetric,
+    /// and the cells are those of the middle copy of a 3 x 3 tiling by the
+    /// lattice vectors, computed in the free plane; points given outside
+    /// the box are wrapped by whole lattice vectors.
+    fn tiles_the_plane(lx: f64, ly: f64, xy: f64) {
         let random: Vec<[f64; 2]> = (0..40)
             .map(|k| {
                 let t = k as f64;
@@ -417,6 +350,14 @@ mod tests {
         let cells = periodic_parallelogram_cells(&random, [lx, ly], xy).unwrap();
         let total: f64 = cells.iter().map(|c| c.volume.unwrap()).sum();
         assert!((total - lx * ly).abs() < 1e-12 * lx * ly, "{total}");
+        for (i, c) in cells.iter().enumerate() {
+            for f in &c.facets {
+                assert!(cells[f.neighbour as usize]
+                    .facets
+                    .iter()
+                    .any(|g| g.neighbour == i as u32));
+            }
+        }
         let shifted: Vec<[f64; 2]> = random
             .iter()
             .map(|p| [p[0] - 2.0 * lx + 3.0 * xy, p[1] + 3.0 * ly])
@@ -450,5 +391,31 @@ mod tests {
             b.sort_unstable();
             assert_eq!(a, b, "cell {i}");
         }
+    }
+
+    /// A parallelogram box: the square lattice in the box spanned by (4, 0)
+    /// and (1, 4) (a period of the lattice: unit squares, four neighbours,
+    /// the cocircular corners decided exactly), the triangular lattice in
+    /// the box spanned by (4, 0) and (2, 4 h) (hexagons), random points.
+    #[test]
+    fn periodic_cells_in_a_parallelogram() {
+        let square: Vec<[f64; 2]> = (0..16).map(|k| [(k % 4) as f64, (k / 4) as f64]).collect();
+        let cells = periodic_parallelogram_cells(&square, [4.0, 4.0], 1.0).unwrap();
+        for c in &cells {
+            assert!((c.volume.unwrap() - 1.0).abs() < 1e-14);
+            assert_eq!(c.facets.len(), 4);
+        }
+        let h = 3f64.sqrt() / 2.0;
+        let triangular: Vec<[f64; 2]> = (0..16)
+            .map(|k| {
+                let (i, j) = (k % 4, k / 4);
+                [i as f64 + 0.5 * j as f64, j as f64 * h]
+            })
+            .collect();
+        for c in periodic_parallelogram_cells(&triangular, [4.0, 4.0 * h], 2.0).unwrap() {
+            assert!((c.volume.unwrap() - h).abs() < 1e-13, "{:?}", c.volume);
+            assert_eq!(c.facets.len(), 6);
+        }
+        tiles_the_plane(3.0, 2.0, 1.3);
     }
 }

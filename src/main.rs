@@ -772,7 +772,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
     let mut clock = Phases::new(timings);
     // The header says the box the cells were computed in (read from the
     // file when --box is not given).
-    let source = |sides: Option<Vec<f64>>, tilt: Option<Vec<f64>>| CellsSource {
+    let source_of = |sides: Option<Vec<f64>>, tilt: Option<Vec<f64>>| CellsSource {
         input: &name,
         dim,
         periodic_box: sides,
@@ -802,7 +802,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
             })?;
             clock.done("cells");
             write(
-                &source(planar_box.map(|l| l.to_vec()), tilt.clone()),
+                &source_of(planar_box.map(|l| l.to_vec()), tilt.clone()),
                 &cells,
             )?;
         }
@@ -814,7 +814,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
                 places,
             } = read_3d(&file, given)?;
             let tilts = tilt.as_ref().map(|t| [t[0], t[1], t[2]]).or(tilts);
-            let source = source(side.map(|l| l.to_vec()), tilts.map(|t| t.to_vec()));
+            let source = source_of(side.map(|l| l.to_vec()), tilts.map(|t| t.to_vec()));
             clock.done("read");
             let explained = |e: VoronoiError| {
                 format!("{name}: {}", e.explain(side.is_some(), &|i| places.of(i)))

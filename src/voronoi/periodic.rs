@@ -539,7 +539,7 @@ fn exact_translate(x: f64, k: i32, side: f64, sum: f64) -> bool {
 }
 
 /// Names original points, not ghosts, in an error.
-fn rename(e: DelaunayError, origin_of: &[u32]) -> VoronoiError {
+pub(super) fn rename(e: DelaunayError, origin_of: &[u32]) -> VoronoiError {
     match e {
         DelaunayError::Duplicate { first, second, at } => {
             let (a, b) = (origin_of[first] as usize, origin_of[second] as usize);

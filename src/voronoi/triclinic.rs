@@ -19,9 +19,10 @@
 //! engine). Neighbours are numbered by the original points.
 
 use super::cells::{Cell, Scratch, Voronoi3};
+use super::periodic::rename;
 use super::tuning::{FIRST_MARGIN, ROUNDED_GHOST_AREA};
 use super::VoronoiError;
-use crate::delaunay::{Delaunay3, DelaunayError};
+use crate::delaunay::Delaunay3;
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::Vec3;
 
@@ -103,7 +104,7 @@ pub fn triclinic_cells(points: &[Vec3], cell: &Triclinic) -> Result<Vec<Cell>, V
     let mut all = wrapped.clone();
     images(cell, &wrapped, 0.0, margin, &mut all, &mut origin);
     let mut dt =
-        Delaunay3::with_arithmetic(all, Arithmetic::Exact).map_err(|e| in_the_box(e, &origin))?;
+        Delaunay3::with_arithmetic(all, Arithmetic::Exact).map_err(|e| rename(e, &origin))?;
     let mut cells: Vec<Option<Cell>> = vec![None; n];
     let mut pending: Vec<u32> = (0..n as u32).collect();
     loop {
@@ -149,7 +150,7 @@ pub fn triclinic_cells(points: &[Vec3], cell: &Triclinic) -> Result<Vec<Cell>, V
         };
         let mut more = Vec::new();
         images(cell, &wrapped, margin, wider, &mut more, &mut origin);
-        dt.extend(&more).map_err(|e| in_the_box(e, &origin))?;
+        dt.extend(&more).map_err(|e| rename(e, &origin))?;
         margin = wider;
     }
 }
@@ -185,31 +186,6 @@ fn images(
                 }
             }
         }
-    }
-}
-
-/// A triangulation's error in the points' own indices (images named by
-/// the point they are of).
-fn in_the_box(e: DelaunayError, origin: &[u32]) -> VoronoiError {
-    match e {
-        DelaunayError::Duplicate { first, second, at } => {
-            let (a, b) = (origin[first], origin[second]);
-            VoronoiError::Delaunay(DelaunayError::Duplicate {
-                first: a.min(b) as usize,
-                second: a.max(b) as usize,
-                at,
-            })
-        }
-        DelaunayError::BadCoordinate {
-            index,
-            coords,
-            problem,
-        } => VoronoiError::Delaunay(DelaunayError::BadCoordinate {
-            index: origin[index] as usize,
-            coords,
-            problem,
-        }),
-        other => other.into(),
     }
 }
 

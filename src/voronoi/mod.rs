@@ -72,3 +72,21 @@ impl VoronoiError {
         }
     }
 }
+
+/// Test helper: every facet of cell i to cell j is matched by one of cell j
+/// to cell i.
+#[cfg(test)]
+pub(crate) fn assert_symmetric(cells: &[Cell]) {
+    for (i, c) in cells.iter().enumerate() {
+        for f in &c.facets {
+            assert!(
+                cells[f.neighbour as usize]
+                    .facets
+                    .iter()
+                    .any(|g| g.neighbour == i as u32),
+                "cell {i} meets {} but not the other way",
+                f.neighbour
+            );
+        }
+    }
+}

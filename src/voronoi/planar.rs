@@ -350,14 +350,7 @@ mod tests {
         let cells = periodic_parallelogram_cells(&random, [lx, ly], xy).unwrap();
         let total: f64 = cells.iter().map(|c| c.volume.unwrap()).sum();
         assert!((total - lx * ly).abs() < 1e-12 * lx * ly, "{total}");
-        for (i, c) in cells.iter().enumerate() {
-            for f in &c.facets {
-                assert!(cells[f.neighbour as usize]
-                    .facets
-                    .iter()
-                    .any(|g| g.neighbour == i as u32));
-            }
-        }
+        crate::voronoi::assert_symmetric(&cells);
         let shifted: Vec<[f64; 2]> = random
             .iter()
             .map(|p| [p[0] - 2.0 * lx + 3.0 * xy, p[1] + 3.0 * ly])

@@ -247,14 +247,7 @@ mod tests {
             (total - cell.volume()).abs() < 1e-12 * cell.volume(),
             "{total}"
         );
-        for (i, c) in cells.iter().enumerate() {
-            for f in &c.facets {
-                assert!(cells[f.neighbour as usize]
-                    .facets
-                    .iter()
-                    .any(|g| g.neighbour == i as u32));
-            }
-        }
+        crate::voronoi::assert_symmetric(&cells);
         let mut tiled = p.clone();
         for a in -1..=1 {
             for b in -1..=1 {
@@ -271,8 +264,9 @@ mod tests {
         for (i, (c, f)) in cells.iter().zip(&free).enumerate() {
             let (vc, vf) = (c.volume.unwrap(), f.volume.unwrap());
             assert!((vc - vf).abs() < 1e-12 * vf, "cell {i}: {vc} {vf}");
-            let theirs: Vec<u32> = {
-                let mut v: Vec<u32> = f
+            // Facets above rounding, their neighbours as point indices.
+            let named = |c: &Cell| {
+                let mut v: Vec<u32> = c
                     .facets
                     .iter()
                     .filter(|x| x.area > 1e-9)
@@ -281,16 +275,7 @@ mod tests {
                 v.sort_unstable();
                 v
             };
-            let ours: Vec<u32> = {
-                let mut v: Vec<u32> = c
-                    .facets
-                    .iter()
-                    .filter(|x| x.area > 1e-9)
-                    .map(|x| x.neighbour)
-                    .collect();
-                v.sort_unstable();
-                v
-            };
+            let (ours, theirs) = (named(c), named(f));
             assert_eq!(ours, theirs, "cell {i}");
         }
         let moved: Vec<Vec3> = p

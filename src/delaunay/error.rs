@@ -16,6 +16,8 @@ pub enum DelaunayError {
         second: usize,
         at: [f64; 3],
     },
+    #[error("point {index} has the weight {weight}: weights must be finite")]
+    BadWeight { index: usize, weight: f64 },
     #[error("point {index} has {}: {coords:?}", describe_problem(*problem))]
     BadCoordinate {
         index: usize,

@@ -1,9 +1,15 @@
-//! Incremental 3D Delaunay tetrahedralization.
+//! Incremental 3D Delaunay tetrahedralization, and the regular (weighted
+//! Delaunay) one of weighted points, whose dual is the Laguerre (power)
+//! diagram.
 //!
 //! Bowyer–Watson cavity insertion with an infinite vertex (so the convex hull
 //! needs no special case), a visibility walk from the last created cell, a
 //! BRIO + Hilbert insertion order, and the perturbed in-sphere test so that
-//! cospherical input is triangulated without flat cells. Topology lives in
+//! cospherical input is triangulated without flat cells. With weights the
+//! in-sphere test is the power test ([`crate::geom::power`]); a point whose
+//! power cell is empty conflicts with no cell and is left out (hidden), and
+//! an insertion whose cavity swallows every cell of a vertex hides that
+//! vertex. Topology lives in
 //! [`mesh`] and knows no coordinates; this module adds the geometry.
 //!
 //! Conventions: every finite cell is positively oriented
@@ -23,6 +29,7 @@ pub use mesh::INFINITE;
 
 use crate::delaunay::tuning::ORDER_SEED;
 use crate::geom::perturbed::insphere_perturbed_with;
+use crate::geom::power::power_test_perturbed;
 use crate::geom::predicates::{
     check_coordinate, collinear3d, orient3d, orient3d_with, Arithmetic, Sign,
 };
@@ -40,6 +47,11 @@ pub struct Delaunay3 {
     last_cell: u32,
     /// Exact unless the fragile naive baseline was asked for.
     arithmetic: Arithmetic,
+    /// Each point's weight (a regular triangulation), or none (Delaunay).
+    weights: Option<Vec<f64>>,
+    /// Per vertex, in a regular triangulation: left out, its power cell
+    /// empty (no incident cell).
+    hidden: Vec<bool>,
     scratch: Scratch,
 }
 
@@ -58,6 +70,10 @@ struct Scratch {
     inner: EpochMap,
     /// State of the walk's xorshift generator.
     walk_rng: u32,
+    /// Weighted insertions: the vertices of the conflict cells, and per
+    /// vertex the epoch of the last cavity whose boundary held it.
+    cavity_vertices: Vec<u32>,
+    on_boundary: Vec<u32>,
 }
 
 impl Delaunay3 {
@@ -72,6 +88,28 @@ impl Delaunay3 {
         points: Vec<[f64; 3]>,
         arithmetic: Arithmetic,
     ) -> Result<Self, DelaunayError> {
+        Self::build(points, None, arithmetic)
+    }
+
+    /// The regular triangulation of `points` with `weights` (a point's
+    /// power distance to x is |x - p|^2 - w; for spheres w = r^2). Points
+    /// whose power cell is empty are hidden ([`is_hidden`](Self::is_hidden)).
+    pub fn regular(points: Vec<[f64; 3]>, weights: Vec<f64>) -> Result<Self, DelaunayError> {
+        assert_eq!(points.len(), weights.len(), "a weight per point");
+        if let Some(index) = weights.iter().position(|w| !w.is_finite()) {
+            return Err(DelaunayError::BadWeight {
+                index,
+                weight: weights[index],
+            });
+        }
+        Self::build(points, Some(weights), Arithmetic::Exact)
+    }
+
+    fn build(
+        points: Vec<[f64; 3]>,
+        weights: Option<Vec<f64>>,
+        arithmetic: Arithmetic,
+    ) -> Result<Self, DelaunayError> {
         check_points(&points, 0)?;
         let n = points.len();
         if n < 4 {
@@ -79,12 +117,15 @@ impl Delaunay3 {
         }
         let mut order = order::brio_hilbert(&points, ORDER_SEED);
         let first = initial_simplex(&points, &mut order)?;
+        let weighted = weights.is_some();
         let mut dt = Delaunay3 {
             vertex_cell: vec![u32::MAX; n],
             points,
             mesh: TetMesh::default(),
             last_cell: 0,
             arithmetic,
+            weights,
+            hidden: if weighted { vec![false; n] } else { Vec::new() },
             scratch: Scratch {
                 walk_rng: 0x9e37_79b9,
                 ..Scratch::default()
@@ -100,6 +141,7 @@ impl Delaunay3 {
 
     /// Adds more points; they get the indices that follow the existing ones.
     pub fn extend(&mut self, more: &[[f64; 3]]) -> Result<(), DelaunayError> {
+        assert!(self.weights.is_none(), "weighted points are added with weights");
         let base = self.points.len();
         check_points(more, base)?;
         self.points.extend_from_slice(more);
@@ -128,6 +170,24 @@ impl Delaunay3 {
 
     pub fn arithmetic(&self) -> Arithmetic {
         self.arithmetic
+    }
+
+    /// The weights of a regular triangulation.
+    pub fn weights(&self) -> Option<&[f64]> {
+        self.weights.as_deref()
+    }
+
+    /// Whether vertex `v` was left out of a regular triangulation: its
+    /// power cell is empty.
+    pub fn is_hidden(&self, v: u32) -> bool {
+        self.hidden.get(v as usize).copied().unwrap_or(false)
+    }
+
+    /// The weights of a cell's vertices and of `v`, for the power test.
+    fn weights_of(&self, weights: &[f64], c: u32, v: u32) -> [f64; 5] {
+        let q = self.mesh.vertices(c);
+        let w = |u: u32| if u == INFINITE { 0.0 } else { weights[u as usize] };
+        [w(q[0]), w(q[1]), w(q[2]), w(q[3]), weights[v as usize]]
     }
 
     pub fn mesh(&self) -> &TetMesh {
@@ -213,17 +273,23 @@ impl Delaunay3 {
         }
     }
 
-    /// Whether the point lies inside the (perturbed) circumsphere of cell `c`;
-    /// for an infinite cell, beyond its hull facet, or in its plane inside the
+    /// Whether vertex `v` lies inside the (perturbed) circumsphere of cell
+    /// `c` (with weights: has negative power to its orthosphere); for an
+    /// infinite cell, beyond its hull facet, or in its plane inside the
     /// facet's circumcircle.
-    fn in_conflict(&self, c: u32, p: &[f64; 3]) -> bool {
-        self.in_conflict_with(self.arithmetic, c, p)
+    fn in_conflict(&self, c: u32, v: u32) -> bool {
+        self.in_conflict_with(self.arithmetic, c, v)
     }
 
-    fn in_conflict_with(&self, arithmetic: Arithmetic, c: u32, p: &[f64; 3]) -> bool {
+    fn in_conflict_with(&self, arithmetic: Arithmetic, c: u32, v: u32) -> bool {
+        let p = &self.points[v as usize];
+        let sphere = |c: u32, q: [&[f64; 3]; 4]| match &self.weights {
+            None => insphere_perturbed_with(arithmetic, q, p) == Sign::Positive,
+            Some(w) => power_test_perturbed(q, p, self.weights_of(w, c, v)) == Sign::Positive,
+        };
         let mut q = self.coords_or_origin(c);
         match self.mesh.infinite_position(c) {
-            None => insphere_perturbed_with(arithmetic, q, p) == Sign::Positive,
+            None => sphere(c, q),
             Some(k) => {
                 q[k] = p;
                 match orient3d_with(arithmetic, q[0], q[1], q[2], q[3]) {
@@ -234,7 +300,7 @@ impl Delaunay3 {
                     // perturbed test decides ties the same way.
                     Sign::Zero => {
                         let n = self.mesh.neighbour(c, k);
-                        insphere_perturbed_with(arithmetic, self.coords(n), p) == Sign::Positive
+                        sphere(n, self.coords(n))
                     }
                 }
             }
@@ -282,8 +348,9 @@ impl Delaunay3 {
     fn insert(&mut self, v: u32) -> Result<(), DelaunayError> {
         let p = self.points[v as usize];
         let located = self.locate(&p);
+        let weight = |u: u32| self.weights.as_ref().map(|w| w[u as usize]);
         for w in self.mesh.vertices(located) {
-            if w != INFINITE && self.points[w as usize] == p {
+            if w != INFINITE && self.points[w as usize] == p && weight(w) == weight(v) {
                 return Err(DelaunayError::Duplicate {
                     first: w.min(v) as usize,
                     second: w.max(v) as usize,
@@ -291,14 +358,19 @@ impl Delaunay3 {
                 });
             }
         }
-        self.find_cavity(located, &p);
+        if self.weights.is_some() && !self.in_conflict(located, v) {
+            // Below no cell's orthosphere: the power cell is empty.
+            self.hidden[v as usize] = true;
+            return Ok(());
+        }
+        self.find_cavity(located, v);
         self.fill_cavity(v);
         Ok(())
     }
 
     /// Collects the cells in conflict with `p` (a connected set containing
     /// `start`) and the facets on the cavity's boundary.
-    fn find_cavity(&mut self, start: u32, p: &[f64; 3]) {
+    fn find_cavity(&mut self, start: u32, v: u32) {
         let mut s = std::mem::take(&mut self.scratch);
         s.epoch += 1;
         let (conflict, clear) = (2 * s.epoch, 2 * s.epoch + 1);
@@ -317,7 +389,7 @@ impl Delaunay3 {
                     continue;
                 }
                 if mark != clear {
-                    if self.in_conflict(n, p) {
+                    if self.in_conflict(n, v) {
                         s.mark[n as usize] = conflict;
                         s.stack.push(n);
                         continue;
@@ -331,8 +403,25 @@ impl Delaunay3 {
     }
 
     /// Replaces the cavity by the cells joining `v` to its boundary facets.
+    /// With weights, the vertices inside the cavity (on none of its
+    /// boundary facets) are hidden by `v`.
     fn fill_cavity(&mut self, v: u32) {
         let mut s = std::mem::take(&mut self.scratch);
+        let weighted = self.weights.is_some();
+        if weighted {
+            s.cavity_vertices.clear();
+            for &c in &s.conflicts {
+                s.cavity_vertices.extend(self.mesh.vertices(c));
+            }
+            s.on_boundary.resize(self.points.len(), 0);
+            for &(verts, f, _) in &s.boundary {
+                for (k, &w) in verts.iter().enumerate() {
+                    if k != f && w != INFINITE {
+                        s.on_boundary[w as usize] = s.epoch;
+                    }
+                }
+            }
+        }
         for &c in &s.conflicts {
             self.mesh.destroy(c);
         }
@@ -361,6 +450,14 @@ impl Delaunay3 {
                 }
             }
             self.last_cell = c;
+        }
+        if weighted {
+            for &w in &s.cavity_vertices {
+                if w != INFINITE && s.on_boundary[w as usize] != s.epoch {
+                    self.hidden[w as usize] = true;
+                    self.vertex_cell[w as usize] = u32::MAX;
+                }
+            }
         }
         s.mark.resize(self.mesh.capacity(), 0);
         self.scratch = s;
@@ -492,6 +589,74 @@ mod tests {
         dt.extend(&random_points(300, 10)).unwrap();
         assert_eq!(dt.points().len(), 600);
         dt.validate().unwrap();
+    }
+
+    /// Equal weights give the Delaunay triangulation itself, cell for cell.
+    #[test]
+    fn equal_weights_are_delaunay() {
+        for points in [random_points(500, 21), grid(4)] {
+            let n = points.len();
+            let plain = Delaunay3::new(points.clone()).unwrap();
+            let regular = Delaunay3::regular(points, vec![0.3; n]).unwrap();
+            regular.validate().unwrap();
+            let cells = |dt: &Delaunay3| {
+                let m = dt.mesh();
+                (0..m.capacity() as u32)
+                    .map(|c| (m.is_alive(c), m.vertices(c)))
+                    .collect::<Vec<_>>()
+            };
+            assert!(cells(&plain) == cells(&regular));
+            assert!((0..n as u32).all(|v| !regular.is_hidden(v)));
+        }
+    }
+
+    /// Random weights, large enough that many points are hidden (some as
+    /// they come, some later by a heavier neighbour), on random points and
+    /// on a grid (whose cospherical ties the perturbation breaks); and
+    /// pairs of coincident points of different weights, of which exactly
+    /// the lighter is hidden.
+    #[test]
+    fn weighted_points_give_a_regular_triangulation() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for (points, spread) in [
+            (random_points(800, 22), 0.02),
+            (grid(5), 3.0),
+            (random_points(200, 23), 0.0),
+        ] {
+            let mut points = points;
+            let mut weights: Vec<f64> = points
+                .iter()
+                .map(|_| spread * rng.random::<f64>())
+                .collect();
+            if spread == 0.0 {
+                // Coincident pairs: the lighter one must be hidden.
+                for k in 0..100 {
+                    points.push(points[k]);
+                    weights.push(if k % 2 == 0 { 1e-5 } else { -1e-5 });
+                }
+            }
+            let n = points.len();
+            let dt = Delaunay3::regular(points, weights).unwrap();
+            dt.validate().unwrap();
+            let hidden = (0..n as u32).filter(|&v| dt.is_hidden(v)).count();
+            assert!(hidden > 0, "some points are hidden");
+            if spread == 0.0 {
+                // Too light to hide anything but their twins.
+                assert_eq!(hidden, 100);
+                for k in 0..100u32 {
+                    let (lighter, heavier) = if k % 2 == 0 { (k, 200 + k) } else { (200 + k, k) };
+                    assert!(dt.is_hidden(lighter) && !dt.is_hidden(heavier), "{k}");
+                }
+            }
+        }
+        let mut p = random_points(10, 1);
+        p[4] = p[2];
+        let e = Delaunay3::regular(p.clone(), vec![1.0; 10]).unwrap_err();
+        assert!(matches!(e, DelaunayError::Duplicate { first: 2, second: 4, .. }));
+        let mut w = vec![1.0; 10];
+        w[6] = f64::NAN;
+        let e = Delaunay3::regular(random_points(10, 1), w).unwrap_err();
+        assert_eq!(e.to_string(), "point 6 has the weight NaN: weights must be finite");
     }
 
     #[test]

@@ -31,6 +31,8 @@ pub enum Invalid {
     InwardHull { cell: u32, vertices: [u32; 4] },
     #[error("vertex {0} has no incident cell")]
     NoIncidentCell(u32),
+    #[error("vertex {0} is hidden, yet no cell holds it or one that does conflicts with it")]
+    NotHidden(u32),
     #[error("Euler's relation fails: V={vertices} E={edges} F={faces} C={cells}")]
     Euler {
         vertices: usize,
@@ -47,7 +49,9 @@ pub enum Invalid {
 /// - every infinite cell is oriented away from its finite neighbour;
 /// - across every face, the vertex opposite is outside the cell's perturbed
 ///   circumsphere (locally Delaunay, hence Delaunay);
-/// - every vertex is inserted and its recorded incident cell holds it;
+/// - every vertex is inserted and its recorded incident cell holds it, but
+///   for hidden ones, which conflict with no cell that holds them (their
+///   lifted point lies above the lower hull);
 /// - the counts obey Euler's relation for a triangulated 3-sphere.
 pub fn validate(dt: &Delaunay3) -> Result<(), Invalid> {
     let mesh = dt.mesh();
@@ -90,7 +94,7 @@ pub fn validate(dt: &Delaunay3) -> Result<(), Invalid> {
             }
             faces_twice += 1;
             let w = mesh.vertices(n)[g];
-            if w != INFINITE && dt.in_conflict_with(Arithmetic::Exact, c, dt.point(w)) {
+            if w != INFINITE && dt.in_conflict_with(Arithmetic::Exact, c, w) {
                 return Err(Invalid::NotDelaunay {
                     vertex: w,
                     of: n,
@@ -125,8 +129,32 @@ pub fn validate(dt: &Delaunay3) -> Result<(), Invalid> {
             }
         }
     }
-    let vertices = dt.points().len();
-    for v in 0..vertices as u32 {
+    let mut vertices = 0;
+    for v in 0..dt.points().len() as u32 {
+        if dt.is_hidden(v) {
+            let p = dt.point(v);
+            let holds = |c: u32| {
+                let q = dt.coords(c);
+                (0..4).all(|f| {
+                    let mut q = q;
+                    q[f] = p;
+                    orient3d(q[0], q[1], q[2], q[3]) != Sign::Negative
+                })
+            };
+            let holding: Vec<u32> = mesh
+                .live_cells()
+                .filter(|&c| !mesh.is_infinite(c) && holds(c))
+                .collect();
+            if holding.is_empty()
+                || holding
+                    .iter()
+                    .any(|&c| dt.in_conflict_with(Arithmetic::Exact, c, v))
+            {
+                return Err(Invalid::NotHidden(v));
+            }
+            continue;
+        }
+        vertices += 1;
         let c = dt.vertex_cell(v);
         if c == u32::MAX || !mesh.is_alive(c) || mesh.position(c, v).is_none() {
             return Err(Invalid::NoIncidentCell(v));

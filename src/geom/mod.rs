@@ -1,5 +1,5 @@
-//! Geometry primitives: exact predicates, the perturbed in-sphere test and
-//! small vector helpers.
+//! Geometry primitives: exact predicates, the perturbed in-sphere and power
+//! tests and small vector helpers.
 
 pub mod circumcentre;
 pub mod dim;
@@ -8,6 +8,7 @@ pub mod hilbert;
 pub mod integer;
 pub mod neighbours;
 pub mod perturbed;
+pub mod power;
 pub mod predicates;
 pub mod tuning;
 pub mod vector;

@@ -135,6 +135,87 @@ pub fn centres_collinear(cells: &[[&Vec3; 4]]) -> bool {
         .all(|h| cross_int(&u, &from_first(h)).iter().all(|x| x.is_zero()))
 }
 
+/// Orthocentre of a tetrahedron of weighted points (weights `w`): the point
+/// of equal power |x - p|^2 - w_p to its four vertices, the centre of the
+/// Laguerre cells' common vertex. The circumcentre when the weights are
+/// equal (then computed as [`circumcentre`], to the bit). Plain f64 while
+/// the flatness allows it, as for circumcentres, else exact rationals.
+pub fn orthocentre(q: [&Vec3; 4], w: [f64; 4]) -> Vec3 {
+    let [a, b, c, d] = q;
+    if w[1] == w[0] && w[2] == w[0] && w[3] == w[0] {
+        return circumcentre(a, b, c, d);
+    }
+    let (ba, ca, da) = (sub(b, a), sub(c, a), sub(d, a));
+    let (nb, nc, nd) = (norm2(&ba), norm2(&ca), norm2(&da));
+    let (lb, lc, ld) = (nb.sqrt(), nc.sqrt(), nd.sqrt());
+    let (hb, hc, hd) = (nb - (w[1] - w[0]), nc - (w[2] - w[0]), nd - (w[3] - w[0]));
+    // A bound of the numerator's terms, as `circumcentre`'s.
+    let terms = lc * ld * (nb + (w[1] - w[0]).abs())
+        + ld * lb * (nc + (w[2] - w[0]).abs())
+        + lb * lc * (nd + (w[3] - w[0]).abs());
+    let longest = lb.max(lc).max(ld);
+    let plain_det = dot(&ba, &cross(&ca, &da));
+    if terms <= PLAIN_UP_TO * plain_det.abs() * longest {
+        let num = add(
+            &add(&scale(&cross(&ca, &da), hb), &scale(&cross(&da, &ba), hc)),
+            &scale(&cross(&ba, &ca), hd),
+        );
+        return add(a, &scale(&num, 0.5 / plain_det));
+    }
+    orthocentre_rational(q, w).map(|x| x.to_f64().expect("finite centre"))
+}
+
+/// The exact orthocentre, as rationals.
+pub fn orthocentre_rational(q: [&Vec3; 4], w: [f64; 4]) -> [BigRational; 3] {
+    let a = q[0].map(rational);
+    let diff = |p: &Vec3| {
+        let p = p.map(rational);
+        [0, 1, 2].map(|k| &p[k] - &a[k])
+    };
+    let (ba, ca, da) = (diff(q[1]), diff(q[2]), diff(q[3]));
+    let dotr =
+        |u: &[BigRational; 3], v: &[BigRational; 3]| &u[0] * &v[0] + &u[1] * &v[1] + &u[2] * &v[2];
+    let crossr = |u: &[BigRational; 3], v: &[BigRational; 3]| {
+        [
+            &u[1] * &v[2] - &u[2] * &v[1],
+            &u[2] * &v[0] - &u[0] * &v[2],
+            &u[0] * &v[1] - &u[1] * &v[0],
+        ]
+    };
+    let w0 = rational(w[0]);
+    let lift = |u: &[BigRational; 3], wk: f64| dotr(u, u) - (rational(wk) - &w0);
+    let (x, y, z) = (crossr(&ca, &da), crossr(&da, &ba), crossr(&ba, &ca));
+    let (hb, hc, hd) = (lift(&ba, w[1]), lift(&ca, w[2]), lift(&da, w[3]));
+    let det = dotr(&ba, &x);
+    let det2 = &det + &det;
+    [0, 1, 2].map(|k| {
+        let num = &x[k] * &hb + &y[k] * &hc + &z[k] * &hd;
+        &a[k] + num / &det2
+    })
+}
+
+/// Exact: whether the orthocentres of the given weighted tetrahedra all
+/// lie on one line. The first two centres must differ.
+pub fn orthocentres_collinear(cells: &[([&Vec3; 4], [f64; 4])]) -> bool {
+    use num_traits::Zero;
+    let centres: Vec<[BigRational; 3]> = cells
+        .iter()
+        .map(|(q, w)| orthocentre_rational(*q, *w))
+        .collect();
+    let from_first = |c: &[BigRational; 3]| [0, 1, 2].map(|k| &c[k] - &centres[0][k]);
+    let u = from_first(&centres[1]);
+    centres[2..].iter().all(|c| {
+        let v = from_first(c);
+        [
+            &u[1] * &v[2] - &u[2] * &v[1],
+            &u[2] * &v[0] - &u[0] * &v[2],
+            &u[0] * &v[1] - &u[1] * &v[0],
+        ]
+        .iter()
+        .all(|x| x.is_zero())
+    })
+}
+
 /// Centre of the circle through a, b, c (a triangle of non-zero area).
 pub fn circumcentre2(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2]) -> [f64; 2] {
     let (bx, by, cx, cy) = (b[0] - a[0], b[1] - a[1], c[0] - a[0], c[1] - a[1]);
@@ -248,6 +329,32 @@ mod tests {
         }
         let det = orient3d_value(&second[0], &second[1], &second[2], &second[3]).abs();
         assert!(det < 1e-30, "{det}");
+    }
+
+    /// The orthocentre has equal power to the four weighted vertices, in
+    /// plain arithmetic and exactly; equal weights give the circumcentre.
+    #[test]
+    fn orthocentres_have_equal_power() {
+        let q = [[0.1, 0.0, 0.2], [1.0, 0.1, 0.0], [0.0, 1.2, 0.1], [0.2, 0.1, 0.9]];
+        let t = [&q[0], &q[1], &q[2], &q[3]];
+        let w = [0.05, 0.2, 0.0, 0.3];
+        let c = orthocentre(t, w);
+        let power: Vec<f64> = (0..4).map(|k| norm2(&sub(&c, &q[k])) - w[k]).collect();
+        assert!(power.iter().all(|p| (p - power[0]).abs() < 1e-14), "{power:?}");
+        let exact = orthocentre_rational(t, w).map(|x| x.to_f64().unwrap());
+        assert!((0..3).all(|k| (exact[k] - c[k]).abs() < 1e-14));
+        assert_eq!(orthocentre(t, [0.4; 4]), circumcentre(t[0], t[1], t[2], t[3]));
+        // Weights that move the orthocentre along the line of the first
+        // two centres: the centre of the tetrahedron (0, 2e1, 2e2, 2e3)
+        // with weight w at the origin is (1 + w/4, 1 + w/4, 1 + w/4).
+        let o = [0.0; 3];
+        let e = [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 2.0]];
+        let cell = [&o, &e[0], &e[1], &e[2]];
+        assert_eq!(orthocentre(cell, [2.0, 0.0, 0.0, 0.0]), [1.5; 3]);
+        let line = [(cell, [0.0; 4]), (cell, [2.0, 0.0, 0.0, 0.0]), (cell, [1.0, 0.0, 0.0, 0.0])];
+        assert!(orthocentres_collinear(&line));
+        let off = [(cell, [0.0; 4]), (cell, [2.0, 0.0, 0.0, 0.0]), (cell, [0.0, 1.0, 0.0, 0.0])];
+        assert!(!orthocentres_collinear(&off));
     }
 
     #[test]

@@ -1,4 +1,5 @@
-//! 3D Voronoi cells from a Delaunay triangulation.
+//! 3D Voronoi cells from a Delaunay triangulation, and Laguerre (power)
+//! cells from a regular one.
 //!
 //! The cell of vertex i is bounded by one facet per Delaunay edge (i, j); the
 //! facet is the polygon of the circumcentres of the cells around that edge, in
@@ -16,10 +17,20 @@
 //! so a ring of at most two runs has zero area; otherwise the exact
 //! circumcentres of one cell per run decide whether the polygon is flat
 //! (in integers, see [`centres_collinear`]).
+//!
+//! Laguerre cells. Over a regular triangulation the same walk gives the
+//! power cells: orthocentres for circumcentres, the facet on the radical
+//! plane of i and j, at signed distance (|p_j - p_i|^2 + w_i - w_j) /
+//! (2 |p_j - p_i|) from p_i (negative when p_i lies outside its own cell),
+//! the pyramids' volumes signed with it; runs of cells whose vertices have
+//! one orthosphere share a centre. Hidden vertices have no cell to walk.
 
 use crate::delaunay::mesh::{link_cell, link_face};
 use crate::delaunay::{Delaunay3, INFINITE};
-use crate::geom::circumcentre::{centres_collinear, circumcentre};
+use crate::geom::circumcentre::{
+    centres_collinear, circumcentre, orthocentre, orthocentres_collinear,
+};
+use crate::geom::power::power_test;
 use crate::geom::predicates::{insphere_with, lexicographic_less, Sign};
 use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
 use crate::voronoi::tuning::{CELLS_PARALLEL_FROM, EXACT_CHECK_BELOW, RECENT_CENTRES};
@@ -312,9 +323,14 @@ impl<'a> Voronoi3<'a> {
             });
             let pj = self.dt.point(j);
             let height = norm2(&sub(pj, pi)).sqrt();
+            // Twice the facet's signed distance from p_i.
+            let lever = match self.dt.weights() {
+                Some(w) => height + (w[i as usize] - w[j as usize]) / height,
+                None => height,
+            };
             if open {
                 bounded = false;
-                s.facets.push((j, f64::INFINITY, height));
+                s.facets.push((j, f64::INFINITY, lever));
                 continue;
             }
             let area = self.ring_area(pi, pj, &s.ring_links, &s.ring_centres);
@@ -325,7 +341,7 @@ impl<'a> Voronoi3<'a> {
                 area > EXACT_CHECK_BELOW * scale || self.facet_has_area(i, j, start)
             };
             if kept {
-                s.facets.push((j, area, height));
+                s.facets.push((j, area, lever));
             }
         }
         // The facets by name (a primitive sort), then images of one point
@@ -351,10 +367,10 @@ impl<'a> Voronoi3<'a> {
         }
         let mut volume = 0.0;
         for &k in &s.order {
-            let (j, area, height) = s.facets[k as u32 as usize];
+            let (j, area, lever) = s.facets[k as u32 as usize];
             on_facet(self.name(j), area);
-            // Pyramid: area x height (|p_j - p_i| / 2) / 3.
-            volume += area * height / 6.0;
+            // Pyramid: area x height (lever / 2) / 3.
+            volume += area * lever / 6.0;
         }
         StarSummary {
             volume: bounded.then_some(volume),
@@ -394,7 +410,8 @@ impl<'a> Voronoi3<'a> {
     }
 
     /// The circumspheres (centre, radius) of the finite cells around `i`,
-    /// after `visit(i, s, ..)`.
+    /// after `visit(i, s, ..)` (of a Delaunay triangulation: the proofs of
+    /// completeness built on them hold for Voronoi cells only).
     pub fn star_spheres<'s>(
         &'s self,
         i: u32,
@@ -452,7 +469,11 @@ impl<'a> Voronoi3<'a> {
                 }
             }
             let q = v.map(|w| self.dt.point(w));
-            *entry = (c, circumcentre(q[0], q[1], q[2], q[3]));
+            let centre = match self.dt.weights() {
+                Some(weights) => orthocentre(q, v.map(|w| weights[w as usize])),
+                None => circumcentre(q[0], q[1], q[2], q[3]),
+            };
+            *entry = (c, centre);
         }
         entry.1
     }
@@ -460,19 +481,38 @@ impl<'a> Voronoi3<'a> {
     /// Exact: whether the facet dual to edge (i, j) has non-zero area.
     fn facet_has_area(&self, i: u32, j: u32, start: u32) -> bool {
         let mesh = self.dt.mesh();
-        // One cell per run of consecutive, exactly cospherical cells.
+        let weights = self.dt.weights();
+        let weight = |v: u32| weights.map_or(0.0, |w| w[v as usize]);
+        // One cell per run of consecutive, exactly cospherical (with
+        // weights: co-orthospherical) cells.
         let mut representatives: Vec<u32> = Vec::new();
         self.ring(i, j, start, |c, exit, _, _| {
-            let q = mesh.vertices(c).map(|v| self.dt.point(v));
+            let v = mesh.vertices(c);
+            let q = v.map(|v| self.dt.point(v));
             let next_link = mesh.link(c, exit);
             let n = link_cell(next_link);
-            let w = self.dt.point(mesh.vertices(n)[link_face(next_link)]);
-            if insphere_with(self.dt.arithmetic(), q[0], q[1], q[2], q[3], w) != Sign::Zero {
+            let u = mesh.vertices(n)[link_face(next_link)];
+            let e = self.dt.point(u);
+            let sign = match weights {
+                Some(_) => power_test(q, e, [v[0], v[1], v[2], v[3], u].map(weight)),
+                None => insphere_with(self.dt.arithmetic(), q[0], q[1], q[2], q[3], e),
+            };
+            if sign != Sign::Zero {
                 representatives.push(n);
             }
         });
         if representatives.len() <= 2 {
             return false;
+        }
+        if weights.is_some() {
+            let cells: Vec<([&Vec3; 4], [f64; 4])> = representatives
+                .iter()
+                .map(|&c| {
+                    let v = mesh.vertices(c);
+                    (v.map(|v| self.dt.point(v)), v.map(weight))
+                })
+                .collect();
+            return !orthocentres_collinear(&cells);
         }
         // Consecutive runs have distinct centres (one sphere through the
         // three shared vertices per centre), and a convex polygon with three

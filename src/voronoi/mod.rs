@@ -1,8 +1,10 @@
 //! Voronoi cells read off Delaunay triangulations: 3D cells ([`cells`]), cells
 //! of a periodic box ([`periodic`]), 2D cells of disks ([`planar`]), and
-//! all cells of a large triangulation in flat arrays ([`table`]).
+//! all cells of a large triangulation in flat arrays ([`table`]); Laguerre
+//! cells of spheres of unequal sizes ([`laguerre`]).
 
 pub mod cells;
+pub mod laguerre;
 pub mod parts;
 pub mod periodic;
 pub mod planar;
@@ -11,6 +13,7 @@ pub mod triclinic;
 pub mod tuning;
 
 pub use cells::{Cell, Facet, Voronoi3};
+pub use laguerre::{laguerre_cells, LaguerreCells};
 pub use parts::cells_by_parts;
 pub use periodic::{periodic_cells, periodic_cells_with, periodic_table, PeriodicCells};
 pub use planar::{
@@ -30,6 +33,8 @@ pub enum VoronoiError {
     Delaunay(#[from] crate::delaunay::DelaunayError),
     #[error("box side must be finite and positive, got {0}")]
     BadBox(f64),
+    #[error("sphere {index} has the radius {radius}: radii must be finite and not negative")]
+    BadRadius { index: usize, radius: f64 },
     #[error(transparent)]
     Planar(#[from] planar::PlanarError),
 }

@@ -35,8 +35,8 @@ use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_r
 use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
 use vorocage::voronoi::{
-    cells_by_parts, periodic_parallelogram_cells, periodic_table, planar_cells, triclinic_cells,
-    CellRows, Triclinic, VoronoiError,
+    cells_by_parts, laguerre_cells, periodic_parallelogram_cells, periodic_table, planar_cells,
+    triclinic_cells, CellRows, Triclinic, VoronoiError,
 };
 
 #[derive(Parser)]
@@ -686,6 +686,12 @@ struct VoronoiArgs {
     /// without blocks writes, byte for byte.
     #[arg(long, value_name = "K/N", conflicts_with = "stream")]
     block: Option<Block>,
+    /// 3D: Laguerre (radical) cells of spheres of their own sizes: plain
+    /// columns x y z r, or the radii of an extended XYZ, LAMMPS dump or
+    /// .xyzd file. A sphere whose power cell is empty (hidden by larger
+    /// neighbours) gets volume 0 and no neighbours. Free boundary only.
+    #[arg(long, conflicts_with_all = ["stream", "block", "naive_predicates"])]
+    radii: bool,
 }
 
 /// Block K of N, 1-based as job arrays count.
@@ -718,8 +724,12 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
         naive_predicates,
         stream,
         block,
+        radii,
     } = args;
     let name = file.display().to_string();
+    if radii {
+        return laguerre_command(&file, dim, side.is_some(), out.as_deref(), format, timings);
+    }
     if dim == Dim::Two && (stream || block.is_some()) {
         return Err("--stream and --block are for 3D cells".into());
     }
@@ -777,6 +787,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
         dim,
         periodic_box: sides,
         tilt,
+        laguerre: false,
     };
     let with_areas = format == CellsFormat::Json;
     let write = |source: &CellsSource, rows: &dyn CellRows| -> Result<(), String> {
@@ -871,6 +882,73 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
             }
         }
     }
+    clock.done("write");
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `voronoi --radii`: Laguerre cells of spheres in open space.
+fn laguerre_command(
+    file: &std::path::Path,
+    dim: Dim,
+    boxed: bool,
+    out: Option<&std::path::Path>,
+    format: CellsFormat,
+    timings: bool,
+) -> Result<ExitCode, String> {
+    let name = file.display().to_string();
+    if dim == Dim::Two {
+        return Err("--radii is for 3D cells".into());
+    }
+    if boxed {
+        return Err("--radii: Laguerre cells are computed with a free boundary; periodic boxes are not supported yet (omit --box)".into());
+    }
+    if let Some(path) = out {
+        check_writable(path)?;
+    }
+    let mut clock = Phases::new(timings);
+    let (points, radii, places): (Vec<[f64; 3]>, Vec<f64>, Places) = if is_plain_columns(file)
+        .map_err(|e| e.to_string())?
+    {
+        let rows = input::read_points::<4>(file).map_err(|e| e.to_string())?;
+        let points = rows.iter().map(|r| [r[0], r[1], r[2]]).collect();
+        let radii = rows.iter().map(|r| r[3]).collect();
+        (points, radii, Places::Columns(file.to_path_buf()))
+    } else {
+        let sample = Frames::open(file)
+            .and_then(|f| f.frame(0))
+            .map_err(|e| e.to_string())?;
+        if sample.sides.is_some() || sample.partly_periodic.is_some() {
+            return Err(format!("{name}: --radii: the file's box is periodic; Laguerre cells are computed with a free boundary only, periodic boxes are not supported yet"));
+        }
+        let Some(diameters) = &sample.diameters else {
+            return Err(format!(
+                "{name}: --radii: the file gives no sphere sizes (a radius or diameter column)"
+            ));
+        };
+        let radii = diameters.iter().map(|d| 0.5 * d).collect();
+        (
+            sample.positions.clone(),
+            radii,
+            Places::Sample(file.to_path_buf(), Box::new(sample)),
+        )
+    };
+    clock.done("read");
+    let cells = laguerre_cells(&points, &radii).map_err(|e| match e {
+        VoronoiError::BadRadius { index, radius } => format!(
+            "{name}: {}: the radius {radius} is not a finite, non-negative number",
+            places.of(index)
+        ),
+        e => format!("{name}: {}", e.explain(false, &|i| places.of(i))),
+    })?;
+    clock.done("cells");
+    let source = CellsSource {
+        input: &name,
+        dim,
+        periodic_box: None,
+        tilt: None,
+        laguerre: true,
+    };
+    write_out(out, |w| Ok(write_cells(w, &source, &cells.cells, format)?))?;
     clock.done("write");
     Ok(ExitCode::SUCCESS)
 }
@@ -1192,7 +1270,12 @@ impl Places {
 fn read_3d(file: &std::path::Path, given: Option<[f64; 3]>) -> Result<Points3, String> {
     let name = file.display();
     if is_plain_columns(file).map_err(|e| e.to_string())? {
-        let points = input::read_points::<3>(file).map_err(|e| e.to_string())?;
+        let points = input::read_points::<3>(file).map_err(|e| match e {
+            input::InputError::WrongCount { found: 4, .. } => {
+                format!("{e} (spheres as x y z r: --radii gives their Laguerre cells)")
+            }
+            e => e.to_string(),
+        })?;
         return Ok(Points3 {
             points,
             side: given,

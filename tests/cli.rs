@@ -604,3 +604,87 @@ fn triclinic_boxes_are_read_from_lammps_and_extended_xyz() {
         "{err}"
     );
 }
+
+/// `voronoi --radii`: Laguerre cells of x y z r columns and of an .xyzd
+/// file; a hidden sphere has volume 0 and no neighbours; bad radii, 2D
+/// and periodic boxes are refused by name; four columns without --radii
+/// point to it.
+#[test]
+fn laguerre_cells_from_the_command_line() {
+    // A sphere of radius 0.5 at the centre of a unit cube of spheres of
+    // radius 0.3: its cell is the octahedron |x| + |y| + |z| <= 0.91.
+    let mut text = String::from("# x y z r\n");
+    for k in 0..8 {
+        text.push_str(&format!(
+            "{} {} {} 0.3\n",
+            k & 1,
+            (k >> 1) & 1,
+            (k >> 2) & 1
+        ));
+    }
+    text.push_str("0.5 0.5 0.5 0.5\n");
+    let path = temp_file("cube.xyzr", &text);
+    let file = path.to_str().unwrap();
+    let (ok, out, err) = vorocage(&["voronoi", file, "--radii"]);
+    assert!(ok, "{err}");
+    assert!(
+        out.starts_with("# vorocage voronoi: 9 Laguerre cells of"),
+        "{out}"
+    );
+    let centre: Vec<&str> = out.lines().last().unwrap().split_whitespace().collect();
+    let volume: f64 = centre[1].parse().unwrap();
+    assert!(
+        (volume - 4.0 / 3.0 * 0.91f64.powi(3)).abs() < 1e-14,
+        "{volume}"
+    );
+    assert_eq!(centre[2], "8");
+    let (ok, json, err) = vorocage(&["voronoi", file, "--radii", "--format", "json"]);
+    assert!(ok, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(json["kind"], "laguerre");
+    assert_eq!(json["cells"].as_array().unwrap().len(), 9);
+
+    // The centre made small among large corners, from an extended XYZ
+    // file's radii: hidden.
+    let mut xyz = String::from("9\nProperties=species:S:1:pos:R:3:radius:R:1\n");
+    for k in 0..8 {
+        xyz.push_str(&format!(
+            "Si {} {} {} 0.9\n",
+            k & 1,
+            (k >> 1) & 1,
+            (k >> 2) & 1
+        ));
+    }
+    xyz.push_str("Si 0.5 0.5 0.5 0\n");
+    let path = temp_file("hidden.xyz", &xyz);
+    let (ok, out, err) = vorocage(&[
+        "voronoi",
+        path.to_str().unwrap(),
+        "--radii",
+        "--format",
+        "table",
+    ]);
+    assert!(ok, "{err}");
+    assert_eq!(out.lines().last().unwrap(), "8 0.0 0");
+
+    let path = temp_file(
+        "negative.txt",
+        &text.replace("0.5 0.5 0.5 0.5", "0.5 0.5 0.5 -1"),
+    );
+    let (ok, _, err) = vorocage(&["voronoi", path.to_str().unwrap(), "--radii"]);
+    assert!(!ok);
+    assert!(
+        err.contains("line 10 (\"0.5 0.5 0.5 -1\")") && err.contains("radius -1"),
+        "{err}"
+    );
+    let (ok, _, err) = vorocage(&["voronoi", file, "--radii", "--box", "2"]);
+    assert!(
+        !ok && err.contains("periodic boxes are not supported yet"),
+        "{err}"
+    );
+    let (ok, _, err) = vorocage(&["voronoi", file]);
+    assert!(
+        !ok && err.contains("--radii gives their Laguerre cells"),
+        "{err}"
+    );
+}

@@ -66,3 +66,157 @@ fn vorocage_agrees_with_the_exact_reference_on_every_family() {
         }
     }
 }
+
+/// Rows `index volume count neighbours...` of a cell table, by index:
+/// volume (infinite when unbounded) and sorted neighbours.
+fn read_table(text: &str) -> Vec<(f64, Vec<usize>)> {
+    let mut rows: Vec<(usize, f64, Vec<usize>)> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            let volume = if w[1] == "inf" {
+                f64::INFINITY
+            } else {
+                w[1].parse().unwrap()
+            };
+            let mut neighbours: Vec<usize> = w[3..].iter().map(|x| x.parse().unwrap()).collect();
+            neighbours.sort_unstable();
+            (w[0].parse().unwrap(), volume, neighbours)
+        })
+        .collect();
+    rows.sort_by_key(|r| r.0);
+    rows.into_iter().map(|r| (r.1, r.2)).collect()
+}
+
+/// Laguerre cells against CGAL's regular triangulation with exact
+/// constructions, on weighted families: lognormal radii (sigma 0.2), radii
+/// spread so wide that half the spheres are hidden, one sphere much larger
+/// than the rest, a rock-salt lattice of two radii (every orthosphere
+/// shared by many cells), the same perturbed by 1e-12, and fcc with equal
+/// radii. Same neighbours, same hidden spheres, volumes within 1e-12.
+#[test]
+fn laguerre_cells_agree_with_cgals_exact_regular_triangulation() {
+    use rand::{RngExt, SeedableRng};
+    let bin = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("validation/bin");
+    if !bin.join("cgal_laguerre").exists() {
+        let required = std::env::var("VOROCAGE_REQUIRE_REFERENCES").is_ok_and(|v| v == "1");
+        assert!(
+            !required,
+            "VOROCAGE_REQUIRE_REFERENCES=1 but validation/bin is not built"
+        );
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr(),
+            "SKIPPED the CGAL Laguerre cross-check: validation/bin is not built (bash validation/build.sh)"
+        );
+        return;
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+    let mut uniform =
+        |n: usize, side: f64, radius: &mut dyn FnMut(&mut rand_chacha::ChaCha8Rng) -> f64| {
+            (0..n)
+                .map(|_| {
+                    let p = [0, 1, 2].map(|_| side * rng.random::<f64>());
+                    let r = radius(&mut rng);
+                    [p[0], p[1], p[2], r]
+                })
+                .collect::<Vec<[f64; 4]>>()
+        };
+    let lognormal = uniform(4000, 11.7, &mut |rng| {
+        // Box-Muller: a normal deviate of sigma 0.2.
+        let (u, v): (f64, f64) = (rng.random(), rng.random());
+        0.5 * (0.2 * (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos()).exp()
+    });
+    let wide = uniform(2000, 7.4, &mut |rng| 1.2 * rng.random::<f64>());
+    let mut big = uniform(2000, 8.0, &mut |_| 0.3);
+    big.push([4.0, 4.0, 4.0, 2.5]);
+    let lattice = |k: usize| [k % 7, (k / 7) % 7, k / 49].map(|x| x as f64);
+    let salt: Vec<[f64; 4]> = (0..343)
+        .map(|k| {
+            let p = lattice(k);
+            let even = ((p[0] + p[1] + p[2]) as usize).is_multiple_of(2);
+            let r = if even { 0.4 } else { 0.6 };
+            [p[0], p[1], p[2], r]
+        })
+        .collect();
+    let perturbed: Vec<[f64; 4]> = salt
+        .iter()
+        .map(|s| {
+            [
+                s[0] + 1e-12 * (rng.random::<f64>() - 0.5),
+                s[1],
+                s[2] + 1e-12 * (rng.random::<f64>() - 0.5),
+                s[3],
+            ]
+        })
+        .collect();
+    let fcc: Vec<[f64; 4]> = (0..4 * 125)
+        .map(|k| {
+            let c = [k / 4 % 5, k / 20 % 5, k / 100].map(|x| x as f64);
+            let o = [
+                [0.0, 0.0, 0.0],
+                [0.5, 0.5, 0.0],
+                [0.5, 0.0, 0.5],
+                [0.0, 0.5, 0.5],
+            ][k % 4];
+            [c[0] + o[0], c[1] + o[1], c[2] + o[2], 0.35]
+        })
+        .collect();
+    let scratch = std::env::temp_dir().join(format!("vorocage-laguerre-{}", std::process::id()));
+    std::fs::create_dir_all(&scratch).unwrap();
+    let mut hidden_seen = 0;
+    for (name, spheres) in [
+        ("lognormal", lognormal),
+        ("wide", wide),
+        ("one big", big),
+        ("rock salt", salt),
+        ("rock salt perturbed", perturbed),
+        ("fcc", fcc),
+    ] {
+        let file = scratch.join(format!("{}.txt", name.replace(' ', "-")));
+        let text: String = spheres
+            .iter()
+            .map(|s| format!("{:?} {:?} {:?} {:?}\n", s[0], s[1], s[2], s[3]))
+            .collect();
+        std::fs::write(&file, text).unwrap();
+        let run = |program: &std::path::Path, args: &[&str]| {
+            let out = std::process::Command::new(program)
+                .args(args)
+                .arg(&file)
+                .output()
+                .unwrap();
+            assert!(
+                out.status.success(),
+                "{name}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            read_table(&String::from_utf8(out.stdout).unwrap())
+        };
+        let ours = run(
+            std::path::Path::new(env!("CARGO_BIN_EXE_vorocage")),
+            &["voronoi", "--radii", "--format", "table"],
+        );
+        let cgal = run(&bin.join("cgal_laguerre"), &["--exact"]);
+        assert_eq!(ours.len(), cgal.len());
+        for (i, (a, b)) in ours.iter().zip(&cgal).enumerate() {
+            assert_eq!(a.1, b.1, "{name}: neighbours of {i}");
+            let agree = if b.0.is_finite() && b.0 > 0.0 {
+                (a.0 - b.0).abs() <= 1e-12 * b.0
+            } else {
+                a.0 == b.0
+            };
+            assert!(
+                agree,
+                "{name}: volume of {i}: {} against CGAL's {}",
+                a.0, b.0
+            );
+            hidden_seen += (b.0 == 0.0) as usize;
+        }
+    }
+    let _ = std::fs::remove_dir_all(&scratch);
+    assert!(
+        hidden_seen > 500,
+        "the families hide spheres ({hidden_seen})"
+    );
+}

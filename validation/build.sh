@@ -20,6 +20,9 @@ g++ "${flags[@]}" -o "$here/bin/cgal_cells" "$here/cgal_cells.cpp" -lgmp -lmpfr 
 cgal=$!
 g++ "${flags[@]}" -o "$here/bin/voro_cells" "$here/voro_cells.cpp" -lvoro++ &
 voro=$!
+g++ "${flags[@]}" -o "$here/bin/cgal_laguerre" "$here/cgal_laguerre.cpp" -lgmp -lmpfr &
+laguerre=$!
 wait "$cgal"
 wait "$voro"
-echo "validation/build.sh: built $here/bin/cgal_cells and $here/bin/voro_cells" >&2
+wait "$laguerre"
+echo "validation/build.sh: built $here/bin/cgal_cells, $here/bin/voro_cells and $here/bin/cgal_laguerre" >&2

@@ -141,7 +141,10 @@ impl Delaunay3 {
 
     /// Adds more points; they get the indices that follow the existing ones.
     pub fn extend(&mut self, more: &[[f64; 3]]) -> Result<(), DelaunayError> {
-        assert!(self.weights.is_none(), "weighted points are added with weights");
+        assert!(
+            self.weights.is_none(),
+            "weighted points are added with weights"
+        );
         let base = self.points.len();
         check_points(more, base)?;
         self.points.extend_from_slice(more);
@@ -186,7 +189,13 @@ impl Delaunay3 {
     /// The weights of a cell's vertices and of `v`, for the power test.
     fn weights_of(&self, weights: &[f64], c: u32, v: u32) -> [f64; 5] {
         let q = self.mesh.vertices(c);
-        let w = |u: u32| if u == INFINITE { 0.0 } else { weights[u as usize] };
+        let w = |u: u32| {
+            if u == INFINITE {
+                0.0
+            } else {
+                weights[u as usize]
+            }
+        };
         [w(q[0]), w(q[1]), w(q[2]), w(q[3]), weights[v as usize]]
     }
 
@@ -644,7 +653,11 @@ mod tests {
                 // Too light to hide anything but their twins.
                 assert_eq!(hidden, 100);
                 for k in 0..100u32 {
-                    let (lighter, heavier) = if k % 2 == 0 { (k, 200 + k) } else { (200 + k, k) };
+                    let (lighter, heavier) = if k % 2 == 0 {
+                        (k, 200 + k)
+                    } else {
+                        (200 + k, k)
+                    };
                     assert!(dt.is_hidden(lighter) && !dt.is_hidden(heavier), "{k}");
                 }
             }
@@ -652,11 +665,21 @@ mod tests {
         let mut p = random_points(10, 1);
         p[4] = p[2];
         let e = Delaunay3::regular(p.clone(), vec![1.0; 10]).unwrap_err();
-        assert!(matches!(e, DelaunayError::Duplicate { first: 2, second: 4, .. }));
+        assert!(matches!(
+            e,
+            DelaunayError::Duplicate {
+                first: 2,
+                second: 4,
+                ..
+            }
+        ));
         let mut w = vec![1.0; 10];
         w[6] = f64::NAN;
         let e = Delaunay3::regular(random_points(10, 1), w).unwrap_err();
-        assert_eq!(e.to_string(), "point 6 has the weight NaN: weights must be finite");
+        assert_eq!(
+            e.to_string(),
+            "point 6 has the weight NaN: weights must be finite"
+        );
     }
 
     #[test]

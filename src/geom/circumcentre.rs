@@ -335,15 +335,26 @@ mod tests {
     /// plain arithmetic and exactly; equal weights give the circumcentre.
     #[test]
     fn orthocentres_have_equal_power() {
-        let q = [[0.1, 0.0, 0.2], [1.0, 0.1, 0.0], [0.0, 1.2, 0.1], [0.2, 0.1, 0.9]];
+        let q = [
+            [0.1, 0.0, 0.2],
+            [1.0, 0.1, 0.0],
+            [0.0, 1.2, 0.1],
+            [0.2, 0.1, 0.9],
+        ];
         let t = [&q[0], &q[1], &q[2], &q[3]];
         let w = [0.05, 0.2, 0.0, 0.3];
         let c = orthocentre(t, w);
         let power: Vec<f64> = (0..4).map(|k| norm2(&sub(&c, &q[k])) - w[k]).collect();
-        assert!(power.iter().all(|p| (p - power[0]).abs() < 1e-14), "{power:?}");
+        assert!(
+            power.iter().all(|p| (p - power[0]).abs() < 1e-14),
+            "{power:?}"
+        );
         let exact = orthocentre_rational(t, w).map(|x| x.to_f64().unwrap());
         assert!((0..3).all(|k| (exact[k] - c[k]).abs() < 1e-14));
-        assert_eq!(orthocentre(t, [0.4; 4]), circumcentre(t[0], t[1], t[2], t[3]));
+        assert_eq!(
+            orthocentre(t, [0.4; 4]),
+            circumcentre(t[0], t[1], t[2], t[3])
+        );
         // Weights that move the orthocentre along the line of the first
         // two centres: the centre of the tetrahedron (0, 2e1, 2e2, 2e3)
         // with weight w at the origin is (1 + w/4, 1 + w/4, 1 + w/4).
@@ -351,9 +362,17 @@ mod tests {
         let e = [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 2.0]];
         let cell = [&o, &e[0], &e[1], &e[2]];
         assert_eq!(orthocentre(cell, [2.0, 0.0, 0.0, 0.0]), [1.5; 3]);
-        let line = [(cell, [0.0; 4]), (cell, [2.0, 0.0, 0.0, 0.0]), (cell, [1.0, 0.0, 0.0, 0.0])];
+        let line = [
+            (cell, [0.0; 4]),
+            (cell, [2.0, 0.0, 0.0, 0.0]),
+            (cell, [1.0, 0.0, 0.0, 0.0]),
+        ];
         assert!(orthocentres_collinear(&line));
-        let off = [(cell, [0.0; 4]), (cell, [2.0, 0.0, 0.0, 0.0]), (cell, [0.0, 1.0, 0.0, 0.0])];
+        let off = [
+            (cell, [0.0; 4]),
+            (cell, [2.0, 0.0, 0.0, 0.0]),
+            (cell, [0.0, 1.0, 0.0, 0.0]),
+        ];
         assert!(!orthocentres_collinear(&off));
     }
 

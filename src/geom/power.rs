@@ -249,7 +249,10 @@ mod tests {
             if orient3d(t[0], t[1], t[2], t[3]) != Sign::Positive {
                 continue;
             }
-            assert_eq!(power_test(t, &q[4], [0.25; 5]), insphere(t[0], t[1], t[2], t[3], &q[4]));
+            assert_eq!(
+                power_test(t, &q[4], [0.25; 5]),
+                insphere(t[0], t[1], t[2], t[3], &q[4])
+            );
             assert_eq!(
                 exact_power_test(t, &q[4], [0.0, 0.0, 0.0, 0.0, 1e-300]),
                 insphere(t[0], t[1], t[2], t[3], &q[4]),

@@ -21,6 +21,8 @@ pub struct CellsSource<'a> {
     pub periodic_box: Option<Vec<f64>>,
     /// The periodic box's tilts (2D xy; 3D xy xz yz), if tilted.
     pub tilt: Option<Vec<f64>>,
+    /// Laguerre cells of spheres of their own sizes, not Voronoi cells.
+    pub laguerre: bool,
 }
 
 /// How the rows are written (also the values of `vorocage voronoi
@@ -115,8 +117,13 @@ impl<'w> CellsWriter<'w> {
                     }
                     None => "free boundary".to_string(),
                 };
+                let kind = if source.laguerre {
+                    "Laguerre cells"
+                } else {
+                    "cells"
+                };
                 let cells = match of {
-                    RowsOf::All | RowsOf::Parts(_) => format!("{n} cells"),
+                    RowsOf::All | RowsOf::Parts(_) => format!("{n} {kind}"),
                     RowsOf::Block { index, count, rows } => {
                         format!("block {index} of {count}: {rows} of the {n} cells")
                     }
@@ -126,6 +133,12 @@ impl<'w> CellsWriter<'w> {
                     "# vorocage voronoi: {cells} of {} ({}D, {geometry})",
                     source.input, source.dim
                 )?;
+                if source.laguerre {
+                    writeln!(
+                        out,
+                        "# a sphere whose power cell is empty has volume 0 and no neighbours"
+                    )?;
+                }
                 if let RowsOf::Parts(count) = of {
                     writeln!(
                         out,
@@ -143,6 +156,9 @@ impl<'w> CellsWriter<'w> {
                 });
                 if let Some(t) = &source.tilt {
                     head["tilt"] = t.clone().into();
+                }
+                if source.laguerre {
+                    head["kind"] = "laguerre".into();
                 }
                 let head = head.to_string();
                 // The same object with "cells" appended as the last key.
@@ -381,6 +397,7 @@ mod tests {
             dim: Dim::Three,
             periodic_box: None,
             tilt: None,
+            laguerre: false,
         };
         let mut out = Vec::new();
         write_cells(&mut out, &source, &two_cells(), format).unwrap();

@@ -28,12 +28,14 @@
 use crate::delaunay::mesh::{link_cell, link_face};
 use crate::delaunay::{Delaunay3, INFINITE};
 use crate::geom::circumcentre::{
-    centres_collinear, circumcentre, orthocentre, orthocentres_collinear,
+    centres_collinear, circumcentre, orthocentre, orthocentre_rational, orthocentres_collinear,
 };
 use crate::geom::power::power_test;
 use crate::geom::predicates::{insphere_with, lexicographic_less, Sign};
 use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
-use crate::voronoi::tuning::{CELLS_PARALLEL_FROM, EXACT_CHECK_BELOW, RECENT_CENTRES};
+use crate::voronoi::tuning::{
+    CELLS_PARALLEL_FROM, EXACT_CHECK_BELOW, LAGUERRE_EXACT_BELOW, RECENT_CENTRES,
+};
 use rayon::prelude::*;
 
 /// One facet of a cell: the Voronoi neighbour across it and its area
@@ -295,6 +297,7 @@ impl<'a> Voronoi3<'a> {
         let mut bounded = true;
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
+        let mut longest: f64 = 0.0;
         let mut next = 0;
         while next < s.edges.len() {
             let (j, start) = s.edges[next];
@@ -323,6 +326,7 @@ impl<'a> Voronoi3<'a> {
             });
             let pj = self.dt.point(j);
             let height = norm2(&sub(pj, pi)).sqrt();
+            longest = longest.max(height);
             // Twice the facet's signed distance from p_i.
             let lever = match self.dt.weights() {
                 Some(w) => height + (w[i as usize] - w[j as usize]) / height,
@@ -371,6 +375,12 @@ impl<'a> Voronoi3<'a> {
             on_facet(self.name(j), area);
             // Pyramid: area x height (lever / 2) / 3.
             volume += area * lever / 6.0;
+        }
+        if bounded
+            && self.dt.weights().is_some()
+            && volume < LAGUERRE_EXACT_BELOW * longest * longest * longest
+        {
+            volume = self.exact_volume(i, s);
         }
         StarSummary {
             volume: bounded.then_some(volume),
@@ -476,6 +486,62 @@ impl<'a> Voronoi3<'a> {
             *entry = (c, centre);
         }
         entry.1
+    }
+
+    /// The volume of the bounded Laguerre cell of `i`, after `visit`, in
+    /// exact rationals, rounded once: per edge (i, j), the pyramid from p_i
+    /// over the polygon of exact orthocentres, signed by the side of the
+    /// radical plane p_i lies on.
+    fn exact_volume(&self, i: u32, s: &Scratch) -> f64 {
+        use num_rational::BigRational;
+        use num_traits::{Signed, ToPrimitive, Zero};
+        type Q3 = [BigRational; 3];
+        let weights = self.dt.weights().expect("a regular triangulation");
+        let rational = |x: f64| BigRational::from_float(x).expect("finite");
+        let diff = |a: &Q3, b: &Q3| -> Q3 { [0, 1, 2].map(|k| &a[k] - &b[k]) };
+        let dot = |a: &Q3, b: &Q3| &a[0] * &b[0] + &a[1] * &b[1] + &a[2] * &b[2];
+        let cross = |a: &Q3, b: &Q3| -> Q3 {
+            [
+                &a[1] * &b[2] - &a[2] * &b[1],
+                &a[2] * &b[0] - &a[0] * &b[2],
+                &a[0] * &b[1] - &a[1] * &b[0],
+            ]
+        };
+        let pi = self.dt.point(i).map(rational);
+        let mut centres: std::collections::HashMap<u32, Q3> = Default::default();
+        let mut six_volume = BigRational::zero();
+        for &(j, start) in &s.edges {
+            let mut ring: Vec<u32> = Vec::new();
+            self.ring(i, j, start, |c, _, _, _| ring.push(c));
+            let ring: Vec<Q3> = ring
+                .iter()
+                .map(|&c| {
+                    centres
+                        .entry(c)
+                        .or_insert_with(|| {
+                            let v = self.dt.mesh().vertices(c);
+                            let q = v.map(|w| self.dt.point(w));
+                            orthocentre_rational(q, v.map(|w| weights[w as usize]))
+                        })
+                        .clone()
+                })
+                .collect();
+            let mut area = [0, 1, 2].map(|_| BigRational::zero());
+            for k in 1..ring.len() - 1 {
+                let t = cross(&diff(&ring[k], &ring[0]), &diff(&ring[k + 1], &ring[0]));
+                area = [0, 1, 2].map(|a| &area[a] + &t[a]);
+            }
+            let d = diff(&self.dt.point(j).map(rational), &pi);
+            let pyramid = dot(&area, &diff(&ring[0], &pi));
+            six_volume += if dot(&area, &d).is_negative() {
+                -pyramid
+            } else {
+                pyramid
+            };
+        }
+        (six_volume / BigRational::from_integer(6.into()))
+            .to_f64()
+            .expect("a finite volume")
     }
 
     /// Exact: whether the facet dual to edge (i, j) has non-zero area.

@@ -30,7 +30,9 @@ pub fn laguerre_cells(points: &[Vec3], radii: &[f64]) -> Result<LaguerreCells, V
     let weights = radii.iter().map(|r| r * r).collect();
     let dt = Delaunay3::regular(points.to_vec(), weights)?;
     let hidden: Vec<bool> = (0..points.len() as u32).map(|v| dt.is_hidden(v)).collect();
-    let present: Vec<u32> = (0..points.len() as u32).filter(|&v| !dt.is_hidden(v)).collect();
+    let present: Vec<u32> = (0..points.len() as u32)
+        .filter(|&v| !dt.is_hidden(v))
+        .collect();
     let mut computed = Voronoi3::new(&dt).cells(&present).into_iter();
     let cells = hidden
         .iter()
@@ -69,7 +71,11 @@ mod tests {
         assert!((centre.volume.unwrap() - 4.0 / 3.0 * s * s * s).abs() < 1e-14);
         assert_eq!(centre.facets.len(), 8);
         for f in &centre.facets {
-            assert!((f.area - 3f64.sqrt() / 2.0 * s * s).abs() < 1e-14, "{}", f.area);
+            assert!(
+                (f.area - 3f64.sqrt() / 2.0 * s * s).abs() < 1e-14,
+                "{}",
+                f.area
+            );
         }
         assert_eq!(got.cells[0].volume, None);
         assert!(got.hidden.iter().all(|&h| !h));
@@ -79,7 +85,10 @@ mod tests {
         let got = laguerre_cells(&points, &radii).unwrap();
         assert!(got.hidden[8] && got.hidden.iter().filter(|&&h| h).count() == 1);
         assert_eq!(got.cells[8].volume, Some(0.0));
-        assert!(got.cells.iter().all(|c| c.facets.iter().all(|f| f.neighbour != 8)));
+        assert!(got
+            .cells
+            .iter()
+            .all(|c| c.facets.iter().all(|f| f.neighbour != 8)));
     }
 
     /// Equal radii: the Voronoi cells, to the bit, on random points and a
@@ -109,7 +118,12 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(32);
         let n = 60;
         let base: Vec<(Vec3, f64)> = (0..n)
-            .map(|_| ([0, 1, 2].map(|_| rng.random::<f64>()), 0.2 * rng.random::<f64>()))
+            .map(|_| {
+                (
+                    [0, 1, 2].map(|_| rng.random::<f64>()),
+                    0.2 * rng.random::<f64>(),
+                )
+            })
             .collect();
         let (mut points, mut radii) = (Vec::new(), Vec::new());
         // The middle copy first, so that its spheres are 0..n.

@@ -38,6 +38,14 @@ pub const OCTANT_SEARCH_MOST: usize = 4096;
 /// Relative facet area below which the exact test decides.
 pub const EXACT_CHECK_BELOW: f64 = 1e-10;
 
+/// A Laguerre cell whose computed volume is below this fraction of L^3,
+/// L its longest Delaunay edge, is computed again in exact rationals. A
+/// nearly hidden sphere's cell can be far smaller than the tetrahedra
+/// around it, and their orthocentres are within 1e-13 L (see
+/// `geom::circumcentre`): a cell of volume 1e-3 L^3 (a side of 0.1 L) is
+/// then within about 1e-12 of its volume, smaller cells would not be.
+pub const LAGUERRE_EXACT_BELOW: f64 = 1e-3;
+
 /// Most entries of the circumcentre cache (2 MiB per thread); a small mesh
 /// gets one entry per cell slot, rounded up to a power of two.
 pub const RECENT_CENTRES: usize = 1 << 16;

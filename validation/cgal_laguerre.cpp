@@ -1,0 +1,154 @@
+// Laguerre (power) cells from CGAL's 3D regular triangulation, to cross-check
+// `vorocage voronoi --radii`.
+//
+//   cgal_laguerre FILE            exact predicates, inexact constructions (EPICK)
+//   cgal_laguerre --exact FILE    exact constructions (EPECK): exact volumes,
+//                                 rounded once to double; the reference
+//
+// FILE holds one sphere per line, x y z r ('#' comments); the weight is r^2.
+// A cell's volume is the sum over its regular edges (p, q) of the pyramids
+// from p over the polygon of weighted circumcentres around the edge, signed
+// by the side of the radical plane p lies on (p can lie outside its own
+// cell). A neighbour is an edge whose polygon has positive area: exactly
+// non-zero with --exact, above 1e-12 of the squared edge length otherwise.
+// Hidden spheres (empty power cells) are printed with volume 0 and no
+// neighbours, as vorocage prints them.
+#include "common.hpp"
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Regular_triangulation_3.h>
+#include <CGAL/Regular_triangulation_cell_base_3.h>
+#include <CGAL/Regular_triangulation_vertex_base_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <cstring>
+
+struct Sphere {
+    double x, y, z, r;
+};
+
+// One sphere per line; exits 2 on bad input.
+static std::vector<Sphere> read_spheres(const char* path) {
+    std::ifstream in(path);
+    if (!in) {
+        std::fprintf(stderr, "%s: cannot read\n", path);
+        std::exit(2);
+    }
+    std::vector<Sphere> spheres;
+    std::string line;
+    long number = 0;
+    while (std::getline(in, line)) {
+        ++number;
+        std::istringstream words(line.substr(0, line.find('#')));
+        Sphere s;
+        if (!(words >> s.x)) continue;
+        if (!(words >> s.y >> s.z >> s.r)) {
+            std::fprintf(stderr, "%s:%ld: expected x y z r\n", path, number);
+            std::exit(2);
+        }
+        spheres.push_back(s);
+    }
+    return spheres;
+}
+
+template <class K>
+std::vector<CellRow> laguerre_cells(const std::vector<Sphere>& input, bool exact_zero, Clock& clock) {
+    using Vbb = CGAL::Regular_triangulation_vertex_base_3<K>;
+    using Vb = CGAL::Triangulation_vertex_base_with_info_3<long, K, Vbb>;
+    using Cb = CGAL::Regular_triangulation_cell_base_3<K>;
+    using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
+    using Rt = CGAL::Regular_triangulation_3<K, Tds>;
+    using Bare = typename K::Point_3;
+    using Point = typename K::Weighted_point_3;
+    using Vector = typename K::Vector_3;
+    using FT = typename K::FT;
+
+    std::vector<std::pair<Point, long>> points;
+    points.reserve(input.size());
+    for (size_t i = 0; i < input.size(); ++i) {
+        const Sphere& s = input[i];
+        points.emplace_back(Point(Bare(s.x, s.y, s.z), s.r * s.r), (long)i);
+    }
+    Rt rt(points.begin(), points.end());
+    clock.done("triangulate");
+    auto centre = [&rt](typename Rt::Cell_handle c) {
+        return rt.geom_traits().construct_weighted_circumcenter_3_object()(
+            c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
+            c->vertex(3)->point());
+    };
+
+    std::vector<CellRow> cells(input.size());  // hidden: volume 0, no neighbours
+    std::vector<typename Rt::Edge> edges;
+    std::vector<typename Rt::Cell_handle> around;
+    for (auto it = rt.finite_vertices_begin(); it != rt.finite_vertices_end(); ++it) {
+        typename Rt::Vertex_handle v = it;
+        CellRow& row = cells[v->info()];
+        around.clear();
+        rt.incident_cells(v, std::back_inserter(around));
+        for (auto c : around) row.bounded = row.bounded && !rt.is_infinite(c);
+        edges.clear();
+        rt.finite_incident_edges(v, std::back_inserter(edges));
+        FT volume = 0;
+        const Bare p = v->point().point();
+        const FT wp = v->point().weight();
+        for (const auto& e : edges) {
+            auto w = e.first->vertex(e.second) == v ? e.first->vertex(e.third) : e.first->vertex(e.second);
+            const Bare q = w->point().point();
+            const FT wq = w->point().weight();
+            auto start = rt.incident_cells(e);
+            auto c = start;
+            bool infinite = false;
+            std::vector<Bare> ring;
+            do {
+                if (rt.is_infinite(c)) infinite = true;
+                else ring.push_back(centre(c));
+            } while (++c != start);
+            if (infinite) {
+                row.neighbours.push_back(w->info());
+                continue;
+            }
+            // Twice the vector area, turned to point from p to q.
+            Vector d = q - p;
+            Vector area(0, 0, 0);
+            for (size_t k = 0; k < ring.size(); ++k)
+                area = area + CGAL::cross_product(ring[k] - ring[0], ring[(k + 1) % ring.size()] - ring[0]);
+            if (area * d < 0) area = -area;
+            // The radical plane's point on the line p q.
+            FT t = (d * d + wp - wq) / (2 * (d * d));
+            Vector to_plane = t * d;
+            volume += (area * to_plane) / 6;
+            bool positive;
+            if (exact_zero)
+                positive = area != CGAL::NULL_VECTOR;
+            else
+                positive = CGAL::to_double(area.squared_length()) / 4 >
+                           1e-24 * CGAL::to_double(d * d) * CGAL::to_double(d * d);
+            if (positive) row.neighbours.push_back(w->info());
+        }
+        auto interval = CGAL::to_interval(volume);
+        if (interval.second - interval.first > 1e-12 * std::abs(interval.first)) CGAL::exact(volume);
+        row.volume = CGAL::to_double(volume);
+    }
+    clock.done("cells");
+    return cells;
+}
+
+int main(int argc, char** argv) {
+    bool exact = false;
+    const char* file = nullptr;
+    for (int i = 1; i < argc; ++i) {
+        if (std::strcmp(argv[i], "--exact") == 0) exact = true;
+        else file = argv[i];
+    }
+    if (!file) {
+        std::fprintf(stderr, "usage: cgal_laguerre [--exact] FILE\n");
+        return 2;
+    }
+    auto spheres = read_spheres(file);
+    Clock clock;
+    auto cells = exact ? laguerre_cells<CGAL::Exact_predicates_exact_constructions_kernel>(spheres, true, clock)
+                       : laguerre_cells<CGAL::Exact_predicates_inexact_constructions_kernel>(spheres, false, clock);
+    print_cells(cells);
+    clock.done("write");
+    return 0;
+}

@@ -35,8 +35,8 @@ use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_r
 use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
 use vorocage::voronoi::{
-    cells_by_parts, laguerre_cells, periodic_parallelogram_cells, periodic_table, planar_cells,
-    triclinic_cells, CellRows, Triclinic, VoronoiError,
+    cells_by_parts, laguerre_cells, periodic_laguerre_cells, periodic_parallelogram_cells,
+    periodic_table, planar_cells, triclinic_cells, CellRows, Triclinic, VoronoiError,
 };
 
 #[derive(Parser)]
@@ -689,7 +689,8 @@ struct VoronoiArgs {
     /// 3D: Laguerre (radical) cells of spheres of their own sizes: plain
     /// columns x y z r, or the radii of an extended XYZ, LAMMPS dump or
     /// .xyzd file. A sphere whose power cell is empty (hidden by larger
-    /// neighbours) gets volume 0 and no neighbours. Free boundary only.
+    /// neighbours) gets volume 0 and no neighbours. Free or in a periodic
+    /// box (not tilted).
     #[arg(long, conflicts_with_all = ["stream", "block", "naive_predicates"])]
     radii: bool,
 }
@@ -728,7 +729,11 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
     } = args;
     let name = file.display().to_string();
     if radii {
-        return laguerre_command(&file, dim, side.is_some(), out.as_deref(), format, timings);
+        if tilt.is_some() {
+            return Err("--radii: Laguerre cells in tilted boxes are not supported yet".into());
+        }
+        let sides = side.as_deref().map(box_sides).transpose()?;
+        return laguerre_command(&file, dim, sides, out.as_deref(), format, timings);
     }
     if dim == Dim::Two && (stream || block.is_some()) {
         return Err("--stream and --block are for 3D cells".into());
@@ -886,11 +891,12 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// `voronoi --radii`: Laguerre cells of spheres in open space.
+/// `voronoi --radii`: Laguerre cells of spheres, in open space or a
+/// periodic box (`--box`, else the file's).
 fn laguerre_command(
     file: &std::path::Path,
     dim: Dim,
-    boxed: bool,
+    given: Option<[f64; 3]>,
     out: Option<&std::path::Path>,
     format: CellsFormat,
     timings: bool,
@@ -899,16 +905,13 @@ fn laguerre_command(
     if dim == Dim::Two {
         return Err("--radii is for 3D cells".into());
     }
-    if boxed {
-        return Err("--radii: Laguerre cells are computed with a free boundary; periodic boxes are not supported yet (omit --box)".into());
-    }
     if let Some(path) = out {
         check_writable(path)?;
     }
     let mut clock = Phases::new(timings);
-    let (points, radii, places): (Vec<[f64; 3]>, Vec<f64>, Places) = if is_plain_columns(file)
-        .map_err(|e| e.to_string())?
-    {
+    let mut sides = given;
+    let plain = is_plain_columns(file).map_err(|e| e.to_string())?;
+    let (points, radii, places): (Vec<[f64; 3]>, Vec<f64>, Places) = if plain {
         let rows = input::read_points::<4>(file).map_err(|e| e.to_string())?;
         let points = rows.iter().map(|r| [r[0], r[1], r[2]]).collect();
         let radii = rows.iter().map(|r| r[3]).collect();
@@ -917,8 +920,18 @@ fn laguerre_command(
         let sample = Frames::open(file)
             .and_then(|f| f.frame(0))
             .map_err(|e| e.to_string())?;
-        if sample.sides.is_some() || sample.partly_periodic.is_some() {
-            return Err(format!("{name}: --radii: the file's box is periodic; Laguerre cells are computed with a free boundary only, periodic boxes are not supported yet"));
+        if given.is_none() {
+            if let Some(boundary) = &sample.partly_periodic {
+                return Err(format!(
+                    "{name}: {boundary}: boxes periodic in some axes only are not supported; pass --box to make all three periodic"
+                ));
+            }
+            if sample.tilts.is_some() {
+                return Err(format!(
+                    "{name}: --radii: Laguerre cells in tilted boxes are not supported yet"
+                ));
+            }
+            sides = sample.sides;
         }
         let Some(diameters) = &sample.diameters else {
             return Err(format!(
@@ -933,18 +946,25 @@ fn laguerre_command(
         )
     };
     clock.done("read");
-    let cells = laguerre_cells(&points, &radii).map_err(|e| match e {
+    let cells = match sides {
+        Some(l) => {
+            warn_outside_box(&name, &points, l);
+            periodic_laguerre_cells(&points, &radii, l)
+        }
+        None => laguerre_cells(&points, &radii),
+    }
+    .map_err(|e| match e {
         VoronoiError::BadRadius { index, radius } => format!(
             "{name}: {}: the radius {radius} is not a finite, non-negative number",
             places.of(index)
         ),
-        e => format!("{name}: {}", e.explain(false, &|i| places.of(i))),
+        e => format!("{name}: {}", e.explain(sides.is_some(), &|i| places.of(i))),
     })?;
     clock.done("cells");
     let source = CellsSource {
         input: &name,
         dim,
-        periodic_box: None,
+        periodic_box: sides.map(|l| l.to_vec()),
         tilt: None,
         laguerre: true,
     };

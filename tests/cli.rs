@@ -605,10 +605,10 @@ fn triclinic_boxes_are_read_from_lammps_and_extended_xyz() {
     );
 }
 
-/// `voronoi --radii`: Laguerre cells of x y z r columns and of an .xyzd
-/// file; a hidden sphere has volume 0 and no neighbours; bad radii, 2D
-/// and periodic boxes are refused by name; four columns without --radii
-/// point to it.
+/// `voronoi --radii`: Laguerre cells of x y z r columns and of an
+/// extended XYZ file's radii, free and periodic; a hidden sphere has volume
+/// 0 and no neighbours; bad radii and tilted boxes are refused by name;
+/// four columns without --radii point to it.
 #[test]
 fn laguerre_cells_from_the_command_line() {
     // A sphere of radius 0.5 at the centre of a unit cube of spheres of
@@ -677,9 +677,25 @@ fn laguerre_cells_from_the_command_line() {
         err.contains("line 10 (\"0.5 0.5 0.5 -1\")") && err.contains("radius -1"),
         "{err}"
     );
-    let (ok, _, err) = vorocage(&["voronoi", file, "--radii", "--box", "2"]);
+    // Periodic: the cells fill the box.
+    let (ok, out, err) = vorocage(&["voronoi", file, "--radii", "--box", "2"]);
+    assert!(ok, "{err}");
     assert!(
-        !ok && err.contains("periodic boxes are not supported yet"),
+        out.contains("Laguerre cells") && out.contains("periodic cube of side 2"),
+        "{out}"
+    );
+    let total: f64 = out
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.split_whitespace().nth(1).unwrap().parse::<f64>().unwrap())
+        .sum();
+    assert!((total - 8.0).abs() < 1e-12, "{total}");
+    let tilted = [
+        "voronoi", file, "--radii", "--box", "2", "--tilt", "0.1", "0", "0",
+    ];
+    let (ok, _, err) = vorocage(&tilted);
+    assert!(
+        !ok && err.contains("tilted boxes are not supported yet"),
         "{err}"
     );
     let (ok, _, err) = vorocage(&["voronoi", file]);

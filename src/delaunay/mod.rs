@@ -96,12 +96,7 @@ impl Delaunay3 {
     /// whose power cell is empty are hidden ([`is_hidden`](Self::is_hidden)).
     pub fn regular(points: Vec<[f64; 3]>, weights: Vec<f64>) -> Result<Self, DelaunayError> {
         assert_eq!(points.len(), weights.len(), "a weight per point");
-        if let Some(index) = weights.iter().position(|w| !w.is_finite()) {
-            return Err(DelaunayError::BadWeight {
-                index,
-                weight: weights[index],
-            });
-        }
+        check_weights(&weights, 0)?;
         Self::build(points, Some(weights), Arithmetic::Exact)
     }
 
@@ -145,6 +140,27 @@ impl Delaunay3 {
             self.weights.is_none(),
             "weighted points are added with weights"
         );
+        self.add(more)
+    }
+
+    /// Adds more weighted points to a regular triangulation.
+    pub fn extend_regular(
+        &mut self,
+        more: &[[f64; 3]],
+        weights: &[f64],
+    ) -> Result<(), DelaunayError> {
+        assert_eq!(more.len(), weights.len(), "a weight per point");
+        let base = self.points.len();
+        check_weights(weights, base)?;
+        self.weights
+            .as_mut()
+            .expect("a regular triangulation")
+            .extend_from_slice(weights);
+        self.hidden.resize(base + more.len(), false);
+        self.add(more)
+    }
+
+    fn add(&mut self, more: &[[f64; 3]]) -> Result<(), DelaunayError> {
         let base = self.points.len();
         check_points(more, base)?;
         self.points.extend_from_slice(more);
@@ -178,6 +194,12 @@ impl Delaunay3 {
     /// The weights of a regular triangulation.
     pub fn weights(&self) -> Option<&[f64]> {
         self.weights.as_deref()
+    }
+
+    /// The largest weight of a regular triangulation (0 without weights).
+    pub fn max_weight(&self) -> f64 {
+        self.weights()
+            .map_or(0.0, |w| w.iter().copied().fold(f64::NEG_INFINITY, f64::max))
     }
 
     /// Whether vertex `v` was left out of a regular triangulation: its
@@ -481,6 +503,17 @@ const FACET_EDGES: [[(usize, [usize; 2]); 3]; 4] = [
     [(0, [1, 3]), (1, [0, 3]), (3, [0, 1])],
     [(0, [1, 2]), (1, [0, 2]), (2, [0, 1])],
 ];
+
+/// Checks that every weight is finite; `base` offsets the reported index.
+fn check_weights(weights: &[f64], base: usize) -> Result<(), DelaunayError> {
+    match weights.iter().position(|w| !w.is_finite()) {
+        Some(k) => Err(DelaunayError::BadWeight {
+            index: base + k,
+            weight: weights[k],
+        }),
+        None => Ok(()),
+    }
+}
 
 /// Checks every coordinate; `base` offsets the reported index.
 fn check_points(points: &[[f64; 3]], base: usize) -> Result<(), DelaunayError> {

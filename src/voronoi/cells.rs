@@ -165,7 +165,9 @@ pub struct StarSummary {
     pub volume: Option<f64>,
     /// Largest extent, over the finite cells around the vertex, of their
     /// circumspheres: min over axes of (centre - radius) and max of
-    /// (centre + radius). (An infinite cell makes `volume` `None`.)
+    /// (centre + radius); with weights, of the spheres within which another
+    /// point could cut the cell (see `visit`). (An infinite cell makes
+    /// `volume` `None`; a hidden vertex has an empty extent.)
     pub sphere_lo: Vec3,
     pub sphere_hi: Vec3,
 }
@@ -291,7 +293,24 @@ impl<'a> Voronoi3<'a> {
         s: &mut Scratch,
         mut on_facet: impl FnMut(u32, f64),
     ) -> StarSummary {
+        if self.dt.is_hidden(i) {
+            // No cell, and nothing any other point could change.
+            s.edges.clear();
+            s.centres.clear();
+            return StarSummary {
+                volume: Some(0.0),
+                sphere_lo: [f64::INFINITY; 3],
+                sphere_hi: [f64::NEG_INFINITY; 3],
+            };
+        }
         let pi = self.dt.point(i);
+        // With weights, a point q can cut the cell at a vertex c of power
+        // pi_c = |c - p_i|^2 - w_i only within sqrt(pi_c + w_q) of it: the
+        // spheres' radii take the largest weight.
+        let reach = match self.dt.weights() {
+            Some(w) => self.dt.max_weight() - w[i as usize],
+            None => 0.0,
+        };
         self.start_star(i, s);
         s.facets.clear();
         let mut bounded = true;
@@ -314,7 +333,7 @@ impl<'a> Voronoi3<'a> {
                 }
                 let centre = self.centre(c, s);
                 if (rank_a > rank) & (rank_b > rank) {
-                    let r = norm2(&sub(&centre, pi)).sqrt();
+                    let r = (norm2(&sub(&centre, pi)) + reach).sqrt();
                     for k in 0..3 {
                         lo[k] = lo[k].min(centre[k] - r);
                         hi[k] = hi[k].max(centre[k] + r);

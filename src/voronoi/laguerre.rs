@@ -4,8 +4,11 @@
 //! the regular triangulation with weights r^2 ([`Delaunay3::regular`]) by
 //! the walk that gives Voronoi cells; equal radii give exactly the Voronoi
 //! cells. A sphere whose power cell is empty (hidden by larger neighbours)
-//! has no cell: volume 0 and no facets, and `hidden` says so.
+//! has no cell: volume 0 and no facets, and `hidden` says so. In a
+//! periodic box the cells come from the periodic engine with weights
+//! ([`super::periodic`]): ghost images until every cell is proven complete.
 
+use super::periodic::periodic_laguerre_table;
 use super::{Cell, Voronoi3, VoronoiError};
 use crate::delaunay::Delaunay3;
 use crate::geom::vector::Vec3;
@@ -17,9 +20,8 @@ pub struct LaguerreCells {
     pub hidden: Vec<bool>,
 }
 
-/// The Laguerre cells of spheres at `points` with `radii` (finite, not
-/// negative).
-pub fn laguerre_cells(points: &[Vec3], radii: &[f64]) -> Result<LaguerreCells, VoronoiError> {
+/// The weights r^2 of `radii` (finite, not negative).
+fn weights(points: &[Vec3], radii: &[f64]) -> Result<Vec<f64>, VoronoiError> {
     assert_eq!(points.len(), radii.len(), "a radius per point");
     if let Some(index) = radii.iter().position(|r| !(r.is_finite() && *r >= 0.0)) {
         return Err(VoronoiError::BadRadius {
@@ -27,22 +29,33 @@ pub fn laguerre_cells(points: &[Vec3], radii: &[f64]) -> Result<LaguerreCells, V
             radius: radii[index],
         });
     }
-    let weights = radii.iter().map(|r| r * r).collect();
-    let dt = Delaunay3::regular(points.to_vec(), weights)?;
+    Ok(radii.iter().map(|r| r * r).collect())
+}
+
+/// The Laguerre cells of spheres at `points` with `radii` (finite, not
+/// negative).
+pub fn laguerre_cells(points: &[Vec3], radii: &[f64]) -> Result<LaguerreCells, VoronoiError> {
+    let dt = Delaunay3::regular(points.to_vec(), weights(points, radii)?)?;
     let hidden: Vec<bool> = (0..points.len() as u32).map(|v| dt.is_hidden(v)).collect();
-    let present: Vec<u32> = (0..points.len() as u32)
-        .filter(|&v| !dt.is_hidden(v))
-        .collect();
-    let mut computed = Voronoi3::new(&dt).cells(&present).into_iter();
-    let cells = hidden
+    let all: Vec<u32> = (0..points.len() as u32).collect();
+    let cells = Voronoi3::new(&dt).cells(&all);
+    Ok(LaguerreCells { cells, hidden })
+}
+
+/// The Laguerre cells of spheres at `points` with `radii` in the periodic
+/// box [0, sides) (points outside are wrapped); facets name the neighbour's
+/// index.
+pub fn periodic_laguerre_cells(
+    points: &[Vec3],
+    radii: &[f64],
+    sides: [f64; 3],
+) -> Result<LaguerreCells, VoronoiError> {
+    let weights = weights(points, radii)?;
+    let cells = periodic_laguerre_table(points.to_vec(), weights, sides, true)?.to_cells();
+    // A hidden sphere's row, and only a hidden sphere's, is empty.
+    let hidden = cells
         .iter()
-        .map(|&h| match h {
-            true => Cell {
-                volume: Some(0.0),
-                facets: Vec::new(),
-            },
-            false => computed.next().expect("a cell per present sphere"),
-        })
+        .map(|c| c.volume == Some(0.0) && c.facets.is_empty())
         .collect();
     Ok(LaguerreCells { cells, hidden })
 }
@@ -156,6 +169,68 @@ mod tests {
                 assert!((back.area - f.area).abs() <= 1e-12 * f.area.max(1e-3));
             }
         }
+    }
+
+    /// The periodic cells equal the middle copy's of a 3 x 3 x 3 tiling
+    /// computed in open space (neighbours by index, volumes and areas to
+    /// 1e-12), in a box that is not a cube; equal radii give the periodic
+    /// Voronoi cells to the bit.
+    #[test]
+    fn periodic_cells_are_those_of_the_tiling() {
+        let mut rng = ChaCha8Rng::seed_from_u64(33);
+        let (n, sides) = (80, [1.0, 1.25, 0.8]);
+        let base: Vec<Vec3> = (0..n)
+            .map(|_| [0, 1, 2].map(|k| sides[k] * rng.random::<f64>()))
+            .collect();
+        let radii: Vec<f64> = (0..n).map(|_| 0.15 * rng.random::<f64>()).collect();
+        let periodic = periodic_laguerre_cells(&base, &radii, sides).unwrap();
+        let (mut points, mut all_radii) = (base.clone(), radii.clone());
+        for k in 0..27 {
+            let s = [k % 3, (k / 3) % 3, k / 9].map(|x| x as f64 - 1.0);
+            if s != [0.0; 3] {
+                points.extend(
+                    base.iter()
+                        .map(|p| [0, 1, 2].map(|a| p[a] + s[a] * sides[a])),
+                );
+                all_radii.extend(&radii);
+            }
+        }
+        let tiled = laguerre_cells(&points, &all_radii).unwrap();
+        let hidden = periodic.hidden.iter().filter(|&&h| h).count();
+        assert!(hidden > 0, "some spheres are hidden");
+        let mut total = 0.0;
+        for i in 0..n {
+            assert_eq!(periodic.hidden[i], tiled.hidden[i], "{i}");
+            let (p, t) = (&periodic.cells[i], &tiled.cells[i]);
+            let (vp, vt) = (p.volume.unwrap(), t.volume.unwrap());
+            assert!((vp - vt).abs() <= 1e-12 * vt.max(1e-6), "{i}: {vp} {vt}");
+            total += vp;
+            let mut a: Vec<(u32, f64)> = p.facets.iter().map(|f| (f.neighbour, f.area)).collect();
+            let mut b: Vec<(u32, f64)> = t
+                .facets
+                .iter()
+                .map(|f| (f.neighbour % n as u32, f.area))
+                .collect();
+            a.sort_by(|x, y| x.partial_cmp(y).unwrap());
+            b.sort_by(|x, y| x.partial_cmp(y).unwrap());
+            assert_eq!(a.len(), b.len(), "{i}");
+            for (x, y) in a.iter().zip(&b) {
+                assert!(
+                    x.0 == y.0 && (x.1 - y.1).abs() <= 1e-12 * y.1.max(1e-6),
+                    "{i}"
+                );
+            }
+        }
+        let volume = sides[0] * sides[1] * sides[2];
+        assert!((total - volume).abs() < 1e-12 * volume, "{total}");
+        let voronoi = crate::voronoi::periodic_cells_with(
+            &base,
+            sides,
+            crate::geom::predicates::Arithmetic::Exact,
+        )
+        .unwrap();
+        let equal = periodic_laguerre_cells(&base, &vec![0.1; n], sides).unwrap();
+        assert!(equal.cells == voronoi.cells);
     }
 
     #[test]

@@ -81,6 +81,7 @@ fn periodic_cells_in(
 ) -> Result<PeriodicCells, VoronoiError> {
     let t = periodic_table_in(
         points.to_vec(),
+        None,
         sides,
         arithmetic,
         first_margin,
@@ -108,13 +109,44 @@ pub fn periodic_table(
     with_areas: bool,
 ) -> Result<CellTable, VoronoiError> {
     let count = parts_for(points.len());
-    Ok(periodic_table_in(points, sides, arithmetic, FIRST_MARGIN, count, with_areas)?.table)
+    Ok(periodic_table_in(
+        points,
+        None,
+        sides,
+        arithmetic,
+        FIRST_MARGIN,
+        count,
+        with_areas,
+    )?
+    .table)
 }
 
-/// The cells of [`periodic_cells_in`] as a table, facet areas kept only
-/// `with_areas`.
+/// The periodic Laguerre cells of spheres at `points` with weights
+/// `weights` (w = r^2) in the box [0, sides), as a table.
+pub(crate) fn periodic_laguerre_table(
+    points: Vec<[f64; 3]>,
+    weights: Vec<f64>,
+    sides: [f64; 3],
+    with_areas: bool,
+) -> Result<CellTable, VoronoiError> {
+    let count = parts_for(points.len());
+    let t = periodic_table_in(
+        points,
+        Some(weights),
+        sides,
+        Arithmetic::Exact,
+        FIRST_MARGIN,
+        count,
+        with_areas,
+    )?;
+    Ok(t.table)
+}
+
+/// The cells of [`periodic_cells_in`] as a table (Laguerre cells with
+/// `weights`), facet areas kept only `with_areas`.
 fn periodic_table_in(
     points: Vec<[f64; 3]>,
+    weights: Option<Vec<f64>>,
     sides: [f64; 3],
     arithmetic: Arithmetic,
     first_margin: f64,
@@ -122,7 +154,10 @@ fn periodic_table_in(
     with_areas: bool,
 ) -> Result<PeriodicTable, VoronoiError> {
     let n = points.len();
-    let partition = PeriodicPartition::new(points, sides, count)?.first_margin(first_margin);
+    let mut partition = PeriodicPartition::new(points, sides, count)?.first_margin(first_margin);
+    if let Some(w) = weights {
+        partition = partition.with_weights(w);
+    }
     let (mut margin, mut ghosts, mut local_rounds) = (0.0f64, 0, 0);
     let mut all = Vec::new();
     let cells = |k| partition.cells(k, arithmetic, with_areas);
@@ -153,6 +188,8 @@ pub struct PeriodicPartition {
     bins: Bins,
     spacing: f64,
     first_margin: f64,
+    /// Each point's weight, for Laguerre cells (none: Voronoi cells).
+    weights: Option<Vec<f64>>,
 }
 
 /// The cells of one part of a periodic set, with how they were completed.
@@ -204,7 +241,18 @@ impl PeriodicPartition {
             sides,
             spacing,
             first_margin: FIRST_MARGIN,
+            weights: None,
         })
+    }
+
+    /// The same points weighted (w = r^2 for spheres): their Laguerre
+    /// cells. The completeness argument holds with the spheres within
+    /// which a point of the largest weight could cut a cell
+    /// ([`StarSummary`]).
+    pub fn with_weights(mut self, weights: Vec<f64>) -> Self {
+        assert_eq!(weights.len(), self.wrapped.len(), "a weight per point");
+        self.weights = Some(weights);
+        self
     }
 
     /// The same, starting from a first margin of `spacings` mean spacings.
@@ -232,6 +280,7 @@ impl PeriodicPartition {
         let (own_box, own) = &self.parts[k];
         part_cells(
             &self.wrapped,
+            self.weights.as_deref(),
             &self.bins,
             self.sides,
             *own_box,
@@ -261,6 +310,7 @@ struct PeriodicTable {
 #[allow(clippy::too_many_arguments)]
 fn part_cells(
     wrapped: &[Vec3],
+    weights: Option<&[f64]>,
     bins: &Bins,
     sides: [f64; 3],
     own_box: Aabb,
@@ -294,7 +344,14 @@ fn part_cells(
     let ghost_origins = origin_of.split_off(own.len());
     all.extend(order.iter().map(|&k| ghosts[k as usize]));
     origin_of.extend(order.iter().map(|&k| ghost_origins[k as usize]));
-    let mut dt = Delaunay3::with_arithmetic(all, arithmetic).map_err(|e| rename(e, &origin_of))?;
+    let weights_of = |origins: &[u32], w: &[f64]| -> Vec<f64> {
+        origins.iter().map(|&o| w[o as usize]).collect()
+    };
+    let mut dt = match weights {
+        Some(w) => Delaunay3::regular(all, weights_of(&origin_of, w)),
+        None => Delaunay3::with_arithmetic(all, arithmetic),
+    }
+    .map_err(|e| rename(e, &origin_of))?;
     let mut done = Vec::new();
     let mut pending: Vec<u32> = (0..own.len() as u32).collect();
     // Boxes beyond the padded box in which every image has been added.
@@ -334,6 +391,7 @@ fn part_cells(
         }
         // A few incomplete cells get the images around their spheres; many,
         // or spheres reaching far, a wider margin everywhere.
+        let before = origin_of.len();
         let boxes: Option<Vec<Aabb>> = (local_rounds < LOCAL_ROUNDS)
             .then(|| {
                 failed
@@ -378,7 +436,11 @@ fn part_cells(
                 more
             }
         };
-        dt.extend(&more).map_err(|e| rename(e, &origin_of))?;
+        match weights {
+            Some(w) => dt.extend_regular(&more, &weights_of(&origin_of[before..], w)),
+            None => dt.extend(&more),
+        }
+        .map_err(|e| rename(e, &origin_of))?;
     }
     Ok(PeriodicPart {
         cells: PartCells::new(done, with_areas),

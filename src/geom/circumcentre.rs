@@ -138,8 +138,8 @@ pub fn centres_collinear(cells: &[[&Vec3; 4]]) -> bool {
 /// Orthocentre of a tetrahedron of weighted points (weights `w`): the point
 /// of equal power |x - p|^2 - w_p to its four vertices, the centre of the
 /// Laguerre cells' common vertex. The circumcentre when the weights are
-/// equal (then computed as [`circumcentre`], to the bit). Plain f64 while
-/// the flatness allows it, as for circumcentres, else exact rationals.
+/// equal (then computed as [`circumcentre`], to the bit). Plain f64,
+/// double-double or exact rationals by the flatness, as for circumcentres.
 pub fn orthocentre(q: [&Vec3; 4], w: [f64; 4]) -> Vec3 {
     let [a, b, c, d] = q;
     if w[1] == w[0] && w[2] == w[0] && w[3] == w[0] {
@@ -162,7 +162,37 @@ pub fn orthocentre(q: [&Vec3; 4], w: [f64; 4]) -> Vec3 {
         );
         return add(a, &scale(&num, 0.5 / plain_det));
     }
-    orthocentre_rational(q, w).map(|x| x.to_f64().expect("finite centre"))
+    let det = orient3d_value(a, b, c, d);
+    if terms <= DOUBLE_DOUBLE_UP_TO * det.abs() * longest {
+        orthocentre_dd(q, w)
+    } else {
+        orthocentre_rational(q, w).map(|x| x.to_f64().expect("finite centre"))
+    }
+}
+
+/// [`orthocentre`] in double-double, as [`circumcentre_dd`]; the weights'
+/// differences are exact in double-double.
+fn orthocentre_dd(q: [&Vec3; 4], w: [f64; 4]) -> Vec3 {
+    let a = q[0];
+    let diff = |p: &Vec3| [0, 1, 2].map(|k| Dd::diff(p[k], a[k]));
+    let (ba, ca, da) = (diff(q[1]), diff(q[2]), diff(q[3]));
+    let dotd = |u: &[Dd; 3], v: &[Dd; 3]| u[0].mul(v[0]).add(u[1].mul(v[1])).add(u[2].mul(v[2]));
+    let crossd = |u: &[Dd; 3], v: &[Dd; 3]| {
+        [
+            u[1].mul(v[2]).sub(u[2].mul(v[1])),
+            u[2].mul(v[0]).sub(u[0].mul(v[2])),
+            u[0].mul(v[1]).sub(u[1].mul(v[0])),
+        ]
+    };
+    let lift = |u: &[Dd; 3], wk: f64| dotd(u, u).sub(Dd::diff(wk, w[0]));
+    let (x, y, z) = (crossd(&ca, &da), crossd(&da, &ba), crossd(&ba, &ca));
+    let (hb, hc, hd) = (lift(&ba, w[1]), lift(&ca, w[2]), lift(&da, w[3]));
+    let det = dotd(&ba, &x);
+    let det2 = det.add(det);
+    [0, 1, 2].map(|k| {
+        let num = x[k].mul(hb).add(y[k].mul(hc)).add(z[k].mul(hd));
+        Dd::from(a[k]).add(num.div(det2)).value()
+    })
 }
 
 /// The exact orthocentre, as rationals.
@@ -351,6 +381,7 @@ mod tests {
         );
         let exact = orthocentre_rational(t, w).map(|x| x.to_f64().unwrap());
         assert!((0..3).all(|k| (exact[k] - c[k]).abs() < 1e-14));
+        assert!((0..3).all(|k| (exact[k] - orthocentre_dd(t, w)[k]).abs() <= 1e-16));
         assert_eq!(
             orthocentre(t, [0.4; 4]),
             circumcentre(t[0], t[1], t[2], t[3])

@@ -35,8 +35,8 @@ use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_r
 use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
 use vorocage::voronoi::{
-    cells_by_parts, laguerre_cells, periodic_laguerre_cells, periodic_parallelogram_cells,
-    periodic_table, planar_cells, triclinic_cells, CellRows, Triclinic, VoronoiError,
+    cells_by_parts, laguerre_table, periodic_parallelogram_cells, periodic_table, planar_cells,
+    triclinic_cells, CellRows, Triclinic, VoronoiError,
 };
 
 #[derive(Parser)]
@@ -946,14 +946,11 @@ fn laguerre_command(
         )
     };
     clock.done("read");
-    let cells = match sides {
-        Some(l) => {
-            warn_outside_box(&name, &points, l);
-            periodic_laguerre_cells(&points, &radii, l)
-        }
-        None => laguerre_cells(&points, &radii),
+    if let Some(l) = sides {
+        warn_outside_box(&name, &points, l);
     }
-    .map_err(|e| match e {
+    let with_areas = format == CellsFormat::Json;
+    let table = laguerre_table(&points, &radii, sides, with_areas).map_err(|e| match e {
         VoronoiError::BadRadius { index, radius } => format!(
             "{name}: {}: the radius {radius} is not a finite, non-negative number",
             places.of(index)
@@ -968,7 +965,7 @@ fn laguerre_command(
         tilt: None,
         laguerre: true,
     };
-    write_out(out, |w| Ok(write_cells(w, &source, &cells.cells, format)?))?;
+    write_out(out, |w| Ok(write_cells(w, &source, &table, format)?))?;
     clock.done("write");
     Ok(ExitCode::SUCCESS)
 }

@@ -49,6 +49,8 @@ pub struct Delaunay3 {
     arithmetic: Arithmetic,
     /// Each point's weight (a regular triangulation), or none (Delaunay).
     weights: Option<Vec<f64>>,
+    /// The largest weight (0 without weights).
+    max_weight: f64,
     /// Per vertex, in a regular triangulation: left out, its power cell
     /// empty (no incident cell).
     hidden: Vec<bool>,
@@ -119,6 +121,9 @@ impl Delaunay3 {
             mesh: TetMesh::default(),
             last_cell: 0,
             arithmetic,
+            max_weight: weights
+                .as_ref()
+                .map_or(0.0, |w| w.iter().copied().fold(f64::NEG_INFINITY, f64::max)),
             weights,
             hidden: if weighted { vec![false; n] } else { Vec::new() },
             scratch: Scratch {
@@ -156,6 +161,7 @@ impl Delaunay3 {
             .as_mut()
             .expect("a regular triangulation")
             .extend_from_slice(weights);
+        self.max_weight = weights.iter().copied().fold(self.max_weight, f64::max);
         self.hidden.resize(base + more.len(), false);
         self.add(more)
     }
@@ -198,8 +204,7 @@ impl Delaunay3 {
 
     /// The largest weight of a regular triangulation (0 without weights).
     pub fn max_weight(&self) -> f64 {
-        self.weights()
-            .map_or(0.0, |w| w.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+        self.max_weight
     }
 
     /// Whether vertex `v` was left out of a regular triangulation: its

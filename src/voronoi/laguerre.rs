@@ -8,9 +8,9 @@
 //! periodic box the cells come from the periodic engine with weights
 //! ([`super::periodic`]): ghost images until every cell is proven complete.
 
+use super::parts::laguerre_by_parts;
 use super::periodic::periodic_laguerre_table;
-use super::{Cell, Voronoi3, VoronoiError};
-use crate::delaunay::Delaunay3;
+use super::{Cell, CellTable, VoronoiError};
 use crate::geom::vector::Vec3;
 
 /// The cells of all spheres, in input order, and which have none.
@@ -35,11 +35,9 @@ fn weights(points: &[Vec3], radii: &[f64]) -> Result<Vec<f64>, VoronoiError> {
 /// The Laguerre cells of spheres at `points` with `radii` (finite, not
 /// negative).
 pub fn laguerre_cells(points: &[Vec3], radii: &[f64]) -> Result<LaguerreCells, VoronoiError> {
-    let dt = Delaunay3::regular(points.to_vec(), weights(points, radii)?)?;
-    let hidden: Vec<bool> = (0..points.len() as u32).map(|v| dt.is_hidden(v)).collect();
-    let all: Vec<u32> = (0..points.len() as u32).collect();
-    let cells = Voronoi3::new(&dt).cells(&all);
-    Ok(LaguerreCells { cells, hidden })
+    Ok(LaguerreCells::from(laguerre_table(
+        points, radii, None, true,
+    )?))
 }
 
 /// The Laguerre cells of spheres at `points` with `radii` in the periodic
@@ -50,19 +48,47 @@ pub fn periodic_laguerre_cells(
     radii: &[f64],
     sides: [f64; 3],
 ) -> Result<LaguerreCells, VoronoiError> {
+    Ok(LaguerreCells::from(laguerre_table(
+        points,
+        radii,
+        Some(sides),
+        true,
+    )?))
+}
+
+/// The Laguerre cells as a flat table (what `vorocage voronoi --radii`
+/// writes), in open space or the periodic box [0, sides), in spatial parts
+/// as Voronoi cells are; facet areas kept only `with_areas`.
+pub fn laguerre_table(
+    points: &[Vec3],
+    radii: &[f64],
+    sides: Option<[f64; 3]>,
+    with_areas: bool,
+) -> Result<CellTable, VoronoiError> {
     let weights = weights(points, radii)?;
-    let cells = periodic_laguerre_table(points.to_vec(), weights, sides, true)?.to_cells();
-    // A hidden sphere's row, and only a hidden sphere's, is empty.
-    let hidden = cells
-        .iter()
-        .map(|c| c.volume == Some(0.0) && c.facets.is_empty())
-        .collect();
-    Ok(LaguerreCells { cells, hidden })
+    match sides {
+        Some(l) => periodic_laguerre_table(points.to_vec(), weights, l, with_areas),
+        None => laguerre_by_parts(points.to_vec(), weights, with_areas),
+    }
+}
+
+impl From<CellTable> for LaguerreCells {
+    fn from(table: CellTable) -> LaguerreCells {
+        let cells = table.to_cells();
+        // A hidden sphere's row, and only a hidden sphere's, is empty.
+        let hidden = cells
+            .iter()
+            .map(|c| c.volume == Some(0.0) && c.facets.is_empty())
+            .collect();
+        LaguerreCells { cells, hidden }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::delaunay::Delaunay3;
+    use crate::voronoi::Voronoi3;
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 

@@ -13,7 +13,7 @@ pub mod triclinic;
 pub mod tuning;
 
 pub use cells::{Cell, Facet, Voronoi3};
-pub use laguerre::{laguerre_cells, periodic_laguerre_cells, LaguerreCells};
+pub use laguerre::{laguerre_cells, laguerre_table, periodic_laguerre_cells, LaguerreCells};
 pub use parts::cells_by_parts;
 pub use periodic::{periodic_cells, periodic_cells_with, periodic_table, PeriodicCells};
 pub use planar::{

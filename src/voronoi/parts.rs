@@ -57,12 +57,42 @@ pub fn cells_by_parts(
     with_areas: bool,
     phase: &mut dyn FnMut(&str),
 ) -> Result<CellTable, VoronoiError> {
+    cells_of(points, None, arithmetic, with_areas, phase)
+}
+
+/// [`cells_by_parts`], Laguerre cells with `weights` (w = r^2).
+pub(crate) fn laguerre_by_parts(
+    points: Vec<Vec3>,
+    weights: Vec<f64>,
+    with_areas: bool,
+) -> Result<CellTable, VoronoiError> {
+    cells_of(
+        points,
+        Some(weights),
+        Arithmetic::Exact,
+        with_areas,
+        &mut |_| {},
+    )
+}
+
+fn cells_of(
+    points: Vec<Vec3>,
+    weights: Option<Vec<f64>>,
+    arithmetic: Arithmetic,
+    with_areas: bool,
+    phase: &mut dyn FnMut(&str),
+) -> Result<CellTable, VoronoiError> {
     let n = points.len();
     let count = parts_for(n);
     if count == 1 || solid_box(&points).is_none() {
-        return whole(points, arithmetic, with_areas);
+        let dt = match weights {
+            Some(w) => Delaunay3::regular(points, w)?,
+            None => Delaunay3::with_arithmetic(points, arithmetic)?,
+        };
+        return Ok(CellTable::new(&Voronoi3::new(&dt), with_areas));
     }
-    let partition = Partition::new(&points, count)?;
+    let mut partition = Partition::new(&points, count)?;
+    partition.weights = weights.as_deref();
     phase("hull");
     let mut all = Vec::new();
     let cells = |k| partition.cells(k, arithmetic, with_areas);
@@ -125,6 +155,11 @@ pub struct Partition<'p> {
     bins: Bins,
     bbox: Aabb,
     spacing: f64,
+    /// Each point's weight, for Laguerre cells: the completeness argument
+    /// holds with the spheres within which the heaviest point could cut a
+    /// cell ([`StarSummary`](super::cells::StarSummary)), and hull points
+    /// are never hidden.
+    weights: Option<&'p [f64]>,
 }
 
 /// The cells of one part's own points.
@@ -164,6 +199,7 @@ impl<'p> Partition<'p> {
             bins,
             bbox,
             spacing,
+            weights: None,
         })
     }
 
@@ -194,6 +230,7 @@ impl<'p> Partition<'p> {
             own_count: own.len(),
             names: own.clone(),
             present: vec![false; points.len()],
+            weights: self.weights,
         };
         for &i in own {
             part.present[i as usize] = true;
@@ -208,7 +245,13 @@ impl<'p> Partition<'p> {
         }
         part.names.extend(&extra);
         let coords: Vec<Vec3> = part.names.iter().map(|&i| points[i as usize]).collect();
-        let mut dt = Delaunay3::with_arithmetic(coords, arithmetic).map_err(|e| part.renamed(e))?;
+        let mut dt = match self.weights {
+            Some(w) => {
+                Delaunay3::regular(coords, part.names.iter().map(|&i| w[i as usize]).collect())
+            }
+            None => Delaunay3::with_arithmetic(coords, arithmetic),
+        }
+        .map_err(|e| part.renamed(e))?;
         let pieces = part.cells(
             &mut dt,
             points,
@@ -265,16 +308,18 @@ impl CellRows for PartCells {
 }
 
 /// One part: the points of its triangulation.
-struct Part {
+struct Part<'a> {
     /// How many of `names` are own points (they come first).
     own_count: usize,
     /// Vertex v of the part's triangulation is point `names[v]`.
     names: Vec<u32>,
     /// Per point: whether it is in the triangulation.
     present: Vec<bool>,
+    /// Each point's weight, for Laguerre cells.
+    weights: Option<&'a [f64]>,
 }
 
-impl Part {
+impl Part<'_> {
     /// Adds the points of `candidates` not yet present (in index order).
     fn add(
         &mut self,
@@ -290,7 +335,14 @@ impl Part {
         }
         let coords: Vec<Vec3> = candidates.iter().map(|&i| points[i as usize]).collect();
         self.names.extend(&candidates);
-        dt.extend(&coords).map_err(|e| self.renamed(e))?;
+        match self.weights {
+            Some(w) => {
+                let weights: Vec<f64> = candidates.iter().map(|&i| w[i as usize]).collect();
+                dt.extend_regular(&coords, &weights)
+            }
+            None => dt.extend(&coords),
+        }
+        .map_err(|e| self.renamed(e))?;
         Ok(candidates.len())
     }
 

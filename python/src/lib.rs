@@ -21,8 +21,8 @@ use vorocage::io::sample::Sample;
 use vorocage::packing::{pack, PackingParams};
 use vorocage::report::spheres::per_sphere_json;
 use vorocage::voronoi::{
-    cells_by_parts, periodic_parallelogram_cells, periodic_table, planar_cells, triclinic_cells,
-    CellRows, Triclinic, VoronoiError,
+    cells_by_parts, laguerre_table, periodic_parallelogram_cells, periodic_table, planar_cells,
+    triclinic_cells, CellRows, Triclinic, VoronoiError,
 };
 
 fn value_error(message: impl ToString) -> PyErr {
@@ -131,16 +131,51 @@ struct Csr {
 /// Voronoi cells of `points` (n x 3 or n x 2, C-contiguous float64): a dict
 /// of `volumes`, `offsets`, `indices` and, with `areas`, `areas`.
 #[pyfunction]
-#[pyo3(signature = (points, sides=None, areas=false, threads=None))]
+#[pyo3(signature = (points, sides=None, areas=false, threads=None, radii=None))]
 fn cells<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
     sides: Option<Vec<f64>>,
     areas: bool,
     threads: Option<usize>,
+    radii: Option<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let shape = points.shape().to_vec();
     let view = points.as_array();
+    if let Some(r) = radii {
+        // Laguerre cells: 3D, free or in an untilted periodic box.
+        let sides = match (shape[1], sides.as_deref()) {
+            (3, None) => None,
+            (3, Some([a, b, c])) => Some([*a, *b, *c]),
+            (3, Some(_)) => {
+                return Err(value_error("Laguerre cells in tilted boxes are not supported yet"))
+            }
+            _ => return Err(value_error("radii are for n x 3 points (spheres)")),
+        };
+        if r.len() != shape[0] {
+            return Err(value_error(format!(
+                "{} radii for {} points",
+                r.len(),
+                shape[0]
+            )));
+        }
+        let p: Vec<[f64; 3]> = view
+            .rows()
+            .into_iter()
+            .map(|q| [q[0], q[1], q[2]])
+            .collect();
+        let rows = detached(py, threads, move || {
+            laguerre_table(&p, &r, sides, areas)
+                .map(|t| csr(&t, areas))
+                .map_err(|e| match e {
+                    VoronoiError::BadRadius { index, radius } => value_error(format!(
+                        "radius {index} is {radius}: radii must be finite and not negative"
+                    )),
+                    e => cells_error(&e, sides.is_some()),
+                })
+        })??;
+        return cells_dict(py, rows, areas);
+    }
     let rows = match (shape[1], sides.as_deref()) {
         (3, None | Some([_, _, _] | [_, _, _, _, _, _])) => {
             // Three sides, and a triclinic box's tilts xy xz yz after them.
@@ -197,6 +232,11 @@ fn cells<'py>(
             )))
         }
     };
+    cells_dict(py, rows, areas)
+}
+
+/// The CSR arrays as the dict `cells` returns.
+fn cells_dict(py: Python<'_>, rows: Csr, areas: bool) -> PyResult<Bound<'_, PyDict>> {
     let out = PyDict::new(py);
     out.set_item("volumes", PyArray1::from_vec(py, rows.volumes))?;
     out.set_item("offsets", PyArray1::from_vec(py, rows.offsets))?;

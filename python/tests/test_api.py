@@ -121,3 +121,29 @@ def test_bad_input_raises_the_right_error():
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             vorocage.analyze(good, box=1.0, diameters=0.9)
+
+
+def test_laguerre_cells_equal_the_cli(tmp_path, vorocage_bin):
+    rng = np.random.default_rng(8)
+    points = rng.random((3000, 3)) * 12.0
+    radii = 0.35 * np.exp(rng.normal(0.0, 0.25, 3000))
+    np.savetxt(tmp_path / "s.txt", np.column_stack([points, radii]), fmt="%.17g")
+    for box in (None, 12.0):
+        args = [vorocage_bin, "voronoi", "s.txt", "--radii", "--format", "json"]
+        if box is not None:
+            args += ["--box", "12"]
+        cli = json.loads(subprocess.run(args, cwd=tmp_path, check=True, capture_output=True).stdout)
+        c = vorocage.cells(points, box=box, radii=radii, areas=True)
+        expected = np.array([np.nan if v["volume"] is None else v["volume"] for v in cli["cells"]])
+        np.testing.assert_array_equal(c.volumes, expected)
+        for i in (0, 17, 2999):
+            assert list(c.neighbours(i)) == cli["cells"][i]["neighbours"]
+        hidden = (c.volumes == 0) & (np.diff(c.offsets) == 0)
+        assert hidden.sum() > 0
+    assert c.volumes.sum() == pytest.approx(12.0**3, rel=1e-12)
+    equal = vorocage.cells(points, box=12.0, radii=np.full(3000, 0.4))
+    np.testing.assert_array_equal(equal.volumes, vorocage.cells(points, box=12.0).volumes)
+    with pytest.raises(ValueError, match="radius 5 is -1"):
+        vorocage.cells(points[:10], radii=[0.1] * 5 + [-1.0] + [0.1] * 4)
+    with pytest.raises(ValueError, match="9 radii for 10 points"):
+        vorocage.cells(points[:10], radii=[0.1] * 9)

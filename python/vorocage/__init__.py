@@ -106,14 +106,16 @@ class Cells:
 
 def cells(points, box=None, radii=None, neighbours=True, areas=False, threads=None):
     """Exact Voronoi cells of ``points`` (n x 3, or n x 2 for disks) in open
-    space or the periodic box ``box``. ``radii``, when given, must all be
-    equal for now (power cells of equal spheres are the Voronoi cells)."""
+    space or the periodic box ``box``; with ``radii`` (n, for spheres) their
+    Laguerre (power) cells, in open space or an untilted periodic box: a
+    sphere whose power cell is empty has volume 0 and no neighbours. Equal
+    radii give the Voronoi cells exactly."""
     p = _points(points)
-    if radii is not None:
-        r = np.asarray(radii, dtype=np.float64)
-        if r.ndim > 0 and r.size and np.ptp(r) != 0:
-            raise ValueError("unequal radii (Laguerre cells) are not supported yet")
-    raw = _vorocage.cells(p, _box(box, p.shape[1]), areas, threads)
+    if radii is None:
+        raw = _vorocage.cells(p, _box(box, p.shape[1]), areas, threads)
+    else:
+        r = np.asarray(radii, dtype=np.float64).ravel()
+        raw = _vorocage.cells(p, _box(box, p.shape[1]), areas, threads, list(r))
     return Cells(raw, neighbours, areas)
 
 

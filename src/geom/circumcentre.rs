@@ -1,4 +1,5 @@
-//! Circumcentres of tetrahedra and triangles, accurate even for nearly flat
+//! Circumcentres of tetrahedra and triangles, and orthocentres of weighted
+//! tetrahedra (Laguerre cells' vertices), accurate even for nearly flat
 //! cells.
 //!
 //! The centre is a + N / (2 det) with N a sum of products of edge vectors.
@@ -20,83 +21,19 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::ToPrimitive;
 
-/// Centre of the sphere through a, b, c, d (a tetrahedron of non-zero volume).
+/// Centre of the sphere through a, b, c, d (a tetrahedron of non-zero volume):
+/// the [`orthocentre`] of equal weights.
 pub fn circumcentre(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> Vec3 {
-    let (ba, ca, da) = (sub(b, a), sub(c, a), sub(d, a));
-    let (nb, nc, nd) = (norm2(&ba), norm2(&ca), norm2(&da));
-    let (lb, lc, ld) = (nb.sqrt(), nc.sqrt(), nd.sqrt());
-    let terms = lb * lc * ld * (lb + lc + ld);
-    let longest = lb.max(lc).max(ld);
-    let plain_det = dot(&ba, &cross(&ca, &da));
-    if terms <= PLAIN_UP_TO * plain_det.abs() * longest {
-        let num = add(
-            &add(&scale(&cross(&ca, &da), nb), &scale(&cross(&da, &ba), nc)),
-            &scale(&cross(&ba, &ca), nd),
-        );
-        return add(a, &scale(&num, 0.5 / plain_det));
-    }
-    let det = orient3d_value(a, b, c, d);
-    if terms <= DOUBLE_DOUBLE_UP_TO * det.abs() * longest {
-        circumcentre_dd(a, b, c, d)
-    } else {
-        circumcentre_exact(a, b, c, d)
-    }
-}
-
-fn circumcentre_dd(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> Vec3 {
-    let diff = |p: &Vec3| [0, 1, 2].map(|k| Dd::diff(p[k], a[k]));
-    let (ba, ca, da) = (diff(b), diff(c), diff(d));
-    let dotd = |u: &[Dd; 3], v: &[Dd; 3]| u[0].mul(v[0]).add(u[1].mul(v[1])).add(u[2].mul(v[2]));
-    let crossd = |u: &[Dd; 3], v: &[Dd; 3]| {
-        [
-            u[1].mul(v[2]).sub(u[2].mul(v[1])),
-            u[2].mul(v[0]).sub(u[0].mul(v[2])),
-            u[0].mul(v[1]).sub(u[1].mul(v[0])),
-        ]
-    };
-    let (x, y, z) = (crossd(&ca, &da), crossd(&da, &ba), crossd(&ba, &ca));
-    let (nb, nc, nd) = (dotd(&ba, &ba), dotd(&ca, &ca), dotd(&da, &da));
-    let det = dotd(&ba, &x);
-    let det2 = det.add(det);
-    [0, 1, 2].map(|k| {
-        let num = x[k].mul(nb).add(y[k].mul(nc)).add(z[k].mul(nd));
-        Dd::from(a[k]).add(num.div(det2)).value()
-    })
+    orthocentre([a, b, c, d], [0.0; 4])
 }
 
 fn rational(x: f64) -> BigRational {
     BigRational::from_float(x).expect("coordinates are finite")
 }
 
-fn circumcentre_exact(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> Vec3 {
-    circumcentre_rational(a, b, c, d).map(|x| x.to_f64().expect("finite centre"))
-}
-
 /// The exact circumcentre, as rationals.
 pub fn circumcentre_rational(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> [BigRational; 3] {
-    let a = a.map(rational);
-    let diff = |p: &Vec3| {
-        let q = p.map(rational);
-        [0, 1, 2].map(|k| &q[k] - &a[k])
-    };
-    let (ba, ca, da) = (diff(b), diff(c), diff(d));
-    let dotr =
-        |u: &[BigRational; 3], v: &[BigRational; 3]| &u[0] * &v[0] + &u[1] * &v[1] + &u[2] * &v[2];
-    let crossr = |u: &[BigRational; 3], v: &[BigRational; 3]| {
-        [
-            &u[1] * &v[2] - &u[2] * &v[1],
-            &u[2] * &v[0] - &u[0] * &v[2],
-            &u[0] * &v[1] - &u[1] * &v[0],
-        ]
-    };
-    let (x, y, z) = (crossr(&ca, &da), crossr(&da, &ba), crossr(&ba, &ca));
-    let (nb, nc, nd) = (dotr(&ba, &ba), dotr(&ca, &ca), dotr(&da, &da));
-    let det = dotr(&ba, &x);
-    let det2 = &det + &det;
-    [0, 1, 2].map(|k| {
-        let num = &x[k] * &nb + &y[k] * &nc + &z[k] * &nd;
-        &a[k] + num / &det2
-    })
+    orthocentre_rational([a, b, c, d], [0.0; 4])
 }
 
 /// Exact: whether the circumcentres of the given tetrahedra all lie on one
@@ -137,22 +74,24 @@ pub fn centres_collinear(cells: &[[&Vec3; 4]]) -> bool {
 
 /// Orthocentre of a tetrahedron of weighted points (weights `w`): the point
 /// of equal power |x - p|^2 - w_p to its four vertices, the centre of the
-/// Laguerre cells' common vertex. The circumcentre when the weights are
-/// equal (then computed as [`circumcentre`], to the bit). Plain f64,
-/// double-double or exact rationals by the flatness, as for circumcentres.
+/// Laguerre cells' common vertex; the circumcentre when the weights are
+/// equal. Plain f64, double-double or exact rationals by the flatness.
 pub fn orthocentre(q: [&Vec3; 4], w: [f64; 4]) -> Vec3 {
     let [a, b, c, d] = q;
-    if w[1] == w[0] && w[2] == w[0] && w[3] == w[0] {
-        return circumcentre(a, b, c, d);
-    }
     let (ba, ca, da) = (sub(b, a), sub(c, a), sub(d, a));
     let (nb, nc, nd) = (norm2(&ba), norm2(&ca), norm2(&da));
     let (lb, lc, ld) = (nb.sqrt(), nc.sqrt(), nd.sqrt());
-    let (hb, hc, hd) = (nb - (w[1] - w[0]), nc - (w[2] - w[0]), nd - (w[3] - w[0]));
-    // A bound of the numerator's terms, as `circumcentre`'s.
-    let terms = lc * ld * (nb + (w[1] - w[0]).abs())
-        + ld * lb * (nc + (w[2] - w[0]).abs())
-        + lb * lc * (nd + (w[3] - w[0]).abs());
+    let shift = [w[1] - w[0], w[2] - w[0], w[3] - w[0]];
+    let (hb, hc, hd) = (nb - shift[0], nc - shift[1], nd - shift[2]);
+    // A bound of the numerator's terms (for equal weights written as the
+    // product it then is).
+    let terms = if shift == [0.0; 3] {
+        lb * lc * ld * (lb + lc + ld)
+    } else {
+        lc * ld * (nb + shift[0].abs())
+            + ld * lb * (nc + shift[1].abs())
+            + lb * lc * (nd + shift[2].abs())
+    };
     let longest = lb.max(lc).max(ld);
     let plain_det = dot(&ba, &cross(&ca, &da));
     if terms <= PLAIN_UP_TO * plain_det.abs() * longest {
@@ -170,8 +109,8 @@ pub fn orthocentre(q: [&Vec3; 4], w: [f64; 4]) -> Vec3 {
     }
 }
 
-/// [`orthocentre`] in double-double, as [`circumcentre_dd`]; the weights'
-/// differences are exact in double-double.
+/// [`orthocentre`] in double-double; the weights' differences are exact in
+/// double-double.
 fn orthocentre_dd(q: [&Vec3; 4], w: [f64; 4]) -> Vec3 {
     let a = q[0];
     let diff = |p: &Vec3| [0, 1, 2].map(|k| Dd::diff(p[k], a[k]));

@@ -8,24 +8,36 @@ use std::time::Duration;
 use vorocage::check::crosscheck::{Method, Tools};
 use vorocage::check::matrix::{cases, run_matrix, Verdict};
 
+/// The validation programs' folder, when `programs` are all built; else
+/// None after saying so (a failure with VOROCAGE_REQUIRE_REFERENCES=1).
+fn references(programs: &[&str], what: &str) -> Option<PathBuf> {
+    let bin = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("validation/bin");
+    if programs.iter().all(|p| bin.join(p).exists()) {
+        return Some(bin);
+    }
+    let required = std::env::var("VOROCAGE_REQUIRE_REFERENCES").is_ok_and(|v| v == "1");
+    assert!(
+        !required,
+        "VOROCAGE_REQUIRE_REFERENCES=1 but validation/bin is not built"
+    );
+    // Straight to the standard error, past the test harness's capture, so
+    // that a skip never reads as a pass.
+    use std::io::Write;
+    let _ = writeln!(
+        std::io::stderr(),
+        "SKIPPED the {what}: validation/bin is not built (bash validation/build.sh)"
+    );
+    None
+}
+
 #[test]
 fn vorocage_agrees_with_the_exact_reference_on_every_family() {
-    let bin = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("validation/bin");
-    if !bin.join("cgal_cells").exists() || !bin.join("voro_cells").exists() {
-        let required = std::env::var("VOROCAGE_REQUIRE_REFERENCES").is_ok_and(|v| v == "1");
-        assert!(
-            !required,
-            "VOROCAGE_REQUIRE_REFERENCES=1 but validation/bin is not built"
-        );
-        // Straight to the standard error, past the test harness's capture,
-        // so that a skip never reads as a pass.
-        use std::io::Write;
-        let _ = writeln!(
-            std::io::stderr(),
-            "SKIPPED the CGAL and voro++ cross-checks: validation/bin is not built (bash validation/build.sh)"
-        );
+    let Some(bin) = references(
+        &["cgal_cells", "voro_cells"],
+        "CGAL and voro++ cross-checks",
+    ) else {
         return;
-    }
+    };
     let tools = Tools {
         vorocage: PathBuf::from(env!("CARGO_BIN_EXE_vorocage")),
         validation_bin: Some(bin),
@@ -98,20 +110,9 @@ fn read_table(text: &str) -> Vec<(f64, Vec<usize>)> {
 #[test]
 fn laguerre_cells_agree_with_cgals_exact_regular_triangulation() {
     use rand::{RngExt, SeedableRng};
-    let bin = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("validation/bin");
-    if !bin.join("cgal_laguerre").exists() {
-        let required = std::env::var("VOROCAGE_REQUIRE_REFERENCES").is_ok_and(|v| v == "1");
-        assert!(
-            !required,
-            "VOROCAGE_REQUIRE_REFERENCES=1 but validation/bin is not built"
-        );
-        use std::io::Write;
-        let _ = writeln!(
-            std::io::stderr(),
-            "SKIPPED the CGAL Laguerre cross-check: validation/bin is not built (bash validation/build.sh)"
-        );
+    let Some(bin) = references(&["cgal_laguerre"], "CGAL Laguerre cross-check") else {
         return;
-    }
+    };
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
     let mut uniform =
         |n: usize, side: f64, radius: &mut dyn FnMut(&mut rand_chacha::ChaCha8Rng) -> f64| {

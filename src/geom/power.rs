@@ -31,7 +31,7 @@ pub fn power_test(t: [&[f64; 3]; 4], e: &[f64; 3], w: [f64; 5]) -> Sign {
     let (det, permanent) = lifted(&d, &lift, &bound);
     // Far from underflow, where the bound's relative errors hold.
     if det.abs() > POWER_ERROR * permanent && permanent > 1e-250 {
-        return sign(det).flip();
+        return Sign::of(det).flip();
     }
     exact_power_test(t, e, w)
 }
@@ -152,16 +152,6 @@ pub fn power_test_perturbed(t: [&[f64; 3]; 4], e: &[f64; 3], w: [f64; 5]) -> Sig
         }
     }
     unreachable!("e's own term is the orientation of a positive tetrahedron")
-}
-
-fn sign(x: f64) -> Sign {
-    if x > 0.0 {
-        Sign::Positive
-    } else if x < 0.0 {
-        Sign::Negative
-    } else {
-        Sign::Zero
-    }
 }
 
 fn sub(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {

@@ -17,7 +17,8 @@ pub enum Sign {
 }
 
 impl Sign {
-    fn of(value: f64) -> Sign {
+    /// The sign of a value (zero for zero and NaN).
+    pub(crate) fn of(value: f64) -> Sign {
         if value > 0.0 {
             Sign::Positive
         } else if value < 0.0 {

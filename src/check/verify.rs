@@ -4,7 +4,7 @@ use crate::check::crosscheck::Method;
 use crate::check::matrix::{reference_of, Row};
 use crate::delaunay::Delaunay3;
 use crate::lattice::{square_grid, triangular_lattice, Cubic};
-use crate::voronoi::{periodic_cells, planar_cells, Voronoi3};
+use crate::voronoi::{periodic_cells, periodic_laguerre_cells, planar_cells, Voronoi3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -45,6 +45,9 @@ pub fn run_builtin() -> Vec<Check> {
         checks.push(periodic_lattice_check(lattice));
     }
     checks.push(periodic_sum_check(20_000, 3));
+    checks.push(regular_check());
+    checks.push(rock_salt_check());
+    checks.push(laguerre_sum_check(20_000, 4));
     checks.push(planar_check());
     checks.push(errors_check());
     checks
@@ -229,6 +232,113 @@ fn periodic_sum_check(n: usize, seed: u64) -> Check {
         }
         Err(e) => Check::new(name, false, e.to_string()),
     }
+}
+
+/// Radii r = 0.05 e^N(0, 0.2) at density 4000 in the unit cube: the
+/// regular triangulation, validated exactly, hidden spheres included.
+fn regular_check() -> Check {
+    let name = "regular triangulation: 4000 spheres, lognormal radii";
+    let points = uniform(4000, 5);
+    let mut rng = ChaCha8Rng::seed_from_u64(6);
+    let weights: Vec<f64> = points
+        .iter()
+        .map(|_| {
+            let (u, v): (f64, f64) = (rng.random(), rng.random());
+            let normal = (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos();
+            (0.05 * (0.2 * normal).exp()).powi(2)
+        })
+        .collect();
+    match Delaunay3::regular(points, weights) {
+        Ok(dt) => {
+            let hidden = (0..4000).filter(|&v| dt.is_hidden(v)).count();
+            match dt.validate() {
+                Ok(()) => Check::new(
+                    name,
+                    true,
+                    format!("{hidden} hidden, {} cells, valid", dt.mesh().live_count()),
+                ),
+                Err(e) => Check::new(name, false, e.to_string()),
+            }
+        }
+        Err(e) => Check::new(name, false, e.to_string()),
+    }
+}
+
+/// A periodic rock-salt crystal of radii 0.4 and 0.6 at unit spacing: the
+/// radical planes of unlike neighbours lie 0.4 from the small spheres, so
+/// each small sphere's cell is a cube of side 0.8 (6 neighbours), each large
+/// one's the rest of its unit cell, 2 - 0.512 (6 + 12 neighbours).
+fn rock_salt_check() -> Check {
+    let name = "Laguerre: periodic rock salt of radii 0.4 and 0.6";
+    let n = 6;
+    let points: Vec<[f64; 3]> = (0..n * n * n)
+        .map(|k| [k % n, (k / n) % n, k / (n * n)].map(|x| x as f64))
+        .collect();
+    let small = |p: &[f64; 3]| (p[0] + p[1] + p[2]) as usize % 2 == 0;
+    let radii: Vec<f64> = points
+        .iter()
+        .map(|p| if small(p) { 0.4 } else { 0.6 })
+        .collect();
+    match periodic_laguerre_cells(&points, &radii, [n as f64; 3]) {
+        Ok(result) => {
+            let mut worst: f64 = 0.0;
+            let mut wrong = 0;
+            for (p, c) in points.iter().zip(&result.cells) {
+                let (volume, count) = if small(p) { (0.512, 6) } else { (1.488, 18) };
+                worst = worst.max((c.volume.unwrap_or(f64::NAN) - volume).abs() / volume);
+                wrong += (c.facets.len() != count) as usize;
+            }
+            Check::new(
+                name,
+                worst <= 1e-12 && wrong == 0,
+                format!("worst relative volume error {worst:.1e}, {wrong} wrong neighbour counts"),
+            )
+        }
+        Err(e) => Check::new(name, false, e.to_string()),
+    }
+}
+
+/// Random spheres (radii up to 0.6 spacings) in a periodic box: the
+/// Laguerre cells sum to the box, and equal radii give the Voronoi cells
+/// to the bit.
+fn laguerre_sum_check(n: usize, seed: u64) -> Check {
+    let name = format!("Laguerre: {n} random periodic spheres, volumes sum to the box");
+    let side = 2.0;
+    let points: Vec<[f64; 3]> = uniform(n, seed)
+        .into_iter()
+        .map(|p| p.map(|x| x * side))
+        .collect();
+    let spacing = side / (n as f64).cbrt();
+    let radii: Vec<f64> = uniform(n, seed + 1)
+        .iter()
+        .map(|q| 0.6 * spacing * q[0])
+        .collect();
+    let (laguerre, equal, voronoi) = match (
+        periodic_laguerre_cells(&points, &radii, [side; 3]),
+        periodic_laguerre_cells(&points, &vec![spacing; n], [side; 3]),
+        periodic_cells(&points, side),
+    ) {
+        (Ok(l), Ok(e), Ok(v)) => (l, e, v),
+        (Err(e), _, _) | (_, Err(e), _) | (_, _, Err(e)) => {
+            return Check::new(name, false, e.to_string())
+        }
+    };
+    let total: f64 = laguerre
+        .cells
+        .iter()
+        .map(|c| c.volume.unwrap_or(f64::NAN))
+        .sum();
+    let error = (total - side.powi(3)).abs() / side.powi(3);
+    let hidden = laguerre.hidden.iter().filter(|&&h| h).count();
+    let same = equal.cells == voronoi.cells;
+    Check::new(
+        name,
+        error <= 1e-12 && same,
+        format!(
+            "relative error of the sum {error:.1e}, {hidden} hidden; equal radii {} the Voronoi cells",
+            if same { "give" } else { "do not give" }
+        ),
+    )
 }
 
 fn planar_check() -> Check {

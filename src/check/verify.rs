@@ -274,7 +274,7 @@ fn rock_salt_check() -> Check {
     let points: Vec<[f64; 3]> = (0..n * n * n)
         .map(|k| [k % n, (k / n) % n, k / (n * n)].map(|x| x as f64))
         .collect();
-    let small = |p: &[f64; 3]| (p[0] + p[1] + p[2]) as usize % 2 == 0;
+    let small = |p: &[f64; 3]| ((p[0] + p[1] + p[2]) as usize).is_multiple_of(2);
     let radii: Vec<f64> = points
         .iter()
         .map(|p| if small(p) { 0.4 } else { 0.6 })

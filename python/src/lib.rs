@@ -148,7 +148,9 @@ fn cells<'py>(
             (3, None) => None,
             (3, Some([a, b, c])) => Some([*a, *b, *c]),
             (3, Some(_)) => {
-                return Err(value_error("Laguerre cells in tilted boxes are not supported yet"))
+                return Err(value_error(
+                    "Laguerre cells in tilted boxes are not supported yet",
+                ))
             }
             _ => return Err(value_error("radii are for n x 3 points (spheres)")),
         };

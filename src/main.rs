@@ -828,7 +828,8 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
                 side,
                 tilts,
                 places,
-            } = read_3d(&file, given)?;
+                ..
+            } = read_3d(&file, given, false)?;
             let tilts = tilt.as_ref().map(|t| [t[0], t[1], t[2]]).or(tilts);
             let source = source_of(side.map(|l| l.to_vec()), tilts.map(|t| t.to_vec()));
             clock.done("read");
@@ -909,42 +910,19 @@ fn laguerre_command(
         check_writable(path)?;
     }
     let mut clock = Phases::new(timings);
-    let mut sides = given;
-    let plain = is_plain_columns(file).map_err(|e| e.to_string())?;
-    let (points, radii, places): (Vec<[f64; 3]>, Vec<f64>, Places) = if plain {
-        let rows = input::read_points::<4>(file).map_err(|e| e.to_string())?;
-        let points = rows.iter().map(|r| [r[0], r[1], r[2]]).collect();
-        let radii = rows.iter().map(|r| r[3]).collect();
-        (points, radii, Places::Columns(file.to_path_buf()))
-    } else {
-        let sample = Frames::open(file)
-            .and_then(|f| f.frame(0))
-            .map_err(|e| e.to_string())?;
-        if given.is_none() {
-            if let Some(boundary) = &sample.partly_periodic {
-                return Err(format!(
-                    "{name}: {boundary}: boxes periodic in some axes only are not supported; pass --box to make all three periodic"
-                ));
-            }
-            if sample.tilts.is_some() {
-                return Err(format!(
-                    "{name}: --radii: Laguerre cells in tilted boxes are not supported yet"
-                ));
-            }
-            sides = sample.sides;
-        }
-        let Some(diameters) = &sample.diameters else {
-            return Err(format!(
-                "{name}: --radii: the file gives no sphere sizes (a radius or diameter column)"
-            ));
-        };
-        let radii = diameters.iter().map(|d| 0.5 * d).collect();
-        (
-            sample.positions.clone(),
-            radii,
-            Places::Sample(file.to_path_buf(), Box::new(sample)),
-        )
-    };
+    let Points3 {
+        points,
+        side: sides,
+        tilts,
+        places,
+        radii,
+    } = read_3d(file, given, true)?;
+    if tilts.is_some() {
+        return Err(format!(
+            "{name}: --radii: Laguerre cells in tilted boxes are not supported yet"
+        ));
+    }
+    let radii = radii.expect("read with radii");
     clock.done("read");
     if let Some(l) = sides {
         warn_outside_box(&name, &points, l);
@@ -1284,20 +1262,32 @@ impl Places {
 /// parser, the other formats (extended XYZ, LAMMPS dump, .xyzd, a packing
 /// JSON) by the sample reader, which also gives the file's periodic box;
 /// `--box` (`given`) overrides it.
-fn read_3d(file: &std::path::Path, given: Option<[f64; 3]>) -> Result<Points3, String> {
+fn read_3d(
+    file: &std::path::Path,
+    given: Option<[f64; 3]>,
+    with_radii: bool,
+) -> Result<Points3, String> {
     let name = file.display();
     if is_plain_columns(file).map_err(|e| e.to_string())? {
-        let points = input::read_points::<3>(file).map_err(|e| match e {
-            input::InputError::WrongCount { found: 4, .. } => {
-                format!("{e} (spheres as x y z r: --radii gives their Laguerre cells)")
-            }
-            e => e.to_string(),
-        })?;
+        let (points, radii) = if with_radii {
+            let rows = input::read_points::<4>(file).map_err(|e| e.to_string())?;
+            let points = rows.iter().map(|r| [r[0], r[1], r[2]]).collect();
+            (points, Some(rows.iter().map(|r| r[3]).collect()))
+        } else {
+            let points = input::read_points::<3>(file).map_err(|e| match e {
+                input::InputError::WrongCount { found: 4, .. } => {
+                    format!("{e} (spheres as x y z r: --radii gives their Laguerre cells)")
+                }
+                e => e.to_string(),
+            })?;
+            (points, None)
+        };
         return Ok(Points3 {
             points,
             side: given,
             tilts: None,
             places: Places::Columns(file.to_path_buf()),
+            radii,
         });
     }
     let frames = Frames::open(file).map_err(|e| e.to_string())?;
@@ -1315,6 +1305,15 @@ fn read_3d(file: &std::path::Path, given: Option<[f64; 3]>) -> Result<Points3, S
             ));
         }
     }
+    let radii = match (with_radii, &sample.diameters) {
+        (false, _) => None,
+        (true, Some(d)) => Some(d.iter().map(|d| 0.5 * d).collect()),
+        (true, None) => {
+            return Err(format!(
+                "{name}: --radii: the file gives no sphere sizes (a radius or diameter column)"
+            ))
+        }
+    };
     // A box given on the command line replaces the file's, tilts and all.
     let tilts = if given.is_some() { None } else { sample.tilts };
     Ok(Points3 {
@@ -1322,16 +1321,18 @@ fn read_3d(file: &std::path::Path, given: Option<[f64; 3]>) -> Result<Points3, S
         side: given.or(sample.sides),
         tilts: tilts.filter(|_| sample.sides.is_some()),
         places: Places::Sample(file.to_path_buf(), Box::new(sample)),
+        radii,
     })
 }
 
-/// The points of a 3D input, its periodic box (and tilts) if any, and
-/// their places.
+/// The points of a 3D input, its periodic box (and tilts) if any, their
+/// places, and the spheres' radii when asked for.
 struct Points3 {
     points: Vec<[f64; 3]>,
     side: Option<[f64; 3]>,
     tilts: Option<[f64; 3]>,
     places: Places,
+    radii: Option<Vec<f64>>,
 }
 
 /// The options of `analyze` as the command line spells them.

@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 use std::time::Duration;
-use vorocage::check::crosscheck::{Method, Tools};
+use vorocage::check::crosscheck::{compare, parse_table, Method, Tools};
 use vorocage::check::matrix::{cases, run_matrix, Verdict};
 
 /// The validation programs' folder, when `programs` are all built; else
@@ -77,28 +77,6 @@ fn vorocage_agrees_with_the_exact_reference_on_every_family() {
             assert!(v.is_ok(), "voro++ on {}: {}", row.case.name, v.text());
         }
     }
-}
-
-/// Rows `index volume count neighbours...` of a cell table, by index:
-/// volume (infinite when unbounded) and sorted neighbours.
-fn read_table(text: &str) -> Vec<(f64, Vec<usize>)> {
-    let mut rows: Vec<(usize, f64, Vec<usize>)> = text
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-        .map(|l| {
-            let w: Vec<&str> = l.split_whitespace().collect();
-            let volume = if w[1] == "inf" {
-                f64::INFINITY
-            } else {
-                w[1].parse().unwrap()
-            };
-            let mut neighbours: Vec<usize> = w[3..].iter().map(|x| x.parse().unwrap()).collect();
-            neighbours.sort_unstable();
-            (w[0].parse().unwrap(), volume, neighbours)
-        })
-        .collect();
-    rows.sort_by_key(|r| r.0);
-    rows.into_iter().map(|r| (r.1, r.2)).collect()
 }
 
 /// Laguerre cells against CGAL's regular triangulation with exact
@@ -192,28 +170,24 @@ fn laguerre_cells_agree_with_cgals_exact_regular_triangulation() {
                 "{name}: {}",
                 String::from_utf8_lossy(&out.stderr)
             );
-            read_table(&String::from_utf8(out.stdout).unwrap())
+            parse_table(&String::from_utf8(out.stdout).unwrap()).unwrap()
         };
         let ours = run(
             std::path::Path::new(env!("CARGO_BIN_EXE_vorocage")),
             &["voronoi", "--radii", "--format", "table"],
         );
         let cgal = run(&bin.join("cgal_laguerre"), &["--exact"]);
-        assert_eq!(ours.len(), cgal.len());
+        let agreement = compare(&cgal, &ours, Method::Vorocage);
+        assert!(
+            !agreement.wrong_count
+                && agreement.boundedness_mismatches == 0
+                && agreement.worst_relative_volume <= 1e-12,
+            "{name}: {agreement:?}"
+        );
         for (i, (a, b)) in ours.iter().zip(&cgal).enumerate() {
-            assert_eq!(a.1, b.1, "{name}: neighbours of {i}");
-            let agree = if b.0.is_finite() && b.0 > 0.0 {
-                (a.0 - b.0).abs() <= 1e-12 * b.0
-            } else {
-                a.0 == b.0
-            };
-            assert!(
-                agree,
-                "{name}: volume of {i}: {} against CGAL's {}",
-                a.0, b.0
-            );
-            hidden_seen += (b.0 == 0.0) as usize;
+            assert_eq!(a.neighbours, b.neighbours, "{name}: neighbours of {i}");
         }
+        hidden_seen += cgal.iter().filter(|c| c.volume == Some(0.0)).count();
     }
     let _ = std::fs::remove_dir_all(&scratch);
     assert!(

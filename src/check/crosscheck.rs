@@ -258,8 +258,10 @@ pub fn compare(reference: &[TableCell], candidate: &[TableCell], method: Method)
                 a.compared += 1;
                 sum_reference += vr;
                 sum_candidate += vc;
-                // NaN (a broken volume) counts as infinitely wrong.
+                // Equal volumes agree (hidden spheres' empty Laguerre cells
+                // too); NaN (a broken volume) counts as infinitely wrong.
                 let relative = match (vc - vr).abs() / vr.abs() {
+                    _ if vc == vr => 0.0,
                     r if r.is_nan() => f64::INFINITY,
                     r => r,
                 };

@@ -36,20 +36,32 @@ pub fn circumcentre_rational(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> [BigRati
     orthocentre_rational([a, b, c, d], [0.0; 4])
 }
 
-/// Exact: whether the circumcentres of the given tetrahedra all lie on one
-/// line. The first two centres must differ.
+/// Exact: whether the orthocentres of the given weighted tetrahedra (the
+/// circumcentres, for equal weights) all lie on one line. The first two
+/// centres must differ.
 ///
-/// Works in integers without any gcd: the points are scaled by a common power
-/// of two to integers, and each centre is kept homogeneous, X / W with
-/// X = 2 det a + N and W = 2 det, so that no division happens at all.
-pub fn centres_collinear(cells: &[[&Vec3; 4]]) -> bool {
+/// Works in integers without any gcd: coordinates and weights are scaled by
+/// common powers of two to integers, and each centre is kept homogeneous,
+/// X / W with X = 2 det a + N and W = 2 det, so that no division happens at
+/// all.
+pub fn centres_collinear(cells: &[([&Vec3; 4], [f64; 4])]) -> bool {
     use num_traits::Zero;
-    let lowest = lowest_exponent(cells.iter().flatten().flat_map(|p| p.iter()));
+    let lowest = lowest_exponent(
+        cells
+            .iter()
+            .flat_map(|(q, _)| q.iter().flat_map(|p| p.iter())),
+    );
+    let lowest_weight = lowest_exponent(cells.iter().flat_map(|(_, w)| w.iter()));
+    // Lifted heights |p - a|^2 - (w_p - w_a) in units of 2^m: squares of
+    // coordinates carry 2^(2 lowest), weights 2^lowest_weight.
+    let m = (2 * lowest).min(lowest_weight);
+    let (square_shift, weight_shift) = ((2 * lowest - m) as usize, (lowest_weight - m) as usize);
     let integer = |x: f64| scaled_integer(x, lowest);
     let homogeneous: Vec<([BigInt; 3], BigInt)> = cells
         .iter()
-        .map(|q| {
+        .map(|(q, weights)| {
             let [a, b, c, d] = q.map(|p| p.map(integer));
+            let w = weights.map(|x| scaled_integer(x, lowest_weight));
             let diff = |p: &[BigInt; 3]| [0, 1, 2].map(|k| &p[k] - &a[k]);
             let (ba, ca, da) = (diff(&b), diff(&c), diff(&d));
             let (x, y, z) = (
@@ -57,10 +69,16 @@ pub fn centres_collinear(cells: &[[&Vec3; 4]]) -> bool {
                 cross_int(&da, &ba),
                 cross_int(&ba, &ca),
             );
-            let w = dot_int(&ba, &x) * 2;
-            let (nb, nc, nd) = (dot_int(&ba, &ba), dot_int(&ca, &ca), dot_int(&da, &da));
-            let num = [0, 1, 2].map(|k| &a[k] * &w + &x[k] * &nb + &y[k] * &nc + &z[k] * &nd);
-            (num, w)
+            let twice_det = dot_int(&ba, &x) * 2;
+            let lift = |u: &[BigInt; 3], k: usize| {
+                (dot_int(u, u) << square_shift) - ((&w[k] - &w[0]) << weight_shift)
+            };
+            let (hb, hc, hd) = (lift(&ba, 1), lift(&ca, 2), lift(&da, 3));
+            // The centre in units of 2^(m - lowest): a scaled up to them.
+            let num = [0, 1, 2].map(|k| {
+                ((&a[k] * &twice_det) << square_shift) + &x[k] * &hb + &y[k] * &hc + &z[k] * &hd
+            });
+            (num, twice_det)
         })
         .collect();
     let (x0, w0) = &homogeneous[0];
@@ -163,28 +181,6 @@ pub fn orthocentre_rational(q: [&Vec3; 4], w: [f64; 4]) -> [BigRational; 3] {
     })
 }
 
-/// Exact: whether the orthocentres of the given weighted tetrahedra all
-/// lie on one line. The first two centres must differ.
-pub fn orthocentres_collinear(cells: &[([&Vec3; 4], [f64; 4])]) -> bool {
-    use num_traits::Zero;
-    let centres: Vec<[BigRational; 3]> = cells
-        .iter()
-        .map(|(q, w)| orthocentre_rational(*q, *w))
-        .collect();
-    let from_first = |c: &[BigRational; 3]| [0, 1, 2].map(|k| &c[k] - &centres[0][k]);
-    let u = from_first(&centres[1]);
-    centres[2..].iter().all(|c| {
-        let v = from_first(c);
-        [
-            &u[1] * &v[2] - &u[2] * &v[1],
-            &u[2] * &v[0] - &u[0] * &v[2],
-            &u[0] * &v[1] - &u[1] * &v[0],
-        ]
-        .iter()
-        .all(|x| x.is_zero())
-    })
-}
-
 /// Centre of the circle through a, b, c (a triangle of non-zero area).
 pub fn circumcentre2(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2]) -> [f64; 2] {
     let (bx, by, cx, cy) = (b[0] - a[0], b[1] - a[1], c[0] - a[0], c[1] - a[1]);
@@ -226,6 +222,10 @@ pub fn circumcentre2(a: &[f64; 2], b: &[f64; 2], c: &[f64; 2]) -> [f64; 2] {
 mod tests {
     use super::*;
 
+    fn unweighted(cells: [[&Vec3; 4]; 3]) -> [([&Vec3; 4], [f64; 4]); 3] {
+        cells.map(|q| (q, [0.0; 4]))
+    }
+
     #[test]
     fn collinear_centres_are_found_exactly() {
         let o = [0.0; 3];
@@ -235,22 +235,22 @@ mod tests {
         let [c1, c2, c3] = corner([3.0; 3]);
         let [d1, d2, d3] = corner([1.0, 2.0, 3.0]);
         // Centres (0.5, 0.5, 0.5), (1, 1, 1), (1.5, 1.5, 1.5): one line.
-        let line = [
+        let line = unweighted([
             [&o, &a1, &a2, &a3],
             [&o, &b1, &b2, &b3],
             [&o, &c1, &c2, &c3],
-        ];
+        ]);
         assert!(centres_collinear(&line));
         // (0.5, 1, 1.5) is off it.
-        let off = [
+        let off = unweighted([
             [&o, &a1, &a2, &a3],
             [&o, &b1, &b2, &b3],
             [&o, &d1, &d2, &d3],
-        ];
+        ]);
         assert!(!centres_collinear(&off));
         // Tiny and huge coordinates together stay exact.
         let t = [1e-30, 0.0, 0.0];
-        let tiny = [[&o, &t, &a2, &a3], [&o, &b1, &b2, &b3], [&o, &c1, &c2, &c3]];
+        let tiny = unweighted([[&o, &t, &a2, &a3], [&o, &b1, &b2, &b3], [&o, &c1, &c2, &c3]]);
         assert!(!centres_collinear(&tiny));
     }
 
@@ -337,13 +337,13 @@ mod tests {
             (cell, [2.0, 0.0, 0.0, 0.0]),
             (cell, [1.0, 0.0, 0.0, 0.0]),
         ];
-        assert!(orthocentres_collinear(&line));
+        assert!(centres_collinear(&line));
         let off = [
             (cell, [0.0; 4]),
             (cell, [2.0, 0.0, 0.0, 0.0]),
             (cell, [0.0, 1.0, 0.0, 0.0]),
         ];
-        assert!(!orthocentres_collinear(&off));
+        assert!(!centres_collinear(&off));
     }
 
     #[test]

@@ -28,7 +28,7 @@
 use crate::delaunay::mesh::{link_cell, link_face};
 use crate::delaunay::{Delaunay3, INFINITE};
 use crate::geom::circumcentre::{
-    centres_collinear, circumcentre, orthocentre, orthocentre_rational, orthocentres_collinear,
+    centres_collinear, circumcentre, orthocentre, orthocentre_rational,
 };
 use crate::geom::power::power_test;
 use crate::geom::predicates::{insphere_with, lexicographic_less, Sign};
@@ -589,22 +589,15 @@ impl<'a> Voronoi3<'a> {
         if representatives.len() <= 2 {
             return false;
         }
-        if weights.is_some() {
-            let cells: Vec<([&Vec3; 4], [f64; 4])> = representatives
-                .iter()
-                .map(|&c| {
-                    let v = mesh.vertices(c);
-                    (v.map(|v| self.dt.point(v)), v.map(weight))
-                })
-                .collect();
-            return !orthocentres_collinear(&cells);
-        }
         // Consecutive runs have distinct centres (one sphere through the
         // three shared vertices per centre), and a convex polygon with three
         // distinct vertices has zero area exactly when they are collinear.
-        let cells: Vec<[&Vec3; 4]> = representatives
+        let cells: Vec<([&Vec3; 4], [f64; 4])> = representatives
             .iter()
-            .map(|&c| mesh.vertices(c).map(|v| self.dt.point(v)))
+            .map(|&c| {
+                let v = mesh.vertices(c);
+                (v.map(|v| self.dt.point(v)), v.map(weight))
+            })
             .collect();
         !centres_collinear(&cells)
     }

@@ -4,7 +4,7 @@ use crate::check::crosscheck::Method;
 use crate::check::matrix::{reference_of, Row};
 use crate::delaunay::Delaunay3;
 use crate::lattice::{square_grid, triangular_lattice, Cubic};
-use crate::voronoi::{periodic_cells, periodic_laguerre_cells, planar_cells, Voronoi3};
+use crate::voronoi::{periodic_cells, periodic_laguerre_cells, planar_cells, Cell, Voronoi3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -206,21 +206,28 @@ fn periodic_lattice_check(lattice: Cubic) -> Check {
     }
 }
 
+/// `n` uniform random points in the cube [0, side)^3.
+fn in_cube(n: usize, seed: u64, side: f64) -> Vec<[f64; 3]> {
+    uniform(n, seed)
+        .into_iter()
+        .map(|p| p.map(|x| x * side))
+        .collect()
+}
+
+/// The relative error of the cells' volumes summed against `volume` (NaN
+/// when a cell is unbounded).
+fn sum_error(cells: &[Cell], volume: f64) -> f64 {
+    let total: f64 = cells.iter().map(|c| c.volume.unwrap_or(f64::NAN)).sum();
+    (total - volume).abs() / volume
+}
+
 fn periodic_sum_check(n: usize, seed: u64) -> Check {
     let name = format!("periodic: {n} random points, volumes sum to the box");
     let side = 2.0;
-    let points: Vec<[f64; 3]> = uniform(n, seed)
-        .into_iter()
-        .map(|p| p.map(|x| x * side))
-        .collect();
+    let points = in_cube(n, seed, side);
     match periodic_cells(&points, side) {
         Ok(result) => {
-            let total: f64 = result
-                .cells
-                .iter()
-                .map(|c| c.volume.unwrap_or(f64::NAN))
-                .sum();
-            let error = (total - side.powi(3)).abs() / side.powi(3);
+            let error = sum_error(&result.cells, side.powi(3));
             Check::new(
                 name,
                 error <= 1e-12,
@@ -304,10 +311,7 @@ fn rock_salt_check() -> Check {
 fn laguerre_sum_check(n: usize, seed: u64) -> Check {
     let name = format!("Laguerre: {n} random periodic spheres, volumes sum to the box");
     let side = 2.0;
-    let points: Vec<[f64; 3]> = uniform(n, seed)
-        .into_iter()
-        .map(|p| p.map(|x| x * side))
-        .collect();
+    let points = in_cube(n, seed, side);
     let spacing = side / (n as f64).cbrt();
     let radii: Vec<f64> = uniform(n, seed + 1)
         .iter()
@@ -323,12 +327,7 @@ fn laguerre_sum_check(n: usize, seed: u64) -> Check {
             return Check::new(name, false, e.to_string())
         }
     };
-    let total: f64 = laguerre
-        .cells
-        .iter()
-        .map(|c| c.volume.unwrap_or(f64::NAN))
-        .sum();
-    let error = (total - side.powi(3)).abs() / side.powi(3);
+    let error = sum_error(&laguerre.cells, side.powi(3));
     let hidden = laguerre.hidden.iter().filter(|&&h| h).count();
     let same = equal.cells == voronoi.cells;
     Check::new(

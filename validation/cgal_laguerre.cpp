@@ -23,33 +23,8 @@
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 #include <cstring>
 
-struct Sphere {
-    double x, y, z, r;
-};
-
-// One sphere per line; exits 2 on bad input.
-static std::vector<Sphere> read_spheres(const char* path) {
-    std::ifstream in(path);
-    if (!in) {
-        std::fprintf(stderr, "%s: cannot read\n", path);
-        std::exit(2);
-    }
-    std::vector<Sphere> spheres;
-    std::string line;
-    long number = 0;
-    while (std::getline(in, line)) {
-        ++number;
-        std::istringstream words(line.substr(0, line.find('#')));
-        Sphere s;
-        if (!(words >> s.x)) continue;
-        if (!(words >> s.y >> s.z >> s.r)) {
-            std::fprintf(stderr, "%s:%ld: expected x y z r\n", path, number);
-            std::exit(2);
-        }
-        spheres.push_back(s);
-    }
-    return spheres;
-}
+// x y z r
+using Sphere = std::array<double, 4>;
 
 template <class K>
 std::vector<CellRow> laguerre_cells(const std::vector<Sphere>& input, bool exact_zero, Clock& clock) {
@@ -67,7 +42,7 @@ std::vector<CellRow> laguerre_cells(const std::vector<Sphere>& input, bool exact
     points.reserve(input.size());
     for (size_t i = 0; i < input.size(); ++i) {
         const Sphere& s = input[i];
-        points.emplace_back(Point(Bare(s.x, s.y, s.z), s.r * s.r), (long)i);
+        points.emplace_back(Point(Bare(s[0], s[1], s[2]), s[3] * s[3]), (long)i);
     }
     Rt rt(points.begin(), points.end());
     clock.done("triangulate");
@@ -144,7 +119,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "usage: cgal_laguerre [--exact] FILE\n");
         return 2;
     }
-    auto spheres = read_spheres(file);
+    auto spheres = read_rows<4>(file, "x y z r");
     Clock clock;
     auto cells = exact ? laguerre_cells<CGAL::Exact_predicates_exact_constructions_kernel>(spheres, true, clock)
                        : laguerre_cells<CGAL::Exact_predicates_inexact_constructions_kernel>(spheres, false, clock);

@@ -2,6 +2,7 @@
 // and printing cells in the columns `vorocage verify` reads:
 //   index volume count neighbour...   (volume "inf" when unbounded)
 #pragma once
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -20,28 +21,38 @@ struct CellRow {
     std::vector<long> neighbours;
 };
 
-// One point per line, '#' comments, blank lines skipped; exits 2 on bad input.
-inline std::vector<Xyz> read_points(const char* path) {
+// One row of N numbers per line, '#' comments, blank lines skipped; exits 2
+// on bad input, saying `expected` (what a row holds).
+template <size_t N>
+std::vector<std::array<double, N>> read_rows(const char* path, const char* expected) {
     std::ifstream in(path);
     if (!in) {
         std::fprintf(stderr, "%s: cannot read\n", path);
         std::exit(2);
     }
-    std::vector<Xyz> points;
+    std::vector<std::array<double, N>> rows;
     std::string line;
     long number = 0;
     while (std::getline(in, line)) {
         ++number;
-        std::string content = line.substr(0, line.find('#'));
-        std::istringstream words(content);
-        Xyz p;
-        if (!(words >> p.x)) continue;
-        if (!(words >> p.y >> p.z)) {
-            std::fprintf(stderr, "%s:%ld: expected 3 coordinates\n", path, number);
-            std::exit(2);
+        std::istringstream words(line.substr(0, line.find('#')));
+        std::array<double, N> row;
+        if (!(words >> row[0])) continue;
+        for (size_t k = 1; k < N; ++k) {
+            if (!(words >> row[k])) {
+                std::fprintf(stderr, "%s:%ld: expected %s\n", path, number, expected);
+                std::exit(2);
+            }
         }
-        points.push_back(p);
+        rows.push_back(row);
     }
+    return rows;
+}
+
+// One point per line.
+inline std::vector<Xyz> read_points(const char* path) {
+    std::vector<Xyz> points;
+    for (const auto& r : read_rows<3>(path, "3 coordinates")) points.push_back({r[0], r[1], r[2]});
     return points;
 }
 

@@ -613,16 +613,13 @@ fn triclinic_boxes_are_read_from_lammps_and_extended_xyz() {
 fn laguerre_cells_from_the_command_line() {
     // A sphere of radius 0.5 at the centre of a unit cube of spheres of
     // radius 0.3: its cell is the octahedron |x| + |y| + |z| <= 0.91.
-    let mut text = String::from("# x y z r\n");
-    for k in 0..8 {
-        text.push_str(&format!(
-            "{} {} {} 0.3\n",
-            k & 1,
-            (k >> 1) & 1,
-            (k >> 2) & 1
-        ));
-    }
-    text.push_str("0.5 0.5 0.5 0.5\n");
+    // The cube's corners as lines `{prefix}x y z r`.
+    let corners = |prefix: &str, r: f64| -> String {
+        (0..8)
+            .map(|k| format!("{prefix}{} {} {} {r}\n", k & 1, (k >> 1) & 1, (k >> 2) & 1))
+            .collect()
+    };
+    let text = format!("# x y z r\n{}0.5 0.5 0.5 0.5\n", corners("", 0.3));
     let path = temp_file("cube.xyzr", &text);
     let file = path.to_str().unwrap();
     let (ok, out, err) = vorocage(&["voronoi", file, "--radii"]);
@@ -646,16 +643,10 @@ fn laguerre_cells_from_the_command_line() {
 
     // The centre made small among large corners, from an extended XYZ
     // file's radii: hidden.
-    let mut xyz = String::from("9\nProperties=species:S:1:pos:R:3:radius:R:1\n");
-    for k in 0..8 {
-        xyz.push_str(&format!(
-            "Si {} {} {} 0.9\n",
-            k & 1,
-            (k >> 1) & 1,
-            (k >> 2) & 1
-        ));
-    }
-    xyz.push_str("Si 0.5 0.5 0.5 0\n");
+    let xyz = format!(
+        "9\nProperties=species:S:1:pos:R:3:radius:R:1\n{}Si 0.5 0.5 0.5 0\n",
+        corners("Si ", 0.9)
+    );
     let path = temp_file("hidden.xyz", &xyz);
     let (ok, out, err) = vorocage(&[
         "voronoi",

@@ -48,7 +48,7 @@ fn relaxations(c: &mut Criterion) {
     group.bench_function("build, 10000 spheres at phi 0.64", |b| {
         b.iter(|| {
             let mut q = p.clone();
-            black_box(PairList::build(&mut q, &Some([side; 3]), 1.0, SKIN))
+            black_box(PairList::build(&mut q, &Some([side; 3]), 1.0, &[], SKIN))
         })
     });
     group.finish();

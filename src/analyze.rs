@@ -2,10 +2,12 @@
 //! library function: the report analyses its reference packings with it,
 //! exactly as the command does.
 
-use crate::analysis::packing::{analyse_spheres, bounds, inside_margin, PackingSummary, PerSphere};
+use crate::analysis::packing::{
+    analyse_spheres, bounds, inside_margin, CellKind, PackingSummary, PerSphere, Spheres,
+};
 use crate::analysis::stats::Bootstrap;
 use crate::cluster::mcm::MCM_CONTACT_TOL;
-use crate::io::sample::{common_diameter, DiameterError, Sample};
+use crate::io::sample::{sphere_sizes, DiameterError, Sample};
 use crate::voronoi::VoronoiError;
 use std::path::Path;
 
@@ -15,8 +17,11 @@ pub struct AnalyzeOptions {
     /// The periodic box, overriding the file's.
     pub sides: Option<[f64; 3]>,
     pub contact_tol: f64,
-    /// The diameter, overriding the file's.
+    /// The diameter, overriding the file's (all spheres of that size).
     pub diameter: Option<f64>,
+    /// The cells of local phi and neighbours; None: Laguerre cells when
+    /// sizes differ, Voronoi cells otherwise (the same cells then).
+    pub cells: Option<CellKind>,
     pub margin: f64,
     /// Ignore the file's box.
     pub finite: bool,
@@ -34,6 +39,7 @@ impl Default for AnalyzeOptions {
             sides: None,
             contact_tol: MCM_CONTACT_TOL,
             diameter: None,
+            cells: None,
             margin: 2.0,
             finite: false,
             soft: false,
@@ -42,7 +48,8 @@ impl Default for AnalyzeOptions {
     }
 }
 
-/// One frame analysed: its summary and spheres, the diameter and the box.
+/// One frame analysed: its summary and spheres, the unit of length (the
+/// diameter, or the mean diameter of unequal spheres) and the box.
 pub struct AnalysedFrame {
     pub summary: PackingSummary,
     pub spheres: PerSphere,
@@ -158,10 +165,11 @@ pub fn analyse_sample(
     warn: &mut dyn FnMut(Warning),
 ) -> Result<AnalysedFrame, AnalyzeError> {
     let (contact_tol, margin) = (args.contact_tol, args.margin);
-    let d = common_diameter(&sample, args.diameter).map_err(|source| AnalyzeError::Diameter {
+    let sizes = sphere_sizes(&sample, args.diameter).map_err(|source| AnalyzeError::Diameter {
         name: name.into(),
         source,
     })?;
+    let d = sizes.unit;
     let sides = match (args.sides, args.finite) {
         (Some(given), _) => Some(given),
         (None, true) => None,
@@ -201,18 +209,27 @@ pub fn analyse_sample(
     }
     let explained = |e: VoronoiError| {
         let place = |i: usize| sample.describe(path, i);
-        let scaled = if d == 1.0 {
-            String::new()
-        } else {
-            format!(" (coordinates divided by the diameter {d})")
+        let scaled = match (d == 1.0, sizes.relative.is_empty()) {
+            (true, _) => String::new(),
+            (false, true) => format!(" (coordinates divided by the diameter {d})"),
+            (false, false) => format!(" (coordinates divided by the mean diameter {d})"),
         };
         AnalyzeError::Cells {
             name: name.into(),
             explanation: format!("{}{scaled}", e.explain(sides.is_some(), &place)),
         }
     };
+    let spheres = Spheres {
+        positions: &scaled,
+        sizes: &sizes.relative,
+        cells: args.cells.unwrap_or(if sizes.relative.is_empty() {
+            CellKind::Voronoi
+        } else {
+            CellKind::Laguerre
+        }),
+    };
     let (summary, spheres) =
-        analyse_spheres(&scaled, scaled_sides, contact_tol, margin, args.bootstrap)
+        analyse_spheres(&spheres, scaled_sides, contact_tol, margin, args.bootstrap)
             .map_err(explained)?;
     let o = summary.overlaps;
     let phi = summary

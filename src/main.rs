@@ -7,7 +7,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use vorocage::analysis::packing::{jamming_of_packing, pool_frames, PackingSummary};
+use vorocage::analysis::packing::{jamming_of_packing, pool_frames, CellKind, PackingSummary};
 use vorocage::analysis::stats::{Bootstrap, USUAL_RESAMPLES};
 use vorocage::analyze::{
     analyse_sample, outside_box_warning, AnalysedFrame, AnalyzeError, AnalyzeOptions, Remedy,
@@ -24,7 +24,7 @@ use vorocage::geom::predicates::Arithmetic;
 use vorocage::geom::Dim;
 use vorocage::io::points as input;
 use vorocage::io::sample::{is_plain_columns, FrameSelection, Frames, Sample};
-use vorocage::packing::{pack, PackingParams};
+use vorocage::packing::{pack, PackingParams, Sizes};
 use vorocage::report::blocks::merge_blocks;
 use vorocage::report::cells::{
     write_cells, write_parts, CellsFormat, CellsSource, Parts, PartsError,
@@ -179,9 +179,22 @@ struct EnsembleArgs {
 
 #[derive(clap::Args)]
 struct PackingArgs {
-    /// Spheres (at least 32).
-    #[arg(long, default_value_t = 1000, value_parser = at_least::<32, u64>)]
-    n: u64,
+    /// Spheres (at least 32; default 1000, or as many as --diameters gives).
+    #[arg(long, value_parser = at_least::<32, u64>)]
+    n: Option<u64>,
+    /// Log-normal diameters, `lognormal:SIGMA`: SIGMA the standard
+    /// deviation of ln d (at most 1).
+    #[arg(long, value_name = "lognormal:SIGMA", value_parser = lognormal, conflicts_with_all = ["bidisperse", "diameters"])]
+    dist: Option<Sizes>,
+    /// Two sizes, `RATIO:FRACTION`: a number fraction FRACTION of spheres
+    /// RATIO times the diameter of the others (for example 1.4:0.5).
+    #[arg(long, value_name = "RATIO:FRACTION", value_parser = bidisperse, conflicts_with = "diameters")]
+    bidisperse: Option<Sizes>,
+    /// One diameter per sphere from FILE (numbers separated by white
+    /// space, `#` starts a comment): as many spheres, in any unit (the
+    /// packing's sizes are relative to their mean).
+    #[arg(long, value_name = "FILE")]
+    diameters: Option<PathBuf>,
     /// Seed of the random start; it fixes the packing on any number of
     /// threads.
     #[arg(long, default_value_t = 1)]
@@ -341,17 +354,97 @@ fn ensemble_command(args: EnsembleArgs) -> Result<ExitCode, String> {
 fn packing_command(args: PackingArgs) -> Result<ExitCode, String> {
     let PackingArgs {
         n,
+        dist,
+        bidisperse,
+        diameters,
         seed,
         threads,
         out,
     } = args;
+    let sizes = match (dist.or(bidisperse), diameters) {
+        (Some(sizes), _) => sizes,
+        (None, Some(path)) => Sizes::Given {
+            diameters: read_diameters(&path)?,
+        },
+        (None, None) => Sizes::Equal,
+    };
+    let n = match (&sizes, n) {
+        (Sizes::Given { diameters }, Some(n)) if n as usize != diameters.len() => {
+            return Err(format!(
+                "--n {n}, but --diameters gives {} diameters",
+                diameters.len()
+            ))
+        }
+        (Sizes::Given { diameters }, _) => diameters.len() as u64,
+        (_, n) => n.unwrap_or(1000),
+    };
     check_writable(&out)?;
     let threads = threads_or_all(threads);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
-    pool.install(|| run_packing(n as usize, seed, threads, &out))
+    let params = PackingParams {
+        sizes,
+        ..PackingParams::new(n as usize, seed)
+    };
+    pool.install(|| run_packing(&params, threads, &out))
+}
+
+/// `voronoi` or `laguerre`.
+fn cell_kind(s: &str) -> Result<CellKind, String> {
+    match s {
+        "voronoi" => Ok(CellKind::Voronoi),
+        "laguerre" => Ok(CellKind::Laguerre),
+        _ => Err(format!("{s:?} is neither voronoi nor laguerre")),
+    }
+}
+
+/// `lognormal:SIGMA`.
+fn lognormal(s: &str) -> Result<Sizes, String> {
+    let bad = || format!("{s:?} is not lognormal:SIGMA (for example lognormal:0.2)");
+    let sigma = s.strip_prefix("lognormal:").ok_or_else(bad)?;
+    let sigma: f64 = sigma.trim().parse().map_err(|_| bad())?;
+    let sizes = Sizes::Lognormal { sigma };
+    sizes.relative(1, 0).map_err(|e| e.to_string())?;
+    Ok(sizes)
+}
+
+/// `RATIO:FRACTION`.
+fn bidisperse(s: &str) -> Result<Sizes, String> {
+    let bad = || format!("{s:?} is not RATIO:FRACTION (for example 1.4:0.5)");
+    let (ratio, fraction) = s.split_once(':').ok_or_else(bad)?;
+    let ratio: f64 = ratio.trim().parse().map_err(|_| bad())?;
+    let fraction: f64 = fraction.trim().parse().map_err(|_| bad())?;
+    let sizes = Sizes::Bidisperse { ratio, fraction };
+    sizes.relative(1, 0).map_err(|e| e.to_string())?;
+    Ok(sizes)
+}
+
+/// The diameters of `--diameters FILE`, each checked where it stands.
+fn read_diameters(path: &std::path::Path) -> Result<Vec<f64>, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let mut out = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("");
+        for word in line.split_whitespace() {
+            match word.parse::<f64>() {
+                Ok(d) if d.is_finite() && d > 0.0 => out.push(d),
+                _ => {
+                    return Err(format!(
+                        "{}:{}: {word:?} is not a positive diameter",
+                        path.display(),
+                        k + 1
+                    ))
+                }
+            }
+        }
+    }
+    if out.is_empty() {
+        return Err(format!("{}: no diameters", path.display()));
+    }
+    Ok(out)
 }
 
 fn report_command(args: ReportArgs) -> Result<ExitCode, String> {
@@ -549,21 +642,21 @@ fn run_ensemble(
 }
 
 fn run_packing(
-    n: usize,
-    seed: u64,
+    params: &PackingParams,
     threads: usize,
     out: &std::path::Path,
 ) -> Result<ExitCode, String> {
-    let params = PackingParams::new(n, seed);
+    let (n, seed) = (params.spheres, params.seed);
     let bar = ProgressBar::new(params.rounds as u64).with_style(
         ProgressStyle::with_template("{bar:40} round {pos}/{len}, {msg}, {elapsed}")
             .expect("a valid template"),
     );
     let start = std::time::Instant::now();
-    let packing = pack(&params, &|round, phi| {
+    let packing = pack(params, &|round, phi| {
         bar.set_position(round as u64);
         bar.set_message(format!("phi {phi:.5}"));
-    });
+    })
+    .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
     write_json(
@@ -581,13 +674,20 @@ fn run_packing(
         packing.phi
     );
     // "X": a neutral type (ASE's dummy atom), not an element.
-    for p in &packing.positions {
+    let diameter = |i: usize| {
+        packing
+            .diameters
+            .get(i)
+            .copied()
+            .unwrap_or(packing.diameter)
+    };
+    for (i, p) in packing.positions.iter().enumerate() {
         text.push_str(&format!(
             "X {} {} {} {}\n",
             p[0],
             p[1],
             p[2],
-            0.5 * packing.diameter
+            0.5 * diameter(i)
         ));
     }
     emit(Some(&xyz), &text)?;
@@ -601,8 +701,18 @@ fn run_packing(
         .map(|q| q.map(|x| x / packing.diameter))
         .collect();
     let sides = [packing.side / packing.diameter; 3];
+    let sizes: Vec<f64> = packing
+        .diameters
+        .iter()
+        .map(|d| d / packing.diameter)
+        .collect();
+    if !sizes.is_empty() {
+        let largest = sizes.iter().copied().fold(0.0, f64::max);
+        let smallest = sizes.iter().copied().fold(f64::INFINITY, f64::min);
+        println!("diameters from {smallest:.4} to {largest:.4} of the mean {:.6}; gaps relative to each pair's mean diameter", packing.diameter);
+    }
     for tol in [1e-6, 1e-4] {
-        let d = jamming_of_packing(&unit, sides, tol);
+        let d = jamming_of_packing(&unit, &sizes, sides, tol);
         let rattlers = d.rattler.iter().filter(|&&r| r).count();
         let kept = unit.len() - rattlers;
         let contacts: u64 = (0..unit.len())
@@ -1058,12 +1168,19 @@ struct AnalyzeArgs {
     /// Periodic box: one side (cube) or three; overrides the file's box.
     #[arg(long = "box", num_args = 1..=3, value_name = "L", allow_negative_numbers = true)]
     sides: Option<Vec<f64>>,
-    /// Gap, in diameters, below which two spheres touch.
+    /// Gap, in diameters, below which two spheres touch (unequal spheres:
+    /// in the pair's mean diameter).
     #[arg(long, default_value_t = AnalyzeOptions::default().contact_tol)]
     contact_tol: f64,
-    /// Sphere diameter, when the file gives none (or to override it).
+    /// Sphere diameter, when the file gives none (or to override it: all
+    /// spheres of that size).
     #[arg(long)]
     diameter: Option<f64>,
+    /// The cells of local phi and of the neighbours (Q4, Q6): voronoi or
+    /// laguerre (power cells). Default: laguerre when the file's diameters
+    /// differ, voronoi otherwise (the same cells then).
+    #[arg(long, value_name = "KIND", value_parser = cell_kind)]
+    cells: Option<CellKind>,
     /// Finite samples: spheres closer than this (in diameters) to the
     /// edge of the sample are left out of the statistics.
     #[arg(long, default_value_t = AnalyzeOptions::default().margin)]
@@ -1114,6 +1231,7 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
         sides: args.sides.as_deref().map(box_sides).transpose()?,
         contact_tol,
         diameter: args.diameter,
+        cells: args.cells,
         margin,
         finite: args.finite,
         soft: args.soft,

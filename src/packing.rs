@@ -8,19 +8,133 @@
 //! the protocol, and the packing returned is the last relaxed state: hard
 //! spheres within the overlap tolerance, their contacts within about the
 //! last step of touching.
+//!
+//! Spheres of unequal sizes ([`Sizes`]) follow the same protocol: every
+//! diameter is its relative size times the common diameter that grows.
 
 use crate::geom::neighbours::{min_image, pairs};
 use crate::geom::vector::{norm2, Vec3};
-use crate::relax::{minimise, Outcome, RelaxParams, System};
+use crate::relax::{contact, minimise, Outcome, RelaxParams, System};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+/// The spheres' sizes, relative to their mean diameter.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase", tag = "kind")]
+pub enum Sizes {
+    #[default]
+    Equal,
+    /// Diameters log-normal: ln d has standard deviation `sigma`.
+    Lognormal { sigma: f64 },
+    /// Two sizes: a number fraction `fraction` of spheres `ratio` times
+    /// the diameter of the others (the first spheres are the large ones).
+    Bidisperse { ratio: f64, fraction: f64 },
+    /// One diameter per sphere, as given (in any unit).
+    Given { diameters: Vec<f64> },
+}
+
+/// Why sizes cannot make a packing.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SizeError {
+    #[error("the log-normal sigma must be positive and at most 1, got {0}")]
+    Sigma(f64),
+    #[error("the bidisperse size ratio must be at least 1 (large to small), got {0}")]
+    Ratio(f64),
+    #[error("the bidisperse fraction of large spheres must be within 0 and 1, got {0}")]
+    Fraction(f64),
+    #[error("diameter {index} (counting from 0) must be positive, got {value}")]
+    Diameter { index: usize, value: f64 },
+    #[error("{given} diameters given for {spheres} spheres")]
+    Count { given: usize, spheres: usize },
+    #[error("the largest sphere, {largest:.3} mean diameters, needs at least {needed} spheres to fit the periodic box (the pair list's reach must stay below half the box), not {spheres}")]
+    TooFew {
+        largest: f64,
+        needed: usize,
+        spheres: usize,
+    },
+}
+
+impl Sizes {
+    /// Every sphere's diameter relative to the mean (empty for equal
+    /// spheres), drawn from its own stream of the seed so that the random
+    /// start is the same whatever the sizes.
+    pub fn relative(&self, n: usize, seed: u64) -> Result<Vec<f64>, SizeError> {
+        let raw: Vec<f64> = match self {
+            Sizes::Equal => return Ok(Vec::new()),
+            &Sizes::Lognormal { sigma } => {
+                if !(sigma > 0.0 && sigma <= 1.0) {
+                    return Err(SizeError::Sigma(sigma));
+                }
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                rng.set_stream(1);
+                (0..n)
+                    .map(|_| {
+                        // Box-Muller: 1 - u lies in (0, 1], so the log is finite.
+                        let (u, v): (f64, f64) = (rng.random(), rng.random());
+                        let z = (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos();
+                        (sigma * z).exp()
+                    })
+                    .collect()
+            }
+            &Sizes::Bidisperse { ratio, fraction } => {
+                if !(ratio.is_finite() && ratio >= 1.0) {
+                    return Err(SizeError::Ratio(ratio));
+                }
+                if !(0.0..=1.0).contains(&fraction) {
+                    return Err(SizeError::Fraction(fraction));
+                }
+                let large = (fraction * n as f64).round() as usize;
+                (0..n)
+                    .map(|i| if i < large { ratio } else { 1.0 })
+                    .collect()
+            }
+            Sizes::Given { diameters } => {
+                if diameters.len() != n {
+                    return Err(SizeError::Count {
+                        given: diameters.len(),
+                        spheres: n,
+                    });
+                }
+                if let Some((index, &value)) = diameters
+                    .iter()
+                    .enumerate()
+                    .find(|(_, d)| !(d.is_finite() && **d > 0.0))
+                {
+                    return Err(SizeError::Diameter { index, value });
+                }
+                diameters.clone()
+            }
+        };
+        let mean = raw.iter().sum::<f64>() / n as f64;
+        Ok(raw.iter().map(|d| d / mean).collect())
+    }
+}
+
+/// Fewest spheres whose periodic cube keeps the pair list's largest reach,
+/// (largest size + skin) diameters, below half the box at any density up
+/// to 0.74 (equal spheres: [`MIN_SPHERES`]).
+fn fewest_spheres(sizes: &[f64]) -> usize {
+    if sizes.is_empty() {
+        return MIN_SPHERES;
+    }
+    let n = sizes.len() as f64;
+    let largest = sizes.iter().copied().fold(0.0, f64::max);
+    let cubes = sizes.iter().map(|s| s.powi(3)).sum::<f64>() / n;
+    // d / side = (6 phi / (pi n <s^3>))^(1/3); reach = d (largest + skin).
+    let reach = largest + crate::relax::tuning::SKIN;
+    let needed = 8.0 * reach.powi(3) * 6.0 * 0.74 / (std::f64::consts::PI * cubes);
+    (needed.ceil() as usize).max(MIN_SPHERES)
+}
+
 /// The parameters, each with the reason for its default.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PackingParams {
     pub spheres: usize,
     pub seed: u64,
+    /// The size distribution (default: equal spheres).
+    #[serde(default)]
+    pub sizes: Sizes,
     /// Volume fraction of the random start (sequential random insertion,
     /// no overlaps). Default 0.05: far below where insertion slows down.
     pub initial_phi: f64,
@@ -43,6 +157,7 @@ impl PackingParams {
         PackingParams {
             spheres,
             seed,
+            sizes: Sizes::Equal,
             initial_phi: 0.05,
             growth: 0.01,
             relax: RelaxParams::default(),
@@ -73,14 +188,17 @@ pub struct Step {
     pub energy: f64,
 }
 
-/// A finished packing: positions in [0, side)^3, all spheres of `diameter`.
+/// A finished packing: positions in [0, side)^3, all spheres of `diameter`
+/// or, for unequal sizes, of `diameters` (whose mean is `diameter`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Packing {
     pub params: PackingParams,
     pub side: f64,
     pub diameter: f64,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub diameters: Vec<f64>,
     pub phi: f64,
-    /// Largest overlap left, relative to the diameter.
+    /// Largest overlap left, relative to the pair's contact distance.
     pub max_overlap: f64,
     pub positions: Vec<Vec3>,
     pub curve: Vec<CurvePoint>,
@@ -95,37 +213,54 @@ pub struct Packing {
     pub steps: Vec<Step>,
 }
 
-fn phi(n: usize, d: f64, side: f64) -> f64 {
-    n as f64 * std::f64::consts::PI / 6.0 * d.powi(3) / side.powi(3)
+/// The volume fraction of n spheres of mean cubed size `cubes` times d^3.
+fn phi_of(n: usize, cubes: f64, d: f64, side: f64) -> f64 {
+    n as f64 * std::f64::consts::PI / 6.0 * d.powi(3) * cubes / side.powi(3)
 }
 
 /// Runs the modified MCM; `on_round(round, phi)` reports progress.
-pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Packing {
+pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Result<Packing, SizeError> {
     let n = params.spheres;
-    assert!(
-        n >= MIN_SPHERES,
-        "a packing takes at least {MIN_SPHERES} spheres"
-    );
+    let sizes = params.sizes.relative(n, params.seed)?;
+    let needed = fewest_spheres(&sizes);
+    if n < needed {
+        let largest = sizes.iter().copied().fold(1.0, f64::max);
+        return Err(SizeError::TooFew {
+            largest,
+            needed,
+            spheres: n,
+        });
+    }
+    let cubes = if sizes.is_empty() {
+        1.0
+    } else {
+        sizes.iter().map(|s| s.powi(3)).sum::<f64>() / n as f64
+    };
+    let phi = |d: f64, side: f64| phi_of(n, cubes, d, side);
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     // Unit number density: side n^(1/3).
     let mut side = (n as f64).cbrt();
-    let mut d = (6.0 * params.initial_phi / std::f64::consts::PI).cbrt();
-    let mut p = random_start(n, side, d, &mut rng);
+    let mut d = (6.0 * params.initial_phi / (std::f64::consts::PI * cubes)).cbrt();
+    let mut p = random_start(n, side, d, &sizes, &mut rng);
     let mut growth = params.growth;
     let mut curve = vec![CurvePoint {
         diameter: d,
         side,
-        phi: phi(n, d, side),
+        phi: phi(d, side),
     }];
     let (mut growth_steps, mut iterations, mut unconverged) = (0u64, 0u64, 0u64);
     let mut steps = Vec::new();
     let mut jammed_energy = 0.0;
     let mut good = (p.clone(), side, d);
     let mut relax = |p: &mut [Vec3], side: f64, d: f64| {
-        let r = minimise(p, &System::spheres(Some([side; 3]), d), &params.relax);
+        let system = System {
+            sizes: &sizes,
+            ..System::spheres(Some([side; 3]), d)
+        };
+        let r = minimise(p, &system, &params.relax);
         iterations += r.iterations;
         steps.push(Step {
-            phi: phi(n, d, side),
+            phi: phi(d, side),
             outcome: r.outcome,
             iterations: r.iterations,
             energy: r.energy,
@@ -145,7 +280,7 @@ pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Packing {
             curve.push(CurvePoint {
                 diameter: d,
                 side,
-                phi: phi(n, d, side),
+                phi: phi(d, side),
             });
             continue;
         }
@@ -161,15 +296,16 @@ pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Packing {
         } else {
             (p, side, d) = good.clone();
         }
-        on_round(round, phi(n, d, side));
+        on_round(round, phi(d, side));
     }
     let (positions, side, d) = good;
-    let max_overlap = max_overlap(&positions, side, d);
-    Packing {
-        params: *params,
+    let max_overlap = max_overlap(&positions, side, d, &sizes);
+    Ok(Packing {
+        params: params.clone(),
         side,
         diameter: d,
-        phi: phi(n, d, side),
+        diameters: sizes.iter().map(|s| d * s).collect(),
+        phi: phi(d, side),
         max_overlap,
         positions,
         curve,
@@ -178,20 +314,22 @@ pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Packing {
         unconverged,
         jammed_energy,
         steps,
-    }
+    })
 }
 
-/// Random sequential insertion of n non-overlapping spheres.
-fn random_start(n: usize, side: f64, d: f64, rng: &mut ChaCha8Rng) -> Vec<Vec3> {
-    let mut grid = PeriodicGrid::new(side, d);
+/// Random sequential insertion of n non-overlapping spheres (of diameters
+/// d times `sizes`, when not empty).
+fn random_start(n: usize, side: f64, d: f64, sizes: &[f64], rng: &mut ChaCha8Rng) -> Vec<Vec3> {
+    let largest = sizes.iter().copied().fold(1.0, f64::max);
+    let mut grid = PeriodicGrid::new(side, d * largest);
     let mut p: Vec<Vec3> = Vec::with_capacity(n);
     while p.len() < n {
         let q = [0, 1, 2].map(|_| rng.random::<f64>() * side);
-        if grid
-            .near(&q)
-            .iter()
-            .all(|&j| distance2(&q, &p[j], side) >= d * d)
-        {
+        let i = p.len();
+        if grid.near(&q).iter().all(|&j| {
+            let dij = contact(d, sizes, i, j);
+            distance2(&q, &p[j], side) >= dij * dij
+        }) {
             grid.insert(&q, p.len());
             p.push(q);
         }
@@ -204,11 +342,16 @@ pub fn distance2(a: &Vec3, b: &Vec3, side: f64) -> f64 {
     norm2(&min_image(a, b, Some([side; 3])))
 }
 
-/// The largest overlap left, relative to the diameter.
-pub fn max_overlap(p: &[Vec3], side: f64, d: f64) -> f64 {
-    pairs(p, Some([side; 3]), d)
+/// The largest overlap left, relative to the pair's contact distance (d,
+/// or d times the pair's mean size).
+pub fn max_overlap(p: &[Vec3], side: f64, d: f64, sizes: &[f64]) -> f64 {
+    let largest = sizes.iter().copied().fold(1.0, f64::max);
+    pairs(p, Some([side; 3]), d * largest)
         .iter()
-        .map(|&(i, j)| (d - distance2(&p[i], &p[j], side).sqrt()) / d)
+        .map(|&(i, j)| {
+            let dij = contact(d, sizes, i, j);
+            (dij - distance2(&p[i], &p[j], side).sqrt()) / dij
+        })
         .fold(0.0, f64::max)
 }
 
@@ -274,7 +417,7 @@ mod tests {
             rounds: 8,
             ..PackingParams::new(100, 3)
         };
-        let packing = pack(&params, &|_, _| {});
+        let packing = pack(&params, &|_, _| {}).unwrap();
         assert!(
             packing.max_overlap <= params.relax.overlap * 1.000001,
             "{}",
@@ -293,9 +436,116 @@ mod tests {
             .iter()
             .all(|q| q.iter().all(|&x| (0.0..packing.side).contains(&x))));
         assert_eq!(
-            pack(&params, &|_, _| {}),
+            pack(&params, &|_, _| {}).unwrap(),
             packing,
             "a seed fixes the packing"
         );
+    }
+
+    /// A bidisperse packing: the sizes as asked, no pair overlapping its
+    /// own contact distance beyond the tolerance, denser than a gas.
+    #[test]
+    fn a_bidisperse_packing_keeps_its_sizes_apart() {
+        let params = PackingParams {
+            rounds: 6,
+            sizes: Sizes::Bidisperse {
+                ratio: 1.4,
+                fraction: 0.5,
+            },
+            ..PackingParams::new(100, 2)
+        };
+        let packing = pack(&params, &|_, _| {}).unwrap();
+        let ds = &packing.diameters;
+        assert_eq!(ds.len(), 100);
+        assert!((ds[0] / ds[99] - 1.4).abs() < 1e-12);
+        assert_eq!(ds.iter().filter(|&&x| x == ds[0]).count(), 50);
+        let mean = ds.iter().sum::<f64>() / 100.0;
+        assert!((mean - packing.diameter).abs() < 1e-12 * mean);
+        let sizes: Vec<f64> = ds.iter().map(|x| x / packing.diameter).collect();
+        let (p, side, d) = (&packing.positions, packing.side, packing.diameter);
+        let mut worst: f64 = 0.0;
+        for i in 0..p.len() {
+            for j in 0..i {
+                let dij = contact(d, &sizes, i, j);
+                worst = worst.max((dij - distance2(&p[i], &p[j], side).sqrt()) / dij);
+            }
+        }
+        assert!(worst <= params.relax.overlap * 1.000001, "{worst}");
+        assert_eq!(packing.max_overlap, worst.max(0.0));
+        let volume: f64 = ds
+            .iter()
+            .map(|x| std::f64::consts::PI / 6.0 * x.powi(3))
+            .sum();
+        assert!((packing.phi - volume / side.powi(3)).abs() < 1e-12);
+        assert!(packing.phi > 0.5 && packing.phi < 0.7, "{}", packing.phi);
+    }
+
+    #[test]
+    fn sizes_are_drawn_and_checked() {
+        let lognormal = Sizes::Lognormal { sigma: 0.2 };
+        let s = lognormal.relative(20_000, 1).unwrap();
+        let mean = s.iter().sum::<f64>() / s.len() as f64;
+        assert!((mean - 1.0).abs() < 1e-12);
+        let logs: Vec<f64> = s.iter().map(|x| x.ln()).collect();
+        let m = logs.iter().sum::<f64>() / logs.len() as f64;
+        let sd = (logs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / logs.len() as f64).sqrt();
+        assert!((sd - 0.2).abs() < 0.005, "{sd}");
+        assert_eq!(lognormal.relative(100, 1), lognormal.relative(100, 1));
+        assert_ne!(lognormal.relative(100, 1), lognormal.relative(100, 2));
+        assert_eq!(Sizes::Equal.relative(100, 1), Ok(Vec::new()));
+        let given = Sizes::Given {
+            diameters: vec![2.0, 4.0],
+        };
+        assert_eq!(given.relative(2, 0), Ok(vec![2.0 / 3.0, 4.0 / 3.0]));
+        assert_eq!(
+            given.relative(3, 0),
+            Err(SizeError::Count {
+                given: 2,
+                spheres: 3
+            })
+        );
+        let bad = |sizes: Sizes| sizes.relative(100, 0).unwrap_err();
+        assert_eq!(
+            bad(Sizes::Lognormal { sigma: -1.0 }),
+            SizeError::Sigma(-1.0)
+        );
+        assert!(matches!(
+            bad(Sizes::Lognormal { sigma: f64::NAN }),
+            SizeError::Sigma(_)
+        ));
+        assert_eq!(
+            bad(Sizes::Bidisperse {
+                ratio: 0.5,
+                fraction: 0.5
+            }),
+            SizeError::Ratio(0.5)
+        );
+        assert_eq!(
+            bad(Sizes::Bidisperse {
+                ratio: 2.0,
+                fraction: 1.5
+            }),
+            SizeError::Fraction(1.5)
+        );
+        let mut diameters = vec![1.0; 100];
+        diameters[7] = 0.0;
+        assert_eq!(
+            bad(Sizes::Given { diameters }),
+            SizeError::Diameter {
+                index: 7,
+                value: 0.0
+            }
+        );
+        // One sphere 10 times the others needs a box that holds it.
+        let mut diameters = vec![1.0; 40];
+        diameters[0] = 10.0;
+        let params = PackingParams {
+            sizes: Sizes::Given { diameters },
+            ..PackingParams::new(40, 1)
+        };
+        assert!(matches!(
+            pack(&params, &|_, _| {}),
+            Err(SizeError::TooFew { spheres: 40, .. })
+        ));
     }
 }

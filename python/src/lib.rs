@@ -307,6 +307,7 @@ fn analyze(
         sides,
         contact_tol,
         diameter: Some(diameter),
+        cells: None,
         margin,
         finite: false,
         soft,
@@ -483,7 +484,8 @@ fn packing(py: Python<'_>, n: usize, seed: u64, threads: Option<usize>) -> PyRes
     }
     let p = detached(py, threads, || {
         pack(&PackingParams::new(n, seed), &|_, _| {})
-    })?;
+    })?
+    .map_err(|e| value_error(e.to_string()))?;
     Ok(serde_json::to_string(&p).expect("packings serialise"))
 }
 

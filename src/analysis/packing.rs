@@ -2,7 +2,12 @@
 //! of the cluster ensembles so one report reads both: local phi of every
 //! sphere from its Voronoi cell, contact numbers against the tolerance,
 //! Voronoi neighbours, g(r), Q4 and Q6 (classic and facet-weighted), and the
-//! fraction of fcc- or hcp-like spheres. Diameters are 1.
+//! fraction of fcc- or hcp-like spheres. Diameters are 1, or sizes
+//! relative to the unit of length (the mean diameter) for spheres of
+//! unequal sizes: then local phi_i = v_i / V_i over Laguerre cells (or
+//! Voronoi cells when asked), contacts by the gap relative to the pair's
+//! contact distance ([`super::contacts`]), g(r) of the mixture with the
+//! partial g_ab of a binary one, and Q4, Q6 over the cells' neighbours.
 //!
 //! A finite sample (an experiment's) leaves out of the statistics every
 //! sphere closer than a margin to the box that bounds the centres: their
@@ -21,7 +26,7 @@ use crate::geom::neighbours::{min_image, within};
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::{norm2, Vec3};
 use crate::geom::Dim;
-use crate::voronoi::{periodic_cells_with, Cell, Voronoi3, VoronoiError};
+use crate::voronoi::{periodic_cells_with, periodic_laguerre_cells, Cell, Voronoi3, VoronoiError};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -62,9 +67,81 @@ impl Overlaps {
     }
 }
 
+/// Which cells give each sphere's volume.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CellKind {
+    #[default]
+    Voronoi,
+    /// Power cells of the spheres (radical planes): the same as Voronoi
+    /// cells for equal spheres.
+    Laguerre,
+}
+
+/// The sizes of spheres of unequal diameters, relative to the unit of
+/// length (the mean diameter).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SizeSummary {
+    /// Distinct sizes, up to [`MAX_KINDS`] (more: continuous).
+    pub distinct: u64,
+    pub smallest: f64,
+    pub largest: f64,
+    /// Standard deviation of the diameters over their mean.
+    pub polydispersity: f64,
+}
+
+/// Sizes with at most this many distinct values get partial g_ab(r) (2)
+/// and are counted as kinds.
+pub const MAX_KINDS: usize = 2;
+
+impl SizeSummary {
+    fn of(sizes: &[f64]) -> SizeSummary {
+        let n = sizes.len() as f64;
+        let mean = sizes.iter().sum::<f64>() / n;
+        let variance = sizes.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / n;
+        SizeSummary {
+            distinct: kinds(sizes).map_or(MAX_KINDS as u64 + 1, |k| k.len() as u64),
+            smallest: sizes.iter().copied().fold(f64::INFINITY, f64::min),
+            largest: sizes.iter().copied().fold(0.0, f64::max),
+            polydispersity: variance.sqrt() / mean,
+        }
+    }
+}
+
+/// The distinct sizes, ascending, when there are at most [`MAX_KINDS`].
+fn kinds(sizes: &[f64]) -> Option<Vec<f64>> {
+    let mut out: Vec<f64> = Vec::new();
+    for &s in sizes {
+        if !out.contains(&s) {
+            if out.len() == MAX_KINDS {
+                return None;
+            }
+            out.push(s);
+        }
+    }
+    out.sort_by(f64::total_cmp);
+    Some(out)
+}
+
+/// g_ab(r) of a binary mixture: neighbours of kind b around analysed
+/// spheres of kind a, over the density of b.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PartialRdf {
+    /// The sizes of a and b (relative to the unit of length).
+    pub a: f64,
+    pub b: f64,
+    pub rdf: RadialDistribution,
+}
+
 /// The result.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PackingSummary {
+    /// The cells of local phi and of the neighbours (Q4, Q6).
+    #[serde(default)]
+    pub cells: CellKind,
+    /// Unequal spheres: their sizes (None: all of diameter 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sizes: Option<SizeSummary>,
     pub spheres: u64,
     /// Spheres in the statistics (finite samples: away from the edge).
     pub analysed: u64,
@@ -84,6 +161,13 @@ pub struct PackingSummary {
     pub voronoi_neighbours: Option<Estimate>,
     pub phi: Histogram,
     pub rdf: RadialDistribution,
+    /// A binary mixture: g_aa, g_ab, g_bb (a the smaller).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub partial_rdf: Vec<PartialRdf>,
+    /// Laguerre cells: analysed spheres whose power cell is empty (a sphere
+    /// overlapped by larger ones), left out of the cell statistics.
+    #[serde(default)]
+    pub hidden: u64,
     pub contact_curve: Vec<CurvePoint>,
     /// (Q4, Q6, weighted Q4, weighted Q6) of every analysed sphere.
     pub order: Vec<[f64; 4]>,
@@ -98,11 +182,16 @@ pub struct PackingSummary {
     pub bootstrap: Option<Bootstrap>,
 }
 
-/// The jamming diagnostics of a periodic packing (diameter 1) at gaps up
-/// to `tol`.
-pub fn jamming_of_packing(positions: &[Vec3], sides: [f64; 3], tol: f64) -> Diagnosis {
+/// The jamming diagnostics of a periodic packing (diameter 1, or `sizes`)
+/// at gaps up to `tol`.
+pub fn jamming_of_packing(
+    positions: &[Vec3],
+    sizes: &[f64],
+    sides: [f64; 3],
+    tol: f64,
+) -> Diagnosis {
     let sides = Some(sides);
-    let contacts = network(&gaps(positions, sides, tol), tol);
+    let contacts = network(&gaps(positions, sizes, sides, tol), tol);
     let bond = |i: usize, j: usize| min_image(&positions[i], &positions[j], sides);
     diagnose(
         Dim::Three,
@@ -145,6 +234,8 @@ pub struct PerSphere {
     /// Left out of the statistics (within the margin of a finite sample's
     /// edge).
     pub excluded: Vec<bool>,
+    /// The diameter relative to the unit of length (1 for equal spheres).
+    pub size: Vec<f64>,
     pub volume: Vec<Option<f64>>,
     pub phi_local: Vec<Option<f64>>,
     /// Contacts at the contact tolerance (overlaps included).
@@ -160,9 +251,14 @@ pub struct PerSphere {
 }
 
 impl PerSphere {
-    fn new(n: usize, excluded: Vec<bool>) -> PerSphere {
+    fn new(n: usize, excluded: Vec<bool>, sizes: &[f64]) -> PerSphere {
         PerSphere {
             excluded,
+            size: if sizes.is_empty() {
+                vec![1.0; n]
+            } else {
+                sizes.to_vec()
+            },
             volume: vec![None; n],
             phi_local: vec![None; n],
             contacts: vec![0; n],
@@ -186,39 +282,82 @@ pub fn analyse(
     margin: f64,
     bootstrap: Option<Bootstrap>,
 ) -> Result<PackingSummary, VoronoiError> {
-    Ok(analyse_spheres(positions, sides, contact_tol, margin, bootstrap)?.0)
+    let spheres = Spheres {
+        positions,
+        sizes: &[],
+        cells: CellKind::Voronoi,
+    };
+    Ok(analyse_spheres(&spheres, sides, contact_tol, margin, bootstrap)?.0)
 }
 
-/// [`analyse`], with every sphere's values; with a bootstrap over the
-/// analysed spheres, the means get their intervals.
+/// What is analysed: centres, sizes (empty: all of diameter 1) and the
+/// cells that give their volumes.
+#[derive(Clone, Copy, Debug)]
+pub struct Spheres<'a> {
+    pub positions: &'a [Vec3],
+    pub sizes: &'a [f64],
+    pub cells: CellKind,
+}
+
+/// The cells of the analysed spheres, in `analysed` order, and which are
+/// analysed.
+fn cells_of(
+    s: &Spheres,
+    sides: Option<[f64; 3]>,
+    margin: f64,
+) -> Result<(Vec<Cell>, Vec<usize>), VoronoiError> {
+    let positions = s.positions;
+    let n = positions.len();
+    let radii: Vec<f64> = match s.sizes {
+        [] => vec![0.5; n],
+        sizes => sizes.iter().map(|x| 0.5 * x).collect(),
+    };
+    Ok(match (sides, s.cells) {
+        (Some(l), CellKind::Voronoi) => {
+            let c = periodic_cells_with(positions, l, Arithmetic::Exact)?;
+            (c.cells, (0..n).collect())
+        }
+        (Some(l), CellKind::Laguerre) => (
+            periodic_laguerre_cells(positions, &radii, l)?.cells,
+            (0..n).collect(),
+        ),
+        (None, kind) => {
+            let inside = inside_margin(positions, margin);
+            let dt = match kind {
+                CellKind::Voronoi => Delaunay3::new(positions.to_vec())?,
+                CellKind::Laguerre => {
+                    Delaunay3::regular(positions.to_vec(), radii.iter().map(|r| r * r).collect())?
+                }
+            };
+            let which: Vec<u32> = inside.iter().map(|&i| i as u32).collect();
+            (Voronoi3::new(&dt).cells(&which), inside)
+        }
+    })
+}
+
+/// [`analyse`] of `spheres`, with every sphere's values; with a bootstrap
+/// over the analysed spheres, the means get their intervals.
 pub fn analyse_spheres(
-    positions: &[Vec3],
+    spheres_in: &Spheres,
     sides: Option<[f64; 3]>,
     contact_tol: f64,
     margin: f64,
     bootstrap: Option<Bootstrap>,
 ) -> Result<(PackingSummary, PerSphere), VoronoiError> {
+    let (positions, sizes) = (spheres_in.positions, spheres_in.sizes);
     let n = positions.len();
     let bond = |i: usize, j: usize| min_image(&positions[i], &positions[j], sides);
-    let (cells, analysed): (Vec<Cell>, Vec<usize>) = match sides {
-        Some(l) => {
-            let c = periodic_cells_with(positions, l, Arithmetic::Exact)?;
-            (c.cells, (0..n).collect())
-        }
-        None => {
-            let inside = inside_margin(positions, margin);
-            let dt = Delaunay3::new(positions.to_vec())?;
-            let voronoi = Voronoi3::new(&dt);
-            let which: Vec<u32> = inside.iter().map(|&i| i as u32).collect();
-            (voronoi.cells(&which), inside)
-        }
-    };
+    let (cells, analysed) = cells_of(spheres_in, sides, margin)?;
     let cell_of = |a: usize| match sides {
         Some(_) => &cells[analysed[a]],
         None => &cells[a],
     };
     let v = particle_volume(Dim::Three);
-    let near = gaps(positions, sides, contact_tol.max(CURVE_WIDEST));
+    let volume_of = |i: usize| match sizes {
+        [] => v,
+        s => v * s[i].powi(3),
+    };
+    let near = gaps(positions, sizes, sides, contact_tol.max(CURVE_WIDEST));
     // The sample's edge is held, as the rest of the packing would hold it.
     let mut held = vec![sides.is_none(); n];
     for &i in &analysed {
@@ -235,7 +374,7 @@ pub fn analyse_spheres(
         )
     };
     let at_tol = diagnosis(contact_tol);
-    let mut each = PerSphere::new(n, held.clone());
+    let mut each = PerSphere::new(n, held.clone(), sizes);
     each.contacts = near
         .iter()
         .map(|gaps| gaps.iter().filter(|&&(_, g)| g <= contact_tol).count() as u32)
@@ -254,6 +393,9 @@ pub fn analyse_spheres(
     let mut contacts = Ratio::default();
     let mut phi_mean = Ratio::default();
     let mut volume = Ratio::default();
+    // Unequal spheres: sum v_i / sum V_i.
+    let mut filled = Ratio::default();
+    let mut hidden = 0;
     let mut order_sums: [Ratio; 4] = Default::default();
     let mut voronoi_neighbours = Ratio::default();
     let mut phi = Histogram::new(0.0, 1.0, PHI_BINS);
@@ -278,8 +420,13 @@ pub fn analyse_spheres(
             unbounded += 1;
             continue;
         };
+        if vol == 0.0 {
+            hidden += 1;
+            continue;
+        }
         bounded += 1;
-        let local = v / vol;
+        let local = volume_of(i) / vol;
+        filled.add(volume_of(i), vol);
         each.volume[i] = Some(vol);
         each.phi_local[i] = Some(local);
         each.voronoi_neighbours[i] = Some(cell.facets.len() as u32);
@@ -308,7 +455,10 @@ pub fn analyse_spheres(
         hcp += near(REFERENCES[1].1) as u64;
     }
     let [q4, q6, q4_weighted, q6_weighted] = order_sums.map(|o| o.estimate_with(bootstrap));
-    let phi_ratio = volume.estimate_with(bootstrap).map(|e| inverse(v, e));
+    let phi_ratio = match sizes {
+        [] => volume.estimate_with(bootstrap).map(|e| inverse(v, e)),
+        _ => filled.estimate_with(bootstrap),
+    };
     let all = ShellSummary {
         shell: "all".into(),
         spheres: spheres.estimate(),
@@ -327,15 +477,27 @@ pub fn analyse_spheres(
     };
     let count = analysed.len() as u64;
     let box_volume = sides.map(|l| l[0] * l[1] * l[2]);
+    let mean_volume = match sizes {
+        [] => v,
+        _ => (0..n).map(volume_of).sum::<f64>() / n as f64,
+    };
     let density = match box_volume {
         Some(vol) => n as f64 / vol,
-        None => phi_ratio.map_or(f64::NAN, |e| e.mean) / v,
+        None => phi_ratio.map_or(f64::NAN, |e| e.mean) / mean_volume,
     };
     let reach = match sides {
         Some(l) => 0.5 * l.iter().copied().fold(f64::INFINITY, f64::min),
         None => margin,
     };
+    let partial_rdf = match kinds(sizes) {
+        Some(k) if k.len() == 2 => {
+            partial_distributions(positions, sizes, &k, sides, &analysed, reach, density)
+        }
+        _ => Vec::new(),
+    };
     let summary = PackingSummary {
+        cells: spheres_in.cells,
+        sizes: (!sizes.is_empty()).then(|| SizeSummary::of(sizes)),
         spheres: n as u64,
         analysed: count,
         excluded: n as u64 - count,
@@ -343,11 +505,13 @@ pub fn analyse_spheres(
         contact_tol,
         overlaps: Overlaps::of(&near),
         contact_counts: integer_histogram(analysed.iter().map(|&i| each.contacts[i])),
-        phi_global: box_volume.map(|vol| n as f64 * v / vol),
+        phi_global: box_volume.map(|vol| n as f64 * mean_volume / vol),
         all,
         voronoi_neighbours: voronoi_neighbours.estimate(),
         phi,
         rdf: radial_distribution(positions, sides, &analysed, reach, density),
+        partial_rdf,
+        hidden,
         contact_curve: tolerances
             .iter()
             .zip(&curve)
@@ -429,11 +593,62 @@ fn radial_distribution(
     reach: f64,
     density: f64,
 ) -> RadialDistribution {
-    let bins = (reach / RDF_BIN).floor() as usize;
     let near = within(p, sides, reach.max(RDF_BIN));
+    pair_distribution(p, &near, sides, analysed, &|_| true, reach, density)
+}
+
+/// g_aa, g_ab and g_bb of a binary mixture of sizes `kinds` (a < b): the
+/// spheres of the second kind around the analysed ones of the first, over
+/// the second's density (the whole density times its number fraction).
+fn partial_distributions(
+    p: &[Vec3],
+    sizes: &[f64],
+    kinds: &[f64],
+    sides: Option<[f64; 3]>,
+    analysed: &[usize],
+    reach: f64,
+    density: f64,
+) -> Vec<PartialRdf> {
+    let near = within(p, sides, reach.max(RDF_BIN));
+    let mut out = Vec::new();
+    for (x, y) in [(0, 0), (0, 1), (1, 1)] {
+        let (a, b) = (kinds[x], kinds[y]);
+        let centres: Vec<usize> = analysed
+            .iter()
+            .copied()
+            .filter(|&i| sizes[i] == a)
+            .collect();
+        let fraction = sizes.iter().filter(|&&s| s == b).count() as f64 / sizes.len() as f64;
+        let rdf = pair_distribution(
+            p,
+            &near,
+            sides,
+            &centres,
+            &|j| sizes[j] == b,
+            reach,
+            density * fraction,
+        );
+        out.push(PartialRdf { a, b, rdf });
+    }
+    out
+}
+
+/// g(r) of the neighbours `counted` around `centres`, from the neighbour
+/// lists `near`, at the density of the counted ones.
+fn pair_distribution(
+    p: &[Vec3],
+    near: &[Vec<usize>],
+    sides: Option<[f64; 3]>,
+    centres: &[usize],
+    counted: &dyn Fn(usize) -> bool,
+    reach: f64,
+    density: f64,
+) -> RadialDistribution {
+    let analysed = centres;
+    let bins = (reach / RDF_BIN).floor() as usize;
     let mut counts = vec![0u64; bins];
     for &i in analysed {
-        for &j in &near[i] {
+        for &j in near[i].iter().filter(|&&j| counted(j)) {
             let bin = rdf::bin_of(norm2(&min_image(&p[i], &p[j], sides)).sqrt());
             if bin < bins {
                 counts[bin] += 1;
@@ -503,6 +718,124 @@ mod tests {
             }
         }
         (out, [nx as f64, ny as f64 * b, nz as f64 * c])
+    }
+
+    /// Rock salt of diameters 0.8 and 1.2 (mean 1), unlike neighbours
+    /// touching at 1: Laguerre cells are cubes of 0.512 (6 neighbours) and
+    /// the rest, 1.488 (18), local phi pi/6 and 0.9048/1.488; every sphere
+    /// 6 contacts, all unlike; the partial g_ab holds those 6 at r = 1.
+    #[test]
+    fn a_binary_crystal_on_laguerre_cells() {
+        let n = 4;
+        let points: Vec<Vec3> = (0..n * n * n)
+            .map(|k| [k % n, (k / n) % n, k / (n * n)].map(|x| x as f64))
+            .collect();
+        let small = |p: &Vec3| ((p[0] + p[1] + p[2]) as usize).is_multiple_of(2);
+        let sizes: Vec<f64> = points
+            .iter()
+            .map(|p| if small(p) { 0.8 } else { 1.2 })
+            .collect();
+        let spheres = Spheres {
+            positions: &points,
+            sizes: &sizes,
+            cells: CellKind::Laguerre,
+        };
+        let (s, each) = analyse_spheres(&spheres, Some([n as f64; 3]), 1e-9, 2.0, None).unwrap();
+        let ball = |d: f64| std::f64::consts::PI / 6.0 * d * d * d;
+        let phi = (ball(0.8) + ball(1.2)) / 2.0;
+        assert!((s.phi_global.unwrap() - phi).abs() < 1e-12);
+        assert!(
+            (s.all.phi_ratio.unwrap().mean - phi).abs() < 1e-12,
+            "the cells tile the box"
+        );
+        for (i, p) in points.iter().enumerate() {
+            let (volume, neighbours, local) = if small(p) {
+                (0.512, 6, std::f64::consts::PI / 6.0)
+            } else {
+                (1.488, 18, ball(1.2) / 1.488)
+            };
+            assert!((each.volume[i].unwrap() - volume).abs() < 1e-12);
+            assert!((each.phi_local[i].unwrap() - local).abs() < 1e-12);
+            assert_eq!(each.voronoi_neighbours[i], Some(neighbours));
+            assert_eq!(each.contacts[i], 6);
+        }
+        assert_eq!((s.hidden, s.all.unbounded), (0, 0));
+        let z = s.sizes.as_ref().unwrap();
+        assert_eq!((z.distinct, z.smallest, z.largest), (2, 0.8, 1.2));
+        assert!((z.polydispersity - 0.2).abs() < 1e-12);
+        let at = |g: &PartialRdf, r: f64| {
+            let b = rdf::bin_of(r);
+            g.rdf.g[b] * rdf::bin_volume(Dim::Three, b) * g.rdf.density
+        };
+        let [aa, ab, bb] = [0, 1, 2].map(|k| &s.partial_rdf[k]);
+        assert_eq!(
+            (aa.a, aa.b, ab.a, ab.b, bb.a, bb.b),
+            (0.8, 0.8, 0.8, 1.2, 1.2, 1.2)
+        );
+        assert!((at(ab, 1.0) - 6.0).abs() < 1e-9 && at(aa, 1.0) == 0.0);
+        assert!(
+            (at(aa, 2f64.sqrt()) - 12.0).abs() < 1e-9 && (at(bb, 2f64.sqrt()) - 12.0).abs() < 1e-9
+        );
+        // On Voronoi cells the same crystal is simple cubic: unit cubes.
+        let voronoi = Spheres {
+            cells: CellKind::Voronoi,
+            ..spheres
+        };
+        let (_, each) = analyse_spheres(&voronoi, Some([n as f64; 3]), 1e-9, 2.0, None).unwrap();
+        assert!(each.volume.iter().all(|v| (v.unwrap() - 1.0).abs() < 1e-12));
+    }
+
+    /// Equal spheres on Laguerre cells: exactly the Voronoi analysis,
+    /// periodic and finite.
+    #[test]
+    fn equal_spheres_on_laguerre_cells_are_the_voronoi_analysis() {
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(5);
+        let side = 8.0;
+        let points: Vec<Vec3> = (0..300)
+            .map(|_| [0, 1, 2].map(|_| rand::RngExt::random::<f64>(&mut rng) * side))
+            .collect();
+        for sides in [Some([side; 3]), None] {
+            let run = |cells| {
+                let spheres = Spheres {
+                    positions: &points,
+                    sizes: &[],
+                    cells,
+                };
+                analyse_spheres(&spheres, sides, 1e-4, 1.5, None).unwrap()
+            };
+            let (mut laguerre, each_l) = run(CellKind::Laguerre);
+            let (voronoi, each_v) = run(CellKind::Voronoi);
+            assert_eq!(laguerre.cells, CellKind::Laguerre);
+            laguerre.cells = CellKind::Voronoi;
+            assert_eq!(laguerre, voronoi, "{sides:?}");
+            assert_eq!(each_l, each_v);
+        }
+    }
+
+    /// Bidisperse spheres in a finite sample: the regular triangulation's
+    /// cells, whose volumes sum with the cut ones' to nothing in
+    /// particular; each analysed cell's local phi is its own sphere over it.
+    #[test]
+    fn unequal_spheres_in_a_finite_sample() {
+        let a = std::f64::consts::SQRT_2;
+        let points = Cubic::FaceCentred.block(5, a);
+        let sizes: Vec<f64> = (0..points.len())
+            .map(|i| if i % 2 == 0 { 0.9 } else { 1.1 })
+            .collect();
+        let spheres = Spheres {
+            positions: &points,
+            sizes: &sizes,
+            cells: CellKind::Laguerre,
+        };
+        let (s, each) = analyse_spheres(&spheres, None, 1e-9, 2.0, None).unwrap();
+        assert!(s.analysed > 0 && s.all.unbounded == 0);
+        for i in 0..points.len() {
+            if let (Some(v), Some(phi)) = (each.volume[i], each.phi_local[i]) {
+                let ball = std::f64::consts::PI / 6.0 * sizes[i].powi(3);
+                assert!((phi - ball / v).abs() < 1e-12);
+            }
+        }
+        assert_eq!(s.partial_rdf.len(), 3);
     }
 
     #[test]

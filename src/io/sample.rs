@@ -120,6 +120,8 @@ pub enum Problem {
     NotPositive(&'static str),
     #[error("packing.positions is not a list")]
     PositionsNotAList,
+    #[error("packing.diameters is not a list of positive numbers, one per position")]
+    BadDiameters,
     #[error("packing.positions[{0}] is not three finite numbers")]
     BadPosition(usize),
     #[error("{0} bytes is not a whole number of 32-byte (x, y, z, d) records")]
@@ -685,8 +687,18 @@ fn read_packing_json(path: &Path, text: &str) -> Result<Sample, SampleError> {
             }
         })
         .collect::<Result<_, _>>()?;
+    // Unequal spheres: their diameters, one per position.
+    let diameters = match p["diameters"].as_array() {
+        Some(ds) if ds.len() == positions.len() => ds
+            .iter()
+            .map(|d| d.as_f64().filter(|x| x.is_finite() && *x > 0.0))
+            .collect::<Option<Vec<f64>>>()
+            .ok_or_else(|| bad(Problem::BadDiameters))?,
+        Some(_) => return Err(bad(Problem::BadDiameters)),
+        None => vec![diameter; positions.len()],
+    };
     Ok(Sample {
-        diameters: Some(vec![diameter; positions.len()]),
+        diameters: Some(diameters),
         positions,
         sides: Some([side; 3]),
         format: "vorocage packing",
@@ -747,48 +759,60 @@ fn read_xyzd(path: &Path) -> Result<Sample, SampleError> {
     })
 }
 
-/// What is wrong with the spheres' diameter.
+/// What is wrong with the spheres' diameters.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum DiameterError {
     #[error("the diameter given must be positive, got {0}")]
     NotPositive(f64),
     #[error("the file gives no diameters; give the diameter")]
     NoneInFile,
-    #[error("sphere {index} has diameter {diameter}, sphere 0 {first}: only equal sizes are supported for now")]
-    Unequal {
-        index: usize,
-        diameter: f64,
-        first: f64,
-    },
+    #[error(
+        "sphere {index} (counting from 0) has diameter {diameter}; diameters must be positive"
+    )]
+    Bad { index: usize, diameter: f64 },
 }
 
-/// The common diameter of a sample: `given`, else the file's (all equal
-/// within 1e-12 relative, else an error: only monodisperse packings are
-/// analysed for now).
-pub fn common_diameter(sample: &Sample, given: Option<f64>) -> Result<f64, DiameterError> {
+/// The spheres' sizes: the unit of length (their common diameter, or the
+/// mean diameter when they differ) and each diameter relative to it
+/// (empty when all are equal).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SphereSizes {
+    pub unit: f64,
+    pub relative: Vec<f64>,
+}
+
+/// The sizes of a sample: all of diameter `given`, else the file's; equal
+/// within 1e-12 relative counts as equal.
+pub fn sphere_sizes(sample: &Sample, given: Option<f64>) -> Result<SphereSizes, DiameterError> {
     if let Some(d) = given {
         if !(d.is_finite() && d > 0.0) {
             return Err(DiameterError::NotPositive(d));
         }
-        return Ok(d);
+        return Ok(SphereSizes {
+            unit: d,
+            relative: Vec::new(),
+        });
     }
     let ds = sample.diameters.as_ref().ok_or(DiameterError::NoneInFile)?;
-    let first = ds[0];
-    if !(first > 0.0) {
-        return Err(DiameterError::NotPositive(first));
-    }
     if let Some((index, &diameter)) = ds
         .iter()
         .enumerate()
-        .find(|(_, x)| ((*x - first) / first).abs() > 1e-12)
+        .find(|(_, d)| !(d.is_finite() && **d > 0.0))
     {
-        return Err(DiameterError::Unequal {
-            index,
-            diameter,
-            first,
+        return Err(DiameterError::Bad { index, diameter });
+    }
+    let first = ds[0];
+    if ds.iter().all(|d| ((d - first) / first).abs() <= 1e-12) {
+        return Ok(SphereSizes {
+            unit: first,
+            relative: Vec::new(),
         });
     }
-    Ok(first)
+    let unit = ds.iter().sum::<f64>() / ds.len() as f64;
+    Ok(SphereSizes {
+        unit,
+        relative: ds.iter().map(|d| d / unit).collect(),
+    })
 }
 
 #[cfg(test)]
@@ -832,7 +856,7 @@ mod tests {
         for path in [&cols, &xyz, &dump, &xyzd] {
             let s = read_sample(path).unwrap();
             assert_eq!(s.positions, points, "{}", s.format);
-            assert_eq!(common_diameter(&s, None).unwrap(), 1.0);
+            assert_eq!(sphere_sizes(&s, None).unwrap().unit, 1.0);
             assert_eq!(s.sides, (path != &cols).then_some([4.0; 3]), "{}", s.format);
         }
     }
@@ -879,12 +903,16 @@ mod tests {
             .ends_with("bad.txt:2: \"oops\" is not a number"));
         let p = temp("mixed.txt", b"0 0 0 1\n2 2 2 1.5\n");
         let s = read_sample(&p).unwrap();
+        let sizes = sphere_sizes(&s, None).unwrap();
+        assert_eq!(sizes.unit, 1.25);
+        assert_eq!(sizes.relative, [0.8, 1.2]);
+        assert_eq!(sphere_sizes(&s, Some(2.0)).unwrap().relative, [0.0; 0]);
+        let p = temp("negative.txt", b"0 0 0 1\n2 2 2 -1\n");
         assert_eq!(
-            common_diameter(&s, None),
-            Err(DiameterError::Unequal {
+            sphere_sizes(&read_sample(&p).unwrap(), None),
+            Err(DiameterError::Bad {
                 index: 1,
-                diameter: 1.5,
-                first: 1.0
+                diameter: -1.0
             })
         );
         let p = temp("short.xyzd", &[0u8; 40]);

@@ -30,27 +30,65 @@ use crate::relax::tuning::{fire, CHUNK, RELAX_PARALLEL_FROM, SKIN};
 use pair_list::{separation, PairList, Sides};
 use serde::{Deserialize, Serialize};
 
-/// What is minimised: spheres of diameter `diameter` in open space or a
-/// periodic box, the first `fixed` held in place, and, in open space, a
-/// harmonic trap of stiffness `trap` pulling every moving sphere towards
-/// the origin (energy trap |p|^2 / 2; 0 for none).
+/// What is minimised: spheres of diameter `diameter` (times `sizes[i]`
+/// for sphere i when `sizes` is not empty) in open space or a periodic
+/// box, the first `fixed` held in place, and, in open space, a harmonic
+/// trap of stiffness `trap` pulling every moving sphere towards the origin
+/// (energy trap |p|^2 / 2; 0 for none).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct System {
+pub struct System<'a> {
     pub sides: Sides,
     pub diameter: f64,
+    pub sizes: &'a [f64],
     pub fixed: usize,
     pub trap: f64,
 }
 
-impl System {
+impl System<'static> {
     /// Equal spheres, none held, no trap.
-    pub fn spheres(sides: Sides, diameter: f64) -> System {
+    pub fn spheres(sides: Sides, diameter: f64) -> System<'static> {
         System {
             sides,
             diameter,
+            sizes: &[],
             fixed: 0,
             trap: 0.0,
         }
+    }
+}
+
+impl System<'_> {
+    /// The smallest and largest size (1 for equal spheres).
+    fn size_range(&self) -> (f64, f64) {
+        self.sizes
+            .iter()
+            .fold((1.0f64, 1.0f64), |(lo, hi), &s| (lo.min(s), hi.max(s)))
+    }
+
+    /// FIRE's largest step: [`fire::DT_MAX`] for equal spheres; for unequal
+    /// ones the same stability bound 2 / sqrt(2 z) with z bounded by the
+    /// caps the smallest spheres cut on the largest's sphere of contact
+    /// (at most 2 / (1 - cos t) of half-angle t, sin t = s / (S + s)),
+    /// with a 2 % margin. Unit masses: only the step depends on the sizes.
+    fn dt_max(&self) -> f64 {
+        if self.sizes.is_empty() {
+            return fire::DT_MAX;
+        }
+        let (lo, hi) = self.size_range();
+        let sin = lo / (lo + hi);
+        let contacts = (2.0 / (1.0 - (1.0 - sin * sin).sqrt())).floor();
+        fire::DT_MAX.min(0.98 * 2.0 / (2.0 * contacts).sqrt())
+    }
+}
+
+/// The contact distance of spheres i and j: the system's diameter for
+/// equal spheres, else their mean diameter.
+#[inline]
+pub fn contact(d: f64, sizes: &[f64], i: usize, j: usize) -> f64 {
+    if sizes.is_empty() {
+        d
+    } else {
+        d * 0.5 * (sizes[i] + sizes[j])
     }
 }
 
@@ -113,7 +151,8 @@ pub struct Relaxation {
     pub iterations: u64,
     /// U = sum over pairs of (1 - r/d)^2, per sphere.
     pub energy: f64,
-    /// Largest overlap left, relative to the diameter.
+    /// Largest overlap left, relative to the diameter (the system's, not
+    /// a pair's).
     pub max_overlap: f64,
 }
 
@@ -171,6 +210,7 @@ fn forces(
     let System {
         sides,
         diameter: d,
+        sizes,
         fixed,
         trap,
     } = *system;
@@ -195,9 +235,10 @@ fn forces(
                 let j = j as usize;
                 let x = separation(&p[j], &pi, sides); // from j to i
                 let r = norm2(&x).sqrt();
+                let dij = contact(d, sizes, i, j);
                 // Without a branch on touching: most of the row does,
                 // unpredictably.
-                let overlap = if d > r { d - r } else { 0.0 };
+                let overlap = if dij > r { dij - r } else { 0.0 };
                 let (push, x) = if r > 0.0 {
                     (overlap / r, x)
                 } else {
@@ -286,7 +327,16 @@ pub fn minimise(p: &mut [Vec3], system: &System, params: &RelaxParams) -> Relaxa
     let mut order: Vec<u32> = (0..fixed as u32).collect();
     order.extend(hilbert_order(&p[fixed..]).iter().map(|&i| i + fixed as u32));
     let mut q: Vec<Vec3> = order.iter().map(|&i| p[i as usize]).collect();
-    let relaxation = minimise_in_order(&mut q, system, params);
+    let sizes: Vec<f64> = if system.sizes.is_empty() {
+        Vec::new()
+    } else {
+        order.iter().map(|&i| system.sizes[i as usize]).collect()
+    };
+    let in_order = System {
+        sizes: &sizes,
+        ..*system
+    };
+    let relaxation = minimise_in_order(&mut q, &in_order, params);
     if let Some(l) = &system.sides {
         pair_list::wrap(&mut q, l);
     }
@@ -300,7 +350,11 @@ fn minimise_in_order(p: &mut [Vec3], system: &System, params: &RelaxParams) -> R
     use fire::*;
     let n = p.len();
     let (sides, d, fixed) = (&system.sides, system.diameter, system.fixed);
-    let mut list = PairList::build(p, sides, d, SKIN * d);
+    let sizes = system.sizes;
+    // Overlaps within the tolerance of the smallest sphere's diameter.
+    let (smallest, _) = system.size_range();
+    let dt_max = system.dt_max();
+    let mut list = PairList::build(p, sides, d, sizes, SKIN * d);
     let mut v = vec![[0.0; 3]; n];
     let mut f = vec![[0.0; 3]; n];
     let mut pair_force = vec![[0.0; 3]; list.upper.len()];
@@ -308,7 +362,7 @@ fn minimise_in_order(p: &mut [Vec3], system: &System, params: &RelaxParams) -> R
     let (mut dt, mut alpha, mut uphill_free) = (DT_START, ALPHA_START, 0u32);
     let (mut iterations, mut window_energy) = (0, f64::INFINITY);
     let outcome = loop {
-        if system.trap == 0.0 && pass.max_overlap <= params.overlap * d {
+        if system.trap == 0.0 && pass.max_overlap <= params.overlap * d * smallest {
             break Outcome::Relaxed;
         }
         let mean_force = pass.overlap_sum / pass.overlaps as f64;
@@ -336,7 +390,7 @@ fn minimise_in_order(p: &mut [Vec3], system: &System, params: &RelaxParams) -> R
         } else {
             uphill_free += 1;
             if uphill_free > DELAY {
-                dt = (dt * F_INC).min(DT_MAX);
+                dt = (dt * F_INC).min(dt_max);
                 alpha *= F_ALPHA;
             }
         }
@@ -352,7 +406,7 @@ fn minimise_in_order(p: &mut [Vec3], system: &System, params: &RelaxParams) -> R
             0.0
         };
         if step(p, &mut v, &f, &list, fixed, dt, alpha, mix, reset) {
-            list = PairList::build(p, sides, d, SKIN * d);
+            list = PairList::build(p, sides, d, sizes, SKIN * d);
             pair_force.resize(list.upper.len(), [0.0; 3]);
         }
         pass = forces(p, &v, &mut f, &mut pair_force, &list, system);
@@ -455,6 +509,50 @@ mod tests {
         assert!(p
             .iter()
             .all(|q| q.iter().all(|&x| (0.0..side).contains(&x))));
+    }
+
+    /// Spheres of two sizes (1.4 : 1) relax to the tolerance of the
+    /// smallest, each pair at its own contact distance; the step bound
+    /// falls below the equal spheres'.
+    #[test]
+    fn unequal_spheres_relax_pair_by_pair() {
+        let (n, side) = (400, 8.0f64);
+        let sizes: Vec<f64> = (0..n).map(|i| if i % 2 == 0 { 1.4 } else { 1.0 }).collect();
+        let cubes = sizes.iter().map(|s| s * s * s).sum::<f64>() / n as f64;
+        let d = (0.5 * 6.0 / std::f64::consts::PI * side.powi(3) / (n as f64 * cubes)).cbrt();
+        let mut p = random(n, side, 4);
+        let sides = Some([side; 3]);
+        let system = System {
+            sizes: &sizes,
+            ..System::spheres(sides, d)
+        };
+        assert!(system.dt_max() < fire::DT_MAX);
+        let params = RelaxParams::default();
+        let r = minimise(&mut p, &system, &params);
+        assert_eq!(r.outcome, Outcome::Relaxed, "{r:?}");
+        let mut worst: f64 = 0.0;
+        for i in 0..n {
+            for j in 0..i {
+                let r = norm2(&separation(&p[i], &p[j], &sides)).sqrt();
+                worst = worst.max(contact(d, &sizes, i, j) - r);
+            }
+        }
+        assert!(worst <= params.overlap * d, "{worst}");
+        // Unlike pairs overlapping by less than like pairs of the large
+        // ones would: the pair's own contact distance is what is removed.
+        let (i, j) = (0..n)
+            .flat_map(|i| (0..i).map(move |j| (i, j)))
+            .filter(|&(i, j)| sizes[i] != sizes[j])
+            .min_by(|a, b| {
+                let r = |(i, j): (usize, usize)| norm2(&separation(&p[i], &p[j], &sides));
+                r(*a).total_cmp(&r(*b))
+            })
+            .unwrap();
+        let r = norm2(&separation(&p[i], &p[j], &sides)).sqrt();
+        assert!(
+            r < 1.4 * d,
+            "an unlike pair closer than two large spheres may be"
+        );
     }
 
     /// At phi 0.75, above any random packing's jamming density, the energy

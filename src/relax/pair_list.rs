@@ -8,6 +8,7 @@
 //! needs one comparison per axis instead of a rounding.
 
 use crate::geom::vector::{norm2, sub, Vec3};
+use crate::relax::contact;
 use crate::relax::tuning::{CHUNK, RELAX_PARALLEL_FROM};
 use rayon::prelude::*;
 
@@ -57,11 +58,14 @@ pub struct PairList {
 }
 
 impl PairList {
-    /// The pairs closer than `reach` = `contact` + `skin`. Periodic
-    /// positions are wrapped into the box first. The reach must be below
+    /// The pairs closer than their contact distance plus `skin` (the
+    /// contact distance `d`, or `d` times the mean of the pair's `sizes`
+    /// when it is not empty; [`crate::relax::contact`]). Periodic positions
+    /// are wrapped into the box first. The largest reach must be below
     /// half the smallest side, so that a pair meets through one image.
-    pub fn build(p: &mut [Vec3], sides: &Sides, contact: f64, skin: f64) -> PairList {
-        let reach = contact + skin;
+    pub fn build(p: &mut [Vec3], sides: &Sides, d: f64, sizes: &[f64], skin: f64) -> PairList {
+        let largest = sizes.iter().copied().fold(1.0f64, f64::max);
+        let reach = d * largest + skin;
         if let Some(l) = sides {
             assert!(
                 reach < 0.5 * l.iter().copied().fold(f64::INFINITY, f64::min),
@@ -77,6 +81,7 @@ impl PairList {
             for i in range {
                 let before = list.len();
                 grid.visit(&p[i], |j| {
+                    let reach = contact(d, sizes, i, j) + skin;
                     if j > i && norm2(&separation(&p[i], &p[j], sides)) < reach * reach {
                         list.push(j as u32);
                     }
@@ -283,7 +288,7 @@ mod tests {
             .collect();
         for sides in [None, Some([11.0, 9.0, 10.0])] {
             let mut q = p.clone();
-            let list = PairList::build(&mut q, &sides, 1.0, 0.3);
+            let list = PairList::build(&mut q, &sides, 1.0, &[], 0.3);
             let mut found: Vec<(usize, usize)> = (0..q.len())
                 .flat_map(|i| list.row(i).iter().map(move |&j| (i, j as usize)))
                 .collect();

@@ -21,7 +21,7 @@ pub fn sweep(
     max_sweeps: u32,
 ) -> (bool, u32) {
     let tol = overlap * d;
-    let mut list = PairList::build(p, sides, d, SWEEP_SKIN * d);
+    let mut list = PairList::build(p, sides, d, &[], SWEEP_SKIN * d);
     for sweep in 1..=max_sweeps {
         let mut worst: f64 = 0.0;
         for i in 0..p.len() {
@@ -57,7 +57,7 @@ pub fn sweep(
             return (true, sweep);
         }
         if list.stale(p) {
-            list = PairList::build(p, sides, d, SWEEP_SKIN * d);
+            list = PairList::build(p, sides, d, &[], SWEEP_SKIN * d);
         }
     }
     (false, max_sweeps)

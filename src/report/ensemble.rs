@@ -1,6 +1,7 @@
 //! The readable summary table of an ensemble.
 
-use crate::analysis::packing::{FramesPooled, PackingSummary};
+use crate::analysis::packing::{CellKind, FramesPooled, PackingSummary, MAX_KINDS};
+use crate::analysis::rdf::RadialDistribution;
 use crate::analysis::stats::{Estimate, LEVEL};
 use crate::analysis::summary::ShellSummary;
 use crate::cluster::mcm::{Mcm, Protocol};
@@ -113,6 +114,45 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
     if let Some(phi) = s.phi_global {
         let _ = writeln!(out, "global volume fraction {phi:.6}");
     }
+    let cells = match s.cells {
+        CellKind::Voronoi => "Voronoi",
+        CellKind::Laguerre => "Laguerre",
+    };
+    if let Some(z) = &s.sizes {
+        let kinds = match z.distinct {
+            1 => "one size".to_string(),
+            k if k as usize <= MAX_KINDS => format!("{k} sizes"),
+            _ => "continuous sizes".to_string(),
+        };
+        let _ = writeln!(
+            out,
+            "unequal spheres ({kinds}): diameters {:.4} to {:.4} of the mean, polydispersity {:.4}; local phi = v_i / V_i over {cells} cells; gaps relative to each pair's mean diameter",
+            z.smallest, z.largest, z.polydispersity
+        );
+    } else if s.cells == CellKind::Laguerre {
+        let _ = writeln!(
+            out,
+            "local phi over Laguerre cells (of equal spheres: the Voronoi cells)"
+        );
+    }
+    if s.hidden > 0 {
+        let _ = writeln!(
+            out,
+            "{} spheres have no Laguerre cell (hidden by larger ones) and are left out of the cell statistics",
+            s.hidden
+        );
+    }
+    for p in &s.partial_rdf {
+        if let Some((r, g)) = first_peak(&p.rdf) {
+            let _ = writeln!(
+                out,
+                "g({:.4}, {:.4}): first peak {g:.2} at r = {r:.3} (contact at {:.4})",
+                p.a,
+                p.b,
+                0.5 * (p.a + p.b)
+            );
+        }
+    }
     let o = &s.overlaps;
     if o.pairs > 0 {
         let _ = writeln!(
@@ -141,7 +181,7 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
     );
     let _ = writeln!(
         out,
-        "Voronoi neighbours {}; fcc-like {:.4}, hcp-like {:.4} ((Q4, Q6) within {} of the reference); contacts: gaps below {:e}; errors over spheres",
+        "{cells} neighbours {}; fcc-like {:.4}, hcp-like {:.4} ((Q4, Q6) within {} of the reference); contacts: gaps below {:e}; errors over spheres",
         show(&s.voronoi_neighbours, 3),
         s.crystalline.fcc,
         s.crystalline.hcp,
@@ -191,6 +231,16 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
         );
     }
     out
+}
+
+/// The highest bin of g(r) and where it is: the first peak of a dense
+/// packing (None when g is empty).
+fn first_peak(rdf: &RadialDistribution) -> Option<(f64, f64)> {
+    rdf.r
+        .iter()
+        .zip(&rdf.g)
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(&r, &g)| (r, g))
 }
 
 /// The counting columns a method has: unbounded cells for all, spheres

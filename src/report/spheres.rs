@@ -35,7 +35,7 @@ enum Value {
 }
 
 /// The row of sphere `i`: `file_positions` in the file's coordinates,
-/// `d` the diameter.
+/// `d` the unit of length (the diameter, or the mean of unequal ones).
 fn row(i: usize, file_positions: &[Vec3], d: f64, each: &PerSphere) -> [Value; 16] {
     use Value::*;
     let opt = |x: Option<f64>| x.map_or(Missing, Number);
@@ -46,7 +46,7 @@ fn row(i: usize, file_positions: &[Vec3], d: f64, each: &PerSphere) -> [Value; 1
         Number(p[0]),
         Number(p[1]),
         Number(p[2]),
-        Number(d),
+        Number(d * each.size[i]),
         opt(each.volume[i].map(|v| v * d * d * d)),
         opt(each.phi_local[i]),
         Count(each.contacts[i] as u64),

@@ -263,7 +263,8 @@ pub fn gather(
         Some(p) => p,
         None => {
             eprintln!("report: packing of {PACKING_SPHERES} spheres");
-            let p = pack(&PackingParams::new(PACKING_SPHERES, 1), &|_, _| {});
+            let p = pack(&PackingParams::new(PACKING_SPHERES, 1), &|_, _| {})
+                .expect("equal spheres, enough of them");
             let path = dir.join("packing.json");
             let json = serde_json::json!({"schema": "vorocage-packing/1", "packing": &p});
             write_atomic(

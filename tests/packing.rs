@@ -146,14 +146,43 @@ fn a_generated_packing_analysed_from_two_formats() {
 fn analyze_refuses_what_it_cannot_read() {
     let dir = fresh_dir("packing-bad");
     std::fs::write(
-        dir.join("poly.txt"),
-        "0 0 0 1\n3 0 0 1.2\n0 3 0 1\n0 0 3 1\n3 3 3 1\n",
+        dir.join("negative.txt"),
+        "0 0 0 1\n3 0 0 -1.2\n0 3 0 1\n0 0 3 1\n3 3 3 1\n",
     )
     .unwrap();
+    std::fs::write(dir.join("sizes.txt"), "1.0 1.4\n1.2 zero\n").unwrap();
     std::fs::write(dir.join("bare.txt"), "0 0 0\n3 0 0\n0 3 0\n0 0 3\n3 3 3\n").unwrap();
     std::fs::write(dir.join("broken.txt"), "0 0 0 1\n1 x 0 1\n").unwrap();
     for (args, expect) in [
-        (vec!["analyze", "poly.txt"], "only equal sizes"),
+        (
+            vec!["analyze", "negative.txt"],
+            "sphere 1 (counting from 0) has diameter -1.2",
+        ),
+        (
+            vec!["analyze", "negative.txt", "--cells", "power"],
+            "neither voronoi nor laguerre",
+        ),
+        (
+            vec!["packing", "--bidisperse", "0.5:0.5"],
+            "ratio must be at least 1",
+        ),
+        (vec!["packing", "--bidisperse", "1.4"], "RATIO:FRACTION"),
+        (vec!["packing", "--dist", "gauss:0.2"], "lognormal:SIGMA"),
+        (vec!["packing", "--dist", "lognormal:3"], "at most 1"),
+        (
+            vec!["packing", "--diameters", "sizes.txt"],
+            "sizes.txt:2: \"zero\"",
+        ),
+        (
+            vec![
+                "packing",
+                "--dist",
+                "lognormal:0.1",
+                "--bidisperse",
+                "1.4:0.5",
+            ],
+            "cannot be used with",
+        ),
         (vec!["analyze", "bare.txt"], "--diameter"),
         (vec!["analyze", "broken.txt"], "broken.txt:2"),
         (vec!["analyze", "missing.txt"], "missing.txt"),
@@ -417,4 +446,121 @@ fn per_sphere_tables_from_xyzd_and_a_trajectory() {
             eprintln!("skipped the Python csv check: python3 not found ({e})");
         }
     }
+}
+
+/// A bidisperse packing as a user makes it, and its analysis: Laguerre
+/// cells tile the box (the ratio phi is the global one), both sizes in the
+/// per-sphere table, the partial g(r) peaked at each pair's contact; the
+/// same sizes from a file of diameters give the same packing.
+#[test]
+fn a_bidisperse_packing_analysed_on_laguerre_cells() {
+    let dir = fresh_dir("packing-bidisperse");
+    let run = |args: &[&str]| {
+        let (ok, out, err) = vorocage(&dir, args);
+        assert!(ok, "{args:?}: {err}");
+        out
+    };
+    let args = [
+        "packing",
+        "--n",
+        "120",
+        "--seed",
+        "2",
+        "--bidisperse",
+        "1.4:0.5",
+    ];
+    let out = run(&[&args[..], &["--out", "b.json"]].concat());
+    assert!(
+        out.contains("diameters from 0.8333 to 1.1667 of the mean"),
+        "{out}"
+    );
+    let p = json(&dir, "b.json")["packing"].clone();
+    let ds: Vec<f64> = p["diameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(ds.len(), 120);
+    let phi = p["phi"].as_f64().unwrap();
+
+    let table = run(&[
+        "analyze",
+        "b.xyz",
+        "--out",
+        "a.json",
+        "--per-sphere",
+        "s.csv",
+    ]);
+    assert!(
+        table.contains("unequal spheres (2 sizes)") && table.contains("Laguerre neighbours"),
+        "{table}"
+    );
+    let s = json(&dir, "a.json")["summary"].clone();
+    assert_eq!(s["cells"], "laguerre");
+    assert!((s["phi_global"].as_f64().unwrap() - phi).abs() < 1e-12);
+    let ratio = s["all"]["phi_ratio"]["mean"].as_f64().unwrap();
+    assert!((ratio - phi).abs() < 1e-12, "{ratio} {phi}");
+    let partial = s["partial_rdf"].as_array().unwrap();
+    assert_eq!(partial.len(), 3);
+    for g in partial {
+        let contact = 0.5 * (g["a"].as_f64().unwrap() + g["b"].as_f64().unwrap());
+        let rdf = &g["rdf"];
+        let (r, values) = (rdf["r"].as_array().unwrap(), rdf["g"].as_array().unwrap());
+        let peak = (0..r.len())
+            .max_by(|&i, &j| {
+                values[i]
+                    .as_f64()
+                    .unwrap()
+                    .total_cmp(&values[j].as_f64().unwrap())
+            })
+            .unwrap();
+        let width = rdf["bin_width"].as_f64().unwrap();
+        assert!((r[peak].as_f64().unwrap() - contact).abs() <= width, "{g}");
+    }
+    let csv = std::fs::read_to_string(dir.join("s.csv")).unwrap();
+    let mut sizes: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(4).unwrap())
+        .collect();
+    sizes.sort_unstable();
+    sizes.dedup();
+    assert_eq!(sizes.len(), 2, "{sizes:?}");
+
+    // The packing's JSON reads the same; Voronoi cells on request.
+    let from_json = run(&["analyze", "b.json", "--out", "j.json"]);
+    assert!(
+        from_json.contains("unequal spheres (2 sizes)"),
+        "{from_json}"
+    );
+    assert_eq!(json(&dir, "j.json")["summary"]["all"], s["all"]);
+    run(&["analyze", "b.xyz", "--cells", "voronoi", "--out", "v.json"]);
+    let v = json(&dir, "v.json")["summary"].clone();
+    assert_eq!(v["cells"], "voronoi");
+    assert!((v["all"]["phi_ratio"]["mean"].as_f64().unwrap() - phi).abs() < 1e-12);
+    assert_ne!(v["all"]["phi_mean"], s["all"]["phi_mean"]);
+
+    // The same sizes, given one per sphere.
+    let text: String = (0..120)
+        .map(|i| if i < 60 { "1.4\n" } else { "1 # small\n" })
+        .collect();
+    std::fs::write(dir.join("d.txt"), text).unwrap();
+    run(&[
+        "packing",
+        "--diameters",
+        "d.txt",
+        "--seed",
+        "2",
+        "--out",
+        "g.json",
+    ]);
+    let g = json(&dir, "g.json")["packing"].clone();
+    assert_eq!(g["positions"], p["positions"]);
+    assert_eq!(g["diameters"], p["diameters"]);
+    let (ok, _, err) = vorocage(&dir, &["packing", "--diameters", "d.txt", "--n", "100"]);
+    assert!(
+        !ok && err.contains("--n 100, but --diameters gives 120"),
+        "{err}"
+    );
 }

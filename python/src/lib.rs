@@ -10,6 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 use vorocage::analysis::contacts::contact_shells;
+use vorocage::analysis::packing::CellKind;
 use vorocage::analysis::stats::Bootstrap;
 use vorocage::analyze::{analyse_sample, AnalyzeOptions, Remedy};
 use vorocage::cluster::mcm::Protocol;
@@ -18,7 +19,7 @@ use vorocage::ensemble::{self as ensembles, Config, MethodOptions};
 use vorocage::geom::predicates::Arithmetic;
 use vorocage::geom::Dim;
 use vorocage::io::sample::Sample;
-use vorocage::packing::{pack, PackingParams};
+use vorocage::packing::{pack, PackingParams, Sizes};
 use vorocage::report::spheres::per_sphere_json;
 use vorocage::voronoi::{
     cells_by_parts, laguerre_table, periodic_parallelogram_cells, periodic_table, planar_cells,
@@ -249,17 +250,19 @@ fn cells_dict(py: Python<'_>, rows: Csr, areas: bool) -> PyResult<Bound<'_, PyDi
     Ok(out)
 }
 
-/// `vorocage analyze` on `points` (n x 3) of spheres of diameter
-/// `diameter`: the JSON text of the CLI's `--out` without its `source`
+/// `vorocage analyze` on `points` (n x 3) of spheres of `diameters` (one
+/// per point) on `cells` ("voronoi", "laguerre" or None for the CLI's
+/// default): the JSON text of the CLI's `--out` without its `source`
 /// (`summary` and `spheres`), the warnings raised as Python warnings.
 #[pyfunction]
-#[pyo3(signature = (points, sides=None, diameter=1.0, contact_tol=1e-4, margin=2.0, soft=false, bootstrap=1000, threads=None))]
+#[pyo3(signature = (points, diameters, sides=None, cells=None, contact_tol=1e-4, margin=2.0, soft=false, bootstrap=1000, threads=None))]
 #[allow(clippy::too_many_arguments)]
 fn analyze(
     py: Python<'_>,
     points: PyReadonlyArray2<'_, f64>,
+    diameters: Vec<f64>,
     sides: Option<[f64; 3]>,
-    diameter: f64,
+    cells: Option<&str>,
     contact_tol: f64,
     margin: f64,
     soft: bool,
@@ -269,6 +272,23 @@ fn analyze(
     if points.shape()[1] != 3 {
         return Err(value_error("analyze takes n x 3 points (spheres)"));
     }
+    if diameters.len() != points.shape()[0] {
+        return Err(value_error(format!(
+            "{} diameters for {} points",
+            diameters.len(),
+            points.shape()[0]
+        )));
+    }
+    let cells = match cells {
+        None => None,
+        Some("voronoi") => Some(CellKind::Voronoi),
+        Some("laguerre") => Some(CellKind::Laguerre),
+        Some(other) => {
+            return Err(value_error(format!(
+                "cells must be \"voronoi\" or \"laguerre\", got {other:?}"
+            )))
+        }
+    };
     if !(contact_tol > 0.0 && contact_tol < 1.0) {
         return Err(value_error(format!(
             "contact_tol must be in (0, 1), got {contact_tol}"
@@ -294,7 +314,7 @@ fn analyze(
         .collect();
     let sample = Sample {
         positions,
-        diameters: None,
+        diameters: Some(diameters),
         sides,
         format: "numpy",
         lines: None,
@@ -306,8 +326,8 @@ fn analyze(
     let options = AnalyzeOptions {
         sides,
         contact_tol,
-        diameter: Some(diameter),
-        cells: None,
+        diameter: None,
+        cells,
         margin,
         finite: false,
         soft,
@@ -474,18 +494,41 @@ fn cluster<'py>(
     Ok(out)
 }
 
-/// A modified-MCM packing of `n` spheres, as `vorocage packing` makes it:
-/// the JSON text of its `packing` object.
+/// A modified-MCM packing of `n` spheres, as `vorocage packing` makes it,
+/// of equal sizes or as `bidisperse` (ratio, fraction), `lognormal`
+/// (sigma) or `diameters` (one per sphere) say: the JSON text of its
+/// `packing` object.
 #[pyfunction]
-#[pyo3(signature = (n=1000, seed=1, threads=None))]
-fn packing(py: Python<'_>, n: usize, seed: u64, threads: Option<usize>) -> PyResult<String> {
+#[pyo3(signature = (n, seed=1, threads=None, bidisperse=None, lognormal=None, diameters=None))]
+fn packing(
+    py: Python<'_>,
+    n: usize,
+    seed: u64,
+    threads: Option<usize>,
+    bidisperse: Option<(f64, f64)>,
+    lognormal: Option<f64>,
+    diameters: Option<Vec<f64>>,
+) -> PyResult<String> {
     if n < 32 {
         return Err(value_error(format!("n must be at least 32, got {n}")));
     }
-    let p = detached(py, threads, || {
-        pack(&PackingParams::new(n, seed), &|_, _| {})
-    })?
-    .map_err(|e| value_error(e.to_string()))?;
+    let sizes = match (bidisperse, lognormal, diameters) {
+        (None, None, None) => Sizes::Equal,
+        (Some((ratio, fraction)), None, None) => Sizes::Bidisperse { ratio, fraction },
+        (None, Some(sigma), None) => Sizes::Lognormal { sigma },
+        (None, None, Some(diameters)) => Sizes::Given { diameters },
+        _ => {
+            return Err(value_error(
+                "give at most one of bidisperse=, lognormal= and diameters=",
+            ))
+        }
+    };
+    let params = PackingParams {
+        sizes,
+        ..PackingParams::new(n, seed)
+    };
+    let p = detached(py, threads, || pack(&params, &|_, _| {}))?
+        .map_err(|e| value_error(e.to_string()))?;
     Ok(serde_json::to_string(&p).expect("packings serialise"))
 }
 

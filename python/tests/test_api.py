@@ -35,6 +35,39 @@ def test_analyze_equals_the_cli(tmp_path, vorocage_bin):
         np.testing.assert_array_equal(ours["spheres"][name].astype(np.float64), expected)
 
 
+def test_a_bidisperse_packing_equals_the_cli(tmp_path, vorocage_bin):
+    subprocess.run(
+        [vorocage_bin, "packing", "--n", "100", "--seed", "2", "--bidisperse", "1.4:0.5",
+         "--out", "b.json"],
+        cwd=tmp_path, check=True, capture_output=True,
+    )
+    cli = json.loads((tmp_path / "b.json").read_text())["packing"]
+    p = vorocage.packing(100, seed=2, bidisperse=(1.4, 0.5))
+    np.testing.assert_array_equal(p["positions"], np.array(cli["positions"]))
+    np.testing.assert_array_equal(p["diameters"], np.array(cli["diameters"]))
+    same = vorocage.packing(seed=2, diameters=[1.4] * 50 + [1.0] * 50)
+    np.testing.assert_array_equal(same["positions"], p["positions"])
+    subprocess.run(
+        [vorocage_bin, "analyze", "b.json", "--out", "a.json"],
+        cwd=tmp_path, check=True, capture_output=True,
+    )
+    expected = json.loads((tmp_path / "a.json").read_text())["summary"]
+    ours = vorocage.analyze(p["positions"], box=p["box"], diameters=p["diameters"])
+    assert dumps(ours["summary"]) == dumps(expected)
+    assert ours["summary"]["cells"] == "laguerre"
+    assert ours["summary"]["all"]["phi_ratio"]["mean"] == pytest.approx(p["phi"], rel=1e-12)
+    np.testing.assert_array_equal(ours["spheres"]["diameter"], p["diameters"])
+    voronoi = vorocage.analyze(p["positions"], box=p["box"], diameters=p["diameters"],
+                               cells="voronoi")
+    assert voronoi["summary"]["cells"] == "voronoi"
+    with pytest.raises(ValueError, match="voronoi"):
+        vorocage.analyze(p["positions"], box=p["box"], cells="power")
+    with pytest.raises(ValueError, match="at most one"):
+        vorocage.packing(100, bidisperse=(1.4, 0.5), lognormal=0.2)
+    with pytest.raises(ValueError, match="ratio"):
+        vorocage.packing(100, bidisperse=(0.5, 0.5))
+
+
 def test_ensemble_equals_the_cli(tmp_path, vorocage_bin):
     subprocess.run(
         [vorocage_bin, "ensemble", "--method", "park", "--clusters", "40", "--seed", "7",

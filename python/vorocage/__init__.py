@@ -132,25 +132,24 @@ def _spheres(columns):
 
 
 def analyze(points, box=None, diameters=None, contact_tol=1e-4, margin=2.0, soft=False,
-            bootstrap=1000, threads=None):
+            bootstrap=1000, threads=None, cells=None):
     """``vorocage analyze`` on sphere centres ``points`` (n x 3): a dict with
     ``summary`` (the fields of the CLI's JSON) and ``spheres`` (per-sphere
-    arrays: volume, phi_local, contacts, voronoi_neighbours, q4, q6,
+    arrays: diameter, volume, phi_local, contacts, voronoi_neighbours, q4, q6,
     q4_weighted, q6_weighted, rattler, locally_jammed, excluded). Without a
     box the sample is finite and spheres within ``margin`` diameters of its
-    edge are left out; overlaps count as contacts and warn unless ``soft``."""
+    edge are left out; overlaps count as contacts and warn unless ``soft``.
+    ``diameters``: one number for all spheres (default 1) or one per sphere;
+    unequal ones are analysed on Laguerre cells unless ``cells="voronoi"``."""
     p = _points(points, dims=(3,))
-    if diameters is None:
-        d = 1.0
-    else:
-        ds = np.asarray(diameters, dtype=np.float64).ravel()
-        if ds.size == 0 or np.ptp(ds) != 0:
-            raise ValueError("diameters must all be equal for now (polydisperse analysis is to come)")
-        d = float(ds[0])
-        if not (np.isfinite(d) and d > 0):
-            raise ValueError(f"the diameter must be positive, got {d}")
+    ds = np.asarray(1.0 if diameters is None else diameters, dtype=np.float64).ravel()
+    if ds.size == 1:
+        ds = np.full(len(p), ds[0])
+    if ds.size != len(p):
+        raise ValueError(f"{ds.size} diameters for {len(p)} points: give one or one per point")
     result = json.loads(
-        _vorocage.analyze(p, _box(box, tilted=False), d, contact_tol, margin, soft, bootstrap, threads)
+        _vorocage.analyze(p, ds.tolist(), _box(box, tilted=False), cells, contact_tol, margin,
+                          soft, bootstrap, threads)
     )
     result["spheres"] = _spheres(result["spheres"])
     return result
@@ -180,13 +179,22 @@ def cluster(method, seed=1, index=0, dim=3, shells=3):
     return _vorocage.cluster(method, seed, index, dim, shells)
 
 
-def packing(n=1000, seed=1, threads=None):
+def packing(n=1000, seed=1, threads=None, bidisperse=None, lognormal=None, diameters=None):
     """A dense random packing of ``n`` spheres in a periodic cube by the
     modified mechanical contraction method, as ``vorocage packing`` makes
     it: a dict with ``positions`` (n x 3 array), ``box`` (three sides),
-    ``diameter``, ``phi`` and the rest of the CLI's ``packing`` JSON."""
-    result = json.loads(_vorocage.packing(n, seed, threads))
+    ``diameter``, ``phi`` and the rest of the CLI's ``packing`` JSON.
+    Unequal spheres: ``bidisperse=(ratio, fraction)``, ``lognormal=sigma``
+    or ``diameters`` (one per sphere, n is their count); then ``diameters``
+    is an array of each sphere's diameter."""
+    if diameters is not None:
+        diameters = np.asarray(diameters, dtype=np.float64).ravel()
+        n = len(diameters)
+        diameters = diameters.tolist()
+    result = json.loads(_vorocage.packing(n, seed, threads, bidisperse, lognormal, diameters))
     result["positions"] = np.array(result["positions"], dtype=np.float64)
+    if "diameters" in result:
+        result["diameters"] = np.array(result["diameters"], dtype=np.float64)
     result["box"] = (result["side"],) * 3
     return result
 

@@ -34,6 +34,7 @@ def analyze(
     soft: bool = False,
     bootstrap: int = 1000,
     threads: Optional[int] = None,
+    cells: Optional[str] = None,
 ) -> dict[str, Any]: ...
 def ensemble(
     method: str,
@@ -48,5 +49,12 @@ def ensemble(
 def cluster(
     method: str, seed: int = 1, index: int = 0, dim: int = 3, shells: int = 3
 ) -> dict[str, npt.NDArray[Any]]: ...
-def packing(n: int = 1000, seed: int = 1, threads: Optional[int] = None) -> dict[str, Any]: ...
+def packing(
+    n: int = 1000,
+    seed: int = 1,
+    threads: Optional[int] = None,
+    bidisperse: Optional[tuple[float, float]] = None,
+    lognormal: Optional[float] = None,
+    diameters: Optional[npt.ArrayLike] = None,
+) -> dict[str, Any]: ...
 def verify() -> list[dict[str, Any]]: ...

@@ -30,7 +30,7 @@ use vorocage::report::cells::{
     write_cells, write_parts, CellsFormat, CellsSource, Parts, PartsError,
 };
 use vorocage::report::ensemble::{frames_table, packing_table, summary_table};
-use vorocage::report::figures::speed_accuracy_svg;
+use vorocage::report::figures::{speed_accuracy_svg, SpeedPanel};
 use vorocage::report::spheres::{per_sphere_header, per_sphere_json, per_sphere_rows};
 use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
@@ -1128,12 +1128,35 @@ fn verify_command(args: VerifyArgs) -> Result<ExitCode, String> {
                 emit(Some(path), &page)?;
             }
             if let Some(path) = &chart {
-                let points = speed_accuracy(&rows);
-                let chart = speed_accuracy_svg(&points, largest).map_err(|e| e.to_string())?;
+                let (voronoi, laguerre) =
+                    (speed_accuracy(&rows, false), speed_accuracy(&rows, true));
+                let timed_on = |weighted: bool, what: &str| {
+                    let n = rows
+                        .iter()
+                        .filter(|r| r.case.radii.is_some() == weighted && r.case.periodic.is_none())
+                        .filter(|r| r.case.spec.family == Family::Uniform)
+                        .map(|r| r.case.spec.n)
+                        .max()
+                        .unwrap_or(0);
+                    format!("uniform random {n} {what}")
+                };
+                let panels = [
+                    SpeedPanel {
+                        cells: "Voronoi",
+                        points: &voronoi,
+                        timed_on: timed_on(false, "points"),
+                    },
+                    SpeedPanel {
+                        cells: "Laguerre",
+                        points: &laguerre,
+                        timed_on: timed_on(true, "spheres"),
+                    },
+                ];
+                let chart = speed_accuracy_svg(&panels).map_err(|e| e.to_string())?;
                 emit(Some(path), &chart)?;
                 emit(
                     Some(&path.with_extension("csv")),
-                    &speed_accuracy_csv(&points),
+                    &speed_accuracy_csv(&[("voronoi", &voronoi), ("laguerre", &laguerre)]),
                 )?;
             }
             None

@@ -71,8 +71,9 @@ fn vorocage_agrees_with_the_exact_reference_on_every_family() {
             ),
             v => panic!("{}: {}", row.case.name, v.text()),
         }
-        // voro++ agrees within its own tolerances on random input.
-        if row.case.name.contains("uniform") {
+        // voro++ agrees within its own tolerances on random points (with
+        // radii, its tolerances leave slivers of faces as neighbours).
+        if row.case.name.contains("uniform") && row.case.radii.is_none() {
             let v = verdict(Method::VoroPlusPlus);
             assert!(v.is_ok(), "voro++ on {}: {}", row.case.name, v.text());
         }
@@ -194,4 +195,77 @@ fn laguerre_cells_agree_with_cgals_exact_regular_triangulation() {
         hidden_seen > 500,
         "the families hide spheres ({hidden_seen})"
     );
+}
+
+/// Laguerre cells in a periodic box against voro++'s `container_poly`
+/// (the only peer with periodic radical cells here): log-normal radii on
+/// random points, hidden spheres and volumes the same; voro++ decides faces
+/// with absolute tolerances, so a few slivers it keeps as faces are allowed
+/// to differ in the neighbour lists.
+#[test]
+fn periodic_laguerre_cells_agree_with_voro_plus_plus() {
+    use vorocage::check::families::{generate, radii_of, to_sphere_text, Family, Radii, Spec};
+    let Some(bin) = references(&["voro_cells"], "voro++ Laguerre cross-check") else {
+        return;
+    };
+    let n = 8000;
+    let side = (n as f64).cbrt();
+    let spec = Spec {
+        family: Family::Uniform,
+        n,
+        cells: 0,
+        side,
+        perturb: 0.0,
+        seed: 3,
+    };
+    let points = generate(&spec);
+    let radii = radii_of(
+        Radii::Lognormal {
+            radius: 0.4,
+            sigma: 0.2,
+        },
+        &points,
+        3,
+    );
+    let scratch = std::env::temp_dir().join(format!("vorocage-voro-poly-{}", std::process::id()));
+    std::fs::create_dir_all(&scratch).unwrap();
+    let file = scratch.join("spheres.txt");
+    std::fs::write(&file, to_sphere_text(&points, &radii, "log-normal")).unwrap();
+    let run = |program: &std::path::Path, args: &[&str]| {
+        let out = std::process::Command::new(program)
+            .args(args)
+            .arg(&file)
+            .args(["--box", &format!("{side:e}")])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        parse_table(&String::from_utf8(out.stdout).unwrap()).unwrap()
+    };
+    let ours = run(
+        std::path::Path::new(env!("CARGO_BIN_EXE_vorocage")),
+        &["voronoi", "--radii", "--format", "table"],
+    );
+    let voro = run(&bin.join("voro_cells"), &["--radii"]);
+    let _ = std::fs::remove_dir_all(&scratch);
+    let agreement = compare(&voro, &ours, Method::VoroPlusPlus);
+    assert!(
+        !agreement.wrong_count
+            && agreement.boundedness_mismatches == 0
+            && agreement.worst_relative_volume <= vorocage::check::matrix::VOLUME_OK
+            && agreement.neighbour_mismatches <= n / 500,
+        "{agreement:?}"
+    );
+    let hidden = |cells: &[vorocage::check::crosscheck::TableCell]| -> Vec<usize> {
+        (0..cells.len())
+            .filter(|&i| cells[i].volume == Some(0.0))
+            .collect()
+    };
+    assert!(!hidden(&ours).is_empty(), "the radii hide some spheres");
+    assert_eq!(hidden(&ours), hidden(&voro));
+    let total: f64 = ours.iter().filter_map(|c| c.volume).sum();
+    assert!((total / side.powi(3) - 1.0).abs() < 1e-12);
 }

@@ -7,6 +7,10 @@
 //                              cells are cut by its walls (for timings; the
 //                              hull cells differ from the unbounded true ones)
 //   voro_cells --box L FILE    periodic cube [0, L)^3
+//   voro_cells --radii ...     radical (Laguerre) cells of x y z r rows, with
+//                              container_poly; a sphere voro++ gives no cell
+//                              (hidden) is printed as vorocage prints it:
+//                              volume 0, no neighbours
 //
 // A neighbour is a face of area above 1e-12 of the cell's volume^(2/3).
 // voro++ decides with absolute tolerances (about 1e-11 on squared lengths), so
@@ -21,6 +25,7 @@ using namespace voro;
 
 template <class Container>
 std::vector<CellRow> cells_of(Container& con, size_t n, Clock& clock) {
+    // Rows of spheres left without a cell keep volume 0 and no neighbours.
     std::vector<CellRow> cells(n);
     c_loop_all loop(con);
     voronoicell_neighbor cell;
@@ -42,34 +47,65 @@ std::vector<CellRow> cells_of(Container& con, size_t n, Clock& clock) {
     return cells;
 }
 
+// The cells of `points` (with `radii`, if not empty) in a container over
+// [lo, hi) of `blocks` per side, periodic or not.
+std::vector<CellRow> cells_in(const std::vector<Xyz>& points, const std::vector<double>& radii,
+                              const double lo[3], const double hi[3], int blocks, bool periodic,
+                              Clock& clock) {
+    size_t n = points.size();
+    auto place = [&](size_t i, int k) {
+        double x = k == 0 ? points[i].x : k == 1 ? points[i].y : points[i].z;
+        if (!periodic) return x;
+        double side = hi[k] - lo[k], w = std::fmod(x - lo[k], side);
+        return lo[k] + (w < 0 ? w + side : w);
+    };
+    if (radii.empty()) {
+        container con(lo[0], hi[0], lo[1], hi[1], lo[2], hi[2], blocks, blocks, blocks, periodic,
+                      periodic, periodic, 8);
+        for (size_t i = 0; i < n; ++i) con.put((int)i, place(i, 0), place(i, 1), place(i, 2));
+        clock.done("insert");
+        return cells_of(con, n, clock);
+    }
+    container_poly con(lo[0], hi[0], lo[1], hi[1], lo[2], hi[2], blocks, blocks, blocks, periodic,
+                       periodic, periodic, 8);
+    for (size_t i = 0; i < n; ++i) con.put((int)i, place(i, 0), place(i, 1), place(i, 2), radii[i]);
+    clock.done("insert");
+    return cells_of(con, n, clock);
+}
+
 int main(int argc, char** argv) {
     double side = 0;
-    bool clip = false;
+    bool clip = false, with_radii = false;
     const char* file = nullptr;
     for (int k = 1; k < argc; ++k) {
         if (!std::strcmp(argv[k], "--box") && k + 1 < argc) side = std::atof(argv[++k]);
         else if (!std::strcmp(argv[k], "--clip")) clip = true;
+        else if (!std::strcmp(argv[k], "--radii")) with_radii = true;
         else file = argv[k];
     }
     if (!file) {
-        std::fprintf(stderr, "usage: voro_cells [--box L | --clip] FILE\n");
+        std::fprintf(stderr, "usage: voro_cells [--box L | --clip] [--radii] FILE\n");
         return 2;
     }
     Clock clock;
-    auto points = read_points(file);
+    std::vector<Xyz> points;
+    std::vector<double> radii;
+    if (with_radii) {
+        for (const auto& r : read_rows<4>(file, "x y z r")) {
+            points.push_back({r[0], r[1], r[2]});
+            radii.push_back(r[3]);
+        }
+    } else {
+        points = read_points(file);
+    }
     clock.done("read");
     size_t n = points.size();
     // About five points per block, as voro++ recommends.
     std::vector<CellRow> cells;
     if (side > 0) {
         int blocks = std::max(1, (int)std::cbrt(n / 5.0));
-        container con(0, side, 0, side, 0, side, blocks, blocks, blocks, true, true, true, 8);
-        for (size_t i = 0; i < n; ++i) {
-            auto wrap = [side](double x) { double w = std::fmod(x, side); return w < 0 ? w + side : w; };
-            con.put((int)i, wrap(points[i].x), wrap(points[i].y), wrap(points[i].z));
-        }
-        clock.done("insert");
-        cells = cells_of(con, n, clock);
+        const double lo[3] = {0, 0, 0}, hi[3] = {side, side, side};
+        cells = cells_in(points, radii, lo, hi, blocks, true, clock);
     } else {
         double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
         for (const Xyz& p : points) {
@@ -81,11 +117,9 @@ int main(int argc, char** argv) {
         double pad = clip ? 0.0 : extent;
         int spread = clip ? 1 : 3;
         int blocks = spread * std::max(1, (int)std::cbrt(n / 5.0));
-        container con(lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad, lo[2] - pad, hi[2] + pad,
-                      blocks, blocks, blocks, false, false, false, 8);
-        for (size_t i = 0; i < n; ++i) con.put((int)i, points[i].x, points[i].y, points[i].z);
-        clock.done("insert");
-        cells = cells_of(con, n, clock);
+        const double from[3] = {lo[0] - pad, lo[1] - pad, lo[2] - pad};
+        const double to[3] = {hi[0] + pad, hi[1] + pad, hi[2] + pad};
+        cells = cells_in(points, radii, from, to, blocks, false, clock);
     }
     print_cells(cells);
     return 0;

@@ -62,32 +62,59 @@ pub struct Tools {
 }
 
 impl Tools {
-    /// The command for `method` on `file`, or `None` when the method does not
-    /// exist here (not built, or no such mode).
-    pub fn command(&self, method: Method, file: &Path, side: Option<f64>) -> Option<Command> {
+    /// The command for `method` on `file` (x y z r rows and Laguerre cells
+    /// when `weighted`), or `None` when the method does not exist here (not
+    /// built, or no such mode: naive predicates and CGAL's periodic
+    /// triangulation have no weights).
+    pub fn command(
+        &self,
+        method: Method,
+        file: &Path,
+        side: Option<f64>,
+        weighted: bool,
+    ) -> Option<Command> {
         let external = |program: &str| {
             let path = self.validation_bin.as_ref()?.join(program);
             path.exists().then(|| Command::new(path))
+        };
+        let cgal = if weighted {
+            "cgal_laguerre"
+        } else {
+            "cgal_cells"
         };
         let mut cmd = match method {
             Method::Vorocage | Method::VorocageNaive => {
                 let mut c = Command::new(&self.vorocage);
                 c.args(["voronoi", "--format", "table"]);
-                if method == Method::VorocageNaive {
-                    c.arg("--naive-predicates");
-                }
+                match (method == Method::VorocageNaive, weighted) {
+                    (true, true) => return None,
+                    (true, false) => c.arg("--naive-predicates"),
+                    (false, true) => c.arg("--radii"),
+                    (false, false) => &mut c,
+                };
                 c
             }
-            Method::CgalInexact => external("cgal_cells")?,
+            Method::CgalInexact => {
+                if weighted && side.is_some() {
+                    return None;
+                }
+                external(cgal)?
+            }
             Method::CgalExact => {
                 if side.is_some() {
                     return None;
                 }
-                let mut c = external("cgal_cells")?;
+                let mut c = external(cgal)?;
                 c.arg("--exact");
                 c
             }
-            Method::VoroPlusPlus => external("voro_cells")?,
+            Method::VoroPlusPlus => {
+                let mut c = external("voro_cells")?;
+                if weighted {
+                    c.arg("--radii");
+                }
+                c
+            }
         };
         // The file first: vorocage's `--box` takes up to three values.
         cmd.arg(file);

@@ -101,6 +101,67 @@ pub fn to_text(points: &[[f64; 3]], header: &str) -> String {
     out
 }
 
+/// How the spheres of a weighted family get their radii (Laguerre cells).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Radii {
+    /// Every sphere of this radius: must give the Voronoi cells.
+    Equal(f64),
+    /// `radius` times exp(sigma z), z a standard normal deviate.
+    Lognormal { radius: f64, sigma: f64 },
+    /// Uniform in [0, largest): many spheres hidden.
+    Uniform { largest: f64 },
+    /// Rock salt on a lattice of unit spacing: `small` where the sum of the
+    /// rounded coordinates is even, `large` where odd.
+    Parity { small: f64, large: f64 },
+    /// The first sphere `big`, the others `rest`.
+    OneBig { big: f64, rest: f64 },
+}
+
+/// The radii of `points` (from stream 1 of `seed`, so the points are
+/// those of the unweighted family).
+pub fn radii_of(radii: Radii, points: &[[f64; 3]], seed: u64) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(1);
+    points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| match radii {
+            Radii::Equal(r) => r,
+            Radii::Lognormal { radius, sigma } => {
+                // Box-Muller: 1 - u lies in (0, 1], so the log is finite.
+                let (u, v): (f64, f64) = (rng.random(), rng.random());
+                let z = (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos();
+                radius * (sigma * z).exp()
+            }
+            Radii::Uniform { largest } => largest * rng.random::<f64>(),
+            Radii::Parity { small, large } => {
+                let sum: f64 = p.iter().map(|x| x.round()).sum();
+                if (sum as i64).rem_euclid(2) == 0 {
+                    small
+                } else {
+                    large
+                }
+            }
+            Radii::OneBig { big, rest } => {
+                if i == 0 {
+                    big
+                } else {
+                    rest
+                }
+            }
+        })
+        .collect()
+}
+
+/// Spheres as an `x y z r` file, printed so they read back exactly.
+pub fn to_sphere_text(points: &[[f64; 3]], radii: &[f64], header: &str) -> String {
+    let mut out = format!("# {header}\n");
+    for (p, r) in points.iter().zip(radii) {
+        out.push_str(&format!("{:e} {:e} {:e} {:e}\n", p[0], p[1], p[2], r));
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -128,6 +189,42 @@ mod tests {
         let twins = generate(&spec(Family::NearDuplicates));
         assert_eq!(twins.len(), 200);
         assert!(twins[0] != twins[1] && (twins[0][0] - twins[1][0]).abs() < 1e-14);
+    }
+
+    #[test]
+    fn radii_follow_their_rule() {
+        let points = generate(&Spec {
+            side: 3.0,
+            ..spec(Family::Sc)
+        });
+        let salt = radii_of(
+            Radii::Parity {
+                small: 0.4,
+                large: 0.6,
+            },
+            &points,
+            1,
+        );
+        for (p, r) in points.iter().zip(&salt) {
+            let odd = (p[0] + p[1] + p[2]) as i64 % 2 == 1;
+            assert_eq!(*r, if odd { 0.6 } else { 0.4 });
+        }
+        let lognormal = Radii::Lognormal {
+            radius: 0.5,
+            sigma: 0.2,
+        };
+        let r = radii_of(lognormal, &generate(&spec(Family::Uniform)), 1);
+        assert!(r.iter().all(|&x| x > 0.0 && x.is_finite()));
+        assert_eq!(r, radii_of(lognormal, &generate(&spec(Family::Uniform)), 1));
+        let big = radii_of(
+            Radii::OneBig {
+                big: 2.0,
+                rest: 0.3,
+            },
+            &points,
+            1,
+        );
+        assert_eq!((big[0], big[1]), (2.0, 0.3));
     }
 
     #[test]

@@ -1,10 +1,12 @@
 //! The stability matrix: every input family against every way of computing
 //! cells, each run as its own process and judged against the exact
 //! reference (CGAL with exact constructions; in a periodic box, where CGAL has
-//! no exact-construction mode, CGAL's periodic triangulation).
+//! no exact-construction mode, CGAL's periodic triangulation). Weighted
+//! families (spheres with radii) compare Laguerre cells against CGAL's
+//! regular triangulation with exact constructions.
 
 use crate::check::crosscheck::{compare, run, Agreement, Method, Outcome, TableCell, Tools};
-use crate::check::families::{generate, to_text, Family, Spec};
+use crate::check::families::{generate, radii_of, to_sphere_text, to_text, Family, Radii, Spec};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -20,6 +22,8 @@ pub struct Case {
     pub spec: Spec,
     /// Side of the periodic box, if periodic.
     pub periodic: Option<f64>,
+    /// Radii of a weighted family (Laguerre cells), if any.
+    pub radii: Option<Radii>,
 }
 
 fn spec(family: Family, n: usize, cells: usize, side: f64, perturb: f64) -> Spec {
@@ -42,6 +46,7 @@ pub fn cases(largest: usize) -> Vec<Case> {
             name,
             spec,
             periodic,
+            radii: None,
         })
     };
     for n in [1_000usize, 10_000, 100_000] {
@@ -96,6 +101,72 @@ pub fn cases(largest: usize) -> Vec<Case> {
         "near duplicates 2x500, 1e-15 apart".into(),
         spec(Family::NearDuplicates, 500, 0, 8.0, 0.0),
         None,
+    );
+    out.extend(weighted_cases(largest));
+    out
+}
+
+/// The weighted families: equal radii on the lattices (the Voronoi rows'
+/// cells), rock salt (radii 0.4 and 0.6 at unit spacing: every
+/// orthosphere shared by many cells) exact and perturbed, log-normal radii
+/// on random points, radii spread so wide that many spheres are hidden,
+/// one sphere much larger than the rest.
+fn weighted_cases(largest: usize) -> Vec<Case> {
+    let mut out = Vec::new();
+    let mut add = |name: String, spec: Spec, radii: Radii| {
+        out.push(Case {
+            name,
+            spec,
+            periodic: None,
+            radii: Some(radii),
+        })
+    };
+    for (family, cells) in [(Family::Sc, 8), (Family::Bcc, 6), (Family::Fcc, 6)] {
+        let name = format!("{family:?}").to_lowercase();
+        add(
+            format!("{name} {cells}^3, equal radii 0.3"),
+            spec(family, 0, cells, cells as f64, 0.0),
+            Radii::Equal(0.3),
+        );
+    }
+    let salt = Radii::Parity {
+        small: 0.4,
+        large: 0.6,
+    };
+    add(
+        "rock salt 8^3".into(),
+        spec(Family::Sc, 0, 8, 8.0, 0.0),
+        salt,
+    );
+    for perturb in [1e-12, 1e-9] {
+        add(
+            format!("rock salt 8^3 perturbed {perturb:e}"),
+            spec(Family::Sc, 0, 8, 8.0, perturb),
+            salt,
+        );
+    }
+    let n = 10_000.min(largest);
+    let side = (n as f64).cbrt();
+    add(
+        format!("log-normal radii (sigma 0.2), uniform {n}"),
+        spec(Family::Uniform, n, 0, side, 0.0),
+        Radii::Lognormal {
+            radius: 0.4,
+            sigma: 0.2,
+        },
+    );
+    add(
+        "radii uniform in [0, 1.2), uniform 2000".into(),
+        spec(Family::Uniform, 2000, 0, 2000f64.cbrt(), 0.0),
+        Radii::Uniform { largest: 1.2 },
+    );
+    add(
+        "one radius 2.5 among 2000 of 0.3".into(),
+        spec(Family::Uniform, 2000, 0, 2000f64.cbrt(), 0.0),
+        Radii::OneBig {
+            big: 2.5,
+            rest: 0.3,
+        },
     );
     out
 }
@@ -179,7 +250,8 @@ pub struct Row {
     pub verdicts: Vec<(Method, Verdict)>,
 }
 
-/// The reference method of a case.
+/// The reference method of a case (for weighted ones CGAL's regular
+/// triangulation; there is none here in a periodic box).
 pub fn reference_of(case: &Case) -> Method {
     if case.periodic.is_some() {
         Method::CgalInexact
@@ -202,9 +274,19 @@ pub fn run_matrix(
     for (k, case) in cases.iter().enumerate() {
         progress(&case.name);
         let file: PathBuf = scratch.join(format!("case{k}.txt"));
-        std::fs::write(&file, to_text(&generate(&case.spec), &case.name))?;
+        let points = generate(&case.spec);
+        let text = match case.radii {
+            Some(radii) => to_sphere_text(
+                &points,
+                &radii_of(radii, &points, case.spec.seed),
+                &case.name,
+            ),
+            None => to_text(&points, &case.name),
+        };
+        std::fs::write(&file, text)?;
         let reference_method = reference_of(case);
-        let outcome_of = |m: Method| match tools.command(m, &file, case.periodic) {
+        let weighted = case.radii.is_some();
+        let outcome_of = |m: Method| match tools.command(m, &file, case.periodic, weighted) {
             Some(cmd) => run(cmd, limit),
             None => Outcome::Unavailable,
         };
@@ -304,15 +386,21 @@ pub struct SpeedAccuracy {
     pub families: usize,
 }
 
-/// The points of the chart from the stability matrix.
-pub fn speed_accuracy(rows: &[Row]) -> Vec<SpeedAccuracy> {
+/// The points of the chart from the stability matrix: over the Voronoi
+/// families, or the weighted ones (Laguerre cells), timed on the largest
+/// uniform random input of each.
+pub fn speed_accuracy(rows: &[Row], weighted: bool) -> Vec<SpeedAccuracy> {
     let free: Vec<&Row> = rows
         .iter()
-        .filter(|r| r.case.periodic.is_none() && r.reference == Some(Method::CgalExact))
+        .filter(|r| {
+            r.case.periodic.is_none()
+                && r.reference == Some(Method::CgalExact)
+                && r.case.radii.is_some() == weighted
+        })
         .collect();
     let timing_row = free
         .iter()
-        .filter(|r| r.case.name.starts_with("uniform"))
+        .filter(|r| r.case.spec.family == Family::Uniform)
         .max_by_key(|r| r.case.spec.n);
     let mut out = Vec::new();
     for method in [
@@ -369,19 +457,22 @@ pub fn speed_accuracy(rows: &[Row]) -> Vec<SpeedAccuracy> {
     out
 }
 
-/// The numbers behind the chart.
-pub fn speed_accuracy_csv(points: &[SpeedAccuracy]) -> String {
-    let mut out =
-        String::from("method,seconds_per_cell,worst_relative_error,failed_families,families\n");
-    for p in points {
-        out.push_str(&format!(
-            "{},{:e},{:e},{},{}\n",
-            p.method.name(),
-            p.seconds_per_cell,
-            p.worst_error,
-            p.failed,
-            p.families
-        ));
+/// The numbers behind the chart: a row per method of each kind of cells.
+pub fn speed_accuracy_csv(panels: &[(&str, &[SpeedAccuracy])]) -> String {
+    let mut out = String::from(
+        "cells,method,seconds_per_cell,worst_relative_error,failed_families,families\n",
+    );
+    for (cells, points) in panels {
+        for p in *points {
+            out.push_str(&format!(
+                "{cells},{},{:e},{:e},{},{}\n",
+                p.method.name(),
+                p.seconds_per_cell,
+                p.worst_error,
+                p.failed,
+                p.families
+            ));
+        }
     }
     out
 }
@@ -406,6 +497,19 @@ mod tests {
             assert!(names.iter().any(|n| n == expected), "{expected} missing");
         }
         assert!(!cases(10_000).iter().any(|c| c.name == "uniform 100000"));
+        let weighted: Vec<String> = cases(100_000)
+            .into_iter()
+            .filter(|c| c.radii.is_some())
+            .map(|c| c.name)
+            .collect();
+        for expected in [
+            "fcc 6^3, equal radii 0.3",
+            "rock salt 8^3 perturbed 1e-12",
+            "log-normal radii (sigma 0.2), uniform 10000",
+            "one radius 2.5 among 2000 of 0.3",
+        ] {
+            assert!(weighted.iter().any(|n| n == expected), "{expected} missing");
+        }
     }
 
     #[test]

@@ -495,72 +495,103 @@ pub fn panels_svg(
 /// Errors below this (exact agreement) are drawn on it.
 const ERROR_FLOOR: f64 = 1e-17;
 
+/// One panel of the speed-against-accuracy chart: the cells it is about
+/// ("Voronoi", "Laguerre"), its points, and the input they were timed on.
+pub struct SpeedPanel<'a> {
+    pub cells: &'a str,
+    pub points: &'a [SpeedAccuracy],
+    pub timed_on: String,
+}
+
 /// The chart: time per cell against the worst relative volume error, log
-/// scales, one point per method.
-pub fn speed_accuracy_svg(points: &[SpeedAccuracy], largest: usize) -> Result<String, PlotError> {
+/// scales, one point per method; a panel per kind of cells, one above the
+/// other.
+pub fn speed_accuracy_svg(panels: &[SpeedPanel]) -> Result<String, PlotError> {
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (760, 520)).into_drawing_area();
+        let height = 520 * panels.len().max(1) as u32;
+        let root = SVGBackend::with_string(&mut svg, (760, height)).into_drawing_area();
         root.fill(&WHITE)?;
-        let x_lo = points
+        for (area, panel) in root
+            .split_evenly((panels.len().max(1), 1))
             .iter()
-            .map(|p| p.seconds_per_cell)
-            .fold(f64::INFINITY, f64::min)
-            / 3.0;
-        let x_hi = points
-            .iter()
-            .map(|p| p.seconds_per_cell)
-            .fold(0.0, f64::max)
-            * 3.0;
-        let y_hi = points.iter().map(|p| p.worst_error).fold(1.0, f64::max) * 100.0;
-        let mut chart = ChartBuilder::on(&root)
-            .caption("Voronoi cells: speed against accuracy", ("sans-serif", 22))
-            .margin(16)
-            .x_label_area_size(48)
-            .y_label_area_size(80)
-            .build_cartesian_2d(
-                (x_lo..x_hi).log_scale(),
-                (ERROR_FLOOR / 10.0..y_hi).log_scale(),
-            )?;
-        chart
-            .configure_mesh()
-            .light_line_style(WHITE)
-            .x_labels(5)
-            .y_labels(12)
-            .x_desc(format!(
-                "wall time per cell, uniform random {largest} points (s)"
-            ))
-            .y_desc(format!(
-                "worst relative cell-volume error over {} families",
-                points.first().map_or(0, |p| p.families)
-            ))
-            .y_label_formatter(&|y| format!("{y:.0e}"))
-            .x_label_formatter(&|x| format!("{x:.0e}"))
-            .draw()?;
-        let colours = [BLUE, RED, GREEN, MAGENTA];
-        for (p, colour) in points.iter().zip(colours) {
-            let y = p.worst_error.max(ERROR_FLOOR);
-            let label = format!(
-                "{}: worst {:.1e}, fails {} of {} families",
-                p.method.name(),
-                p.worst_error,
-                p.failed,
-                p.families
-            );
-            chart
-                .draw_series([Circle::new((p.seconds_per_cell, y), 7, colour.filled())])?
-                .label(label)
-                .legend(move |(x, y)| Circle::new((x, y), 5, colour.filled()));
+            .zip(panels)
+        {
+            speed_accuracy_panel(area, panel)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()?;
         root.present()?;
     }
     Ok(svg)
+}
+
+fn speed_accuracy_panel(
+    area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    panel: &SpeedPanel,
+) -> Result<(), PlotError> {
+    let points = panel.points;
+    let x_lo = points
+        .iter()
+        .map(|p| p.seconds_per_cell)
+        .fold(f64::INFINITY, f64::min)
+        / 3.0;
+    let x_hi = points
+        .iter()
+        .map(|p| p.seconds_per_cell)
+        .fold(0.0, f64::max)
+        * 3.0;
+    let (x_lo, x_hi) = if x_lo < x_hi {
+        (x_lo, x_hi)
+    } else {
+        (1e-7, 1e-3)
+    };
+    let y_hi = points.iter().map(|p| p.worst_error).fold(1.0, f64::max) * 100.0;
+    let mut chart = ChartBuilder::on(area)
+        .caption(
+            format!("{} cells: speed against accuracy", panel.cells),
+            ("sans-serif", 22),
+        )
+        .margin(16)
+        .x_label_area_size(48)
+        .y_label_area_size(80)
+        .build_cartesian_2d(
+            (x_lo..x_hi).log_scale(),
+            (ERROR_FLOOR / 10.0..y_hi).log_scale(),
+        )?;
+    chart
+        .configure_mesh()
+        .light_line_style(WHITE)
+        .x_labels(5)
+        .y_labels(12)
+        .x_desc(format!("wall time per cell, {} (s)", panel.timed_on))
+        .y_desc(format!(
+            "worst relative cell-volume error over {} families",
+            points.first().map_or(0, |p| p.families)
+        ))
+        .y_label_formatter(&|y| format!("{y:.0e}"))
+        .x_label_formatter(&|x| format!("{x:.0e}"))
+        .draw()?;
+    let colours = [BLUE, RED, GREEN, MAGENTA];
+    for (p, colour) in points.iter().zip(colours) {
+        let y = p.worst_error.max(ERROR_FLOOR);
+        let label = format!(
+            "{}: worst {:.1e}, fails {} of {} families",
+            p.method.name(),
+            p.worst_error,
+            p.failed,
+            p.families
+        );
+        chart
+            .draw_series([Circle::new((p.seconds_per_cell, y), 7, colour.filled())])?
+            .label(label)
+            .legend(move |(x, y)| Circle::new((x, y), 5, colour.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
 }
 
 #[cfg(test)]
@@ -587,16 +618,33 @@ mod tests {
                 families: 15,
             },
         ];
-        let svg = speed_accuracy_svg(&points, 100_000).unwrap();
+        let panels = [
+            SpeedPanel {
+                cells: "Voronoi",
+                points: &points,
+                timed_on: "uniform random 100000 points".into(),
+            },
+            SpeedPanel {
+                cells: "Laguerre",
+                points: &points[..1],
+                timed_on: "uniform random 10000 spheres".into(),
+            },
+        ];
+        let svg = speed_accuracy_svg(&panels).unwrap();
         assert!(svg.starts_with("<svg"));
         assert_eq!(
             svg.matches("<circle").count(),
-            4,
+            6,
             "a point and a legend mark each"
         );
         assert!(svg.contains("vorocage (exact): worst 1.6e-14, fails 0 of 15 families"));
-        assert!(svg.contains("wall time per cell"));
-        let csv = speed_accuracy_csv(&points);
-        assert_eq!(csv.lines().count(), 3);
+        assert!(svg.contains("Laguerre cells: speed against accuracy"));
+        let csv = speed_accuracy_csv(&[("voronoi", &points), ("laguerre", &points[..1])]);
+        assert_eq!(csv.lines().count(), 4);
+        assert!(csv
+            .lines()
+            .nth(3)
+            .unwrap()
+            .starts_with("laguerre,vorocage (exact),"));
     }
 }

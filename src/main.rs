@@ -36,7 +36,7 @@ use vorocage::report::study;
 use vorocage::report::{write_atomic, write_atomic_with};
 use vorocage::voronoi::{
     cells_by_parts, laguerre_table, periodic_parallelogram_cells, periodic_table, planar_cells,
-    triclinic_cells, CellRows, Triclinic, VoronoiError,
+    triclinic_cells, triclinic_laguerre_cells, CellRows, Triclinic, VoronoiError,
 };
 
 #[derive(Parser)]
@@ -800,7 +800,7 @@ struct VoronoiArgs {
     /// columns x y z r, or the radii of an extended XYZ, LAMMPS dump or
     /// .xyzd file. A sphere whose power cell is empty (hidden by larger
     /// neighbours) gets volume 0 and no neighbours. Free or in a periodic
-    /// box (not tilted).
+    /// box, orthorhombic or tilted.
     #[arg(long, conflicts_with_all = ["stream", "block", "naive_predicates"])]
     radii: bool,
 }
@@ -839,11 +839,9 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
     } = args;
     let name = file.display().to_string();
     if radii {
-        if tilt.is_some() {
-            return Err("--radii: Laguerre cells in tilted boxes are not supported yet".into());
-        }
         let sides = side.as_deref().map(box_sides).transpose()?;
-        return laguerre_command(&file, dim, sides, out.as_deref(), format, timings);
+        let tilt = tilt.as_ref().map(|t| [t[0], t[1], t[2]]);
+        return laguerre_command(&file, dim, sides, tilt, out.as_deref(), format, timings);
     }
     if dim == Dim::Two && (stream || block.is_some()) {
         return Err("--stream and --block are for 3D cells".into());
@@ -1003,11 +1001,13 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
 }
 
 /// `voronoi --radii`: Laguerre cells of spheres, in open space or a
-/// periodic box (`--box`, else the file's).
+/// periodic box (`--box` and `--tilt`, else the file's), orthorhombic or
+/// triclinic.
 fn laguerre_command(
     file: &std::path::Path,
     dim: Dim,
     given: Option<[f64; 3]>,
+    tilt: Option<[f64; 3]>,
     out: Option<&std::path::Path>,
     format: CellsFormat,
     timings: bool,
@@ -1027,32 +1027,37 @@ fn laguerre_command(
         places,
         radii,
     } = read_3d(file, given, true)?;
-    if tilts.is_some() {
-        return Err(format!(
-            "{name}: --radii: Laguerre cells in tilted boxes are not supported yet"
-        ));
-    }
+    let tilts = tilt.or(tilts);
     let radii = radii.expect("read with radii");
     clock.done("read");
-    if let Some(l) = sides {
-        warn_outside_box(&name, &points, l);
-    }
-    let with_areas = format == CellsFormat::Json;
-    let table = laguerre_table(&points, &radii, sides, with_areas).map_err(|e| match e {
+    let explained = |e: VoronoiError| match e {
         VoronoiError::BadRadius { index, radius } => format!(
             "{name}: {}: the radius {radius} is not a finite, non-negative number",
             places.of(index)
         ),
         e => format!("{name}: {}", e.explain(sides.is_some(), &|i| places.of(i))),
-    })?;
-    clock.done("cells");
+    };
     let source = CellsSource {
         input: &name,
         dim,
         periodic_box: sides.map(|l| l.to_vec()),
-        tilt: None,
+        tilt: tilts.filter(|_| sides.is_some()).map(|t| t.to_vec()),
         laguerre: true,
     };
+    if let (Some(l), Some(t)) = (sides, tilts) {
+        let cell = Triclinic::new(l, t).map_err(explained)?;
+        let cells = triclinic_laguerre_cells(&points, &radii, &cell).map_err(explained)?;
+        clock.done("cells");
+        write_out(out, |w| Ok(write_cells(w, &source, &cells, format)?))?;
+        clock.done("write");
+        return Ok(ExitCode::SUCCESS);
+    }
+    if let Some(l) = sides {
+        warn_outside_box(&name, &points, l);
+    }
+    let with_areas = format == CellsFormat::Json;
+    let table = laguerre_table(&points, &radii, sides, with_areas).map_err(explained)?;
+    clock.done("cells");
     write_out(out, |w| Ok(write_cells(w, &source, &table, format)?))?;
     clock.done("write");
     Ok(ExitCode::SUCCESS)

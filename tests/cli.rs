@@ -681,14 +681,30 @@ fn laguerre_cells_from_the_command_line() {
         .map(|l| l.split_whitespace().nth(1).unwrap().parse::<f64>().unwrap())
         .sum();
     assert!((total - 8.0).abs() < 1e-12, "{total}");
-    let tilted = [
-        "voronoi", file, "--radii", "--box", "2", "--tilt", "0.1", "0", "0",
-    ];
-    let (ok, _, err) = vorocage(&tilted);
+    // Tilted: the cells fill the box too; zero tilts give the same cells.
+    let tilted = |t: [&'static str; 3]| {
+        let (ok, out, err) = vorocage(&[
+            "voronoi", file, "--radii", "--box", "2", "--tilt", t[0], t[1], t[2],
+        ]);
+        assert!(ok, "{err}");
+        out
+    };
+    let sheared = tilted(["0.7", "-0.3", "0.4"]);
     assert!(
-        !ok && err.contains("tilted boxes are not supported yet"),
-        "{err}"
+        sheared.contains("Laguerre cells") && sheared.contains("triclinic"),
+        "{sheared}"
     );
+    let volumes = |out: &str| -> Vec<f64> {
+        out.lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(|l| l.split_whitespace().nth(1).unwrap().parse::<f64>().unwrap())
+            .collect()
+    };
+    let total: f64 = volumes(&sheared).iter().sum();
+    assert!((total - 8.0).abs() < 1e-12, "{total}");
+    for (a, b) in volumes(&tilted(["0", "0", "0"])).iter().zip(volumes(&out)) {
+        assert!((a - b).abs() <= 1e-12 * b.max(1e-300), "{a} {b}");
+    }
     let (ok, _, err) = vorocage(&["voronoi", file]);
     assert!(
         !ok && err.contains("--radii gives their Laguerre cells"),

@@ -23,7 +23,7 @@ use vorocage::packing::{pack, PackingParams, Sizes};
 use vorocage::report::spheres::per_sphere_json;
 use vorocage::voronoi::{
     cells_by_parts, laguerre_table, periodic_parallelogram_cells, periodic_table, planar_cells,
-    triclinic_cells, CellRows, Triclinic, VoronoiError,
+    triclinic_cells, triclinic_laguerre_cells, CellRows, Triclinic, VoronoiError,
 };
 
 fn value_error(message: impl ToString) -> PyErr {
@@ -144,14 +144,17 @@ fn cells<'py>(
     let shape = points.shape().to_vec();
     let view = points.as_array();
     if let Some(r) = radii {
-        // Laguerre cells: 3D, free or in an untilted periodic box.
-        let sides = match (shape[1], sides.as_deref()) {
-            (3, None) => None,
-            (3, Some([a, b, c])) => Some([*a, *b, *c]),
-            (3, Some(_)) => {
-                return Err(value_error(
-                    "Laguerre cells in tilted boxes are not supported yet",
-                ))
+        // Laguerre cells: 3D, free or in a periodic box (tilts after the
+        // three sides).
+        let (sides, tilts) = match (shape[1], sides.as_deref()) {
+            (3, None) => (None, None),
+            (3, Some([a, b, c])) => (Some([*a, *b, *c]), None),
+            (3, Some([a, b, c, x, y, z])) => (Some([*a, *b, *c]), Some([*x, *y, *z])),
+            (3, Some(l)) => {
+                return Err(value_error(format!(
+                    "a box of {} numbers: give three sides, then three tilts if tilted",
+                    l.len()
+                )))
             }
             _ => return Err(value_error("radii are for n x 3 points (spheres)")),
         };
@@ -167,15 +170,20 @@ fn cells<'py>(
             .into_iter()
             .map(|q| [q[0], q[1], q[2]])
             .collect();
-        let rows = detached(py, threads, move || {
-            laguerre_table(&p, &r, sides, areas)
+        let explained = move |e: VoronoiError| match e {
+            VoronoiError::BadRadius { index, radius } => value_error(format!(
+                "radius {index} is {radius}: radii must be finite and not negative"
+            )),
+            e => cells_error(&e, sides.is_some()),
+        };
+        let rows = detached(py, threads, move || match (sides, tilts) {
+            (Some(l), Some(t)) => Triclinic::new(l, t)
+                .and_then(|cell| triclinic_laguerre_cells(&p, &r, &cell))
+                .map(|c| csr(&c, areas))
+                .map_err(explained),
+            _ => laguerre_table(&p, &r, sides, areas)
                 .map(|t| csr(&t, areas))
-                .map_err(|e| match e {
-                    VoronoiError::BadRadius { index, radius } => value_error(format!(
-                        "radius {index} is {radius}: radii must be finite and not negative"
-                    )),
-                    e => cells_error(&e, sides.is_some()),
-                })
+                .map_err(explained),
         })??;
         return cells_dict(py, rows, areas);
     }

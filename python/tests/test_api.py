@@ -161,10 +161,10 @@ def test_laguerre_cells_equal_the_cli(tmp_path, vorocage_bin):
     points = rng.random((3000, 3)) * 12.0
     radii = 0.35 * np.exp(rng.normal(0.0, 0.25, 3000))
     np.savetxt(tmp_path / "s.txt", np.column_stack([points, radii]), fmt="%.17g")
-    for box in (None, 12.0):
-        args = [vorocage_bin, "voronoi", "s.txt", "--radii", "--format", "json"]
-        if box is not None:
-            args += ["--box", "12"]
+    tilted = np.array([[12.0, 1.5, -2.0], [0.0, 12.0, 0.7], [0.0, 0.0, 12.0]])
+    for box, flags in ((None, []), (12.0, ["--box", "12"]),
+                       (tilted, ["--box", "12", "--tilt", "1.5", "-2", "0.7"])):
+        args = [vorocage_bin, "voronoi", "s.txt", "--radii", "--format", "json"] + flags
         cli = json.loads(subprocess.run(args, cwd=tmp_path, check=True, capture_output=True).stdout)
         c = vorocage.cells(points, box=box, radii=radii, areas=True)
         expected = np.array([np.nan if v["volume"] is None else v["volume"] for v in cli["cells"]])

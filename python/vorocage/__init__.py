@@ -107,7 +107,7 @@ class Cells:
 def cells(points, box=None, radii=None, neighbours=True, areas=False, threads=None):
     """Exact Voronoi cells of ``points`` (n x 3, or n x 2 for disks) in open
     space or the periodic box ``box``; with ``radii`` (n, for spheres) their
-    Laguerre (power) cells, in open space or an untilted periodic box: a
+    Laguerre (power) cells, in open space or a periodic box (tilted too): a
     sphere whose power cell is empty has volume 0 and no neighbours. Equal
     radii give the Voronoi cells exactly."""
     p = _points(points)

@@ -20,7 +20,7 @@ pub use planar::{
     periodic_parallelogram_cells, periodic_planar_cells, planar_cells, planar_cells_with_polygons,
 };
 pub use table::{CellRows, CellTable};
-pub use triclinic::{triclinic_cells, Triclinic};
+pub use triclinic::{triclinic_cells, triclinic_laguerre_cells, Triclinic};
 
 use crate::delaunay::{describe_problem, DelaunayError};
 use crate::geom::predicates::CoordinateProblem;

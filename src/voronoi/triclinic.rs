@@ -17,6 +17,13 @@
 //! translates, so facets of area at most `ROUNDED_GHOST_AREA` |d|^2 count
 //! as zero from both sides (as for rounded images of the orthorhombic
 //! engine). Neighbours are numbered by the original points.
+//!
+//! Laguerre cells (spheres with weights r^2) take the same images, with the
+//! reach redone for power distances: a sphere q cuts a vertex c of cell i
+//! (power pi_c = |c - p_i|^2 - w_i) only within sqrt(pi_c + w_q) of c, so
+//! every sphere that matters lies within max over c of |c - p_i| +
+//! sqrt(pi_c + w_max) of p_i (2 r for equal weights). Adding spheres never
+//! gives a hidden sphere a cell, so hidden spheres are complete at once.
 
 use super::cells::{Cell, Scratch, Voronoi3};
 use super::periodic::rename;
@@ -97,14 +104,49 @@ impl Triclinic {
 /// The Voronoi cells of `points` in the periodic triclinic box `cell` (see
 /// the module notes); facets name the original index of their neighbour.
 pub fn triclinic_cells(points: &[Vec3], cell: &Triclinic) -> Result<Vec<Cell>, VoronoiError> {
+    cells_in(points, None, cell)
+}
+
+/// The Laguerre cells of spheres at `points` with `radii` (finite, not
+/// negative) in the periodic triclinic box `cell`; a hidden sphere's cell
+/// has volume 0 and no facets.
+pub fn triclinic_laguerre_cells(
+    points: &[Vec3],
+    radii: &[f64],
+    cell: &Triclinic,
+) -> Result<Vec<Cell>, VoronoiError> {
+    assert_eq!(points.len(), radii.len(), "a radius per point");
+    if let Some(index) = radii.iter().position(|r| !(r.is_finite() && *r >= 0.0)) {
+        return Err(VoronoiError::BadRadius {
+            index,
+            radius: radii[index],
+        });
+    }
+    let weights: Vec<f64> = radii.iter().map(|r| r * r).collect();
+    cells_in(points, Some(&weights), cell)
+}
+
+fn cells_in(
+    points: &[Vec3],
+    weights: Option<&[f64]>,
+    cell: &Triclinic,
+) -> Result<Vec<Cell>, VoronoiError> {
     let wrapped: Vec<Vec3> = points.iter().map(|p| cell.wrap(p)).collect();
     let n = wrapped.len();
     let mut margin = FIRST_MARGIN * (cell.volume() / n.max(1) as f64).cbrt();
     let mut origin: Vec<u32> = (0..n as u32).collect();
     let mut all = wrapped.clone();
     images(cell, &wrapped, 0.0, margin, &mut all, &mut origin);
-    let mut dt =
-        Delaunay3::with_arithmetic(all, Arithmetic::Exact).map_err(|e| rename(e, &origin))?;
+    let weight_of = |origin: &[u32]| -> Vec<f64> {
+        let w = weights.expect("weighted");
+        origin.iter().map(|&i| w[i as usize]).collect()
+    };
+    let heaviest = weights.map_or(0.0, |w| w.iter().copied().fold(0.0, f64::max));
+    let mut dt = match weights {
+        None => Delaunay3::with_arithmetic(all, Arithmetic::Exact),
+        Some(_) => Delaunay3::regular(all, weight_of(&origin)),
+    }
+    .map_err(|e| rename(e, &origin))?;
     let mut cells: Vec<Option<Cell>> = vec![None; n];
     let mut pending: Vec<u32> = (0..n as u32).collect();
     loop {
@@ -113,18 +155,26 @@ pub fn triclinic_cells(points: &[Vec3], cell: &Triclinic) -> Result<Vec<Cell>, V
         let mut needed: f64 = 0.0;
         {
             let voronoi = Voronoi3::named(&dt, &origin).zero_below(ROUNDED_GHOST_AREA);
+            // How far from the point a sphere could still cut the cell.
             let found: Vec<(Cell, f64)> = voronoi.each_local(&pending, |i, s: &mut Scratch| {
                 let c = voronoi.cell(i, s);
-                let r = voronoi.star_spheres(i, s).map(|x| x.1).fold(0.0, f64::max);
-                (c, r)
+                if dt.is_hidden(i) {
+                    return (c, 0.0);
+                }
+                let own = weights.map_or(0.0, |w| w[i as usize]);
+                let reach = voronoi
+                    .star_spheres(i, s)
+                    .map(|(_, r)| r + (r * r - own + heaviest).max(0.0).sqrt())
+                    .fold(0.0, f64::max);
+                (c, reach)
             });
             let mut still = Vec::new();
-            for (&i, (c, r)) in pending.iter().zip(found) {
-                if c.volume.is_some() && 2.0 * r <= margin {
+            for (&i, (c, reach)) in pending.iter().zip(found) {
+                if c.volume.is_some() && reach <= margin {
                     cells[i as usize] = Some(c);
                 } else {
                     needed = needed.max(if c.volume.is_some() {
-                        2.0 * r
+                        reach
                     } else {
                         f64::INFINITY
                     });
@@ -149,8 +199,13 @@ pub fn triclinic_cells(points: &[Vec3], cell: &Triclinic) -> Result<Vec<Cell>, V
             2.0 * margin
         };
         let mut more = Vec::new();
+        let first = origin.len();
         images(cell, &wrapped, margin, wider, &mut more, &mut origin);
-        dt.extend(&more).map_err(|e| rename(e, &origin))?;
+        match weights {
+            None => dt.extend(&more),
+            Some(_) => dt.extend_regular(&more, &weight_of(&origin[first..])),
+        }
+        .map_err(|e| rename(e, &origin))?;
         margin = wider;
     }
 }
@@ -285,6 +340,90 @@ mod tests {
         for (a, b) in triclinic_cells(&moved, &cell).unwrap().iter().zip(&cells) {
             assert!((a.volume.unwrap() - b.volume.unwrap()).abs() < 1e-12);
         }
+    }
+
+    /// Radii spread so that some spheres are hidden, from 0 to 0.45 of
+    /// the box's spacing.
+    fn radii(n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|k| 0.45 * ((k as f64 * 0.377_96).fract()))
+            .collect()
+    }
+
+    /// Laguerre cells: without tilts those of the orthorhombic engine;
+    /// equal radii, the Voronoi cells of the same box to the bit.
+    #[test]
+    fn laguerre_cells_untilted_and_of_equal_radii() {
+        let sides = [3.0, 2.5, 2.0];
+        let p: Vec<Vec3> = scatter(150, 0.5)
+            .iter()
+            .map(|q| [0, 1, 2].map(|k| q[k] * sides[k]))
+            .collect();
+        let r = radii(p.len());
+        let untilted = Triclinic::new(sides, [0.0; 3]).unwrap();
+        let ours = triclinic_laguerre_cells(&p, &r, &untilted).unwrap();
+        let theirs = crate::voronoi::periodic_laguerre_cells(&p, &r, sides).unwrap();
+        assert!(theirs.hidden.iter().any(|&h| h), "some spheres hidden");
+        for (i, (a, b)) in ours.iter().zip(&theirs.cells).enumerate() {
+            let (va, vb) = (a.volume.unwrap(), b.volume.unwrap());
+            assert!(
+                (va - vb).abs() <= 1e-12 * vb.max(1e-300),
+                "cell {i}: {va} {vb}"
+            );
+            assert_eq!(sorted(a), sorted(b), "cell {i}");
+        }
+        let tilted = Triclinic::new(sides, [0.6, -0.3, 0.4]).unwrap();
+        assert_eq!(
+            triclinic_laguerre_cells(&p, &vec![0.3; p.len()], &tilted).unwrap(),
+            triclinic_cells(&p, &tilted).unwrap()
+        );
+    }
+
+    /// Spheres of radii up to 0.58 (the spacing is about 0.46, so some are
+    /// hidden) in a sheared box: the cells fill it, the
+    /// neighbour relation is symmetric, and cells and hidden spheres are
+    /// those of the middle copy of a 3 x 3 x 3 tiling in open space.
+    #[test]
+    fn laguerre_cells_of_a_sheared_box_tile_it() {
+        let cell = Triclinic::new([2.0, 1.8, 1.6], [0.7, -0.4, 0.5]).unwrap();
+        let p: Vec<Vec3> = scatter(60, 0.25)
+            .iter()
+            .map(|s| cell.shifted(&[0.0; 3], *s))
+            .collect();
+        let r: Vec<f64> = radii(p.len()).iter().map(|x| 1.3 * x).collect();
+        let cells = triclinic_laguerre_cells(&p, &r, &cell).unwrap();
+        let total: f64 = cells.iter().map(|c| c.volume.unwrap()).sum();
+        assert!(
+            (total - cell.volume()).abs() < 1e-12 * cell.volume(),
+            "{total}"
+        );
+        crate::voronoi::assert_symmetric(&cells);
+        let (mut tiled, mut weights) = (p.clone(), r.iter().map(|x| x * x).collect::<Vec<_>>());
+        for a in -1..=1 {
+            for b in -1..=1 {
+                for c in -1..=1 {
+                    if (a, b, c) != (0, 0, 0) {
+                        let n = [a as f64, b as f64, c as f64];
+                        tiled.extend(p.iter().map(|q| cell.shifted(q, n)));
+                        weights.extend(r.iter().map(|x| x * x));
+                    }
+                }
+            }
+        }
+        let dt = Delaunay3::regular(tiled, weights).unwrap();
+        let free = Voronoi3::new(&dt).cells(&(0..p.len() as u32).collect::<Vec<_>>());
+        let mut hidden = 0;
+        for (i, (c, f)) in cells.iter().zip(&free).enumerate() {
+            let (vc, vf) = (c.volume.unwrap(), f.volume.unwrap());
+            assert!((vc - vf).abs() <= 1e-12 * vf, "cell {i}: {vc} {vf}");
+            hidden += (vc == 0.0) as usize;
+            assert_eq!(vc == 0.0, dt.is_hidden(i as u32), "cell {i}");
+        }
+        assert!(hidden > 0, "some spheres hidden");
+        assert!(matches!(
+            triclinic_laguerre_cells(&p, &vec![-1.0; p.len()], &cell),
+            Err(VoronoiError::BadRadius { index: 0, .. })
+        ));
     }
 
     /// fcc given by its primitive (rhombohedral) cell, one point per box:

@@ -7,6 +7,8 @@ use crate::analysis::packing::{
 };
 use crate::analysis::stats::Bootstrap;
 use crate::cluster::mcm::MCM_CONTACT_TOL;
+use crate::geom::neighbours::Boundary;
+use crate::geom::triclinic::Triclinic;
 use crate::io::sample::{sphere_sizes, DiameterError, Sample};
 use crate::voronoi::VoronoiError;
 use std::path::Path;
@@ -14,8 +16,9 @@ use std::path::Path;
 /// How a packing is analysed (the options of `vorocage analyze`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct AnalyzeOptions {
-    /// The periodic box, overriding the file's.
+    /// The periodic box, overriding the file's, and its tilts xy xz yz.
     pub sides: Option<[f64; 3]>,
+    pub tilts: Option<[f64; 3]>,
     pub contact_tol: f64,
     /// The diameter, overriding the file's (all spheres of that size).
     pub diameter: Option<f64>,
@@ -37,6 +40,7 @@ impl Default for AnalyzeOptions {
     fn default() -> AnalyzeOptions {
         AnalyzeOptions {
             sides: None,
+            tilts: None,
             contact_tol: MCM_CONTACT_TOL,
             diameter: None,
             cells: None,
@@ -57,6 +61,8 @@ pub struct AnalysedFrame {
     pub file_positions: Vec<[f64; 3]>,
     pub diameter: f64,
     pub sides: Option<[f64; 3]>,
+    /// A triclinic box's tilts xy, xz, yz.
+    pub tilts: Option<[f64; 3]>,
     pub format: &'static str,
 }
 
@@ -71,8 +77,8 @@ pub enum AnalyzeError {
     PartlyPeriodic { name: String, boundary: String },
     #[error("the box sides must be positive, got {0:?}")]
     BadBox([f64; 3]),
-    #[error("{name}: a triclinic box (tilts xy xz yz = {tilts:?}): analyze takes orthorhombic boxes only for now; analyse the sample as a finite one")]
-    Triclinic { name: String, tilts: [f64; 3] },
+    #[error("the box tilts must be finite, got {0:?}")]
+    BadTilts([f64; 3]),
     #[error("{name}: no sphere is {margin} diameters or more from the sample's edge (its centres span {:.3} x {:.3} x {:.3} diameters); give a smaller margin", span[0], span[1], span[2])]
     NoSphereInside {
         name: String,
@@ -98,7 +104,6 @@ pub enum AnalyzeError {
 pub enum Remedy {
     Diameter,
     BoxOrFinite,
-    Finite,
     Margin,
     Soft,
 }
@@ -109,10 +114,11 @@ impl AnalyzeError {
         match self {
             AnalyzeError::Diameter { .. } => Some(Remedy::Diameter),
             AnalyzeError::PartlyPeriodic { .. } => Some(Remedy::BoxOrFinite),
-            AnalyzeError::Triclinic { .. } => Some(Remedy::Finite),
             AnalyzeError::NoSphereInside { .. } => Some(Remedy::Margin),
             AnalyzeError::Overfull { .. } => Some(Remedy::Soft),
-            AnalyzeError::BadBox(_) | AnalyzeError::Cells { .. } => None,
+            AnalyzeError::BadBox(_) | AnalyzeError::BadTilts(_) | AnalyzeError::Cells { .. } => {
+                None
+            }
         }
     }
 }
@@ -180,25 +186,38 @@ pub fn analyse_sample(
                     boundary: boundary.clone(),
                 });
             }
-            if let (Some(tilts), Some(_)) = (sample.tilts, sample.sides) {
-                return Err(AnalyzeError::Triclinic {
-                    name: name.into(),
-                    tilts,
-                });
-            }
             sample.sides
         }
     };
+    // The file's tilts go with the file's box, given ones with a given box.
+    let tilts = match (args.sides, args.finite) {
+        (Some(_), _) => args.tilts,
+        (None, false) => sample.tilts,
+        (None, true) => None,
+    }
+    .filter(|t| *t != [0.0; 3]);
     if let Some(l) = sides {
         if l.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
             return Err(AnalyzeError::BadBox(l));
         }
-        if let Some(w) = outside_box_warning(name, &sample.positions, l) {
-            warn(w);
+        if let Some(t) = tilts.filter(|t| t.iter().any(|x| !x.is_finite())) {
+            return Err(AnalyzeError::BadTilts(t));
+        }
+        if tilts.is_none() {
+            if let Some(w) = outside_box_warning(name, &sample.positions, l) {
+                warn(w);
+            }
         }
     }
     let scaled: Vec<[f64; 3]> = sample.positions.iter().map(|p| p.map(|x| x / d)).collect();
-    let scaled_sides = sides.map(|l| l.map(|x| x / d));
+    let boundary = match (sides, tilts) {
+        (None, _) => Boundary::Open,
+        (Some(l), None) => Boundary::Box(l.map(|x| x / d)),
+        (Some(l), Some(t)) => Boundary::Tilted(Triclinic {
+            sides: l.map(|x| x / d),
+            tilts: t.map(|x| x / d),
+        }),
+    };
     if sides.is_none() && inside_margin(&scaled, margin).is_empty() {
         let [lo, hi] = bounds(&scaled);
         return Err(AnalyzeError::NoSphereInside {
@@ -229,7 +248,7 @@ pub fn analyse_sample(
         }),
     };
     let (summary, spheres) =
-        analyse_spheres(&spheres, scaled_sides, contact_tol, margin, args.bootstrap)
+        analyse_spheres(&spheres, &boundary, contact_tol, margin, args.bootstrap)
             .map_err(explained)?;
     let o = summary.overlaps;
     let phi = summary
@@ -265,6 +284,7 @@ pub fn analyse_sample(
         file_positions,
         diameter: d,
         sides,
+        tilts,
         format: sample.format,
     })
 }

@@ -1196,6 +1196,10 @@ struct AnalyzeArgs {
     /// Periodic box: one side (cube) or three; overrides the file's box.
     #[arg(long = "box", num_args = 1..=3, value_name = "L", allow_negative_numbers = true)]
     sides: Option<Vec<f64>>,
+    /// The given box's tilts XY XZ YZ, as LAMMPS gives them (the triclinic
+    /// box spanned by (LX, 0, 0), (XY, LY, 0), (XZ, YZ, LZ)).
+    #[arg(long, num_args = 3, value_names = ["XY", "XZ", "YZ"], allow_negative_numbers = true, requires = "sides")]
+    tilt: Option<Vec<f64>>,
     /// Gap, in diameters, below which two spheres touch (unequal spheres:
     /// in the pair's mean diameter).
     #[arg(long, default_value_t = AnalyzeOptions::default().contact_tol)]
@@ -1257,6 +1261,7 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
     }
     let options = AnalyzeOptions {
         sides: args.sides.as_deref().map(box_sides).transpose()?,
+        tilts: args.tilt.as_deref().map(|t| [t[0], t[1], t[2]]),
         contact_tol,
         diameter: args.diameter,
         cells: args.cells,
@@ -1310,7 +1315,7 @@ fn analyze_command(args: &AnalyzeArgs) -> Result<ExitCode, String> {
         bar.inc(1);
     }
     bar.finish_and_clear();
-    let source = |f: &AnalysedFrame| serde_json::json!({"file": name, "format": f.format, "diameter": f.diameter, "box": f.sides, "soft": args.soft});
+    let source = |f: &AnalysedFrame| serde_json::json!({"file": name, "format": f.format, "diameter": f.diameter, "box": f.sides, "tilts": f.tilts, "soft": args.soft});
     let json = if args.frames.is_none() {
         let f = &done[0];
         print!("{}", packing_table(&name, f.format, &f.summary));
@@ -1486,7 +1491,6 @@ fn flag(remedy: Remedy) -> &'static str {
     match remedy {
         Remedy::Diameter => "--diameter D",
         Remedy::BoxOrFinite => "--box L or --finite",
-        Remedy::Finite => "--finite",
         Remedy::Margin => "--margin",
         Remedy::Soft => "--soft",
     }

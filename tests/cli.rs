@@ -486,8 +486,8 @@ fn tilted_boxes_are_filled_by_their_cells() {
 
 /// A triclinic box read from the file: a LAMMPS dump (BOX BOUNDS xy xz yz,
 /// absolute and scaled coordinates) and an extended XYZ Lattice give the
-/// cells of the plain columns with --box and --tilt; analyze refuses the
-/// tilted box and says how to analyse the sample as a finite one.
+/// cells of the plain columns with --box and --tilt, and analyze the same
+/// cells in the tilted box.
 #[test]
 fn triclinic_boxes_are_read_from_lammps_and_extended_xyz() {
     let (l, t) = ([4.0, 3.0, 5.0], [1.5, -0.5, 1.0]);
@@ -597,12 +597,40 @@ fn triclinic_boxes_are_read_from_lammps_and_extended_xyz() {
             assert!((a - b).abs() <= 1e-9 * b, "{name}: {a} against {b}");
         }
     }
+    // analyze takes the tilted box: the same cells, the box in its JSON.
     let path = temp_file("tri-a.dump", &absolute);
-    let (ok, _, err) = vorocage(&["analyze", path.to_str().unwrap(), "--diameter", "0.3"]);
-    assert!(
-        !ok && err.contains("triclinic box") && err.contains("(--finite)"),
-        "{err}"
+    let csv = path.with_extension("csv");
+    let json = path.with_extension("json");
+    let (ok, _, err) = vorocage(&[
+        "analyze",
+        path.to_str().unwrap(),
+        "--diameter",
+        "0.3",
+        "--soft",
+        "--per-sphere",
+        csv.to_str().unwrap(),
+        "--out",
+        json.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let rows = std::fs::read_to_string(&csv).unwrap();
+    let analysed: Vec<f64> = rows
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(5).unwrap().parse().unwrap())
+        .collect();
+    for (a, b) in analysed.iter().zip(&reference) {
+        assert!((a - b).abs() <= 1e-9 * b, "{a} against {b}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(
+        summary["source"]["tilts"],
+        serde_json::json!([1.5, -0.5, 1.0])
     );
+    let phi = summary["summary"]["phi_global"].as_f64().unwrap();
+    let expected = 120.0 * std::f64::consts::PI / 6.0 * 0.3f64.powi(3) / 60.0;
+    assert!((phi - expected).abs() < 1e-12, "{phi} {expected}");
 }
 
 /// `voronoi --radii`: Laguerre cells of x y z r columns and of an

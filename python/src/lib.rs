@@ -35,7 +35,6 @@ fn argument(remedy: Remedy) -> &'static str {
     match remedy {
         Remedy::Diameter => "diameters=",
         Remedy::BoxOrFinite => "box=",
-        Remedy::Finite => "box=None",
         Remedy::Margin => "margin=",
         Remedy::Soft => "soft=True",
     }
@@ -269,7 +268,7 @@ fn analyze(
     py: Python<'_>,
     points: PyReadonlyArray2<'_, f64>,
     diameters: Vec<f64>,
-    sides: Option<[f64; 3]>,
+    sides: Option<Vec<f64>>,
     cells: Option<&str>,
     contact_tol: f64,
     margin: f64,
@@ -307,6 +306,18 @@ fn analyze(
             "margin must be finite and not negative, got {margin}"
         )));
     }
+    // Three sides, and a triclinic box's tilts after them.
+    let (sides, tilts) = match sides.as_deref() {
+        None => (None, None),
+        Some([a, b, c]) => (Some([*a, *b, *c]), None),
+        Some([a, b, c, x, y, z]) => (Some([*a, *b, *c]), Some([*x, *y, *z])),
+        Some(l) => {
+            return Err(value_error(format!(
+                "a box of {} numbers: give three sides, then three tilts if tilted",
+                l.len()
+            )))
+        }
+    };
     if let Some(l) = sides {
         if let Some(bad) = l.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
             return Err(value_error(format!(
@@ -323,7 +334,7 @@ fn analyze(
     let sample = Sample {
         positions,
         diameters: Some(diameters),
-        sides,
+        sides: None,
         format: "numpy",
         lines: None,
         frames: 1,
@@ -333,6 +344,7 @@ fn analyze(
     };
     let options = AnalyzeOptions {
         sides,
+        tilts,
         contact_tol,
         diameter: None,
         cells,

@@ -68,6 +68,26 @@ def test_a_bidisperse_packing_equals_the_cli(tmp_path, vorocage_bin):
         vorocage.packing(100, bidisperse=(0.5, 0.5))
 
 
+def test_analyze_in_a_tilted_box_equals_the_cli(tmp_path, vorocage_bin):
+    p = vorocage.packing(150, seed=5)
+    side = p["side"]
+    # The same lattice of images, described with a tilt of a whole side.
+    box = np.array([[side, side, 0.0], [0.0, side, -side], [0.0, 0.0, side]])
+    np.savetxt(tmp_path / "p.txt", p["positions"], fmt="%.17g")
+    subprocess.run(
+        [vorocage_bin, "analyze", "p.txt", "--box", repr(side), "--tilt", repr(side), "0",
+         repr(-side), "--diameter", repr(p["diameter"]), "--out", "a.json"],
+        cwd=tmp_path, check=True, capture_output=True,
+    )
+    cli = json.loads((tmp_path / "a.json").read_text())
+    ours = vorocage.analyze(p["positions"], box=box, diameters=p["diameter"])
+    assert dumps(ours["summary"]) == dumps(cli["summary"])
+    plain = vorocage.analyze(p["positions"], box=side, diameters=p["diameter"])
+    assert ours["summary"]["phi_global"] == pytest.approx(plain["summary"]["phi_global"], rel=1e-12)
+    np.testing.assert_allclose(ours["spheres"]["volume"], plain["spheres"]["volume"], rtol=1e-12)
+    np.testing.assert_array_equal(ours["spheres"]["contacts"], plain["spheres"]["contacts"])
+
+
 def test_ensemble_equals_the_cli(tmp_path, vorocage_bin):
     subprocess.run(
         [vorocage_bin, "ensemble", "--method", "park", "--clusters", "40", "--seed", "7",
@@ -144,8 +164,6 @@ def test_bad_input_raises_the_right_error():
         vorocage.cells(good, box=-1)
     with pytest.raises(ValueError, match="upper triangular"):
         vorocage.cells(good, box=[[1, 0, 0], [0.1, 1, 0], [0, 0, 1]])
-    with pytest.raises(ValueError, match="triclinic"):
-        vorocage.analyze(good, box=[[1, 0.1, 0], [0, 1, 0], [0, 0, 1]])
     with pytest.raises(ValueError, match="method must be"):
         vorocage.ensemble("bogus", clusters=1)
     with pytest.raises(TypeError, match="unknown method options"):

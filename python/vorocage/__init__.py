@@ -32,12 +32,12 @@ def _points(points, dims=(2, 3)):
     return arr
 
 
-def _box(box, dim=3, tilted=True):
+def _box(box, dim=3):
     """None, a side, ``dim`` sides, a dim x dim upper triangular matrix whose
     columns are the box vectors, or a freud Box. A tilted box comes back as
     its sides and then its tilts as LAMMPS gives them: (Lx, Ly, xy) in 2D,
     (Lx, Ly, Lz, xy, xz, yz) in 3D (lengths: freud's tilt factors times Ly
-    or Lz). ``tilted=False`` refuses tilts (analyze: orthorhombic only)."""
+    or Lz)."""
     if box is None:
         return None
     tilts = (0.0,) * (dim * (dim - 1) // 2)
@@ -68,8 +68,6 @@ def _box(box, dim=3, tilted=True):
         raise ValueError(f"the box's tilts must be finite, got {tilts}")
     if not any(tilts):
         return sides
-    if not tilted:
-        raise ValueError(f"triclinic boxes (tilts {tilts}) are not supported here yet")
     return sides + tilts
 
 
@@ -148,7 +146,7 @@ def analyze(points, box=None, diameters=None, contact_tol=1e-4, margin=2.0, soft
     if ds.size != len(p):
         raise ValueError(f"{ds.size} diameters for {len(p)} points: give one or one per point")
     result = json.loads(
-        _vorocage.analyze(p, ds.tolist(), _box(box, tilted=False), cells, contact_tol, margin,
+        _vorocage.analyze(p, ds.tolist(), _box(box), cells, contact_tol, margin,
                           soft, bootstrap, threads)
     )
     result["spheres"] = _spheres(result["spheres"])

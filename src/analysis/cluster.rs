@@ -109,7 +109,12 @@ pub fn measure(
 ) -> Result<ClusterRecord, VoronoiError> {
     let tolerances = curve_tolerances();
     // Every gap the contact curve counts, overlaps included (negative).
-    let near = gaps(centres, &[], None, contact_tol.max(CURVE_WIDEST));
+    let near = gaps(
+        centres,
+        &[],
+        &crate::geom::neighbours::Boundary::Open,
+        contact_tol.max(CURVE_WIDEST),
+    );
     let contacts_at = network(&near, contact_tol);
     let shell = shells(&contacts_at);
     let inside: Vec<u32> = (0..centres.len() as u32)

@@ -22,11 +22,14 @@ use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, R
 use super::summary::{CurvePoint, ShellSummary};
 use crate::analysis::tuning::{CRYSTAL_DISTANCE, CURVE_WIDEST, PHI_BINS, RDF_BIN};
 use crate::delaunay::Delaunay3;
-use crate::geom::neighbours::{min_image, within};
+use crate::geom::neighbours::{within_in, Boundary};
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::{norm2, Vec3};
 use crate::geom::Dim;
-use crate::voronoi::{periodic_cells_with, periodic_laguerre_cells, Cell, Voronoi3, VoronoiError};
+use crate::voronoi::{
+    periodic_cells_with, periodic_laguerre_cells, triclinic_cells, triclinic_laguerre_cells, Cell,
+    Voronoi3, VoronoiError,
+};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -190,9 +193,9 @@ pub fn jamming_of_packing(
     sides: [f64; 3],
     tol: f64,
 ) -> Diagnosis {
-    let sides = Some(sides);
-    let contacts = network(&gaps(positions, sizes, sides, tol), tol);
-    let bond = |i: usize, j: usize| min_image(&positions[i], &positions[j], sides);
+    let boundary = Boundary::Box(sides);
+    let contacts = network(&gaps(positions, sizes, &boundary, tol), tol);
+    let bond = |i: usize, j: usize| boundary.min_image(&positions[i], &positions[j]);
     diagnose(
         Dim::Three,
         &contacts,
@@ -287,7 +290,14 @@ pub fn analyse(
         sizes: &[],
         cells: CellKind::Voronoi,
     };
-    Ok(analyse_spheres(&spheres, sides, contact_tol, margin, bootstrap)?.0)
+    Ok(analyse_spheres(
+        &spheres,
+        &Boundary::from(sides),
+        contact_tol,
+        margin,
+        bootstrap,
+    )?
+    .0)
 }
 
 /// What is analysed: centres, sizes (empty: all of diameter 1) and the
@@ -303,7 +313,7 @@ pub struct Spheres<'a> {
 /// analysed.
 fn cells_of(
     s: &Spheres,
-    sides: Option<[f64; 3]>,
+    boundary: &Boundary,
     margin: f64,
 ) -> Result<(Vec<Cell>, Vec<usize>), VoronoiError> {
     let positions = s.positions;
@@ -312,16 +322,20 @@ fn cells_of(
         [] => vec![0.5; n],
         sizes => sizes.iter().map(|x| 0.5 * x).collect(),
     };
-    Ok(match (sides, s.cells) {
-        (Some(l), CellKind::Voronoi) => {
+    let all = (0..n).collect();
+    Ok(match (boundary, s.cells) {
+        (&Boundary::Box(l), CellKind::Voronoi) => {
             let c = periodic_cells_with(positions, l, Arithmetic::Exact)?;
-            (c.cells, (0..n).collect())
+            (c.cells, all)
         }
-        (Some(l), CellKind::Laguerre) => (
-            periodic_laguerre_cells(positions, &radii, l)?.cells,
-            (0..n).collect(),
-        ),
-        (None, kind) => {
+        (&Boundary::Box(l), CellKind::Laguerre) => {
+            (periodic_laguerre_cells(positions, &radii, l)?.cells, all)
+        }
+        (Boundary::Tilted(t), CellKind::Voronoi) => (triclinic_cells(positions, t)?, all),
+        (Boundary::Tilted(t), CellKind::Laguerre) => {
+            (triclinic_laguerre_cells(positions, &radii, t)?, all)
+        }
+        (Boundary::Open, kind) => {
             let inside = inside_margin(positions, margin);
             let dt = match kind {
                 CellKind::Voronoi => Delaunay3::new(positions.to_vec())?,
@@ -339,39 +353,37 @@ fn cells_of(
 /// over the analysed spheres, the means get their intervals.
 pub fn analyse_spheres(
     spheres_in: &Spheres,
-    sides: Option<[f64; 3]>,
+    boundary: &Boundary,
     contact_tol: f64,
     margin: f64,
     bootstrap: Option<Bootstrap>,
 ) -> Result<(PackingSummary, PerSphere), VoronoiError> {
     let (positions, sizes) = (spheres_in.positions, spheres_in.sizes);
     let n = positions.len();
-    let bond = |i: usize, j: usize| min_image(&positions[i], &positions[j], sides);
-    let (cells, analysed) = cells_of(spheres_in, sides, margin)?;
-    let cell_of = |a: usize| match sides {
-        Some(_) => &cells[analysed[a]],
-        None => &cells[a],
+    let periodic = boundary.is_periodic();
+    let bond = |i: usize, j: usize| boundary.min_image(&positions[i], &positions[j]);
+    let (cells, analysed) = cells_of(spheres_in, boundary, margin)?;
+    let cell_of = |a: usize| {
+        if periodic {
+            &cells[analysed[a]]
+        } else {
+            &cells[a]
+        }
     };
     let v = particle_volume(Dim::Three);
     let volume_of = |i: usize| match sizes {
         [] => v,
         s => v * s[i].powi(3),
     };
-    let near = gaps(positions, sizes, sides, contact_tol.max(CURVE_WIDEST));
+    let near = gaps(positions, sizes, boundary, contact_tol.max(CURVE_WIDEST));
     // The sample's edge is held, as the rest of the packing would hold it.
-    let mut held = vec![sides.is_none(); n];
+    let mut held = vec![!periodic; n];
     for &i in &analysed {
         held[i] = false;
     }
     let diagnosis = |tol: f64| {
         let bond = |i: usize, j: usize| bond(i, j);
-        diagnose(
-            Dim::Three,
-            &network(&near, tol),
-            bond,
-            &held,
-            sides.is_some(),
-        )
+        diagnose(Dim::Three, &network(&near, tol), bond, &held, periodic)
     };
     let at_tol = diagnosis(contact_tol);
     let mut each = PerSphere::new(n, held.clone(), sizes);
@@ -476,7 +488,7 @@ pub fn analyse_spheres(
         jamming: jamming.summary(),
     };
     let count = analysed.len() as u64;
-    let box_volume = sides.map(|l| l[0] * l[1] * l[2]);
+    let box_volume = boundary.volume();
     let mean_volume = match sizes {
         [] => v,
         _ => (0..n).map(volume_of).sum::<f64>() / n as f64,
@@ -485,13 +497,13 @@ pub fn analyse_spheres(
         Some(vol) => n as f64 / vol,
         None => phi_ratio.map_or(f64::NAN, |e| e.mean) / mean_volume,
     };
-    let reach = match sides {
-        Some(l) => 0.5 * l.iter().copied().fold(f64::INFINITY, f64::min),
+    let reach = match boundary.widths() {
+        Some(w) => 0.5 * w.iter().copied().fold(f64::INFINITY, f64::min),
         None => margin,
     };
     let partial_rdf = match kinds(sizes) {
         Some(k) if k.len() == 2 => {
-            partial_distributions(positions, sizes, &k, sides, &analysed, reach, density)
+            partial_distributions(positions, sizes, &k, boundary, &analysed, reach, density)
         }
         _ => Vec::new(),
     };
@@ -501,7 +513,7 @@ pub fn analyse_spheres(
         spheres: n as u64,
         analysed: count,
         excluded: n as u64 - count,
-        margin: sides.is_none().then_some(margin),
+        margin: (!periodic).then_some(margin),
         contact_tol,
         overlaps: Overlaps::of(&near),
         contact_counts: integer_histogram(analysed.iter().map(|&i| each.contacts[i])),
@@ -509,7 +521,7 @@ pub fn analyse_spheres(
         all,
         voronoi_neighbours: voronoi_neighbours.estimate(),
         phi,
-        rdf: radial_distribution(positions, sides, &analysed, reach, density),
+        rdf: radial_distribution(positions, boundary, &analysed, reach, density),
         partial_rdf,
         hidden,
         contact_curve: tolerances
@@ -588,13 +600,13 @@ pub fn pool_frames(frames: &[PackingSummary], bootstrap: Option<Bootstrap>) -> F
 /// Poisson error of each bin's count.
 fn radial_distribution(
     p: &[Vec3],
-    sides: Option<[f64; 3]>,
+    boundary: &Boundary,
     analysed: &[usize],
     reach: f64,
     density: f64,
 ) -> RadialDistribution {
-    let near = within(p, sides, reach.max(RDF_BIN));
-    pair_distribution(p, &near, sides, analysed, &|_| true, reach, density)
+    let near = within_in(p, boundary, reach.max(RDF_BIN));
+    pair_distribution(p, &near, boundary, analysed, &|_| true, reach, density)
 }
 
 /// g_aa, g_ab and g_bb of a binary mixture of sizes `kinds` (a < b): the
@@ -604,12 +616,12 @@ fn partial_distributions(
     p: &[Vec3],
     sizes: &[f64],
     kinds: &[f64],
-    sides: Option<[f64; 3]>,
+    boundary: &Boundary,
     analysed: &[usize],
     reach: f64,
     density: f64,
 ) -> Vec<PartialRdf> {
-    let near = within(p, sides, reach.max(RDF_BIN));
+    let near = within_in(p, boundary, reach.max(RDF_BIN));
     let mut out = Vec::new();
     for (x, y) in [(0, 0), (0, 1), (1, 1)] {
         let (a, b) = (kinds[x], kinds[y]);
@@ -622,7 +634,7 @@ fn partial_distributions(
         let rdf = pair_distribution(
             p,
             &near,
-            sides,
+            boundary,
             &centres,
             &|j| sizes[j] == b,
             reach,
@@ -638,7 +650,7 @@ fn partial_distributions(
 fn pair_distribution(
     p: &[Vec3],
     near: &[Vec<usize>],
-    sides: Option<[f64; 3]>,
+    boundary: &Boundary,
     centres: &[usize],
     counted: &dyn Fn(usize) -> bool,
     reach: f64,
@@ -649,7 +661,7 @@ fn pair_distribution(
     let mut counts = vec![0u64; bins];
     for &i in analysed {
         for &j in near[i].iter().filter(|&&j| counted(j)) {
-            let bin = rdf::bin_of(norm2(&min_image(&p[i], &p[j], sides)).sqrt());
+            let bin = rdf::bin_of(norm2(&boundary.min_image(&p[i], &p[j])).sqrt());
             if bin < bins {
                 counts[bin] += 1;
             }
@@ -740,7 +752,8 @@ mod tests {
             sizes: &sizes,
             cells: CellKind::Laguerre,
         };
-        let (s, each) = analyse_spheres(&spheres, Some([n as f64; 3]), 1e-9, 2.0, None).unwrap();
+        let (s, each) =
+            analyse_spheres(&spheres, &Boundary::Box([n as f64; 3]), 1e-9, 2.0, None).unwrap();
         let ball = |d: f64| std::f64::consts::PI / 6.0 * d * d * d;
         let phi = (ball(0.8) + ball(1.2)) / 2.0;
         assert!((s.phi_global.unwrap() - phi).abs() < 1e-12);
@@ -781,8 +794,84 @@ mod tests {
             cells: CellKind::Voronoi,
             ..spheres
         };
-        let (_, each) = analyse_spheres(&voronoi, Some([n as f64; 3]), 1e-9, 2.0, None).unwrap();
+        let (_, each) =
+            analyse_spheres(&voronoi, &Boundary::Box([n as f64; 3]), 1e-9, 2.0, None).unwrap();
         assert!(each.volume.iter().all(|v| (v.unwrap() - 1.0).abs() < 1e-12));
+    }
+
+    /// fcc tiled by its primitive (rhombohedral) cell in a triclinic box of
+    /// 6 x 6 x 6 such cells: every sphere at pi / (3 sqrt 2), 12 contacts,
+    /// 12 neighbours, fcc-like; g(r) holds the 12 at 1 and the 6 at sqrt 2.
+    #[test]
+    fn fcc_in_a_triclinic_box() {
+        let (s3, k) = (3f64.sqrt(), 6.0);
+        let a = [
+            [1.0, 0.0, 0.0],
+            [0.5, 0.5 * s3, 0.0],
+            [0.5, 0.5 / s3, (2.0f64 / 3.0).sqrt()],
+        ];
+        let mut points = Vec::new();
+        for i in 0..6 {
+            for j in 0..6 {
+                for l in 0..6 {
+                    let n = [i, j, l].map(|x| x as f64);
+                    points.push([0, 1, 2].map(|c| (0..3).map(|v| n[v] * a[v][c]).sum::<f64>()));
+                }
+            }
+        }
+        let boundary = Boundary::Tilted(crate::geom::triclinic::Triclinic {
+            sides: [k * a[0][0], k * a[1][1], k * a[2][2]],
+            tilts: [k * a[1][0], k * a[2][0], k * a[2][1]],
+        });
+        let spheres = Spheres {
+            positions: &points,
+            sizes: &[],
+            cells: CellKind::Voronoi,
+        };
+        let (s, each) = analyse_spheres(&spheres, &boundary, 1e-9, 2.0, None).unwrap();
+        let phi = std::f64::consts::PI / (3.0 * 2f64.sqrt());
+        assert!((s.phi_global.unwrap() - phi).abs() < 1e-12);
+        for i in 0..points.len() {
+            assert!((each.volume[i].unwrap() - 1.0 / 2f64.sqrt()).abs() < 1e-12);
+            assert_eq!(
+                (each.contacts[i], each.voronoi_neighbours[i]),
+                (12, Some(12))
+            );
+        }
+        assert_eq!(s.crystalline.fcc, 1.0);
+        let count = |r: f64| {
+            let b = rdf::bin_of(r);
+            s.rdf.g[b] * rdf::bin_volume(Dim::Three, b) * s.rdf.density
+        };
+        assert!((count(1.0) - 12.0).abs() < 1e-9 && (count(2f64.sqrt()) - 6.0).abs() < 1e-9);
+        // The orthorhombic box, described with a tilt of a whole side, is
+        // the same lattice: the same analysis.
+        let side = 4.0 * 2f64.sqrt();
+        let cubic = Cubic::FaceCentred.block(4, 2f64.sqrt());
+        let run = |boundary: Boundary| {
+            let spheres = Spheres {
+                positions: &cubic,
+                sizes: &[],
+                cells: CellKind::Voronoi,
+            };
+            analyse_spheres(&spheres, &boundary, 1e-9, 2.0, None)
+                .unwrap()
+                .0
+        };
+        let plain = run(Boundary::Box([side; 3]));
+        let tilted = run(Boundary::Tilted(crate::geom::triclinic::Triclinic {
+            sides: [side; 3],
+            tilts: [side, 0.0, -side],
+        }));
+        assert_eq!(plain.contact_counts, tilted.contact_counts);
+        // g(r) reaches half the smallest width, less in the sheared form.
+        assert!(tilted.rdf.g.len() > 40);
+        for (a, b) in plain.rdf.g.iter().zip(&tilted.rdf.g) {
+            assert!((a - b).abs() < 1e-9, "{a} {b}");
+        }
+        assert!(
+            (plain.all.phi_mean.unwrap().mean - tilted.all.phi_mean.unwrap().mean).abs() < 1e-12
+        );
     }
 
     /// Equal spheres on Laguerre cells: exactly the Voronoi analysis,
@@ -801,7 +890,7 @@ mod tests {
                     sizes: &[],
                     cells,
                 };
-                analyse_spheres(&spheres, sides, 1e-4, 1.5, None).unwrap()
+                analyse_spheres(&spheres, &Boundary::from(sides), 1e-4, 1.5, None).unwrap()
             };
             let (mut laguerre, each_l) = run(CellKind::Laguerre);
             let (voronoi, each_v) = run(CellKind::Voronoi);
@@ -827,7 +916,7 @@ mod tests {
             sizes: &sizes,
             cells: CellKind::Laguerre,
         };
-        let (s, each) = analyse_spheres(&spheres, None, 1e-9, 2.0, None).unwrap();
+        let (s, each) = analyse_spheres(&spheres, &Boundary::Open, 1e-9, 2.0, None).unwrap();
         assert!(s.analysed > 0 && s.all.unbounded == 0);
         for i in 0..points.len() {
             if let (Some(v), Some(phi)) = (each.volume[i], each.phi_local[i]) {

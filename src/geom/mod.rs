@@ -10,6 +10,7 @@ pub mod neighbours;
 pub mod perturbed;
 pub mod power;
 pub mod predicates;
+pub mod triclinic;
 pub mod tuning;
 pub mod vector;
 

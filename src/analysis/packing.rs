@@ -918,9 +918,9 @@ mod tests {
         };
         let (s, each) = analyse_spheres(&spheres, &Boundary::Open, 1e-9, 2.0, None).unwrap();
         assert!(s.analysed > 0 && s.all.unbounded == 0);
-        for i in 0..points.len() {
-            if let (Some(v), Some(phi)) = (each.volume[i], each.phi_local[i]) {
-                let ball = std::f64::consts::PI / 6.0 * sizes[i].powi(3);
+        for ((size, v), phi) in sizes.iter().zip(&each.volume).zip(&each.phi_local) {
+            if let (Some(v), Some(phi)) = (v, phi) {
+                let ball = std::f64::consts::PI / 6.0 * size.powi(3);
                 assert!((phi - ball / v).abs() < 1e-12);
             }
         }

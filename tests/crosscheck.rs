@@ -197,15 +197,19 @@ fn laguerre_cells_agree_with_cgals_exact_regular_triangulation() {
     );
 }
 
-/// Laguerre cells in a periodic box against voro++'s `container_poly`
-/// (the only peer with periodic radical cells here): log-normal radii on
-/// random points, hidden spheres and volumes the same; voro++ decides faces
-/// with absolute tolerances, so a few slivers it keeps as faces are allowed
-/// to differ in the neighbour lists.
+/// Laguerre cells in a periodic box against voro++'s `container_poly` and
+/// CGAL's periodic regular triangulation: log-normal radii on random
+/// points, hidden spheres and volumes the same. Both peers take images as
+/// exact translates and keep faces above a relative area (1e-12); vorocage
+/// rounds its images and drops facets that small, so a few slivers may
+/// differ in the neighbour lists.
 #[test]
-fn periodic_laguerre_cells_agree_with_voro_plus_plus() {
+fn periodic_laguerre_cells_agree_with_voro_plus_plus_and_cgal() {
     use vorocage::check::families::{generate, radii_of, to_sphere_text, Family, Radii, Spec};
-    let Some(bin) = references(&["voro_cells"], "voro++ Laguerre cross-check") else {
+    let Some(bin) = references(
+        &["voro_cells", "cgal_laguerre"],
+        "periodic Laguerre cross-checks",
+    ) else {
         return;
     };
     let n = 8000;
@@ -250,22 +254,28 @@ fn periodic_laguerre_cells_agree_with_voro_plus_plus() {
         &["voronoi", "--radii", "--format", "table"],
     );
     let voro = run(&bin.join("voro_cells"), &["--radii"]);
+    let cgal = run(&bin.join("cgal_laguerre"), &[]);
     let _ = std::fs::remove_dir_all(&scratch);
-    let agreement = compare(&voro, &ours, Method::VoroPlusPlus);
-    assert!(
-        !agreement.wrong_count
-            && agreement.boundedness_mismatches == 0
-            && agreement.worst_relative_volume <= vorocage::check::matrix::VOLUME_OK
-            && agreement.neighbour_mismatches <= n / 500,
-        "{agreement:?}"
-    );
     let hidden = |cells: &[vorocage::check::crosscheck::TableCell]| -> Vec<usize> {
         (0..cells.len())
             .filter(|&i| cells[i].volume == Some(0.0))
             .collect()
     };
     assert!(!hidden(&ours).is_empty(), "the radii hide some spheres");
-    assert_eq!(hidden(&ours), hidden(&voro));
+    for (peer, cells, method) in [
+        ("voro++", &voro, Method::VoroPlusPlus),
+        ("CGAL", &cgal, Method::CgalInexact),
+    ] {
+        let agreement = compare(cells, &ours, method);
+        assert!(
+            !agreement.wrong_count
+                && agreement.boundedness_mismatches == 0
+                && agreement.worst_relative_volume <= vorocage::check::matrix::VOLUME_OK
+                && agreement.neighbour_mismatches <= n / 500,
+            "{peer}: {agreement:?}"
+        );
+        assert_eq!(hidden(&ours), hidden(cells), "{peer}");
+    }
     let total: f64 = ours.iter().filter_map(|c| c.volume).sum();
     assert!((total / side.powi(3) - 1.0).abs() < 1e-12);
 }

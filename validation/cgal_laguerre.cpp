@@ -4,6 +4,9 @@
 //   cgal_laguerre FILE            exact predicates, inexact constructions (EPICK)
 //   cgal_laguerre --exact FILE    exact constructions (EPECK): exact volumes,
 //                                 rounded once to double; the reference
+//   cgal_laguerre --box L FILE    periodic cube [0, L)^3: CGAL's periodic
+//                                 regular triangulation (EPICK; weights below
+//                                 1/64 of L^2, CGAL's own bound)
 //
 // FILE holds one sphere per line, x y z r ('#' comments); the weight is r^2.
 // A cell's volume is the sum over its regular edges (p, q) of the pyramids
@@ -17,11 +20,15 @@
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Periodic_3_regular_triangulation_3.h>
+#include <CGAL/Periodic_3_regular_triangulation_traits_3.h>
 #include <CGAL/Regular_triangulation_3.h>
 #include <CGAL/Regular_triangulation_cell_base_3.h>
 #include <CGAL/Regular_triangulation_vertex_base_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <cmath>
 #include <cstring>
+#include <map>
 
 // x y z r
 using Sphere = std::array<double, 4>;
@@ -108,21 +115,85 @@ std::vector<CellRow> laguerre_cells(const std::vector<Sphere>& input, bool exact
     return cells;
 }
 
+// Periodic power cells: CGAL's dual volumes; a neighbour is an edge whose
+// dual polygon's area is above 1e-12 of the squared edge length. Hidden
+// spheres are no vertices and keep volume 0 and no neighbours.
+std::vector<CellRow> periodic_cells(const std::vector<Sphere>& input, double side, Clock& clock) {
+    using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+    using Gt = CGAL::Periodic_3_regular_triangulation_traits_3<K>;
+    using Vb = CGAL::Regular_triangulation_vertex_base_3<Gt, CGAL::Periodic_3_triangulation_ds_vertex_base_3<>>;
+    using Vbi = CGAL::Triangulation_vertex_base_with_info_3<long, Gt, Vb>;
+    using Cb = CGAL::Regular_triangulation_cell_base_3<Gt, CGAL::Periodic_3_triangulation_ds_cell_base_3<>>;
+    using Tds = CGAL::Triangulation_data_structure_3<Vbi, Cb>;
+    using P3rt = CGAL::Periodic_3_regular_triangulation_3<Gt, Tds>;
+    using Bare = K::Point_3;
+    using Point = Gt::Weighted_point_3;
+
+    auto wrap = [side](double x) {
+        double w = std::fmod(x, side);
+        if (w < 0) w += side;
+        return w >= side ? 0.0 : w;
+    };
+    std::vector<Point> points;
+    std::map<std::array<double, 3>, long> index_of;
+    for (size_t i = 0; i < input.size(); ++i) {
+        const Sphere& s = input[i];
+        std::array<double, 3> w{wrap(s[0]), wrap(s[1]), wrap(s[2])};
+        points.emplace_back(Bare(w[0], w[1], w[2]), s[3] * s[3]);
+        index_of.emplace(w, (long)i);
+    }
+    P3rt rt(P3rt::Iso_cuboid(0, 0, 0, side, side, side));
+    rt.insert(points.begin(), points.end(), true);
+    if (!rt.is_1_cover()) {
+        std::fprintf(stderr, "too few spheres for a 1-sheeted periodic regular triangulation\n");
+        std::exit(3);
+    }
+    clock.done("triangulate");
+    std::vector<CellRow> cells(input.size());
+    std::vector<P3rt::Edge> edges;
+    for (auto it = rt.vertices_begin(); it != rt.vertices_end(); ++it) {
+        P3rt::Vertex_handle v = it;
+        const Bare& p = v->point().point();
+        long i = index_of.at({p.x(), p.y(), p.z()});
+        CellRow& row = cells[i];
+        row.volume = rt.dual_volume(v);
+        edges.clear();
+        rt.incident_edges(v, std::back_inserter(edges));
+        for (const auto& e : edges) {
+            auto w = e.first->vertex(e.second) == v ? e.first->vertex(e.third) : e.first->vertex(e.second);
+            const Bare& q = w->point().point();
+            std::vector<Bare> ring;
+            rt.dual(e, std::back_inserter(ring));
+            K::Vector_3 area(0, 0, 0);
+            for (size_t k = 0; k < ring.size(); ++k)
+                area = area + CGAL::cross_product(ring[k] - ring[0], ring[(k + 1) % ring.size()] - ring[0]);
+            auto seg = rt.construct_segment(rt.periodic_segment(e));
+            double d2 = CGAL::to_double(seg.squared_length());
+            if (area.squared_length() / 4 > 1e-24 * d2 * d2) row.neighbours.push_back(index_of.at({q.x(), q.y(), q.z()}));
+        }
+    }
+    clock.done("cells");
+    return cells;
+}
+
 int main(int argc, char** argv) {
     bool exact = false;
+    double side = 0;
     const char* file = nullptr;
     for (int i = 1; i < argc; ++i) {
         if (std::strcmp(argv[i], "--exact") == 0) exact = true;
+        else if (std::strcmp(argv[i], "--box") == 0 && i + 1 < argc) side = std::atof(argv[++i]);
         else file = argv[i];
     }
     if (!file) {
-        std::fprintf(stderr, "usage: cgal_laguerre [--exact] FILE\n");
+        std::fprintf(stderr, "usage: cgal_laguerre [--exact | --box L] FILE\n");
         return 2;
     }
     auto spheres = read_rows<4>(file, "x y z r");
     Clock clock;
-    auto cells = exact ? laguerre_cells<CGAL::Exact_predicates_exact_constructions_kernel>(spheres, true, clock)
-                       : laguerre_cells<CGAL::Exact_predicates_inexact_constructions_kernel>(spheres, false, clock);
+    auto cells = side > 0 ? periodic_cells(spheres, side, clock)
+                 : exact  ? laguerre_cells<CGAL::Exact_predicates_exact_constructions_kernel>(spheres, true, clock)
+                          : laguerre_cells<CGAL::Exact_predicates_inexact_constructions_kernel>(spheres, false, clock);
     print_cells(cells);
     clock.done("write");
     return 0;

@@ -64,8 +64,8 @@ pub struct Tools {
 impl Tools {
     /// The command for `method` on `file` (x y z r rows and Laguerre cells
     /// when `weighted`), or `None` when the method does not exist here (not
-    /// built, or no such mode: naive predicates and CGAL's periodic
-    /// triangulation have no weights).
+    /// built, or no such mode: naive predicates have no weights, CGAL no
+    /// exact constructions in a periodic box).
     pub fn command(
         &self,
         method: Method,
@@ -94,12 +94,7 @@ impl Tools {
                 };
                 c
             }
-            Method::CgalInexact => {
-                if weighted && side.is_some() {
-                    return None;
-                }
-                external(cgal)?
-            }
+            Method::CgalInexact => external(cgal)?,
             Method::CgalExact => {
                 if side.is_some() {
                     return None;

@@ -113,14 +113,15 @@ pub fn cases(largest: usize) -> Vec<Case> {
 /// one sphere much larger than the rest.
 fn weighted_cases(largest: usize) -> Vec<Case> {
     let mut out = Vec::new();
-    let mut add = |name: String, spec: Spec, radii: Radii| {
+    let mut add_in = |name: String, spec: Spec, radii: Radii, periodic: Option<f64>| {
         out.push(Case {
             name,
             spec,
-            periodic: None,
+            periodic,
             radii: Some(radii),
         })
     };
+    let mut add = |name: String, spec: Spec, radii: Radii| add_in(name, spec, radii, None);
     for (family, cells) in [(Family::Sc, 8), (Family::Bcc, 6), (Family::Fcc, 6)] {
         let name = format!("{family:?}").to_lowercase();
         add(
@@ -167,6 +168,22 @@ fn weighted_cases(largest: usize) -> Vec<Case> {
             big: 2.5,
             rest: 0.3,
         },
+    );
+    // Periodic, against CGAL's periodic regular triangulation.
+    add_in(
+        "periodic rock salt 8^3".into(),
+        spec(Family::Sc, 0, 8, 8.0, 0.0),
+        salt,
+        Some(8.0),
+    );
+    add_in(
+        format!("periodic log-normal radii (sigma 0.2), uniform {n}"),
+        spec(Family::Uniform, n, 0, side, 0.0),
+        Radii::Lognormal {
+            radius: 0.4,
+            sigma: 0.2,
+        },
+        Some(side),
     );
     out
 }
@@ -251,7 +268,7 @@ pub struct Row {
 }
 
 /// The reference method of a case (for weighted ones CGAL's regular
-/// triangulation; there is none here in a periodic box).
+/// triangulation, periodic or with exact constructions).
 pub fn reference_of(case: &Case) -> Method {
     if case.periodic.is_some() {
         Method::CgalInexact

@@ -114,11 +114,7 @@ std::vector<CellRow> periodic_cells(const std::vector<Xyz>& input, double side, 
 
     // Bulk insertion takes bare points here; the info is set afterwards by
     // looking each vertex up by its coordinates.
-    auto wrap = [side](double x) {
-        double w = std::fmod(x, side);
-        if (w < 0) w += side;
-        return w >= side ? 0.0 : w;
-    };
+    auto wrap = [side](double x) { return wrap_into(x, side); };
     std::vector<Point> points;
     std::map<std::array<double, 3>, long> index_of;
     for (size_t i = 0; i < input.size(); ++i) {

@@ -129,11 +129,7 @@ std::vector<CellRow> periodic_cells(const std::vector<Sphere>& input, double sid
     using Bare = K::Point_3;
     using Point = Gt::Weighted_point_3;
 
-    auto wrap = [side](double x) {
-        double w = std::fmod(x, side);
-        if (w < 0) w += side;
-        return w >= side ? 0.0 : w;
-    };
+    auto wrap = [side](double x) { return wrap_into(x, side); };
     std::vector<Point> points;
     std::map<std::array<double, 3>, long> index_of;
     for (size_t i = 0; i < input.size(); ++i) {

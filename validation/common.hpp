@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -54,6 +55,13 @@ inline std::vector<Xyz> read_points(const char* path) {
     std::vector<Xyz> points;
     for (const auto& r : read_rows<3>(path, "3 coordinates")) points.push_back({r[0], r[1], r[2]});
     return points;
+}
+
+// x wrapped into [0, side) (a tiny negative x would round to side).
+inline double wrap_into(double x, double side) {
+    double w = std::fmod(x, side);
+    if (w < 0) w += side;
+    return w >= side ? 0.0 : w;
 }
 
 // Exits 3 when the triangulation merged duplicate points.

@@ -56,8 +56,7 @@ std::vector<CellRow> cells_in(const std::vector<Xyz>& points, const std::vector<
     auto place = [&](size_t i, int k) {
         double x = k == 0 ? points[i].x : k == 1 ? points[i].y : points[i].z;
         if (!periodic) return x;
-        double side = hi[k] - lo[k], w = std::fmod(x - lo[k], side);
-        return lo[k] + (w < 0 ? w + side : w);
+        return lo[k] + wrap_into(x - lo[k], hi[k] - lo[k]);
     };
     if (radii.empty()) {
         container con(lo[0], hi[0], lo[1], hi[1], lo[2], hi[2], blocks, blocks, blocks, periodic,

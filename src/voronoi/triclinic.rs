@@ -215,21 +215,61 @@ mod tests {
         v
     }
 
-    /// Without tilts the cells are those of the orthorhombic engine.
-    #[test]
-    fn an_untilted_box_gives_the_orthorhombic_cells() {
-        let sides = [3.0, 2.5, 2.0];
-        let p: Vec<Vec3> = scatter(150, 0.5)
+    /// Points scattered in the orthorhombic box `sides`.
+    fn in_box(sides: [f64; 3]) -> Vec<Vec3> {
+        scatter(150, 0.5)
             .iter()
             .map(|q| [0, 1, 2].map(|k| q[k] * sides[k]))
+            .collect()
+    }
+
+    /// Points scattered in the sheared box of the tiling tests.
+    fn sheared() -> (Triclinic, Vec<Vec3>) {
+        let cell = Triclinic::new([2.0, 1.8, 1.6], [0.7, -0.4, 0.5]).unwrap();
+        let p = scatter(60, 0.25)
+            .iter()
+            .map(|s| cell.shifted(&[0.0; 3], *s))
             .collect();
-        let ours = triclinic_cells(&p, &Triclinic::new(sides, [0.0; 3]).unwrap()).unwrap();
-        let theirs = periodic_cells_with(&p, sides, Arithmetic::Exact).unwrap();
-        for (i, (a, b)) in ours.iter().zip(&theirs.cells).enumerate() {
+        (cell, p)
+    }
+
+    /// The same volumes (to 1e-12 relative) and neighbours, cell by cell.
+    fn assert_same(ours: &[Cell], theirs: &[Cell]) {
+        for (i, (a, b)) in ours.iter().zip(theirs).enumerate() {
             let (va, vb) = (a.volume.unwrap(), b.volume.unwrap());
             assert!((va - vb).abs() <= 1e-12 * vb, "cell {i}: {va} {vb}");
             assert_eq!(sorted(a), sorted(b), "cell {i}");
         }
+    }
+
+    /// The cells fill the box, the neighbour relation is symmetric.
+    fn assert_tiles(cells: &[Cell], cell: &Triclinic) {
+        let total: f64 = cells.iter().map(|c| c.volume.unwrap()).sum();
+        assert!(
+            (total - cell.volume()).abs() < 1e-12 * cell.volume(),
+            "{total}"
+        );
+        crate::voronoi::assert_symmetric(cells);
+    }
+
+    /// `p` and its images in the 26 boxes around the box.
+    fn tiling(p: &[Vec3], cell: &Triclinic) -> Vec<Vec3> {
+        let mut tiled = p.to_vec();
+        for n in (0..27).filter(|&n| n != 13) {
+            let shift = [n % 3, n / 3 % 3, n / 9].map(|c| c as f64 - 1.0);
+            tiled.extend(p.iter().map(|q| cell.shifted(q, shift)));
+        }
+        tiled
+    }
+
+    /// Without tilts the cells are those of the orthorhombic engine.
+    #[test]
+    fn an_untilted_box_gives_the_orthorhombic_cells() {
+        let sides = [3.0, 2.5, 2.0];
+        let p = in_box(sides);
+        let ours = triclinic_cells(&p, &Triclinic::new(sides, [0.0; 3]).unwrap()).unwrap();
+        let theirs = periodic_cells_with(&p, sides, Arithmetic::Exact).unwrap();
+        assert_same(&ours, &theirs.cells);
     }
 
     /// Random points in a sheared box: the cells fill it, the neighbour
@@ -238,30 +278,10 @@ mod tests {
     /// the box are wrapped by whole lattice vectors.
     #[test]
     fn a_sheared_box_is_tiled_by_its_cells() {
-        let cell = Triclinic::new([2.0, 1.8, 1.6], [0.7, -0.4, 0.5]).unwrap();
-        let p: Vec<Vec3> = scatter(60, 0.25)
-            .iter()
-            .map(|s| cell.shifted(&[0.0; 3], *s))
-            .collect();
+        let (cell, p) = sheared();
         let cells = triclinic_cells(&p, &cell).unwrap();
-        let total: f64 = cells.iter().map(|c| c.volume.unwrap()).sum();
-        assert!(
-            (total - cell.volume()).abs() < 1e-12 * cell.volume(),
-            "{total}"
-        );
-        crate::voronoi::assert_symmetric(&cells);
-        let mut tiled = p.clone();
-        for a in -1..=1 {
-            for b in -1..=1 {
-                for c in -1..=1 {
-                    if (a, b, c) != (0, 0, 0) {
-                        let n = [a as f64, b as f64, c as f64];
-                        tiled.extend(p.iter().map(|q| cell.shifted(q, n)));
-                    }
-                }
-            }
-        }
-        let dt = Delaunay3::new(tiled).unwrap();
+        assert_tiles(&cells, &cell);
+        let dt = Delaunay3::new(tiling(&p, &cell)).unwrap();
         let free = Voronoi3::new(&dt).cells(&(0..p.len() as u32).collect::<Vec<_>>());
         for (i, (c, f)) in cells.iter().zip(&free).enumerate() {
             let (vc, vf) = (c.volume.unwrap(), f.volume.unwrap());
@@ -277,8 +297,7 @@ mod tests {
                 v.sort_unstable();
                 v
             };
-            let (ours, theirs) = (named(c), named(f));
-            assert_eq!(ours, theirs, "cell {i}");
+            assert_eq!(named(c), named(f), "cell {i}");
         }
         let moved: Vec<Vec3> = p
             .iter()
@@ -289,11 +308,10 @@ mod tests {
         }
     }
 
-    /// Radii spread so that some spheres are hidden, from 0 to 0.45 of
-    /// the box's spacing.
-    fn radii(n: usize) -> Vec<f64> {
+    /// Radii from 0 to `largest`, spread so that some spheres are hidden.
+    fn radii(n: usize, largest: f64) -> Vec<f64> {
         (0..n)
-            .map(|k| 0.45 * ((k as f64 * 0.377_96).fract()))
+            .map(|k| largest * ((k as f64 * 0.377_96).fract()))
             .collect()
     }
 
@@ -302,23 +320,13 @@ mod tests {
     #[test]
     fn laguerre_cells_untilted_and_of_equal_radii() {
         let sides = [3.0, 2.5, 2.0];
-        let p: Vec<Vec3> = scatter(150, 0.5)
-            .iter()
-            .map(|q| [0, 1, 2].map(|k| q[k] * sides[k]))
-            .collect();
-        let r = radii(p.len());
+        let p = in_box(sides);
+        let r = radii(p.len(), 0.45);
         let untilted = Triclinic::new(sides, [0.0; 3]).unwrap();
         let ours = triclinic_laguerre_cells(&p, &r, &untilted).unwrap();
         let theirs = crate::voronoi::periodic_laguerre_cells(&p, &r, sides).unwrap();
         assert!(theirs.hidden.iter().any(|&h| h), "some spheres hidden");
-        for (i, (a, b)) in ours.iter().zip(&theirs.cells).enumerate() {
-            let (va, vb) = (a.volume.unwrap(), b.volume.unwrap());
-            assert!(
-                (va - vb).abs() <= 1e-12 * vb.max(1e-300),
-                "cell {i}: {va} {vb}"
-            );
-            assert_eq!(sorted(a), sorted(b), "cell {i}");
-        }
+        assert_same(&ours, &theirs.cells);
         let tilted = Triclinic::new(sides, [0.6, -0.3, 0.4]).unwrap();
         assert_eq!(
             triclinic_laguerre_cells(&p, &vec![0.3; p.len()], &tilted).unwrap(),
@@ -327,37 +335,17 @@ mod tests {
     }
 
     /// Spheres of radii up to 0.58 (the spacing is about 0.46, so some are
-    /// hidden) in a sheared box: the cells fill it, the
-    /// neighbour relation is symmetric, and cells and hidden spheres are
-    /// those of the middle copy of a 3 x 3 x 3 tiling in open space.
+    /// hidden) in a sheared box: the cells fill it, the neighbour relation
+    /// is symmetric, and cells and hidden spheres are those of the middle
+    /// copy of a 3 x 3 x 3 tiling in open space.
     #[test]
     fn laguerre_cells_of_a_sheared_box_tile_it() {
-        let cell = Triclinic::new([2.0, 1.8, 1.6], [0.7, -0.4, 0.5]).unwrap();
-        let p: Vec<Vec3> = scatter(60, 0.25)
-            .iter()
-            .map(|s| cell.shifted(&[0.0; 3], *s))
-            .collect();
-        let r: Vec<f64> = radii(p.len()).iter().map(|x| 1.3 * x).collect();
+        let (cell, p) = sheared();
+        let r = radii(p.len(), 0.585);
         let cells = triclinic_laguerre_cells(&p, &r, &cell).unwrap();
-        let total: f64 = cells.iter().map(|c| c.volume.unwrap()).sum();
-        assert!(
-            (total - cell.volume()).abs() < 1e-12 * cell.volume(),
-            "{total}"
-        );
-        crate::voronoi::assert_symmetric(&cells);
-        let (mut tiled, mut weights) = (p.clone(), r.iter().map(|x| x * x).collect::<Vec<_>>());
-        for a in -1..=1 {
-            for b in -1..=1 {
-                for c in -1..=1 {
-                    if (a, b, c) != (0, 0, 0) {
-                        let n = [a as f64, b as f64, c as f64];
-                        tiled.extend(p.iter().map(|q| cell.shifted(q, n)));
-                        weights.extend(r.iter().map(|x| x * x));
-                    }
-                }
-            }
-        }
-        let dt = Delaunay3::regular(tiled, weights).unwrap();
+        assert_tiles(&cells, &cell);
+        let weights: Vec<f64> = (0..27).flat_map(|_| r.iter().map(|x| x * x)).collect();
+        let dt = Delaunay3::regular(tiling(&p, &cell), weights).unwrap();
         let free = Voronoi3::new(&dt).cells(&(0..p.len() as u32).collect::<Vec<_>>());
         let mut hidden = 0;
         for (i, (c, f)) in cells.iter().zip(&free).enumerate() {

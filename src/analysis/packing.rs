@@ -136,6 +136,44 @@ pub struct PartialRdf {
     pub rdf: RadialDistribution,
 }
 
+/// The spheres of one size of a binary mixture: their means (errors over
+/// spheres).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Species {
+    /// The size, relative to the unit of length.
+    pub size: f64,
+    pub analysed: u64,
+    pub contacts: Option<Estimate>,
+    pub phi_mean: Option<Estimate>,
+    pub rattler_fraction: Option<Estimate>,
+    pub neighbours: Option<Estimate>,
+}
+
+impl Species {
+    /// The analysed spheres of `size` in `each`.
+    fn of(size: f64, analysed: &[usize], each: &PerSphere) -> Species {
+        let [mut contacts, mut phi, mut rattlers, mut neighbours]: [Ratio; 4] = Default::default();
+        let mut count = 0;
+        for &i in analysed.iter().filter(|&&i| each.size[i] == size) {
+            count += 1;
+            contacts.add(each.contacts[i] as f64, 1.0);
+            rattlers.add(each.rattler[i] as u8 as f64, 1.0);
+            if let (Some(p), Some(k)) = (each.phi_local[i], each.voronoi_neighbours[i]) {
+                phi.add(p, 1.0);
+                neighbours.add(k as f64, 1.0);
+            }
+        }
+        Species {
+            size,
+            analysed: count,
+            contacts: contacts.estimate(),
+            phi_mean: phi.estimate(),
+            rattler_fraction: rattlers.estimate(),
+            neighbours: neighbours.estimate(),
+        }
+    }
+}
+
 /// The result.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PackingSummary {
@@ -167,6 +205,9 @@ pub struct PackingSummary {
     /// A binary mixture: g_aa, g_ab, g_bb (a the smaller).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub partial_rdf: Vec<PartialRdf>,
+    /// A binary mixture: each size's own means, the smaller first.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub species: Vec<Species>,
     /// Laguerre cells: analysed spheres whose power cell is empty (a sphere
     /// overlapped by larger ones), left out of the cell statistics.
     #[serde(default)]
@@ -501,11 +542,14 @@ pub fn analyse_spheres(
         Some(w) => 0.5 * w.iter().copied().fold(f64::INFINITY, f64::min),
         None => margin,
     };
-    let partial_rdf = match kinds(sizes) {
-        Some(k) if k.len() == 2 => {
-            partial_distributions(positions, sizes, &k, boundary, &analysed, reach, density)
-        }
-        _ => Vec::new(),
+    let (partial_rdf, species) = match kinds(sizes) {
+        Some(k) if k.len() == 2 => (
+            partial_distributions(positions, sizes, &k, boundary, &analysed, reach, density),
+            k.iter()
+                .map(|&s| Species::of(s, &analysed, &each))
+                .collect(),
+        ),
+        _ => (Vec::new(), Vec::new()),
     };
     let summary = PackingSummary {
         cells: spheres_in.cells,
@@ -523,6 +567,7 @@ pub fn analyse_spheres(
         phi,
         rdf: radial_distribution(positions, boundary, &analysed, reach, density),
         partial_rdf,
+        species,
         hidden,
         contact_curve: tolerances
             .iter()
@@ -786,6 +831,15 @@ mod tests {
             (0.8, 0.8, 0.8, 1.2, 1.2, 1.2)
         );
         assert!((at(ab, 1.0) - 6.0).abs() < 1e-9 && at(aa, 1.0) == 0.0);
+        let [small, large] = [0, 1].map(|k| &s.species[k]);
+        assert_eq!(
+            (small.size, small.analysed, large.size, large.analysed),
+            (0.8, 32, 1.2, 32)
+        );
+        assert_eq!(small.neighbours.unwrap().mean, 6.0);
+        assert_eq!(large.neighbours.unwrap().mean, 18.0);
+        assert!((small.phi_mean.unwrap().mean - std::f64::consts::PI / 6.0).abs() < 1e-12);
+        assert_eq!(small.contacts.unwrap().mean, 6.0);
         assert!(
             (at(aa, 2f64.sqrt()) - 12.0).abs() < 1e-9 && (at(bb, 2f64.sqrt()) - 12.0).abs() < 1e-9
         );

@@ -60,9 +60,14 @@ impl System<'static> {
 impl System<'_> {
     /// The smallest and largest size (1 for equal spheres).
     fn size_range(&self) -> (f64, f64) {
+        if self.sizes.is_empty() {
+            return (1.0, 1.0);
+        }
         self.sizes
             .iter()
-            .fold((1.0f64, 1.0f64), |(lo, hi), &s| (lo.min(s), hi.max(s)))
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), &s| {
+                (lo.min(s), hi.max(s))
+            })
     }
 
     /// FIRE's largest step: [`fire::DT_MAX`] for equal spheres; for unequal

@@ -142,6 +142,18 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
             s.hidden
         );
     }
+    for k in &s.species {
+        let _ = writeln!(
+            out,
+            "spheres of size {:.4}: {} analysed, contacts {}, phi (mean) {}, rattlers {}, {cells} neighbours {}",
+            k.size,
+            k.analysed,
+            show(&k.contacts, 3),
+            show(&k.phi_mean, 4),
+            show(&k.rattler_fraction, 4),
+            show(&k.neighbours, 3)
+        );
+    }
     for p in &s.partial_rdf {
         if let Some((r, g)) = first_peak(&p.rdf) {
             let _ = writeln!(

@@ -279,3 +279,96 @@ fn periodic_laguerre_cells_agree_with_voro_plus_plus_and_cgal() {
     let total: f64 = ours.iter().filter_map(|c| c.volume).sum();
     assert!((total / side.powi(3) - 1.0).abs() < 1e-12);
 }
+
+/// Voronoi and Laguerre cells in a triclinic box against voro++'s
+/// `container_periodic` and `container_periodic_poly`: random points (and
+/// log-normal radii) in a sheared box, the same volumes and neighbours
+/// (a few slivers allowed with radii, as in the orthorhombic box).
+#[test]
+fn triclinic_cells_agree_with_voro_plus_plus() {
+    use vorocage::check::families::{generate, radii_of, to_sphere_text, to_text, Family, Radii};
+    use vorocage::geom::triclinic::Triclinic;
+    let Some(bin) = references(&["voro_cells"], "voro++ triclinic cross-check") else {
+        return;
+    };
+    let cell = Triclinic {
+        sides: [14.0, 12.0, 13.0],
+        tilts: [3.0, -2.0, 1.5],
+    };
+    let n = 2184;
+    let spec = vorocage::check::families::Spec {
+        family: Family::Uniform,
+        n,
+        cells: 0,
+        side: 1.0,
+        perturb: 0.0,
+        seed: 5,
+    };
+    // Uniform fractional coordinates, mapped into the box.
+    let points: Vec<[f64; 3]> = generate(&spec)
+        .iter()
+        .map(|s| cell.shifted(&[0.0; 3], *s))
+        .collect();
+    let radii = radii_of(
+        Radii::Lognormal {
+            radius: 0.4,
+            sigma: 0.2,
+        },
+        &points,
+        5,
+    );
+    let scratch = std::env::temp_dir().join(format!("vorocage-voro-tri-{}", std::process::id()));
+    std::fs::create_dir_all(&scratch).unwrap();
+    let numbers = |x: &[f64]| x.iter().map(|v| format!("{v:e}")).collect::<Vec<_>>();
+    let [lx, ly, lz] = numbers(&cell.sides).try_into().unwrap();
+    let [xy, xz, yz] = numbers(&cell.tilts).try_into().unwrap();
+    for weighted in [false, true] {
+        let file = scratch.join(format!("tri-{weighted}.txt"));
+        let text = if weighted {
+            to_sphere_text(&points, &radii, "triclinic")
+        } else {
+            to_text(&points, "triclinic")
+        };
+        std::fs::write(&file, text).unwrap();
+        let run = |program: std::path::PathBuf, args: Vec<&str>| {
+            let out = std::process::Command::new(program)
+                .args(&args)
+                .arg(&file)
+                .output()
+                .unwrap();
+            assert!(
+                out.status.success(),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            parse_table(&String::from_utf8(out.stdout).unwrap()).unwrap()
+        };
+        let radii_flag = if weighted { vec!["--radii"] } else { vec![] };
+        let ours = run(
+            PathBuf::from(env!("CARGO_BIN_EXE_vorocage")),
+            [
+                vec![
+                    "voronoi", "--format", "table", "--box", &lx, &ly, &lz, "--tilt", &xy, &xz, &yz,
+                ],
+                radii_flag.clone(),
+            ]
+            .concat(),
+        );
+        let voro = run(
+            bin.join("voro_cells"),
+            [vec!["--cell", &lx, &ly, &lz, &xy, &xz, &yz], radii_flag].concat(),
+        );
+        let a = compare(&voro, &ours, Method::VoroPlusPlus);
+        let slivers = if weighted { n / 500 } else { 0 };
+        assert!(
+            !a.wrong_count
+                && a.boundedness_mismatches == 0
+                && a.worst_relative_volume <= vorocage::check::matrix::VOLUME_OK
+                && a.neighbour_mismatches <= slivers,
+            "weighted {weighted}: {a:?}"
+        );
+        let total: f64 = ours.iter().filter_map(|c| c.volume).sum();
+        assert!((total / cell.volume() - 1.0).abs() < 1e-12);
+    }
+    let _ = std::fs::remove_dir_all(&scratch);
+}

@@ -7,6 +7,9 @@
 //                              cells are cut by its walls (for timings; the
 //                              hull cells differ from the unbounded true ones)
 //   voro_cells --box L FILE    periodic cube [0, L)^3
+//   voro_cells --cell LX LY LZ XY XZ YZ FILE
+//                              periodic triclinic box spanned by (LX, 0, 0),
+//                              (XY, LY, 0), (XZ, YZ, LZ): container_periodic
 //   voro_cells --radii ...     radical (Laguerre) cells of x y z r rows, with
 //                              container_poly; a sphere voro++ gives no cell
 //                              (hidden) is printed as vorocage prints it:
@@ -23,11 +26,11 @@
 
 using namespace voro;
 
-template <class Container>
+template <class Container, class Loop = c_loop_all>
 std::vector<CellRow> cells_of(Container& con, size_t n, Clock& clock) {
     // Rows of spheres left without a cell keep volume 0 and no neighbours.
     std::vector<CellRow> cells(n);
-    c_loop_all loop(con);
+    Loop loop(con);
     voronoicell_neighbor cell;
     std::vector<int> neighbours;
     std::vector<double> areas;
@@ -72,18 +75,40 @@ std::vector<CellRow> cells_in(const std::vector<Xyz>& points, const std::vector<
     return cells_of(con, n, clock);
 }
 
+// The cells of `points` (with `radii`, if not empty) in the periodic
+// triclinic box `box` = LX LY LZ XY XZ YZ.
+std::vector<CellRow> triclinic_cells(const std::vector<Xyz>& points, const std::vector<double>& radii,
+                                     const double box[6], Clock& clock) {
+    size_t n = points.size();
+    int blocks = std::max(1, (int)std::cbrt(n / 5.0));
+    if (radii.empty()) {
+        container_periodic con(box[0], box[3], box[1], box[4], box[5], box[2], blocks, blocks, blocks, 8);
+        for (size_t i = 0; i < n; ++i) con.put((int)i, points[i].x, points[i].y, points[i].z);
+        clock.done("insert");
+        return cells_of<container_periodic, c_loop_all_periodic>(con, n, clock);
+    }
+    container_periodic_poly con(box[0], box[3], box[1], box[4], box[5], box[2], blocks, blocks, blocks, 8);
+    for (size_t i = 0; i < n; ++i) con.put((int)i, points[i].x, points[i].y, points[i].z, radii[i]);
+    clock.done("insert");
+    return cells_of<container_periodic_poly, c_loop_all_periodic>(con, n, clock);
+}
+
 int main(int argc, char** argv) {
-    double side = 0;
-    bool clip = false, with_radii = false;
+    double side = 0, box[6] = {0, 0, 0, 0, 0, 0};
+    bool clip = false, with_radii = false, tilted = false;
     const char* file = nullptr;
     for (int k = 1; k < argc; ++k) {
         if (!std::strcmp(argv[k], "--box") && k + 1 < argc) side = std::atof(argv[++k]);
+        else if (!std::strcmp(argv[k], "--cell") && k + 6 < argc) {
+            for (double& b : box) b = std::atof(argv[++k]);
+            tilted = true;
+        }
         else if (!std::strcmp(argv[k], "--clip")) clip = true;
         else if (!std::strcmp(argv[k], "--radii")) with_radii = true;
         else file = argv[k];
     }
     if (!file) {
-        std::fprintf(stderr, "usage: voro_cells [--box L | --clip] [--radii] FILE\n");
+        std::fprintf(stderr, "usage: voro_cells [--box L | --cell LX LY LZ XY XZ YZ | --clip] [--radii] FILE\n");
         return 2;
     }
     Clock clock;
@@ -101,7 +126,9 @@ int main(int argc, char** argv) {
     size_t n = points.size();
     // About five points per block, as voro++ recommends.
     std::vector<CellRow> cells;
-    if (side > 0) {
+    if (tilted) {
+        cells = triclinic_cells(points, radii, box, clock);
+    } else if (side > 0) {
         int blocks = std::max(1, (int)std::cbrt(n / 5.0));
         const double lo[3] = {0, 0, 0}, hi[3] = {side, side, side};
         cells = cells_in(points, radii, lo, hi, blocks, true, clock);

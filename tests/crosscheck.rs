@@ -62,9 +62,15 @@ fn vorocage_agrees_with_the_exact_reference_on_every_family() {
     for row in &rows {
         assert!(row.reference.is_some(), "{}: no reference", row.case.name);
         let verdict = |m: Method| &row.verdicts.iter().find(|(k, _)| *k == m).unwrap().1;
+        // 1e-12 against exact volumes; a periodic reference (CGAL's inexact
+        // constructions) is itself off by about that on small cells.
+        let close = match row.reference {
+            Some(Method::CgalExact) => 1e-12,
+            _ => 1e-11,
+        };
         match verdict(Method::Vorocage) {
             Verdict::Ok { agreement, .. } => assert!(
-                agreement.worst_relative_volume <= 1e-12,
+                agreement.worst_relative_volume <= close,
                 "{}: {}",
                 row.case.name,
                 verdict(Method::Vorocage).text()

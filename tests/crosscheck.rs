@@ -30,6 +30,29 @@ fn references(programs: &[&str], what: &str) -> Option<PathBuf> {
     None
 }
 
+/// The cell table `program args file after` prints (failing on an error
+/// exit; vorocage's `--box` takes up to three values, so it goes after).
+fn table_of(
+    program: &std::path::Path,
+    args: &[&str],
+    file: &std::path::Path,
+    after: &[&str],
+) -> Vec<vorocage::check::crosscheck::TableCell> {
+    let out = std::process::Command::new(program)
+        .args(args)
+        .arg(file)
+        .args(after)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}: {}",
+        file.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    parse_table(&String::from_utf8(out.stdout).unwrap()).unwrap()
+}
+
 #[test]
 fn vorocage_agrees_with_the_exact_reference_on_every_family() {
     let Some(bin) = references(
@@ -166,19 +189,7 @@ fn laguerre_cells_agree_with_cgals_exact_regular_triangulation() {
             .map(|s| format!("{:?} {:?} {:?} {:?}\n", s[0], s[1], s[2], s[3]))
             .collect();
         std::fs::write(&file, text).unwrap();
-        let run = |program: &std::path::Path, args: &[&str]| {
-            let out = std::process::Command::new(program)
-                .args(args)
-                .arg(&file)
-                .output()
-                .unwrap();
-            assert!(
-                out.status.success(),
-                "{name}: {}",
-                String::from_utf8_lossy(&out.stderr)
-            );
-            parse_table(&String::from_utf8(out.stdout).unwrap()).unwrap()
-        };
+        let run = |program: &std::path::Path, args: &[&str]| table_of(program, args, &file, &[]);
         let ours = run(
             std::path::Path::new(env!("CARGO_BIN_EXE_vorocage")),
             &["voronoi", "--radii", "--format", "table"],
@@ -241,19 +252,9 @@ fn periodic_laguerre_cells_agree_with_voro_plus_plus_and_cgal() {
     std::fs::create_dir_all(&scratch).unwrap();
     let file = scratch.join("spheres.txt");
     std::fs::write(&file, to_sphere_text(&points, &radii, "log-normal")).unwrap();
+    let side_text = format!("{side:e}");
     let run = |program: &std::path::Path, args: &[&str]| {
-        let out = std::process::Command::new(program)
-            .args(args)
-            .arg(&file)
-            .args(["--box", &format!("{side:e}")])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        parse_table(&String::from_utf8(out.stdout).unwrap()).unwrap()
+        table_of(program, args, &file, &["--box", &side_text])
     };
     let ours = run(
         std::path::Path::new(env!("CARGO_BIN_EXE_vorocage")),
@@ -336,19 +337,7 @@ fn triclinic_cells_agree_with_voro_plus_plus() {
             to_text(&points, "triclinic")
         };
         std::fs::write(&file, text).unwrap();
-        let run = |program: std::path::PathBuf, args: Vec<&str>| {
-            let out = std::process::Command::new(program)
-                .args(&args)
-                .arg(&file)
-                .output()
-                .unwrap();
-            assert!(
-                out.status.success(),
-                "{}",
-                String::from_utf8_lossy(&out.stderr)
-            );
-            parse_table(&String::from_utf8(out.stdout).unwrap()).unwrap()
-        };
+        let run = |program: PathBuf, args: Vec<&str>| table_of(&program, &args, &file, &[]);
         let radii_flag = if weighted { vec!["--radii"] } else { vec![] };
         let ours = run(
             PathBuf::from(env!("CARGO_BIN_EXE_vorocage")),

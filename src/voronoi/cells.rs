@@ -27,9 +27,7 @@
 
 use crate::delaunay::mesh::{link_cell, link_face};
 use crate::delaunay::{Delaunay3, INFINITE};
-use crate::geom::circumcentre::{
-    centres_collinear, circumcentre, orthocentre, orthocentre_rational,
-};
+use crate::geom::circumcentre::{centres_collinear, circumcentre, orthocentre};
 use crate::geom::power::power_test;
 use crate::geom::predicates::{insphere_with, lexicographic_less, Sign};
 use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
@@ -507,62 +505,84 @@ impl<'a> Voronoi3<'a> {
         entry.1
     }
 
-    /// The volume of the bounded Laguerre cell of `i`, after `visit`, in
-    /// exact rationals, rounded once: per edge (i, j), the pyramid from p_i
-    /// over the polygon of exact orthocentres, signed by the side of the
-    /// radical plane p_i lies on.
+    /// The volume of the bounded Laguerre cell of `i`, after `visit`, from
+    /// exact orthocentres: the cell (convex) fanned from one of its vertices
+    /// into tetrahedra over its facets' fans, which tile it, so their
+    /// volumes add as absolute values; each is exact in integers
+    /// (coordinates and weights scaled by a common power of two, every
+    /// orthocentre a numerator over its own denominator: no gcd), rounded
+    /// once, and the positive terms summed: a relative error of about
+    /// (n + 3) eps for n tetrahedra.
     fn exact_volume(&self, i: u32, s: &Scratch) -> f64 {
-        use num_rational::BigRational;
-        use num_traits::{Signed, ToPrimitive, Zero};
-        type Q3 = [BigRational; 3];
+        use crate::geom::integer::{cross_int, det3_int, dot_int, lowest_exponent, scaled_integer};
+        use num_bigint::BigInt;
+        use num_traits::Zero;
         let weights = self.dt.weights().expect("a regular triangulation");
-        let rational = |x: f64| BigRational::from_float(x).expect("finite");
-        let diff = |a: &Q3, b: &Q3| -> Q3 { [0, 1, 2].map(|k| &a[k] - &b[k]) };
-        let dot = |a: &Q3, b: &Q3| &a[0] * &b[0] + &a[1] * &b[1] + &a[2] * &b[2];
-        let cross = |a: &Q3, b: &Q3| -> Q3 {
-            [
-                &a[1] * &b[2] - &a[2] * &b[1],
-                &a[2] * &b[0] - &a[0] * &b[2],
-                &a[0] * &b[1] - &a[1] * &b[0],
-            ]
-        };
-        let pi = self.dt.point(i).map(rational);
-        let mut centres: std::collections::HashMap<u32, Q3> = Default::default();
-        let mut six_volume = BigRational::zero();
-        for &(j, start) in &s.edges {
-            let mut ring: Vec<u32> = Vec::new();
-            self.ring(i, j, start, |c, _, _, _| ring.push(c));
-            let ring: Vec<Q3> = ring
-                .iter()
-                .map(|&c| {
-                    centres
-                        .entry(c)
-                        .or_insert_with(|| {
-                            let v = self.dt.mesh().vertices(c);
-                            let q = v.map(|w| self.dt.point(w));
-                            orthocentre_rational(q, v.map(|w| weights[w as usize]))
-                        })
-                        .clone()
-                })
-                .collect();
-            let mut area = [0, 1, 2].map(|_| BigRational::zero());
-            for k in 1..ring.len() - 1 {
-                let t = cross(&diff(&ring[k], &ring[0]), &diff(&ring[k + 1], &ring[0]));
-                area = [0, 1, 2].map(|a| &area[a] + &t[a]);
-            }
-            let d = diff(&self.dt.point(j).map(rational), &pi);
-            let pyramid = dot(&area, &diff(&ring[0], &pi));
-            six_volume += if dot(&area, &d).is_negative() {
-                -pyramid
-            } else {
-                pyramid
+        let mesh = self.dt.mesh();
+        let rings: Vec<Vec<u32>> = s
+            .edges
+            .iter()
+            .map(|&(j, start)| {
+                let mut ring = Vec::new();
+                self.ring(i, j, start, |c, _, _, _| ring.push(c));
+                ring
+            })
+            .collect();
+        let mut cells: Vec<u32> = rings.iter().flatten().copied().collect();
+        cells.sort_unstable();
+        cells.dedup();
+        let vertices: Vec<u32> = cells.iter().flat_map(|&c| mesh.vertices(c)).collect();
+        // Coordinates over 2^low and weights over 2^(2 low) are integers.
+        let low = lowest_exponent(vertices.iter().flat_map(|&v| self.dt.point(v).iter()))
+            .min(lowest_exponent(vertices.iter().map(|&v| &weights[v as usize])).div_euclid(2));
+        let point = |v: u32| self.dt.point(v).map(|x| scaled_integer(x, low));
+        let weight = |v: u32| scaled_integer(weights[v as usize], 2 * low);
+        // The orthocentre of cell c as numerators over one denominator.
+        let centre = |c: u32| -> ([BigInt; 3], BigInt) {
+            let v = mesh.vertices(c);
+            let (a, w0) = (point(v[0]), weight(v[0]));
+            let from_a = |k: usize| {
+                let p = point(v[k]);
+                [0, 1, 2].map(|m| &p[m] - &a[m])
             };
+            let (ba, ca, da) = (from_a(1), from_a(2), from_a(3));
+            let lift = |u: &[BigInt; 3], k: usize| dot_int(u, u) - (weight(v[k]) - &w0);
+            let (x, y, z) = (
+                cross_int(&ca, &da),
+                cross_int(&da, &ba),
+                cross_int(&ba, &ca),
+            );
+            let (hb, hc, hd) = (lift(&ba, 1), lift(&ca, 2), lift(&da, 3));
+            let det = dot_int(&ba, &x);
+            let two_det = &det + &det;
+            let numerator =
+                [0, 1, 2].map(|k| &a[k] * &two_det + &x[k] * &hb + &y[k] * &hc + &z[k] * &hd);
+            (numerator, two_det)
+        };
+        let centres: std::collections::HashMap<u32, ([BigInt; 3], BigInt)> =
+            cells.iter().map(|&c| (c, centre(c))).collect();
+        // Relative to the apex (a vertex of the cell): c - apex is
+        // relative[c] / (D_c D_apex).
+        let apex = &centres[&rings[0][0]];
+        let relative: std::collections::HashMap<u32, [BigInt; 3]> = centres
+            .iter()
+            .map(|(&c, (n, d))| (c, [0, 1, 2].map(|k| &n[k] * &apex.1 - &apex.0[k] * d)))
+            .collect();
+        let apex_cubed = &apex.1 * &apex.1 * &apex.1;
+        let mut sum = 0.0;
+        for ring in &rings {
+            for k in 1..ring.len() - 1 {
+                let [f, a, b] = [ring[0], ring[k], ring[k + 1]];
+                let n = det3_int(&relative[&f], &relative[&a], &relative[&b]);
+                if n.is_zero() {
+                    continue;
+                }
+                let den = &centres[&f].1 * &centres[&a].1 * &centres[&b].1 * &apex_cubed;
+                sum += quotient(&n, &den, 3 * low as i64);
+            }
         }
-        (six_volume / BigRational::from_integer(6.into()))
-            .to_f64()
-            .expect("a finite volume")
+        sum / 6.0
     }
-
     /// Exact: whether the facet dual to edge (i, j) has non-zero area.
     fn facet_has_area(&self, i: u32, j: u32, start: u32) -> bool {
         let mesh = self.dt.mesh();
@@ -623,6 +643,28 @@ impl<'a> Voronoi3<'a> {
             exit = position(&mesh.vertices(c), v[kept]);
         }
     }
+}
+
+/// |n / d| times 2^scale, to within a rounding (d not zero): the quotient
+/// taken to 64 bits in integers, then rounded to f64 and scaled.
+fn quotient(n: &num_bigint::BigInt, d: &num_bigint::BigInt, scale: i64) -> f64 {
+    use num_traits::ToPrimitive;
+    let (n, d) = (n.magnitude(), d.magnitude());
+    let shift = n.bits() as i64 - d.bits() as i64 - 64;
+    let q = if shift >= 0 {
+        n / (d << shift as u64)
+    } else {
+        (n << (-shift) as u64) / d
+    };
+    let mut x = q.to_f64().expect("64 bits");
+    // 2^(shift + scale), in steps that neither overflow nor underflow.
+    let mut e = shift + scale;
+    while e != 0 {
+        let step = e.clamp(-1000, 1000);
+        x *= 2f64.powi(step as i32);
+        e -= step;
+    }
+    x
 }
 
 #[cfg(test)]

@@ -39,7 +39,7 @@ pub const OCTANT_SEARCH_MOST: usize = 4096;
 pub const EXACT_CHECK_BELOW: f64 = 1e-10;
 
 /// A Laguerre cell whose computed volume is below this fraction of L^3,
-/// L its longest Delaunay edge, is computed again in exact rationals. A
+/// L its longest Delaunay edge, is computed again from exact orthocentres. A
 /// nearly hidden sphere's cell can be far smaller than the tetrahedra
 /// around it, and their orthocentres are within 1e-13 L (see
 /// `geom::circumcentre`): a cell of volume 1e-3 L^3 (a side of 0.1 L) is

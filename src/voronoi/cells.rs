@@ -671,6 +671,24 @@ fn quotient(n: &num_bigint::BigInt, d: &num_bigint::BigInt, scale: i64) -> f64 {
 mod tests {
     use super::*;
 
+    /// The quotient is the f64 nearest |n / d| 2^scale, to an ulp, for
+    /// small and huge integers and scales.
+    #[test]
+    fn quotients_round_once() {
+        use num_bigint::BigInt;
+        let big = |x: i64, shift: u32| BigInt::from(x) << shift;
+        assert_eq!(quotient(&BigInt::from(1), &BigInt::from(4), 0), 0.25);
+        assert_eq!(quotient(&BigInt::from(-6), &BigInt::from(3), 5), 64.0);
+        let third = quotient(&big(1, 3000), &big(3, 3000), 0);
+        assert!((third - 1.0 / 3.0).abs() <= f64::EPSILON / 3.0);
+        // 7 2^10 / 2^2000 scaled by 2^1900: 7 2^-90, from far out of range.
+        assert_eq!(
+            quotient(&big(7, 10), &big(1, 2000), 1900),
+            7.0 * 2f64.powi(-90)
+        );
+        assert_eq!(quotient(&big(1, 1500), &BigInt::from(1), -1500), 1.0);
+    }
+
     /// The centre of a unit cube among its eight corners: its cell is the
     /// octahedron |x| + |y| + |z| <= 3/4 about it (each corner's bisector
     /// plane), of volume 4/3 (3/4)^3 = 9/16, with eight equal triangular

@@ -98,12 +98,15 @@ pub struct SizeSummary {
 pub const MAX_KINDS: usize = 2;
 
 impl SizeSummary {
-    fn of(sizes: &[f64]) -> SizeSummary {
+    /// The summary of `sizes`, whose distinct values are `kinds`.
+    fn of(sizes: &[f64], kinds: &Option<Vec<f64>>) -> SizeSummary {
         let n = sizes.len() as f64;
         let mean = sizes.iter().sum::<f64>() / n;
         let variance = sizes.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / n;
         SizeSummary {
-            distinct: kinds(sizes).map_or(MAX_KINDS as u64 + 1, |k| k.len() as u64),
+            distinct: kinds
+                .as_ref()
+                .map_or(MAX_KINDS as u64 + 1, |k| k.len() as u64),
             smallest: sizes.iter().copied().fold(f64::INFINITY, f64::min),
             largest: sizes.iter().copied().fold(0.0, f64::max),
             polydispersity: variance.sqrt() / mean,
@@ -542,9 +545,23 @@ pub fn analyse_spheres(
         Some(w) => 0.5 * w.iter().copied().fold(f64::INFINITY, f64::min),
         None => margin,
     };
-    let (partial_rdf, species) = match kinds(sizes) {
+    // The g(r) neighbours once, for the mixture's g(r) and the partial ones.
+    let around = within_in(positions, boundary, reach.max(RDF_BIN));
+    let rdf = pair_distribution(
+        positions,
+        &around,
+        boundary,
+        &analysed,
+        &|_| true,
+        reach,
+        density,
+    );
+    let kinds = kinds(sizes);
+    let (partial_rdf, species) = match &kinds {
         Some(k) if k.len() == 2 => (
-            partial_distributions(positions, sizes, &k, boundary, &analysed, reach, density),
+            partial_distributions(
+                positions, &around, sizes, k, boundary, &analysed, reach, density,
+            ),
             k.iter()
                 .map(|&s| Species::of(s, &analysed, &each))
                 .collect(),
@@ -553,7 +570,7 @@ pub fn analyse_spheres(
     };
     let summary = PackingSummary {
         cells: spheres_in.cells,
-        sizes: (!sizes.is_empty()).then(|| SizeSummary::of(sizes)),
+        sizes: (!sizes.is_empty()).then(|| SizeSummary::of(sizes, &kinds)),
         spheres: n as u64,
         analysed: count,
         excluded: n as u64 - count,
@@ -565,7 +582,7 @@ pub fn analyse_spheres(
         all,
         voronoi_neighbours: voronoi_neighbours.estimate(),
         phi,
-        rdf: radial_distribution(positions, boundary, &analysed, reach, density),
+        rdf,
         partial_rdf,
         species,
         hidden,
@@ -641,24 +658,14 @@ pub fn pool_frames(frames: &[PackingSummary], bootstrap: Option<Bootstrap>) -> F
     }
 }
 
-/// g(r) from the analysed spheres to all others, out to `reach`, with the
-/// Poisson error of each bin's count.
-fn radial_distribution(
-    p: &[Vec3],
-    boundary: &Boundary,
-    analysed: &[usize],
-    reach: f64,
-    density: f64,
-) -> RadialDistribution {
-    let near = within_in(p, boundary, reach.max(RDF_BIN));
-    pair_distribution(p, &near, boundary, analysed, &|_| true, reach, density)
-}
-
 /// g_aa, g_ab and g_bb of a binary mixture of sizes `kinds` (a < b): the
 /// spheres of the second kind around the analysed ones of the first, over
-/// the second's density (the whole density times its number fraction).
+/// the second's density (the whole density times its number fraction);
+/// `near` the neighbour lists out to `reach`.
+#[allow(clippy::too_many_arguments)]
 fn partial_distributions(
     p: &[Vec3],
+    near: &[Vec<usize>],
     sizes: &[f64],
     kinds: &[f64],
     boundary: &Boundary,
@@ -666,7 +673,6 @@ fn partial_distributions(
     reach: f64,
     density: f64,
 ) -> Vec<PartialRdf> {
-    let near = within_in(p, boundary, reach.max(RDF_BIN));
     let mut out = Vec::new();
     for (x, y) in [(0, 0), (0, 1), (1, 1)] {
         let (a, b) = (kinds[x], kinds[y]);
@@ -678,7 +684,7 @@ fn partial_distributions(
         let fraction = sizes.iter().filter(|&&s| s == b).count() as f64 / sizes.len() as f64;
         let rdf = pair_distribution(
             p,
-            &near,
+            near,
             boundary,
             &centres,
             &|j| sizes[j] == b,
@@ -691,7 +697,8 @@ fn partial_distributions(
 }
 
 /// g(r) of the neighbours `counted` around `centres`, from the neighbour
-/// lists `near`, at the density of the counted ones.
+/// lists `near`, at the density of the counted ones, with the Poisson
+/// error of each bin's count.
 fn pair_distribution(
     p: &[Vec3],
     near: &[Vec<usize>],

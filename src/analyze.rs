@@ -176,9 +176,10 @@ pub fn analyse_sample(
         source,
     })?;
     let d = sizes.unit;
-    let sides = match (args.sides, args.finite) {
-        (Some(given), _) => Some(given),
-        (None, true) => None,
+    // The file's tilts go with the file's box, given ones with a given box.
+    let (sides, tilts) = match (args.sides, args.finite) {
+        (Some(given), _) => (Some(given), args.tilts),
+        (None, true) => (None, None),
         (None, false) => {
             if let Some(boundary) = &sample.partly_periodic {
                 return Err(AnalyzeError::PartlyPeriodic {
@@ -186,16 +187,10 @@ pub fn analyse_sample(
                     boundary: boundary.clone(),
                 });
             }
-            sample.sides
+            (sample.sides, sample.tilts)
         }
     };
-    // The file's tilts go with the file's box, given ones with a given box.
-    let tilts = match (args.sides, args.finite) {
-        (Some(_), _) => args.tilts,
-        (None, false) => sample.tilts,
-        (None, true) => None,
-    }
-    .filter(|t| *t != [0.0; 3]);
+    let tilts = tilts.filter(|t| *t != [0.0; 3]);
     if let Some(l) = sides {
         if l.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
             return Err(AnalyzeError::BadBox(l));

@@ -69,12 +69,7 @@ impl Sizes {
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
                 rng.set_stream(1);
                 (0..n)
-                    .map(|_| {
-                        // Box-Muller: 1 - u lies in (0, 1], so the log is finite.
-                        let (u, v): (f64, f64) = (rng.random(), rng.random());
-                        let z = (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos();
-                        (sigma * z).exp()
-                    })
+                    .map(|_| (sigma * standard_normal(&mut rng)).exp())
                     .collect()
             }
             &Sizes::Bidisperse { ratio, fraction } => {
@@ -109,6 +104,13 @@ impl Sizes {
         let mean = raw.iter().sum::<f64>() / n as f64;
         Ok(raw.iter().map(|d| d / mean).collect())
     }
+}
+
+/// A standard normal deviate (Box-Muller, one of the pair): 1 - u lies in
+/// (0, 1], so the log is finite.
+pub fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
+    let (u, v): (f64, f64) = (rng.random(), rng.random());
+    (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos()
 }
 
 /// Fewest spheres whose periodic cube keeps the pair list's largest reach,

@@ -133,9 +133,7 @@ fn laguerre_cells_agree_with_cgals_exact_regular_triangulation() {
                 .collect::<Vec<[f64; 4]>>()
         };
     let lognormal = uniform(4000, 11.7, &mut |rng| {
-        // Box-Muller: a normal deviate of sigma 0.2.
-        let (u, v): (f64, f64) = (rng.random(), rng.random());
-        0.5 * (0.2 * (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos()).exp()
+        0.5 * (0.2 * vorocage::packing::standard_normal(rng)).exp()
     });
     let wide = uniform(2000, 7.4, &mut |rng| 1.2 * rng.random::<f64>());
     let mut big = uniform(2000, 8.0, &mut |_| 0.3);

@@ -128,10 +128,7 @@ pub fn radii_of(radii: Radii, points: &[[f64; 3]], seed: u64) -> Vec<f64> {
         .map(|(i, p)| match radii {
             Radii::Equal(r) => r,
             Radii::Lognormal { radius, sigma } => {
-                // Box-Muller: 1 - u lies in (0, 1], so the log is finite.
-                let (u, v): (f64, f64) = (rng.random(), rng.random());
-                let z = (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos();
-                radius * (sigma * z).exp()
+                radius * (sigma * crate::packing::standard_normal(&mut rng)).exp()
             }
             Radii::Uniform { largest } => largest * rng.random::<f64>(),
             Radii::Parity { small, large } => {

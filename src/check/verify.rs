@@ -129,15 +129,21 @@ fn on_sphere(r: i64) -> Vec<[f64; 3]> {
 
 fn delaunay_check(name: &str, points: Vec<[f64; 3]>) -> Check {
     let n = points.len();
-    match Delaunay3::new(points) {
-        Ok(dt) => match dt.validate() {
-            Ok(()) => Check::new(
-                name,
-                true,
-                format!("{n} points, {} cells, valid", dt.mesh().live_count()),
-            ),
-            Err(e) => Check::new(name, false, e.to_string()),
-        },
+    validated(name, Delaunay3::new(points), &|dt| {
+        format!("{n} points, {} cells, valid", dt.mesh().live_count())
+    })
+}
+
+/// The check that a triangulation was built and validates exactly; its
+/// figure from `describe` when it does.
+fn validated(
+    name: &str,
+    built: Result<Delaunay3, crate::delaunay::DelaunayError>,
+    describe: &dyn Fn(&Delaunay3) -> String,
+) -> Check {
+    match built.map(|dt| dt.validate().map(|()| describe(&dt))) {
+        Ok(Ok(figure)) => Check::new(name, true, figure),
+        Ok(Err(e)) => Check::new(name, false, e.to_string()),
         Err(e) => Check::new(name, false, e.to_string()),
     }
 }
@@ -249,26 +255,12 @@ fn regular_check() -> Check {
     let mut rng = ChaCha8Rng::seed_from_u64(6);
     let weights: Vec<f64> = points
         .iter()
-        .map(|_| {
-            let (u, v): (f64, f64) = (rng.random(), rng.random());
-            let normal = (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos();
-            (0.05 * (0.2 * normal).exp()).powi(2)
-        })
+        .map(|_| (0.05 * (0.2 * crate::packing::standard_normal(&mut rng)).exp()).powi(2))
         .collect();
-    match Delaunay3::regular(points, weights) {
-        Ok(dt) => {
-            let hidden = (0..4000).filter(|&v| dt.is_hidden(v)).count();
-            match dt.validate() {
-                Ok(()) => Check::new(
-                    name,
-                    true,
-                    format!("{hidden} hidden, {} cells, valid", dt.mesh().live_count()),
-                ),
-                Err(e) => Check::new(name, false, e.to_string()),
-            }
-        }
-        Err(e) => Check::new(name, false, e.to_string()),
-    }
+    validated(name, Delaunay3::regular(points, weights), &|dt| {
+        let hidden = (0..4000).filter(|&v| dt.is_hidden(v)).count();
+        format!("{hidden} hidden, {} cells, valid", dt.mesh().live_count())
+    })
 }
 
 /// A periodic rock-salt crystal of radii 0.4 and 0.6 at unit spacing: the

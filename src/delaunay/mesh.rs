@@ -25,37 +25,46 @@ pub fn link_face(l: u32) -> usize {
     (l & 3) as usize
 }
 
+/// A cell's vertices and links side by side: a walk or a cavity search
+/// reads both, and together they fill half a cache line.
+#[derive(Clone, Copy, Debug, Default)]
+#[repr(C, align(32))]
+struct Tet {
+    vertices: [u32; 4],
+    links: [u32; 4],
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct TetMesh {
-    vertices: Vec<[u32; 4]>,
-    links: Vec<[u32; 4]>,
+    cells: Vec<Tet>,
     free: Vec<u32>,
 }
 
 impl TetMesh {
     /// Cell slots ever allocated, dead ones included.
     pub fn capacity(&self) -> usize {
-        self.vertices.len()
+        self.cells.len()
     }
 
     pub fn live_count(&self) -> usize {
-        self.vertices.len() - self.free.len()
+        self.cells.len() - self.free.len()
     }
 
     #[inline]
     pub fn vertices(&self, c: u32) -> [u32; 4] {
-        self.vertices[c as usize]
+        self.cells[c as usize].vertices
     }
 
     #[inline]
     pub fn is_alive(&self, c: u32) -> bool {
-        self.vertices[c as usize][0] != DEAD
+        self.cells[c as usize].vertices[0] != DEAD
     }
 
     /// Position of the infinite vertex in cell `c`, if it has it.
     #[inline]
     pub fn infinite_position(&self, c: u32) -> Option<usize> {
-        self.vertices[c as usize]
+        self.cells[c as usize]
+            .vertices
             .iter()
             .position(|&v| v == INFINITE)
     }
@@ -68,62 +77,64 @@ impl TetMesh {
     /// The link across face `f` of cell `c`.
     #[inline]
     pub fn link(&self, c: u32, f: usize) -> u32 {
-        self.links[c as usize][f]
+        self.cells[c as usize].links[f]
     }
 
     #[inline]
     pub fn neighbour(&self, c: u32, f: usize) -> u32 {
-        link_cell(self.links[c as usize][f])
+        link_cell(self.cells[c as usize].links[f])
     }
 
     /// Position of vertex `v` in cell `c`.
     #[inline]
     pub fn position(&self, c: u32, v: u32) -> Option<usize> {
-        self.vertices[c as usize].iter().position(|&w| w == v)
+        self.cells[c as usize].vertices.iter().position(|&w| w == v)
     }
 
     /// Makes face `f` of `c` and face `g` of `d` mutual neighbours.
     #[inline]
     pub fn join(&mut self, c: u32, f: usize, d: u32, g: usize) {
-        self.links[c as usize][f] = link(d, g);
-        self.links[d as usize][g] = link(c, f);
+        self.cells[c as usize].links[f] = link(d, g);
+        self.cells[d as usize].links[g] = link(c, f);
+    }
+
+    /// Overwrites a cell's vertices: for tests that corrupt a mesh.
+    #[cfg(test)]
+    pub fn set_vertices(&mut self, c: u32, v: [u32; 4]) {
+        self.cells[c as usize].vertices = v;
     }
 
     /// Sets one side of a link only (the other side is set later).
     #[inline]
-    /// Overwrites a cell's vertices: for tests that corrupt a mesh.
-    #[cfg(test)]
-    pub fn set_vertices(&mut self, c: u32, v: [u32; 4]) {
-        self.vertices[c as usize] = v;
-    }
-
     pub fn set_link(&mut self, c: u32, f: usize, l: u32) {
-        self.links[c as usize][f] = l;
+        self.cells[c as usize].links[f] = l;
     }
 
     /// A new cell with the given vertices, its links not yet set; reuses a dead
     /// slot when there is one.
     pub fn create(&mut self, vertices: [u32; 4]) -> u32 {
         if let Some(c) = self.free.pop() {
-            self.vertices[c as usize] = vertices;
+            self.cells[c as usize].vertices = vertices;
             c
         } else {
-            let c = self.vertices.len();
+            let c = self.cells.len();
             assert!(c < (1 << 30), "more than 2^30 cells");
-            self.vertices.push(vertices);
-            self.links.push([0; 4]);
+            self.cells.push(Tet {
+                vertices,
+                links: [0; 4],
+            });
             c as u32
         }
     }
 
     pub fn destroy(&mut self, c: u32) {
-        self.vertices[c as usize] = [DEAD; 4];
+        self.cells[c as usize].vertices = [DEAD; 4];
         self.free.push(c);
     }
 
     /// Indices of live cells.
     pub fn live_cells(&self) -> impl Iterator<Item = u32> + '_ {
-        (0..self.vertices.len() as u32).filter(move |&c| self.is_alive(c))
+        (0..self.cells.len() as u32).filter(move |&c| self.is_alive(c))
     }
 
     /// Links every face of `cells` to the one other face among them with the
@@ -158,7 +169,7 @@ impl TetMesh {
     }
 
     pub fn heap_bytes(&self) -> usize {
-        self.vertices.capacity() * 16 + self.links.capacity() * 16 + self.free.capacity() * 4
+        self.cells.capacity() * std::mem::size_of::<Tet>() + self.free.capacity() * 4
     }
 }
 

@@ -235,14 +235,18 @@ impl<'p> Partition<'p> {
         for &i in own {
             part.present[i as usize] = true;
         }
-        let mut extra = self.hull.clone();
-        self.bins.each_in_box(points, &padded, |i| extra.push(i));
-        extra.sort_unstable();
-        extra.dedup();
-        extra.retain(|&i| !part.present[i as usize]);
-        for &i in &extra {
-            part.present[i as usize] = true;
-        }
+        // In the bins' order, not the indices': the triangulation's arrays
+        // then keep neighbours in space close in memory.
+        let present = &mut part.present;
+        let mut extra = Vec::new();
+        let mut take = |i: u32| {
+            if !present[i as usize] {
+                present[i as usize] = true;
+                extra.push(i);
+            }
+        };
+        self.hull.iter().for_each(|&i| take(i));
+        self.bins.each_in_box(points, &padded, take);
         part.names.extend(&extra);
         let coords: Vec<Vec3> = part.names.iter().map(|&i| points[i as usize]).collect();
         let mut dt = match self.weights {

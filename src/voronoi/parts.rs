@@ -405,9 +405,7 @@ impl Part<'_> {
                                 [0, 1, 2].map(|k| (c[k] - r - slack).max(m[0][k])),
                                 [0, 1, 2].map(|k| (c[k] + r + slack).min(m[1][k])),
                             ];
-                            // Bins are pruned by distance with a wide margin
-                            // (they are clamped at the grid's edges).
-                            bins.each_in(points, &reach, &c, r + spacing, |j| {
+                            bins.each_in(points, &reach, &c, r + slack, |j| {
                                 if !present[j as usize]
                                     && norm2(&sub(&points[j as usize], &c)).sqrt() <= r + slack
                                 {
@@ -600,6 +598,10 @@ pub(crate) struct Bins {
     /// Points of bin b are `items[starts[b]..starts[b + 1]]`.
     starts: Vec<u32>,
     items: Vec<u32>,
+    /// Bound on how far a point can lie outside its bin's computed box:
+    /// a few ulps of the largest coordinate (the bin index and the bin's
+    /// bounds are both rounded).
+    fuzz: f64,
 }
 
 impl Bins {
@@ -613,6 +615,11 @@ impl Bins {
             width,
             starts: vec![0; dims[0] * dims[1] * dims[2] + 1],
             items: vec![0; points.len()],
+            fuzz: 16.0
+                * f64::EPSILON
+                * (0..3)
+                    .map(|k| bbox[0][k].abs().max(bbox[1][k].abs()))
+                    .fold(0.0, f64::max),
         };
         let of: Vec<usize> = points.iter().map(|p| bins.bin(p)).collect();
         for &b in &of {
@@ -716,9 +723,13 @@ impl Bins {
 
     /// Calls `found(i)` for each point i in the closed box `b` whose bin
     /// comes within `reach` of `centre` (every bin when `reach` is
-    /// infinite). Only the bins that do are visited, column by column: the
-    /// spheres of flat tetrahedra at the hull are huge, and the part of them
-    /// inside the points' box a thin cap.
+    /// infinite), so at least every such point within `reach` of it. Only
+    /// the bins that do are visited, column by column: the spheres of flat
+    /// tetrahedra at the hull are huge, and the part of them inside the
+    /// points' box a thin cap, which a margin of a bin's width around the
+    /// sphere would turn into a slab across the whole box. Every point
+    /// lies in the grid's box (the bins are built on the points' bounding
+    /// box), so a point is outside its bin's box by rounding alone.
     fn each_in(
         &self,
         points: &[Vec3],
@@ -743,6 +754,8 @@ impl Bins {
             let hi = self.axis(k, centre[k] + r).min(last[k]);
             lo..=hi
         };
+        // The squared gaps below are rounded to a few ulps of reach^2.
+        let reach = reach * (1.0 + 16.0 * f64::EPSILON) + self.fuzz;
         let r2 = reach * reach;
         for x in span(0, r2) {
             let rx2 = r2 - gap2(0, x);
@@ -825,6 +838,60 @@ mod tests {
 
     /// Any number of parts, down to a handful of points each, gives the
     /// cells of one triangulation.
+    /// The sphere search finds every point of a box within the reach of
+    /// the centre, against brute force: points on the bins' boundaries and
+    /// the box's faces, far-off coordinates, and huge spheres centred far
+    /// outside whose cap just grazes the points (as at a hull).
+    #[test]
+    fn the_sphere_search_misses_no_point() {
+        let mut rng = ChaCha8Rng::seed_from_u64(31);
+        for offset in [0.0, 1e6] {
+            let mut points: Vec<Vec3> = (0..3000)
+                .map(|_| [0, 1, 2].map(|_| offset + 10.0 * rng.random::<f64>()))
+                .collect();
+            // On the corners of bins of width 2 (spacing 1 below), from
+            // offset to offset + 10.
+            let corners = 216;
+            points.extend(
+                (0..corners).map(|k| [k % 6, k / 6 % 6, k / 36].map(|m| offset + (2 * m) as f64)),
+            );
+            let bbox = bounding_box(&points);
+            let bins = Bins::new(&points, bbox, 1.0);
+            for trial in 0..600 {
+                let (centre, r) = if trial % 2 == 0 {
+                    // A sphere, small or huge, through a bin's corner, from
+                    // the side where that corner is the bin's nearest point.
+                    let p = points[points.len() - 1 - rng.random_range(0..corners)];
+                    let u = [0, 1, 2].map(|_| -0.1 - rng.random::<f64>());
+                    let n = norm2(&u).sqrt();
+                    let d = if trial % 4 == 0 { 1e4 } else { 3.0 };
+                    let c = [0, 1, 2].map(|k| p[k] + d * u[k] / n);
+                    (c, norm2(&sub(&p, &c)).sqrt())
+                } else {
+                    let c = [0, 1, 2].map(|_| offset + 12.0 * rng.random::<f64>() - 1.0);
+                    (c, 3.0 * rng.random::<f64>())
+                };
+                let lo = [0, 1, 2].map(|_| offset + 10.0 * rng.random::<f64>() - 1.0);
+                let b = [lo, lo.map(|x| x + 6.0)];
+                let inside = |p: &Vec3| {
+                    (0..3).all(|k| p[k] >= b[0][k] && p[k] <= b[1][k])
+                        && norm2(&sub(p, &centre)).sqrt() <= r
+                };
+                let mut found = Vec::new();
+                bins.each_in(&points, &b, &centre, r, |i| {
+                    if inside(&points[i as usize]) {
+                        found.push(i);
+                    }
+                });
+                found.sort_unstable();
+                let expected: Vec<u32> = (0..points.len() as u32)
+                    .filter(|&i| inside(&points[i as usize]))
+                    .collect();
+                assert_eq!(found, expected, "trial {trial}, offset {offset}");
+            }
+        }
+    }
+
     #[test]
     fn any_number_of_parts_gives_the_same_cells() {
         let mut rng = ChaCha8Rng::seed_from_u64(25);

@@ -836,8 +836,6 @@ mod tests {
         }
     }
 
-    /// Any number of parts, down to a handful of points each, gives the
-    /// cells of one triangulation.
     /// The sphere search finds every point of a box within the reach of
     /// the centre, against brute force: points on the bins' boundaries and
     /// the box's faces, far-off coordinates, and huge spheres centred far
@@ -892,6 +890,8 @@ mod tests {
         }
     }
 
+    /// Any number of parts, down to a handful of points each, gives the
+    /// cells of one triangulation.
     #[test]
     fn any_number_of_parts_gives_the_same_cells() {
         let mut rng = ChaCha8Rng::seed_from_u64(25);

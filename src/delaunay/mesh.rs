@@ -1,5 +1,6 @@
-//! Topology of a tetrahedral mesh, with no coordinates: flat arrays of vertex
-//! indices and neighbour links, and a free list of dead cells.
+//! Topology of a tetrahedral mesh, with no coordinates: a flat array of
+//! cells (four vertex indices and four neighbour links each), and a free
+//! list of dead cells.
 //!
 //! Face `f` of a cell is the triangle opposite its vertex `f`. A link packs the
 //! neighbouring cell across a face and the index of that face in the

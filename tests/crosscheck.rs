@@ -53,6 +53,13 @@ fn table_of(
     parse_table(&String::from_utf8(out.stdout).unwrap()).unwrap()
 }
 
+/// A fresh folder for one test's files, named after the test and process.
+fn scratch_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("vorocage-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 #[test]
 fn vorocage_agrees_with_the_exact_reference_on_every_family() {
     let Some(bin) = references(
@@ -170,8 +177,7 @@ fn laguerre_cells_agree_with_cgals_exact_regular_triangulation() {
             [c[0] + o[0], c[1] + o[1], c[2] + o[2], 0.35]
         })
         .collect();
-    let scratch = std::env::temp_dir().join(format!("vorocage-laguerre-{}", std::process::id()));
-    std::fs::create_dir_all(&scratch).unwrap();
+    let scratch = scratch_dir("laguerre");
     let mut hidden_seen = 0;
     for (name, spheres) in [
         ("lognormal", lognormal),
@@ -238,16 +244,8 @@ fn periodic_laguerre_cells_agree_with_voro_plus_plus_and_cgal() {
         seed: 3,
     };
     let points = generate(&spec);
-    let radii = radii_of(
-        Radii::Lognormal {
-            radius: 0.4,
-            sigma: 0.2,
-        },
-        &points,
-        3,
-    );
-    let scratch = std::env::temp_dir().join(format!("vorocage-voro-poly-{}", std::process::id()));
-    std::fs::create_dir_all(&scratch).unwrap();
+    let radii = radii_of(Radii::LOGNORMAL, &points, 3);
+    let scratch = scratch_dir("voro-poly");
     let file = scratch.join("spheres.txt");
     std::fs::write(&file, to_sphere_text(&points, &radii, "log-normal")).unwrap();
     let side_text = format!("{side:e}");
@@ -314,16 +312,8 @@ fn triclinic_cells_agree_with_voro_plus_plus() {
         .iter()
         .map(|s| cell.shifted(&[0.0; 3], *s))
         .collect();
-    let radii = radii_of(
-        Radii::Lognormal {
-            radius: 0.4,
-            sigma: 0.2,
-        },
-        &points,
-        5,
-    );
-    let scratch = std::env::temp_dir().join(format!("vorocage-voro-tri-{}", std::process::id()));
-    std::fs::create_dir_all(&scratch).unwrap();
+    let radii = radii_of(Radii::LOGNORMAL, &points, 5);
+    let scratch = scratch_dir("voro-tri");
     let numbers = |x: &[f64]| x.iter().map(|v| format!("{v:e}")).collect::<Vec<_>>();
     let [lx, ly, lz] = numbers(&cell.sides).try_into().unwrap();
     let [xy, xz, yz] = numbers(&cell.tilts).try_into().unwrap();

@@ -117,6 +117,15 @@ pub enum Radii {
     OneBig { big: f64, rest: f64 },
 }
 
+impl Radii {
+    /// The log-normal radii of the matrix and the cross-checks: 0.4
+    /// exp(0.2 z) at unit density (spheres may overlap).
+    pub const LOGNORMAL: Radii = Radii::Lognormal {
+        radius: 0.4,
+        sigma: 0.2,
+    };
+}
+
 /// The radii of `points` (from stream 1 of `seed`, so the points are
 /// those of the unweighted family).
 pub fn radii_of(radii: Radii, points: &[[f64; 3]], seed: u64) -> Vec<f64> {

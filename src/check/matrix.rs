@@ -151,10 +151,7 @@ fn weighted_cases(largest: usize) -> Vec<Case> {
     add(
         format!("log-normal radii (sigma 0.2), uniform {n}"),
         spec(Family::Uniform, n, 0, side, 0.0),
-        Radii::Lognormal {
-            radius: 0.4,
-            sigma: 0.2,
-        },
+        Radii::LOGNORMAL,
     );
     add(
         "radii uniform in [0, 1.2), uniform 2000".into(),
@@ -179,10 +176,7 @@ fn weighted_cases(largest: usize) -> Vec<Case> {
     add_in(
         format!("periodic log-normal radii (sigma 0.2), uniform {n}"),
         spec(Family::Uniform, n, 0, side, 0.0),
-        Radii::Lognormal {
-            radius: 0.4,
-            sigma: 0.2,
-        },
+        Radii::LOGNORMAL,
         Some(side),
     );
     out

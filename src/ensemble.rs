@@ -293,7 +293,7 @@ pub enum EnsembleError {
         path: PathBuf,
         source: serde_json::Error,
     },
-    #[error("{}, line 1: a log of format {found} (this vorocage writes and reads {LOG_VERSION}, whose records carry the jamming diagnostics); run again with another output file", path.display())]
+    #[error("{}, line 1: a log of format {found} (this vorocage writes and reads {LOG_VERSION}, whose records carry the jamming diagnostics and the collective-jamming verdict); run again with another output file", path.display())]
     LogFormat { path: PathBuf, found: u32 },
     #[error("{}, line 1: written by {}, whose clusters differ from this vorocage's ({}, results generation {RESULTS}); delete the log or choose another output file to start afresh", path.display(), writer.as_ref().map_or("an earlier vorocage".into(), |v| format!("vorocage {v}")), env!("CARGO_PKG_VERSION"))]
     OtherGeneration {
@@ -345,8 +345,9 @@ impl EnsembleError {
     }
 }
 
-/// The log format: 2 added the jamming diagnostics to the records.
-const LOG_VERSION: u32 = 2;
+/// The log format: 2 added the jamming diagnostics to the records, 3 the
+/// collective-jamming verdict.
+const LOG_VERSION: u32 = 3;
 
 /// The generation of the clusters' results, raised whenever a cluster
 /// grown from the same configuration comes out different (a method fixed
@@ -354,7 +355,7 @@ const LOG_VERSION: u32 = 2;
 /// The test `clusters_are_those_of_this_results_generation` holds a
 /// fingerprint of the first clusters of every method and fails when they
 /// change, as a reminder.
-pub const RESULTS: u32 = 1;
+pub const RESULTS: u32 = 2;
 
 /// The log's first line.
 #[derive(Serialize, Deserialize)]
@@ -672,7 +673,7 @@ mod tests {
     /// put in the new fingerprints.
     #[test]
     fn clusters_are_those_of_this_results_generation() {
-        assert_eq!(RESULTS, 1);
+        assert_eq!(RESULTS, 2);
         let expected: [(Method, Dim, u64); 8] = FINGERPRINTS;
         let mut found = Vec::new();
         for (method, dim, _) in expected {
@@ -699,11 +700,11 @@ mod tests {
         (Method::Cage, Dim::Three, 0xaa4d22b28f748093),
         (Method::Park, Dim::Three, 0xdf6c9b6b852567a5),
         (Method::DropRoll, Dim::Three, 0xf1f80f72e03b487b),
-        (Method::Mcm, Dim::Three, 0xc2d007b0c4c095b0),
+        (Method::Mcm, Dim::Three, 0x046258052e862c51),
         (Method::Cage, Dim::Two, 0xf44995351d74a7e8),
         (Method::Park, Dim::Two, 0xb629a31281d015aa),
         (Method::DropRoll, Dim::Two, 0x64976a6e009aee23),
-        (Method::Mcm, Dim::Two, 0xc2dd1cf2e352f37b),
+        (Method::Mcm, Dim::Two, 0x210bdad7085203b1),
     ];
 
     /// Options apply to their own method, in range, and are refused by

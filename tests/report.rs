@@ -45,7 +45,7 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
         "cage in the tables of means (3D and 2D), intervals, phi against contacts and jamming"
     );
     assert!(md.contains("bootstrap intervals") && md.contains("| cage | ["));
-    for m in ["| mcm (trap) | ", "| packing | "] {
+    for m in ["| mcm (piston) | ", "| packing | "] {
         assert!(md.contains(m), "jamming row {m}");
     }
     let figures: [(&str, &[&str]); 7] = [

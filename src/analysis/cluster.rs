@@ -7,6 +7,7 @@ use super::bond_order::order_pair;
 use super::contacts::{gaps, network, shells};
 use super::jamming::{diagnose, Diagnosis, JammingSums};
 use super::rdf;
+use super::rigidity::{collective, Collective};
 use crate::analysis::tuning::{CURVE_WIDEST, RDF_BIN};
 use crate::delaunay::Delaunay3;
 use crate::geom::vector::{norm2, sub, Vec3};
@@ -80,6 +81,10 @@ pub struct ClusterRecord {
     /// freedom; negative: hypostatic), at `contact_tol` and per tolerance.
     pub excess: i64,
     pub excess_by_tol: Vec<i64>,
+    /// Collective jamming of the free non-rattlers at `contact_tol`
+    /// ([`super::rigidity`]); absent in logs written before it.
+    #[serde(default)]
+    pub collective: Option<Collective>,
     /// Spheres in no shell (no contact path to the central one) but no
     /// farther out than the reported shells: loose inside the cluster.
     pub loose: u32,
@@ -156,6 +161,7 @@ pub fn measure(
         jamming_by_tol: vec![vec![JammingSums::default(); reported as usize]; tolerances.len()],
         excess: at_tol.excess(),
         excess_by_tol: by_tol.iter().map(|d| d.excess()).collect(),
+        collective: Some(collective(dim, &contacts_at, bond, &held, &at_tol)),
         loose: (0..centres.len())
             .filter(|&i| unconnected_within(i))
             .count() as u32,

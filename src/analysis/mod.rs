@@ -5,10 +5,12 @@
 pub mod bond_order;
 pub mod cluster;
 pub mod contacts;
+pub mod enclosure;
 pub mod fit;
 pub mod jamming;
 pub mod packing;
 pub mod rdf;
+pub mod rigidity;
 pub mod stats;
 pub mod summary;
 pub mod tuning;

@@ -5,6 +5,7 @@
 use super::cluster::{curve_tolerances, particle_volume, ClusterRecord};
 use super::jamming::{JammingRatios, JammingSummary};
 pub use super::rdf::RadialDistribution;
+use super::rigidity::Collective;
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
 use crate::analysis::tuning::PHI_BINS;
 use crate::geom::Dim;
@@ -69,11 +70,42 @@ pub struct Summary {
     /// the free spheres), and the clusters where it is negative.
     pub excess: Option<Estimate>,
     pub hypostatic: u64,
+    /// Clusters collectively jammed, unjammed and unresolved at the
+    /// contact tolerance ([`super::rigidity`]).
+    #[serde(default)]
+    pub collective: CollectiveCounts,
     /// Spheres loose inside the clusters (in no shell).
     pub loose: u64,
     /// The bootstrap of the intervals, if any.
     #[serde(default)]
     pub bootstrap: Option<Bootstrap>,
+}
+
+/// How many clusters each verdict of [`super::rigidity`] got.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CollectiveCounts {
+    pub jammed: u64,
+    /// Unjammed: a non-rattler can move alone, or (all locally jammed) a
+    /// component has too few contacts.
+    pub locally_unjammed: u64,
+    pub underconstrained: u64,
+    pub unresolved: u64,
+    /// Every free sphere a rattler.
+    pub all_rattlers: u64,
+}
+
+impl CollectiveCounts {
+    fn of(records: &[ClusterRecord]) -> Self {
+        let count =
+            |v: Collective| records.iter().filter(|r| r.collective == Some(v)).count() as u64;
+        CollectiveCounts {
+            jammed: count(Collective::Jammed),
+            locally_unjammed: count(Collective::LocallyUnjammed),
+            underconstrained: count(Collective::Underconstrained),
+            unresolved: count(Collective::Unresolved),
+            all_rattlers: count(Collective::AllRattlers),
+        }
+    }
 }
 
 /// Contact numbers at one tolerance: per reported shell, and pooled; the
@@ -135,6 +167,7 @@ pub fn summarise(dim: Dim, records: &[ClusterRecord], bootstrap: Option<Bootstra
             e.estimate()
         },
         hypostatic: records.iter().filter(|r| r.excess < 0).count() as u64,
+        collective: CollectiveCounts::of(records),
         loose: records.iter().map(|r| r.loose as u64).sum(),
         bootstrap,
         shells,
@@ -290,6 +323,7 @@ mod tests {
             jamming_by_tol: vec![vec![Default::default()]; 11],
             excess: 0,
             excess_by_tol: vec![0; 11],
+            collective: None,
             loose: 0,
         }
     }

@@ -1,17 +1,20 @@
 //! The mechanical contraction method for a cluster (the design notes,
-//! "Mechanical contraction (MCM) cluster"): a central sphere fixed at the
-//! origin in a gas of spheres; all positions are scaled towards the origin
-//! and the overlaps this makes are removed (the central sphere never moves,
-//! there is no wall). When to stop, and how overlaps are removed, are the
+//! "Mechanical contraction (MCM) cluster"): a central sphere at the origin
+//! in a gas of spheres; all positions are scaled towards the origin and the
+//! overlaps this makes are removed (the central sphere never moves, there
+//! is no wall). When to stop, and how overlaps are removed, are the
 //! [`Protocol`]: the paper's rule stops as soon as the bounding radius,
 //! recomputed after relaxing, exceeds the one before the contraction; step
 //! reduction instead undoes such a contraction and halves the step; the
 //! trap turns the contraction into a central load under which the cluster
-//! is relaxed to mechanical equilibrium, then unloads it.
+//! is relaxed to mechanical equilibrium, then unloads it; the piston puts
+//! that load on the outer layer only (and lets the central sphere move).
 
 use super::{random_unit, Cluster, ClusterMethod};
-use crate::cluster::tuning::{MAX_CONTRACTIONS, TRAP_FACTOR, TRAP_LAST_OVERLAP, TRAP_OVERLAP};
-use crate::geom::vector::{norm2, scale, Vec3};
+use crate::cluster::tuning::{
+    CLOSING_LAYER, MAX_CONTRACTIONS, TRAP_FACTOR, TRAP_LAST_OVERLAP, TRAP_OVERLAP,
+};
+use crate::geom::vector::{norm2, scale, sub, Vec3};
 use crate::geom::Dim;
 use crate::relax::sweeps::sweep;
 use crate::relax::{minimise, Outcome, RelaxParams, System};
@@ -40,6 +43,14 @@ pub enum Protocol {
     /// in it by FIRE; the trap is lightened stage by stage, then taken away
     /// and the small overlaps it leaves removed.
     Trap,
+    /// The trap's stages with the load on the closing layer only: a soft
+    /// spherical piston pulls the spheres beyond the reported region
+    /// inwards, so the inner spheres are pressed by their neighbours alone,
+    /// with no body force, as inside a packing compressed at its boundary.
+    /// The central sphere moves too (held, it need not be in balance, and
+    /// it ends movable on its own in a sixth of the clusters); the cluster
+    /// is moved back to put it at the origin.
+    Piston,
 }
 
 impl Protocol {
@@ -51,6 +62,7 @@ impl Protocol {
             Protocol::HalvingSweeps => "halving-sweeps",
             Protocol::Halving => "halving",
             Protocol::Trap => "trap",
+            Protocol::Piston => "piston",
         }
     }
 
@@ -61,7 +73,7 @@ impl Protocol {
     fn converges(self) -> bool {
         matches!(
             self,
-            Protocol::PaperFire | Protocol::Halving | Protocol::Trap
+            Protocol::PaperFire | Protocol::Halving | Protocol::Trap | Protocol::Piston
         )
     }
 }
@@ -89,11 +101,12 @@ pub struct McmParams {
     /// Initial volume fraction of the gas (uniform in a ball). Default 0.2:
     /// dilute enough to be a gas, dense enough not to waste steps.
     pub initial_phi: f64,
-    /// Default [`Protocol::Trap`]: the only protocol whose reported shells
-    /// the jamming diagnostics find jammed (few rattlers, six or more
-    /// contacts per non-rattler, nearly all locally jammed); the paper's
-    /// rule and step reduction stop while a tenth to a third of the
-    /// spheres still rattle (the README's protocol table).
+    /// Default [`Protocol::Piston`]: the only protocol whose reported
+    /// shells are collectively jammed (proven, [`crate::analysis::rigidity`])
+    /// in nearly every cluster; the paper's rule and step reduction stop
+    /// while a tenth to a third of the spheres still rattle, and under the
+    /// trap's body force a sphere can rest on those inside it without
+    /// being held from outside (the README's protocol table).
     pub protocol: Protocol,
     /// Halvings of the step (step reduction). Default 16, as for the
     /// packing: the last step, 0.01 / 2^16 of the radius (under 1e-6 of a
@@ -116,7 +129,7 @@ impl McmParams {
             sweeps: 1000,
             overlap: 1e-10,
             initial_phi: 0.2,
-            protocol: Protocol::Trap,
+            protocol: Protocol::Piston,
             rounds: 16,
         }
     }
@@ -181,7 +194,7 @@ pub fn mcm_cluster(dim: Dim, params: &McmParams, rng: &mut ChaCha8Rng) -> (Clust
         work: 0,
         stuck: false,
     };
-    if params.protocol == Protocol::Trap {
+    if matches!(params.protocol, Protocol::Trap | Protocol::Piston) {
         trap_cluster(dim, &mut p, params, &mut run);
         return (cluster_of(dim, p), run);
     }
@@ -257,9 +270,20 @@ fn trap_cluster(dim: Dim, p: &mut [Vec3], params: &McmParams, run: &mut McmRun) 
     } else {
         (n / (4.0 * 0.82)).sqrt()
     };
+    // The piston loads the spheres beyond radius - CLOSING_LAYER; a layer
+    // of thickness t under it makes a pressure rho k t^2 / 2 inside, as a
+    // trap does at its centre with t the radius.
+    let piston = params.protocol == Protocol::Piston;
+    let (trap_radius, loaded) = if piston {
+        let inner = (radius - CLOSING_LAYER).max(0.0);
+        (inner, radius - inner)
+    } else {
+        (0.0, radius)
+    };
     let mut system = System {
-        fixed: 1,
-        trap: 2.0 * TRAP_OVERLAP / (radius * radius),
+        fixed: if piston { 0 } else { 1 },
+        trap: 2.0 * TRAP_OVERLAP / (loaded * loaded),
+        trap_radius,
         ..System::spheres(None, 1.0)
     };
     let relax = fire_params(params);
@@ -279,6 +303,12 @@ fn trap_cluster(dim: Dim, p: &mut [Vec3], params: &McmParams, run: &mut McmRun) 
     let r = minimise(p, &system, &relax);
     run.work += r.iterations;
     run.stuck |= r.outcome != Outcome::Relaxed;
+    if piston {
+        let c = p[0];
+        for q in p.iter_mut() {
+            *q = sub(q, &c);
+        }
+    }
 }
 
 fn bounding_radius(p: &[Vec3]) -> f64 {
@@ -326,12 +356,13 @@ mod tests {
     use crate::geom::vector::sub;
     use rand::SeedableRng;
 
-    const ALL: [Protocol; 5] = [
+    const ALL: [Protocol; 6] = [
         Protocol::Paper,
         Protocol::PaperFire,
         Protocol::HalvingSweeps,
         Protocol::Halving,
         Protocol::Trap,
+        Protocol::Piston,
     ];
 
     #[test]
@@ -371,6 +402,29 @@ mod tests {
                 let (again, _) = mcm_cluster(dim, &params, &mut ChaCha8Rng::seed_from_u64(3));
                 assert_eq!(again.centres, c.centres);
             }
+        }
+    }
+
+    /// The piston's purpose: the reported shells come out collectively
+    /// jammed (proven), in 3D and 2D.
+    #[test]
+    fn the_piston_jams_the_reported_shells() {
+        use crate::analysis::measure;
+        use crate::analysis::rigidity::Collective;
+        for dim in [Dim::Three, Dim::Two] {
+            let params = McmParams::defaults(3, dim);
+            let verdicts: Vec<_> = (1..=6)
+                .map(|seed| {
+                    let (c, _) = mcm_cluster(dim, &params, &mut ChaCha8Rng::seed_from_u64(seed));
+                    let r = measure(seed, dim, &c.centres, 3, MCM_CONTACT_TOL).unwrap();
+                    r.collective.unwrap()
+                })
+                .collect();
+            let jammed = verdicts
+                .iter()
+                .filter(|&&v| v == Collective::Jammed)
+                .count();
+            assert!(jammed >= 5, "{dim}D: {verdicts:?}");
         }
     }
 

@@ -39,3 +39,9 @@ pub const TRAP_FACTOR: f64 = 2.0;
 /// the smallest contact tolerance reported (1e-6), so that contacts that
 /// bear the load end within that of touching.
 pub const TRAP_LAST_OVERLAP: f64 = 1e-7;
+
+/// Thickness of the layer the piston protocol loads, in diameters: the
+/// default gas fills a ball 1.5 diameters beyond the K reported shells
+/// (`McmParams::spheres`), and a sphere of shell k lies within k
+/// diameters of the centre, so the load never acts on a reported sphere.
+pub const CLOSING_LAYER: f64 = 1.5;

@@ -34,7 +34,9 @@ use serde::{Deserialize, Serialize};
 /// for sphere i when `sizes` is not empty) in open space or a periodic
 /// box, the first `fixed` held in place, and, in open space, a harmonic
 /// trap of stiffness `trap` pulling every moving sphere towards the origin
-/// (energy trap |p|^2 / 2; 0 for none).
+/// (energy trap |p|^2 / 2; 0 for none); with a `trap_radius` R0 > 0 the
+/// trap pulls only the spheres beyond R0, towards that sphere (energy
+/// trap (|p| - R0)^2 / 2 outside it), a soft spherical piston.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct System<'a> {
     pub sides: Sides,
@@ -42,6 +44,7 @@ pub struct System<'a> {
     pub sizes: &'a [f64],
     pub fixed: usize,
     pub trap: f64,
+    pub trap_radius: f64,
 }
 
 impl System<'static> {
@@ -53,6 +56,7 @@ impl System<'static> {
             sizes: &[],
             fixed: 0,
             trap: 0.0,
+            trap_radius: 0.0,
         }
     }
 }
@@ -218,6 +222,7 @@ fn forces(
         sizes,
         fixed,
         trap,
+        trap_radius,
     } = *system;
     let sides = &sides;
     // Pass 1: pair forces, and their sum on each lower end.
@@ -288,11 +293,20 @@ fn forces(
                     fi[k] -= g[k];
                 }
             }
-            if trap > 0.0 {
+            if trap > 0.0 && trap_radius == 0.0 {
                 for k in 0..3 {
                     fi[k] -= trap * p[i][k];
                 }
                 pass.trapped += 0.5 * trap * norm2(&p[i]);
+            } else if trap > 0.0 {
+                let r = norm2(&p[i]).sqrt();
+                if r > trap_radius {
+                    let pull = trap * (r - trap_radius) / r;
+                    for k in 0..3 {
+                        fi[k] -= pull * p[i][k];
+                    }
+                    pass.trapped += 0.5 * trap * (r - trap_radius) * (r - trap_radius);
+                }
             }
             let f2 = norm2(fi);
             pass.power += dot(fi, &v[i]);

@@ -430,6 +430,12 @@ pub fn summary_table(result: &EnsembleResult) -> String {
         s.clusters,
         s.loose
     );
+    let v = &s.collective;
+    let _ = writeln!(
+        out,
+        "collectively jammed (no set of non-rattlers can move, outer spheres held; proven): {} of {} clusters; unjammed (proven): {} with a non-rattler that moves alone, {} with too few contacts; unresolved: {}; every free sphere a rattler: {}",
+        v.jammed, s.clusters, v.locally_unjammed, v.underconstrained, v.unresolved, v.all_rattlers
+    );
     if matches!(c.method, MethodConfig::Mcm(_)) {
         let _ = writeln!(
             out,

@@ -250,11 +250,12 @@ impl Config {
             }
             MethodConfig::Mcm(m) => {
                 let p = &mut m.params;
-                p.spheres = o.gas.unwrap_or(p.spheres);
+                p.protocol = o.protocol.unwrap_or(p.protocol);
+                let gas = McmParams::gas(self.shells, self.dim, p.protocol);
+                p.spheres = o.gas.unwrap_or(gas);
                 p.step = o.step.unwrap_or(p.step);
                 p.sweeps = o.sweeps.unwrap_or(p.sweeps);
                 p.overlap = o.overlap.unwrap_or(p.overlap);
-                p.protocol = o.protocol.unwrap_or(p.protocol);
                 within("step", "(0, 0.5)", p.step, 0.0, 0.5)?;
                 within("overlap", "(0, 0.1)", p.overlap, 0.0, 0.1)?;
                 if let Some(t) = o.contact_tol {
@@ -700,11 +701,11 @@ mod tests {
         (Method::Cage, Dim::Three, 0xaa4d22b28f748093),
         (Method::Park, Dim::Three, 0xdf6c9b6b852567a5),
         (Method::DropRoll, Dim::Three, 0xf1f80f72e03b487b),
-        (Method::Mcm, Dim::Three, 0x046258052e862c51),
+        (Method::Mcm, Dim::Three, 0x7c6ee6ec73af2dd2),
         (Method::Cage, Dim::Two, 0xf44995351d74a7e8),
         (Method::Park, Dim::Two, 0xb629a31281d015aa),
         (Method::DropRoll, Dim::Two, 0x64976a6e009aee23),
-        (Method::Mcm, Dim::Two, 0x210bdad7085203b1),
+        (Method::Mcm, Dim::Two, 0x9ac235d129b480cc),
     ];
 
     /// Options apply to their own method, in range, and are refused by

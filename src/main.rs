@@ -144,7 +144,8 @@ struct EnsembleArgs {
     drops: Option<u32>,
     /// mcm: gas spheres around the central one (default 0.64 (2K+3)^3
     /// for K shells: a ball of radius K + 1.5 at random close packing;
-    /// 2D 0.82 (2K+3)^2).
+    /// 2D 0.82 (2K+3)^2; the piston: a ball of radius K + 3,
+    /// 0.64 (2K+6)^3, 2D 0.82 (2K+6)^2).
     #[arg(long, value_parser = at_least::<4, u32>)]
     gas: Option<u32>,
     /// mcm: relative contraction per step (default 0.01).
@@ -160,8 +161,8 @@ struct EnsembleArgs {
     /// mcm: gap below which two spheres are in contact (default 1e-4).
     #[arg(long)]
     contact_tol: Option<f64>,
-    /// mcm: when to stop and how overlaps are removed (default trap, the
-    /// one whose shells are jammed; paper is the original rule).
+    /// mcm: when to stop and how overlaps are removed (default piston, the
+    /// one whose shells are collectively jammed; paper is the original rule).
     #[arg(long, value_enum)]
     protocol: Option<Protocol>,
     /// Also write the first N clusters' coordinates, with each sphere's

@@ -12,7 +12,7 @@
 
 use super::{random_unit, Cluster, ClusterMethod};
 use crate::cluster::tuning::{
-    CLOSING_LAYER, MAX_CONTRACTIONS, TRAP_FACTOR, TRAP_LAST_OVERLAP, TRAP_OVERLAP,
+    CLOSING_LAYER, MAX_CONTRACTIONS, PISTON_MARGIN, TRAP_FACTOR, TRAP_LAST_OVERLAP, TRAP_OVERLAP,
 };
 use crate::geom::vector::{norm2, scale, sub, Vec3};
 use crate::geom::Dim;
@@ -84,7 +84,8 @@ pub struct McmParams {
     /// Gas spheres around the central one. Default (for K shells): the
     /// spheres of a ball of radius K + 1.5 diameters at random close
     /// packing, 0.64 (2K + 3)^3 (2D: disks of a disk at 0.82, 0.82 (2K + 3)^2),
-    /// so that shells 0 .. K-1 are reported with a closing layer around them.
+    /// so that shells 0 .. K-1 are reported with a closing layer around
+    /// them; for the piston a ball [`PISTON_MARGIN`] larger ([`Self::gas`]).
     pub spheres: u32,
     /// Relative contraction per step (the first step, when it halves).
     /// Default 0.01: the overlaps a step makes are then at most about 0.01
@@ -117,21 +118,34 @@ pub struct McmParams {
 
 impl McmParams {
     pub fn defaults(shells: u32, dim: Dim) -> McmParams {
-        let side = 2.0 * shells as f64 + 3.0;
+        let protocol = Protocol::Piston;
+        McmParams {
+            spheres: Self::gas(shells, dim, protocol),
+            step: 0.01,
+            sweeps: 1000,
+            overlap: 1e-10,
+            initial_phi: 0.2,
+            protocol,
+            rounds: 16,
+        }
+    }
+
+    /// The default gas for K shells: the spheres of a ball of radius
+    /// K + 1.5 at random close packing (a closing layer beyond the reported
+    /// shells), and for the piston K + 1.5 + [`PISTON_MARGIN`].
+    pub fn gas(shells: u32, dim: Dim, protocol: Protocol) -> u32 {
+        let margin = if protocol == Protocol::Piston {
+            PISTON_MARGIN
+        } else {
+            0.0
+        };
+        let side = 2.0 * (shells as f64 + 1.5 + margin);
         let spheres = if dim == Dim::Three {
             0.64 * side.powi(3)
         } else {
             0.82 * side * side
         };
-        McmParams {
-            spheres: spheres.ceil() as u32,
-            step: 0.01,
-            sweeps: 1000,
-            overlap: 1e-10,
-            initial_phi: 0.2,
-            protocol: Protocol::Piston,
-            rounds: 16,
-        }
+        spheres.ceil() as u32
     }
 }
 

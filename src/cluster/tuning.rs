@@ -41,7 +41,18 @@ pub const TRAP_FACTOR: f64 = 2.0;
 pub const TRAP_LAST_OVERLAP: f64 = 1e-7;
 
 /// Thickness of the layer the piston protocol loads, in diameters: the
-/// default gas fills a ball 1.5 diameters beyond the K reported shells
-/// (`McmParams::spheres`), and a sphere of shell k lies within k
-/// diameters of the centre, so the load never acts on a reported sphere.
+/// closing layer of the default gas, which fills a ball 1.5 diameters
+/// beyond the K reported shells (`McmParams::gas`).
 pub const CLOSING_LAYER: f64 = 1.5;
+
+/// How much larger the piston's gas ball is, in diameters, so that the
+/// loaded layer stays off the reported shells. A sphere of shell k lies
+/// within k diameters of the central sphere, and the central sphere,
+/// free under the piston, ends up to a diameter (mean 0.6) from the
+/// piston's centre; a wall also orders the spheres next to it. The
+/// reported shells' Phi and Q6 against the gas (3 shells, 100 clusters,
+/// seed 1; ball radius K + 1.5 + margin): 467 spheres (margin 0) 0.6478,
+/// 0.342; 700 (0.65) 0.6434, 0.340; 934 (1.17) 0.6412, 0.337; 1400 (2.0)
+/// 0.6407, 0.337 (errors 0.0007 and 0.002): no change beyond a margin of
+/// about 1.2, so 1.5, a half diameter more.
+pub const PISTON_MARGIN: f64 = 1.5;

@@ -7,8 +7,11 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use vorocage::analysis::packing::{jamming_of_packing, pool_frames, CellKind, PackingSummary};
+use vorocage::analysis::packing::{
+    balls_of_packing, jamming_of_packing, pool_frames, CellKind, PackingSummary,
+};
 use vorocage::analysis::stats::{Bootstrap, USUAL_RESAMPLES};
+use vorocage::analysis::tuning::{BALL_CENTRES, BALL_SHELLS};
 use vorocage::analyze::{
     analyse_sample, outside_box_warning, AnalysedFrame, AnalyzeError, AnalyzeOptions, Remedy,
     Warning,
@@ -728,6 +731,10 @@ fn run_packing(
             jammed as f64 / kept.max(1) as f64,
             d.excess(),
             if d.excess() < 0 { "hypostatic" } else { "not hypostatic" }
+        );
+        println!(
+            "  balls of {BALL_SHELLS} shells around {BALL_CENTRES} spheres, the rest held: {}",
+            balls_of_packing(&unit, &sizes, sides, tol)
         );
     }
     println!("volume fraction against diameter (every tenth point and the last):");

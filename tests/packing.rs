@@ -80,6 +80,18 @@ fn a_generated_packing_analysed_from_two_formats() {
         "harmonic mean {ratio} vs global {phi}"
     );
     assert!(mean > ratio);
+    // The balls' verdicts: one per ball.
+    let b = &s["balls"];
+    let verdicts = [
+        "jammed",
+        "locally_unjammed",
+        "underconstrained",
+        "unresolved",
+        "all_rattlers",
+    ];
+    let total: u64 = verdicts.iter().map(|v| b[v].as_u64().unwrap()).sum();
+    assert_eq!(total, 100, "{b}");
+    assert!(table.contains("collectively jammed (proven)"), "{table}");
 
     // The same packing as a LAMMPS dump (same number strings).
     let xyz = std::fs::read_to_string(dir.join("p.xyz")).unwrap();

@@ -161,7 +161,7 @@ pub fn measure(
         jamming_by_tol: vec![vec![JammingSums::default(); reported as usize]; tolerances.len()],
         excess: at_tol.excess(),
         excess_by_tol: by_tol.iter().map(|d| d.excess()).collect(),
-        collective: Some(collective(dim, &contacts_at, bond, &held, &at_tol)),
+        collective: Some(collective(dim, &contacts_at, bond, 0.0, &held, &at_tol)),
         loose: (0..centres.len())
             .filter(|&i| unconnected_within(i))
             .count() as u32,

@@ -77,19 +77,20 @@ fn apply(n: usize, m: &[f64], v: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// Encloses the solutions of A x = b for every A with |A - a| <= a_rel |a|
-/// (entrywise) and every b with |b - rhs| <= rhs_err (entrywise), `a`
+/// Encloses the solutions of A x = b for every A with |A - a| <= a_err
+/// and every b with |b - rhs| <= rhs_err (entrywise), `a` and `a_err`
 /// row-major `n` x `n`: returns x~ and a radius e such that each of those
 /// solutions lies within e of x~ in every component, or None when no bound
 /// proves every such A nonsingular (singular or ill-conditioned).
 pub fn enclose(
     n: usize,
     a: &[f64],
-    a_rel: f64,
+    a_err: &[f64],
     rhs: &[f64],
     rhs_err: &[f64],
 ) -> Option<(Vec<f64>, f64)> {
-    if a.iter().chain(rhs).chain(rhs_err).any(|v| !v.is_finite()) {
+    let inputs = [a, a_err, rhs, rhs_err];
+    if inputs.iter().any(|v| v.iter().any(|x| !x.is_finite())) {
         return None;
     }
     let x = inverse(n, a)?;
@@ -100,13 +101,13 @@ pub fn enclose(
         let mut row = 0.0;
         for j in 0..n {
             let delta = if i == j { 1.0 } else { 0.0 };
-            let (mut s, mut size) = (delta, 0.0);
+            let (mut s, mut size, mut spread) = (delta, 0.0, 0.0);
             for k in 0..n {
                 s -= x[i * n + k] * a[k * n + j];
                 size += (x[i * n + k] * a[k * n + j]).abs();
+                spread += x[i * n + k].abs() * a_err[k * n + j];
             }
-            let size = up(size, n);
-            row += s.abs() + g * (size + delta) + a_rel * size;
+            row += s.abs() + g * (up(size, n) + delta) + up(spread, n);
         }
         beta = beta.max(up(row, 4 * n));
     }
@@ -126,12 +127,21 @@ pub fn enclose(
     let r = residual(&sol);
     let r_bound: Vec<f64> = (0..n)
         .map(|i| {
+            let row = i * n..(i + 1) * n;
             let size = up(
-                (0..n).map(|k| (a[i * n + k] * sol[k]).abs()).sum::<f64>(),
+                a[row.clone()]
+                    .iter()
+                    .zip(&sol)
+                    .map(|(a, x)| (a * x).abs())
+                    .sum(),
+                n,
+            );
+            let spread = up(
+                a_err[row].iter().zip(&sol).map(|(e, x)| e * x.abs()).sum(),
                 n,
             );
             up(
-                r[i].abs() + g * (size + rhs[i].abs()) + a_rel * size + rhs_err[i],
+                r[i].abs() + g * (size + rhs[i].abs()) + spread + rhs_err[i],
                 8,
             )
         })
@@ -151,7 +161,7 @@ mod tests {
     fn a_well_conditioned_system_is_enclosed_tightly() {
         // A = [[4, 1], [2, 3]], x = (1, -2): b = (2, -4).
         let a = [4.0, 1.0, 2.0, 3.0];
-        let (x, e) = enclose(2, &a, 0.0, &[2.0, -4.0], &[0.0; 2]).unwrap();
+        let (x, e) = enclose(2, &a, &[0.0; 4], &[2.0, -4.0], &[0.0; 2]).unwrap();
         assert!(e < 1e-14, "{e}");
         assert!((x[0] - 1.0).abs() <= e && (x[1] + 2.0).abs() <= e);
     }
@@ -160,19 +170,20 @@ mod tests {
     fn input_errors_widen_the_enclosure_to_cover_them() {
         // x = b / 2 for A = 2; A within 1e-3 relative and b within 1e-3:
         // x in [0.999 / 2.002, 1.001 / 1.998].
-        let (x, e) = enclose(1, &[2.0], 1e-3, &[1.0], &[1e-3]).unwrap();
+        let (x, e) = enclose(1, &[2.0], &[2e-3], &[1.0], &[1e-3]).unwrap();
         assert!(x[0] - e <= 0.999 / 2.002 && x[0] + e >= 1.001 / 1.998);
         assert!(e < 3e-3);
     }
 
     #[test]
     fn singular_and_nearly_singular_matrices_are_refused() {
-        assert!(enclose(2, &[1.0, 2.0, 2.0, 4.0], 0.0, &[1.0, 2.0], &[0.0; 2]).is_none());
+        let exact = [0.0; 4];
+        assert!(enclose(2, &[1.0, 2.0, 2.0, 4.0], &exact, &[1.0, 2.0], &[0.0; 2]).is_none());
         // Singular within the input error: refused though its float is not.
         let a = [1.0, 1.0, 1.0, 1.0 + 1e-9];
-        assert!(enclose(2, &a, 0.0, &[1.0, 1.0], &[0.0; 2]).is_some());
-        assert!(enclose(2, &a, 1e-8, &[1.0, 1.0], &[0.0; 2]).is_none());
-        assert!(enclose(1, &[f64::NAN], 0.0, &[1.0], &[0.0]).is_none());
+        assert!(enclose(2, &a, &exact, &[1.0, 1.0], &[0.0; 2]).is_some());
+        assert!(enclose(2, &a, &[1e-8; 4], &[1.0, 1.0], &[0.0; 2]).is_none());
+        assert!(enclose(1, &[f64::NAN], &[0.0], &[1.0], &[0.0]).is_none());
     }
 
     /// Random well-posed systems: the exact solution of the rounded system
@@ -200,7 +211,7 @@ mod tests {
                 .collect();
             // b rounded to f64 may be off by half an ulp: give that error.
             let err: Vec<f64> = b.iter().map(|v| v.abs() * U).collect();
-            let (x, e) = enclose(n, &a, 0.0, &b, &err).unwrap();
+            let (x, e) = enclose(n, &a, &vec![0.0; n * n], &b, &err).unwrap();
             for (xi, ti) in x.iter().zip(&xs) {
                 assert!((xi - ti).abs() <= e, "n {n}: {xi} vs {ti}, radius {e}");
             }

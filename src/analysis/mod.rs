@@ -2,6 +2,7 @@
 //! fractions from Voronoi cells, g(r), bond order ([`bond_order`]), and
 //! their ensemble statistics ([`stats`], [`summary`]).
 
+pub mod balls;
 pub mod bond_order;
 pub mod cluster;
 pub mod contacts;

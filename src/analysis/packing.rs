@@ -13,11 +13,13 @@
 //! sphere closer than a margin to the box that bounds the centres: their
 //! cells are cut by the sample's edge.
 
+use super::balls::ball_verdicts;
 use super::bond_order::{order_pair, REFERENCES};
 use super::cluster::{curve_tolerances, particle_volume};
 use super::contacts::{gaps, network};
 use super::jamming::{diagnose, Diagnosis, JammingRatios, JammingSums};
 use super::rdf::{self, RadialDistribution};
+use super::rigidity::CollectiveCounts;
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
 use super::summary::{CurvePoint, ShellSummary};
 use crate::analysis::tuning::{CRYSTAL_DISTANCE, CURVE_WIDEST, PHI_BINS, RDF_BIN};
@@ -224,6 +226,10 @@ pub struct PackingSummary {
     /// freedom; fewer contacts than freedoms is hypostatic.
     pub constraints: u64,
     pub freedoms: u64,
+    /// Collective jamming of balls cut from the sample at `contact_tol`
+    /// ([`super::balls`]): the verdicts.
+    #[serde(default)]
+    pub balls: CollectiveCounts,
     /// The bootstrap of the intervals (over spheres), if any.
     #[serde(default)]
     pub bootstrap: Option<Bootstrap>,
@@ -247,6 +253,20 @@ pub fn jamming_of_packing(
         &vec![false; positions.len()],
         true,
     )
+}
+
+/// [`ball_verdicts`] of a periodic packing (diameter 1, or `sizes`) at
+/// gaps up to `tol`, balls around any of its spheres.
+pub fn balls_of_packing(
+    positions: &[Vec3],
+    sizes: &[f64],
+    sides: [f64; 3],
+    tol: f64,
+) -> CollectiveCounts {
+    let boundary = Boundary::Box(sides);
+    let contacts = network(&gaps(positions, sizes, &boundary, tol), tol);
+    let all: Vec<usize> = (0..positions.len()).collect();
+    ball_verdicts(&contacts, positions, &boundary, &all)
 }
 
 /// The box that bounds the centres of a finite sample: its lowest and
@@ -607,6 +627,7 @@ pub fn analyse_spheres(
         },
         constraints: at_tol.constraints,
         freedoms: at_tol.freedoms,
+        balls: ball_verdicts(&network(&near, contact_tol), positions, boundary, &analysed),
         bootstrap,
     };
     Ok((summary, each))

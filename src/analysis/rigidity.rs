@@ -53,26 +53,60 @@ pub enum Collective {
     Unresolved,
 }
 
-impl Collective {
-    pub fn unjammed(self) -> bool {
-        matches!(
-            self,
-            Collective::LocallyUnjammed | Collective::Underconstrained
+/// How many networks (clusters, balls) each verdict got.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CollectiveCounts {
+    pub jammed: u64,
+    /// Unjammed: a non-rattler can move alone, or (all locally jammed) a
+    /// component has too few contacts.
+    pub locally_unjammed: u64,
+    pub underconstrained: u64,
+    pub unresolved: u64,
+    /// Every free sphere a rattler.
+    pub all_rattlers: u64,
+}
+
+impl CollectiveCounts {
+    pub fn add(&mut self, v: Collective) {
+        *match v {
+            Collective::Jammed => &mut self.jammed,
+            Collective::LocallyUnjammed => &mut self.locally_unjammed,
+            Collective::Underconstrained => &mut self.underconstrained,
+            Collective::Unresolved => &mut self.unresolved,
+            Collective::AllRattlers => &mut self.all_rattlers,
+        } += 1;
+    }
+}
+
+impl std::fmt::Display for CollectiveCounts {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        let total = self.jammed
+            + self.locally_unjammed
+            + self.underconstrained
+            + self.unresolved
+            + self.all_rattlers;
+        write!(
+            f,
+            "{} of {total} collectively jammed (proven); unjammed (proven): {} with a non-rattler that moves alone, {} with too few contacts; unresolved {}; every free sphere a rattler {}",
+            self.jammed, self.locally_unjammed, self.underconstrained, self.unresolved, self.all_rattlers
         )
     }
 }
 
-/// `bond(i, j)` as rounded once from the exact vector (one subtraction of
+/// A vector rounded once from the exact one (one subtraction of
 /// coordinates) is within this of it, relatively, in each component.
 const BOND_ERROR: f64 = f64::EPSILON;
 
 /// Decides collective jamming of the free non-rattlers of the network
 /// `contacts` diagnosed as `d` (its rattlers and local jamming), spheres
-/// `held` fixed; `bond(i, j)` is the vector from i to j rounded once.
+/// `held` fixed; `bond(i, j)` is the vector from i to j, rounded once
+/// ([`BOND_ERROR`]) from one within `slack` of the exact bond in each
+/// component (0 for a difference of the given coordinates).
 pub fn collective(
     dim: Dim,
     contacts: &[Vec<u32>],
     bond: impl Fn(usize, usize) -> Vec3,
+    slack: f64,
     held: &[bool],
     d: &Diagnosis,
 ) -> Collective {
@@ -114,18 +148,21 @@ pub fn collective(
         }
         let cols = k * c.len();
         let mut matrix = vec![0.0; r.len() * cols];
+        let mut error = vec![0.0; r.len() * cols];
         for (row, &(i, j)) in r.iter().enumerate() {
             let u = bond(i as usize, j as usize);
             for (sphere, sign) in [(i, -1.0), (j, 1.0)] {
                 let col = column[sphere as usize];
                 if col != u32::MAX {
-                    for x in 0..k {
-                        matrix[row * cols + k * col as usize + x] = sign * u[x];
+                    for (x, &ux) in u[..k].iter().enumerate() {
+                        let at = row * cols + k * col as usize + x;
+                        matrix[at] = sign * ux;
+                        error[at] = BOND_ERROR * ux.abs() + slack;
                     }
                 }
             }
         }
-        if !stressed(r.len(), cols, &matrix) {
+        if !stressed(r.len(), cols, &matrix, &error) {
             verdict = Collective::Unresolved;
         }
     }
@@ -159,10 +196,10 @@ fn components(contacts: &[Vec<u32>], free: &impl Fn(usize) -> bool) -> Vec<Vec<u
     out
 }
 
-/// Proves that the exact `m` x `n` rigidity matrix (row-major, entries
-/// within [`BOND_ERROR`] of `r`, m > n) has full column rank and a strictly
+/// Proves that the exact `m` x `n` rigidity matrix (row-major, m > n;
+/// each entry within `r_err` of `r`'s) has full column rank and a strictly
 /// positive self-stress; false when it cannot.
-fn stressed(m: usize, n: usize, r: &[f64]) -> bool {
+fn stressed(m: usize, n: usize, r: &[f64], r_err: &[f64]) -> bool {
     let Some(w) = proposed_stress(m, n, r) else {
         return false;
     };
@@ -173,26 +210,28 @@ fn stressed(m: usize, n: usize, r: &[f64]) -> bool {
     // it solve R_B^T w_B = -R_N^T w_N, enclosed for the exact geometry.
     let mut on = vec![false; m];
     basis.iter().for_each(|&b| on[b] = true);
-    let mut a = vec![0.0; n * n];
+    let (mut a, mut a_err) = (vec![0.0; n * n], vec![0.0; n * n]);
     for (col, &b) in basis.iter().enumerate() {
         for x in 0..n {
             a[x * n + col] = r[b * n + x];
+            a_err[x * n + col] = r_err[b * n + x];
         }
     }
     let (mut rhs, mut err) = (vec![0.0; n], vec![0.0; n]);
     for x in 0..n {
-        let (mut s, mut size, mut terms) = (0.0, 0.0, 0);
-        for row in (0..m).filter(|&row| !on[row] && r[row * n + x] != 0.0) {
+        let (mut s, mut size, mut spread, mut terms) = (0.0, 0.0, 0.0, 0);
+        for row in (0..m).filter(|&row| !on[row] && r_err[row * n + x] > 0.0) {
             s -= r[row * n + x] * w[row];
             size += (r[row * n + x] * w[row]).abs();
+            spread += r_err[row * n + x] * w[row];
             terms += 1;
         }
         rhs[x] = s;
-        err[x] = rounding_bound(size, terms) + BOND_ERROR * up(size, terms);
+        err[x] = rounding_bound(size, terms) + up(spread, terms);
     }
     let fixed_positive = (0..m).all(|row| on[row] || w[row] > 0.0);
     fixed_positive
-        && enclose(n, &a, BOND_ERROR, &rhs, &err)
+        && enclose(n, &a, &a_err, &rhs, &err)
             .is_some_and(|(x, radius)| x.iter().all(|&v| v > radius))
 }
 
@@ -274,7 +313,7 @@ mod tests {
         let c = network(p);
         let bond = |i: usize, j: usize| sub(&p[j], &p[i]);
         let d = diagnose(dim, &c, bond, held, false);
-        collective(dim, &c, bond, held, &d)
+        collective(dim, &c, bond, 0.0, held, &d)
     }
 
     /// fcc within 2.5 diameters of a sphere, those beyond 1.5 held: jammed.
@@ -347,14 +386,15 @@ mod tests {
     /// The certificate needs both halves of Stiemke's condition.
     #[test]
     fn a_positive_stress_without_full_rank_or_full_rank_without_one_is_not_jammed() {
+        let err = |r: &[f64]| r.iter().map(|v| BOND_ERROR * v.abs()).collect::<Vec<_>>();
         // Two columns; rows (1, 0), (-1, 0), (1, 0): stressed, rank 1.
         let r = [1.0, 0.0, -1.0, 0.0, 1.0, 0.0];
-        assert!(!stressed(3, 2, &r));
+        assert!(!stressed(3, 2, &r, &err(&r)));
         // Rows (1, 0), (0, 1), (-1, 0): rank 2, every stress has w_2 = 0.
         let r = [1.0, 0.0, 0.0, 1.0, -1.0, 0.0];
-        assert!(!stressed(3, 2, &r));
+        assert!(!stressed(3, 2, &r, &err(&r)));
         // Rows (1, 0), (0, 1), (-1, -1): w = (1, 1, 1).
         let r = [1.0, 0.0, 0.0, 1.0, -1.0, -1.0];
-        assert!(stressed(3, 2, &r));
+        assert!(stressed(3, 2, &r, &err(&r)));
     }
 }

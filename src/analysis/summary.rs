@@ -5,7 +5,7 @@
 use super::cluster::{curve_tolerances, particle_volume, ClusterRecord};
 use super::jamming::{JammingRatios, JammingSummary};
 pub use super::rdf::RadialDistribution;
-use super::rigidity::Collective;
+use super::rigidity::CollectiveCounts;
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
 use crate::analysis::tuning::PHI_BINS;
 use crate::geom::Dim;
@@ -81,33 +81,6 @@ pub struct Summary {
     pub bootstrap: Option<Bootstrap>,
 }
 
-/// How many clusters each verdict of [`super::rigidity`] got.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct CollectiveCounts {
-    pub jammed: u64,
-    /// Unjammed: a non-rattler can move alone, or (all locally jammed) a
-    /// component has too few contacts.
-    pub locally_unjammed: u64,
-    pub underconstrained: u64,
-    pub unresolved: u64,
-    /// Every free sphere a rattler.
-    pub all_rattlers: u64,
-}
-
-impl CollectiveCounts {
-    fn of(records: &[ClusterRecord]) -> Self {
-        let count =
-            |v: Collective| records.iter().filter(|r| r.collective == Some(v)).count() as u64;
-        CollectiveCounts {
-            jammed: count(Collective::Jammed),
-            locally_unjammed: count(Collective::LocallyUnjammed),
-            underconstrained: count(Collective::Underconstrained),
-            unresolved: count(Collective::Unresolved),
-            all_rattlers: count(Collective::AllRattlers),
-        }
-    }
-}
-
 /// Contact numbers at one tolerance: per reported shell, and pooled; the
 /// jamming diagnostics at that tolerance likewise.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -167,7 +140,14 @@ pub fn summarise(dim: Dim, records: &[ClusterRecord], bootstrap: Option<Bootstra
             e.estimate()
         },
         hypostatic: records.iter().filter(|r| r.excess < 0).count() as u64,
-        collective: CollectiveCounts::of(records),
+        collective: {
+            let mut c = CollectiveCounts::default();
+            records
+                .iter()
+                .filter_map(|r| r.collective)
+                .for_each(|v| c.add(v));
+            c
+        },
         loose: records.iter().map(|r| r.loose as u64).sum(),
         bootstrap,
         shells,

@@ -15,3 +15,10 @@ pub const CURVE_WIDEST: f64 = 0.1;
 /// Width of the g(r) bins, in diameters. Bin k is centred on k x BIN, so
 /// that contacts (distance 1 up to rounding) fall in one bin.
 pub const RDF_BIN: f64 = 0.02;
+
+/// Balls cut from a packing for the collective-jamming test: their free
+/// shells, 0 .. BALL_SHELLS - 1, as a cluster's reported ones (three), and
+/// how many (spread over the analysed spheres): a hundred give the
+/// jammed fraction to a few per cent in well under a second.
+pub const BALL_SHELLS: u32 = 3;
+pub const BALL_CENTRES: usize = 100;

@@ -4,6 +4,7 @@ use crate::analysis::packing::{CellKind, FramesPooled, PackingSummary, MAX_KINDS
 use crate::analysis::rdf::RadialDistribution;
 use crate::analysis::stats::{Estimate, LEVEL};
 use crate::analysis::summary::ShellSummary;
+use crate::analysis::tuning::{BALL_CENTRES, BALL_SHELLS};
 use crate::cluster::mcm::{Mcm, Protocol};
 use crate::cluster::{Method, MethodConfig};
 use crate::ensemble::{contact_tol, EnsembleResult};
@@ -225,6 +226,11 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
         s.freedoms,
         if s.constraints >= s.freedoms { "not hypostatic" } else { "hypostatic: not jammed" }
     );
+    let _ = writeln!(
+        out,
+        "balls of {BALL_SHELLS} shells around up to {BALL_CENTRES} spheres, the rest held: {}",
+        s.balls
+    );
     let _ = writeln!(out, "contact number against the contact tolerance:");
     let _ = writeln!(
         out,
@@ -430,11 +436,10 @@ pub fn summary_table(result: &EnsembleResult) -> String {
         s.clusters,
         s.loose
     );
-    let v = &s.collective;
     let _ = writeln!(
         out,
-        "collectively jammed (no set of non-rattlers can move, outer spheres held; proven): {} of {} clusters; unjammed (proven): {} with a non-rattler that moves alone, {} with too few contacts; unresolved: {}; every free sphere a rattler: {}",
-        v.jammed, s.clusters, v.locally_unjammed, v.underconstrained, v.unresolved, v.all_rattlers
+        "clusters (no set of non-rattlers can move, outer spheres held): {}",
+        s.collective
     );
     if matches!(c.method, MethodConfig::Mcm(_)) {
         let _ = writeln!(

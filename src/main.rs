@@ -7,9 +7,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use vorocage::analysis::packing::{
-    balls_of_packing, jamming_of_packing, pool_frames, CellKind, PackingSummary,
-};
+use vorocage::analysis::packing::{jamming_of_packing, pool_frames, CellKind, PackingSummary};
 use vorocage::analysis::stats::{Bootstrap, USUAL_RESAMPLES};
 use vorocage::analysis::tuning::{BALL_CENTRES, BALL_SHELLS};
 use vorocage::analyze::{
@@ -716,7 +714,7 @@ fn run_packing(
         println!("diameters from {smallest:.4} to {largest:.4} of the mean {:.6}; gaps relative to each pair's mean diameter", packing.diameter);
     }
     for tol in [1e-6, 1e-4] {
-        let d = jamming_of_packing(&unit, &sizes, sides, tol);
+        let (d, balls) = jamming_of_packing(&unit, &sizes, sides, tol);
         let rattlers = d.rattler.iter().filter(|&&r| r).count();
         let kept = unit.len() - rattlers;
         let contacts: u64 = (0..unit.len())
@@ -734,7 +732,7 @@ fn run_packing(
         );
         println!(
             "  balls of {BALL_SHELLS} shells around {BALL_CENTRES} spheres, the rest held: {}",
-            balls_of_packing(&unit, &sizes, sides, tol)
+            balls
         );
     }
     println!("volume fraction against diameter (every tenth point and the last):");

@@ -236,37 +236,21 @@ pub struct PackingSummary {
 }
 
 /// The jamming diagnostics of a periodic packing (diameter 1, or `sizes`)
-/// at gaps up to `tol`.
+/// at gaps up to `tol`, and the verdicts on its balls ([`ball_verdicts`],
+/// around any of its spheres).
 pub fn jamming_of_packing(
     positions: &[Vec3],
     sizes: &[f64],
     sides: [f64; 3],
     tol: f64,
-) -> Diagnosis {
+) -> (Diagnosis, CollectiveCounts) {
     let boundary = Boundary::Box(sides);
     let contacts = network(&gaps(positions, sizes, &boundary, tol), tol);
     let bond = |i: usize, j: usize| boundary.min_image(&positions[i], &positions[j]);
-    diagnose(
-        Dim::Three,
-        &contacts,
-        bond,
-        &vec![false; positions.len()],
-        true,
-    )
-}
-
-/// [`ball_verdicts`] of a periodic packing (diameter 1, or `sizes`) at
-/// gaps up to `tol`, balls around any of its spheres.
-pub fn balls_of_packing(
-    positions: &[Vec3],
-    sizes: &[f64],
-    sides: [f64; 3],
-    tol: f64,
-) -> CollectiveCounts {
-    let boundary = Boundary::Box(sides);
-    let contacts = network(&gaps(positions, sizes, &boundary, tol), tol);
-    let all: Vec<usize> = (0..positions.len()).collect();
-    ball_verdicts(&contacts, positions, &boundary, &all)
+    let n = positions.len();
+    let d = diagnose(Dim::Three, &contacts, bond, &vec![false; n], true);
+    let all: Vec<usize> = (0..n).collect();
+    (d, ball_verdicts(&contacts, positions, &boundary, &all))
 }
 
 /// The box that bounds the centres of a finite sample: its lowest and

@@ -82,8 +82,7 @@ pub struct ClusterRecord {
     pub excess: i64,
     pub excess_by_tol: Vec<i64>,
     /// Collective jamming of the free non-rattlers at `contact_tol`
-    /// ([`super::rigidity`]); absent in logs written before it.
-    #[serde(default)]
+    /// ([`super::rigidity`]); None only in records made by hand.
     pub collective: Option<Collective>,
     /// Spheres in no shell (no contact path to the central one) but no
     /// farther out than the reported shells: loose inside the cluster.

@@ -27,10 +27,9 @@
 //! Free spheres fall into components joined by contacts between free
 //! non-rattlers (held spheres are fixed); each is tested on its own.
 //!
-//! Clusters only: the verified solve is dense, O((dN)^3) for N free
-//! spheres, milliseconds for a cluster's fifty but hours for a packing of
-//! 1e4 (a periodic box adds the d translations to remove); packings get
-//! the local diagnostics and Maxwell's count.
+//! The verified solve is dense, O((dN)^3) for N free spheres: milliseconds
+//! for a cluster's fifty, hours for a packing of 1e4, which is therefore
+//! tested ball by ball ([`super::balls`]).
 
 use super::enclosure::{enclose, rounding_bound, up};
 use super::jamming::Diagnosis;

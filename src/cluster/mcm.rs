@@ -1,8 +1,8 @@
 //! The mechanical contraction method for a cluster (the design notes,
 //! "Mechanical contraction (MCM) cluster"): a central sphere at the origin
 //! in a gas of spheres; all positions are scaled towards the origin and the
-//! overlaps this makes are removed (the central sphere never moves, there
-//! is no wall). When to stop, and how overlaps are removed, are the
+//! overlaps this makes are removed (there is no wall, and but for the
+//! piston the central sphere never moves). When to stop, and how overlaps are removed, are the
 //! [`Protocol`]: the paper's rule stops as soon as the bounding radius,
 //! recomputed after relaxing, exceeds the one before the contraction; step
 //! reduction instead undoes such a contraction and halves the step; the
@@ -47,9 +47,9 @@ pub enum Protocol {
     /// spherical piston pulls the spheres beyond the reported region
     /// inwards, so the inner spheres are pressed by their neighbours alone,
     /// with no body force, as inside a packing compressed at its boundary.
-    /// The central sphere moves too (held, it need not be in balance, and
-    /// it ends movable on its own in a sixth of the clusters); the cluster
-    /// is moved back to put it at the origin.
+    /// The central sphere moves too: held, it need not be in balance, and
+    /// in a sixth of the clusters it could move alone at the end. The
+    /// cluster is moved back to put it at the origin.
     Piston,
 }
 
@@ -139,7 +139,7 @@ impl McmParams {
         } else {
             0.0
         };
-        let side = 2.0 * (shells as f64 + 1.5 + margin);
+        let side = 2.0 * (shells as f64 + CLOSING_LAYER + margin);
         let spheres = if dim == Dim::Three {
             0.64 * side.powi(3)
         } else {

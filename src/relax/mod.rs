@@ -293,6 +293,7 @@ fn forces(
                     fi[k] -= g[k];
                 }
             }
+            // The central trap in its own branch keeps its rounding.
             if trap > 0.0 && trap_radius == 0.0 {
                 for k in 0..3 {
                     fi[k] -= trap * p[i][k];

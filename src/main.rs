@@ -731,7 +731,7 @@ fn run_packing(
             if d.excess() < 0 { "hypostatic" } else { "not hypostatic" }
         );
         println!(
-            "  balls of {BALL_SHELLS} shells around {BALL_CENTRES} spheres, the rest held: {}",
+            "  balls of {BALL_SHELLS} shells around up to {BALL_CENTRES} non-rattlers, the rest held: {}",
             balls
         );
     }

@@ -13,18 +13,21 @@ use crate::geom::vector::Vec3;
 use crate::geom::Dim;
 
 /// The verdicts on the balls around up to [`BALL_CENTRES`] of the
-/// `analysed` spheres (evenly spread over their order), in the contact
-/// network `contacts` of all `positions`. Spheres outside `analysed` (a
-/// finite sample's edge) are never free.
+/// `analysed` spheres that are not rattlers of the whole sample (a ball
+/// around a rattler says nothing), evenly spread over their order, in the
+/// contact network `contacts` of all `positions`. Spheres outside
+/// `analysed` (a finite sample's edge) are never free.
 pub fn ball_verdicts(
     contacts: &[Vec<u32>],
     positions: &[Vec3],
     boundary: &Boundary,
     analysed: &[usize],
+    rattler: &[bool],
 ) -> CollectiveCounts {
     let n = positions.len();
     let mut analysable = vec![false; n];
     analysed.iter().for_each(|&i| analysable[i] = true);
+    let centres: Vec<usize> = analysed.iter().copied().filter(|&i| !rattler[i]).collect();
     // The bonds are minimum images (a small box's ball can meet a sphere
     // through two images): b - a less a box vector, rounded by a few ulps
     // of the largest coordinate (the box vector is no longer than twice
@@ -41,9 +44,9 @@ pub fn ball_verdicts(
     let slack = ulps * f64::EPSILON * (largest + 1.0);
     let mut local = vec![u32::MAX; n];
     let mut counts = CollectiveCounts::default();
-    let m = analysed.len().min(BALL_CENTRES);
+    let m = centres.len().min(BALL_CENTRES);
     for k in 0..m {
-        let centre = analysed[k * analysed.len() / m];
+        let centre = centres[k * centres.len() / m];
         // The free spheres: breadth first from the centre.
         let mut members = vec![centre];
         local[centre] = 0;
@@ -103,7 +106,7 @@ mod tests {
         let boundary = Boundary::Box([side; 3]);
         let c = network(&gaps(p, &[], &boundary, 1e-9), 1e-9);
         let all: Vec<usize> = (0..p.len()).collect();
-        ball_verdicts(&c, p, &boundary, &all)
+        ball_verdicts(&c, p, &boundary, &all, &vec![false; p.len()])
     }
 
     /// Balls of fcc (also in a box smaller than the ball) and of simple

@@ -250,7 +250,8 @@ pub fn jamming_of_packing(
     let n = positions.len();
     let d = diagnose(Dim::Three, &contacts, bond, &vec![false; n], true);
     let all: Vec<usize> = (0..n).collect();
-    (d, ball_verdicts(&contacts, positions, &boundary, &all))
+    let balls = ball_verdicts(&contacts, positions, &boundary, &all, &d.rattler);
+    (d, balls)
 }
 
 /// The box that bounds the centres of a finite sample: its lowest and
@@ -611,7 +612,13 @@ pub fn analyse_spheres(
         },
         constraints: at_tol.constraints,
         freedoms: at_tol.freedoms,
-        balls: ball_verdicts(&network(&near, contact_tol), positions, boundary, &analysed),
+        balls: ball_verdicts(
+            &network(&near, contact_tol),
+            positions,
+            boundary,
+            &analysed,
+            &at_tol.rattler,
+        ),
         bootstrap,
     };
     Ok((summary, each))

@@ -18,7 +18,7 @@ pub const RDF_BIN: f64 = 0.02;
 
 /// Balls cut from a packing for the collective-jamming test: their free
 /// shells, 0 .. BALL_SHELLS - 1, as a cluster's reported ones (three), and
-/// how many (spread over the analysed spheres): a hundred give the
+/// how many (spread over the analysed non-rattlers): a hundred give the
 /// jammed fraction to a few per cent in well under a second.
 pub const BALL_SHELLS: u32 = 3;
 pub const BALL_CENTRES: usize = 100;

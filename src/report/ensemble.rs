@@ -228,7 +228,7 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
     );
     let _ = writeln!(
         out,
-        "balls of {BALL_SHELLS} shells around up to {BALL_CENTRES} spheres, the rest held: {}",
+        "balls of {BALL_SHELLS} shells around up to {BALL_CENTRES} non-rattlers, the rest held: {}",
         s.balls
     );
     let _ = writeln!(out, "contact number against the contact tolerance:");

@@ -430,11 +430,12 @@ pub fn analyse_spheres(
     for &i in &analysed {
         held[i] = false;
     }
-    let diagnosis = |tol: f64| {
+    let diagnosis = |contacts: &[Vec<u32>]| {
         let bond = |i: usize, j: usize| bond(i, j);
-        diagnose(Dim::Three, &network(&near, tol), bond, &held, periodic)
+        diagnose(Dim::Three, contacts, bond, &held, periodic)
     };
-    let at_tol = diagnosis(contact_tol);
+    let contacts_at = network(&near, contact_tol);
+    let at_tol = diagnosis(&contacts_at);
     let mut each = PerSphere::new(n, held.clone(), sizes);
     each.contacts = near
         .iter()
@@ -442,7 +443,10 @@ pub fn analyse_spheres(
         .collect();
     each.rattler.clone_from(&at_tol.rattler);
     each.locally_jammed.clone_from(&at_tol.locally_jammed);
-    let by_tol: Vec<Diagnosis> = curve_tolerances().iter().map(|&t| diagnosis(t)).collect();
+    let by_tol: Vec<Diagnosis> = curve_tolerances()
+        .iter()
+        .map(|&t| diagnosis(&network(&near, t)))
+        .collect();
     let mut jamming = JammingRatios::default();
     let mut jamming_curve = vec![JammingRatios::default(); by_tol.len()];
     let one_sphere = |d: &Diagnosis, i: usize| {
@@ -613,7 +617,7 @@ pub fn analyse_spheres(
         constraints: at_tol.constraints,
         freedoms: at_tol.freedoms,
         balls: ball_verdicts(
-            &network(&near, contact_tol),
+            &contacts_at,
             positions,
             boundary,
             &analysed,

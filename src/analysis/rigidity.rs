@@ -293,23 +293,14 @@ fn independent_rows(m: usize, n: usize, r: &[f64]) -> Option<Vec<usize>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::contacts::{gaps, network};
     use crate::analysis::jamming::diagnose;
+    use crate::geom::neighbours::Boundary;
     use crate::geom::vector::{norm2, sub};
     use crate::lattice::Cubic;
 
-    fn network(p: &[Vec3]) -> Vec<Vec<u32>> {
-        (0..p.len())
-            .map(|i| {
-                (0..p.len())
-                    .filter(|&j| j != i && (norm2(&sub(&p[j], &p[i])).sqrt() - 1.0).abs() < 1e-9)
-                    .map(|j| j as u32)
-                    .collect()
-            })
-            .collect()
-    }
-
     fn verdict(dim: Dim, p: &[Vec3], held: &[bool]) -> Collective {
-        let c = network(p);
+        let c = network(&gaps(p, &[], &Boundary::Open, 1e-9), 1e-9);
         let bond = |i: usize, j: usize| sub(&p[j], &p[i]);
         let d = diagnose(dim, &c, bond, held, false);
         collective(dim, &c, bond, 0.0, held, &d)

@@ -75,19 +75,27 @@ impl CollectiveCounts {
             Collective::AllRattlers => &mut self.all_rattlers,
         } += 1;
     }
+
+    pub fn total(&self) -> u64 {
+        self.jammed
+            + self.locally_unjammed
+            + self.underconstrained
+            + self.unresolved
+            + self.all_rattlers
+    }
 }
 
 impl std::fmt::Display for CollectiveCounts {
     fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-        let total = self.jammed
-            + self.locally_unjammed
-            + self.underconstrained
-            + self.unresolved
-            + self.all_rattlers;
         write!(
             f,
-            "{} of {total} collectively jammed (proven); unjammed (proven): {} with a non-rattler that moves alone, {} with too few contacts; unresolved {}; every free sphere a rattler {}",
-            self.jammed, self.locally_unjammed, self.underconstrained, self.unresolved, self.all_rattlers
+            "{} of {} collectively jammed (proven); unjammed (proven): {} with a non-rattler that moves alone, {} with too few contacts; unresolved {}; every free sphere a rattler {}",
+            self.jammed,
+            self.total(),
+            self.locally_unjammed,
+            self.underconstrained,
+            self.unresolved,
+            self.all_rattlers
         )
     }
 }

@@ -791,7 +791,7 @@ fn tables(study: &Study) -> String {
 fn jamming(study: &Study) -> String {
     let mut md = String::new();
     md.push_str("## Jamming\n\n");
-    md.push_str("Over all reported shells, with the spheres beyond them held in place (the packing: every sphere, periodic), at each method's contact tolerance. A rattler has fewer than d + 1 contacts with non-rattlers (removed until none is left); a locally jammed sphere's contact directions lie in no closed hemisphere; a hypostatic cluster has fewer contacts than its free spheres have degrees of freedom (Maxwell), so it cannot be rigid. A collectively jammed cluster is one where no set of its non-rattlers can move with the outer spheres held (proven by a verified self-stress, or disproven by a sphere that moves alone or a component with too few contacts; unresolved otherwise). A jammed packing of frictionless spheres has few rattlers, a non-rattler contact number of 2d = 6 and every non-rattler locally jammed.\n\n");
+    md.push_str("Over all reported shells, with the spheres beyond them held in place (the packing: every sphere, periodic), at each method's contact tolerance. A rattler has fewer than d + 1 contacts with non-rattlers (removed until none is left); a locally jammed sphere's contact directions lie in no closed hemisphere; a hypostatic cluster has fewer contacts than its free spheres have degrees of freedom (Maxwell), so it cannot be rigid. A collectively jammed cluster is one where no set of its non-rattlers can move with the outer spheres held (proven by a verified self-stress, or disproven by a sphere that moves alone or a component with too few contacts; unresolved otherwise); a packing is judged by balls of three shells around up to 100 of its non-rattlers, the rest held. A jammed packing of frictionless spheres has few rattlers, a non-rattler contact number of 2d = 6 and every non-rattler locally jammed.\n\n");
     md.push_str("| method | rattlers | non-rattler z | locally jammed | hypostatic clusters | collectively jammed (unresolved) |\n|---|---|---|---|---|---|\n");
     for (name, r) in &study.ensembles {
         let j = &r.summary.all.jamming;
@@ -812,13 +812,16 @@ fn jamming(study: &Study) -> String {
     for (label, q) in packings(study) {
         let _ = writeln!(
             md,
-            "| {label} | {} | {} | not tested |",
+            "| {label} | {} | {} | balls: {} ({}) of {} |",
             jamming_columns(&q.all.jamming),
             if q.constraints < q.freedoms {
                 "hypostatic"
             } else {
                 "no"
-            }
+            },
+            q.balls.jammed,
+            q.balls.unresolved,
+            q.balls.total()
         );
     }
     md.push('\n');

@@ -356,7 +356,7 @@ const LOG_VERSION: u32 = 3;
 /// The test `clusters_are_those_of_this_results_generation` holds a
 /// fingerprint of the first clusters of every method and fails when they
 /// change, as a reminder.
-pub const RESULTS: u32 = 2;
+pub const RESULTS: u32 = 3;
 
 /// The log's first line.
 #[derive(Serialize, Deserialize)]
@@ -674,7 +674,7 @@ mod tests {
     /// put in the new fingerprints.
     #[test]
     fn clusters_are_those_of_this_results_generation() {
-        assert_eq!(RESULTS, 2);
+        assert_eq!(RESULTS, 3);
         let expected: [(Method, Dim, u64); 8] = FINGERPRINTS;
         let mut found = Vec::new();
         for (method, dim, _) in expected {
@@ -701,11 +701,11 @@ mod tests {
         (Method::Cage, Dim::Three, 0xaa4d22b28f748093),
         (Method::Park, Dim::Three, 0xdf6c9b6b852567a5),
         (Method::DropRoll, Dim::Three, 0xf1f80f72e03b487b),
-        (Method::Mcm, Dim::Three, 0x7c6ee6ec73af2dd2),
+        (Method::Mcm, Dim::Three, 0xbc2a0af375e77d75),
         (Method::Cage, Dim::Two, 0xf44995351d74a7e8),
         (Method::Park, Dim::Two, 0xb629a31281d015aa),
         (Method::DropRoll, Dim::Two, 0x64976a6e009aee23),
-        (Method::Mcm, Dim::Two, 0x9ac235d129b480cc),
+        (Method::Mcm, Dim::Two, 0xf41aa2965fa9226c),
     ];
 
     /// Options apply to their own method, in range, and are refused by

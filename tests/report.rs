@@ -48,7 +48,10 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
     for m in ["| mcm (piston) | ", "| packing | "] {
         assert!(md.contains(m), "jamming row {m}");
     }
-    assert!(md.contains(" | balls: "), "the packing's balls in the jamming table");
+    assert!(
+        md.contains(" | balls: "),
+        "the packing's balls in the jamming table"
+    );
     let figures: [(&str, &[&str]); 7] = [
         ("error-time", &methods),
         (

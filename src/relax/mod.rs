@@ -204,10 +204,71 @@ impl Pass {
     }
 }
 
+/// The force on i from its pair with j (i pushed off j) and the pair's
+/// overlap.
+#[inline(always)]
+fn pair(p: &[Vec3], i: usize, j: usize, system: &System) -> (Vec3, f64) {
+    let x = separation(&p[j], &p[i], &system.sides); // from j to i
+    let r = norm2(&x).sqrt();
+    let dij = contact(system.diameter, system.sizes, i, j);
+    // Without a branch on touching: most of the row does, unpredictably.
+    let overlap = if dij > r { dij - r } else { 0.0 };
+    if r > 0.0 {
+        let push = overlap / r;
+        (x.map(|c| push * c), overlap)
+    } else {
+        // Coincident centres: the lower goes to -x.
+        let side = if i < j { -1.0 } else { 1.0 };
+        ([side * overlap, 0.0, 0.0], overlap)
+    }
+}
+
+/// A pair's overlap into the pass's sums over pairs.
+#[inline(always)]
+fn count(pass: &mut Pass, squares: &mut f64, overlap: f64) {
+    pass.overlaps += (overlap > 0.0) as u64;
+    pass.overlap_sum += overlap;
+    *squares += overlap * overlap;
+    if overlap > pass.max_overlap {
+        pass.max_overlap = overlap;
+    }
+}
+
+/// Completes the force `fi` on moving sphere i with the trap's pull and
+/// adds it to the pass's sums over moving spheres.
+#[inline(always)]
+fn finish(pass: &mut Pass, fi: &mut Vec3, pi: &Vec3, vi: &Vec3, system: &System) {
+    let (trap, trap_radius) = (system.trap, system.trap_radius);
+    // The central trap in its own branch keeps its rounding.
+    if trap > 0.0 && trap_radius == 0.0 {
+        for k in 0..3 {
+            fi[k] -= trap * pi[k];
+        }
+        pass.trapped += 0.5 * trap * norm2(pi);
+    } else if trap > 0.0 {
+        let r = norm2(pi).sqrt();
+        if r > trap_radius {
+            let pull = trap * (r - trap_radius) / r;
+            for k in 0..3 {
+                fi[k] -= pull * pi[k];
+            }
+            pass.trapped += 0.5 * trap * (r - trap_radius) * (r - trap_radius);
+        }
+    }
+    let f2 = norm2(fi);
+    pass.power += dot(fi, vi);
+    pass.force2 += f2;
+    pass.speed2 += norm2(vi);
+    pass.max_force2 = pass.max_force2.max(f2);
+}
+
 /// Forces at `p` into `f` (zero for the fixed spheres) and the pass's sums.
-/// Each pair's force is computed once, from the row of its lower end, kept
-/// in `pair_force` and taken off its upper end in a second pass.
-#[allow(clippy::too_many_arguments)]
+/// Each pair's force is computed once, from the row of its lower end.
+/// Below [`RELAX_PARALLEL_FROM`] spheres it is taken off the upper end at
+/// once, in one pass in sphere order; from there the pair forces are kept
+/// in `pair_force` and taken off their upper ends in a second pass, over
+/// fixed chunks in parallel. Which way is used depends on the number of
+/// spheres only, never on the threads.
 fn forces(
     p: &[Vec3],
     v: &[Vec3],
@@ -216,15 +277,23 @@ fn forces(
     list: &PairList,
     system: &System,
 ) -> Pass {
-    let System {
-        sides,
-        diameter: d,
-        sizes,
-        fixed,
-        trap,
-        trap_radius,
-    } = *system;
-    let sides = &sides;
+    if p.len() < RELAX_PARALLEL_FROM {
+        forces_in_one_pass(p, v, f, list, system)
+    } else {
+        forces_in_two_passes(p, v, f, pair_force, list, system)
+    }
+}
+
+/// [`forces`] for large systems, over fixed chunks in parallel.
+fn forces_in_two_passes(
+    p: &[Vec3],
+    v: &[Vec3],
+    f: &mut [Vec3],
+    pair_force: &mut [Vec3],
+    list: &PairList,
+    system: &System,
+) -> Pass {
+    let fixed = system.fixed;
     // Pass 1: pair forces, and their sum on each lower end.
     let pairs_of = |c: usize| list.start[(c * CHUNK).min(p.len())] as usize;
     let mut pieces = Vec::with_capacity(p.len().div_ceil(CHUNK));
@@ -239,45 +308,22 @@ fn forces(
         let base = pairs_of(c);
         for (i, fi) in (c * CHUNK..).zip(out.iter_mut()) {
             let (mut acc, mut squares) = ([0.0; 3], 0.0);
-            let pi = p[i];
             let first = list.start[i] as usize;
             for (&j, g) in list.row(i).iter().zip(&mut here[first - base..]) {
-                let j = j as usize;
-                let x = separation(&p[j], &pi, sides); // from j to i
-                let r = norm2(&x).sqrt();
-                let dij = contact(d, sizes, i, j);
-                // Without a branch on touching: most of the row does,
-                // unpredictably.
-                let overlap = if dij > r { dij - r } else { 0.0 };
-                let (push, x) = if r > 0.0 {
-                    (overlap / r, x)
-                } else {
-                    // Coincident centres: i (the lower) goes to -x.
-                    (overlap, [-1.0, 0.0, 0.0])
-                };
-                *g = x.map(|c| push * c);
+                let (force, overlap) = pair(p, i, j as usize, system);
+                *g = force;
                 for k in 0..3 {
-                    acc[k] += g[k];
+                    acc[k] += force[k];
                 }
-                pass.overlaps += (overlap > 0.0) as u64;
-                pass.overlap_sum += overlap;
-                squares += overlap * overlap;
-                if overlap > pass.max_overlap {
-                    pass.max_overlap = overlap;
-                }
+                count(&mut pass, &mut squares, overlap);
             }
             pass.energy += squares;
             *fi = acc;
         }
         pass
     };
-    let parallel = p.len() >= RELAX_PARALLEL_FROM;
-    let first: Vec<Pass> = if parallel {
-        use rayon::prelude::*;
-        pieces.into_par_iter().map(lower_ends).collect()
-    } else {
-        pieces.into_iter().map(lower_ends).collect()
-    };
+    use rayon::prelude::*;
+    let first: Vec<Pass> = pieces.into_par_iter().map(lower_ends).collect();
     // Pass 2: the upper ends, and the sums over moving spheres.
     let pair_force = &*pair_force;
     let upper_ends = |(c, out): (usize, &mut [Vec3])| {
@@ -293,43 +339,53 @@ fn forces(
                     fi[k] -= g[k];
                 }
             }
-            // The central trap in its own branch keeps its rounding.
-            if trap > 0.0 && trap_radius == 0.0 {
-                for k in 0..3 {
-                    fi[k] -= trap * p[i][k];
-                }
-                pass.trapped += 0.5 * trap * norm2(&p[i]);
-            } else if trap > 0.0 {
-                let r = norm2(&p[i]).sqrt();
-                if r > trap_radius {
-                    let pull = trap * (r - trap_radius) / r;
-                    for k in 0..3 {
-                        fi[k] -= pull * p[i][k];
-                    }
-                    pass.trapped += 0.5 * trap * (r - trap_radius) * (r - trap_radius);
-                }
-            }
-            let f2 = norm2(fi);
-            pass.power += dot(fi, &v[i]);
-            pass.force2 += f2;
-            pass.speed2 += norm2(&v[i]);
-            pass.max_force2 = pass.max_force2.max(f2);
+            finish(&mut pass, fi, &p[i], &v[i], system);
         }
         pass
     };
-    let second: Vec<Pass> = if parallel {
-        use rayon::prelude::*;
-        f.par_chunks_mut(CHUNK)
-            .enumerate()
-            .map(upper_ends)
-            .collect()
-    } else {
-        f.chunks_mut(CHUNK).enumerate().map(upper_ends).collect()
-    };
+    let second: Vec<Pass> = f
+        .par_chunks_mut(CHUNK)
+        .enumerate()
+        .map(upper_ends)
+        .collect();
     first
         .iter()
         .chain(&second)
         .fold(Pass::default(), |a, b| a.join(b))
+}
+
+/// [`forces`] for small systems: row by row in sphere order, each pair's
+/// force added to its lower end and taken off its upper end at once, so
+/// that a sphere's force is complete when its own row is done.
+fn forces_in_one_pass(
+    p: &[Vec3],
+    v: &[Vec3],
+    f: &mut [Vec3],
+    list: &PairList,
+    system: &System,
+) -> Pass {
+    let mut pass = Pass::default();
+    f.fill([0.0; 3]);
+    for i in 0..p.len() {
+        let (mut acc, mut squares) = (f[i], 0.0);
+        for &j in list.row(i) {
+            let (force, overlap) = pair(p, i, j as usize, system);
+            let fj = &mut f[j as usize];
+            for k in 0..3 {
+                acc[k] += force[k];
+                fj[k] -= force[k];
+            }
+            count(&mut pass, &mut squares, overlap);
+        }
+        pass.energy += squares;
+        if i < system.fixed {
+            f[i] = [0.0; 3];
+            continue;
+        }
+        finish(&mut pass, &mut acc, &p[i], &v[i], system);
+        f[i] = acc;
+    }
+    pass
 }
 
 /// Minimises the energy of `p` in `system` (see the module notes);
@@ -377,7 +433,15 @@ fn minimise_in_order(p: &mut [Vec3], system: &System, params: &RelaxParams) -> R
     let mut list = PairList::build(p, sides, d, sizes, SKIN * d);
     let mut v = vec![[0.0; 3]; n];
     let mut f = vec![[0.0; 3]; n];
-    let mut pair_force = vec![[0.0; 3]; list.upper.len()];
+    // Pair forces are kept only where they are taken off in a second pass.
+    let kept = |list: &PairList| {
+        if n >= RELAX_PARALLEL_FROM {
+            list.upper.len()
+        } else {
+            0
+        }
+    };
+    let mut pair_force = vec![[0.0; 3]; kept(&list)];
     let mut pass = forces(p, &v, &mut f, &mut pair_force, &list, system);
     let (mut dt, mut alpha, mut uphill_free) = (DT_START, ALPHA_START, 0u32);
     let (mut iterations, mut window_energy) = (0, f64::INFINITY);
@@ -427,7 +491,7 @@ fn minimise_in_order(p: &mut [Vec3], system: &System, params: &RelaxParams) -> R
         };
         if step(p, &mut v, &f, &list, fixed, dt, alpha, mix, reset) {
             list = PairList::build(p, sides, d, sizes, SKIN * d);
-            pair_force.resize(list.upper.len(), [0.0; 3]);
+            pair_force.resize(kept(&list), [0.0; 3]);
         }
         pass = forces(p, &v, &mut f, &mut pair_force, &list, system);
     };
@@ -493,6 +557,7 @@ fn step(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::vector::sub;
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -589,6 +654,42 @@ mod tests {
         );
         assert_eq!(r.outcome, Outcome::Jammed, "{r:?}");
         assert!(r.energy > 1e-6 && r.max_overlap > 1e-3, "{r:?}");
+    }
+
+    /// The one-pass and the two-pass forces agree to rounding, sphere by
+    /// sphere and in the sums, with a fixed sphere and a trap.
+    #[test]
+    fn both_force_passes_agree() {
+        let (n, side) = (500, 7.0f64);
+        let d = (0.6 * 6.0 / std::f64::consts::PI * side.powi(3) / n as f64).cbrt();
+        let mut p = random(n, side, 5);
+        let v = random(n, 1.0, 6);
+        let system = System {
+            fixed: 1,
+            trap: 0.01,
+            trap_radius: 2.0,
+            ..System::spheres(None, d)
+        };
+        let list = PairList::build(&mut p, &None, d, &[], SKIN * d);
+        let (mut one, mut two) = (vec![[0.0; 3]; n], vec![[0.0; 3]; n]);
+        let a = forces_in_one_pass(&p, &v, &mut one, &list, &system);
+        let mut kept = vec![[0.0; 3]; list.upper.len()];
+        let b = forces_in_two_passes(&p, &v, &mut two, &mut kept, &list, &system);
+        assert_eq!(one[0], [0.0; 3]);
+        assert_eq!(two[0], [0.0; 3]);
+        for (x, y) in one.iter().zip(&two) {
+            assert!(norm2(&sub(x, y)).sqrt() <= 1e-14, "{x:?} {y:?}");
+        }
+        assert!(a.overlaps > 100 && a.overlaps == b.overlaps);
+        assert_eq!(a.max_overlap, b.max_overlap);
+        for (x, y) in [
+            (a.energy, b.energy),
+            (a.power, b.power),
+            (a.force2, b.force2),
+            (a.trapped, b.trapped),
+        ] {
+            assert!(x != 0.0 && (x - y).abs() <= 1e-12 * x.abs(), "{x} {y}");
+        }
     }
 
     /// A fixed sphere does not move; 1 and 2 threads give the same bits on

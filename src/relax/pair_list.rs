@@ -256,11 +256,22 @@ impl Grid {
             (out, len)
         };
         let ((xs, nx), (ys, ny), (zs, nz)) = (offsets(0), offsets(1), offsets(2));
+        // Cells consecutive along z are consecutive in `order`: one run
+        // each, in the same order as cell by cell.
+        let (mut runs, mut nr) = ([(0usize, 0usize); 3], 0);
+        for &z in &zs[..nz] {
+            if nr > 0 && runs[nr - 1].1 == z {
+                runs[nr - 1].1 = z + 1;
+            } else {
+                runs[nr] = (z, z + 1);
+                nr += 1;
+            }
+        }
         for &x in &xs[..nx] {
             for &y in &ys[..ny] {
-                for &z in &zs[..nz] {
-                    let cell = (x * self.m[1] + y) * self.m[2] + z;
-                    for &j in &self.order[self.first[cell]..self.first[cell + 1]] {
+                let row = (x * self.m[1] + y) * self.m[2];
+                for &(lo, hi) in &runs[..nr] {
+                    for &j in &self.order[self.first[row + lo]..self.first[row + hi]] {
                         f(j);
                     }
                 }

@@ -15,9 +15,9 @@
 //! convergence slows as the box grows, FIRE's cost to a given force
 //! balance hardly depends on N.
 //!
-//! Each pair's force is computed once, forces and every global sum are
-//! taken over fixed chunks of spheres and then in chunk order, so results
-//! are bit-identical on any number of threads. [`sweeps`] keeps the
+//! Forces and every global sum are taken over fixed chunks of spheres
+//! (their size set by the number of spheres alone) and then in chunk
+//! order, so results are bit-identical on any number of threads. [`sweeps`] keeps the
 //! pairwise moves along lines of centres of the original MCM.
 
 pub mod pair_list;
@@ -262,130 +262,58 @@ fn finish(pass: &mut Pass, fi: &mut Vec3, pi: &Vec3, vi: &Vec3, system: &System)
     pass.max_force2 = pass.max_force2.max(f2);
 }
 
-/// Forces at `p` into `f` (zero for the fixed spheres) and the pass's sums.
-/// Each pair's force is computed once, from the row of its lower end.
-/// Below [`RELAX_PARALLEL_FROM`] spheres it is taken off the upper end at
-/// once, in one pass in sphere order; from there the pair forces are kept
-/// in `pair_force` and taken off their upper ends in a second pass, over
-/// fixed chunks in parallel. Which way is used depends on the number of
-/// spheres only, never on the threads.
-fn forces(
-    p: &[Vec3],
-    v: &[Vec3],
-    f: &mut [Vec3],
-    pair_force: &mut [Vec3],
-    list: &PairList,
-    system: &System,
-) -> Pass {
-    if p.len() < RELAX_PARALLEL_FROM {
-        forces_in_one_pass(p, v, f, list, system)
-    } else {
-        forces_in_two_passes(p, v, f, pair_force, list, system)
-    }
-}
-
-/// [`forces`] for large systems, over fixed chunks in parallel.
-fn forces_in_two_passes(
-    p: &[Vec3],
-    v: &[Vec3],
-    f: &mut [Vec3],
-    pair_force: &mut [Vec3],
-    list: &PairList,
-    system: &System,
-) -> Pass {
-    let fixed = system.fixed;
-    // Pass 1: pair forces, and their sum on each lower end.
-    let pairs_of = |c: usize| list.start[(c * CHUNK).min(p.len())] as usize;
-    let mut pieces = Vec::with_capacity(p.len().div_ceil(CHUNK));
-    let mut rest = &mut pair_force[..];
-    for (c, out) in f.chunks_mut(CHUNK).enumerate() {
-        let (here, later) = rest.split_at_mut(pairs_of(c + 1) - pairs_of(c));
-        pieces.push((c, out, here));
-        rest = later;
-    }
-    let lower_ends = |(c, out, here): (usize, &mut [Vec3], &mut [Vec3])| {
+/// Forces at `p` into `f` (zero for the fixed spheres) and the pass's sums,
+/// over the list's fixed chunks (of [`CHUNK`] spheres in parallel from
+/// [`RELAX_PARALLEL_FROM`], else one), each in one pass in sphere order.
+/// A pair within a chunk is computed once, from the row of its lower end,
+/// and taken off its upper end at once, so that a sphere's force is
+/// complete when its own row is done; a pair across chunks is computed
+/// again at its upper end (exactly the opposite force) and counted in the
+/// sums at its lower end only.
+fn forces(p: &[Vec3], v: &[Vec3], f: &mut [Vec3], list: &PairList, system: &System) -> Pass {
+    let size = list.chunk;
+    let chunk = |(c, out): (usize, &mut [Vec3])| {
+        let (first, end) = (c * size, c * size + out.len());
         let mut pass = Pass::default();
-        let base = pairs_of(c);
-        for (i, fi) in (c * CHUNK..).zip(out.iter_mut()) {
-            let (mut acc, mut squares) = ([0.0; 3], 0.0);
-            let first = list.start[i] as usize;
-            for (&j, g) in list.row(i).iter().zip(&mut here[first - base..]) {
-                let (force, overlap) = pair(p, i, j as usize, system);
-                *g = force;
+        out.fill([0.0; 3]);
+        for i in first..end {
+            let (mut acc, mut squares) = (out[i - first], 0.0);
+            for &h in list.cross_row(i) {
+                let (force, _) = pair(p, i, h as usize, system);
                 for k in 0..3 {
                     acc[k] += force[k];
+                }
+            }
+            for &j in list.row(i) {
+                let j = j as usize;
+                let (force, overlap) = pair(p, i, j, system);
+                for k in 0..3 {
+                    acc[k] += force[k];
+                }
+                if j < end {
+                    for k in 0..3 {
+                        out[j - first][k] -= force[k];
+                    }
                 }
                 count(&mut pass, &mut squares, overlap);
             }
             pass.energy += squares;
-            *fi = acc;
-        }
-        pass
-    };
-    use rayon::prelude::*;
-    let first: Vec<Pass> = pieces.into_par_iter().map(lower_ends).collect();
-    // Pass 2: the upper ends, and the sums over moving spheres.
-    let pair_force = &*pair_force;
-    let upper_ends = |(c, out): (usize, &mut [Vec3])| {
-        let mut pass = Pass::default();
-        for (i, fi) in (c * CHUNK..).zip(out.iter_mut()) {
-            if i < fixed {
-                *fi = [0.0; 3];
+            if i < system.fixed {
+                out[i - first] = [0.0; 3];
                 continue;
             }
-            for &k in list.lower_row(i) {
-                let g = &pair_force[k as usize];
-                for k in 0..3 {
-                    fi[k] -= g[k];
-                }
-            }
-            finish(&mut pass, fi, &p[i], &v[i], system);
+            finish(&mut pass, &mut acc, &p[i], &v[i], system);
+            out[i - first] = acc;
         }
         pass
     };
-    let second: Vec<Pass> = f
-        .par_chunks_mut(CHUNK)
-        .enumerate()
-        .map(upper_ends)
-        .collect();
-    first
-        .iter()
-        .chain(&second)
-        .fold(Pass::default(), |a, b| a.join(b))
-}
-
-/// [`forces`] for small systems: row by row in sphere order, each pair's
-/// force added to its lower end and taken off its upper end at once, so
-/// that a sphere's force is complete when its own row is done.
-fn forces_in_one_pass(
-    p: &[Vec3],
-    v: &[Vec3],
-    f: &mut [Vec3],
-    list: &PairList,
-    system: &System,
-) -> Pass {
-    let mut pass = Pass::default();
-    f.fill([0.0; 3]);
-    for i in 0..p.len() {
-        let (mut acc, mut squares) = (f[i], 0.0);
-        for &j in list.row(i) {
-            let (force, overlap) = pair(p, i, j as usize, system);
-            let fj = &mut f[j as usize];
-            for k in 0..3 {
-                acc[k] += force[k];
-                fj[k] -= force[k];
-            }
-            count(&mut pass, &mut squares, overlap);
-        }
-        pass.energy += squares;
-        if i < system.fixed {
-            f[i] = [0.0; 3];
-            continue;
-        }
-        finish(&mut pass, &mut acc, &p[i], &v[i], system);
-        f[i] = acc;
-    }
-    pass
+    let passes: Vec<Pass> = if p.len() >= RELAX_PARALLEL_FROM {
+        use rayon::prelude::*;
+        f.par_chunks_mut(size).enumerate().map(chunk).collect()
+    } else {
+        f.chunks_mut(size).enumerate().map(chunk).collect()
+    };
+    passes.iter().fold(Pass::default(), |a, b| a.join(b))
 }
 
 /// Minimises the energy of `p` in `system` (see the module notes);
@@ -433,16 +361,7 @@ fn minimise_in_order(p: &mut [Vec3], system: &System, params: &RelaxParams) -> R
     let mut list = PairList::build(p, sides, d, sizes, SKIN * d);
     let mut v = vec![[0.0; 3]; n];
     let mut f = vec![[0.0; 3]; n];
-    // Pair forces are kept only where they are taken off in a second pass.
-    let kept = |list: &PairList| {
-        if n >= RELAX_PARALLEL_FROM {
-            list.upper.len()
-        } else {
-            0
-        }
-    };
-    let mut pair_force = vec![[0.0; 3]; kept(&list)];
-    let mut pass = forces(p, &v, &mut f, &mut pair_force, &list, system);
+    let mut pass = forces(p, &v, &mut f, &list, system);
     let (mut dt, mut alpha, mut uphill_free) = (DT_START, ALPHA_START, 0u32);
     let (mut iterations, mut window_energy) = (0, f64::INFINITY);
     let outcome = loop {
@@ -491,9 +410,8 @@ fn minimise_in_order(p: &mut [Vec3], system: &System, params: &RelaxParams) -> R
         };
         if step(p, &mut v, &f, &list, fixed, dt, alpha, mix, reset) {
             list = PairList::build(p, sides, d, sizes, SKIN * d);
-            pair_force.resize(kept(&list), [0.0; 3]);
         }
-        pass = forces(p, &v, &mut f, &mut pair_force, &list, system);
+        pass = forces(p, &v, &mut f, &list, system);
     };
     Relaxation {
         outcome,
@@ -656,11 +574,12 @@ mod tests {
         assert!(r.energy > 1e-6 && r.max_overlap > 1e-3, "{r:?}");
     }
 
-    /// The one-pass and the two-pass forces agree to rounding, sphere by
-    /// sphere and in the sums, with a fixed sphere and a trap.
+    /// The chunked forces equal those summed pair by pair over all pairs
+    /// to rounding, across chunks, with a fixed sphere and a trap; forces
+    /// across a chunk boundary cancel exactly.
     #[test]
-    fn both_force_passes_agree() {
-        let (n, side) = (500, 7.0f64);
+    fn forces_match_a_sum_over_all_pairs() {
+        let (n, side) = (RELAX_PARALLEL_FROM + CHUNK / 2, 16.0f64);
         let d = (0.6 * 6.0 / std::f64::consts::PI * side.powi(3) / n as f64).cbrt();
         let mut p = random(n, side, 5);
         let v = random(n, 1.0, 6);
@@ -671,22 +590,40 @@ mod tests {
             ..System::spheres(None, d)
         };
         let list = PairList::build(&mut p, &None, d, &[], SKIN * d);
-        let (mut one, mut two) = (vec![[0.0; 3]; n], vec![[0.0; 3]; n]);
-        let a = forces_in_one_pass(&p, &v, &mut one, &list, &system);
-        let mut kept = vec![[0.0; 3]; list.upper.len()];
-        let b = forces_in_two_passes(&p, &v, &mut two, &mut kept, &list, &system);
-        assert_eq!(one[0], [0.0; 3]);
-        assert_eq!(two[0], [0.0; 3]);
-        for (x, y) in one.iter().zip(&two) {
+        let mut f = vec![[0.0; 3]; n];
+        let pass = forces(&p, &v, &mut f, &list, &system);
+        let mut want = vec![[0.0; 3]; n];
+        let (mut energy, mut overlaps, mut across) = (0.0, 0, 0);
+        for i in 0..n {
+            for j in i + 1..n {
+                let (force, overlap) = pair(&p, i, j, &system);
+                let (back, _) = pair(&p, j, i, &system);
+                assert_eq!(back, force.map(|c| -c));
+                if overlap > 0.0 {
+                    overlaps += 1;
+                    energy += overlap * overlap;
+                    across += (i / list.chunk != j / list.chunk) as u32;
+                }
+                for k in 0..3 {
+                    want[i][k] += force[k];
+                    want[j][k] -= force[k];
+                }
+            }
+        }
+        let mut moving = Pass::default();
+        for i in 1..n {
+            finish(&mut moving, &mut want[i], &p[i], &v[i], &system);
+        }
+        assert!(across > 10 && pass.overlaps == overlaps);
+        assert_eq!(f[0], [0.0; 3]);
+        for (x, y) in f.iter().zip(&want).skip(1) {
             assert!(norm2(&sub(x, y)).sqrt() <= 1e-14, "{x:?} {y:?}");
         }
-        assert!(a.overlaps > 100 && a.overlaps == b.overlaps);
-        assert_eq!(a.max_overlap, b.max_overlap);
         for (x, y) in [
-            (a.energy, b.energy),
-            (a.power, b.power),
-            (a.force2, b.force2),
-            (a.trapped, b.trapped),
+            (pass.energy, energy),
+            (pass.power, moving.power),
+            (pass.force2, moving.force2),
+            (pass.trapped, moving.trapped),
         ] {
             assert!(x != 0.0 && (x - y).abs() <= 1e-12 * x.abs(), "{x} {y}");
         }

@@ -45,14 +45,15 @@ pub fn wrap(p: &mut [Vec3], l: &[f64; 3]) {
 }
 
 /// The list, each pair once: row i holds the j > i closer than the reach,
-/// at `upper[start[i]..start[i + 1]]`; pair k is the k-th entry of
-/// `upper`. For the other end, `lower[lower_start[j]..lower_start[j + 1]]`
-/// are the pairs (i, j) with i < j, by their index k.
+/// at `upper[start[i]..start[i + 1]]`. For the forces' chunks of `chunk`
+/// spheres ([`force_chunk`]), `cross[cross_start[j]..cross_start[j + 1]]`
+/// are the i < j of earlier chunks whose rows hold j, ascending.
 pub struct PairList {
     pub start: Vec<u32>,
     pub upper: Vec<u32>,
-    pub lower_start: Vec<u32>,
-    pub lower: Vec<u32>,
+    pub chunk: usize,
+    cross_start: Vec<u32>,
+    cross: Vec<u32>,
     anchor: Vec<Vec3>,
     skin: f64,
 }
@@ -99,25 +100,36 @@ impl PairList {
             }
             upper.extend(list);
         }
-        // The transpose, by counting.
-        let mut lower_start = vec![0u32; n + 1];
-        for &j in &upper {
-            lower_start[j as usize + 1] += 1;
+        // The pairs across chunks, transposed by counting.
+        let chunk = force_chunk(n);
+        let across = |i: usize, j: usize| i / chunk != j / chunk;
+        let mut cross_start = vec![0u32; n + 1];
+        for i in 0..n {
+            for &j in &upper[start[i] as usize..start[i + 1] as usize] {
+                if across(i, j as usize) {
+                    cross_start[j as usize + 1] += 1;
+                }
+            }
         }
         for j in 0..n {
-            lower_start[j + 1] += lower_start[j];
+            cross_start[j + 1] += cross_start[j];
         }
-        let mut next = lower_start.clone();
-        let mut lower = vec![0u32; upper.len()];
-        for (k, &j) in upper.iter().enumerate() {
-            lower[next[j as usize] as usize] = k as u32;
-            next[j as usize] += 1;
+        let mut next = cross_start.clone();
+        let mut cross = vec![0u32; cross_start[n] as usize];
+        for i in 0..n {
+            for &j in &upper[start[i] as usize..start[i + 1] as usize] {
+                if across(i, j as usize) {
+                    cross[next[j as usize] as usize] = i as u32;
+                    next[j as usize] += 1;
+                }
+            }
         }
         PairList {
             start,
             upper,
-            lower_start,
-            lower,
+            chunk,
+            cross_start,
+            cross,
             anchor: p.to_vec(),
             skin,
         }
@@ -128,9 +140,9 @@ impl PairList {
         &self.upper[self.start[i] as usize..self.start[i + 1] as usize]
     }
 
-    /// The indices k of the pairs (i, j) with i < j.
-    pub fn lower_row(&self, j: usize) -> &[u32] {
-        &self.lower[self.lower_start[j] as usize..self.lower_start[j + 1] as usize]
+    /// The i < j of earlier chunks paired with j, ascending.
+    pub fn cross_row(&self, j: usize) -> &[u32] {
+        &self.cross[self.cross_start[j] as usize..self.cross_start[j + 1] as usize]
     }
 
     /// Whether sphere i, now at `q`, has moved half the skin since the
@@ -143,6 +155,17 @@ impl PairList {
     /// Whether some sphere has moved too far since the build.
     pub fn stale(&self, p: &[Vec3]) -> bool {
         p.iter().enumerate().any(|(i, q)| self.moved_too_far(i, q))
+    }
+}
+
+/// The spheres per chunk of the forces: all of them below
+/// [`RELAX_PARALLEL_FROM`] (one pass, nothing computed twice), else
+/// [`CHUNK`]; it depends on the number of spheres only.
+pub fn force_chunk(n: usize) -> usize {
+    if n < RELAX_PARALLEL_FROM {
+        n.max(1)
+    } else {
+        CHUNK
     }
 }
 
@@ -287,29 +310,34 @@ mod tests {
 
     #[test]
     fn the_list_holds_what_the_neighbour_grid_finds() {
-        let p: Vec<Vec3> = (0..2000)
+        // Enough points for several chunks, so that pairs cross them.
+        let p: Vec<Vec3> = (0..RELAX_PARALLEL_FROM + 1000)
             .map(|k| {
                 let t = k as f64;
                 [
-                    (t * 0.618).fract() * 11.0 - 0.5,
-                    (t * 0.414).fract() * 9.0,
-                    (t * 0.732).fract() * 10.0 + 10.0,
+                    (t * 0.618).fract() * 16.0 - 0.5,
+                    (t * 0.414).fract() * 15.0,
+                    (t * 0.732).fract() * 14.0 + 10.0,
                 ]
             })
             .collect();
-        for sides in [None, Some([11.0, 9.0, 10.0])] {
+        for sides in [None, Some([16.0, 15.0, 14.0])] {
             let mut q = p.clone();
             let list = PairList::build(&mut q, &sides, 1.0, &[], 0.3);
             let mut found: Vec<(usize, usize)> = (0..q.len())
                 .flat_map(|i| list.row(i).iter().map(move |&j| (i, j as usize)))
                 .collect();
             found.sort_unstable();
+            assert_eq!(list.chunk, CHUNK);
+            assert!(!list.cross.is_empty());
             for j in 0..q.len() {
-                for &k in list.lower_row(j) {
-                    assert_eq!(list.upper[k as usize] as usize, j);
-                }
+                let c = list.chunk;
+                let earlier: Vec<u32> = (0..j / c * c)
+                    .filter(|&i| list.row(i).contains(&(j as u32)))
+                    .map(|i| i as u32)
+                    .collect();
+                assert_eq!(list.cross_row(j), &earlier[..]);
             }
-            assert_eq!(list.lower.len(), list.upper.len());
             assert_eq!(found, pairs(&p, sides, 1.3), "{sides:?}");
             assert!(!list.stale(&q));
         }

@@ -39,9 +39,9 @@ pub enum Protocol {
     Halving,
     /// Contraction as a load: contracting every position by s is a step
     /// down the potential s |p|^2 / 2, so the spheres are put in a harmonic
-    /// trap around the central one and relaxed to mechanical equilibrium
-    /// in it by FIRE; the trap is lightened stage by stage, then taken away
-    /// and the small overlaps it leaves removed.
+    /// trap around the central one and relaxed in it by FIRE; the trap is
+    /// lightened stage by stage, then taken away and the small overlaps it
+    /// leaves removed.
     Trap,
     /// The trap's stages with the load on the closing layer only: a soft
     /// spherical piston pulls the spheres beyond the reported region
@@ -274,9 +274,14 @@ fn cluster_of(dim: Dim, centres: Vec<Vec3>) -> Cluster {
 /// contacts of force f) means contact forces, and with unit stiffness
 /// overlaps, of k R^2 / 2. The first trap makes those [`TRAP_OVERLAP`],
 /// with R the radius the spheres fill at random close packing; the trap is
-/// lightened until its overlaps would be [`TRAP_LAST_OVERLAP`], each stage
-/// relaxed to mechanical equilibrium, then taken away and the overlaps
-/// left removed.
+/// lightened until its overlaps would be [`TRAP_LAST_OVERLAP`], then taken
+/// away and the overlaps left removed. Each stage runs until the energy's
+/// plateau ([`fire_params`]); the trap's energy, far above the contacts'
+/// (in a piston cluster 20 times in the first stage, 2e6 times in the
+/// last), dominates it, so the later stages end after one to three
+/// windows with net forces of 1 to 10 % of the contact forces: a gradual
+/// unloading. Scaling the plateau to the contacts' energy, to reach each
+/// equilibrium, took 5.7 times the iterations (benches/README.md).
 fn trap_cluster(dim: Dim, p: &mut [Vec3], params: &McmParams, run: &mut McmRun) {
     let n = p.len() as f64;
     let radius = if dim == Dim::Three {

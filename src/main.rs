@@ -121,7 +121,7 @@ struct EnsembleArgs {
     /// 3 for spheres, 2 for disks.
     #[arg(long, default_value = "3")]
     dim: Dim,
-    /// Clusters (default 1000; mcm 200, whose clusters take 0.2 s each).
+    /// Clusters (default 1000; mcm 200, whose clusters take about a second each on one core).
     #[arg(long, value_parser = at_least::<1, u64>)]
     clusters: Option<u64>,
     /// Seed of every random number: cluster j draws from stream j of

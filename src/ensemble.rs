@@ -125,7 +125,8 @@ impl TryFrom<ConfigRecord> for Config {
 
 /// The defaults of `vorocage ensemble --method M` in `dim` dimensions with
 /// `shells` shells (seed 1): 1000 clusters (mcm 200, whose clusters take
-/// about 0.2 s each on one core), each method's own parameters at their defaults.
+/// about a second each on one core), each method's own parameters at their
+/// defaults.
 pub fn default_config(method: Method, dim: Dim, shells: u32, clusters: Option<u64>) -> Config {
     Config {
         method: MethodConfig::defaults(method, dim, shells),

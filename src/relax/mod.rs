@@ -17,8 +17,9 @@
 //!
 //! Forces and every global sum are taken over fixed chunks of spheres
 //! (their size set by the number of spheres alone) and then in chunk
-//! order, so results are bit-identical on any number of threads. [`sweeps`] keeps the
-//! pairwise moves along lines of centres of the original MCM.
+//! order, so results are bit-identical on any number of threads.
+//! [`sweeps`] keeps the pairwise moves along lines of centres of the
+//! original MCM.
 
 pub mod pair_list;
 pub mod sweeps;

@@ -22,9 +22,9 @@ use super::rdf::{self, RadialDistribution};
 use super::rigidity::CollectiveCounts;
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
 use super::summary::{CurvePoint, ShellSummary};
-use crate::analysis::tuning::{CRYSTAL_DISTANCE, CURVE_WIDEST, PHI_BINS, RDF_BIN};
+use crate::analysis::tuning::{CRYSTAL_DISTANCE, CURVE_WIDEST, PHI_BINS, RDF_BIN, RDF_REACH};
 use crate::delaunay::Delaunay3;
-use crate::geom::neighbours::{within_in, Boundary};
+use crate::geom::neighbours::{Boundary, Grid};
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::{norm2, Vec3};
 use crate::geom::Dim;
@@ -32,6 +32,7 @@ use crate::voronoi::{
     periodic_cells_with, periodic_laguerre_cells, triclinic_cells, triclinic_laguerre_cells, Cell,
     Voronoi3, VoronoiError,
 };
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -554,28 +555,22 @@ pub fn analyse_spheres(
         Some(w) => 0.5 * w.iter().copied().fold(f64::INFINITY, f64::min),
         None => margin,
     };
-    // The g(r) neighbours once, for the mixture's g(r) and the partial ones.
-    let around = within_in(positions, boundary, reach.max(RDF_BIN));
-    let rdf = pair_distribution(
+    let kinds = kinds(sizes);
+    let (rdf, partial_rdf) = pair_distributions(
         positions,
-        &around,
+        sizes,
+        kinds.as_deref(),
         boundary,
         &analysed,
-        &|_| true,
-        reach,
+        reach.min(RDF_REACH),
         density,
     );
-    let kinds = kinds(sizes);
-    let (partial_rdf, species) = match &kinds {
-        Some(k) if k.len() == 2 => (
-            partial_distributions(
-                positions, &around, sizes, k, boundary, &analysed, reach, density,
-            ),
-            k.iter()
-                .map(|&s| Species::of(s, &analysed, &each))
-                .collect(),
-        ),
-        _ => (Vec::new(), Vec::new()),
+    let species = match &kinds {
+        Some(k) if k.len() == 2 => k
+            .iter()
+            .map(|&s| Species::of(s, &analysed, &each))
+            .collect(),
+        _ => Vec::new(),
     };
     let summary = PackingSummary {
         cells: spheres_in.cells,
@@ -674,70 +669,81 @@ pub fn pool_frames(frames: &[PackingSummary], bootstrap: Option<Bootstrap>) -> F
     }
 }
 
-/// g_aa, g_ab and g_bb of a binary mixture of sizes `kinds` (a < b): the
-/// spheres of the second kind around the analysed ones of the first, over
-/// the second's density (the whole density times its number fraction);
-/// `near` the neighbour lists out to `reach`.
+/// g(r) of all spheres around the analysed ones, and for a binary mixture
+/// of sizes `kinds` (a < b) the partial g_aa, g_ab, g_bb: spheres of the
+/// second kind around analysed ones of the first, over the second's
+/// density (the whole density times its number fraction). One pass over
+/// the pairs out to `reach`, binned as they are met, with the Poisson
+/// error of each bin's count.
 #[allow(clippy::too_many_arguments)]
-fn partial_distributions(
+fn pair_distributions(
     p: &[Vec3],
-    near: &[Vec<usize>],
     sizes: &[f64],
-    kinds: &[f64],
+    kinds: Option<&[f64]>,
     boundary: &Boundary,
     analysed: &[usize],
     reach: f64,
     density: f64,
-) -> Vec<PartialRdf> {
-    let mut out = Vec::new();
-    for (x, y) in [(0, 0), (0, 1), (1, 1)] {
-        let (a, b) = (kinds[x], kinds[y]);
-        let centres: Vec<usize> = analysed
-            .iter()
-            .copied()
-            .filter(|&i| sizes[i] == a)
-            .collect();
-        let fraction = sizes.iter().filter(|&&s| s == b).count() as f64 / sizes.len() as f64;
-        let rdf = pair_distribution(
-            p,
-            near,
-            boundary,
-            &centres,
-            &|j| sizes[j] == b,
-            reach,
-            density * fraction,
-        );
-        out.push(PartialRdf { a, b, rdf });
-    }
-    out
-}
-
-/// g(r) of the neighbours `counted` around `centres`, from the neighbour
-/// lists `near`, at the density of the counted ones, with the Poisson
-/// error of each bin's count.
-fn pair_distribution(
-    p: &[Vec3],
-    near: &[Vec<usize>],
-    boundary: &Boundary,
-    centres: &[usize],
-    counted: &dyn Fn(usize) -> bool,
-    reach: f64,
-    density: f64,
-) -> RadialDistribution {
-    let analysed = centres;
+) -> (RadialDistribution, Vec<PartialRdf>) {
     let bins = (reach / RDF_BIN).floor() as usize;
-    let mut counts = vec![0u64; bins];
-    for &i in analysed {
-        for &j in near[i].iter().filter(|&&j| counted(j)) {
-            let bin = rdf::bin_of(norm2(&boundary.min_image(&p[i], &p[j])).sqrt());
-            if bin < bins {
-                counts[bin] += 1;
+    let binary = kinds.filter(|k| k.len() == 2);
+    let kind = |i: usize| binary.map_or(0, |k| (sizes[i] != k[0]) as usize);
+    // counts[0]: all pairs; counts[1 + 2 a + b]: kind b around kind a.
+    let tables = if binary.is_some() { 5 } else { 1 };
+    // The grid's cells are at least a bin wide (a finite sample's margin
+    // may be zero).
+    let grid = Grid::new(p, boundary, reach.max(RDF_BIN), 3);
+    // Counted in parallel by blocks of centres; whole counts add up the
+    // same in any order.
+    let counts = analysed
+        .par_chunks(1024)
+        .map(|block| {
+            let mut counts = vec![vec![0u64; bins]; tables];
+            for &i in block {
+                grid.visit(i, |j, d| {
+                    let bin = rdf::bin_of(norm2(&d).sqrt());
+                    if bin < bins {
+                        counts[0][bin] += 1;
+                        if binary.is_some() {
+                            counts[1 + 2 * kind(i) + kind(j)][bin] += 1;
+                        }
+                    }
+                });
             }
-        }
-    }
-    let centres = analysed.len().max(1) as f64;
-    let counts = counts.iter().map(|&n| (n as f64, (n as f64).sqrt()));
-    RadialDistribution::from_counts(Dim::Three, density, centres, counts)
+            counts
+        })
+        .reduce(
+            || vec![vec![0u64; bins]; tables],
+            |mut a, b| {
+                for (a, b) in a.iter_mut().zip(&b) {
+                    for (a, b) in a.iter_mut().zip(b) {
+                        *a += b;
+                    }
+                }
+                a
+            },
+        );
+    let g = |counts: &[u64], centres: usize, density: f64| {
+        let counts = counts.iter().map(|&n| (n as f64, (n as f64).sqrt()));
+        RadialDistribution::from_counts(Dim::Three, density, centres.max(1) as f64, counts)
+    };
+    let all = g(&counts[0], analysed.len(), density);
+    let Some(k) = binary else {
+        return (all, Vec::new());
+    };
+    let partial = [(0, 0), (0, 1), (1, 1)]
+        .iter()
+        .map(|&(a, b)| {
+            let centres = analysed.iter().filter(|&&i| kind(i) == a).count();
+            let fraction = sizes.iter().filter(|&&s| s == k[b]).count() as f64 / sizes.len() as f64;
+            PartialRdf {
+                a: k[a],
+                b: k[b],
+                rdf: g(&counts[1 + 2 * a + b], centres, density * fraction),
+            }
+        })
+        .collect();
+    (all, partial)
 }
 
 #[cfg(test)]
@@ -949,6 +955,42 @@ mod tests {
         assert!(
             (plain.all.phi_mean.unwrap().mean - tilted.all.phi_mean.unwrap().mean).abs() < 1e-12
         );
+    }
+
+    /// A box wider than twice [`RDF_REACH`]: g(r) stops there, and counts
+    /// a simple cubic lattice's shells exactly (6 at 1, 12 at sqrt 2, 8 at
+    /// sqrt 3, 6 at 2 neighbours of each sphere).
+    #[test]
+    fn a_large_box_reads_g_of_r_out_to_its_reach() {
+        let side = 24;
+        let points = Cubic::Simple.block(side, 1.0);
+        let boundary = Boundary::Box([side as f64; 3]);
+        let all: Vec<usize> = (0..points.len()).collect();
+        let reach = 0.5 * side as f64;
+        let density = 1.0;
+        let (g, partial) = pair_distributions(
+            &points,
+            &[],
+            None,
+            &boundary,
+            &all,
+            reach.min(RDF_REACH),
+            density,
+        );
+        assert!(partial.is_empty());
+        assert_eq!(g.g.len(), (RDF_REACH / RDF_BIN).floor() as usize);
+        let count = |r: f64| {
+            let b = rdf::bin_of(r);
+            g.g[b] * rdf::bin_volume(Dim::Three, b) * density
+        };
+        for (r, n) in [
+            (1.0, 6.0),
+            (2f64.sqrt(), 12.0),
+            (3f64.sqrt(), 8.0),
+            (2.0, 6.0),
+        ] {
+            assert!((count(r) - n).abs() < 1e-9, "{r}: {}", count(r));
+        }
     }
 
     /// Equal spheres on Laguerre cells: exactly the Voronoi analysis,

@@ -1,5 +1,5 @@
 //! The analysis' tunables: the histograms' and g(r)'s bins, the widest
-//! gap the contact curve reads, the crystallinity threshold.
+//! gap the contact curve reads, how far g(r) reaches, the crystallinity threshold.
 
 /// Bins of the local-phi histogram over [0, 1).
 pub const PHI_BINS: usize = 200;
@@ -15,6 +15,13 @@ pub const CURVE_WIDEST: f64 = 0.1;
 /// Width of the g(r) bins, in diameters. Bin k is centred on k x BIN, so
 /// that contacts (distance 1 up to rounding) fall in one bin.
 pub const RDF_BIN: f64 = 0.02;
+
+/// How far a packing's g(r) reaches, in diameters, unless half the box's
+/// smallest width (or a finite sample's margin) is less. A random
+/// packing's g(r) - 1 has decayed below a per cent by five diameters; ten
+/// show the decay whole, and the cost stays linear in the spheres (the
+/// pairs counted grow as the reach cubed, not as the box).
+pub const RDF_REACH: f64 = 10.0;
 
 /// Balls cut from a packing for the collective-jamming test: their free
 /// shells, 0 .. BALL_SHELLS - 1, as a cluster's reported ones (three), and

@@ -1,7 +1,8 @@
 //! Voronoi throughput for uniform random points in a cube: triangulation
 //! alone, triangulation + all cell volumes (one triangulation), all cells as
 //! `vorocage voronoi` computes them (by parts from 50,000 points), and
-//! periodic cells.
+//! periodic cells. `VOROCAGE_BENCH_1E7=1` adds 1e7 points to every group
+//! (about twenty minutes more; ten samples each).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use rand::{RngExt, SeedableRng};
@@ -18,7 +19,14 @@ fn uniform(n: usize) -> Vec<[f64; 3]> {
         .collect()
 }
 
-const SIZES: [usize; 4] = [1_000, 10_000, 100_000, 1_000_000];
+/// The sizes timed: 1e3 to 1e6, and 1e7 when asked for.
+fn sizes() -> Vec<usize> {
+    let mut sizes = vec![1_000, 10_000, 100_000, 1_000_000];
+    if std::env::var_os("VOROCAGE_BENCH_1E7").is_some_and(|v| v == "1") {
+        sizes.push(10_000_000);
+    }
+    sizes
+}
 
 fn configure(group: &mut criterion::BenchmarkGroup<criterion::measurement::WallTime>, n: usize) {
     group.throughput(Throughput::Elements(n as u64));
@@ -34,7 +42,7 @@ fn configure(group: &mut criterion::BenchmarkGroup<criterion::measurement::WallT
 /// One group `name` timing `run` on uniform points of every size.
 fn over_sizes<R>(c: &mut Criterion, name: &str, run: impl Fn(&Vec<[f64; 3]>) -> R) {
     let mut group = c.benchmark_group(name);
-    for n in SIZES {
+    for n in sizes() {
         let points = uniform(n);
         configure(&mut group, n);
         group.bench_with_input(BenchmarkId::from_parameter(n), &points, |b, p| {

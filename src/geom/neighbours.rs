@@ -274,25 +274,28 @@ mod tests {
         }
     }
 
-    /// In a sheared box the grid finds every pair a brute force over all
-    /// 27 images finds, at the nearest image.
-    #[test]
-    fn a_tilted_grid_finds_what_brute_force_finds() {
+    /// A sheared box and 300 points spread evenly in fractional
+    /// coordinates from `lo` to `hi` (beyond [0, 1): outside the box).
+    fn sheared_points(lo: f64, hi: f64) -> (Triclinic, Vec<Vec3>) {
         let t = Triclinic {
             sides: [7.0, 5.0, 6.0],
             tilts: [2.5, -1.5, 1.0],
         };
-        let p: Vec<Vec3> = (0..300)
+        let p = (0..300)
             .map(|k| {
                 let x = k as f64;
-                let s = [
-                    (x * 0.618).fract(),
-                    (x * 0.414).fract(),
-                    (x * 0.732).fract(),
-                ];
+                let s = [0.618, 0.414, 0.732].map(|a| lo + (x * a).fract() * (hi - lo));
                 t.shifted(&[0.0; 3], s)
             })
             .collect();
+        (t, p)
+    }
+
+    /// In a sheared box the grid finds every pair a brute force over all
+    /// 27 images finds, at the nearest image.
+    #[test]
+    fn a_tilted_grid_finds_what_brute_force_finds() {
+        let (t, p) = sheared_points(0.0, 1.0);
         let boundary = Boundary::Tilted(t);
         for reach in [0.7, 1.3, 2.0] {
             let mut brute = Vec::new();
@@ -328,17 +331,7 @@ mod tests {
     /// image, also for points given outside the box.
     #[test]
     fn the_grid_visits_each_neighbour_once_at_its_minimum_image() {
-        let t = Triclinic {
-            sides: [7.0, 5.0, 6.0],
-            tilts: [2.5, -1.5, 1.0],
-        };
-        let p: Vec<Vec3> = (0..300)
-            .map(|k| {
-                let x = k as f64;
-                let s = [0.618, 0.414, 0.732].map(|a| (x * a).fract() * 1.4 - 0.2);
-                t.shifted(&[0.0; 3], s)
-            })
-            .collect();
+        let (t, p) = sheared_points(-0.2, 1.2);
         for boundary in [Boundary::Open, Boundary::Box(t.sides), Boundary::Tilted(t)] {
             for split in 1..=3 {
                 for reach in [0.7, 1.3, 2.2] {

@@ -675,7 +675,6 @@ pub fn pool_frames(frames: &[PackingSummary], bootstrap: Option<Bootstrap>) -> F
 /// density (the whole density times its number fraction). One pass over
 /// the pairs out to `reach`, binned as they are met, with the Poisson
 /// error of each bin's count.
-#[allow(clippy::too_many_arguments)]
 fn pair_distributions(
     p: &[Vec3],
     sizes: &[f64],

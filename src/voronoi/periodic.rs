@@ -190,6 +190,10 @@ pub struct PeriodicPartition {
     first_margin: f64,
     /// Each point's weight, for Laguerre cells (none: Voronoi cells).
     weights: Option<Vec<f64>>,
+    /// Whether some image one box away is a rounded translate: then every
+    /// part decides zero facets by [`ROUNDED_GHOST_AREA`] (see
+    /// [`rounds_an_image`]).
+    rounded: bool,
 }
 
 /// The cells of one part of a periodic set, with how they were completed.
@@ -235,6 +239,7 @@ impl PeriodicPartition {
         let spacing = (sides[0] * sides[1] * sides[2] / n as f64).cbrt();
         let whole_box = [[0.0; 3], sides];
         Ok(PeriodicPartition {
+            rounded: rounds_an_image(&points, sides),
             parts: halves(&points, whole_box, count),
             bins: Bins::new(&points, whole_box, spacing),
             wrapped: points,
@@ -287,10 +292,30 @@ impl PeriodicPartition {
             own,
             self.first_margin * self.spacing,
             self.spacing,
+            self.rounded,
             arithmetic,
             with_areas,
         )
     }
+}
+
+/// Whether some point's image one box away along an axis is not the exact
+/// translate. This decides the rule for zero facets for the whole set,
+/// never part by part. A part's own images can all be exact when the set's
+/// are not: a part at the box's origin corner only sees images p - L of
+/// points p near L, which Sterbenz's lemma makes exact. With the exact rule
+/// there, a real facet of area below [`ROUNDED_GHOST_AREA`] |d|^2 would be
+/// kept from that part and dropped from the next: cells would then depend
+/// on the cut, and a facet could be one-sided.
+fn rounds_an_image(points: &[Vec3], sides: [f64; 3]) -> bool {
+    points.iter().any(|p| {
+        (0..3).any(|k| {
+            [-1, 1].iter().any(|&s| {
+                let image = p[k] + f64::from(s) * sides[k];
+                !exact_translate(p[k], s, sides[k], image)
+            })
+        })
+    })
 }
 
 /// The cells of a periodic set as a table, with what [`PeriodicCells`]
@@ -306,7 +331,9 @@ struct PeriodicTable {
 /// The periodic cells of the points `own` (indices into `wrapped`), which
 /// fill `own_box` inside the periodic box: the own points and every image
 /// within `margin` of the box are triangulated and completed as the module
-/// explains (facet areas kept only `with_areas`).
+/// explains (facet areas kept only `with_areas`). Zero facets are decided
+/// by area when the set's images are `rounded`, or once an image found
+/// here is.
 #[allow(clippy::too_many_arguments)]
 fn part_cells(
     wrapped: &[Vec3],
@@ -317,6 +344,7 @@ fn part_cells(
     own: &[u32],
     mut margin: f64,
     spacing: f64,
+    mut rounded: bool,
     arithmetic: Arithmetic,
     with_areas: bool,
 ) -> Result<PeriodicPart, VoronoiError> {
@@ -328,7 +356,6 @@ fn part_cells(
     // Own points first (vertex k is own[k]), then every other image.
     let mut origin_of: Vec<u32> = own.to_vec();
     let mut all: Vec<Vec3> = own.iter().map(|&i| wrapped[i as usize]).collect();
-    let mut rounded = false;
     let skip_own = |i: u32, shift: [i32; 3]| shift == [0; 3] && is_own[i as usize];
     let ghosts = images_near(
         wrapped,
@@ -699,6 +726,65 @@ mod tests {
         assert_eq!(whole.cells, parts.cells);
         let total: f64 = parts.cells.iter().map(|c| c.volume.unwrap()).sum();
         assert!((total / 60000.0 - 1.0).abs() < 1e-12);
+    }
+
+    /// Random points in a box whose images are rounded, and around c an
+    /// octahedron, cospherical but for one corner moved by `tilt`: the
+    /// Delaunay edge across it has a facet of area of order tilt^2.
+    fn tilted_octahedron(tilt: f64) -> (Vec<[f64; 3]>, f64) {
+        use crate::geom::vector::{norm2, sub};
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
+        let (side, c) = (10.0, [1.5, 1.625, 1.75]);
+        // Nothing else within 1 of c: the octahedron's sphere is empty.
+        let mut points: Vec<[f64; 3]> = (0..2000)
+            .map(|_| [0; 3].map(|_| rng.random::<f64>() * side))
+            .filter(|p| norm2(&sub(p, &c)) > 1.0)
+            .collect();
+        for k in 0..6 {
+            let mut p = c;
+            p[k / 2] += if k % 2 == 0 { 0.5 } else { -0.5 };
+            points.push(p);
+        }
+        // +x, +y and +z moved out by 1, 2 and 3 tilts: no five cospherical.
+        let first = points.len() - 6;
+        for k in 0..3 {
+            points[first + 2 * k][k] += (k + 1) as f64 * tilt;
+        }
+        (points, side)
+    }
+
+    /// A real facet below the rounded images' threshold is decided alike
+    /// in every part. The part at the box's origin, whose own images are all
+    /// exact, drops it too, as the whole box does.
+    #[test]
+    fn a_tiny_facet_is_decided_alike_in_every_part() {
+        let (points, side) = tilted_octahedron(1e-6);
+        let (plus_x, minus_x) = (points.len() - 6, points.len() - 5);
+        // Real: the exact rule of open space keeps it, of area 2e-12 |d|^2
+        // (|d| = 1 + 1e-6).
+        let dt = Delaunay3::new(points.clone()).unwrap();
+        let open = Voronoi3::new(&dt).cells(&[plus_x as u32]);
+        let tiny = open[0]
+            .facets
+            .iter()
+            .find(|f| f.neighbour == minus_x as u32);
+        assert!(tiny.is_some_and(|f| f.area > 1e-12 && f.area < ROUNDED_GHOST_AREA));
+        let sides = [side; 3];
+        assert!(rounds_an_image(&points, sides));
+        let whole = periodic_cells_in(&points, sides, Arithmetic::Exact, FIRST_MARGIN, 1).unwrap();
+        let cut = periodic_cells_in(&points, sides, Arithmetic::Exact, FIRST_MARGIN, 8).unwrap();
+        let differ = (0..points.len()).find(|&i| whole.cells[i] != cut.cells[i]);
+        assert_eq!(differ, None, "a cell differs between one part and eight");
+        let neighbours = |i: usize| {
+            whole.cells[i]
+                .facets
+                .iter()
+                .map(|f| f.neighbour)
+                .collect::<Vec<_>>()
+        };
+        assert!(!neighbours(plus_x).contains(&(minus_x as u32)));
+        assert!(!neighbours(minus_x).contains(&(plus_x as u32)));
     }
 
     #[test]

@@ -64,10 +64,12 @@ pub const FIRST_MARGIN: f64 = 2.5;
 /// with unusually large Delaunay spheres should not double the ghosts.
 pub const LOCAL_ROUNDS: usize = 3;
 
-/// When a ghost coordinate p + kL had to be rounded, the ghosts are not exact
+/// When a ghost coordinate p + kL has to be rounded, the ghosts are not exact
 /// translates and a facet that is zero in the true periodic set can come out
 /// with an area of the order of the rounding. Facets of area at most this
-/// times |p_j - p_i|^2 then count as zero, by the same rule from both sides.
+/// times |p_j - p_i|^2 then count as zero, by the same rule from both sides
+/// and in every part (the rule is chosen once for the whole set: some
+/// image one box away rounded).
 /// The rounding of circumcentres gave such facets of 2.6e-13 |d|^2 (about
 /// 1000 eps: ill-conditioned tetrahedra), and real facets of 6e-11 |d|^2
 /// occur among a few random points (both kept as named tests); 1e-11 lies

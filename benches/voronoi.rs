@@ -10,7 +10,7 @@ use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
 use vorocage::delaunay::Delaunay3;
 use vorocage::geom::predicates::Arithmetic;
-use vorocage::voronoi::{cells_by_parts, periodic_cells, Voronoi3};
+use vorocage::voronoi::{cells_by_parts, periodic_cells, Keep, Voronoi3};
 
 fn uniform(n: usize) -> Vec<[f64; 3]> {
     let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
@@ -65,7 +65,7 @@ fn triangulate_and_volumes(c: &mut Criterion) {
 
 fn all_cells(c: &mut Criterion) {
     over_sizes(c, "all cells", |p| {
-        cells_by_parts(p.clone(), Arithmetic::Exact, false, &mut |_| {})
+        cells_by_parts(p.clone(), Arithmetic::Exact, Keep::Neighbours, &mut |_| {})
     });
 }
 

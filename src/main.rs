@@ -908,7 +908,7 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
         tilt,
         laguerre: false,
     };
-    let with_areas = format == CellsFormat::Json;
+    let keep = format.keep();
     let write = |source: &CellsSource, rows: &dyn CellRows| -> Result<(), String> {
         write_out(out.as_deref(), |w| {
             Ok(write_cells(w, source, rows, format)?)
@@ -991,11 +991,11 @@ fn voronoi_command(args: VoronoiArgs) -> Result<ExitCode, String> {
                 })?;
                 clock.done("cells");
             } else if let Some(l) = side {
-                let table = periodic_table(points, l, arithmetic, with_areas).map_err(explained)?;
+                let table = periodic_table(points, l, arithmetic, keep).map_err(explained)?;
                 clock.done("periodic cells");
                 write(&source, &table)?;
             } else {
-                let table = cells_by_parts(points, arithmetic, with_areas, &mut |p| clock.done(p))
+                let table = cells_by_parts(points, arithmetic, keep, &mut |p| clock.done(p))
                     .map_err(explained)?;
                 clock.done("cells");
                 write(&source, &table)?;
@@ -1061,8 +1061,8 @@ fn laguerre_command(
     if let Some(l) = sides {
         warn_outside_box(&name, &points, l);
     }
-    let with_areas = format == CellsFormat::Json;
-    let table = laguerre_table(&points, &radii, sides, with_areas).map_err(explained)?;
+    let keep = format.keep();
+    let table = laguerre_table(&points, &radii, sides, keep).map_err(explained)?;
     clock.done("cells");
     write_out(out, |w| Ok(write_cells(w, &source, &table, format)?))?;
     clock.done("write");

@@ -23,7 +23,7 @@ use vorocage::packing::{pack, PackingParams, Sizes};
 use vorocage::report::spheres::per_sphere_json;
 use vorocage::voronoi::{
     cells_by_parts, laguerre_table, periodic_parallelogram_cells, periodic_table, planar_cells,
-    triclinic_cells, triclinic_laguerre_cells, CellRows, Triclinic, VoronoiError,
+    triclinic_cells, triclinic_laguerre_cells, CellRows, Keep, Triclinic, VoronoiError,
 };
 
 fn value_error(message: impl ToString) -> PyErr {
@@ -142,6 +142,7 @@ fn cells<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let shape = points.shape().to_vec();
     let view = points.as_array();
+    let keep = if areas { Keep::Areas } else { Keep::Neighbours };
     if let Some(r) = radii {
         // Laguerre cells: 3D, free or in a periodic box (tilts after the
         // three sides).
@@ -180,7 +181,7 @@ fn cells<'py>(
                 .and_then(|cell| triclinic_laguerre_cells(&p, &r, &cell))
                 .map(|c| csr(&c, areas))
                 .map_err(explained),
-            _ => laguerre_table(&p, &r, sides, areas)
+            _ => laguerre_table(&p, &r, sides, keep)
                 .map(|t| csr(&t, areas))
                 .map_err(explained),
         })??;
@@ -204,10 +205,10 @@ fn cells<'py>(
                     .and_then(|cell| triclinic_cells(&p, &cell))
                     .map(|c| csr(&c, areas))
                     .map_err(|e| cells_error(&e, true)),
-                (Some(l), None) => periodic_table(p, l, Arithmetic::Exact, areas)
+                (Some(l), None) => periodic_table(p, l, Arithmetic::Exact, keep)
                     .map(|t| csr(&t, areas))
                     .map_err(|e| cells_error(&e, true)),
-                (None, _) => cells_by_parts(p, Arithmetic::Exact, areas, &mut |_| {})
+                (None, _) => cells_by_parts(p, Arithmetic::Exact, keep, &mut |_| {})
                     .map(|t| csr(&t, areas))
                     .map_err(|e| cells_error(&e, false)),
             })??

@@ -8,7 +8,7 @@ use crate::geom::Dim;
 use crate::report::tuning::{ROWS_PER_TASK, TASKS_PER_BATCH};
 use crate::voronoi::parts::{in_batches, parts_for, PartCells, Partition};
 use crate::voronoi::periodic::PeriodicPartition;
-use crate::voronoi::{CellRows, VoronoiError};
+use crate::voronoi::{CellRows, Keep, VoronoiError};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::io::{self, Write};
@@ -38,6 +38,18 @@ pub enum CellsFormat {
     /// CSV with a header row: index,volume,neighbour_count,neighbours (the
     /// neighbours' indices separated by spaces; volume empty when unbounded)
     Csv,
+}
+
+impl CellsFormat {
+    /// What the cells must keep for this format: the text rows only count
+    /// the neighbours (a sixth of the memory of the table's rows).
+    pub fn keep(self) -> Keep {
+        match self {
+            CellsFormat::Text => Keep::Counts,
+            CellsFormat::Table | CellsFormat::Csv => Keep::Neighbours,
+            CellsFormat::Json => Keep::Areas,
+        }
+    }
 }
 
 /// Which rows a file holds, as its header says.
@@ -238,7 +250,7 @@ pub fn write_parts(
     which: Parts,
 ) -> Result<(), PartsError> {
     let n = points.len();
-    let with_areas = format == CellsFormat::Json;
+    let keep = format.keep();
     let count = match which {
         Parts::Streamed => parts_for(n),
         Parts::Block { count, .. } => count,
@@ -247,13 +259,13 @@ pub fn write_parts(
         Some(sides) => {
             let partition = PeriodicPartition::new(points, sides, count)?;
             write_each(out, source, n, format, which, partition.len(), |k| {
-                partition.cells(k, arithmetic, with_areas).map(|p| p.cells)
+                partition.cells(k, arithmetic, keep).map(|p| p.cells)
             })
         }
         None => {
             let partition = Partition::new(&points, count)?;
             write_each(out, source, n, format, which, partition.len(), |k| {
-                partition.cells(k, arithmetic, with_areas)
+                partition.cells(k, arithmetic, keep)
             })
         }
     }
@@ -323,7 +335,12 @@ fn format_row<R: CellRows + ?Sized>(
             let gap = if csv { ',' } else { ' ' };
             let mut neighbours = NEIGHBOURS.take();
             neighbours.clear();
-            let volume = rows.row(r, &mut |j, _| neighbours.push(j));
+            let (volume, count) = if format == CellsFormat::Text {
+                rows.counted(r)
+            } else {
+                let volume = rows.row(r, &mut |j, _| neighbours.push(j));
+                (volume, neighbours.len())
+            };
             let mut int = itoa::Buffer::new();
             text.push_str(int.format(i));
             text.push(gap);
@@ -334,7 +351,7 @@ fn format_row<R: CellRows + ?Sized>(
                 None => text.push_str("inf"),
             }
             text.push(gap);
-            text.push_str(int.format(neighbours.len()));
+            text.push_str(int.format(count));
             if format != CellsFormat::Text {
                 for (k, &j) in neighbours.iter().enumerate() {
                     text.push(if csv && k == 0 { ',' } else { ' ' });

@@ -10,7 +10,7 @@
 
 use super::parts::laguerre_by_parts;
 use super::periodic::periodic_laguerre_table;
-use super::{Cell, CellTable, VoronoiError};
+use super::{Cell, CellTable, Keep, VoronoiError};
 use crate::geom::vector::Vec3;
 
 /// The cells of all spheres, in input order, and which have none.
@@ -36,7 +36,10 @@ fn weights(points: &[Vec3], radii: &[f64]) -> Result<Vec<f64>, VoronoiError> {
 /// negative).
 pub fn laguerre_cells(points: &[Vec3], radii: &[f64]) -> Result<LaguerreCells, VoronoiError> {
     Ok(LaguerreCells::from(laguerre_table(
-        points, radii, None, true,
+        points,
+        radii,
+        None,
+        Keep::Areas,
     )?))
 }
 
@@ -52,23 +55,23 @@ pub fn periodic_laguerre_cells(
         points,
         radii,
         Some(sides),
-        true,
+        Keep::Areas,
     )?))
 }
 
 /// The Laguerre cells as a flat table (what `vorocage voronoi --radii`
 /// writes), in open space or the periodic box [0, sides), in spatial parts
-/// as Voronoi cells are; facet areas kept only `with_areas`.
+/// as Voronoi cells are; keeping what `keep` says.
 pub fn laguerre_table(
     points: &[Vec3],
     radii: &[f64],
     sides: Option<[f64; 3]>,
-    with_areas: bool,
+    keep: Keep,
 ) -> Result<CellTable, VoronoiError> {
     let weights = weights(points, radii)?;
     match sides {
-        Some(l) => periodic_laguerre_table(points.to_vec(), weights, l, with_areas),
-        None => laguerre_by_parts(points.to_vec(), weights, with_areas),
+        Some(l) => periodic_laguerre_table(points.to_vec(), weights, l, keep),
+        None => laguerre_by_parts(points.to_vec(), weights, keep),
     }
 }
 

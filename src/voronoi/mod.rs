@@ -19,7 +19,7 @@ pub use periodic::{periodic_cells, periodic_cells_with, periodic_table, Periodic
 pub use planar::{
     periodic_parallelogram_cells, periodic_planar_cells, planar_cells, planar_cells_with_polygons,
 };
-pub use table::{CellRows, CellTable};
+pub use table::{CellRows, CellTable, Keep};
 pub use triclinic::{triclinic_cells, triclinic_laguerre_cells, Triclinic};
 
 use crate::delaunay::{describe_problem, DelaunayError};

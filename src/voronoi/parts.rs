@@ -23,7 +23,7 @@
 //! blocks of a job array ([`Partition::cells`] of one part) or in one piece.
 
 use super::cells::{Scratch, StarSummary, Voronoi3};
-use super::table::{pieces, CellRows, CellTable, Piece};
+use super::table::{pieces, CellRows, CellTable, Keep, Piece};
 use super::VoronoiError;
 use crate::delaunay::{Delaunay3, DelaunayError, INFINITE};
 use crate::geom::hilbert::hilbert_order;
@@ -49,37 +49,31 @@ pub fn parts_for(n: usize) -> usize {
     }
 }
 
-/// All cells of `points` (facet areas only `with_areas`), computed in
+/// All cells of `points` (keeping what `keep` says), computed in
 /// [`parts_for`] parts. `phase(name)` is called as phases end.
 pub fn cells_by_parts(
     points: Vec<Vec3>,
     arithmetic: Arithmetic,
-    with_areas: bool,
+    keep: Keep,
     phase: &mut dyn FnMut(&str),
 ) -> Result<CellTable, VoronoiError> {
-    cells_of(points, None, arithmetic, with_areas, phase)
+    cells_of(points, None, arithmetic, keep, phase)
 }
 
 /// [`cells_by_parts`], Laguerre cells with `weights` (w = r^2).
 pub(crate) fn laguerre_by_parts(
     points: Vec<Vec3>,
     weights: Vec<f64>,
-    with_areas: bool,
+    keep: Keep,
 ) -> Result<CellTable, VoronoiError> {
-    cells_of(
-        points,
-        Some(weights),
-        Arithmetic::Exact,
-        with_areas,
-        &mut |_| {},
-    )
+    cells_of(points, Some(weights), Arithmetic::Exact, keep, &mut |_| {})
 }
 
 fn cells_of(
     points: Vec<Vec3>,
     weights: Option<Vec<f64>>,
     arithmetic: Arithmetic,
-    with_areas: bool,
+    keep: Keep,
     phase: &mut dyn FnMut(&str),
 ) -> Result<CellTable, VoronoiError> {
     let n = points.len();
@@ -89,19 +83,19 @@ fn cells_of(
             Some(w) => Delaunay3::regular(points, w)?,
             None => Delaunay3::with_arithmetic(points, arithmetic)?,
         };
-        return Ok(CellTable::new(&Voronoi3::new(&dt), with_areas));
+        return Ok(CellTable::new(&Voronoi3::new(&dt), keep));
     }
     let mut partition = Partition::new(&points, count)?;
     partition.weights = weights.as_deref();
     phase("hull");
     let mut all = Vec::new();
-    let cells = |k| partition.cells(k, arithmetic, with_areas);
+    let cells = |k| partition.cells(k, arithmetic, keep);
     in_batches(partition.len(), cells, |part| {
         all.extend(part.into_pieces());
         Ok::<(), VoronoiError>(())
     })?;
     phase("cells");
-    Ok(CellTable::from_pieces(n, all, with_areas))
+    Ok(CellTable::from_pieces(n, all, keep))
 }
 
 /// Calls `done` with `compute(k)` for k = 0..count in order, computing as
@@ -128,10 +122,10 @@ pub fn in_batches<T: Send, E: From<VoronoiError>>(
 pub fn whole(
     points: Vec<Vec3>,
     arithmetic: Arithmetic,
-    with_areas: bool,
+    keep: Keep,
 ) -> Result<CellTable, VoronoiError> {
     let dt = Delaunay3::with_arithmetic(points, arithmetic)?;
-    Ok(CellTable::new(&Voronoi3::new(&dt), with_areas))
+    Ok(CellTable::new(&Voronoi3::new(&dt), keep))
 }
 
 /// The bounding box of the points and its volume, unless parts cannot be
@@ -167,7 +161,7 @@ pub struct PartCells {
     pieces: Vec<Piece>,
     /// The own points in index order, each with its piece and place in it.
     rows: Vec<(u32, u32, u32)>,
-    with_areas: bool,
+    keep: Keep,
 }
 
 impl<'p> Partition<'p> {
@@ -217,7 +211,7 @@ impl<'p> Partition<'p> {
         &self,
         k: usize,
         arithmetic: Arithmetic,
-        with_areas: bool,
+        keep: Keep,
     ) -> Result<PartCells, VoronoiError> {
         let points = self.points;
         let (own_box, own) = &self.parts[k];
@@ -263,14 +257,14 @@ impl<'p> Partition<'p> {
             self.bbox,
             padded,
             self.spacing,
-            with_areas,
+            keep,
         )?;
-        Ok(PartCells::new(pieces, with_areas))
+        Ok(PartCells::new(pieces, keep))
     }
 }
 
 impl PartCells {
-    pub(crate) fn new(pieces: Vec<Piece>, with_areas: bool) -> PartCells {
+    pub(crate) fn new(pieces: Vec<Piece>, keep: Keep) -> PartCells {
         let mut rows: Vec<(u32, u32, u32)> = pieces
             .iter()
             .enumerate()
@@ -283,11 +277,7 @@ impl PartCells {
             })
             .collect();
         rows.sort_unstable();
-        PartCells {
-            pieces,
-            rows,
-            with_areas,
-        }
+        PartCells { pieces, rows, keep }
     }
 
     /// The pieces, to join the parts into one table.
@@ -307,7 +297,12 @@ impl CellRows for PartCells {
 
     fn row(&self, row: usize, facet: &mut dyn FnMut(u32, Option<f64>)) -> Option<f64> {
         let (_, p, k) = self.rows[row];
-        self.pieces[p as usize].row(k as usize, self.with_areas, facet)
+        self.pieces[p as usize].row(k as usize, self.keep, facet)
+    }
+
+    fn counted(&self, row: usize) -> (Option<f64>, usize) {
+        let (_, p, k) = self.rows[row];
+        self.pieces[p as usize].counted(k as usize)
     }
 }
 
@@ -372,7 +367,7 @@ impl Part<'_> {
         bbox: Aabb,
         padded: Aabb,
         spacing: f64,
-        with_areas: bool,
+        keep: Keep,
     ) -> Result<Vec<Piece>, VoronoiError> {
         let slack = CONTAINMENT_SLACK * PART_MARGIN * spacing;
         let missing = outside(bbox, padded);
@@ -416,7 +411,7 @@ impl Part<'_> {
                     }
                     (!inside.is_empty()).then_some(inside)
                 };
-                pieces(&voronoi, &pending, with_areas, reject)
+                pieces(&voronoi, &pending, keep, reject)
             };
             all.extend(made);
             if failed.is_empty() {
@@ -795,8 +790,8 @@ mod tests {
     /// holds it).
     fn agree(points: Vec<Vec3>) {
         let dt = Delaunay3::new(points.clone()).unwrap();
-        let whole = CellTable::new(&Voronoi3::new(&dt), true);
-        let parts = cells_by_parts(points, Arithmetic::Exact, true, &mut |_| {}).unwrap();
+        let whole = CellTable::new(&Voronoi3::new(&dt), Keep::Areas);
+        let parts = cells_by_parts(points, Arithmetic::Exact, Keep::Areas, &mut |_| {}).unwrap();
         assert_eq!(whole.to_cells(), parts.to_cells());
     }
 
@@ -899,7 +894,7 @@ mod tests {
             .map(|_| [rng.random(), rng.random(), rng.random()])
             .collect();
         let dt = Delaunay3::new(points.clone()).unwrap();
-        let whole = CellTable::new(&Voronoi3::new(&dt), true).to_cells();
+        let whole = CellTable::new(&Voronoi3::new(&dt), Keep::Areas).to_cells();
         for count in [3, 7, 64] {
             let partition = Partition::new(&points, count).unwrap();
             assert_eq!(partition.len(), count);
@@ -907,13 +902,13 @@ mod tests {
             for k in 0..count {
                 all.extend(
                     partition
-                        .cells(k, Arithmetic::Exact, true)
+                        .cells(k, Arithmetic::Exact, Keep::Areas)
                         .unwrap()
                         .into_pieces(),
                 );
             }
             assert_eq!(
-                CellTable::from_pieces(points.len(), all, true).to_cells(),
+                CellTable::from_pieces(points.len(), all, Keep::Areas).to_cells(),
                 whole
             );
         }
@@ -964,7 +959,7 @@ mod tests {
         by_x.sort_by(|&a, &b| points[a][0].total_cmp(&points[b][0]));
         let (a, b) = (by_x[points.len() / 2 - 1], by_x[points.len() / 2 + 1]);
         points[b] = points[a];
-        let e = cells_by_parts(points, Arithmetic::Exact, false, &mut |_| {})
+        let e = cells_by_parts(points, Arithmetic::Exact, Keep::Neighbours, &mut |_| {})
             .err()
             .unwrap();
         let message = e.to_string();

@@ -19,7 +19,7 @@
 
 use super::cells::{Cell, Scratch, StarSummary, Voronoi3};
 use super::parts::{halves, in_batches, parts_for, Aabb, Bins, PartCells};
-use super::table::{pieces, CellTable};
+use super::table::{pieces, CellTable, Keep};
 use super::VoronoiError;
 use crate::delaunay::{Delaunay3, DelaunayError};
 use crate::geom::hilbert::hilbert_order;
@@ -86,7 +86,7 @@ fn periodic_cells_in(
         arithmetic,
         first_margin,
         count,
-        true,
+        Keep::Areas,
     )?;
     Ok(PeriodicCells {
         cells: t.table.to_cells(),
@@ -100,25 +100,16 @@ fn periodic_cells_in(
 
 /// The periodic cells of `points` in the box [0, sides) as a flat table
 /// (what `vorocage voronoi --box` writes), facet areas kept only
-/// `with_areas`: the cells of [`periodic_cells_with`] in a fraction of the
+/// `keep`: the cells of [`periodic_cells_with`] in a fraction of the
 /// memory.
 pub fn periodic_table(
     points: Vec<[f64; 3]>,
     sides: [f64; 3],
     arithmetic: Arithmetic,
-    with_areas: bool,
+    keep: Keep,
 ) -> Result<CellTable, VoronoiError> {
     let count = parts_for(points.len());
-    Ok(periodic_table_in(
-        points,
-        None,
-        sides,
-        arithmetic,
-        FIRST_MARGIN,
-        count,
-        with_areas,
-    )?
-    .table)
+    Ok(periodic_table_in(points, None, sides, arithmetic, FIRST_MARGIN, count, keep)?.table)
 }
 
 /// The periodic Laguerre cells of spheres at `points` with weights
@@ -127,7 +118,7 @@ pub(crate) fn periodic_laguerre_table(
     points: Vec<[f64; 3]>,
     weights: Vec<f64>,
     sides: [f64; 3],
-    with_areas: bool,
+    keep: Keep,
 ) -> Result<CellTable, VoronoiError> {
     let count = parts_for(points.len());
     let t = periodic_table_in(
@@ -137,13 +128,13 @@ pub(crate) fn periodic_laguerre_table(
         Arithmetic::Exact,
         FIRST_MARGIN,
         count,
-        with_areas,
+        keep,
     )?;
     Ok(t.table)
 }
 
 /// The cells of [`periodic_cells_in`] as a table (Laguerre cells with
-/// `weights`), facet areas kept only `with_areas`.
+/// `weights`), keeping what `keep` says.
 fn periodic_table_in(
     points: Vec<[f64; 3]>,
     weights: Option<Vec<f64>>,
@@ -151,7 +142,7 @@ fn periodic_table_in(
     arithmetic: Arithmetic,
     first_margin: f64,
     count: usize,
-    with_areas: bool,
+    keep: Keep,
 ) -> Result<PeriodicTable, VoronoiError> {
     let n = points.len();
     let mut partition = PeriodicPartition::new(points, sides, count)?.first_margin(first_margin);
@@ -160,7 +151,7 @@ fn periodic_table_in(
     }
     let (mut margin, mut ghosts, mut local_rounds) = (0.0f64, 0, 0);
     let mut all = Vec::new();
-    let cells = |k| partition.cells(k, arithmetic, with_areas);
+    let cells = |k| partition.cells(k, arithmetic, keep);
     in_batches(partition.len(), cells, |part: PeriodicPart| {
         all.extend(part.cells.into_pieces());
         margin = margin.max(part.margin);
@@ -169,7 +160,7 @@ fn periodic_table_in(
         Ok::<(), VoronoiError>(())
     })?;
     Ok(PeriodicTable {
-        table: CellTable::from_pieces(n, all, with_areas),
+        table: CellTable::from_pieces(n, all, keep),
         points: partition.wrapped,
         margin,
         ghosts,
@@ -280,7 +271,7 @@ impl PeriodicPartition {
         &self,
         k: usize,
         arithmetic: Arithmetic,
-        with_areas: bool,
+        keep: Keep,
     ) -> Result<PeriodicPart, VoronoiError> {
         let (own_box, own) = &self.parts[k];
         part_cells(
@@ -294,7 +285,7 @@ impl PeriodicPartition {
             self.spacing,
             self.rounded,
             arithmetic,
-            with_areas,
+            keep,
         )
     }
 }
@@ -331,7 +322,7 @@ struct PeriodicTable {
 /// The periodic cells of the points `own` (indices into `wrapped`), which
 /// fill `own_box` inside the periodic box: the own points and every image
 /// within `margin` of the box are triangulated and completed as the module
-/// explains (facet areas kept only `with_areas`). Zero facets are decided
+/// explains (keeping what `keep` says). Zero facets are decided
 /// by area when the set's images are `rounded`, or once an image found
 /// here is.
 #[allow(clippy::too_many_arguments)]
@@ -346,7 +337,7 @@ fn part_cells(
     spacing: f64,
     mut rounded: bool,
     arithmetic: Arithmetic,
-    with_areas: bool,
+    keep: Keep,
 ) -> Result<PeriodicPart, VoronoiError> {
     let padded = |m: f64| [own_box[0].map(|x| x - m), own_box[1].map(|x| x + m)];
     let mut is_own = vec![false; wrapped.len()];
@@ -409,7 +400,7 @@ fn part_cells(
             let complete = inside(&padded_now) || regions.iter().any(inside);
             (!complete).then_some([s.sphere_lo, s.sphere_hi])
         };
-        let (made, left) = pieces(&voronoi, &pending, with_areas, reject);
+        let (made, left) = pieces(&voronoi, &pending, keep, reject);
         done.extend(made);
         let (still, failed): (Vec<u32>, Vec<Aabb>) = left.into_iter().unzip();
         pending = still;
@@ -470,7 +461,7 @@ fn part_cells(
         .map_err(|e| rename(e, &origin_of))?;
     }
     Ok(PeriodicPart {
-        cells: PartCells::new(done, with_areas),
+        cells: PartCells::new(done, keep),
         margin,
         ghosts: origin_of.len() - own.len(),
         local_rounds,

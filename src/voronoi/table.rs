@@ -6,6 +6,17 @@ use super::cells::{Cell, Facet, Scratch, StarSummary, Voronoi3};
 use crate::voronoi::tuning::PIECE;
 use rayon::prelude::*;
 
+/// What a table of cells keeps besides the volumes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Keep {
+    /// How many neighbours each cell has (its rows list none).
+    Counts,
+    /// The neighbours.
+    Neighbours,
+    /// The neighbours and the facets' areas.
+    Areas,
+}
+
 /// Cells of a run of vertices, in the order they were computed.
 pub(crate) struct Piece {
     /// The point each cell belongs to.
@@ -14,6 +25,7 @@ pub(crate) struct Piece {
     volumes: Vec<f64>,
     /// Facets of cell k are `starts[k]..starts[k + 1]`.
     starts: Vec<u32>,
+    /// Empty when only counts are kept.
     neighbours: Vec<u32>,
     /// Empty unless areas were asked for.
     areas: Vec<f64>,
@@ -24,7 +36,7 @@ pub struct CellTable {
     pieces: Vec<Piece>,
     /// Per point: its piece and its position in it.
     at: Vec<(u32, u32)>,
-    with_areas: bool,
+    keep: Keep,
 }
 
 /// One cell of a [`CellTable`].
@@ -47,7 +59,7 @@ pub struct CellRef<'t> {
 pub(crate) fn pieces<F: Send>(
     voronoi: &Voronoi3,
     which: &[u32],
-    with_areas: bool,
+    keep: Keep,
     reject: impl Fn(u32, &StarSummary, &Scratch) -> Option<F> + Sync,
 ) -> (Vec<Piece>, Vec<(u32, F)>) {
     let scratches = Scratch::per_thread();
@@ -61,9 +73,17 @@ pub(crate) fn pieces<F: Send>(
                 starts: Vec::with_capacity(chunk.len() + 1),
                 // Random points have 15.5 neighbours on average: room for
                 // 17 avoids regrowing (and the heap holes regrowth leaves).
-                neighbours: Vec::with_capacity(17 * chunk.len()),
-                areas: Vec::with_capacity(if with_areas { 17 * chunk.len() } else { 0 }),
+                neighbours: Vec::with_capacity(match keep {
+                    Keep::Counts => 0,
+                    _ => 17 * chunk.len(),
+                }),
+                areas: Vec::with_capacity(match keep {
+                    Keep::Areas => 17 * chunk.len(),
+                    _ => 0,
+                }),
             };
+            // Facets so far, kept or only counted.
+            let mut facets = 0;
             let mut left = Vec::new();
             // The current cell's facet areas.
             let mut areas = Vec::new();
@@ -71,8 +91,12 @@ pub(crate) fn pieces<F: Send>(
             for &i in chunk {
                 let start = piece.neighbours.len();
                 areas.clear();
+                let mut count = 0;
                 let summary = voronoi.visit(i, scratch, |j, area| {
-                    piece.neighbours.push(j);
+                    count += 1;
+                    if keep != Keep::Counts {
+                        piece.neighbours.push(j);
+                    }
                     areas.push(area);
                 });
                 if let Some(why) = reject(i, &summary, scratch) {
@@ -80,12 +104,13 @@ pub(crate) fn pieces<F: Send>(
                     left.push((i, why));
                     continue;
                 }
-                if with_areas {
+                if keep == Keep::Areas {
                     piece.areas.extend(&areas);
                 }
+                facets += count;
                 piece.points.push(voronoi.name(i));
                 piece.volumes.push(summary.volume.unwrap_or(f64::INFINITY));
-                piece.starts.push(piece.neighbours.len() as u32);
+                piece.starts.push(facets);
             }
             piece.neighbours.shrink_to_fit();
             piece.areas.shrink_to_fit();
@@ -110,17 +135,33 @@ impl Piece {
     }
 
     /// Volume of cell `k` of the piece (`None` when unbounded); calls
-    /// `facet(neighbour, area)` per facet, areas when `with_areas`.
+    /// `facet(neighbour, area)` per kept facet, areas when kept.
     pub(crate) fn row(
         &self,
         k: usize,
-        with_areas: bool,
+        keep: Keep,
         facet: &mut dyn FnMut(u32, Option<f64>),
     ) -> Option<f64> {
-        let range = self.starts[k] as usize..self.starts[k + 1] as usize;
-        for f in range {
-            facet(self.neighbours[f], with_areas.then(|| self.areas[f]));
+        if keep != Keep::Counts {
+            for f in self.starts[k] as usize..self.starts[k + 1] as usize {
+                facet(
+                    self.neighbours[f],
+                    (keep == Keep::Areas).then(|| self.areas[f]),
+                );
+            }
         }
+        self.volume(k)
+    }
+
+    /// Volume (`None` when unbounded) and neighbour count of cell `k`.
+    pub(crate) fn counted(&self, k: usize) -> (Option<f64>, usize) {
+        (
+            self.volume(k),
+            (self.starts[k + 1] - self.starts[k]) as usize,
+        )
+    }
+
+    fn volume(&self, k: usize) -> Option<f64> {
         let volume = self.volumes[k];
         volume.is_finite().then_some(volume)
     }
@@ -128,18 +169,18 @@ impl Piece {
 
 impl CellTable {
     /// All cells of `voronoi`'s triangulation, in parallel; facet areas kept
-    /// only `with_areas`. The cells are exactly those of [`Voronoi3::cell`].
-    pub fn new(voronoi: &Voronoi3, with_areas: bool) -> CellTable {
+    /// only `keep`. The cells are exactly those of [`Voronoi3::cell`].
+    pub fn new(voronoi: &Voronoi3, keep: Keep) -> CellTable {
         let dt = voronoi.triangulation();
         let n = dt.points().len();
         let mut all: Vec<u32> = (0..n as u32).collect();
         all.sort_unstable_by_key(|&i| dt.vertex_cell(i));
-        let (pieces, _) = pieces(voronoi, &all, with_areas, |_, _, _| None::<()>);
-        CellTable::from_pieces(n, pieces, with_areas)
+        let (pieces, _) = pieces(voronoi, &all, keep, |_, _, _| None::<()>);
+        CellTable::from_pieces(n, pieces, keep)
     }
 
     /// The table of `n` points whose cells are all in `pieces`, once each.
-    pub(crate) fn from_pieces(n: usize, pieces: Vec<Piece>, with_areas: bool) -> CellTable {
+    pub(crate) fn from_pieces(n: usize, pieces: Vec<Piece>, keep: Keep) -> CellTable {
         let mut at = vec![(u32::MAX, 0); n];
         for (p, piece) in pieces.iter().enumerate() {
             for (k, &i) in piece.points.iter().enumerate() {
@@ -148,11 +189,7 @@ impl CellTable {
             }
         }
         assert!(at.iter().all(|a| a.0 != u32::MAX), "a point has no cell");
-        CellTable {
-            pieces,
-            at,
-            with_areas,
-        }
+        CellTable { pieces, at, keep }
     }
 
     /// The cells one by one (facet areas infinite when the table holds
@@ -182,18 +219,23 @@ impl CellTable {
         self.at.is_empty()
     }
 
-    /// The cell of vertex `i`.
+    /// The cell of vertex `i` (no neighbours when the table keeps counts).
     pub fn cell(&self, i: usize) -> CellRef<'_> {
-        let (p, k) = self.at[i];
-        let piece = &self.pieces[p as usize];
-        let k = k as usize;
-        let range = piece.starts[k] as usize..piece.starts[k + 1] as usize;
-        let volume = piece.volumes[k];
+        let (piece, k) = self.piece_of(i);
+        let range = match self.keep {
+            Keep::Counts => 0..0,
+            _ => piece.starts[k] as usize..piece.starts[k + 1] as usize,
+        };
         CellRef {
-            volume: volume.is_finite().then_some(volume),
+            volume: piece.volume(k),
             neighbours: &piece.neighbours[range.clone()],
-            areas: self.with_areas.then(|| &piece.areas[range]),
+            areas: (self.keep == Keep::Areas).then(|| &piece.areas[range]),
         }
+    }
+
+    fn piece_of(&self, i: usize) -> (&Piece, usize) {
+        let (p, k) = self.at[i];
+        (&self.pieces[p as usize], k as usize)
     }
 
     /// Heap bytes held.
@@ -226,8 +268,15 @@ pub trait CellRows: Sync {
         row
     }
     /// Volume (`None` when unbounded) of cell `i`; calls `facet(neighbour,
-    /// area)` for each facet, the area `None` when the rows hold none.
+    /// area)` for each facet, the area `None` when the rows hold none (and
+    /// no facet when they keep only counts).
     fn row(&self, i: usize, facet: &mut dyn FnMut(u32, Option<f64>)) -> Option<f64>;
+    /// Volume and neighbour count of cell `i`, whatever the rows keep.
+    fn counted(&self, i: usize) -> (Option<f64>, usize) {
+        let mut count = 0;
+        let volume = self.row(i, &mut |_, _| count += 1);
+        (volume, count)
+    }
 }
 
 impl CellRows for CellTable {
@@ -236,11 +285,13 @@ impl CellRows for CellTable {
     }
 
     fn row(&self, i: usize, facet: &mut dyn FnMut(u32, Option<f64>)) -> Option<f64> {
-        let c = self.cell(i);
-        for (k, &j) in c.neighbours.iter().enumerate() {
-            facet(j, c.areas.map(|a| a[k]));
-        }
-        c.volume
+        let (piece, k) = self.piece_of(i);
+        piece.row(k, self.keep, facet)
+    }
+
+    fn counted(&self, i: usize) -> (Option<f64>, usize) {
+        let (piece, k) = self.piece_of(i);
+        piece.counted(k)
     }
 }
 
@@ -283,23 +334,30 @@ mod tests {
         let voronoi = Voronoi3::new(&dt);
         let all: Vec<u32> = (0..dt.points().len() as u32).collect();
         let cells = voronoi.cells(&all);
-        for with_areas in [false, true] {
-            let table = CellTable::new(&voronoi, with_areas);
+        for keep in [Keep::Counts, Keep::Neighbours, Keep::Areas] {
+            let table = CellTable::new(&voronoi, keep);
             assert_eq!(table.len(), cells.len());
             for (i, cell) in cells.iter().enumerate() {
                 let row = table.cell(i);
                 assert_eq!(row.volume, cell.volume);
-                let neighbours: Vec<u32> = cell.facets.iter().map(|f| f.neighbour).collect();
+                assert_eq!(table.counted(i), (cell.volume, cell.facets.len()));
+                let mut neighbours: Vec<u32> = cell.facets.iter().map(|f| f.neighbour).collect();
+                if keep == Keep::Counts {
+                    neighbours.clear();
+                }
                 assert_eq!(row.neighbours, &neighbours[..]);
+                let mut listed = Vec::new();
+                assert_eq!(table.row(i, &mut |j, _| listed.push(j)), cell.volume);
+                assert_eq!(listed, neighbours);
                 let areas: Vec<f64> = cell.facets.iter().map(|f| f.area).collect();
-                assert_eq!(row.areas, with_areas.then_some(&areas[..]));
+                assert_eq!(row.areas, (keep == Keep::Areas).then_some(&areas[..]));
             }
         }
         // Back to cells, and small facets counted as zero as periodic cells
         // with rounded images do.
-        assert_eq!(CellTable::new(&voronoi, true).to_cells(), cells);
+        assert_eq!(CellTable::new(&voronoi, Keep::Areas).to_cells(), cells);
         let relative = 0.05;
-        let coarse = CellTable::new(&Voronoi3::new(&dt).zero_below(relative), true);
+        let coarse = CellTable::new(&Voronoi3::new(&dt).zero_below(relative), Keep::Areas);
         let filtered: Vec<Cell> = cells
             .iter()
             .enumerate()

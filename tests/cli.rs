@@ -381,6 +381,28 @@ fn blocks_join_into_the_file_of_one_run() {
             assert!(ok, "{err}");
             blocks.push(path.to_str().unwrap().to_string());
         }
+        // Text rows count the neighbours they no longer keep: the table's
+        // rows cut after the count, whole and block by block.
+        let cut = |table: &str| -> Vec<String> {
+            let rows = table.lines().filter(|l| !l.starts_with('#'));
+            rows.map(|l| l.split(' ').take(3).collect::<Vec<_>>().join(" "))
+                .collect()
+        };
+        let text_rows = |text: &str| -> Vec<String> {
+            let rows = text.lines().filter(|l| !l.starts_with('#'));
+            rows.map(String::from).collect()
+        };
+        let mut text_args = args.clone();
+        text_args[3] = "text";
+        let (ok, text, err) = vorocage(&text_args);
+        assert!(ok, "{err}");
+        assert_eq!(text_rows(&text), cut(&whole), "{name} {periodic:?}");
+        let mut block = text_args.clone();
+        block.extend(["--block", "2/4"]);
+        let (ok, text, err) = vorocage(&block);
+        assert!(ok, "{err}");
+        let table = std::fs::read_to_string(&blocks[1]).unwrap();
+        assert_eq!(text_rows(&text), cut(&table), "{name} {periodic:?}");
         let given = [&blocks[2], &blocks[0], &blocks[3], &blocks[1]];
         let mut merge = vec!["merge-cells"];
         merge.extend(given.iter().map(|b| b.as_str()));

@@ -66,6 +66,9 @@ pub struct Voronoi3<'a> {
     /// When positive: facets of area at most this times |p_j - p_i|^2 are
     /// zero, by the computed area alone (see [`zero_below`](Self::zero_below)).
     zero_below: f64,
+    /// The largest weight of any point that could cut a cell: the
+    /// triangulation's own, or the whole set's when it holds a part.
+    heaviest: f64,
 }
 
 /// Buffers reused from one cell to the next (one per thread).
@@ -176,6 +179,7 @@ impl<'a> Voronoi3<'a> {
             dt,
             names: None,
             zero_below: 0.0,
+            heaviest: dt.max_weight(),
         }
     }
 
@@ -187,6 +191,7 @@ impl<'a> Voronoi3<'a> {
             dt,
             names: Some(names),
             zero_below: 0.0,
+            heaviest: dt.max_weight(),
         }
     }
 
@@ -198,6 +203,14 @@ impl<'a> Voronoi3<'a> {
     /// (up to the rounding of an area at the threshold itself).
     pub(crate) fn zero_below(mut self, relative: f64) -> Self {
         self.zero_below = relative;
+        self
+    }
+
+    /// The diagram of a part of a weighted set whose heaviest point has
+    /// weight `heaviest`: the spheres of [`StarSummary`] reach as far as
+    /// that point could cut a cell from, though it is not in the part.
+    pub(crate) fn heaviest(mut self, heaviest: f64) -> Self {
+        self.heaviest = self.heaviest.max(heaviest);
         self
     }
 
@@ -306,7 +319,7 @@ impl<'a> Voronoi3<'a> {
         // pi_c = |c - p_i|^2 - w_i only within sqrt(pi_c + w_q) of it: the
         // spheres' radii take the largest weight.
         let reach = match self.dt.weights() {
-            Some(w) => self.dt.max_weight() - w[i as usize],
+            Some(w) => self.heaviest - w[i as usize],
             None => 0.0,
         };
         self.start_star(i, s);
@@ -487,14 +500,7 @@ impl<'a> Voronoi3<'a> {
         let mask = s.recent.len() - 1;
         let entry = &mut s.recent[c as usize & mask];
         if entry.0 != c {
-            // In the canonical order: the rounding then does not depend on
-            // the order the cell lists its vertices in.
-            let mut v = self.dt.mesh().vertices(c);
-            for (a, b) in [(0, 1), (2, 3), (0, 2), (1, 3), (1, 2)] {
-                if self.before(v[b], v[a]) {
-                    v.swap(a, b);
-                }
-            }
+            let v = self.canonical_vertices(c);
             let q = v.map(|w| self.dt.point(w));
             let centre = match self.dt.weights() {
                 Some(weights) => orthocentre(q, v.map(|w| weights[w as usize])),
@@ -503,6 +509,49 @@ impl<'a> Voronoi3<'a> {
             *entry = (c, centre);
         }
         entry.1
+    }
+
+    /// The vertices of cell `c` in the canonical order: the rounding of its
+    /// centre then does not depend on the order the cell lists them in.
+    #[inline(always)]
+    fn canonical_vertices(&self, c: u32) -> [u32; 4] {
+        let mut v = self.dt.mesh().vertices(c);
+        for (a, b) in [(0, 1), (2, 3), (0, 2), (1, 3), (1, 2)] {
+            if self.before(v[b], v[a]) {
+                v.swap(a, b);
+            }
+        }
+        v
+    }
+
+    /// The cells around the finite edge (i, j) of a bounded cell in the
+    /// order [`ring_area`](Self::ring_area) fans their centres: from the
+    /// cell leaving the first link vertex in the canonical order, towards
+    /// the earlier of its two neighbours.
+    fn canonical_ring(&self, i: u32, j: u32, start: u32) -> Vec<u32> {
+        let (mut cells, mut links) = (Vec::new(), Vec::new());
+        self.ring(i, j, start, |c, _, a, _| {
+            cells.push(c);
+            links.push(a);
+        });
+        let n = links.len();
+        let first = (1..n).fold(0, |f, k| {
+            if self.before(links[k], links[f]) {
+                k
+            } else {
+                f
+            }
+        });
+        let (after, before) = ((first + 1) % n, (first + n - 1) % n);
+        if self.before(links[after], links[before]) {
+            cells.rotate_left(first);
+        } else {
+            // Cells first - 1, first - 2, ...: the cell that ends at the
+            // first link vertex leads.
+            cells.rotate_left(before + 1);
+            cells.reverse();
+        }
+        cells
     }
 
     /// The volume of the bounded Laguerre cell of `i`, after `visit`, from
@@ -519,14 +568,20 @@ impl<'a> Voronoi3<'a> {
         use num_traits::Zero;
         let weights = self.dt.weights().expect("a regular triangulation");
         let mesh = self.dt.mesh();
-        let rings: Vec<Vec<u32>> = s
-            .edges
+        // The facets in the canonical order, each fanned from its canonical
+        // first cell, the apex the first of them all: the same terms in the
+        // same order in every triangulation that holds the star.
+        let mut edges = s.edges.clone();
+        edges.sort_by(|&(v, _), &(w, _)| {
+            if self.before(v, w) {
+                std::cmp::Ordering::Less
+            } else {
+                std::cmp::Ordering::Greater
+            }
+        });
+        let rings: Vec<Vec<u32>> = edges
             .iter()
-            .map(|&(j, start)| {
-                let mut ring = Vec::new();
-                self.ring(i, j, start, |c, _, _, _| ring.push(c));
-                ring
-            })
+            .map(|&(j, start)| self.canonical_ring(i, j, start))
             .collect();
         let mut cells: Vec<u32> = rings.iter().flatten().copied().collect();
         cells.sort_unstable();
@@ -539,7 +594,7 @@ impl<'a> Voronoi3<'a> {
         let weight = |v: u32| scaled_integer(weights[v as usize], 2 * low);
         // The orthocentre of cell c as numerators over one denominator.
         let centre = |c: u32| -> ([BigInt; 3], BigInt) {
-            let v = mesh.vertices(c);
+            let v = self.canonical_vertices(c);
             let (a, w0) = (point(v[0]), weight(v[0]));
             let from_a = |k: usize| {
                 let p = point(v[k]);

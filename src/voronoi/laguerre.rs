@@ -262,6 +262,33 @@ mod tests {
         assert!(equal.cells == voronoi.cells);
     }
 
+    /// A cell is the same to the last bit whatever else the triangulation
+    /// holds: small cells too, whose volumes come from exact orthocentres.
+    /// The spheres alone and beside a far copy of themselves make other
+    /// cell numbers and other walks around each point.
+    #[test]
+    fn small_cells_are_the_same_in_any_triangulation() {
+        let mut rng = ChaCha8Rng::seed_from_u64(34);
+        let n = 3000;
+        let points: Vec<Vec3> = (0..n)
+            .map(|_| [0, 1, 2].map(|_| 10.0 * rng.random::<f64>()))
+            .collect();
+        let radii: Vec<f64> = (0..n).map(|_| rng.random::<f64>()).collect();
+        let alone = laguerre_cells(&points, &radii).unwrap();
+        let mut more = points.clone();
+        more.extend(points.iter().map(|p| [p[0] + 1000.0, p[1], p[2]]));
+        let beside = laguerre_cells(&more, &[radii.clone(), radii.clone()].concat()).unwrap();
+        let inside = |p: &Vec3| p.iter().all(|&x| (2.0..8.0).contains(&x));
+        let small = (0..n)
+            .filter(|&i| inside(&points[i]))
+            .filter(|&i| alone.cells[i].volume.is_some_and(|v| v > 0.0 && v < 1e-3))
+            .count();
+        assert!(small > 10, "{small} small cells");
+        for i in (0..n).filter(|&i| inside(&points[i])) {
+            assert_eq!(alone.cells[i], beside.cells[i], "cell {i}");
+        }
+    }
+
     #[test]
     fn bad_radii_are_named() {
         let p = vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];

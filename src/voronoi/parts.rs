@@ -373,10 +373,17 @@ impl Part<'_> {
         let missing = outside(bbox, padded);
         let mut pending: Vec<u32> = (0..self.own_count as u32).collect();
         let mut all = Vec::new();
+        // With weights, a left-out point q cuts the cell of p_i at a vertex
+        // c when |c - q|^2 - w_q < |c - p_i|^2 - w_i: within the sphere
+        // about c of squared radius |c - p_i|^2 - w_i + w_q, so the search
+        // reaches as far as the heaviest point could.
+        let weights = self.weights;
+        let weight = |i: u32| weights.map_or(0.0, |w| w[i as usize]);
+        let heaviest = weights.map_or(0.0, |w| w.iter().copied().fold(f64::NEG_INFINITY, f64::max));
         loop {
             let (made, failed) = {
-                let voronoi = Voronoi3::named(dt, &self.names);
-                let present = &self.present;
+                let voronoi = Voronoi3::named(dt, &self.names).heaviest(heaviest);
+                let (present, names) = (&self.present, &self.names);
                 // Refused with the left-out points in (or, to the slack, on)
                 // a sphere of the star.
                 let reject = |i: u32, star: &StarSummary, scratch: &Scratch| {
@@ -391,18 +398,23 @@ impl Part<'_> {
                         return None;
                     }
                     let mut inside = Vec::new();
+                    let own = weight(names[i as usize]);
                     for (c, r) in voronoi.star_spheres(i, scratch) {
+                        let power = r * r - own;
+                        let radius = |w: f64| (power + w).max(0.0).sqrt();
+                        let farthest = radius(heaviest);
                         for m in &missing {
-                            if distance(&c, m) > r + slack {
+                            if distance(&c, m) > farthest + slack {
                                 continue;
                             }
                             let reach = [
-                                [0, 1, 2].map(|k| (c[k] - r - slack).max(m[0][k])),
-                                [0, 1, 2].map(|k| (c[k] + r + slack).min(m[1][k])),
+                                [0, 1, 2].map(|k| (c[k] - farthest - slack).max(m[0][k])),
+                                [0, 1, 2].map(|k| (c[k] + farthest + slack).min(m[1][k])),
                             ];
-                            bins.each_in(points, &reach, &c, r + slack, |j| {
+                            bins.each_in(points, &reach, &c, farthest + slack, |j| {
                                 if !present[j as usize]
-                                    && norm2(&sub(&points[j as usize], &c)).sqrt() <= r + slack
+                                    && norm2(&sub(&points[j as usize], &c)).sqrt()
+                                        <= radius(weight(j)) + slack
                                 {
                                     inside.push(j);
                                 }
@@ -912,6 +924,42 @@ mod tests {
                 whole
             );
         }
+    }
+
+    /// Laguerre cells in parts are those of one regular triangulation when
+    /// a heavy sphere outside a part's padded box cuts into its cells: the
+    /// part's search reaches as far as the heaviest sphere of the set could,
+    /// not only its own.
+    #[test]
+    fn a_heavy_sphere_beyond_the_margin_is_found() {
+        let mut rng = ChaCha8Rng::seed_from_u64(22);
+        let mut points: Vec<Vec3> = (0..4000)
+            .map(|_| [0; 3].map(|_| 16.0 * rng.random::<f64>()))
+            .collect();
+        let mut weights: Vec<f64> = (0..4000).map(|_| 0.01 * rng.random::<f64>()).collect();
+        // Radius 6 at 14 on every axis, outside the padded box of the part
+        // below the cut at 8 (a margin of 2.5, whichever axis is cut): its
+        // power cell reaches to about 8 along the axis, into that part's
+        // own cells.
+        points.push([14.0; 3]);
+        weights.push(36.0);
+        let dt = Delaunay3::regular(points.clone(), weights.clone()).unwrap();
+        let whole = CellTable::new(&Voronoi3::new(&dt), Keep::Areas).to_cells();
+        let mut partition = Partition::new(&points, 2).unwrap();
+        partition.weights = Some(&weights);
+        let margin = PART_MARGIN * partition.spacing;
+        assert!(partition
+            .parts
+            .iter()
+            .any(|(b, _)| (0..3).any(|k| b[1][k] + margin < 14.0)));
+        let mut all = Vec::new();
+        for k in 0..2 {
+            let part = partition.cells(k, Arithmetic::Exact, Keep::Areas).unwrap();
+            all.extend(part.into_pieces());
+        }
+        let parts = CellTable::from_pieces(points.len(), all, Keep::Areas).to_cells();
+        let differ = (0..points.len()).find(|&i| parts[i] != whole[i]);
+        assert_eq!(differ, None);
     }
 
     #[test]

@@ -370,6 +370,7 @@ fn part_cells(
         None => Delaunay3::with_arithmetic(all, arithmetic),
     }
     .map_err(|e| rename(e, &origin_of))?;
+    let heaviest = weights.map_or(0.0, |w| w.iter().copied().fold(f64::NEG_INFINITY, f64::max));
     let mut done = Vec::new();
     let mut pending: Vec<u32> = (0..own.len() as u32).collect();
     // Boxes beyond the padded box in which every image has been added.
@@ -379,9 +380,11 @@ fn part_cells(
     loop {
         // Cells made while every image is an exact translate keep the exact
         // rule: an image added later is not among their neighbours.
+        // The spheres reach as far as the set's heaviest point could cut.
+        let voronoi = Voronoi3::named(&dt, &origin_of).heaviest(heaviest);
         let voronoi = match rounded {
-            true => Voronoi3::named(&dt, &origin_of).zero_below(ROUNDED_GHOST_AREA),
-            false => Voronoi3::named(&dt, &origin_of),
+            true => voronoi.zero_below(ROUNDED_GHOST_AREA),
+            false => voronoi,
         };
         let slack = CONTAINMENT_SLACK * margin;
         let padded_now = padded(margin);
@@ -776,6 +779,39 @@ mod tests {
         };
         assert!(!neighbours(plus_x).contains(&(minus_x as u32)));
         assert!(!neighbours(minus_x).contains(&(plus_x as u32)));
+    }
+
+    /// Laguerre cells in two parts are those of the whole box when a heavy
+    /// sphere beyond a part's padded box (and its images) cuts into the
+    /// part's cells.
+    #[test]
+    fn a_heavy_sphere_beyond_the_margin_is_found() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(15);
+        let side = 16.0;
+        let mut points: Vec<[f64; 3]> = (0..4000)
+            .map(|_| [0; 3].map(|_| side * rng.random::<f64>()))
+            .collect();
+        let mut weights: Vec<f64> = (0..4000).map(|_| 0.01 * rng.random::<f64>()).collect();
+        // Radius 6 at 12 on every axis, its images at -4 and 28: beyond the
+        // padded box [-2.5, 10.5) of the part below the cut at 8 (whichever
+        // axis is cut), its power cell reaching to about 6 along the axis.
+        points.push([12.0; 3]);
+        weights.push(36.0);
+        let cells = |count: usize| {
+            let partition = PeriodicPartition::new(points.clone(), [side; 3], count)
+                .unwrap()
+                .with_weights(weights.clone());
+            let mut all = Vec::new();
+            for k in 0..partition.len() {
+                let part = partition.cells(k, Arithmetic::Exact, Keep::Areas).unwrap();
+                all.extend(part.cells.into_pieces());
+            }
+            CellTable::from_pieces(points.len(), all, Keep::Areas).to_cells()
+        };
+        let (whole, parts) = (cells(1), cells(2));
+        let differ = (0..points.len()).find(|&i| whole[i] != parts[i]);
+        assert_eq!(differ, None);
     }
 
     #[test]

@@ -391,12 +391,7 @@ impl<'a> Voronoi3<'a> {
         if s.order.windows(2).any(|w| w[0] >> 32 == w[1] >> 32) {
             let facets = &s.facets;
             s.order.sort_by(|&x, &y| {
-                let (v, w) = (facets[x as u32 as usize].0, facets[y as u32 as usize].0);
-                if self.before(v, w) {
-                    std::cmp::Ordering::Less
-                } else {
-                    std::cmp::Ordering::Greater
-                }
+                self.order(facets[x as u32 as usize].0, facets[y as u32 as usize].0)
             });
         }
         let mut volume = 0.0;
@@ -427,17 +422,12 @@ impl<'a> Voronoi3<'a> {
     /// in the same order, from either end of the edge and in any
     /// triangulation.
     fn ring_area(&self, pi: &Vec3, pj: &Vec3, links: &[u32], centres: &[Vec3]) -> f64 {
-        let n = links.len();
-        let mut first = 0;
-        for k in 1..n {
-            if self.before(links[k], links[first]) {
-                first = k;
-            }
-        }
-        let after = if first + 1 == n { 0 } else { first + 1 };
-        let before = if first == 0 { n - 1 } else { first - 1 };
-        // Forward: cells first, first + 1, ...; backward: first - 1, first - 2, ...
-        let forward = self.before(links[after], links[before]);
+        let (first, forward) = self.fan_start(links);
+        let before = if first == 0 {
+            links.len() - 1
+        } else {
+            first - 1
+        };
         let m = midpoint(pi, pj);
         let (head, tail) = centres.split_at(if forward { first } else { before + 1 });
         let sum = if forward {
@@ -534,24 +524,41 @@ impl<'a> Voronoi3<'a> {
             cells.push(c);
             links.push(a);
         });
-        let n = links.len();
-        let first = (1..n).fold(0, |f, k| {
-            if self.before(links[k], links[f]) {
-                k
-            } else {
-                f
-            }
-        });
-        let (after, before) = ((first + 1) % n, (first + n - 1) % n);
-        if self.before(links[after], links[before]) {
-            cells.rotate_left(first);
-        } else {
+        let (first, forward) = self.fan_start(&links);
+        cells.rotate_left(first);
+        if !forward {
             // Cells first - 1, first - 2, ...: the cell that ends at the
             // first link vertex leads.
-            cells.rotate_left(before + 1);
             cells.reverse();
         }
         cells
+    }
+
+    /// Where the canonical fan of a ring starts, cell k running from link
+    /// vertex `links[k]` to `links[k + 1]`: at the first link vertex in the
+    /// canonical order, forward (cells first, first + 1, ...) when its next
+    /// link vertex comes before its previous one, else backward (cells
+    /// first - 1, first - 2, ...).
+    fn fan_start(&self, links: &[u32]) -> (usize, bool) {
+        let n = links.len();
+        let mut first = 0;
+        for k in 1..n {
+            if self.before(links[k], links[first]) {
+                first = k;
+            }
+        }
+        let after = if first + 1 == n { 0 } else { first + 1 };
+        let before = if first == 0 { n - 1 } else { first - 1 };
+        (first, self.before(links[after], links[before]))
+    }
+
+    /// [`before`](Self::before) as an ordering (no two vertices are equal).
+    fn order(&self, v: u32, w: u32) -> std::cmp::Ordering {
+        if self.before(v, w) {
+            std::cmp::Ordering::Less
+        } else {
+            std::cmp::Ordering::Greater
+        }
     }
 
     /// The volume of the bounded Laguerre cell of `i`, after `visit`, from
@@ -572,13 +579,7 @@ impl<'a> Voronoi3<'a> {
         // first cell, the apex the first of them all: the same terms in the
         // same order in every triangulation that holds the star.
         let mut edges = s.edges.clone();
-        edges.sort_by(|&(v, _), &(w, _)| {
-            if self.before(v, w) {
-                std::cmp::Ordering::Less
-            } else {
-                std::cmp::Ordering::Greater
-            }
-        });
+        edges.sort_by(|&(v, _), &(w, _)| self.order(v, w));
         let rings: Vec<Vec<u32>> = edges
             .iter()
             .map(|&(j, start)| self.canonical_ring(i, j, start))

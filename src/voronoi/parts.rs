@@ -86,7 +86,9 @@ fn cells_of(
         return Ok(CellTable::new(&Voronoi3::new(&dt), keep));
     }
     let mut partition = Partition::new(&points, count)?;
-    partition.weights = weights.as_deref();
+    if let Some(w) = &weights {
+        partition = partition.with_weights(w);
+    }
     phase("hull");
     let mut all = Vec::new();
     let cells = |k| partition.cells(k, arithmetic, keep);
@@ -154,6 +156,8 @@ pub struct Partition<'p> {
     /// cell ([`StarSummary`](super::cells::StarSummary)), and hull points
     /// are never hidden.
     weights: Option<&'p [f64]>,
+    /// The largest weight (0 without weights).
+    heaviest: f64,
 }
 
 /// The cells of one part's own points.
@@ -194,7 +198,17 @@ impl<'p> Partition<'p> {
             bbox,
             spacing,
             weights: None,
+            heaviest: 0.0,
         })
+    }
+
+    /// The same points weighted (w = r^2 for spheres): their Laguerre
+    /// cells.
+    pub(crate) fn with_weights(mut self, weights: &'p [f64]) -> Self {
+        assert_eq!(weights.len(), self.points.len(), "a weight per point");
+        self.weights = Some(weights);
+        self.heaviest = heaviest(weights);
+        self
     }
 
     /// How many parts.
@@ -225,6 +239,7 @@ impl<'p> Partition<'p> {
             names: own.clone(),
             present: vec![false; points.len()],
             weights: self.weights,
+            heaviest: self.heaviest,
         };
         for &i in own {
             part.present[i as usize] = true;
@@ -314,8 +329,9 @@ struct Part<'a> {
     names: Vec<u32>,
     /// Per point: whether it is in the triangulation.
     present: Vec<bool>,
-    /// Each point's weight, for Laguerre cells.
+    /// Each point's weight, for Laguerre cells, and the largest.
     weights: Option<&'a [f64]>,
+    heaviest: f64,
 }
 
 impl Part<'_> {
@@ -377,9 +393,8 @@ impl Part<'_> {
         // c when |c - q|^2 - w_q < |c - p_i|^2 - w_i: within the sphere
         // about c of squared radius |c - p_i|^2 - w_i + w_q, so the search
         // reaches as far as the heaviest point could.
-        let weights = self.weights;
+        let (weights, heaviest) = (self.weights, self.heaviest);
         let weight = |i: u32| weights.map_or(0.0, |w| w[i as usize]);
-        let heaviest = weights.map_or(0.0, |w| w.iter().copied().fold(f64::NEG_INFINITY, f64::max));
         loop {
             let (made, failed) = {
                 let voronoi = Voronoi3::named(dt, &self.names).heaviest(heaviest);
@@ -434,6 +449,12 @@ impl Part<'_> {
             self.add(dt, points, more)?;
         }
     }
+}
+
+/// The largest of `weights` (all are squared radii, so at least 0): how far
+/// a sphere left out of a part could reach into its cells.
+pub(crate) fn heaviest(weights: &[f64]) -> f64 {
+    weights.iter().copied().fold(0.0, f64::max)
 }
 
 /// The parts of `bbox` outside `inner`, as (overlapping) boxes.
@@ -945,8 +966,7 @@ mod tests {
         weights.push(36.0);
         let dt = Delaunay3::regular(points.clone(), weights.clone()).unwrap();
         let whole = CellTable::new(&Voronoi3::new(&dt), Keep::Areas).to_cells();
-        let mut partition = Partition::new(&points, 2).unwrap();
-        partition.weights = Some(&weights);
+        let partition = Partition::new(&points, 2).unwrap().with_weights(&weights);
         let margin = PART_MARGIN * partition.spacing;
         assert!(partition
             .parts

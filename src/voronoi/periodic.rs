@@ -18,7 +18,7 @@
 //! margin of its box; the argument above holds box by box.
 
 use super::cells::{Cell, Scratch, StarSummary, Voronoi3};
-use super::parts::{halves, in_batches, parts_for, Aabb, Bins, PartCells};
+use super::parts::{halves, heaviest, in_batches, parts_for, Aabb, Bins, PartCells};
 use super::table::{pieces, CellTable, Keep};
 use super::VoronoiError;
 use crate::delaunay::{Delaunay3, DelaunayError};
@@ -99,9 +99,8 @@ fn periodic_cells_in(
 }
 
 /// The periodic cells of `points` in the box [0, sides) as a flat table
-/// (what `vorocage voronoi --box` writes), facet areas kept only
-/// `keep`: the cells of [`periodic_cells_with`] in a fraction of the
-/// memory.
+/// (what `vorocage voronoi --box` writes), keeping what `keep` says: the
+/// cells of [`periodic_cells_with`] in a fraction of the memory.
 pub fn periodic_table(
     points: Vec<[f64; 3]>,
     sides: [f64; 3],
@@ -181,6 +180,8 @@ pub struct PeriodicPartition {
     first_margin: f64,
     /// Each point's weight, for Laguerre cells (none: Voronoi cells).
     weights: Option<Vec<f64>>,
+    /// The largest weight (0 without weights).
+    heaviest: f64,
     /// Whether some image one box away is a rounded translate: then every
     /// part decides zero facets by [`ROUNDED_GHOST_AREA`] (see
     /// [`rounds_an_image`]).
@@ -238,6 +239,7 @@ impl PeriodicPartition {
             spacing,
             first_margin: FIRST_MARGIN,
             weights: None,
+            heaviest: 0.0,
         })
     }
 
@@ -247,6 +249,7 @@ impl PeriodicPartition {
     /// ([`StarSummary`]).
     pub fn with_weights(mut self, weights: Vec<f64>) -> Self {
         assert_eq!(weights.len(), self.wrapped.len(), "a weight per point");
+        self.heaviest = heaviest(&weights);
         self.weights = Some(weights);
         self
     }
@@ -277,6 +280,7 @@ impl PeriodicPartition {
         part_cells(
             &self.wrapped,
             self.weights.as_deref(),
+            self.heaviest,
             &self.bins,
             self.sides,
             *own_box,
@@ -329,6 +333,7 @@ struct PeriodicTable {
 fn part_cells(
     wrapped: &[Vec3],
     weights: Option<&[f64]>,
+    heaviest: f64,
     bins: &Bins,
     sides: [f64; 3],
     own_box: Aabb,
@@ -370,7 +375,6 @@ fn part_cells(
         None => Delaunay3::with_arithmetic(all, arithmetic),
     }
     .map_err(|e| rename(e, &origin_of))?;
-    let heaviest = weights.map_or(0.0, |w| w.iter().copied().fold(f64::NEG_INFINITY, f64::max));
     let mut done = Vec::new();
     let mut pending: Vec<u32> = (0..own.len() as u32).collect();
     // Boxes beyond the padded box in which every image has been added.
@@ -378,10 +382,10 @@ fn part_cells(
     let mut added: HashSet<(u32, [i32; 3])> = HashSet::new();
     let mut local_rounds = 0;
     loop {
-        // Cells made while every image is an exact translate keep the exact
-        // rule: an image added later is not among their neighbours.
         // The spheres reach as far as the set's heaviest point could cut.
         let voronoi = Voronoi3::named(&dt, &origin_of).heaviest(heaviest);
+        // Cells made while every image is an exact translate keep the exact
+        // rule: an image added later is not among their neighbours.
         let voronoi = match rounded {
             true => voronoi.zero_below(ROUNDED_GHOST_AREA),
             false => voronoi,

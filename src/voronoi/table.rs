@@ -97,7 +97,9 @@ pub(crate) fn pieces<F: Send>(
                     if keep != Keep::Counts {
                         piece.neighbours.push(j);
                     }
-                    areas.push(area);
+                    if keep == Keep::Areas {
+                        areas.push(area);
+                    }
                 });
                 if let Some(why) = reject(i, &summary, scratch) {
                     piece.neighbours.truncate(start);
@@ -168,8 +170,8 @@ impl Piece {
 }
 
 impl CellTable {
-    /// All cells of `voronoi`'s triangulation, in parallel; facet areas kept
-    /// only `keep`. The cells are exactly those of [`Voronoi3::cell`].
+    /// All cells of `voronoi`'s triangulation, in parallel, keeping what
+    /// `keep` says. The cells are exactly those of [`Voronoi3::cell`].
     pub fn new(voronoi: &Voronoi3, keep: Keep) -> CellTable {
         let dt = voronoi.triangulation();
         let n = dt.points().len();

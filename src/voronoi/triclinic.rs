@@ -88,7 +88,7 @@ fn cells_in(
         let w = weights.expect("weighted");
         origin.iter().map(|&i| w[i as usize]).collect()
     };
-    let heaviest = weights.map_or(0.0, |w| w.iter().copied().fold(0.0, f64::max));
+    let heaviest = weights.map_or(0.0, super::parts::heaviest);
     let mut dt = match weights {
         None => Delaunay3::with_arithmetic(all, Arithmetic::Exact),
         Some(_) => Delaunay3::regular(all, weight_of(&origin)),

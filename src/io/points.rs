@@ -180,18 +180,12 @@ fn read_in_blocks<const D: usize>(path: &Path, block: usize) -> Result<Vec<[f64;
     let mut pending: Vec<u8> = Vec::new();
     let mut line = 1;
     loop {
-        let start = pending.len();
-        pending.resize(start + block, 0);
-        let mut got = 0;
-        while start + got < pending.len() {
-            match file.read(&mut pending[start + got..]) {
-                Ok(0) => break,
-                Ok(k) => got += k,
-                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
-                Err(e) => return Err(failed(e)),
-            }
-        }
-        pending.truncate(start + got);
+        // Appended without zeroing a block first (a small file then costs
+        // its own size, not a block).
+        let got = (&mut file)
+            .take(block as u64)
+            .read_to_end(&mut pending)
+            .map_err(failed)?;
         let end = got == 0;
         let cut = match pending.iter().rposition(|&b| b == b'\n') {
             _ if end => pending.len(),

@@ -8,6 +8,10 @@
 #
 #   bash benches/compare.sh [N ...]          (default: 100000 1000000)
 #   REPS=5 bash benches/compare.sh 100000
+#   RADII=0.3:0.2 bash benches/compare.sh    Laguerre cells of spheres with
+#                                            log-normal radii (MEDIAN:SIGMA):
+#                                            CGAL's regular triangulation and
+#                                            voro++'s container_poly
 #
 # Needs validation/bin (bash validation/build.sh) and a release build. Each
 # tool reads the same point file (side N^(1/3), so the mean spacing is 1,
@@ -24,7 +28,14 @@ SIZES=${*:-100000 1000000}
 BIN=validation/bin
 VOROCAGE=target/release/vorocage
 [ -x "$VOROCAGE" ] || cargo build --release --quiet
-for tool in cgal_cells voro_cells; do
+RADII=${RADII:-}
+CGAL=cgal_cells
+SPHERES=()
+if [ -n "$RADII" ]; then
+    CGAL=cgal_laguerre
+    SPHERES=(--radii)
+fi
+for tool in $CGAL voro_cells; do
     [ -x "$BIN/$tool" ] || { echo "missing $BIN/$tool: run bash validation/build.sh" >&2; exit 1; }
 done
 [ -x /usr/bin/time ] || { echo "needs /usr/bin/time (apt-get install time)" >&2; exit 1; }
@@ -51,17 +62,17 @@ run() {
 for n in $SIZES; do
     side=$(awk -v n="$n" 'BEGIN {printf "%.17g", n ^ (1 / 3)}')
     pts="$WORK/u$n.txt"
-    "$VOROCAGE" generate uniform --n "$n" --side "$side" --seed 1 --out "$pts"
+    "$VOROCAGE" generate uniform --n "$n" --side "$side" --seed 1 ${RADII:+--radii "$RADII"} --out "$pts"
     for rep in $(seq "$REPS"); do
         echo "N = $n, repetition $rep of $REPS" >&2
-        run vorocage free "$n" "$VOROCAGE" voronoi "$pts" --timings --format table
-        run vorocage-1t free "$n" env RAYON_NUM_THREADS=1 "$VOROCAGE" voronoi "$pts" --timings --format table
-        run cgal free "$n" "$BIN/cgal_cells" "$pts"
-        run voro++ free "$n" "$BIN/voro_cells" --clip "$pts"
-        run vorocage periodic "$n" "$VOROCAGE" voronoi "$pts" --box "$side" --timings --format table
-        run vorocage-1t periodic "$n" env RAYON_NUM_THREADS=1 "$VOROCAGE" voronoi "$pts" --box "$side" --timings --format table
-        run cgal periodic "$n" "$BIN/cgal_cells" --box "$side" "$pts"
-        run voro++ periodic "$n" "$BIN/voro_cells" --box "$side" "$pts"
+        run vorocage free "$n" "$VOROCAGE" voronoi "$pts" "${SPHERES[@]}" --timings --format table
+        run vorocage-1t free "$n" env RAYON_NUM_THREADS=1 "$VOROCAGE" voronoi "$pts" "${SPHERES[@]}" --timings --format table
+        run cgal free "$n" "$BIN/$CGAL" "$pts"
+        run voro++ free "$n" "$BIN/voro_cells" "${SPHERES[@]}" --clip "$pts"
+        run vorocage periodic "$n" "$VOROCAGE" voronoi "$pts" "${SPHERES[@]}" --box "$side" --timings --format table
+        run vorocage-1t periodic "$n" env RAYON_NUM_THREADS=1 "$VOROCAGE" voronoi "$pts" "${SPHERES[@]}" --box "$side" --timings --format table
+        run cgal periodic "$n" "$BIN/$CGAL" --box "$side" "$pts"
+        run voro++ periodic "$n" "$BIN/voro_cells" "${SPHERES[@]}" --box "$side" "$pts"
     done
 done
 

@@ -15,7 +15,7 @@ use vorocage::analyze::{
     Warning,
 };
 use vorocage::check::crosscheck::{Method, Tools};
-use vorocage::check::families::{generate, to_text, Family, Spec};
+use vorocage::check::families::{generate, radii_of, to_sphere_text, to_text, Family, Radii, Spec};
 use vorocage::check::matrix::{self, markdown, run_matrix};
 use vorocage::check::matrix::{speed_accuracy, speed_accuracy_csv};
 use vorocage::check::verify;
@@ -290,9 +290,28 @@ struct GenerateArgs {
     /// Seed of the random families and of the perturbation.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Spheres with log-normal radii, `MEDIAN:SIGMA`: MEDIAN exp(SIGMA z),
+    /// z a standard normal deviate from the seed (rows `x y z r`, for
+    /// `voronoi --radii`).
+    #[arg(long, value_name = "MEDIAN:SIGMA", value_parser = lognormal_radii)]
+    radii: Option<Radii>,
     /// Write here (atomically) instead of standard output.
     #[arg(long)]
     out: Option<PathBuf>,
+}
+
+/// `MEDIAN:SIGMA` of `generate --radii`.
+fn lognormal_radii(s: &str) -> Result<Radii, String> {
+    let (radius, sigma) = s
+        .split_once(':')
+        .and_then(|(a, b)| Some((a.parse::<f64>().ok()?, b.parse::<f64>().ok()?)))
+        .ok_or_else(|| format!("expected MEDIAN:SIGMA (numbers), got {s:?}"))?;
+    if !(radius.is_finite() && radius > 0.0 && sigma.is_finite() && sigma >= 0.0) {
+        return Err(format!(
+            "the median radius must be positive and sigma at least 0, got {s:?}"
+        ));
+    }
+    Ok(Radii::Lognormal { radius, sigma })
 }
 
 fn ensemble_command(args: EnsembleArgs) -> Result<ExitCode, String> {
@@ -526,6 +545,7 @@ fn generate_command(args: GenerateArgs) -> Result<ExitCode, String> {
         side,
         perturb,
         seed,
+        radii,
         out,
     } = args;
     if !(side.is_finite() && side > 0.0) {
@@ -542,7 +562,16 @@ fn generate_command(args: GenerateArgs) -> Result<ExitCode, String> {
         perturb,
         seed,
     };
-    let text = to_text(&generate(&spec), &format!("vorocage generate {spec:?}"));
+    let points = generate(&spec);
+    let header = format!("vorocage generate {spec:?}");
+    let text = match radii {
+        Some(radii) => to_sphere_text(
+            &points,
+            &radii_of(radii, &points, seed),
+            &format!("{header}, radii {radii:?}"),
+        ),
+        None => to_text(&points, &header),
+    };
     emit(out.as_deref(), &text)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -761,3 +761,43 @@ fn laguerre_cells_from_the_command_line() {
         "{err}"
     );
 }
+
+/// `generate --radii MEDIAN:SIGMA` writes spheres `x y z r` with the
+/// points of the plain family and log-normal radii, which `voronoi --radii`
+/// reads; a malformed spec is refused with its text.
+#[test]
+fn generated_spheres_have_log_normal_radii() {
+    let args = ["generate", "uniform", "--n", "4000", "--side", "15.87"];
+    let (ok, plain, err) = vorocage(&args);
+    assert!(ok, "{err}");
+    let (ok, spheres, err) = vorocage(&[&args[..], &["--radii", "0.3:0.2"]].concat());
+    assert!(ok, "{err}");
+    let rows = |text: &str| -> Vec<Vec<f64>> {
+        text.lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
+            .collect()
+    };
+    let (plain, spheres) = (rows(&plain), rows(&spheres));
+    assert_eq!(plain.len(), 4000);
+    assert!(plain
+        .iter()
+        .zip(&spheres)
+        .all(|(p, s)| s.len() == 4 && p[..] == s[..3]));
+    let logs: Vec<f64> = spheres.iter().map(|s| (s[3] / 0.3).ln()).collect();
+    let mean = logs.iter().sum::<f64>() / logs.len() as f64;
+    let sd = (logs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / logs.len() as f64).sqrt();
+    assert!(mean.abs() < 0.02 && (sd - 0.2).abs() < 0.01, "{mean} {sd}");
+    let file = temp_file(
+        "lognormal-spheres.txt",
+        &vorocage(&[&args[..], &["--radii", "0.3:0.2"]].concat()).1,
+    );
+    let (ok, cells, err) = vorocage(&["voronoi", file.to_str().unwrap(), "--radii"]);
+    assert!(ok, "{err}");
+    assert!(cells.contains("4000 Laguerre cells"), "{cells}");
+    let (ok, _, err) = vorocage(&["generate", "uniform", "--radii", "0.3"]);
+    assert!(
+        !ok && err.contains("MEDIAN:SIGMA") && err.contains("\"0.3\""),
+        "{err}"
+    );
+}

@@ -770,7 +770,7 @@ fn generated_spheres_have_log_normal_radii() {
     let args = ["generate", "uniform", "--n", "4000", "--side", "15.87"];
     let (ok, plain, err) = vorocage(&args);
     assert!(ok, "{err}");
-    let (ok, spheres, err) = vorocage(&[&args[..], &["--radii", "0.3:0.2"]].concat());
+    let (ok, sphere_text, err) = vorocage(&[&args[..], &["--radii", "0.3:0.2"]].concat());
     assert!(ok, "{err}");
     let rows = |text: &str| -> Vec<Vec<f64>> {
         text.lines()
@@ -778,7 +778,7 @@ fn generated_spheres_have_log_normal_radii() {
             .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
             .collect()
     };
-    let (plain, spheres) = (rows(&plain), rows(&spheres));
+    let (plain, spheres) = (rows(&plain), rows(&sphere_text));
     assert_eq!(plain.len(), 4000);
     assert!(plain
         .iter()
@@ -788,10 +788,7 @@ fn generated_spheres_have_log_normal_radii() {
     let mean = logs.iter().sum::<f64>() / logs.len() as f64;
     let sd = (logs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / logs.len() as f64).sqrt();
     assert!(mean.abs() < 0.02 && (sd - 0.2).abs() < 0.01, "{mean} {sd}");
-    let file = temp_file(
-        "lognormal-spheres.txt",
-        &vorocage(&[&args[..], &["--radii", "0.3:0.2"]].concat()).1,
-    );
+    let file = temp_file("lognormal-spheres.txt", &sphere_text);
     let (ok, cells, err) = vorocage(&["voronoi", file.to_str().unwrap(), "--radii"]);
     assert!(ok, "{err}");
     assert!(cells.contains("4000 Laguerre cells"), "{cells}");

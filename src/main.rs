@@ -302,10 +302,8 @@ struct GenerateArgs {
 
 /// `MEDIAN:SIGMA` of `generate --radii`.
 fn lognormal_radii(s: &str) -> Result<Radii, String> {
-    let (radius, sigma) = s
-        .split_once(':')
-        .and_then(|(a, b)| Some((a.parse::<f64>().ok()?, b.parse::<f64>().ok()?)))
-        .ok_or_else(|| format!("expected MEDIAN:SIGMA (numbers), got {s:?}"))?;
+    let (radius, sigma) =
+        number_pair(s).ok_or_else(|| format!("expected MEDIAN:SIGMA (numbers), got {s:?}"))?;
     if !(radius.is_finite() && radius > 0.0 && sigma.is_finite() && sigma >= 0.0) {
         return Err(format!(
             "the median radius must be positive and sigma at least 0, got {s:?}"
@@ -433,10 +431,8 @@ fn lognormal(s: &str) -> Result<Sizes, String> {
 
 /// `RATIO:FRACTION`.
 fn bidisperse(s: &str) -> Result<Sizes, String> {
-    let bad = || format!("{s:?} is not RATIO:FRACTION (for example 1.4:0.5)");
-    let (ratio, fraction) = s.split_once(':').ok_or_else(bad)?;
-    let ratio: f64 = ratio.trim().parse().map_err(|_| bad())?;
-    let fraction: f64 = fraction.trim().parse().map_err(|_| bad())?;
+    let (ratio, fraction) = number_pair(s)
+        .ok_or_else(|| format!("{s:?} is not RATIO:FRACTION (for example 1.4:0.5)"))?;
     let sizes = Sizes::Bidisperse { ratio, fraction };
     sizes.relative(1, 0).map_err(|e| e.to_string())?;
     Ok(sizes)
@@ -591,13 +587,17 @@ fn at_least<const MIN: u64, T: TryFrom<u64>>(s: &str) -> Result<T, String> {
 /// `Z:PHI`, a point of the phi-contacts plane.
 fn point(s: &str) -> Result<(f64, f64), String> {
     let bad = || format!("{s:?} is not Z:PHI (for example 4:0.55)");
-    let (z, phi) = s.split_once(':').ok_or_else(bad)?;
-    let z: f64 = z.trim().parse().map_err(|_| bad())?;
-    let phi: f64 = phi.trim().parse().map_err(|_| bad())?;
+    let (z, phi) = number_pair(s).ok_or_else(bad)?;
     if !(z.is_finite() && phi.is_finite()) {
         return Err(bad());
     }
     Ok((z, phi))
+}
+
+/// `A:B`, two numbers (spaces around each allowed).
+fn number_pair(s: &str) -> Option<(f64, f64)> {
+    let (a, b) = s.split_once(':')?;
+    Some((a.trim().parse().ok()?, b.trim().parse().ok()?))
 }
 
 /// `--threads`, or all cores.

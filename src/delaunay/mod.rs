@@ -60,8 +60,11 @@ pub struct Delaunay3 {
 /// Reused buffers of the insertion, so that inserting allocates nothing.
 #[derive(Clone, Debug, Default)]
 struct Scratch {
-    /// Per cell: `2 * epoch` in conflict, `2 * epoch + 1` tested and not.
-    mark: Vec<u32>,
+    /// Two bits per cell, [`IN_CONFLICT`] or [`TESTED_CLEAR`], set by a
+    /// cavity search and cleared at its end: 32 cells a word, so the marks
+    /// of a million-cell mesh stay in the cache.
+    mark: Vec<u64>,
+    /// Counts the cavities (weighted insertions mark vertices with it).
     epoch: u32,
     stack: Vec<u32>,
     conflicts: Vec<u32>,
@@ -76,6 +79,36 @@ struct Scratch {
     /// vertex the epoch of the last cavity whose boundary held it.
     cavity_vertices: Vec<u32>,
     on_boundary: Vec<u32>,
+}
+
+/// A cell's mark in a cavity search: in conflict with the new point, or
+/// tested and not (0: not yet tested).
+const IN_CONFLICT: u64 = 1;
+const TESTED_CLEAR: u64 = 2;
+
+impl Scratch {
+    /// Marks for `cells` cells; new ones clear.
+    fn size_marks(&mut self, cells: usize) {
+        let words = cells.div_ceil(32);
+        if self.mark.len() < words {
+            self.mark.resize(words, 0);
+        }
+    }
+
+    #[inline]
+    fn mark_of(&self, c: u32) -> u64 {
+        (self.mark[c as usize >> 5] >> ((c & 31) * 2)) & 3
+    }
+
+    #[inline]
+    fn set_mark(&mut self, c: u32, mark: u64) {
+        self.mark[c as usize >> 5] |= mark << ((c & 31) * 2);
+    }
+
+    #[inline]
+    fn clear_mark(&mut self, c: u32) {
+        self.mark[c as usize >> 5] &= !(3 << ((c & 31) * 2));
+    }
 }
 
 impl Delaunay3 {
@@ -171,7 +204,7 @@ impl Delaunay3 {
         check_points(more, base)?;
         self.points.extend_from_slice(more);
         self.vertex_cell.resize(self.points.len(), u32::MAX);
-        self.scratch.mark.resize(self.mesh.capacity(), 0);
+        self.scratch.size_marks(self.mesh.capacity());
         for v in order::brio_hilbert(more, ORDER_SEED) {
             self.insert(base as u32 + v)?;
         }
@@ -179,8 +212,8 @@ impl Delaunay3 {
         Ok(())
     }
 
-    /// Frees the per-cell marks between insertions (4 bytes per cell); zero
-    /// marks are never current, so they need no reset when they come back.
+    /// Frees the per-cell marks between insertions (all clear, so they
+    /// come back as zeros).
     fn release_marks(&mut self) {
         self.scratch.mark = Vec::new();
     }
@@ -248,7 +281,7 @@ impl Delaunay3 {
         self.points.capacity() * 24
             + self.vertex_cell.capacity() * 4
             + self.mesh.heap_bytes()
-            + self.scratch.mark.capacity() * 4
+            + self.scratch.mark.capacity() * 8
     }
 
     /// Checks every invariant exactly; see [`validate`].
@@ -304,9 +337,7 @@ impl Delaunay3 {
                 self.vertex_cell[v as usize] = c;
             }
         }
-        if self.scratch.mark.len() < self.mesh.capacity() {
-            self.scratch.mark.resize(self.mesh.capacity(), 0);
-        }
+        self.scratch.size_marks(self.mesh.capacity());
     }
 
     /// Whether vertex `v` lies inside the (perturbed) circumsphere of cell
@@ -409,31 +440,37 @@ impl Delaunay3 {
     fn find_cavity(&mut self, start: u32, v: u32) {
         let mut s = std::mem::take(&mut self.scratch);
         s.epoch += 1;
-        let (conflict, clear) = (2 * s.epoch, 2 * s.epoch + 1);
         s.stack.clear();
         s.conflicts.clear();
         s.boundary.clear();
-        s.mark[start as usize] = conflict;
+        s.set_mark(start, IN_CONFLICT);
         s.stack.push(start);
         while let Some(c) = s.stack.pop() {
             s.conflicts.push(c);
             for f in 0..4 {
                 let l = self.mesh.link(c, f);
                 let n = link_cell(l);
-                let mark = s.mark[n as usize];
-                if mark == conflict {
+                let mark = s.mark_of(n);
+                if mark == IN_CONFLICT {
                     continue;
                 }
-                if mark != clear {
+                if mark != TESTED_CLEAR {
                     if self.in_conflict(n, v) {
-                        s.mark[n as usize] = conflict;
+                        s.set_mark(n, IN_CONFLICT);
                         s.stack.push(n);
                         continue;
                     }
-                    s.mark[n as usize] = clear;
+                    s.set_mark(n, TESTED_CLEAR);
                 }
                 s.boundary.push((self.mesh.vertices(c), f, l));
             }
+        }
+        // Every marked cell is in the cavity or beyond one of its facets.
+        for k in 0..s.conflicts.len() {
+            s.clear_mark(s.conflicts[k]);
+        }
+        for k in 0..s.boundary.len() {
+            s.clear_mark(link_cell(s.boundary[k].2));
         }
         self.scratch = s;
     }
@@ -495,7 +532,7 @@ impl Delaunay3 {
                 }
             }
         }
-        s.mark.resize(self.mesh.capacity(), 0);
+        s.size_marks(self.mesh.capacity());
         self.scratch = s;
     }
 }
@@ -586,6 +623,30 @@ mod tests {
             }
         }
         p
+    }
+
+    /// Each cavity search leaves every mark clear, on random points and on
+    /// a lattice (cospherical: many cells tested and not in conflict).
+    #[test]
+    fn cavity_marks_are_clear_after_each_insertion() {
+        for (first, more) in [
+            (random_points(40, 7), random_points(200, 8)),
+            (
+                grid(3),
+                grid(5).iter().map(|p| p.map(|x| 0.5 * x + 0.1)).collect(),
+            ),
+        ] {
+            let mut dt = Delaunay3::new(first).unwrap();
+            let base = dt.points.len();
+            dt.points.extend_from_slice(&more);
+            dt.vertex_cell.resize(dt.points.len(), u32::MAX);
+            dt.scratch.size_marks(dt.mesh.capacity());
+            for v in base..dt.points.len() {
+                dt.insert(v as u32).unwrap();
+                assert!(dt.scratch.mark.iter().all(|&w| w == 0), "after {v}");
+            }
+            dt.validate().unwrap();
+        }
     }
 
     #[test]

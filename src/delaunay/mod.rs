@@ -60,10 +60,9 @@ pub struct Delaunay3 {
 /// Reused buffers of the insertion, so that inserting allocates nothing.
 #[derive(Clone, Debug, Default)]
 struct Scratch {
-    /// Two bits per cell, [`IN_CONFLICT`] or [`TESTED_CLEAR`], set by a
-    /// cavity search and cleared at its end: 32 cells a word, so the marks
-    /// of a million-cell mesh stay in the cache.
-    mark: Vec<u64>,
+    /// Per cell: [`IN_CONFLICT`], [`TESTED_CLEAR`] or 0, set by a cavity
+    /// search and cleared at its end (a byte a cell, not an epoch's four).
+    mark: Vec<u8>,
     /// Counts the cavities (weighted insertions mark vertices with it).
     epoch: u32,
     stack: Vec<u32>,
@@ -83,31 +82,15 @@ struct Scratch {
 
 /// A cell's mark in a cavity search: in conflict with the new point, or
 /// tested and not (0: not yet tested).
-const IN_CONFLICT: u64 = 1;
-const TESTED_CLEAR: u64 = 2;
+const IN_CONFLICT: u8 = 1;
+const TESTED_CLEAR: u8 = 2;
 
 impl Scratch {
     /// Marks for `cells` cells; new ones clear.
     fn size_marks(&mut self, cells: usize) {
-        let words = cells.div_ceil(32);
-        if self.mark.len() < words {
-            self.mark.resize(words, 0);
+        if self.mark.len() < cells {
+            self.mark.resize(cells, 0);
         }
-    }
-
-    #[inline]
-    fn mark_of(&self, c: u32) -> u64 {
-        (self.mark[c as usize >> 5] >> ((c & 31) * 2)) & 3
-    }
-
-    #[inline]
-    fn set_mark(&mut self, c: u32, mark: u64) {
-        self.mark[c as usize >> 5] |= mark << ((c & 31) * 2);
-    }
-
-    #[inline]
-    fn clear_mark(&mut self, c: u32) {
-        self.mark[c as usize >> 5] &= !(3 << ((c & 31) * 2));
     }
 }
 
@@ -281,7 +264,7 @@ impl Delaunay3 {
         self.points.capacity() * 24
             + self.vertex_cell.capacity() * 4
             + self.mesh.heap_bytes()
-            + self.scratch.mark.capacity() * 8
+            + self.scratch.mark.capacity()
     }
 
     /// Checks every invariant exactly; see [`validate`].
@@ -443,34 +426,34 @@ impl Delaunay3 {
         s.stack.clear();
         s.conflicts.clear();
         s.boundary.clear();
-        s.set_mark(start, IN_CONFLICT);
+        s.mark[start as usize] = IN_CONFLICT;
         s.stack.push(start);
         while let Some(c) = s.stack.pop() {
             s.conflicts.push(c);
             for f in 0..4 {
                 let l = self.mesh.link(c, f);
                 let n = link_cell(l);
-                let mark = s.mark_of(n);
+                let mark = s.mark[n as usize];
                 if mark == IN_CONFLICT {
                     continue;
                 }
                 if mark != TESTED_CLEAR {
                     if self.in_conflict(n, v) {
-                        s.set_mark(n, IN_CONFLICT);
+                        s.mark[n as usize] = IN_CONFLICT;
                         s.stack.push(n);
                         continue;
                     }
-                    s.set_mark(n, TESTED_CLEAR);
+                    s.mark[n as usize] = TESTED_CLEAR;
                 }
                 s.boundary.push((self.mesh.vertices(c), f, l));
             }
         }
         // Every marked cell is in the cavity or beyond one of its facets.
-        for k in 0..s.conflicts.len() {
-            s.clear_mark(s.conflicts[k]);
+        for &c in &s.conflicts {
+            s.mark[c as usize] = 0;
         }
-        for k in 0..s.boundary.len() {
-            s.clear_mark(link_cell(s.boundary[k].2));
+        for &(_, _, l) in &s.boundary {
+            s.mark[link_cell(l) as usize] = 0;
         }
         self.scratch = s;
     }

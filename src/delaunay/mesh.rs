@@ -26,6 +26,19 @@ pub fn link_face(l: u32) -> usize {
     (l & 3) as usize
 }
 
+/// Asks the cache for the line at `p` (a hint: no effect elsewhere than
+/// on x86-64, and never a fault).
+#[inline(always)]
+pub fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch reads nothing and cannot fault, whatever the address.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p as *const i8);
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
+}
+
 /// A cell's vertices and links side by side: a walk or a cavity search
 /// reads both, and together they fill half a cache line.
 #[derive(Clone, Copy, Debug, Default)]
@@ -84,6 +97,13 @@ impl TetMesh {
     #[inline]
     pub fn neighbour(&self, c: u32, f: usize) -> u32 {
         link_cell(self.cells[c as usize].links[f])
+    }
+
+    /// Asks the cache for cell `c` ahead of its use (a walk that knows
+    /// its next cells early hides their memory latency).
+    #[inline(always)]
+    pub fn prefetch(&self, c: u32) {
+        prefetch(self.cells.as_ptr().wrapping_add(c as usize));
     }
 
     /// Position of vertex `v` in cell `c`.

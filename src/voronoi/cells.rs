@@ -25,14 +25,14 @@
 //! the pyramids' volumes signed with it; runs of cells whose vertices have
 //! one orthosphere share a centre. Hidden vertices have no cell to walk.
 
-use crate::delaunay::mesh::{link_cell, link_face};
+use crate::delaunay::mesh::{link_cell, link_face, prefetch};
 use crate::delaunay::{Delaunay3, INFINITE};
 use crate::geom::circumcentre::{centres_collinear, circumcentre, orthocentre};
 use crate::geom::power::power_test;
 use crate::geom::predicates::{insphere_with, lexicographic_less, Sign};
 use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
 use crate::voronoi::tuning::{
-    CELLS_PARALLEL_FROM, EXACT_CHECK_BELOW, LAGUERRE_EXACT_BELOW, RECENT_CENTRES,
+    CELLS_PARALLEL_FROM, EXACT_CHECK_BELOW, LAGUERRE_EXACT_BELOW, RECENT_CENTRES, STAR_SLOTS,
 };
 use rayon::prelude::*;
 
@@ -76,12 +76,17 @@ pub struct Voronoi3<'a> {
 pub struct Scratch {
     /// Circumcentres of the finite cells around the current vertex.
     centres: Vec<Vec3>,
+    /// The cells around the current vertex, gathered once: the rings of
+    /// its edges are walked in this small array rather than in the mesh.
+    star: Vec<StarCell>,
+    /// Star cell positions by cell index, for the current star.
+    star_ids: StarIds,
     /// The neighbour vertices of the current vertex, in the order found,
-    /// each with a cell holding the edge to it.
-    edges: Vec<(u32, u32)>,
-    /// Per vertex: the stamp of the last visit that found it, and its
-    /// position in `edges` then.
-    seen: Vec<(u32, u32)>,
+    /// each with a cell holding the edge to it and that cell's position
+    /// in `star`.
+    edges: Vec<(u32, u32, u32)>,
+    /// Per vertex: the stamp of the last visit that found it.
+    seen: Vec<u32>,
     stamp: u32,
     /// Recently computed circumcentres, direct-mapped by cell index: stars
     /// visited in locality order share most of their cells.
@@ -94,6 +99,82 @@ pub struct Scratch {
     /// canonical order (name << 32 | position).
     facets: Vec<(u32, f64, f64)>,
     order: Vec<u64>,
+}
+
+/// A cell of the current star: its other three vertices, and per each the
+/// star position of the cell across the face opposite it (a face that
+/// holds the star's vertex too).
+#[derive(Clone, Copy, Default)]
+struct StarCell {
+    others: [u32; 3],
+    across: [u32; 3],
+    /// Whether the cell is finite, and then its circumcentre.
+    finite: bool,
+    centre: Vec3,
+}
+
+/// An open-addressing map from cell indices to star positions, emptied by
+/// a new stamp: stars hold a few dozen cells.
+#[derive(Default)]
+struct StarIds {
+    /// (stamp, cell, position); an entry of an older stamp is empty.
+    slots: Vec<(u32, u32, u32)>,
+    stamp: u32,
+    len: usize,
+}
+
+impl StarIds {
+    fn clear(&mut self) {
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 || self.slots.is_empty() {
+            self.slots = vec![(0, 0, 0); self.slots.len().max(STAR_SLOTS)];
+            self.stamp = 1;
+        }
+        self.len = 0;
+    }
+
+    /// The position of `cell`, given `next` (and true) if it is new.
+    #[inline]
+    fn get_or_insert(&mut self, cell: u32, next: u32) -> (u32, bool) {
+        if 2 * (self.len + 1) > self.slots.len() {
+            self.grow();
+        }
+        let mask = self.slots.len() - 1;
+        let mut k = (cell.wrapping_mul(0x9e37_79b9) >> 16) as usize & mask;
+        loop {
+            let e = self.slots[k];
+            if e.0 != self.stamp {
+                self.slots[k] = (self.stamp, cell, next);
+                self.len += 1;
+                return (next, true);
+            }
+            if e.1 == cell {
+                return (e.2, false);
+            }
+            k = (k + 1) & mask;
+        }
+    }
+
+    fn grow(&mut self) {
+        let kept: Vec<(u32, u32, u32)> = self
+            .slots
+            .iter()
+            .copied()
+            .filter(|e| e.0 == self.stamp)
+            .collect();
+        self.slots = vec![(0, 0, 0); 2 * self.slots.len()];
+        self.stamp = 1;
+        self.len = 0;
+        for (_, cell, position) in kept {
+            self.get_or_insert(cell, position);
+        }
+    }
+}
+
+/// The slot of `w` among `others`, which hold it.
+#[inline(always)]
+fn slot(others: &[u32; 3], w: u32) -> usize {
+    usize::from(others[1] == w) | (usize::from(others[2] == w) << 1)
 }
 
 impl Scratch {
@@ -117,20 +198,15 @@ impl Scratch {
         scratches[k].lock().expect("a cell computation panicked")
     }
 
-    /// The position of vertex `w` among the current star's neighbours,
-    /// adding it (reached through cell `c`) when it is new; the infinite
-    /// vertex comes after all.
+    /// Records vertex `w` as a neighbour of the current star, reached
+    /// through cell `c` at star position `t`, if it is new.
     #[inline]
-    fn discover(&mut self, w: u32, c: u32) -> u32 {
-        if w == INFINITE {
-            return u32::MAX;
-        }
+    fn discover(&mut self, w: u32, c: u32, t: u32) {
         let seen = &mut self.seen[w as usize];
-        if seen.0 != self.stamp {
-            *seen = (self.stamp, self.edges.len() as u32);
-            self.edges.push((w, c));
+        if *seen != self.stamp {
+            *seen = self.stamp;
+            self.edges.push((w, c, t));
         }
-        seen.1
     }
 }
 
@@ -284,11 +360,12 @@ impl<'a> Voronoi3<'a> {
     /// Walks the cell of vertex `i`, calling `on_facet(j, area)` for each facet
     /// of positive area, j the neighbour's name, in the canonical order.
     ///
-    /// The star of `i` is explored by its edges: the ring of cells around
-    /// the edge (i, j) gives the facet dual to it and the vertices next to j
-    /// around `i`, whose edges are walked in turn (the link of a vertex is
-    /// connected, without the infinite vertex too). A cell belongs to the
-    /// rings of its three edges at `i`; it counts for the star in the first.
+    /// The star of `i` (its cells) is gathered once, breadth first across
+    /// the faces that hold `i`, into a small array; the ring of cells around
+    /// each edge (i, j) is then walked in that array and gives the facet
+    /// dual to the edge. Gathering touches each cell of the mesh once per
+    /// star and asks for the next cells' memory ahead, so the mesh's cache
+    /// misses overlap instead of stalling the walks one by one.
     ///
     /// Every sum runs in an order fixed by the points and their names alone
     /// (by name, images of one point by coordinates), never by how the
@@ -322,38 +399,48 @@ impl<'a> Voronoi3<'a> {
             Some(w) => self.heaviest - w[i as usize],
             None => 0.0,
         };
-        self.start_star(i, s);
+        self.gather_star(i, s);
         s.facets.clear();
         let mut bounded = true;
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
+        for cell in s.star.iter().filter(|c| c.finite) {
+            let centre = cell.centre;
+            let r = (norm2(&sub(&centre, pi)) + reach).sqrt();
+            for k in 0..3 {
+                lo[k] = lo[k].min(centre[k] - r);
+                hi[k] = hi[k].max(centre[k] + r);
+            }
+            s.centres.push(centre);
+        }
         let mut longest: f64 = 0.0;
-        let mut next = 0;
-        while next < s.edges.len() {
-            let (j, start) = s.edges[next];
-            let rank = next as u32;
-            next += 1;
+        for e in 0..s.edges.len() {
+            let (j, start, first) = s.edges[e];
             s.ring_links.clear();
             s.ring_centres.clear();
+            // Around the edge: from a cell by the face opposite its vertex
+            // a (the link vertex it starts at) to the next, which shares
+            // the third vertex b and has it as its own a.
+            let mut t = first;
+            let mut cell = &s.star[t as usize];
+            let at_j = slot(&cell.others, j);
+            let mut exit = usize::from(at_j == 0);
             let mut open = false;
-            self.ring(i, j, start, |c, _, a, b| {
-                let (rank_a, rank_b) = (s.discover(a, c), s.discover(b, c));
-                if a == INFINITE || b == INFINITE {
+            loop {
+                if !cell.finite {
                     open = true;
-                    return;
+                    break;
                 }
-                let centre = self.centre(c, s);
-                if (rank_a > rank) & (rank_b > rank) {
-                    let r = (norm2(&sub(&centre, pi)) + reach).sqrt();
-                    for k in 0..3 {
-                        lo[k] = lo[k].min(centre[k] - r);
-                        hi[k] = hi[k].max(centre[k] + r);
-                    }
-                    s.centres.push(centre);
+                s.ring_links.push(cell.others[exit]);
+                s.ring_centres.push(cell.centre);
+                let b = cell.others[3 - exit - slot(&cell.others, j)];
+                t = cell.across[exit];
+                if t == first {
+                    break;
                 }
-                s.ring_links.push(a);
-                s.ring_centres.push(centre);
-            });
+                cell = &s.star[t as usize];
+                exit = slot(&cell.others, b);
+            }
             let pj = self.dt.point(j);
             let height = norm2(&sub(pj, pi)).sqrt();
             longest = longest.max(height);
@@ -453,16 +540,17 @@ impl<'a> Voronoi3<'a> {
             .map(move |c| (*c, norm2(&sub(c, pi)).sqrt()))
     }
 
-    /// Empties the scratch for the star of `i` and finds the edges of one
-    /// cell around it.
-    fn start_star(&self, i: u32, s: &mut Scratch) {
+    /// Empties the scratch for the star of `i` and gathers it: its cells
+    /// (from the cell recorded for `i`, across the faces that hold `i`),
+    /// their circumcentres, and the neighbours of `i` in the order found.
+    fn gather_star(&self, i: u32, s: &mut Scratch) {
         let n = self.dt.points().len();
         if s.seen.len() < n {
-            s.seen.resize(n, (0, 0));
+            s.seen.resize(n, 0);
         }
         s.stamp = s.stamp.wrapping_add(1);
         if s.stamp == 0 {
-            s.seen.fill((0, 0));
+            s.seen.fill(0);
             s.stamp = 1;
         }
         if s.recent.is_empty() {
@@ -476,12 +564,48 @@ impl<'a> Voronoi3<'a> {
         }
         s.edges.clear();
         s.centres.clear();
+        s.star.clear();
+        s.star_ids.clear();
+        let mesh = self.dt.mesh();
+        let mut cells = std::mem::take(&mut s.ring_links);
+        cells.clear();
         let first = self.dt.vertex_cell(i);
-        for w in self.dt.mesh().vertices(first) {
-            if w != i {
-                s.discover(w, first);
+        s.star_ids.get_or_insert(first, 0);
+        cells.push(first);
+        let mut t = 0;
+        while t < cells.len() {
+            let c = cells[t];
+            let v = mesh.vertices(c);
+            let at_i = position(&v, i);
+            let mut cell = StarCell {
+                finite: true,
+                ..StarCell::default()
+            };
+            for (k, f) in (0..4).filter(|&f| f != at_i).enumerate() {
+                let w = v[f];
+                cell.others[k] = w;
+                let next = mesh.neighbour(c, f);
+                let (across, new) = s.star_ids.get_or_insert(next, cells.len() as u32);
+                if new {
+                    // Its cell and cached centre are needed a few cells on.
+                    mesh.prefetch(next);
+                    prefetch(&s.recent[next as usize & (s.recent.len() - 1)]);
+                    cells.push(next);
+                }
+                cell.across[k] = across;
+                if w == INFINITE {
+                    cell.finite = false;
+                } else {
+                    s.discover(w, c, t as u32);
+                }
             }
+            if cell.finite {
+                cell.centre = self.centre(c, s);
+            }
+            s.star.push(cell);
+            t += 1;
         }
+        s.ring_links = cells;
     }
 
     /// The circumcentre of finite cell `c`, from the cache when it is there.
@@ -578,7 +702,7 @@ impl<'a> Voronoi3<'a> {
         // The facets in the canonical order, each fanned from its canonical
         // first cell, the apex the first of them all: the same terms in the
         // same order in every triangulation that holds the star.
-        let mut edges = s.edges.clone();
+        let mut edges: Vec<(u32, u32)> = s.edges.iter().map(|&(j, c, _)| (j, c)).collect();
         edges.sort_by(|&(v, _), &(w, _)| self.order(v, w));
         let rings: Vec<Vec<u32>> = edges
             .iter()

@@ -5,7 +5,7 @@
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::Vec3;
 use crate::geom::Dim;
-use crate::report::tuning::{ROWS_PER_TASK, TASKS_PER_BATCH};
+use crate::report::tuning::{PREFETCH_ROWS, ROWS_PER_TASK, TASKS_PER_BATCH};
 use crate::voronoi::parts::{in_batches, parts_for, PartCells, Partition};
 use crate::voronoi::periodic::PeriodicPartition;
 use crate::voronoi::{CellRows, Keep, VoronoiError};
@@ -196,6 +196,9 @@ impl<'w> CellsWriter<'w> {
                     let rows_of_task = t * ROWS_PER_TASK..((t + 1) * ROWS_PER_TASK).min(n);
                     let mut text = String::new();
                     for r in rows_of_task {
+                        // A row's start some rows ahead, its facets fewer.
+                        rows.prefetch(r + 2 * PREFETCH_ROWS, false);
+                        rows.prefetch(r + PREFETCH_ROWS, true);
                         format_row(&mut text, rows, r, before + r == 0, format);
                     }
                     text

@@ -315,6 +315,12 @@ impl CellRows for PartCells {
         self.pieces[p as usize].row(k as usize, self.keep, facet)
     }
 
+    fn prefetch(&self, row: usize, facets: bool) {
+        if let Some(&(_, p, k)) = self.rows.get(row) {
+            self.pieces[p as usize].prefetch(k as usize, facets);
+        }
+    }
+
     fn counted(&self, row: usize) -> (Option<f64>, usize) {
         let (_, p, k) = self.rows[row];
         self.pieces[p as usize].counted(k as usize)

@@ -3,6 +3,7 @@
 //! (no per-cell allocation, facet areas only when asked for).
 
 use super::cells::{Cell, Facet, Scratch, StarSummary, Voronoi3};
+use crate::delaunay::mesh::prefetch;
 use crate::voronoi::tuning::PIECE;
 use rayon::prelude::*;
 
@@ -131,6 +132,22 @@ pub(crate) fn pieces<F: Send>(
 }
 
 impl Piece {
+    /// Asks for cell `k`'s volume and start, and with `facets` its
+    /// neighbours (see [`CellRows::prefetch`]).
+    pub(crate) fn prefetch(&self, k: usize, facets: bool) {
+        if k >= self.volumes.len() {
+            return;
+        }
+        prefetch(&self.volumes[k]);
+        prefetch(&self.starts[k]);
+        if facets {
+            let f = self.starts[k] as usize;
+            if f < self.neighbours.len() {
+                prefetch(&self.neighbours[f]);
+            }
+        }
+    }
+
     /// The points whose cells this piece holds, in its order.
     pub(crate) fn points(&self) -> &[u32] {
         &self.points
@@ -273,6 +290,12 @@ pub trait CellRows: Sync {
     /// area)` for each facet, the area `None` when the rows hold none (and
     /// no facet when they keep only counts).
     fn row(&self, i: usize, facet: &mut dyn FnMut(u32, Option<f64>)) -> Option<f64>;
+    /// A hint that row `i` is read soon: rows in index order lie scattered
+    /// over the pieces (computed in space order), and asking for their
+    /// memory ahead overlaps the misses. `facets` asks for the facets too
+    /// (they are found through the row's start, which should be asked for
+    /// first).
+    fn prefetch(&self, _i: usize, _facets: bool) {}
     /// Volume and neighbour count of cell `i`, whatever the rows keep.
     fn counted(&self, i: usize) -> (Option<f64>, usize) {
         let mut count = 0;
@@ -289,6 +312,12 @@ impl CellRows for CellTable {
     fn row(&self, i: usize, facet: &mut dyn FnMut(u32, Option<f64>)) -> Option<f64> {
         let (piece, k) = self.piece_of(i);
         piece.row(k, self.keep, facet)
+    }
+
+    fn prefetch(&self, i: usize, facets: bool) {
+        if let Some(&(p, k)) = self.at.get(i) {
+            self.pieces[p as usize].prefetch(k as usize, facets);
+        }
     }
 
     fn counted(&self, i: usize) -> (Option<f64>, usize) {

@@ -869,6 +869,49 @@ mod tests {
         assert_eq!(quotient(&big(1, 1500), &BigInt::from(1), -1500), 1.0);
     }
 
+    /// The star map keeps every position through its growth and forgets
+    /// them all at a clear.
+    #[test]
+    fn star_map_grows_and_clears() {
+        let mut ids = StarIds::default();
+        for round in 0..3u32 {
+            ids.clear();
+            for c in 0..1000u32 {
+                let cell = c.wrapping_mul(7919) ^ round;
+                assert_eq!(ids.get_or_insert(cell, c), (c, true));
+            }
+            for c in 0..1000u32 {
+                let cell = c.wrapping_mul(7919) ^ round;
+                assert_eq!(ids.get_or_insert(cell, u32::MAX), (c, false));
+            }
+        }
+    }
+
+    /// A point amid 300 points on a sphere: its star has some 600 cells,
+    /// far more than a fresh star map holds, and every sphere point is its
+    /// neighbour.
+    #[test]
+    fn a_large_star_is_gathered_whole() {
+        let mut points: Vec<[f64; 3]> = (0..300)
+            .map(|k| {
+                // A Fibonacci sphere.
+                let z = 1.0 - (2 * k + 1) as f64 / 300.0;
+                let r = (1.0 - z * z).sqrt();
+                let t = k as f64 * 2.399_963_229_728_653;
+                [r * t.cos(), r * t.sin(), z]
+            })
+            .collect();
+        points.push([0.01, 0.02, 0.03]);
+        let dt = Delaunay3::new(points).unwrap();
+        let cell = Voronoi3::new(&dt).cell(300, &mut Scratch::default());
+        assert_eq!(cell.facets.len(), 300);
+        // Inside the ball of radius 1/2 + 0.04 about the centre, and
+        // holding the one of radius 1/2 - 0.04.
+        let v = cell.volume.unwrap();
+        let ball = |r: f64| 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
+        assert!(v > ball(0.46) && v < ball(0.54), "{v}");
+    }
+
     /// The centre of a unit cube among its eight corners: its cell is the
     /// octahedron |x| + |y| + |z| <= 3/4 about it (each corner's bisector
     /// plane), of volume 4/3 (3/4)^3 = 9/16, with eight equal triangular

@@ -1,6 +1,7 @@
 //! A small open-addressing hash map from `u64` keys to `u32` values,
 //! emptied in O(1) by bumping an epoch. Made for maps rebuilt thousands of
-//! times a second with a few dozen entries each: the new faces of a cavity.
+//! times a second with a few dozen entries each: the new faces of a cavity,
+//! the cells of a star.
 
 use crate::delaunay::tuning::INITIAL_SLOTS;
 

@@ -17,7 +17,7 @@
 //! oriented so that replacing its infinite vertex by a point beyond its hull
 //! facet gives a positive tetrahedron.
 
-mod epoch_map;
+pub(crate) mod epoch_map;
 mod error;
 pub mod mesh;
 mod order;

@@ -25,6 +25,7 @@
 //! the pyramids' volumes signed with it; runs of cells whose vertices have
 //! one orthosphere share a centre. Hidden vertices have no cell to walk.
 
+use crate::delaunay::epoch_map::EpochMap;
 use crate::delaunay::mesh::{link_cell, link_face, prefetch};
 use crate::delaunay::{Delaunay3, INFINITE};
 use crate::geom::circumcentre::{centres_collinear, circumcentre, orthocentre};
@@ -32,7 +33,7 @@ use crate::geom::power::power_test;
 use crate::geom::predicates::{insphere_with, lexicographic_less, Sign};
 use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
 use crate::voronoi::tuning::{
-    CELLS_PARALLEL_FROM, EXACT_CHECK_BELOW, LAGUERRE_EXACT_BELOW, RECENT_CENTRES, STAR_SLOTS,
+    CELLS_PARALLEL_FROM, EXACT_CHECK_BELOW, LAGUERRE_EXACT_BELOW, RECENT_CENTRES,
 };
 use rayon::prelude::*;
 
@@ -80,7 +81,7 @@ pub struct Scratch {
     /// its edges are walked in this small array rather than in the mesh.
     star: Vec<StarCell>,
     /// Star cell positions by cell index, for the current star.
-    star_ids: StarIds,
+    star_ids: EpochMap,
     /// The neighbour vertices of the current vertex, in the order found,
     /// each with a cell holding the edge to it and that cell's position
     /// in `star`.
@@ -111,64 +112,6 @@ struct StarCell {
     /// Whether the cell is finite, and then its circumcentre.
     finite: bool,
     centre: Vec3,
-}
-
-/// An open-addressing map from cell indices to star positions, emptied by
-/// a new stamp: stars hold a few dozen cells.
-#[derive(Default)]
-struct StarIds {
-    /// (stamp, cell, position); an entry of an older stamp is empty.
-    slots: Vec<(u32, u32, u32)>,
-    stamp: u32,
-    len: usize,
-}
-
-impl StarIds {
-    fn clear(&mut self) {
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 || self.slots.is_empty() {
-            self.slots = vec![(0, 0, 0); self.slots.len().max(STAR_SLOTS)];
-            self.stamp = 1;
-        }
-        self.len = 0;
-    }
-
-    /// The position of `cell`, given `next` (and true) if it is new.
-    #[inline]
-    fn get_or_insert(&mut self, cell: u32, next: u32) -> (u32, bool) {
-        if 2 * (self.len + 1) > self.slots.len() {
-            self.grow();
-        }
-        let mask = self.slots.len() - 1;
-        let mut k = (cell.wrapping_mul(0x9e37_79b9) >> 16) as usize & mask;
-        loop {
-            let e = self.slots[k];
-            if e.0 != self.stamp {
-                self.slots[k] = (self.stamp, cell, next);
-                self.len += 1;
-                return (next, true);
-            }
-            if e.1 == cell {
-                return (e.2, false);
-            }
-            k = (k + 1) & mask;
-        }
-    }
-
-    fn grow(&mut self) {
-        let kept: Vec<(u32, u32, u32)> = self
-            .slots
-            .iter()
-            .copied()
-            .filter(|e| e.0 == self.stamp)
-            .collect();
-        self.slots = vec![(0, 0, 0); 2 * self.slots.len()];
-        self.stamp = 1;
-        self.len = 0;
-        for (_, cell, position) in kept {
-            self.get_or_insert(cell, position);
-        }
-    }
 }
 
 /// The slot of `w` among `others`, which hold it.
@@ -570,7 +513,7 @@ impl<'a> Voronoi3<'a> {
         let mut cells = std::mem::take(&mut s.ring_links);
         cells.clear();
         let first = self.dt.vertex_cell(i);
-        s.star_ids.get_or_insert(first, 0);
+        s.star_ids.get_or_insert(u64::from(first), 0);
         cells.push(first);
         let mut t = 0;
         while t < cells.len() {
@@ -585,14 +528,16 @@ impl<'a> Voronoi3<'a> {
                 let w = v[f];
                 cell.others[k] = w;
                 let next = mesh.neighbour(c, f);
-                let (across, new) = s.star_ids.get_or_insert(next, cells.len() as u32);
-                if new {
+                let known = s
+                    .star_ids
+                    .get_or_insert(u64::from(next), cells.len() as u32);
+                cell.across[k] = known.unwrap_or(cells.len() as u32);
+                if known.is_none() {
                     // Its cell and cached centre are needed a few cells on.
                     mesh.prefetch(next);
                     prefetch(&s.recent[next as usize & (s.recent.len() - 1)]);
                     cells.push(next);
                 }
-                cell.across[k] = across;
                 if w == INFINITE {
                     cell.finite = false;
                 } else {
@@ -869,27 +814,9 @@ mod tests {
         assert_eq!(quotient(&big(1, 1500), &BigInt::from(1), -1500), 1.0);
     }
 
-    /// The star map keeps every position through its growth and forgets
-    /// them all at a clear.
-    #[test]
-    fn star_map_grows_and_clears() {
-        let mut ids = StarIds::default();
-        for round in 0..3u32 {
-            ids.clear();
-            for c in 0..1000u32 {
-                let cell = c.wrapping_mul(7919) ^ round;
-                assert_eq!(ids.get_or_insert(cell, c), (c, true));
-            }
-            for c in 0..1000u32 {
-                let cell = c.wrapping_mul(7919) ^ round;
-                assert_eq!(ids.get_or_insert(cell, u32::MAX), (c, false));
-            }
-        }
-    }
-
     /// A point amid 300 points on a sphere: its star has some 600 cells,
-    /// far more than a fresh star map holds, and every sphere point is its
-    /// neighbour.
+    /// far more than a fresh star map holds (it grows), and every sphere
+    /// point is its neighbour.
     #[test]
     fn a_large_star_is_gathered_whole() {
         let mut points: Vec<[f64; 3]> = (0..300)

@@ -50,10 +50,6 @@ pub const LAGUERRE_EXACT_BELOW: f64 = 1e-3;
 /// gets one entry per cell slot, rounded up to a power of two.
 pub const RECENT_CENTRES: usize = 1 << 16;
 
-/// Slots of a fresh star map: twice the cells of all but the rarest stars
-/// (random points' have 27 on average), so that it seldom grows.
-pub const STAR_SLOTS: usize = 128;
-
 /// Below this many cells a set is computed on the calling thread: splitting
 /// a cluster's few dozen cells over threads costs more than it saves, and the
 /// callers (ensembles) already run clusters in parallel.

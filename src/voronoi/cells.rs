@@ -83,9 +83,8 @@ pub struct Scratch {
     /// Star cell positions by cell index, for the current star.
     star_ids: EpochMap,
     /// The neighbour vertices of the current vertex, in the order found,
-    /// each with a cell holding the edge to it and that cell's position
-    /// in `star`.
-    edges: Vec<(u32, u32, u32)>,
+    /// each with the position in `star` of a cell holding the edge to it.
+    edges: Vec<(u32, u32)>,
     /// Per vertex: the stamp of the last visit that found it.
     seen: Vec<u32>,
     stamp: u32,
@@ -102,11 +101,12 @@ pub struct Scratch {
     order: Vec<u64>,
 }
 
-/// A cell of the current star: its other three vertices, and per each the
-/// star position of the cell across the face opposite it (a face that
-/// holds the star's vertex too).
+/// A cell of the current star: its index in the mesh, its other three
+/// vertices, and per each the star position of the cell across the face
+/// opposite it (a face that holds the star's vertex too).
 #[derive(Clone, Copy, Default)]
 struct StarCell {
+    cell: u32,
     others: [u32; 3],
     across: [u32; 3],
     /// Whether the cell is finite, and then its circumcentre.
@@ -142,13 +142,13 @@ impl Scratch {
     }
 
     /// Records vertex `w` as a neighbour of the current star, reached
-    /// through cell `c` at star position `t`, if it is new.
+    /// through the cell at star position `t`, if it is new.
     #[inline]
-    fn discover(&mut self, w: u32, c: u32, t: u32) {
+    fn discover(&mut self, w: u32, t: u32) {
         let seen = &mut self.seen[w as usize];
         if *seen != self.stamp {
             *seen = self.stamp;
-            self.edges.push((w, c, t));
+            self.edges.push((w, t));
         }
     }
 }
@@ -358,7 +358,8 @@ impl<'a> Voronoi3<'a> {
         }
         let mut longest: f64 = 0.0;
         for e in 0..s.edges.len() {
-            let (j, start, first) = s.edges[e];
+            let (j, first) = s.edges[e];
+            let start = s.star[first as usize].cell;
             s.ring_links.clear();
             s.ring_centres.clear();
             // Around the edge: from a cell by the face opposite its vertex
@@ -510,47 +511,51 @@ impl<'a> Voronoi3<'a> {
         s.star.clear();
         s.star_ids.clear();
         let mesh = self.dt.mesh();
-        let mut cells = std::mem::take(&mut s.ring_links);
-        cells.clear();
+        // Breadth first: the star is its own queue, each cell filled in
+        // when its turn comes.
+        let queue = |s: &mut Scratch, cell: u32| {
+            s.star.push(StarCell {
+                cell,
+                ..StarCell::default()
+            })
+        };
         let first = self.dt.vertex_cell(i);
         s.star_ids.get_or_insert(u64::from(first), 0);
-        cells.push(first);
+        queue(s, first);
         let mut t = 0;
-        while t < cells.len() {
-            let c = cells[t];
+        while t < s.star.len() {
+            let c = s.star[t].cell;
             let v = mesh.vertices(c);
             let at_i = position(&v, i);
-            let mut cell = StarCell {
-                finite: true,
-                ..StarCell::default()
-            };
+            let (mut others, mut across) = ([0; 3], [0; 3]);
             for (k, f) in (0..4).filter(|&f| f != at_i).enumerate() {
                 let w = v[f];
-                cell.others[k] = w;
+                others[k] = w;
                 let next = mesh.neighbour(c, f);
-                let known = s
-                    .star_ids
-                    .get_or_insert(u64::from(next), cells.len() as u32);
-                cell.across[k] = known.unwrap_or(cells.len() as u32);
+                let end = s.star.len() as u32;
+                let known = s.star_ids.get_or_insert(u64::from(next), end);
+                across[k] = known.unwrap_or(end);
                 if known.is_none() {
                     // Its cell and cached centre are needed a few cells on.
                     mesh.prefetch(next);
                     prefetch(&s.recent[next as usize & (s.recent.len() - 1)]);
-                    cells.push(next);
+                    queue(s, next);
                 }
-                if w == INFINITE {
-                    cell.finite = false;
-                } else {
-                    s.discover(w, c, t as u32);
+                if w != INFINITE {
+                    s.discover(w, t as u32);
                 }
             }
-            if cell.finite {
-                cell.centre = self.centre(c, s);
-            }
-            s.star.push(cell);
+            let finite = !others.contains(&INFINITE);
+            let centre = if finite { self.centre(c, s) } else { [0.0; 3] };
+            s.star[t] = StarCell {
+                cell: c,
+                others,
+                across,
+                finite,
+                centre,
+            };
             t += 1;
         }
-        s.ring_links = cells;
     }
 
     /// The circumcentre of finite cell `c`, from the cache when it is there.
@@ -647,7 +652,11 @@ impl<'a> Voronoi3<'a> {
         // The facets in the canonical order, each fanned from its canonical
         // first cell, the apex the first of them all: the same terms in the
         // same order in every triangulation that holds the star.
-        let mut edges: Vec<(u32, u32)> = s.edges.iter().map(|&(j, c, _)| (j, c)).collect();
+        let mut edges: Vec<(u32, u32)> = s
+            .edges
+            .iter()
+            .map(|&(j, t)| (j, s.star[t as usize].cell))
+            .collect();
         edges.sort_by(|&(v, _), &(w, _)| self.order(v, w));
         let rings: Vec<Vec<u32>> = edges
             .iter()

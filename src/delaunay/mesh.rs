@@ -55,6 +55,14 @@ pub struct TetMesh {
 }
 
 impl TetMesh {
+    /// An empty mesh with room for `cells` cells.
+    pub fn with_capacity(cells: usize) -> TetMesh {
+        TetMesh {
+            cells: Vec::with_capacity(cells),
+            free: Vec::new(),
+        }
+    }
+
     /// Cell slots ever allocated, dead ones included.
     pub fn capacity(&self) -> usize {
         self.cells.len()
@@ -187,10 +195,6 @@ impl TetMesh {
         }
         k.sort_unstable();
         k
-    }
-
-    pub fn heap_bytes(&self) -> usize {
-        self.cells.capacity() * std::mem::size_of::<Tet>() + self.free.capacity() * 4
     }
 }
 

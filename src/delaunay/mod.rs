@@ -27,7 +27,7 @@ pub mod validate;
 pub use error::{describe_problem, DelaunayError};
 pub use mesh::INFINITE;
 
-use crate::delaunay::tuning::ORDER_SEED;
+use crate::delaunay::tuning::{CELLS_PER_POINT, ORDER_SEED};
 use crate::geom::perturbed::insphere_perturbed_with;
 use crate::geom::power::power_test_perturbed;
 use crate::geom::predicates::{
@@ -134,7 +134,7 @@ impl Delaunay3 {
         let mut dt = Delaunay3 {
             vertex_cell: vec![u32::MAX; n],
             points,
-            mesh: TetMesh::default(),
+            mesh: TetMesh::with_capacity((CELLS_PER_POINT * n as f64) as usize),
             last_cell: 0,
             arithmetic,
             max_weight: weights
@@ -257,14 +257,6 @@ impl Delaunay3 {
             .live_cells()
             .filter(|&c| !self.mesh.is_infinite(c))
             .map(|c| self.mesh.vertices(c))
-    }
-
-    /// Heap bytes held by the triangulation (points, cells, per-vertex data).
-    pub fn heap_bytes(&self) -> usize {
-        self.points.capacity() * 24
-            + self.vertex_cell.capacity() * 4
-            + self.mesh.heap_bytes()
-            + self.scratch.mark.capacity()
     }
 
     /// Checks every invariant exactly; see [`validate`].

@@ -15,5 +15,14 @@ pub const SMALLEST_ROUND: usize = 64;
 /// Slots of a fresh map: enough for a typical star or cavity without growing.
 pub const INITIAL_SLOTS: usize = 128;
 
+/// Cell slots reserved per point before a triangulation is built: random
+/// points have 24 pi^2 / 35 = 6.77 tetrahedra each (Poisson-Delaunay), 6.75
+/// measured at 1e6 with the hull's infinite cells. Reserving once keeps
+/// the cell array from doubling by copying (an aligned array cannot be
+/// grown in place), which for a moment held it twice; slots reserved but
+/// never used are never touched, so they take no memory. A set that needs
+/// more grows as before.
+pub const CELLS_PER_POINT: f64 = 7.0;
+
 /// Seed of the insertion order: fixed, so a triangulation is reproducible.
 pub const ORDER_SEED: u64 = 0x766f_726f_6361_6765;

@@ -5,6 +5,7 @@
 
 pub mod cells;
 pub mod laguerre;
+mod packed;
 pub mod parts;
 pub mod periodic;
 pub mod planar;

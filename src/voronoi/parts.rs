@@ -30,23 +30,25 @@ use crate::geom::hilbert::hilbert_order;
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::{norm2, sub, Vec3};
 use crate::voronoi::tuning::{
-    CONTAINMENT_SLACK, CUT_SAMPLE, OCTANT_SEARCH_MOST, PARTS, PARTS_FROM, PART_MARGIN, PART_POINTS,
+    CONTAINMENT_SLACK, CUT_SAMPLE, MEMORY_PARTS, OCTANT_SEARCH_MOST, PARTS, PARTS_FROM,
+    PART_MARGIN, PART_POINTS, SMALLEST_PART,
 };
 use rayon::prelude::*;
 
 pub(crate) type Aabb = [Vec3; 2];
 
 /// The parts for `n` points: one below [`PARTS_FROM`], else at least
-/// [`PARTS`] of at most [`PART_POINTS`] points, a power of two so that any
-/// power-of-two number of threads finishes its batches together. A
-/// function of n alone, not of the threads (a streamed file's row order
-/// follows the parts).
+/// [`PARTS`], at least [`MEMORY_PARTS`] when they hold [`SMALLEST_PART`]
+/// points or more, and parts of at most [`PART_POINTS`] points; a power of
+/// two, so that any power-of-two number of threads finishes its batches
+/// together. A function of n alone, not of the threads (a streamed file's
+/// row order follows the parts).
 pub fn parts_for(n: usize) -> usize {
     if n < PARTS_FROM {
-        1
-    } else {
-        n.div_ceil(PART_POINTS).next_power_of_two().max(PARTS)
+        return 1;
     }
+    let for_memory = (n / SMALLEST_PART).clamp(PARTS, MEMORY_PARTS);
+    n.div_ceil(PART_POINTS).max(for_memory).next_power_of_two()
 }
 
 /// All cells of `points` (keeping what `keep` says), computed in
@@ -986,6 +988,20 @@ mod tests {
         let parts = CellTable::from_pieces(points.len(), all, Keep::Areas).to_cells();
         let differ = (0..points.len()).find(|&i| parts[i] != whole[i]);
         assert_eq!(differ, None);
+    }
+
+    #[test]
+    fn parts_are_eighths_once_large_and_bounded_in_size() {
+        assert_eq!(parts_for(PARTS_FROM - 1), 1);
+        assert_eq!(parts_for(100_000), 2);
+        assert_eq!(parts_for(300_000), 4);
+        assert_eq!(parts_for(1_000_000), 8);
+        assert_eq!(parts_for(10_000_000), 8);
+        assert_eq!(parts_for(100_000_000), 64);
+        for n in [PARTS_FROM, 123_457, 999_999, 33_554_433] {
+            let count = parts_for(n);
+            assert!(count.is_power_of_two() && n.div_ceil(count) <= PART_POINTS);
+        }
     }
 
     #[test]

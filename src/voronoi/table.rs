@@ -3,6 +3,7 @@
 //! (no per-cell allocation, facet areas only when asked for).
 
 use super::cells::{Cell, Facet, Scratch, StarSummary, Voronoi3};
+use super::packed::Packed;
 use crate::delaunay::mesh::prefetch;
 use crate::voronoi::tuning::PIECE;
 use rayon::prelude::*;
@@ -27,7 +28,7 @@ pub(crate) struct Piece {
     /// Facets of cell k are `starts[k]..starts[k + 1]`.
     starts: Vec<u32>,
     /// Empty when only counts are kept.
-    neighbours: Vec<u32>,
+    neighbours: Packed,
     /// Empty unless areas were asked for.
     areas: Vec<f64>,
 }
@@ -38,15 +39,6 @@ pub struct CellTable {
     /// Per point: its piece and its position in it.
     at: Vec<(u32, u32)>,
     keep: Keep,
-}
-
-/// One cell of a [`CellTable`].
-pub struct CellRef<'t> {
-    /// `None` when unbounded.
-    pub volume: Option<f64>,
-    pub neighbours: &'t [u32],
-    /// Facet areas in the order of `neighbours`, if the table kept them.
-    pub areas: Option<&'t [f64]>,
 }
 
 /// The cells of the vertices `which` of `voronoi`'s triangulation, in
@@ -72,17 +64,18 @@ pub(crate) fn pieces<F: Send>(
                 points: Vec::with_capacity(chunk.len()),
                 volumes: Vec::with_capacity(chunk.len()),
                 starts: Vec::with_capacity(chunk.len() + 1),
-                // Random points have 15.5 neighbours on average: room for
-                // 17 avoids regrowing (and the heap holes regrowth leaves).
-                neighbours: Vec::with_capacity(match keep {
-                    Keep::Counts => 0,
-                    _ => 17 * chunk.len(),
-                }),
+                neighbours: Packed::default(),
                 areas: Vec::with_capacity(match keep {
                     Keep::Areas => 17 * chunk.len(),
                     _ => 0,
                 }),
             };
+            // Random points have 15.5 neighbours on average: room for 17
+            // avoids regrowing (and the heap holes regrowth leaves).
+            let mut neighbours = Vec::with_capacity(match keep {
+                Keep::Counts => 0,
+                _ => 17 * chunk.len(),
+            });
             // Facets so far, kept or only counted.
             let mut facets = 0;
             let mut left = Vec::new();
@@ -90,20 +83,20 @@ pub(crate) fn pieces<F: Send>(
             let mut areas = Vec::new();
             piece.starts.push(0);
             for &i in chunk {
-                let start = piece.neighbours.len();
+                let start = neighbours.len();
                 areas.clear();
                 let mut count = 0;
                 let summary = voronoi.visit(i, scratch, |j, area| {
                     count += 1;
                     if keep != Keep::Counts {
-                        piece.neighbours.push(j);
+                        neighbours.push(j);
                     }
                     if keep == Keep::Areas {
                         areas.push(area);
                     }
                 });
                 if let Some(why) = reject(i, &summary, scratch) {
-                    piece.neighbours.truncate(start);
+                    neighbours.truncate(start);
                     left.push((i, why));
                     continue;
                 }
@@ -115,7 +108,7 @@ pub(crate) fn pieces<F: Send>(
                 piece.volumes.push(summary.volume.unwrap_or(f64::INFINITY));
                 piece.starts.push(facets);
             }
-            piece.neighbours.shrink_to_fit();
+            piece.neighbours = Packed::new(&neighbours);
             piece.areas.shrink_to_fit();
             (piece, left)
         })
@@ -141,9 +134,8 @@ impl Piece {
         prefetch(&self.volumes[k]);
         prefetch(&self.starts[k]);
         if facets {
-            let f = self.starts[k] as usize;
-            if f < self.neighbours.len() {
-                prefetch(&self.neighbours[f]);
+            if let Some(first) = self.neighbours.at(self.starts[k] as usize) {
+                prefetch(first);
             }
         }
     }
@@ -164,7 +156,7 @@ impl Piece {
         if keep != Keep::Counts {
             for f in self.starts[k] as usize..self.starts[k + 1] as usize {
                 facet(
-                    self.neighbours[f],
+                    self.neighbours.get(f),
                     (keep == Keep::Areas).then(|| self.areas[f]),
                 );
             }
@@ -216,16 +208,14 @@ impl CellTable {
     pub fn to_cells(&self) -> Vec<Cell> {
         (0..self.len())
             .map(|i| {
-                let c = self.cell(i);
-                Cell {
-                    volume: c.volume,
-                    facets: (0..c.neighbours.len())
-                        .map(|k| Facet {
-                            neighbour: c.neighbours[k],
-                            area: c.areas.map_or(f64::INFINITY, |a| a[k]),
-                        })
-                        .collect(),
-                }
+                let mut facets = Vec::new();
+                let volume = self.row(i, &mut |neighbour, area| {
+                    facets.push(Facet {
+                        neighbour,
+                        area: area.unwrap_or(f64::INFINITY),
+                    })
+                });
+                Cell { volume, facets }
             })
             .collect()
     }
@@ -238,39 +228,9 @@ impl CellTable {
         self.at.is_empty()
     }
 
-    /// The cell of vertex `i` (no neighbours when the table keeps counts).
-    pub fn cell(&self, i: usize) -> CellRef<'_> {
-        let (piece, k) = self.piece_of(i);
-        let range = match self.keep {
-            Keep::Counts => 0..0,
-            _ => piece.starts[k] as usize..piece.starts[k + 1] as usize,
-        };
-        CellRef {
-            volume: piece.volume(k),
-            neighbours: &piece.neighbours[range.clone()],
-            areas: (self.keep == Keep::Areas).then(|| &piece.areas[range]),
-        }
-    }
-
     fn piece_of(&self, i: usize) -> (&Piece, usize) {
         let (p, k) = self.at[i];
         (&self.pieces[p as usize], k as usize)
-    }
-
-    /// Heap bytes held.
-    pub fn heap_bytes(&self) -> usize {
-        let pieces: usize = self
-            .pieces
-            .iter()
-            .map(|p| {
-                4 * p.points.capacity()
-                    + 8 * p.volumes.capacity()
-                    + 4 * p.starts.capacity()
-                    + 4 * p.neighbours.capacity()
-                    + 8 * p.areas.capacity()
-            })
-            .sum();
-        pieces + 8 * self.at.capacity()
     }
 }
 
@@ -369,19 +329,21 @@ mod tests {
             let table = CellTable::new(&voronoi, keep);
             assert_eq!(table.len(), cells.len());
             for (i, cell) in cells.iter().enumerate() {
-                let row = table.cell(i);
-                assert_eq!(row.volume, cell.volume);
                 assert_eq!(table.counted(i), (cell.volume, cell.facets.len()));
-                let mut neighbours: Vec<u32> = cell.facets.iter().map(|f| f.neighbour).collect();
+                let mut facets: Vec<(u32, Option<f64>)> = cell
+                    .facets
+                    .iter()
+                    .map(|f| (f.neighbour, (keep == Keep::Areas).then_some(f.area)))
+                    .collect();
                 if keep == Keep::Counts {
-                    neighbours.clear();
+                    facets.clear();
                 }
-                assert_eq!(row.neighbours, &neighbours[..]);
                 let mut listed = Vec::new();
-                assert_eq!(table.row(i, &mut |j, _| listed.push(j)), cell.volume);
-                assert_eq!(listed, neighbours);
-                let areas: Vec<f64> = cell.facets.iter().map(|f| f.area).collect();
-                assert_eq!(row.areas, (keep == Keep::Areas).then_some(&areas[..]));
+                assert_eq!(
+                    table.row(i, &mut |j, area| listed.push((j, area))),
+                    cell.volume
+                );
+                assert_eq!(listed, facets);
             }
         }
         // Back to cells, and small facets counted as zero as periodic cells

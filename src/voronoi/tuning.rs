@@ -12,8 +12,22 @@ pub const PARTS: usize = 2;
 /// Below this many points one triangulation is faster than the seams.
 pub const PARTS_FROM: usize = 50_000;
 
+/// Parts at least for memory's sake, once they can be large enough: the
+/// peak holds every finished cell (about 100 bytes a point with the points
+/// themselves) and, per thread, a part's triangulation (about 260 bytes a
+/// point of the part); in eighths, two threads' triangulations add some
+/// 70 bytes a point, so all cells of a set with neighbours stay under 200
+/// bytes a point. It costs some 5 % of the time at 1e6 against two parts
+/// (more padding).
+pub const MEMORY_PARTS: usize = 8;
+
+/// Fewest points of a part cut for memory: smaller parts' padding (a
+/// margin of 2.5 spacings around 40 a side) would cost more than the memory
+/// of so small a set matters.
+pub const SMALLEST_PART: usize = 1 << 16;
+
 /// Most points per part of a large set: a part's triangulation takes some
-/// 300-400 bytes a point, so a part in flight per thread stays under a GiB,
+/// 260 bytes a point, so a part in flight per thread stays near half a GiB,
 /// while the padding (a margin of 2.5 spacings around some 100 spacings a
 /// side) adds about 15 % of points.
 pub const PART_POINTS: usize = 1 << 21;

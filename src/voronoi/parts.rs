@@ -98,7 +98,6 @@ fn cells_of(
         all.extend(part.into_pieces());
         Ok::<(), VoronoiError>(())
     })?;
-    phase("cells");
     Ok(CellTable::from_pieces(n, all, keep))
 }
 

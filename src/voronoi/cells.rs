@@ -359,7 +359,6 @@ impl<'a> Voronoi3<'a> {
         let mut longest: f64 = 0.0;
         for e in 0..s.edges.len() {
             let (j, first) = s.edges[e];
-            let start = s.star[first as usize].cell;
             s.ring_links.clear();
             s.ring_centres.clear();
             // Around the edge: from a cell by the face opposite its vertex
@@ -403,7 +402,8 @@ impl<'a> Voronoi3<'a> {
             let kept = if self.zero_below > 0.0 {
                 area > self.zero_below * scale
             } else {
-                area > EXACT_CHECK_BELOW * scale || self.facet_has_area(i, j, start)
+                area > EXACT_CHECK_BELOW * scale
+                    || self.facet_has_area(i, j, s.star[first as usize].cell)
             };
             if kept {
                 s.facets.push((j, area, lever));

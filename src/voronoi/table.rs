@@ -125,18 +125,17 @@ pub(crate) fn pieces<F: Send>(
 }
 
 impl Piece {
-    /// Asks for cell `k`'s volume and start, and with `facets` its
+    /// Asks for cell `k`'s volume and start, or with `facets` its
     /// neighbours (see [`CellRows::prefetch`]).
     pub(crate) fn prefetch(&self, k: usize, facets: bool) {
         if k >= self.volumes.len() {
             return;
         }
-        prefetch(&self.volumes[k]);
-        prefetch(&self.starts[k]);
-        if facets {
-            if let Some(first) = self.neighbours.at(self.starts[k] as usize) {
-                prefetch(first);
-            }
+        if !facets {
+            prefetch(&self.volumes[k]);
+            prefetch(&self.starts[k]);
+        } else if let Some(first) = self.neighbours.at(self.starts[k] as usize) {
+            prefetch(first);
         }
     }
 
@@ -252,9 +251,9 @@ pub trait CellRows: Sync {
     fn row(&self, i: usize, facet: &mut dyn FnMut(u32, Option<f64>)) -> Option<f64>;
     /// A hint that row `i` is read soon: rows in index order lie scattered
     /// over the pieces (computed in space order), and asking for their
-    /// memory ahead overlaps the misses. `facets` asks for the facets too
-    /// (they are found through the row's start, which should be asked for
-    /// first).
+    /// memory ahead overlaps the misses. `facets` asks for the facets
+    /// instead of the volume and start (they are found through the start,
+    /// which should have been asked for some rows before).
     fn prefetch(&self, _i: usize, _facets: bool) {}
     /// Volume and neighbour count of cell `i`, whatever the rows keep.
     fn counted(&self, i: usize) -> (Option<f64>, usize) {

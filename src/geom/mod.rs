@@ -2,6 +2,7 @@
 //! tests and small vector helpers.
 
 pub mod circumcentre;
+pub mod decided;
 pub mod dim;
 mod double_double;
 pub mod hilbert;

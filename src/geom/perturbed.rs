@@ -9,6 +9,7 @@
 //! of the perturbed one is the sign of the first non-vanishing coefficient in
 //! that order; for distinct points two terms always suffice.
 
+use super::decided::{count, Stage};
 use super::predicates::{insphere_with, lexicographic, orient3d_with, Arithmetic, Sign};
 
 /// For a positively oriented tetrahedron `t` (see
@@ -25,6 +26,7 @@ pub fn insphere_perturbed_with(arithmetic: Arithmetic, t: [&[f64; 3]; 4], e: &[f
     if exact != Sign::Zero {
         return exact;
     }
+    count(Stage::Perturbed);
     // Rank the five points, largest first; slot 4 is `e`.
     let mut ranked = [0usize, 1, 2, 3, 4];
     let at = |k: usize| if k == 4 { e } else { t[k] };

@@ -9,6 +9,7 @@
 //! in exact integers (floats scaled by a common power of two are integers).
 //! Equal weights are the in-sphere test itself, decided by it.
 
+use super::decided::{count, Stage};
 use super::integer::{det3_int, lowest_exponent, scaled_integer};
 use super::predicates::{insphere, lexicographic, orient3d, Sign};
 use num_bigint::BigInt;
@@ -21,6 +22,7 @@ use std::cmp::Ordering;
 /// it. With all weights equal this is [`insphere`].
 pub fn power_test(t: [&[f64; 3]; 4], e: &[f64; 3], w: [f64; 5]) -> Sign {
     if w.iter().all(|&x| x == w[4]) {
+        count(Stage::PowerEqualWeights);
         return insphere(t[0], t[1], t[2], t[3], e);
     }
     let d = [0, 1, 2, 3].map(|k| sub(t[k], e));
@@ -31,8 +33,10 @@ pub fn power_test(t: [&[f64; 3]; 4], e: &[f64; 3], w: [f64; 5]) -> Sign {
     let (det, permanent) = lifted(&d, &lift, &bound);
     // Far from underflow, where the bound's relative errors hold.
     if det.abs() > POWER_ERROR * permanent && permanent > 1e-250 {
+        count(Stage::PowerFilter);
         return Sign::of(det).flip();
     }
+    count(Stage::PowerExact);
     exact_power_test(t, e, w)
 }
 
@@ -134,6 +138,7 @@ pub fn power_test_perturbed(t: [&[f64; 3]; 4], e: &[f64; 3], w: [f64; 5]) -> Sig
     let order = |i: usize, j: usize| {
         lexicographic(at(i), at(j)).then(w[i].partial_cmp(&w[j]).unwrap_or(Ordering::Equal))
     };
+    count(Stage::Perturbed);
     if (0..4).any(|k| order(k, 4) == Ordering::Equal) {
         // e repeats a vertex, weight and all: no perturbation parts them.
         return Sign::Zero;
@@ -297,6 +302,9 @@ mod tests {
             assert_eq!(exact_power_test(t, &e, w(3.0 / 16.0)), Sign::Zero);
             assert_eq!(exact_power_test(t, &e, w(0.2)), Sign::Positive);
             assert_eq!(exact_power_test(t, &e, w(0.18)), Sign::Negative);
+            for we in [3.0 / 16.0, 0.2, 0.18] {
+                assert_eq!(power_test(t, &e, w(we)), exact_power_test(t, &e, w(we)));
+            }
         }
     }
 }

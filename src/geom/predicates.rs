@@ -5,6 +5,7 @@
 //! plane of the first three (seen with them counter-clockwise); we flip it so
 //! that the unit tetrahedron (0, e1, e2, e3) is positive, as CGAL does.
 
+use super::decided::{count, Stage};
 use robust::{Coord, Coord3D};
 use std::cmp::Ordering;
 
@@ -126,8 +127,10 @@ pub fn insphere(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3], e: &[f64
     // the rounding of this bound and of the permanent.
     let permanent = 24.000_001 * m[0] * m[1] * m[2] * (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
     if det.abs() > INSPHERE_ERROR_A * permanent {
+        count(Stage::InsphereFilter);
         return Sign::of(det).flip();
     }
+    count(Stage::InsphereAdaptive);
     Sign::of(robust::insphere(c3(a), c3(b), c3(c), c3(d), c3(e))).flip()
 }
 

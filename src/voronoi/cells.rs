@@ -29,6 +29,7 @@ use crate::delaunay::epoch_map::EpochMap;
 use crate::delaunay::mesh::{link_cell, link_face, prefetch};
 use crate::delaunay::{Delaunay3, INFINITE};
 use crate::geom::circumcentre::{centres_collinear, circumcentre, orthocentre};
+use crate::geom::decided::{count, Stage};
 use crate::geom::power::power_test;
 use crate::geom::predicates::{insphere_with, lexicographic_less, Sign};
 use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
@@ -644,6 +645,7 @@ impl<'a> Voronoi3<'a> {
     /// once, and the positive terms summed: a relative error of about
     /// (n + 3) eps for n tetrahedra.
     fn exact_volume(&self, i: u32, s: &Scratch) -> f64 {
+        count(Stage::VolumeExact);
         use crate::geom::integer::{cross_int, det3_int, dot_int, lowest_exponent, scaled_integer};
         use num_bigint::BigInt;
         use num_traits::Zero;
@@ -719,6 +721,7 @@ impl<'a> Voronoi3<'a> {
     }
     /// Exact: whether the facet dual to edge (i, j) has non-zero area.
     fn facet_has_area(&self, i: u32, j: u32, start: u32) -> bool {
+        count(Stage::FacetAreaExact);
         let mesh = self.dt.mesh();
         let weights = self.dt.weights();
         let weight = |v: u32| weights.map_or(0.0, |w| w[v as usize]);

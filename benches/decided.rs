@@ -9,7 +9,7 @@
 //! computed as `vorocage voronoi` computes them (in parts, all threads); the
 //! counts do not depend on the number of threads.
 
-use vorocage::check::families::{generate, radii_of, Family, Radii, Spec};
+use vorocage::check::families::{generate, radii_of, Radii, Spec};
 use vorocage::check::matrix::{cases, Case};
 use vorocage::geom::decided::{counts, Stage};
 use vorocage::geom::predicates::Arithmetic;
@@ -35,14 +35,7 @@ fn cells_of(case: &Case) {
 
 fn large(n: usize) -> Vec<Case> {
     let side = (n as f64).cbrt();
-    let spec = Spec {
-        family: Family::Uniform,
-        n,
-        cells: 0,
-        side,
-        perturb: 0.0,
-        seed: 1,
-    };
+    let spec = Spec::uniform(n, side, 1);
     let spheres = Radii::Lognormal {
         radius: 0.3,
         sigma: 0.2,

@@ -226,7 +226,7 @@ fn laguerre_cells_agree_with_cgals_exact_regular_triangulation() {
 /// differ in the neighbour lists.
 #[test]
 fn periodic_laguerre_cells_agree_with_voro_plus_plus_and_cgal() {
-    use vorocage::check::families::{generate, radii_of, to_sphere_text, Family, Radii, Spec};
+    use vorocage::check::families::{generate, radii_of, to_sphere_text, Radii, Spec};
     let Some(bin) = references(
         &["voro_cells", "cgal_laguerre"],
         "periodic Laguerre cross-checks",
@@ -235,14 +235,7 @@ fn periodic_laguerre_cells_agree_with_voro_plus_plus_and_cgal() {
     };
     let n = 8000;
     let side = (n as f64).cbrt();
-    let spec = Spec {
-        family: Family::Uniform,
-        n,
-        cells: 0,
-        side,
-        perturb: 0.0,
-        seed: 3,
-    };
+    let spec = Spec::uniform(n, side, 3);
     let points = generate(&spec);
     let radii = radii_of(Radii::LOGNORMAL, &points, 3);
     let scratch = scratch_dir("voro-poly");
@@ -289,7 +282,7 @@ fn periodic_laguerre_cells_agree_with_voro_plus_plus_and_cgal() {
 /// (a few slivers allowed with radii, as in the orthorhombic box).
 #[test]
 fn triclinic_cells_agree_with_voro_plus_plus() {
-    use vorocage::check::families::{generate, radii_of, to_sphere_text, to_text, Family, Radii};
+    use vorocage::check::families::{generate, radii_of, to_sphere_text, to_text, Radii};
     use vorocage::geom::triclinic::Triclinic;
     let Some(bin) = references(&["voro_cells"], "voro++ triclinic cross-check") else {
         return;
@@ -299,14 +292,7 @@ fn triclinic_cells_agree_with_voro_plus_plus() {
         tilts: [3.0, -2.0, 1.5],
     };
     let n = 2184;
-    let spec = vorocage::check::families::Spec {
-        family: Family::Uniform,
-        n,
-        cells: 0,
-        side: 1.0,
-        perturb: 0.0,
-        seed: 5,
-    };
+    let spec = vorocage::check::families::Spec::uniform(n, 1.0, 5);
     // Uniform fractional coordinates, mapped into the box.
     let points: Vec<[f64; 3]> = generate(&spec)
         .iter()

@@ -42,6 +42,20 @@ pub struct Spec {
     pub seed: u64,
 }
 
+impl Spec {
+    /// `n` uniform random points in the cube [0, side)^3.
+    pub fn uniform(n: usize, side: f64, seed: u64) -> Spec {
+        Spec {
+            family: Family::Uniform,
+            n,
+            cells: 0,
+            side,
+            perturb: 0.0,
+            seed,
+        }
+    }
+}
+
 pub fn generate(spec: &Spec) -> Vec<[f64; 3]> {
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
     let side = spec.side;

@@ -25,6 +25,9 @@ pub enum Stage {
     VolumeExact,
 }
 
+/// How many stages there are.
+const STAGES: usize = Stage::ALL.len();
+
 impl Stage {
     pub const ALL: [Stage; 8] = [
         Stage::InsphereFilter,
@@ -52,8 +55,8 @@ impl Stage {
 }
 
 #[cfg(feature = "predicate-counts")]
-static COUNTS: [std::sync::atomic::AtomicU64; 8] =
-    [const { std::sync::atomic::AtomicU64::new(0) }; 8];
+static COUNTS: [std::sync::atomic::AtomicU64; STAGES] =
+    [const { std::sync::atomic::AtomicU64::new(0) }; STAGES];
 
 /// Counts one decision by `stage` (nothing without the feature).
 #[inline(always)]
@@ -65,7 +68,7 @@ pub fn count(stage: Stage) {
 }
 
 /// The counts so far, in [`Stage::ALL`]'s order, when compiled in.
-pub fn counts() -> Option<[u64; 8]> {
+pub fn counts() -> Option<[u64; STAGES]> {
     #[cfg(feature = "predicate-counts")]
     return Some(std::array::from_fn(|k| {
         COUNTS[k].load(std::sync::atomic::Ordering::Relaxed)

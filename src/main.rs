@@ -25,7 +25,7 @@ use vorocage::geom::predicates::Arithmetic;
 use vorocage::geom::Dim;
 use vorocage::io::points as input;
 use vorocage::io::sample::{is_plain_columns, FrameSelection, Frames, Sample};
-use vorocage::packing::{pack, PackingParams, Sizes};
+use vorocage::packing::{resume, PackingParams, Progress, Sizes};
 use vorocage::report::blocks::merge_blocks;
 use vorocage::report::cells::{
     write_cells, write_parts, CellsFormat, CellsSource, Parts, PartsError,
@@ -647,8 +647,9 @@ fn run_ensemble(
         );
     }
     println!(
-        "{} clusters in {seconds:.1} s on {threads} threads; result {} (log {})",
+        "{} clusters in {seconds:.1} s on {}; result {} (log {})",
         records.len(),
+        threads_phrase(threads),
         out.display(),
         log.display()
     );
@@ -678,15 +679,51 @@ fn run_packing(
     out: &std::path::Path,
 ) -> Result<ExitCode, String> {
     let (n, seed) = (params.spheres, params.seed);
+    let stem = out
+        .file_stem()
+        .map_or("packing".into(), |s| s.to_string_lossy().into_owned());
+    let saved = out.with_file_name(format!("{stem}.progress.json"));
+    let progress = match read_progress(&saved, params)? {
+        Some(p) => {
+            eprintln!(
+                "resuming from {} (round {} of {})",
+                saved.display(),
+                p.round,
+                params.rounds
+            );
+            p
+        }
+        None => Progress::start(params).map_err(|e| e.to_string())?,
+    };
     let bar = ProgressBar::new(params.rounds as u64).with_style(
         ProgressStyle::with_template("{bar:40} round {pos}/{len}, {msg}, {elapsed}")
             .expect("a valid template"),
     );
+    bar.set_position(progress.round as u64);
     let start = std::time::Instant::now();
-    let packing = pack(params, &|round, phi| {
-        bar.set_position(round as u64);
-        bar.set_message(format!("phi {phi:.5}"));
-    })
+    let mut last_save = start;
+    let mut save = |p: &Progress| {
+        if last_save.elapsed() < SAVE_PROGRESS_EVERY || p.is_done() {
+            return;
+        }
+        if let Err(e) = write_atomic(&saved, p.to_json().as_bytes()) {
+            bar.suspend(|| {
+                eprintln!(
+                    "vorocage: warning: {}: cannot save progress: {e}",
+                    saved.display()
+                )
+            });
+        }
+        last_save = std::time::Instant::now();
+    };
+    let packing = resume(
+        progress,
+        &|round, phi| {
+            bar.set_position(round as u64);
+            bar.set_message(format!("phi {phi:.5}"));
+        },
+        &mut save,
+    )
     .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
@@ -694,9 +731,6 @@ fn run_packing(
         out,
         &serde_json::json!({"schema": "vorocage-packing/1", "packing": &packing}),
     )?;
-    let stem = out
-        .file_stem()
-        .map_or("packing".into(), |s| s.to_string_lossy().into_owned());
     let xyz = out.with_file_name(format!("{stem}.xyz"));
     let l = packing.side;
     let mut text = format!(
@@ -722,6 +756,10 @@ fn run_packing(
         ));
     }
     emit(Some(&xyz), &text)?;
+    if saved.exists() {
+        std::fs::remove_file(&saved)
+            .map_err(|e| format!("{}: cannot remove: {e}", saved.display()))?;
+    }
     println!(
         "{n} spheres, seed {seed}: phi = {:.5} after {} growth steps, {} FIRE iterations, {} rounds ({} relaxations unconverged); largest overlap {:.1e} diameters",
         packing.phi, packing.growth_steps, packing.iterations, params.rounds, packing.unconverged, packing.max_overlap
@@ -775,7 +813,8 @@ fn run_packing(
         }
     }
     println!(
-        "{seconds:.1} s on {threads} threads; result {} and {}",
+        "{seconds:.1} s on {}; result {} and {}",
+        threads_phrase(threads),
         out.display(),
         xyz.display()
     );
@@ -1576,6 +1615,42 @@ fn warn_outside_box(name: &str, points: &[[f64; 3]], sides: [f64; 3]) {
     if let Some(w) = outside_box_warning(name, points, sides) {
         eprintln!("vorocage: warning: {w}");
     }
+}
+
+/// "1 thread", "2 threads".
+fn threads_phrase(threads: usize) -> String {
+    format!("{threads} thread{}", if threads == 1 { "" } else { "s" })
+}
+
+/// How often a packing run saves its progress: a run stopped loses at most
+/// this much and the relaxation under way; a save of 1e6 spheres (113 MB
+/// of JSON) takes 1.6 s, under 3 % of the minute.
+const SAVE_PROGRESS_EVERY: std::time::Duration = std::time::Duration::from_secs(60);
+
+/// The saved progress of an interrupted run of `params`, if `path` holds
+/// one; an error if it is unreadable or of another packing.
+fn read_progress(
+    path: &std::path::Path,
+    params: &PackingParams,
+) -> Result<Option<Progress>, String> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(format!("{}: cannot read: {e}", path.display())),
+    };
+    let progress = Progress::from_json(&text).map_err(|e| {
+        format!(
+            "{}: not the saved progress of a packing ({e}); remove it to start afresh",
+            path.display()
+        )
+    })?;
+    if progress.params != *params {
+        return Err(format!(
+            "{}: the progress of another packing (its spheres, seed, sizes or protocol differ from this command's); remove it to start afresh",
+            path.display()
+        ));
+    }
+    Ok(Some(progress))
 }
 
 fn write_json(out: &std::path::Path, value: &impl serde::Serialize) -> Result<(), String> {

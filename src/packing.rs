@@ -220,102 +220,225 @@ fn phi_of(n: usize, cubes: f64, d: f64, side: f64) -> f64 {
     n as f64 * std::f64::consts::PI / 6.0 * d.powi(3) * cubes / side.powi(3)
 }
 
-/// Runs the modified MCM; `on_round(round, phi)` reports progress.
-pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Result<Packing, SizeError> {
-    let n = params.spheres;
-    let sizes = params.sizes.relative(n, params.seed)?;
-    let needed = fewest_spheres(&sizes);
-    if n < needed {
-        let largest = sizes.iter().copied().fold(1.0, f64::max);
-        return Err(SizeError::TooFew {
-            largest,
-            needed,
-            spheres: n,
-        });
+/// Where a packing run stands between two growth steps: all that the
+/// protocol carries from one step to the next (a relaxation starts from
+/// the positions alone), so that a run resumed from it ends exactly as the
+/// uninterrupted run, to the last bit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Progress {
+    pub params: PackingParams,
+    /// Growth rounds done (jammed steps met).
+    pub round: u32,
+    positions: Vec<Vec3>,
+    side: f64,
+    diameter: f64,
+    growth: f64,
+    /// The last relaxed state: what the packing will be.
+    good: Vec<Vec3>,
+    good_side: f64,
+    good_diameter: f64,
+    curve: Vec<CurvePoint>,
+    growth_steps: u64,
+    iterations: u64,
+    unconverged: u64,
+    jammed_energy: f64,
+    steps: Vec<Step>,
+}
+
+impl Progress {
+    /// The random start of `params`, before the first growth step.
+    pub fn start(params: &PackingParams) -> Result<Progress, SizeError> {
+        let n = params.spheres;
+        let sizes = params.sizes.relative(n, params.seed)?;
+        let needed = fewest_spheres(&sizes);
+        if n < needed {
+            let largest = sizes.iter().copied().fold(1.0, f64::max);
+            return Err(SizeError::TooFew {
+                largest,
+                needed,
+                spheres: n,
+            });
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+        // Unit number density: side n^(1/3).
+        let side = (n as f64).cbrt();
+        let d = (6.0 * params.initial_phi / (std::f64::consts::PI * mean_cube(&sizes))).cbrt();
+        let positions = random_start(n, side, d, &sizes, &mut rng);
+        Ok(Progress {
+            params: params.clone(),
+            round: 0,
+            good: positions.clone(),
+            positions,
+            side,
+            diameter: d,
+            growth: params.growth,
+            good_side: side,
+            good_diameter: d,
+            curve: vec![CurvePoint {
+                diameter: d,
+                side,
+                phi: phi_of(n, mean_cube(&sizes), d, side),
+            }],
+            growth_steps: 0,
+            iterations: 0,
+            unconverged: 0,
+            jammed_energy: 0.0,
+            steps: Vec::new(),
+        })
     }
-    let cubes = if sizes.is_empty() {
+
+    /// The saved form: JSON tagged with [`PROGRESS_SCHEMA`] (numbers
+    /// written so that they read back to the same bits).
+    pub fn to_json(&self) -> String {
+        serde_json::json!({"schema": PROGRESS_SCHEMA, "progress": self}).to_string()
+    }
+
+    /// Reads [`to_json`](Self::to_json)'s form back, checking that it is
+    /// whole: as many positions as spheres, all finite, in a box of
+    /// positive size.
+    pub fn from_json(text: &str) -> Result<Progress, String> {
+        #[derive(Deserialize)]
+        struct Saved {
+            schema: String,
+            progress: Progress,
+        }
+        let saved: Saved = serde_json::from_str(text).map_err(|e| e.to_string())?;
+        if saved.schema != PROGRESS_SCHEMA {
+            return Err(format!(
+                "schema {:?}, expected {PROGRESS_SCHEMA:?}",
+                saved.schema
+            ));
+        }
+        let p = saved.progress;
+        let n = p.params.spheres;
+        let finite = |q: &[Vec3]| q.iter().flatten().all(|x| x.is_finite());
+        let positive = [p.side, p.diameter, p.good_side, p.good_diameter, p.growth]
+            .iter()
+            .all(|&x| x.is_finite() && x > 0.0);
+        if p.positions.len() != n || p.good.len() != n {
+            return Err(format!("positions of {} spheres", p.positions.len()));
+        }
+        if !(finite(&p.positions) && finite(&p.good) && positive) {
+            return Err("a position or size that is not finite and positive".into());
+        }
+        Ok(p)
+    }
+
+    /// Whether the run has done all its rounds.
+    pub fn is_done(&self) -> bool {
+        self.round >= self.params.rounds
+    }
+
+    fn keep(&mut self) {
+        self.good.clone_from(&self.positions);
+        (self.good_side, self.good_diameter) = (self.side, self.diameter);
+    }
+
+    fn restore(&mut self) {
+        self.positions.clone_from(&self.good);
+        (self.side, self.diameter) = (self.good_side, self.good_diameter);
+    }
+}
+
+/// The schema tag of saved [`Progress`].
+pub const PROGRESS_SCHEMA: &str = "vorocage-packing-progress/1";
+
+/// The mean cube of the relative sizes (1 for equal spheres).
+fn mean_cube(sizes: &[f64]) -> f64 {
+    if sizes.is_empty() {
         1.0
     } else {
-        sizes.iter().map(|s| s.powi(3)).sum::<f64>() / n as f64
-    };
+        sizes.iter().map(|s| s.powi(3)).sum::<f64>() / sizes.len() as f64
+    }
+}
+
+/// Runs the modified MCM; `on_round(round, phi)` reports progress.
+pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Result<Packing, SizeError> {
+    resume(Progress::start(params)?, on_round, &mut |_| {})
+}
+
+/// Runs the modified MCM on from `progress`, handing `save` the progress
+/// after every growth step (to keep, for a later [`resume`]).
+pub fn resume(
+    mut progress: Progress,
+    on_round: &dyn Fn(u32, f64),
+    save: &mut dyn FnMut(&Progress),
+) -> Result<Packing, SizeError> {
+    let params = progress.params.clone();
+    let n = params.spheres;
+    let sizes = params.sizes.relative(n, params.seed)?;
+    let cubes = mean_cube(&sizes);
     let phi = |d: f64, side: f64| phi_of(n, cubes, d, side);
-    let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
-    // Unit number density: side n^(1/3).
-    let mut side = (n as f64).cbrt();
-    let mut d = (6.0 * params.initial_phi / (std::f64::consts::PI * cubes)).cbrt();
-    let mut p = random_start(n, side, d, &sizes, &mut rng);
-    let mut growth = params.growth;
-    let mut curve = vec![CurvePoint {
-        diameter: d,
-        side,
-        phi: phi(d, side),
-    }];
-    let (mut growth_steps, mut iterations, mut unconverged) = (0u64, 0u64, 0u64);
-    let mut steps = Vec::new();
-    let mut jammed_energy = 0.0;
-    let mut good = (p.clone(), side, d);
-    let mut relax = |p: &mut [Vec3], side: f64, d: f64| {
+    // Relaxes the current positions; true when relaxed.
+    let relax = |s: &mut Progress| {
         let system = System {
             sizes: &sizes,
-            ..System::spheres(Some([side; 3]), d)
+            ..System::spheres(Some([s.side; 3]), s.diameter)
         };
-        let r = minimise(p, &system, &params.relax);
-        iterations += r.iterations;
-        steps.push(Step {
-            phi: phi(d, side),
+        let r = minimise(&mut s.positions, &system, &params.relax);
+        s.iterations += r.iterations;
+        s.steps.push(Step {
+            phi: phi(s.diameter, s.side),
             outcome: r.outcome,
             iterations: r.iterations,
             energy: r.energy,
         });
-        unconverged += (r.outcome == Outcome::Unconverged) as u64;
+        s.unconverged += (r.outcome == Outcome::Unconverged) as u64;
         if r.outcome != Outcome::Relaxed {
-            jammed_energy = r.energy;
+            s.jammed_energy = r.energy;
         }
         r.outcome == Outcome::Relaxed
     };
-    let mut round = 0;
-    while round < params.rounds {
-        d *= 1.0 + growth;
-        growth_steps += 1;
-        if relax(&mut p, side, d) {
-            good = (p.clone(), side, d);
-            curve.push(CurvePoint {
-                diameter: d,
-                side,
-                phi: phi(d, side),
+    while !progress.is_done() {
+        let s = &mut progress;
+        s.diameter *= 1.0 + s.growth;
+        s.growth_steps += 1;
+        if relax(s) {
+            s.keep();
+            s.curve.push(CurvePoint {
+                diameter: s.diameter,
+                side: s.side,
+                phi: phi(s.diameter, s.side),
             });
-            continue;
-        }
-        // Jammed: enlarge the box by the step that failed, halve the step.
-        round += 1;
-        for q in p.iter_mut() {
-            *q = q.map(|x| x * (1.0 + growth));
-        }
-        side *= 1.0 + growth;
-        growth *= 0.5;
-        if relax(&mut p, side, d) {
-            good = (p.clone(), side, d);
         } else {
-            (p, side, d) = good.clone();
+            // Jammed: enlarge the box by the step that failed, halve the step.
+            s.round += 1;
+            let scale = 1.0 + s.growth;
+            for q in s.positions.iter_mut() {
+                *q = q.map(|x| x * scale);
+            }
+            s.side *= scale;
+            s.growth *= 0.5;
+            if relax(s) {
+                s.keep();
+            } else {
+                s.restore();
+            }
+            on_round(s.round, phi(s.diameter, s.side));
         }
-        on_round(round, phi(d, side));
+        save(&progress);
     }
-    let (positions, side, d) = good;
+    let Progress {
+        good: positions,
+        good_side: side,
+        good_diameter: d,
+        ..
+    } = progress;
     let max_overlap = max_overlap(&positions, side, d, &sizes);
     Ok(Packing {
-        params: params.clone(),
+        params,
         side,
         diameter: d,
         diameters: sizes.iter().map(|s| d * s).collect(),
         phi: phi(d, side),
         max_overlap,
         positions,
-        curve,
-        growth_steps,
-        iterations,
-        unconverged,
-        jammed_energy,
-        steps,
+        curve: progress.curve,
+        growth_steps: progress.growth_steps,
+        iterations: progress.iterations,
+        unconverged: progress.unconverged,
+        jammed_energy: progress.jammed_energy,
+        steps: progress.steps,
     })
 }
 
@@ -446,6 +569,57 @@ mod tests {
 
     /// A bidisperse packing: the sizes as asked, no pair overlapping its
     /// own contact distance beyond the tolerance, denser than a gas.
+    /// Every saved progress of a run, through its JSON.
+    fn saves(params: &PackingParams) -> (Packing, Vec<String>) {
+        let mut saved = Vec::new();
+        let whole = resume(Progress::start(params).unwrap(), &|_, _| {}, &mut |p| {
+            saved.push(p.to_json())
+        })
+        .unwrap();
+        (whole, saved)
+    }
+
+    #[test]
+    fn a_run_resumed_from_any_saved_step_ends_as_the_whole_run() {
+        let params = PackingParams {
+            rounds: 6,
+            ..PackingParams::new(64, 5)
+        };
+        let (whole, saved) = saves(&params);
+        assert_eq!(saved.len() as u64, whole.growth_steps);
+        for text in [&saved[0], &saved[saved.len() / 2], &saved[saved.len() - 2]] {
+            let progress = Progress::from_json(text).unwrap();
+            let resumed = resume(progress, &|_, _| {}, &mut |_| {}).unwrap();
+            assert_eq!(resumed, whole, "resumed from {}", &text[..80]);
+        }
+    }
+
+    #[test]
+    fn saved_progress_is_read_back_whole_or_refused() {
+        let (_, saved) = saves(&PackingParams {
+            rounds: 2,
+            ..PackingParams::new(40, 1)
+        });
+        let text = &saved[saved.len() / 2];
+        let good = Progress::from_json(text).unwrap();
+        assert_eq!(Progress::from_json(&good.to_json()).unwrap(), good);
+        let mut short = good.clone();
+        short.positions.pop();
+        let mut bad = good.clone();
+        bad.side = 0.0;
+        let mut other = serde_json::from_str::<serde_json::Value>(text).unwrap();
+        other["schema"] = "vorocage-packing-progress/0".into();
+        for (text, says) in [
+            (short.to_json(), "positions of 39 spheres"),
+            (bad.to_json(), "not finite"),
+            (other.to_string(), "schema"),
+            (text[..text.len() / 2].to_string(), "EOF"),
+        ] {
+            let e = Progress::from_json(&text).unwrap_err();
+            assert!(e.contains(says), "{e}");
+        }
+    }
+
     #[test]
     fn a_bidisperse_packing_keeps_its_sizes_apart() {
         let params = PackingParams {

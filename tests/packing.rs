@@ -576,3 +576,70 @@ fn a_bidisperse_packing_analysed_on_laguerre_cells() {
         "{err}"
     );
 }
+
+/// A run stopped after some growth steps resumes from the progress it
+/// saved beside its result (here the library's save after the tenth step,
+/// in the form the command writes) to the same files as a run never
+/// stopped, and then removes it; the progress of another packing is
+/// refused, naming the file.
+#[test]
+fn an_interrupted_packing_resumes_to_the_same_files() {
+    use vorocage::packing::{resume, PackingParams, Progress};
+    let dir = fresh_dir("packing-resume");
+    packed(&dir, "100", "4");
+    let whole = std::fs::read(dir.join("p.json")).unwrap();
+    let xyz = std::fs::read(dir.join("p.xyz")).unwrap();
+    let (mut steps, mut tenth) = (0, None);
+    let params = PackingParams::new(100, 4);
+    resume(Progress::start(&params).unwrap(), &|_, _| {}, &mut |p| {
+        steps += 1;
+        if steps == 10 {
+            tenth = Some(p.to_json());
+        }
+    })
+    .unwrap();
+    let saved = dir.join("p.progress.json");
+    std::fs::write(&saved, tenth.expect("a tenth step")).unwrap();
+    std::fs::remove_file(dir.join("p.json")).unwrap();
+    let (ok, _, err) = vorocage(
+        &dir,
+        &["packing", "--n", "100", "--seed", "4", "--out", "p.json"],
+    );
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("resuming from") && err.contains("p.progress.json"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(dir.join("p.json")).unwrap(), whole);
+    assert_eq!(std::fs::read(dir.join("p.xyz")).unwrap(), xyz);
+    assert!(
+        !saved.exists(),
+        "the progress is removed once the packing is written"
+    );
+
+    let progress = Progress::start(&params).unwrap();
+    std::fs::write(&saved, progress.to_json()).unwrap();
+    for (args, says) in [
+        (vec!["--seed", "5"], "the progress of another packing"),
+        (
+            vec!["--n", "101", "--seed", "4"],
+            "the progress of another packing",
+        ),
+    ] {
+        let args = [vec!["packing", "--out", "p.json"], args].concat();
+        let (ok, _, err) = vorocage(&dir, &args);
+        assert!(
+            !ok && err.contains("p.progress.json") && err.contains(says),
+            "{err}"
+        );
+    }
+    std::fs::write(&saved, "{\"schema\":").unwrap();
+    let (ok, _, err) = vorocage(
+        &dir,
+        &["packing", "--n", "100", "--seed", "4", "--out", "p.json"],
+    );
+    assert!(
+        !ok && err.contains("not the saved progress of a packing"),
+        "{err}"
+    );
+}

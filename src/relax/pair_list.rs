@@ -78,17 +78,24 @@ impl PairList {
         let grid = Grid::new(p, sides, reach);
         let rows: Vec<(Vec<u32>, Vec<u32>)> = chunks(n, |range| {
             let mut counts = Vec::with_capacity(range.len());
-            let mut list = Vec::new();
+            // Each candidate is written and kept by its test's outcome,
+            // without a branch: half of them (j < i) fail, unpredictably.
+            let mut list = vec![0u32; 64];
+            let mut len = 0;
             for i in range {
-                let before = list.len();
+                let before = len;
                 grid.visit(&p[i], |j| {
-                    let reach = contact(d, sizes, i, j) + skin;
-                    if j > i && norm2(&separation(&p[i], &p[j], sides)) < reach * reach {
-                        list.push(j as u32);
+                    if len == list.len() {
+                        list.resize(2 * len, 0);
                     }
+                    let reach = contact(d, sizes, i, j) + skin;
+                    let near = norm2(&separation(&p[i], &p[j], sides)) < reach * reach;
+                    list[len] = j as u32;
+                    len += ((j > i) & near) as usize;
                 });
-                counts.push((list.len() - before) as u32);
+                counts.push((len - before) as u32);
             }
+            list.truncate(len);
             (counts, list)
         });
         let mut start = Vec::with_capacity(n + 1);

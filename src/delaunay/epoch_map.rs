@@ -34,23 +34,31 @@ impl EpochMap {
     /// returns `None`.
     #[inline]
     pub fn get_or_insert(&mut self, key: u64, value: u32) -> Option<u32> {
+        let (found, value) = self.file(key, value);
+        found.then_some(value)
+    }
+
+    /// Whether `key` was present, and its value: the one it had, or
+    /// `value`, now stored for it. Found or stored without a branch on
+    /// which (callers that pair keys up find half of them, unpredictably);
+    /// only a collision loops.
+    #[inline]
+    pub fn file(&mut self, key: u64, value: u32) -> (bool, u32) {
         if 2 * (self.len + 1) > self.entries.len() {
             self.grow();
         }
         let mask = self.entries.len() - 1;
         let mut k = self.home(key);
-        loop {
-            let e = self.entries[k];
-            if e.0 != self.epoch {
-                self.entries[k] = (self.epoch, key, value);
-                self.len += 1;
-                return None;
-            }
-            if e.1 == key {
-                return Some(e.2);
-            }
+        let mut e = self.entries[k];
+        while e.0 == self.epoch && e.1 != key {
             k = (k + 1) & mask;
+            e = self.entries[k];
         }
+        let found = e.0 == self.epoch;
+        let kept = if found { e.2 } else { value };
+        self.entries[k] = (self.epoch, key, kept);
+        self.len += usize::from(!found);
+        (found, kept)
     }
 
     /// The value of `key`, if any (the tests look entries up; the
@@ -74,6 +82,8 @@ impl EpochMap {
         }
     }
 
+    #[cold]
+    #[inline(never)]
     fn grow(&mut self) {
         if self.entries.is_empty() {
             self.clear();
@@ -110,6 +120,10 @@ mod tests {
             assert_eq!(m.get(k * 7919), Some(k as u32));
         }
         assert_eq!(m.get(3), None);
+        // Filing pairs up: the second of a key gets the first's value.
+        assert_eq!(m.file(3, 30), (false, 30));
+        assert_eq!(m.file(3, 31), (true, 30));
+        assert_eq!(m.get(3), Some(30));
         m.clear();
         assert_eq!(m.get(7919), None);
         assert_eq!(m.get_or_insert(7919, 5), None);

@@ -72,6 +72,9 @@ struct Scratch {
     /// The first-seen inner face of the new cells on each cavity edge (the
     /// edge opposite the new point), waiting for its twin.
     inner: EpochMap,
+    /// The inner faces found twice, as (first link, second link); the
+    /// first `twins` entries of a fill are its own.
+    twins: Vec<(u32, u32)>,
     /// State of the walk's xorshift generator.
     walk_rng: u32,
     /// Weighted insertions: the vertices of the conflict cells, and per
@@ -474,6 +477,10 @@ impl Delaunay3 {
             self.mesh.destroy(c);
         }
         s.inner.clear();
+        // A new cell per boundary facet, three inner faces each, paired.
+        let mut twins = 0;
+        s.twins
+            .resize(s.twins.len().max(3 * s.boundary.len() / 2 + 1), (0, 0));
         for &(mut verts, f, outer) in &s.boundary {
             // Putting v where the conflict cell had its vertex f keeps the
             // orientation: v sees the facet from the same side.
@@ -487,10 +494,11 @@ impl Delaunay3 {
                 // not touching vertex j.
                 let e = [verts[x], verts[y]];
                 let key = (u64::from(e[0].min(e[1])) << 32) | u64::from(e[0].max(e[1]));
-                // Each inner face is shared by exactly two new cells.
-                if let Some(twin) = s.inner.get_or_insert(key, link(c, j)) {
-                    self.mesh.join(link_cell(twin), link_face(twin), c, j);
-                }
+                // Each inner face is shared by exactly two new cells: the
+                // second to file it is joined to the first, after the loop.
+                let (found, first) = s.inner.file(key, link(c, j));
+                s.twins[twins] = (first, link(c, j));
+                twins += usize::from(found);
             }
             for &w in &verts {
                 if w != INFINITE {
@@ -498,6 +506,10 @@ impl Delaunay3 {
                 }
             }
             self.last_cell = c;
+        }
+        for &(a, b) in &s.twins[..twins] {
+            self.mesh
+                .join(link_cell(a), link_face(a), link_cell(b), link_face(b));
         }
         if weighted {
             for &w in &s.cavity_vertices {

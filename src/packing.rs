@@ -567,8 +567,6 @@ mod tests {
         );
     }
 
-    /// A bidisperse packing: the sizes as asked, no pair overlapping its
-    /// own contact distance beyond the tolerance, denser than a gas.
     /// Every saved progress of a run, through its JSON.
     fn saves(params: &PackingParams) -> (Packing, Vec<String>) {
         let mut saved = Vec::new();
@@ -620,6 +618,8 @@ mod tests {
         }
     }
 
+    /// A bidisperse packing: the sizes as asked, no pair overlapping its
+    /// own contact distance beyond the tolerance, denser than a gas.
     #[test]
     fn a_bidisperse_packing_keeps_its_sizes_apart() {
         let params = PackingParams {

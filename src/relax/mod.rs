@@ -438,18 +438,22 @@ fn step(
     reset: bool,
 ) -> bool {
     let update = |(c, (p, v)): (usize, (&mut [Vec3], &mut [Vec3]))| {
+        let first = c * CHUNK;
+        let f = &f[first..first + p.len()];
         let mut stale = false;
-        for (i, (q, w)) in (c * CHUNK..).zip(p.iter_mut().zip(v.iter_mut())) {
+        for (i, ((q, w), fi)) in (first..).zip(p.iter_mut().zip(v.iter_mut()).zip(f)) {
             if i < fixed {
                 continue;
             }
-            for k in 0..3 {
-                if reset {
+            if reset {
+                for k in 0..3 {
                     q[k] -= 0.5 * dt * w[k];
                     w[k] = 0.0;
                 }
-                w[k] += dt * f[i][k];
-                w[k] = (1.0 - alpha) * w[k] + mix * f[i][k];
+            }
+            for k in 0..3 {
+                w[k] += dt * fi[k];
+                w[k] = (1.0 - alpha) * w[k] + mix * fi[k];
                 q[k] += dt * w[k];
             }
             stale |= list.moved_too_far(i, q);

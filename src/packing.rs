@@ -262,7 +262,8 @@ impl Progress {
         let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
         // Unit number density: side n^(1/3).
         let side = (n as f64).cbrt();
-        let d = (6.0 * params.initial_phi / (std::f64::consts::PI * mean_cube(&sizes))).cbrt();
+        let cubes = mean_cube(&sizes);
+        let d = (6.0 * params.initial_phi / (std::f64::consts::PI * cubes)).cbrt();
         let positions = random_start(n, side, d, &sizes, &mut rng);
         Ok(Progress {
             params: params.clone(),
@@ -277,7 +278,7 @@ impl Progress {
             curve: vec![CurvePoint {
                 diameter: d,
                 side,
-                phi: phi_of(n, mean_cube(&sizes), d, side),
+                phi: phi_of(n, cubes, d, side),
             }],
             growth_steps: 0,
             iterations: 0,

@@ -316,8 +316,10 @@ impl Progress {
         let positive = [p.side, p.diameter, p.good_side, p.good_diameter, p.growth]
             .iter()
             .all(|&x| x.is_finite() && x > 0.0);
-        if p.positions.len() != n || p.good.len() != n {
-            return Err(format!("positions of {} spheres", p.positions.len()));
+        for (what, q) in [("positions", &p.positions), ("relaxed positions", &p.good)] {
+            if q.len() != n {
+                return Err(format!("{what} of {} spheres, not {n}", q.len()));
+            }
         }
         if !(finite(&p.positions) && finite(&p.good) && positive) {
             return Err("a position or size that is not finite and positive".into());
@@ -604,12 +606,15 @@ mod tests {
         assert_eq!(Progress::from_json(&good.to_json()).unwrap(), good);
         let mut short = good.clone();
         short.positions.pop();
+        let mut short_relaxed = good.clone();
+        short_relaxed.good.pop();
         let mut bad = good.clone();
         bad.side = 0.0;
         let mut other = serde_json::from_str::<serde_json::Value>(text).unwrap();
         other["schema"] = "vorocage-packing-progress/0".into();
         for (text, says) in [
             (short.to_json(), "positions of 39 spheres"),
+            (short_relaxed.to_json(), "relaxed positions of 39 spheres"),
             (bad.to_json(), "not finite"),
             (other.to_string(), "schema"),
             (text[..text.len() / 2].to_string(), "EOF"),

@@ -4,7 +4,8 @@
 //!
 //! Face `f` of a cell is the triangle opposite its vertex `f`. A link packs the
 //! neighbouring cell across a face and the index of that face in the
-//! neighbour: `cell << 2 | face`.
+//! neighbour: `cell << 2 | face`. An infinite cell holds the infinite vertex
+//! in its last slot, so that one comparison tells it from a finite cell.
 
 /// The vertex at infinity: every hull facet forms an infinite cell with it.
 pub const INFINITE: u32 = u32::MAX;
@@ -82,18 +83,10 @@ impl TetMesh {
         self.cells[c as usize].vertices[0] != DEAD
     }
 
-    /// Position of the infinite vertex in cell `c`, if it has it.
-    #[inline]
-    pub fn infinite_position(&self, c: u32) -> Option<usize> {
-        self.cells[c as usize]
-            .vertices
-            .iter()
-            .position(|&v| v == INFINITE)
-    }
-
+    /// Whether cell `c` holds the infinite vertex (in its last slot).
     #[inline]
     pub fn is_infinite(&self, c: u32) -> bool {
-        self.infinite_position(c).is_some()
+        self.cells[c as usize].vertices[3] == INFINITE
     }
 
     /// The link across face `f` of cell `c`.
@@ -139,9 +132,10 @@ impl TetMesh {
         self.cells[c as usize].links[f] = l;
     }
 
-    /// A new cell with the given vertices, its links not yet set; reuses a dead
-    /// slot when there is one.
+    /// A new cell with the given vertices (the infinite one, if any, last),
+    /// its links not yet set; reuses a dead slot when there is one.
     pub fn create(&mut self, vertices: [u32; 4]) -> u32 {
+        debug_assert!(!vertices[..3].contains(&INFINITE), "infinite vertex not last");
         if let Some(c) = self.free.pop() {
             self.cells[c as usize].vertices = vertices;
             c

@@ -272,19 +272,6 @@ impl Delaunay3 {
         self.mesh.vertices(c).map(|v| &self.points[v as usize])
     }
 
-    /// Coordinates of a cell's vertices, the origin standing in for infinity
-    /// (to be replaced by the caller).
-    fn coords_or_origin(&self, c: u32) -> [&[f64; 3]; 4] {
-        const ORIGIN: [f64; 3] = [0.0; 3];
-        self.mesh.vertices(c).map(|v| {
-            if v == INFINITE {
-                &ORIGIN
-            } else {
-                &self.points[v as usize]
-            }
-        })
-    }
-
     /// The first cell and its four infinite neighbours.
     fn start(&mut self, mut v: [u32; 4]) {
         let p = |i: u32| &self.points[i as usize];
@@ -295,10 +282,17 @@ impl Delaunay3 {
         for f in 0..4 {
             // Replace vertex f by infinity and swap two others: the infinite
             // cell then has the opposite orientation of the shared facet.
+            // The even permutation that then brings infinity last keeps it.
             let mut w = v;
             w[f] = INFINITE;
             let (i, j) = if f < 2 { (2, 3) } else { (0, 1) };
             w.swap(i, j);
+            let w = match f {
+                0 => [w[3], w[2], w[1], w[0]],
+                1 => [w[2], w[3], w[0], w[1]],
+                2 => [w[1], w[0], w[3], w[2]],
+                _ => w,
+            };
             cells.push(self.mesh.create(w));
         }
         self.mesh.join_by_faces(&cells);
@@ -332,22 +326,20 @@ impl Delaunay3 {
             None => insphere_perturbed_with(arithmetic, q, p) == Sign::Positive,
             Some(w) => power_test_perturbed(q, p, self.weights_of(w, c, v)) == Sign::Positive,
         };
-        let mut q = self.coords_or_origin(c);
-        match self.mesh.infinite_position(c) {
-            None => sphere(c, q),
-            Some(k) => {
-                q[k] = p;
-                match orient3d_with(arithmetic, q[0], q[1], q[2], q[3]) {
-                    Sign::Positive => true,
-                    Sign::Negative => false,
-                    // In the facet's plane the circumsphere of the finite
-                    // neighbour cuts out the facet's circumcircle, and its
-                    // perturbed test decides ties the same way.
-                    Sign::Zero => {
-                        let n = self.mesh.neighbour(c, k);
-                        sphere(n, self.coords(n))
-                    }
-                }
+        let v = self.mesh.vertices(c);
+        let point = |u: u32| &self.points[u as usize];
+        if v[3] != INFINITE {
+            return sphere(c, v.map(point));
+        }
+        match orient3d_with(arithmetic, point(v[0]), point(v[1]), point(v[2]), p) {
+            Sign::Positive => true,
+            Sign::Negative => false,
+            // In the facet's plane the circumsphere of the finite neighbour
+            // cuts out the facet's circumcircle, and its perturbed test
+            // decides ties the same way.
+            Sign::Zero => {
+                let n = self.mesh.neighbour(c, 3);
+                sphere(n, self.coords(n))
             }
         }
     }
@@ -356,8 +348,8 @@ impl Delaunay3 {
     /// holds it, or an infinite cell whose facet it lies strictly beyond.
     fn locate(&mut self, p: &[f64; 3]) -> u32 {
         let mut c = self.last_cell;
-        if let Some(k) = self.mesh.infinite_position(c) {
-            c = self.mesh.neighbour(c, k);
+        if self.mesh.is_infinite(c) {
+            c = self.mesh.neighbour(c, 3);
         }
         let mut previous = u32::MAX;
         'walk: loop {

@@ -25,6 +25,8 @@ pub enum Invalid {
     NotDelaunay { vertex: u32, of: u32, cell: u32 },
     #[error("cell {cell} {vertices:?} is not positively oriented")]
     Flat { cell: u32, vertices: [u32; 4] },
+    #[error("infinite cell {0} does not hold the infinite vertex last")]
+    InfiniteNotLast(u32),
     #[error("hull facet of cell {0} has no finite cell behind it")]
     HullWithoutCell(u32),
     #[error("infinite cell {cell} {vertices:?} is not oriented outwards")]
@@ -43,7 +45,8 @@ pub enum Invalid {
 }
 
 /// Checks, exactly (whatever arithmetic built the triangulation):
-/// - every live cell has four distinct vertices, at most one infinite;
+/// - every live cell has four distinct vertices, at most one infinite, and
+///   that one last;
 /// - links are symmetric and both sides of a face have the same vertices;
 /// - every finite cell is positively oriented (no flat cell);
 /// - every infinite cell is oriented away from its finite neighbour;
@@ -69,6 +72,9 @@ pub fn validate(dt: &Delaunay3) -> Result<(), Invalid> {
                     });
                 }
             }
+        }
+        if v[..3].contains(&INFINITE) {
+            return Err(Invalid::InfiniteNotLast(c));
         }
         for f in 0..4 {
             let l = mesh.link(c, f);
@@ -102,30 +108,25 @@ pub fn validate(dt: &Delaunay3) -> Result<(), Invalid> {
                 });
             }
         }
-        let q = dt.coords_or_origin(c);
-        match mesh.infinite_position(c) {
-            None => {
-                if orient3d(q[0], q[1], q[2], q[3]) != Sign::Positive {
-                    return Err(Invalid::Flat {
-                        cell: c,
-                        vertices: v,
-                    });
-                }
+        let p = |k: usize| dt.point(v[k]);
+        if !mesh.is_infinite(c) {
+            if orient3d(p(0), p(1), p(2), p(3)) != Sign::Positive {
+                return Err(Invalid::Flat {
+                    cell: c,
+                    vertices: v,
+                });
             }
-            Some(k) => {
-                let n = mesh.neighbour(c, k);
-                if mesh.is_infinite(n) {
-                    return Err(Invalid::HullWithoutCell(c));
-                }
-                let inner = dt.point(mesh.vertices(n)[link_face(mesh.link(c, k))]);
-                let mut q = q;
-                q[k] = inner;
-                if orient3d(q[0], q[1], q[2], q[3]) != Sign::Negative {
-                    return Err(Invalid::InwardHull {
-                        cell: c,
-                        vertices: v,
-                    });
-                }
+        } else {
+            let n = mesh.neighbour(c, 3);
+            if mesh.is_infinite(n) {
+                return Err(Invalid::HullWithoutCell(c));
+            }
+            let inner = dt.point(mesh.vertices(n)[link_face(mesh.link(c, 3))]);
+            if orient3d(p(0), p(1), p(2), inner) != Sign::Negative {
+                return Err(Invalid::InwardHull {
+                    cell: c,
+                    vertices: v,
+                });
             }
         }
     }
@@ -216,7 +217,7 @@ mod tests {
         let finite = good
             .mesh
             .live_cells()
-            .find(|&c| good.mesh.infinite_position(c).is_none())
+            .find(|&c| !good.mesh.is_infinite(c))
             .unwrap();
 
         let mut dt = good.clone();
@@ -238,6 +239,12 @@ mod tests {
         let v = dt.mesh.vertices(finite)[0];
         dt.points[v as usize] = [0.5; 3];
         assert!(matches!(validate(&dt), Err(Invalid::NotDelaunay { .. })));
+
+        let mut dt = good.clone();
+        let hull = dt.mesh.live_cells().find(|&c| dt.mesh.is_infinite(c)).unwrap();
+        let [a, b, c, d] = dt.mesh.vertices(hull);
+        dt.mesh.set_vertices(hull, [d, c, b, a]);
+        assert_eq!(validate(&dt), Err(Invalid::InfiniteNotLast(hull)));
 
         let mut dt = good.clone();
         dt.vertex_cell[3] = u32::MAX;

@@ -31,7 +31,8 @@ use crate::delaunay::tuning::{CELLS_PER_POINT, ORDER_SEED};
 use crate::geom::perturbed::insphere_perturbed_with;
 use crate::geom::power::power_test_perturbed;
 use crate::geom::predicates::{
-    check_coordinate, collinear3d, orient3d, orient3d_with, Arithmetic, Sign,
+    check_coordinate, collinear3d, insphere_bound, insphere_static, orient3d, orient3d_with,
+    Arithmetic, Sign,
 };
 use epoch_map::EpochMap;
 use mesh::{link, link_cell, link_face, TetMesh};
@@ -47,6 +48,10 @@ pub struct Delaunay3 {
     last_cell: u32,
     /// Exact unless the fragile naive baseline was asked for.
     arithmetic: Arithmetic,
+    /// The in-sphere filter's bound for any five of the points
+    /// ([`insphere_static`]): most tests are decided without the bound of
+    /// their own coordinates.
+    insphere_bound: f64,
     /// Each point's weight (a regular triangulation), or none (Delaunay).
     weights: Option<Vec<f64>>,
     /// The largest weight (0 without weights).
@@ -134,12 +139,14 @@ impl Delaunay3 {
         let mut order = order::brio_hilbert(&points, ORDER_SEED);
         let first = initial_simplex(&points, &mut order)?;
         let weighted = weights.is_some();
+        let insphere_bound = static_bound(&points);
         let mut dt = Delaunay3 {
             vertex_cell: vec![u32::MAX; n],
             points,
             mesh: TetMesh::with_capacity((CELLS_PER_POINT * n as f64) as usize),
             last_cell: 0,
             arithmetic,
+            insphere_bound,
             max_weight: weights
                 .as_ref()
                 .map_or(0.0, |w| w.iter().copied().fold(f64::NEG_INFINITY, f64::max)),
@@ -189,6 +196,7 @@ impl Delaunay3 {
         let base = self.points.len();
         check_points(more, base)?;
         self.points.extend_from_slice(more);
+        self.insphere_bound = static_bound(&self.points);
         self.vertex_cell.resize(self.points.len(), u32::MAX);
         self.scratch.size_marks(self.mesh.capacity());
         for v in order::brio_hilbert(more, ORDER_SEED) {
@@ -323,7 +331,10 @@ impl Delaunay3 {
     fn in_conflict_with(&self, arithmetic: Arithmetic, c: u32, v: u32) -> bool {
         let p = &self.points[v as usize];
         let sphere = |c: u32, q: [&[f64; 3]; 4]| match &self.weights {
-            None => insphere_perturbed_with(arithmetic, q, p) == Sign::Positive,
+            None => match insphere_static(self.insphere_bound, q[0], q[1], q[2], q[3], p) {
+                Some(sign) => sign == Sign::Positive,
+                None => insphere_perturbed_with(arithmetic, q, p) == Sign::Positive,
+            },
             Some(w) => power_test_perturbed(q, p, self.weights_of(w, c, v)) == Sign::Positive,
         };
         let v = self.mesh.vertices(c);
@@ -524,6 +535,20 @@ const FACET_EDGES: [[(usize, [usize; 2]); 3]; 4] = [
     [(0, [1, 3]), (1, [0, 3]), (3, [0, 1])],
     [(0, [1, 2]), (1, [0, 2]), (2, [0, 1])],
 ];
+
+/// The in-sphere filter's bound over the extents of `points` on each axis,
+/// which no two of them differ by more than (rounding is monotone).
+fn static_bound(points: &[[f64; 3]]) -> f64 {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in points {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    insphere_bound([0, 1, 2].map(|k| hi[k] - lo[k]))
+}
 
 /// Checks that every weight is finite; `base` offsets the reported index.
 fn check_weights(weights: &[f64], base: usize) -> Result<(), DelaunayError> {

@@ -121,17 +121,43 @@ pub fn insphere(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3], e: &[f64
     // of a triangulation.
     let max = |x: f64, y: f64| if x > y { x } else { y };
     let largest = |k: usize| max(max(ae[k].abs(), be[k].abs()), max(ce[k].abs(), de[k].abs()));
-    let m = [largest(0), largest(1), largest(2)];
-    // Each of the permanent's four groups is at most 3 * 2 mx my mz times a
-    // lifted norm of at most mx^2 + my^2 + mz^2; the factor above 24 covers
-    // the rounding of this bound and of the permanent.
-    let permanent = 24.000_001 * m[0] * m[1] * m[2] * (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
-    if det.abs() > INSPHERE_ERROR_A * permanent {
+    if det.abs() > insphere_bound([largest(0), largest(1), largest(2)]) {
         count(Stage::InsphereFilter);
         return Sign::of(det).flip();
     }
     count(Stage::InsphereAdaptive);
     Sign::of(robust::insphere(c3(a), c3(b), c3(c), c3(d), c3(e))).flip()
+}
+
+/// The in-sphere filter's error bound for points whose coordinates differ by
+/// at most `m` on each axis. Each of the permanent's four groups is at most
+/// 3 * 2 mx my mz times a lifted norm of at most mx^2 + my^2 + mz^2; the
+/// factor above 24 covers the rounding of this bound and of the permanent.
+/// Rounding is monotone, so a larger `m` never gives a smaller bound.
+#[inline(always)]
+pub fn insphere_bound(m: [f64; 3]) -> f64 {
+    INSPHERE_ERROR_A
+        * (24.000_001 * m[0] * m[1] * m[2] * (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]))
+}
+
+/// [`insphere`]'s sign when the plain determinant exceeds `bound`, an
+/// [`insphere_bound`] of extents at least the five points' coordinate
+/// differences (a static filter: one bound for a whole point set). It then
+/// decides as [`insphere`] would, and as the naive arithmetic would.
+#[inline(always)]
+pub fn insphere_static(
+    bound: f64,
+    a: &[f64; 3],
+    b: &[f64; 3],
+    c: &[f64; 3],
+    d: &[f64; 3],
+    e: &[f64; 3],
+) -> Option<Sign> {
+    let det = lifted_determinant(a, b, c, d, e);
+    (det.abs() > bound).then(|| {
+        count(Stage::InsphereFilter);
+        Sign::of(det).flip()
+    })
 }
 
 /// Shewchuk's first-stage relative error bound of the in-sphere determinant,

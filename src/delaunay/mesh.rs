@@ -135,7 +135,10 @@ impl TetMesh {
     /// A new cell with the given vertices (the infinite one, if any, last),
     /// its links not yet set; reuses a dead slot when there is one.
     pub fn create(&mut self, vertices: [u32; 4]) -> u32 {
-        debug_assert!(!vertices[..3].contains(&INFINITE), "infinite vertex not last");
+        debug_assert!(
+            !vertices[..3].contains(&INFINITE),
+            "infinite vertex not last"
+        );
         if let Some(c) = self.free.pop() {
             self.cells[c as usize].vertices = vertices;
             c

@@ -241,7 +241,11 @@ mod tests {
         assert!(matches!(validate(&dt), Err(Invalid::NotDelaunay { .. })));
 
         let mut dt = good.clone();
-        let hull = dt.mesh.live_cells().find(|&c| dt.mesh.is_infinite(c)).unwrap();
+        let hull = dt
+            .mesh
+            .live_cells()
+            .find(|&c| dt.mesh.is_infinite(c))
+            .unwrap();
         let [a, b, c, d] = dt.mesh.vertices(hull);
         dt.mesh.set_vertices(hull, [d, c, b, a]);
         assert_eq!(validate(&dt), Err(Invalid::InfiniteNotLast(hull)));

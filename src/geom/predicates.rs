@@ -136,8 +136,7 @@ pub fn insphere(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], d: &[f64; 3], e: &[f64
 /// Rounding is monotone, so a larger `m` never gives a smaller bound.
 #[inline(always)]
 pub fn insphere_bound(m: [f64; 3]) -> f64 {
-    INSPHERE_ERROR_A
-        * (24.000_001 * m[0] * m[1] * m[2] * (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]))
+    INSPHERE_ERROR_A * (24.000_001 * m[0] * m[1] * m[2] * (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]))
 }
 
 /// [`insphere`]'s sign when the plain determinant exceeds `bound`, an

@@ -546,7 +546,7 @@ impl<'a> Voronoi3<'a> {
                     s.discover(w, t as u32);
                 }
             }
-            let finite = !others.contains(&INFINITE);
+            let finite = v[3] != INFINITE;
             let centre = if finite { self.centre(c, s) } else { [0.0; 3] };
             s.star[t] = StarCell {
                 cell: c,

@@ -25,7 +25,7 @@
 use super::cells::{Scratch, StarSummary, Voronoi3};
 use super::table::{pieces, CellRows, CellTable, Keep, Piece};
 use super::VoronoiError;
-use crate::delaunay::{Delaunay3, DelaunayError, INFINITE};
+use crate::delaunay::{Delaunay3, DelaunayError};
 use crate::geom::hilbert::hilbert_order;
 use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::{norm2, sub, Vec3};
@@ -593,9 +593,11 @@ pub(crate) fn hull_points(points: &[Vec3], bins: &Bins) -> Option<Vec<u32>> {
     let mesh = dt.mesh();
     let mut hull: Vec<u32> = mesh
         .live_cells()
-        .filter(|&c| mesh.vertices(c).contains(&INFINITE))
-        .flat_map(|c| mesh.vertices(c))
-        .filter(|&v| v != INFINITE)
+        .filter(|&c| mesh.is_infinite(c))
+        .flat_map(|c| {
+            let v = mesh.vertices(c);
+            [v[0], v[1], v[2]]
+        })
         .map(|v| candidates[v as usize])
         .collect();
     hull.sort_unstable();
@@ -822,6 +824,7 @@ impl Bins {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::delaunay::INFINITE;
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 

@@ -34,6 +34,7 @@ use crate::geom::predicates::{
     check_coordinate, collinear3d, insphere_bound, insphere_static, orient3d, orient3d_with,
     Arithmetic, Sign,
 };
+use crate::geom::vector::bounding_box;
 use epoch_map::EpochMap;
 use mesh::{link, link_cell, link_face, TetMesh};
 
@@ -539,14 +540,7 @@ const FACET_EDGES: [[(usize, [usize; 2]); 3]; 4] = [
 /// The in-sphere filter's bound over the extents of `points` on each axis,
 /// which no two of them differ by more than (rounding is monotone).
 fn static_bound(points: &[[f64; 3]]) -> f64 {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in points {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let [lo, hi] = bounding_box(points);
     insphere_bound([0, 1, 2].map(|k| hi[k] - lo[k]))
 }
 

@@ -2,6 +2,7 @@
 //! space close in memory (insertion orders, parts, relaxation arrays).
 
 use crate::geom::tuning::{HILBERT_BITS, HILBERT_PARALLEL_FROM};
+use crate::geom::vector::bounding_box;
 use rayon::prelude::*;
 
 /// The points sorted along a Hilbert curve over their bounding box: an order
@@ -15,14 +16,7 @@ pub fn hilbert_order(points: &[[f64; 3]]) -> Vec<u32> {
 
 /// Hilbert keys of the points, quantised on their bounding box.
 pub fn hilbert_keys(points: &[[f64; 3]]) -> Vec<u64> {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in points {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let [lo, hi] = bounding_box(points);
     let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
     let cells = (1u64 << HILBERT_BITS) as f64;
     let scale = if extent > 0.0 {

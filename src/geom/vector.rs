@@ -45,6 +45,19 @@ pub fn midpoint(a: &Vec3, b: &Vec3) -> Vec3 {
     ]
 }
 
+/// The smallest box holding `points`, as its lower and upper corners
+/// (inverted, +inf to -inf, for no points).
+pub fn bounding_box(points: &[Vec3]) -> [Vec3; 2] {
+    let mut b = [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]];
+    for p in points {
+        for k in 0..3 {
+            b[0][k] = b[0][k].min(p[k]);
+            b[1][k] = b[1][k].max(p[k]);
+        }
+    }
+    b
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -28,7 +28,7 @@ use super::VoronoiError;
 use crate::delaunay::{Delaunay3, DelaunayError};
 use crate::geom::hilbert::hilbert_order;
 use crate::geom::predicates::Arithmetic;
-use crate::geom::vector::{norm2, sub, Vec3};
+use crate::geom::vector::{bounding_box, norm2, sub, Vec3};
 use crate::voronoi::tuning::{
     CONTAINMENT_SLACK, CUT_SAMPLE, MEMORY_PARTS, OCTANT_SEARCH_MOST, PARTS, PARTS_FROM,
     PART_MARGIN, PART_POINTS, SMALLEST_PART,
@@ -603,17 +603,6 @@ pub(crate) fn hull_points(points: &[Vec3], bins: &Bins) -> Option<Vec<u32>> {
     hull.sort_unstable();
     hull.dedup();
     Some(hull)
-}
-
-fn bounding_box(points: &[Vec3]) -> Aabb {
-    let mut b = [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]];
-    for p in points {
-        for k in 0..3 {
-            b[0][k] = b[0][k].min(p[k]);
-            b[1][k] = b[1][k].max(p[k]);
-        }
-    }
-    b
 }
 
 /// A duplicate found in a part, named by the points' own indices.

@@ -24,51 +24,72 @@ pub fn hilbert_keys(points: &[[f64; 3]]) -> Vec<u64> {
     } else {
         0.0
     };
-    let key = |p: &[f64; 3]| {
-        let q = [0, 1, 2].map(|k| ((p[k] - lo[k]) * scale) as u32);
-        hilbert_key(q, HILBERT_BITS)
+    // Keys of LANES points at a time: one point's key is a chain of
+    // dependent bit operations, and independent lanes fill the pipeline.
+    let keys = |chunk: &[[f64; 3]]| {
+        let mut x = [[0u32; LANES]; 3];
+        for (l, p) in chunk.iter().enumerate() {
+            for k in 0..3 {
+                x[k][l] = ((p[k] - lo[k]) * scale) as u32;
+            }
+        }
+        let keys = hilbert_keys_of(x, HILBERT_BITS);
+        keys.into_iter().take(chunk.len())
     };
     if points.len() >= HILBERT_PARALLEL_FROM {
-        points.par_iter().map(key).collect()
+        points.par_chunks(LANES).flat_map_iter(keys).collect()
     } else {
-        points.iter().map(key).collect()
+        points.chunks(LANES).flat_map(keys).collect()
     }
 }
 
-/// Position of the grid point `x` along the 3D Hilbert curve of `bits` bits
-/// per axis, by Skilling's transpose method ("Programming the Hilbert curve",
-/// 2004).
-fn hilbert_key(mut x: [u32; 3], bits: u32) -> u64 {
+/// Points whose keys are computed together.
+const LANES: usize = 8;
+
+/// Positions of the grid points `x[.][l]` along the 3D Hilbert curve of
+/// `bits` bits per axis, by Skilling's transpose method ("Programming the
+/// Hilbert curve", 2004), lane by lane.
+fn hilbert_keys_of<const L: usize>(mut x: [[u32; L]; 3], bits: u32) -> [u64; L] {
     let top = 1u32 << (bits - 1);
     // Undo the excess work of the inverse transform.
     let mut q = top;
     while q > 1 {
         let p = q - 1;
         for i in 0..3 {
-            // Without branches (the bits are random): when bit q of x[i] is
-            // set, invert the low bits of x[0]; otherwise exchange them
-            // between x[0] and x[i].
-            let set = 0u32.wrapping_sub(u32::from(x[i] & q != 0));
-            let t = (x[0] ^ x[i]) & p & !set;
-            x[0] ^= (p & set) | t;
-            x[i] ^= t;
+            for l in 0..L {
+                // Without branches (the bits are random): when bit q of
+                // x[i] is set, invert the low bits of x[0]; otherwise
+                // exchange them between x[0] and x[i].
+                let set = 0u32.wrapping_sub(u32::from(x[i][l] & q != 0));
+                let t = (x[0][l] ^ x[i][l]) & p & !set;
+                x[0][l] ^= (p & set) | t;
+                x[i][l] ^= t;
+            }
         }
         q >>= 1;
     }
     // Gray encode.
-    x[1] ^= x[0];
-    x[2] ^= x[1];
-    let mut t = 0;
-    let mut q = top;
-    while q > 1 {
-        t ^= (q - 1) & 0u32.wrapping_sub(u32::from(x[2] & q != 0));
-        q >>= 1;
-    }
-    for xi in &mut x {
-        *xi ^= t;
+    let mut t = [0u32; L];
+    for l in 0..L {
+        x[1][l] ^= x[0][l];
+        x[2][l] ^= x[1][l];
+        let mut q = top;
+        while q > 1 {
+            t[l] ^= (q - 1) & 0u32.wrapping_sub(u32::from(x[2][l] & q != 0));
+            q >>= 1;
+        }
     }
     // Interleave the transposed bits, x[0]'s highest first.
-    (spread(x[0]) << 2) | (spread(x[1]) << 1) | spread(x[2])
+    std::array::from_fn(|l| {
+        let [a, b, c] = [0, 1, 2].map(|k| spread(x[k][l] ^ t[l]));
+        (a << 2) | (b << 1) | c
+    })
+}
+
+/// The Hilbert key of one grid point.
+#[cfg(test)]
+fn hilbert_key(x: [u32; 3], bits: u32) -> u64 {
+    hilbert_keys_of(x.map(|v| [v]), bits)[0]
 }
 
 /// The low 21 bits of `v` moved to every third bit (bit k to bit 3k).

@@ -49,6 +49,8 @@ const LANES: usize = 8;
 /// Positions of the grid points `x[.][l]` along the 3D Hilbert curve of
 /// `bits` bits per axis, by Skilling's transpose method ("Programming the
 /// Hilbert curve", 2004), lane by lane.
+// Lanes are indexed across rows x[0] and x[i] at once.
+#[allow(clippy::needless_range_loop)]
 fn hilbert_keys_of<const L: usize>(mut x: [[u32; L]; 3], bits: u32) -> [u64; L] {
     let top = 1u32 << (bits - 1);
     // Undo the excess work of the inverse transform.

@@ -573,7 +573,9 @@ pub(crate) fn hull_points(points: &[Vec3], bins: &Bins) -> Option<Vec<u32>> {
                 }
                 let p = &points[i as usize];
                 let mut seen = 0u8;
-                for &n in &near {
+                // Cleared once every open octant holds a point (checked
+                // bin by bin).
+                !near.iter().any(|&n| {
                     for &j in bins.items_of(n) {
                         let q = &points[j as usize];
                         if (0..3).all(|k| q[k] != p[k]) {
@@ -583,8 +585,8 @@ pub(crate) fn hull_points(points: &[Vec3], bins: &Bins) -> Option<Vec<u32>> {
                             seen |= 1 << octant;
                         }
                     }
-                }
-                open & !seen != 0
+                    open & !seen == 0
+                })
             })
         })
         .collect();

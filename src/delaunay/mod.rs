@@ -241,17 +241,12 @@ impl Delaunay3 {
         self.hidden.get(v as usize).copied().unwrap_or(false)
     }
 
-    /// The weights of a cell's vertices and of `v`, for the power test.
+    /// The weights of a finite cell's vertices and of `v`, for the power
+    /// test.
     fn weights_of(&self, weights: &[f64], c: u32, v: u32) -> [f64; 5] {
         let q = self.mesh.vertices(c);
-        let w = |u: u32| {
-            if u == INFINITE {
-                0.0
-            } else {
-                weights[u as usize]
-            }
-        };
-        [w(q[0]), w(q[1]), w(q[2]), w(q[3]), weights[v as usize]]
+        let w = |u: u32| weights[u as usize];
+        [w(q[0]), w(q[1]), w(q[2]), w(q[3]), w(v)]
     }
 
     pub fn mesh(&self) -> &TetMesh {

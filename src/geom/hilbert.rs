@@ -109,6 +109,31 @@ fn spread(v: u32) -> u64 {
 mod tests {
     use super::*;
 
+    /// Lanes are independent: eight points at once (and the short last
+    /// chunk of a set) get the keys they get one by one.
+    #[test]
+    fn lanes_give_the_single_keys() {
+        let points: Vec<[f64; 3]> = (0..13)
+            .map(|i| {
+                let t = i as f64;
+                [t.sin(), (2.0 * t).cos(), (0.37 * t).fract()]
+            })
+            .collect();
+        let [lo, hi] = bounding_box(&points);
+        let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+        let scale = ((1u64 << HILBERT_BITS) as f64 - 1.0) / extent;
+        let single: Vec<u64> = points
+            .iter()
+            .map(|p| {
+                hilbert_key(
+                    [0, 1, 2].map(|k| ((p[k] - lo[k]) * scale) as u32),
+                    HILBERT_BITS,
+                )
+            })
+            .collect();
+        assert_eq!(hilbert_keys(&points), single);
+    }
+
     /// Walking the keys in order visits every cell of a small grid once, each
     /// step to a face neighbour: the defining property of a Hilbert curve.
     #[test]

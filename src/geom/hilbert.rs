@@ -16,6 +16,31 @@ pub fn hilbert_order(points: &[[f64; 3]]) -> Vec<u32> {
 
 /// Hilbert keys of the points, quantised on their bounding box.
 pub fn hilbert_keys(points: &[[f64; 3]]) -> Vec<u64> {
+    let grid = grid_of(points);
+    // Keys of LANES points at a time: one point's key is a chain of
+    // dependent bit operations, and independent lanes fill the pipeline.
+    let keys = |chunk: &[[f64; 3]]| {
+        let mut x = [[0u32; LANES]; 3];
+        for (l, p) in chunk.iter().enumerate() {
+            let g = grid(p);
+            for k in 0..3 {
+                x[k][l] = g[k];
+            }
+        }
+        hilbert_keys_of(x, HILBERT_BITS)
+            .into_iter()
+            .take(chunk.len())
+    };
+    if points.len() >= HILBERT_PARALLEL_FROM {
+        points.par_chunks(LANES).flat_map_iter(keys).collect()
+    } else {
+        points.chunks(LANES).flat_map(keys).collect()
+    }
+}
+
+/// The grid point of each point: its bounding box's longest side cut into
+/// 2^HILBERT_BITS cells.
+fn grid_of(points: &[[f64; 3]]) -> impl Fn(&[f64; 3]) -> [u32; 3] + Sync {
     let [lo, hi] = bounding_box(points);
     let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
     let cells = (1u64 << HILBERT_BITS) as f64;
@@ -24,23 +49,7 @@ pub fn hilbert_keys(points: &[[f64; 3]]) -> Vec<u64> {
     } else {
         0.0
     };
-    // Keys of LANES points at a time: one point's key is a chain of
-    // dependent bit operations, and independent lanes fill the pipeline.
-    let keys = |chunk: &[[f64; 3]]| {
-        let mut x = [[0u32; LANES]; 3];
-        for (l, p) in chunk.iter().enumerate() {
-            for k in 0..3 {
-                x[k][l] = ((p[k] - lo[k]) * scale) as u32;
-            }
-        }
-        let keys = hilbert_keys_of(x, HILBERT_BITS);
-        keys.into_iter().take(chunk.len())
-    };
-    if points.len() >= HILBERT_PARALLEL_FROM {
-        points.par_chunks(LANES).flat_map_iter(keys).collect()
-    } else {
-        points.chunks(LANES).flat_map(keys).collect()
-    }
+    move |p| [0, 1, 2].map(|k| ((p[k] - lo[k]) * scale) as u32)
 }
 
 /// Points whose keys are computed together.
@@ -119,17 +128,10 @@ mod tests {
                 [t.sin(), (2.0 * t).cos(), (0.37 * t).fract()]
             })
             .collect();
-        let [lo, hi] = bounding_box(&points);
-        let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
-        let scale = ((1u64 << HILBERT_BITS) as f64 - 1.0) / extent;
+        let grid = grid_of(&points);
         let single: Vec<u64> = points
             .iter()
-            .map(|p| {
-                hilbert_key(
-                    [0, 1, 2].map(|k| ((p[k] - lo[k]) * scale) as u32),
-                    HILBERT_BITS,
-                )
-            })
+            .map(|p| hilbert_key(grid(p), HILBERT_BITS))
             .collect();
         assert_eq!(hilbert_keys(&points), single);
     }

@@ -22,12 +22,13 @@ use crate::cluster::droproll::DropRoll;
 use crate::cluster::mcm::{Mcm, McmParams, Protocol};
 use crate::cluster::{Cluster, Method, MethodConfig, Outcome};
 use crate::geom::Dim;
+use crate::io::lock::OutputLock;
 use crate::voronoi::VoronoiError;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::io::{BufRead, Write};
+use std::io::{BufRead, Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -309,15 +310,23 @@ pub enum EnsembleError {
         line: usize,
         source: serde_json::Error,
     },
-    #[error("{}, line {line}: cluster {index} appears twice", path.display())]
+    #[error("{}, line {line}: cluster {index} appears twice, with different results", path.display())]
     RepeatedCluster {
         path: PathBuf,
         line: usize,
         index: u64,
     },
+    #[error("{}, line {line}: {problem}", path.display())]
+    NotText {
+        path: PathBuf,
+        line: usize,
+        problem: crate::io::text::NotText,
+    },
     #[error("{}: an empty log", .0.display())]
     EmptyLog(PathBuf),
-    #[error("{} was written by a different run ({}); this run is {}. Resume with the same arguments, or choose another output file", path.display(), describe(theirs), describe(ours))]
+    #[error(transparent)]
+    Locked(#[from] crate::io::lock::LockError),
+    #[error("{} was written by a different run ({}); this run is {}. Resume with the same arguments (any number of clusters: more grows the log, fewer uses its first ones), delete the log to start afresh, or choose another output file", path.display(), describe(theirs), describe(ours))]
     OtherRun {
         path: PathBuf,
         theirs: Box<Config>,
@@ -329,7 +338,7 @@ pub enum EnsembleError {
     Threads(#[from] rayon::ThreadPoolBuildError),
     #[error("no logs to merge")]
     NoLogs,
-    #[error("cluster {0} is in more than one log")]
+    #[error("cluster {0} is in more than one log, with different results")]
     InTwoLogs(u64),
     #[error("the logs hold {found} of the {total} clusters; finish the missing shards first")]
     Incomplete { found: u64, total: u64 },
@@ -343,6 +352,7 @@ impl EnsembleError {
             EnsembleError::LogFormat { .. }
                 | EnsembleError::OtherGeneration { .. }
                 | EnsembleError::OtherRun { .. }
+                | EnsembleError::Locked(_)
         )
     }
 }
@@ -409,8 +419,140 @@ pub fn cluster_record(config: &Config, j: u64) -> Result<ClusterRecord, Ensemble
     Ok(record)
 }
 
+/// A log opened for a run, locked for it alone: the records it already
+/// holds for the run, and the clusters still to grow.
+pub struct OpenLog {
+    config: Config,
+    path: PathBuf,
+    records: Vec<ClusterRecord>,
+    /// Records found twice in the log with the same bytes (a log written by
+    /// two runs at once before logs were locked): read once.
+    pub duplicates: usize,
+    _lock: OutputLock,
+}
+
+/// Opens (or starts) the log of `config` at `log`, locked against other
+/// runs (`wait`: until the holder is done, else refused at once). A log of
+/// the same run with another number of clusters is taken: a larger number
+/// grows it (its header is rewritten to the new count), a smaller one uses
+/// its first clusters.
+pub fn open_log(config: &Config, log: &Path, wait: bool) -> Result<OpenLog, EnsembleError> {
+    let lock = OutputLock::acquire(log, wait)?;
+    let io = |source| EnsembleError::Io {
+        path: log.to_path_buf(),
+        source,
+    };
+    let (records, duplicates) = if log.exists() {
+        let found = read_log(log)?;
+        let same_run = Config {
+            clusters: config.clusters,
+            ..found.config.clone()
+        };
+        if &same_run != config {
+            return Err(EnsembleError::OtherRun {
+                path: log.to_path_buf(),
+                theirs: Box::new(found.config),
+                ours: Box::new(config.clone()),
+            });
+        }
+        if config.clusters > found.config.clusters {
+            // The header states the count: rewritten whole, atomically,
+            // with the records as they stand (a torn last line dropped).
+            let bytes = std::fs::read(log).map_err(io)?;
+            let body = &bytes[found.header_bytes as usize..found.good_bytes as usize];
+            let mut text = header_line(config).into_bytes();
+            text.extend_from_slice(body);
+            write_atomically(log, &text).map_err(io)?;
+        } else {
+            // Drop a torn last line before appending.
+            let file = std::fs::OpenOptions::new()
+                .write(true)
+                .open(log)
+                .map_err(io)?;
+            file.set_len(found.good_bytes).map_err(io)?;
+        }
+        let wanted: std::collections::HashSet<u64> = config.indices().collect();
+        let records = found
+            .records
+            .into_iter()
+            .filter(|r| wanted.contains(&r.index))
+            .collect();
+        (records, found.duplicates)
+    } else {
+        std::fs::write(log, header_line(config)).map_err(io)?;
+        (Vec::new(), 0)
+    };
+    Ok(OpenLog {
+        config: config.clone(),
+        path: log.to_path_buf(),
+        records,
+        duplicates,
+        _lock: lock,
+    })
+}
+
+impl OpenLog {
+    /// Clusters of the run already in the log.
+    pub fn reused(&self) -> usize {
+        self.records.len()
+    }
+
+    /// Grows the missing clusters on `threads` threads, appending each to
+    /// the log as it finishes (`on_done` is called then); returns every
+    /// record of the run in cluster order.
+    pub fn grow(
+        self,
+        threads: usize,
+        on_done: &(dyn Fn() + Sync),
+    ) -> Result<Vec<ClusterRecord>, EnsembleError> {
+        let OpenLog {
+            config,
+            path,
+            mut records,
+            ..
+        } = self;
+        let io = |source| EnsembleError::Io {
+            path: path.clone(),
+            source,
+        };
+        let done: std::collections::HashSet<u64> = records.iter().map(|r| r.index).collect();
+        let missing: Vec<u64> = config.indices().filter(|j| !done.contains(j)).collect();
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&path)
+            .map_err(io)?;
+        let writer = Mutex::new(file);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()?;
+        let fresh: Vec<Result<ClusterRecord, EnsembleError>> = pool.install(|| {
+            missing
+                .par_iter()
+                .map(|&j| {
+                    let record = cluster_record(&config, j)?;
+                    let mut line = serde_json::to_string(&record).expect("a record serialises");
+                    line.push('\n');
+                    writer
+                        .lock()
+                        .expect("no thread panicked holding the log")
+                        .write_all(line.as_bytes())
+                        .map_err(io)?;
+                    on_done();
+                    Ok(record)
+                })
+                .collect()
+        });
+        for r in fresh {
+            records.push(r?);
+        }
+        records.sort_by_key(|r| r.index);
+        Ok(records)
+    }
+}
+
 /// Runs (or resumes) the ensemble of `config`, logging to `log`, on
-/// `threads` threads; `on_done` is called as each cluster finishes (and
+/// `threads` threads ([`open_log`] refusing a log another run holds, then
+/// [`OpenLog::grow`]); `on_done` is called as each cluster finishes (and
 /// once per cluster found in the log). Returns the records in cluster
 /// order, and how many of them were read from the log.
 pub fn run(
@@ -419,77 +561,52 @@ pub fn run(
     threads: usize,
     on_done: &(dyn Fn() + Sync),
 ) -> Result<(Vec<ClusterRecord>, usize), EnsembleError> {
-    let io = |source| EnsembleError::Io {
-        path: log.to_path_buf(),
-        source,
-    };
-    let mut records = if log.exists() {
-        let (found, records, good_bytes) = read_log(log)?;
-        if &found != config {
-            return Err(EnsembleError::OtherRun {
-                path: log.to_path_buf(),
-                theirs: Box::new(found),
-                ours: Box::new(config.clone()),
-            });
-        }
-        // Drop a torn last line before appending.
-        let file = std::fs::OpenOptions::new()
-            .write(true)
-            .open(log)
-            .map_err(io)?;
-        file.set_len(good_bytes).map_err(io)?;
-        records
-    } else {
-        let header = Header {
-            vorocage_log: LOG_VERSION,
-            version: Some(env!("CARGO_PKG_VERSION").into()),
-            results: Some(RESULTS),
-            config: config.clone(),
-        };
-        let mut line = serde_json::to_string(&header).expect("a header serialises");
-        line.push('\n');
-        std::fs::write(log, line).map_err(io)?;
-        Vec::new()
-    };
-    let done: std::collections::HashSet<u64> = records.iter().map(|r| r.index).collect();
-    let reused = records.len();
-    records.iter().for_each(|_| on_done());
-    let missing: Vec<u64> = config.indices().filter(|j| !done.contains(j)).collect();
-    let file = std::fs::OpenOptions::new()
-        .append(true)
-        .open(log)
-        .map_err(io)?;
-    let writer = Mutex::new(file);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()?;
-    let fresh: Vec<Result<ClusterRecord, EnsembleError>> = pool.install(|| {
-        missing
-            .par_iter()
-            .map(|&j| {
-                let record = cluster_record(config, j)?;
-                let mut line = serde_json::to_string(&record).expect("a record serialises");
-                line.push('\n');
-                writer
-                    .lock()
-                    .expect("no thread panicked holding the log")
-                    .write_all(line.as_bytes())
-                    .map_err(io)?;
-                on_done();
-                Ok(record)
-            })
-            .collect()
-    });
-    for r in fresh {
-        records.push(r?);
-    }
-    records.sort_by_key(|r| r.index);
-    Ok((records, reused))
+    let open = open_log(config, log, false)?;
+    let reused = open.reused();
+    (0..reused).for_each(|_| on_done());
+    Ok((open.grow(threads, on_done)?, reused))
 }
 
-/// Reads a log: its configuration, its records, and the length of the part
-/// that holds whole lines (a torn last line is left out).
-fn read_log(path: &Path) -> Result<(Config, Vec<ClusterRecord>, u64), EnsembleError> {
+fn header_line(config: &Config) -> String {
+    let header = Header {
+        vorocage_log: LOG_VERSION,
+        version: Some(env!("CARGO_PKG_VERSION").into()),
+        results: Some(RESULTS),
+        config: config.clone(),
+    };
+    let mut line = serde_json::to_string(&header).expect("a header serialises");
+    line.push('\n');
+    line
+}
+
+/// Writes `bytes` to `path` through a temporary file renamed over it.
+fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let mut name = path.as_os_str().to_owned();
+    name.push(".tmp");
+    let tmp = PathBuf::from(name);
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(&tmp, path)
+}
+
+/// A log as read.
+struct LogContents {
+    config: Config,
+    records: Vec<ClusterRecord>,
+    /// Records that repeat an earlier one byte for byte, left out.
+    duplicates: usize,
+    /// Bytes of the header line, and of the whole lines (a torn last line
+    /// is left out).
+    header_bytes: u64,
+    good_bytes: u64,
+}
+
+/// Reads a log. A cluster found twice is read once when both lines are the
+/// same bytes (a log written twice over stays usable), and refused when
+/// they differ. Lines are read no longer than any record is, so a file
+/// that is not a log is refused at its start.
+fn read_log(path: &Path) -> Result<LogContents, EnsembleError> {
+    use crate::io::text::{TextCheck, TextError};
+    use crate::io::tuning::MAX_LINE;
     let io = |source| EnsembleError::Io {
         path: path.to_path_buf(),
         source,
@@ -497,22 +614,35 @@ fn read_log(path: &Path) -> Result<(Config, Vec<ClusterRecord>, u64), EnsembleEr
     let path_buf = || path.to_path_buf();
     let file = std::fs::File::open(path).map_err(io)?;
     let mut reader = std::io::BufReader::new(file);
+    let mut check = TextCheck::new(true, 1, 0);
     let mut config: Option<Config> = None;
-    let mut records = Vec::new();
-    let mut good = 0u64;
-    let mut seen = std::collections::HashSet::new();
-    let mut buffer = String::new();
+    let mut records: Vec<ClusterRecord> = Vec::new();
+    let (mut good, mut header_bytes, mut duplicates) = (0u64, 0u64, 0usize);
+    let mut seen = std::collections::HashMap::new();
+    let mut buffer = Vec::new();
     for line_number in 1.. {
         buffer.clear();
-        let n = reader.read_line(&mut buffer).map_err(io)?;
+        let n = (&mut reader)
+            .take(MAX_LINE as u64 + 2)
+            .read_until(b'\n', &mut buffer)
+            .map_err(io)?;
         if n == 0 {
             break;
         }
-        if !buffer.ends_with('\n') {
+        check.feed(&buffer).map_err(|e| match e {
+            TextError::Read(e) => io(e),
+            TextError::NotText { line, problem } => EnsembleError::NotText {
+                path: path_buf(),
+                line,
+                problem,
+            },
+        })?;
+        if !buffer.ends_with(b"\n") {
             // Torn by an interruption: the cluster is grown again.
             break;
         }
-        let text = buffer.trim_end();
+        let text = String::from_utf8_lossy(&buffer);
+        let text = text.trim_end();
         if line_number == 1 {
             let header: Header =
                 serde_json::from_str(text).map_err(|source| EnsembleError::NotALog {
@@ -532,6 +662,7 @@ fn read_log(path: &Path) -> Result<(Config, Vec<ClusterRecord>, u64), EnsembleEr
                 });
             }
             config = Some(header.config);
+            header_bytes = n as u64;
         } else {
             let record: ClusterRecord =
                 serde_json::from_str(text).map_err(|source| EnsembleError::BadRecord {
@@ -539,50 +670,89 @@ fn read_log(path: &Path) -> Result<(Config, Vec<ClusterRecord>, u64), EnsembleEr
                     line: line_number,
                     source,
                 })?;
-            if !seen.insert(record.index) {
-                return Err(EnsembleError::RepeatedCluster {
-                    path: path_buf(),
-                    line: line_number,
-                    index: record.index,
-                });
+            match seen.get(&record.index) {
+                None => {
+                    seen.insert(record.index, records.len());
+                    records.push(record);
+                }
+                Some(&k) if same_bytes(&records[k], text) => duplicates += 1,
+                Some(_) => {
+                    return Err(EnsembleError::RepeatedCluster {
+                        path: path_buf(),
+                        line: line_number,
+                        index: record.index,
+                    })
+                }
             }
-            records.push(record);
         }
         good += n as u64;
     }
     let config = config.ok_or_else(|| EnsembleError::EmptyLog(path_buf()))?;
-    Ok((config, records, good))
+    Ok(LogContents {
+        config,
+        records,
+        duplicates,
+        header_bytes,
+        good_bytes: good,
+    })
+}
+
+/// Whether `line` is `record` as a log writes it (floats round-trip, so a
+/// record read back writes the same bytes).
+fn same_bytes(record: &ClusterRecord, line: &str) -> bool {
+    serde_json::to_string(record).is_ok_and(|t| t == line)
+}
+
+/// The records of a whole run, merged from its shards' logs.
+pub struct Merged {
+    pub config: Config,
+    pub records: Vec<ClusterRecord>,
+    /// Records found twice, the same bytes each time, read once.
+    pub duplicates: usize,
 }
 
 /// Merges the logs of the shards of one ensemble into the records of the
 /// whole run, checking that they belong together and cover every cluster.
-pub fn merge(logs: &[PathBuf]) -> Result<(Config, Vec<ClusterRecord>), EnsembleError> {
+/// A cluster in two logs with the same bytes is read once.
+pub fn merge(logs: &[PathBuf]) -> Result<Merged, EnsembleError> {
     let mut whole: Option<Config> = None;
     let mut records: Vec<ClusterRecord> = Vec::new();
+    let mut duplicates = 0;
     for log in logs {
-        let (config, found, _) = read_log(log)?;
+        let found = read_log(log)?;
+        duplicates += found.duplicates;
         let unsharded = Config {
             shard: None,
-            ..config.clone()
+            ..found.config.clone()
         };
         match &whole {
             None => whole = Some(unsharded),
             Some(w) if *w != unsharded => {
                 return Err(EnsembleError::OtherRun {
                     path: log.clone(),
-                    theirs: Box::new(config),
+                    theirs: Box::new(found.config),
                     ours: Box::new(w.clone()),
                 })
             }
             Some(_) => {}
         }
-        records.extend(found);
+        records.extend(found.records);
     }
     let config = whole.ok_or(EnsembleError::NoLogs)?;
     records.sort_by_key(|r| r.index);
-    if let Some(w) = records.windows(2).find(|w| w[0].index == w[1].index) {
-        return Err(EnsembleError::InTwoLogs(w[0].index));
+    let before = records.len();
+    let mut clash = None;
+    records.dedup_by(|b, a| {
+        let same_index = a.index == b.index;
+        if same_index && a != b {
+            clash = Some(a.index);
+        }
+        same_index
+    });
+    if let Some(index) = clash {
+        return Err(EnsembleError::InTwoLogs(index));
     }
+    duplicates += before - records.len();
     let missing = config.clusters - records.len() as u64;
     if missing > 0 || records.iter().any(|r| r.index >= config.clusters) {
         return Err(EnsembleError::Incomplete {
@@ -590,7 +760,11 @@ pub fn merge(logs: &[PathBuf]) -> Result<(Config, Vec<ClusterRecord>), EnsembleE
             total: config.clusters,
         });
     }
-    Ok((config, records))
+    Ok(Merged {
+        config,
+        records,
+        duplicates,
+    })
 }
 
 /// The result of a finished run; `resamples` bootstrap resamples over
@@ -788,9 +962,10 @@ mod tests {
             merge(std::slice::from_ref(&log)),
             Err(EnsembleError::Incomplete { found: 2, total: 4 })
         ));
+        // The same records twice are read once.
         assert!(matches!(
             merge(&[log.clone(), log.clone()]),
-            Err(EnsembleError::InTwoLogs(0))
+            Err(EnsembleError::Incomplete { found: 2, total: 4 })
         ));
         assert!(matches!(merge(&[]), Err(EnsembleError::NoLogs)));
         let other = config(5, None);

@@ -177,6 +177,10 @@ struct EnsembleArgs {
     /// Result file (default ensemble-METHOD-DIMd.json).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// When another run is writing the same log, wait for it to finish
+    /// instead of refusing.
+    #[arg(long)]
+    wait: bool,
 }
 
 #[derive(clap::Args)]
@@ -331,6 +335,7 @@ fn ensemble_command(args: EnsembleArgs) -> Result<ExitCode, String> {
         save_clusters,
         bootstrap,
         out,
+        wait,
     } = args;
     let options = MethodOptions {
         drops,
@@ -367,7 +372,7 @@ fn ensemble_command(args: EnsembleArgs) -> Result<ExitCode, String> {
         ),
     })?;
     let threads = threads_or_all(threads);
-    run_ensemble(&config, threads, out, save_clusters, bootstrap)
+    run_ensemble(&config, threads, out, save_clusters, bootstrap, wait)
 }
 
 fn packing_command(args: PackingArgs) -> Result<ExitCode, String> {
@@ -440,8 +445,10 @@ fn bidisperse(s: &str) -> Result<Sizes, String> {
 
 /// The diameters of `--diameters FILE`, each checked where it stands.
 fn read_diameters(path: &std::path::Path) -> Result<Vec<f64>, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let text = vorocage::io::text::read_text(path).map_err(|e| match e.line() {
+        Some(line) => format!("{}:{line}: {e}", path.display()),
+        None => format!("{}: {e}", path.display()),
+    })?;
     let mut out = Vec::new();
     for (k, line) in text.lines().enumerate() {
         let line = line.split('#').next().unwrap_or("");
@@ -450,9 +457,10 @@ fn read_diameters(path: &std::path::Path) -> Result<Vec<f64>, String> {
                 Ok(d) if d.is_finite() && d > 0.0 => out.push(d),
                 _ => {
                     return Err(format!(
-                        "{}:{}: {word:?} is not a positive diameter",
+                        "{}:{}: {} is not a positive diameter",
                         path.display(),
-                        k + 1
+                        k + 1,
+                        vorocage::io::text::quote(word)
                     ))
                 }
             }
@@ -515,8 +523,9 @@ fn merge_command(args: MergeArgs) -> Result<ExitCode, String> {
         out,
     } = args;
     check_writable(&out)?;
-    let (config, records) = ensemble::merge(&logs).map_err(|e| ensemble_message(&e))?;
-    let result = ensemble::result(&config, &records, bootstrap);
+    let merged = ensemble::merge(&logs).map_err(|e| ensemble_message(&e))?;
+    warn_duplicates(merged.duplicates);
+    let result = ensemble::result(&merged.config, &merged.records, bootstrap);
     write_json(&out, &result)?;
     print!("{}", summary_table(&result));
     Ok(ExitCode::SUCCESS)
@@ -614,6 +623,7 @@ fn run_ensemble(
     out: Option<PathBuf>,
     save_clusters: Option<usize>,
     bootstrap: u32,
+    wait: bool,
 ) -> Result<ExitCode, String> {
     let out = out.unwrap_or_else(|| {
         let shard = config.shard.map_or(String::new(), |s| {
@@ -632,8 +642,19 @@ fn run_ensemble(
         .expect("a valid template"),
     );
     let start = std::time::Instant::now();
-    let (records, reused) =
-        ensemble::run(config, &log, threads, &|| bar.inc(1)).map_err(|e| ensemble_message(&e))?;
+    let open = ensemble::open_log(config, &log, wait).map_err(|e| ensemble_message(&e))?;
+    warn_duplicates(open.duplicates);
+    let reused = open.reused();
+    if reused > 0 {
+        eprintln!(
+            "resuming: {reused} of {total} clusters reused from the log {} (delete it to grow them again)",
+            log.display()
+        );
+    }
+    bar.set_position(reused as u64);
+    let records = open
+        .grow(threads, &|| bar.inc(1))
+        .map_err(|e| ensemble_message(&e))?;
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
     let result = ensemble::result(config, &records, bootstrap);
@@ -641,7 +662,7 @@ fn run_ensemble(
     print!("{}", summary_table(&result));
     if reused > 0 {
         println!(
-            "{reused} clusters reused from the log {} (delete it to grow them again), {} grown",
+            "{reused} clusters reused from the log {}, {} grown",
             log.display(),
             records.len() - reused
         );
@@ -1595,7 +1616,9 @@ fn report_message(e: study::ReportError) -> String {
 
 /// An ensemble error, with the flag that chooses another output file.
 fn ensemble_message(e: &ensemble::EnsembleError) -> String {
-    if e.another_output_helps() {
+    if matches!(e, ensemble::EnsembleError::Locked(_)) {
+        format!("{e} (--wait waits; --out chooses another)")
+    } else if e.another_output_helps() {
         format!("{e} (--out)")
     } else {
         e.to_string()
@@ -1611,6 +1634,16 @@ fn with_flag(w: &Warning) -> String {
 }
 
 /// Warns when points lie outside the periodic box by more than its side.
+/// Says that a log held clusters twice (the same bytes, read once).
+fn warn_duplicates(duplicates: usize) {
+    if duplicates > 0 {
+        eprintln!(
+            "warning: {duplicates} cluster record{} appeared twice in the log, the same bytes each time (two runs wrote it at once); each is read once",
+            if duplicates == 1 { "" } else { "s" }
+        );
+    }
+}
+
 fn warn_outside_box(name: &str, points: &[[f64; 3]], sides: [f64; 3]) {
     if let Some(w) = outside_box_warning(name, points, sides) {
         eprintln!("vorocage: warning: {w}");

@@ -1,6 +1,7 @@
 //! Point files: one point per line, whitespace-separated coordinates; `#`
 //! starts a comment; blank lines are skipped.
 
+use crate::io::text::{quote, NotText, TextCheck, TextError};
 use crate::io::tuning::{PARSE_CHUNK, READ_BLOCK};
 use rayon::prelude::*;
 use std::path::Path;
@@ -13,7 +14,13 @@ pub enum InputError {
         source_name: String,
         message: String,
     },
-    #[error("{source_name}:{line}: expected {expected} coordinates, found {found}: {text:?}")]
+    #[error("{source_name}:{line}: {problem}")]
+    NotText {
+        source_name: String,
+        line: usize,
+        problem: NotText,
+    },
+    #[error("{source_name}:{line}: expected {expected} coordinates, found {found}: {text}")]
     WrongCount {
         source_name: String,
         line: usize,
@@ -21,14 +28,14 @@ pub enum InputError {
         found: usize,
         text: String,
     },
-    #[error("{source_name}:{line}: {word:?} is not a number: {text:?}")]
+    #[error("{source_name}:{line}: {word} is not a number: {text}")]
     NotANumber {
         source_name: String,
         line: usize,
         word: String,
         text: String,
     },
-    #[error("{source_name}:{line}: coordinate {word:?} is not finite: {text:?}")]
+    #[error("{source_name}:{line}: coordinate {word} is not finite: {text}")]
     NotFinite {
         source_name: String,
         line: usize,
@@ -131,15 +138,15 @@ fn parse_lines<const D: usize>(
             let x: f64 = word.parse().map_err(|_| InputError::NotANumber {
                 source_name: source_name.to_string(),
                 line,
-                word: word.to_string(),
-                text: raw.to_string(),
+                word: quote(word),
+                text: quote(raw),
             })?;
             if !x.is_finite() {
                 return Err(InputError::NotFinite {
                     source_name: source_name.to_string(),
                     line,
-                    word: word.to_string(),
-                    text: raw.to_string(),
+                    word: quote(word),
+                    text: quote(raw),
                 });
             }
             p[found] = x;
@@ -152,7 +159,7 @@ fn parse_lines<const D: usize>(
                 line,
                 expected: D,
                 found,
-                text: raw.to_string(),
+                text: quote(raw),
             });
         }
         points.push(p);
@@ -175,22 +182,29 @@ fn read_in_blocks<const D: usize>(path: &Path, block: usize) -> Result<Vec<[f64;
     };
     let mut file = std::fs::File::open(path).map_err(failed)?;
     // A block of text at a time (cut after a newline), so that a file of
-    // 1e8 points never sits in memory as text.
+    // 1e8 points never sits in memory as text; each block is checked as it
+    // comes, so that a binary file or one without lines is refused at once.
+    let mut check = TextCheck::new(true, 1, 0);
     let mut points = Vec::new();
     let mut pending: Vec<u8> = Vec::new();
     let mut line = 1;
     loop {
         // Appended without zeroing a block first (a small file then costs
         // its own size, not a block).
+        let start = pending.len();
         let got = (&mut file)
             .take(block as u64)
             .read_to_end(&mut pending)
             .map_err(failed)?;
+        check
+            .feed(&pending[start..])
+            .map_err(|e| not_text(e, &name))?;
         let end = got == 0;
         let cut = match pending.iter().rposition(|&b| b == b'\n') {
             _ if end => pending.len(),
             Some(k) => k + 1,
-            // One line longer than a block: read on.
+            // One line longer than a block (and within the line limit the
+            // check holds): read on.
             None => continue,
         };
         let text = std::str::from_utf8(&pending[..cut]).map_err(|_| InputError::Read {
@@ -208,6 +222,20 @@ fn read_in_blocks<const D: usize>(path: &Path, block: usize) -> Result<Vec<[f64;
         return Err(InputError::Empty { source_name: name });
     }
     Ok(points)
+}
+
+fn not_text(e: TextError, source_name: &str) -> InputError {
+    match e {
+        TextError::Read(e) => InputError::Read {
+            source_name: source_name.to_string(),
+            message: e.to_string(),
+        },
+        TextError::NotText { line, problem } => InputError::NotText {
+            source_name: source_name.to_string(),
+            line,
+            problem,
+        },
+    }
 }
 
 /// The line number (from 1) and text of point `k` (from 0) of a point

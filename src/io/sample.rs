@@ -5,6 +5,7 @@
 //! JSON of `vorocage packing`.
 
 use crate::geom::vector::Vec3;
+use crate::io::text::{head_lines, quote, read_text, NotText, TextError};
 use std::path::{Path, PathBuf};
 
 /// A packing as read: centres, diameters when the file has them, and the
@@ -38,14 +39,9 @@ impl Sample {
     pub fn describe(&self, path: &Path, i: usize) -> String {
         match &self.lines {
             Some(lines) => {
-                let text = std::fs::read_to_string(path).unwrap_or_default();
-                let t = text
-                    .lines()
-                    .nth(lines[i] - 1)
-                    .unwrap_or("")
-                    .trim()
-                    .to_string();
-                format!("line {} ({t:?})", lines[i])
+                let text = read_text(path).unwrap_or_default();
+                let t = text.lines().nth(lines[i] - 1).unwrap_or("").trim();
+                format!("line {} ({})", lines[i], quote(t))
             }
             None => format!("{} ({:?})", self.place(i), self.positions[i]),
         }
@@ -77,9 +73,11 @@ pub struct SampleError {
 pub enum Problem {
     #[error("cannot read: {0}")]
     Read(std::io::Error),
-    #[error("{0:?} is not a number")]
+    #[error("{0}")]
+    NotText(NotText),
+    #[error("{} is not a number", quote(.0))]
     NotANumber(String),
-    #[error("{0:?} is not finite")]
+    #[error("{} is not finite", quote(.0))]
     NotFinite(String),
     #[error("expected x y z or x y z d, found {0} values")]
     ColumnCount(usize),
@@ -89,7 +87,7 @@ pub enum Problem {
     NoSpheres,
     #[error("expected the number of {0}")]
     NoCount(&'static str),
-    #[error("malformed Properties={0}")]
+    #[error("malformed Properties={}", quote(.0))]
     BadProperties(String),
     #[error("Properties has no pos:R:3 column")]
     NoPositions,
@@ -128,6 +126,16 @@ pub enum Problem {
     RecordSize(usize),
     #[error("record {0} has a non-finite value")]
     NonFiniteRecord(usize),
+}
+
+/// A fault of the text reader as the file's error.
+fn text_error(path: &Path, e: TextError) -> SampleError {
+    let line = e.line();
+    let problem = match e {
+        TextError::Read(e) => Problem::Read(e),
+        TextError::NotText { problem, .. } => Problem::NotText(problem),
+    };
+    error(path, line, problem)
 }
 
 fn error(path: &Path, line: Option<usize>, problem: Problem) -> SampleError {
@@ -184,15 +192,10 @@ fn kind_of(lines: &[&str]) -> Kind {
 /// the fast parallel parser of [`crate::io::points`] reads; the other formats
 /// go through [`Frames`]. Only the first lines are read.
 pub fn is_plain_columns(path: &Path) -> Result<bool, SampleError> {
-    use std::io::BufRead;
     if path.extension().is_some_and(|e| e == "xyzd") {
         return Ok(false);
     }
-    let file = std::fs::File::open(path).map_err(|e| error(path, None, Problem::Read(e)))?;
-    let mut head = Vec::new();
-    for line in std::io::BufReader::new(file).lines().take(2) {
-        head.push(line.map_err(|e| error(path, None, Problem::Read(e)))?);
-    }
+    let head = head_lines(path, 2).map_err(|e| text_error(path, e))?;
     let head: Vec<&str> = head.iter().map(String::as_str).collect();
     Ok(kind_of(&head) == Kind::Columns)
 }
@@ -207,8 +210,7 @@ impl Frames {
                 starts: vec![0],
             });
         }
-        let text =
-            std::fs::read_to_string(path).map_err(|e| error(path, None, Problem::Read(e)))?;
+        let text = read_text(path).map_err(|e| text_error(path, e))?;
         let lines: Vec<&str> = text.lines().collect();
         let (kind, starts) = match kind_of(&lines) {
             Kind::Lammps => (Kind::Lammps, lammps_frame_starts(&lines)),

@@ -3,9 +3,10 @@
 //! the file one run without blocks writes, byte for byte, since every cell
 //! is computed the same to the last bit in any block.
 
+use crate::io::text::{CheckedLines, NotText, TextError};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
-use std::io::{self, BufRead, Write};
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 /// Why blocks could not be joined (files by path, lines from 1).
@@ -13,9 +14,15 @@ use std::path::{Path, PathBuf};
 pub enum BlockError {
     #[error("{}: {source}", path.display())]
     Read { path: PathBuf, source: io::Error },
+    #[error("{}:{line}: {problem}", path.display())]
+    NotText {
+        path: PathBuf,
+        line: usize,
+        problem: NotText,
+    },
     #[error("{}: ends before its {what}", path.display())]
     Truncated { path: PathBuf, what: &'static str },
-    #[error("{}: line 1 ({header:?}) is not the header of a block of `vorocage voronoi --block K/N` (text or table)", path.display())]
+    #[error("{}: line 1 ({}) is not the header of a block of `vorocage voronoi --block K/N` (text or table)", path.display(), crate::io::text::quote(header))]
     NotABlock { path: PathBuf, header: String },
     #[error("{} and {} are blocks of different runs ({} blocks of {} cells {} against {} blocks of {} cells {})", first.path.display(), other.path.display(), first.count, first.total, first.source, other.count, other.total, other.source)]
     OtherRun {
@@ -41,7 +48,7 @@ pub enum BlockError {
     },
     #[error("{} and {} hold rows of different formats (text and table)", first.display(), second.display())]
     MixedFiles { first: PathBuf, second: PathBuf },
-    #[error("{}: line {line} ({text:?}): {problem}", path.display())]
+    #[error("{}: line {line} ({}): {problem}", path.display(), crate::io::text::quote(text))]
     BadRow {
         path: PathBuf,
         line: usize,
@@ -105,7 +112,7 @@ pub struct BlockHeader {
 /// One block file: what its header says, and its rows still to be read.
 struct Block {
     header: BlockHeader,
-    lines: io::Lines<io::BufReader<std::fs::File>>,
+    lines: CheckedLines<io::BufReader<std::fs::File>>,
     /// Line number of the last line read.
     line: usize,
     read: usize,
@@ -220,17 +227,24 @@ pub fn merge_blocks(paths: &[PathBuf], out: &mut dyn Write) -> Result<(), BlockE
     out.flush().map_err(BlockError::Write)
 }
 
+fn text_error(path: &Path, e: TextError) -> BlockError {
+    let path = path.to_path_buf();
+    match e {
+        TextError::Read(source) => BlockError::Read { path, source },
+        TextError::NotText { line, problem } => BlockError::NotText {
+            path,
+            line,
+            problem,
+        },
+    }
+}
+
 impl Block {
     fn open(path: &Path) -> Result<Block, BlockError> {
-        let read = |source| BlockError::Read {
-            path: path.to_path_buf(),
-            source,
-        };
-        let file = std::fs::File::open(path).map_err(read)?;
-        let mut lines = io::BufReader::new(file).lines();
+        let mut lines = CheckedLines::open(path).map_err(|e| text_error(path, e))?;
         let mut next = |what: &'static str| match lines.next() {
             Some(Ok(line)) => Ok(line),
-            Some(Err(e)) => Err(read(e)),
+            Some(Err(e)) => Err(text_error(path, e)),
             None => Err(BlockError::Truncated {
                 path: path.to_path_buf(),
                 what,
@@ -276,10 +290,7 @@ impl Block {
             return Ok(None);
         };
         self.line += 1;
-        let line = line.map_err(|source| BlockError::Read {
-            path: self.header.path.clone(),
-            source,
-        })?;
+        let line = line.map_err(|e| text_error(&self.header.path, e))?;
         let fields: Vec<&str> = line.split_ascii_whitespace().collect();
         let bad = |problem| BlockError::BadRow {
             path: self.header.path.clone(),

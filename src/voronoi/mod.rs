@@ -34,10 +34,28 @@ pub enum VoronoiError {
     Delaunay(#[from] crate::delaunay::DelaunayError),
     #[error("box side must be finite and positive, got {0}")]
     BadBox(f64),
+    #[error("box side {0:e} is outside [2^-142, 2^196], where the exact predicates hold for the box and its images; rescale the coordinates")]
+    BoxOutOfRange(f64),
     #[error("sphere {index} has the radius {radius}: radii must be finite and not negative")]
     BadRadius { index: usize, radius: f64 },
     #[error(transparent)]
     Planar(#[from] planar::PlanarError),
+}
+
+/// Checks a periodic box's side (or a tilt, `tilt`: any finite value)
+/// before any work: the side finite, positive and in the range where the
+/// box and its images stay exact for the predicates.
+pub fn check_box_length(x: f64, tilt: bool) -> Result<(), VoronoiError> {
+    use crate::geom::predicates::{MAX_COORDINATE, MIN_COORDINATE};
+    if !x.is_finite() || (!tilt && x <= 0.0) {
+        return Err(VoronoiError::BadBox(x));
+    }
+    // Images reach a few boxes out: 2^5 of headroom below the top.
+    let too_large = x.abs() > MAX_COORDINATE / 32.0;
+    if too_large || (!tilt && x < MIN_COORDINATE) {
+        return Err(VoronoiError::BoxOutOfRange(x));
+    }
+    Ok(())
 }
 
 impl VoronoiError {

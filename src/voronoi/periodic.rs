@@ -208,8 +208,8 @@ impl PeriodicPartition {
         sides: [f64; 3],
         count: usize,
     ) -> Result<PeriodicPartition, VoronoiError> {
-        if let Some(&bad) = sides.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
-            return Err(VoronoiError::BadBox(bad));
+        for &side in &sides {
+            super::check_box_length(side, false)?;
         }
         let n = points.len();
         if n == 0 {

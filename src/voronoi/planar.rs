@@ -95,12 +95,10 @@ pub fn periodic_parallelogram_cells(
     sides: [f64; 2],
     xy: f64,
 ) -> Result<Vec<Cell>, VoronoiError> {
-    if let Some(&bad) = sides.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
-        return Err(VoronoiError::BadBox(bad));
+    for &side in &sides {
+        super::check_box_length(side, false)?;
     }
-    if !xy.is_finite() {
-        return Err(VoronoiError::BadBox(xy));
-    }
+    super::check_box_length(xy, true)?;
     let [lx, ly] = sides;
     // s, the coordinate along a: x less the tilt's share at height y.
     let along = |q: &[f64; 2]| q[0] - q[1] * xy / ly;

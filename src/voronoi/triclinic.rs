@@ -38,11 +38,11 @@ impl Triclinic {
     /// The box, refused unless the sides are finite and positive and the
     /// tilts finite.
     pub fn new(sides: [f64; 3], tilts: [f64; 3]) -> Result<Triclinic, VoronoiError> {
-        if let Some(&bad) = sides.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
-            return Err(VoronoiError::BadBox(bad));
+        for &side in &sides {
+            super::check_box_length(side, false)?;
         }
-        if let Some(&bad) = tilts.iter().find(|t| !t.is_finite()) {
-            return Err(VoronoiError::BadBox(bad));
+        for &tilt in &tilts {
+            super::check_box_length(tilt, true)?;
         }
         Ok(Triclinic { sides, tilts })
     }

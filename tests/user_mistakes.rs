@@ -1,0 +1,204 @@
+//! Ordinary mistakes a user makes, each named after what it guards: two
+//! runs on one output, files that are not text, boxes too small or too
+//! large for what is asked of them.
+
+mod common;
+
+use common::{fresh_dir, vorocage_in};
+use std::path::Path;
+
+fn run(dir: &Path, args: &[&str]) -> (bool, String, String) {
+    vorocage_in(dir, args)
+}
+
+/// The log's records without its header, sorted (their order follows the
+/// threads).
+fn records(log: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(log).unwrap();
+    let mut lines: Vec<String> = text.lines().skip(1).map(String::from).collect();
+    lines.sort();
+    lines
+}
+
+#[test]
+fn two_runs_on_one_output_leave_a_usable_log() {
+    let dir = fresh_dir("two-runs");
+    let args = ["ensemble", "--method", "park", "--clusters", "400"];
+    let spawn = || {
+        std::process::Command::new(env!("CARGO_BIN_EXE_vorocage"))
+            .current_dir(&dir)
+            .args(args)
+            .args(["--out", "e.json"])
+            .output()
+            .unwrap()
+    };
+    let (a, b) = std::thread::scope(|s| {
+        let a = s.spawn(spawn);
+        let b = s.spawn(spawn);
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    // One of them ran; the other (unless the first had finished before it
+    // started) was refused naming the holder.
+    let refused: Vec<String> = [&a, &b]
+        .iter()
+        .filter(|o| !o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stderr).into_owned())
+        .collect();
+    assert!(refused.len() <= 1);
+    for e in &refused {
+        assert!(
+            e.contains("being written by another vorocage run (pid "),
+            "{e}"
+        );
+        assert!(e.contains("--wait"), "{e}");
+    }
+    assert_eq!(records(&dir.join("e.jsonl")).len(), 400);
+    let (ok, _, err) = run(&dir, &["merge", "e.jsonl", "--out", "m.json"]);
+    assert!(ok, "{err}");
+    let (ok, _, err) = run(&dir, &[&args[..], &["--out", "e.json"]].concat());
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("resuming: 400 of 400 clusters reused"),
+        "{err}"
+    );
+    assert!(!dir.join("e.jsonl.lock").exists());
+}
+
+#[test]
+fn a_log_written_twice_is_read_once_with_a_warning() {
+    let dir = fresh_dir("written-twice");
+    let args = ["ensemble", "--method", "cage", "--clusters", "20"];
+    let (ok, _, err) = run(&dir, &[&args[..], &["--out", "e.json"]].concat());
+    assert!(ok, "{err}");
+    let fresh = std::fs::read(dir.join("e.json")).unwrap();
+    // Every record appended a second time, as two unlocked runs did.
+    let text = std::fs::read_to_string(dir.join("e.jsonl")).unwrap();
+    let body: String = text.lines().skip(1).map(|l| format!("{l}\n")).collect();
+    std::fs::write(dir.join("e.jsonl"), format!("{text}{body}")).unwrap();
+    let (ok, _, err) = run(&dir, &[&args[..], &["--out", "e.json"]].concat());
+    assert!(ok, "{err}");
+    assert!(err.contains("20 cluster records appeared twice"), "{err}");
+    assert_eq!(std::fs::read(dir.join("e.json")).unwrap(), fresh);
+    let (ok, _, err) = run(&dir, &["merge", "e.jsonl", "--out", "m.json"]);
+    assert!(ok && err.contains("appeared twice"), "{err}");
+    // A record that differs from its first copy is still refused.
+    let first = text.lines().nth(1).unwrap();
+    let changed = first.replacen("\"spheres\":", "\"spheres\":1", 1);
+    assert_ne!(changed, first);
+    std::fs::write(dir.join("e.jsonl"), format!("{text}{changed}\n")).unwrap();
+    let (ok, _, err) = run(&dir, &["merge", "e.jsonl", "--out", "m.json"]);
+    assert!(
+        !ok && err.contains("appears twice, with different results"),
+        "{err}"
+    );
+}
+
+#[test]
+fn ensembles_grow_to_more_clusters_as_a_fresh_run_would() {
+    let dir = fresh_dir("grow");
+    let base = ["ensemble", "--method", "park", "--seed", "3"];
+    fn with<'a>(base: &[&'a str], n: &'a str, out: &'a str) -> Vec<&'a str> {
+        [base, &["--clusters", n, "--out", out]].concat()
+    }
+    assert!(run(&dir, &with(&base, "50", "g.json")).0);
+    let (ok, _, err) = run(&dir, &with(&base, "60", "g.json"));
+    assert!(ok, "{err}");
+    assert!(err.contains("resuming: 50 of 60 clusters reused"), "{err}");
+    assert!(run(&dir, &with(&base, "60", "fresh.json")).0);
+    assert_eq!(
+        std::fs::read(dir.join("g.json")).unwrap(),
+        std::fs::read(dir.join("fresh.json")).unwrap()
+    );
+    assert_eq!(
+        records(&dir.join("g.jsonl")),
+        records(&dir.join("fresh.jsonl"))
+    );
+    // Fewer clusters use the log's first ones.
+    assert!(run(&dir, &with(&base, "30", "fresh30.json")).0);
+    let (ok, _, err) = run(&dir, &with(&base, "30", "g.json"));
+    assert!(ok, "{err}");
+    assert_eq!(
+        std::fs::read(dir.join("g.json")).unwrap(),
+        std::fs::read(dir.join("fresh30.json")).unwrap()
+    );
+    // Another parameter is still another run, with both remedies.
+    let (ok, _, err) = run(
+        &dir,
+        &[
+            &base[..],
+            &["--clusters", "60", "--shells", "2", "--out", "g.json"],
+        ]
+        .concat(),
+    );
+    assert!(!ok);
+    assert!(
+        err.contains("delete the log") && err.contains("another output"),
+        "{err}"
+    );
+}
+
+/// A sparse gigabyte of NUL bytes, as `truncate -s 1G` makes.
+fn zeros(dir: &Path) -> std::path::PathBuf {
+    let path = dir.join("z.txt");
+    std::fs::File::create(&path)
+        .unwrap()
+        .set_len(1 << 30)
+        .unwrap();
+    path
+}
+
+#[test]
+fn binary_input_is_refused_at_once_by_every_reader() {
+    let dir = fresh_dir("binary");
+    zeros(&dir);
+    let refusals = [
+        vec!["voronoi", "z.txt"],
+        vec!["voronoi", "z.txt", "--stream"],
+        vec!["analyze", "z.txt", "--diameter", "1"],
+        vec!["merge", "z.txt", "--out", "m.json"],
+        vec!["merge-cells", "z.txt"],
+        vec!["packing", "--diameters", "z.txt"],
+    ];
+    for args in refusals {
+        let (ok, out, err) = run(&dir, &args);
+        assert!(!ok, "{args:?}");
+        assert!(err.contains("z.txt"), "{args:?}: {err}");
+        assert!(
+            err.contains("binary data (NUL byte at offset 0)"),
+            "{args:?}: {err}"
+        );
+        assert!(err.len() < 400 && out.len() < 400, "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn quotes_of_the_input_are_cut_short() {
+    let dir = fresh_dir("long-quote");
+    let long = format!("1 2 {}\n", "3".repeat(5000));
+    std::fs::write(dir.join("long.txt"), format!("1 2 3\n{long}x y z\n")).unwrap();
+    let (ok, _, err) = run(&dir, &["voronoi", "long.txt"]);
+    assert!(!ok);
+    assert!(err.contains("long.txt:2:") && err.len() < 400, "{err}");
+    let line = "9 ".repeat(3000);
+    std::fs::write(dir.join("wide.txt"), format!("1 2 3\n{line}\n")).unwrap();
+    let (ok, _, err) = run(&dir, &["voronoi", "wide.txt"]);
+    assert!(
+        !ok && err.contains("wide.txt:2:") && err.contains("(6000 bytes)"),
+        "{err}"
+    );
+    assert!(err.len() < 400, "{err}");
+}
+
+#[test]
+fn boxes_out_of_the_exact_range_are_refused_before_any_work() {
+    let dir = fresh_dir("tiny-box");
+    std::fs::write(dir.join("b.txt"), "0 0 0\n1 0 0\n0 1 0\n0 0 1\n").unwrap();
+    for side in ["1e-300", "1e-150", "1e70"] {
+        let (ok, _, err) = run(&dir, &["voronoi", "b.txt", "--box", side]);
+        assert!(!ok, "{side}");
+        assert!(
+            err.contains("box") && err.contains("exact"),
+            "{side}: {err}"
+        );
+    }
+}

@@ -135,6 +135,14 @@ pub enum Warning {
         total: usize,
         sides: [f64; 3],
     },
+    /// A packing-generation file's diameters scaled to the final density
+    /// of the `packing.nfo` beside it (not doubtful: said so that the user
+    /// knows which diameters were used).
+    #[error("{name}: diameters scaled by {factor:.6} to the volume fraction {phi:.6} (1 - Final Porosity) of packing.nfo beside it: packing-generation stores the diameters it started from")]
+    ScaledByInfo { name: String, factor: f64, phi: f64 },
+    /// Not one contact at the tolerance: the diameters are likely wrong.
+    #[error("{name}: no two spheres are within {tolerance:e} diameters of touching, so every sphere is a rattler; are the diameters right (a file's own, or the one given)? Or give a larger contact tolerance")]
+    NoContacts { name: String, tolerance: f64 },
     /// Hard spheres that overlap beyond the contact tolerance.
     #[error("{name}: {pairs} pairs overlap, the deepest by {deepest:.3e} diameters (mean {mean:.3e}), beyond the contact tolerance {tolerance:e}; hard spheres should not overlap: they are counted as contacts (say the spheres are soft if they are)")]
     Overlaps {
@@ -171,6 +179,13 @@ pub fn analyse_sample(
     warn: &mut dyn FnMut(Warning),
 ) -> Result<AnalysedFrame, AnalyzeError> {
     let (contact_tol, margin) = (args.contact_tol, args.margin);
+    if let (Some(s), None) = (sample.scaled, args.diameter) {
+        warn(Warning::ScaledByInfo {
+            name: name.into(),
+            factor: s.factor,
+            phi: s.phi,
+        });
+    }
     let sizes = sphere_sizes(&sample, args.diameter).map_err(|source| AnalyzeError::Diameter {
         name: name.into(),
         source,
@@ -265,6 +280,12 @@ pub fn analyse_sample(
             pairs: o.pairs,
             deepest: o.largest,
             mean: o.mean,
+            tolerance: contact_tol,
+        });
+    }
+    if summary.contact_counts.first() == Some(&summary.analysed) && summary.analysed > 1 {
+        warn(Warning::NoContacts {
+            name: name.into(),
             tolerance: contact_tol,
         });
     }

@@ -1630,10 +1630,11 @@ fn with_flag(w: &Warning) -> String {
     match w {
         Warning::Overlaps { .. } => format!("{w} ({})", flag(Remedy::Soft)),
         Warning::OutsideBox { .. } => w.to_string(),
+        Warning::ScaledByInfo { .. } => format!("{w} (--diameter sets them instead)"),
+        Warning::NoContacts { .. } => format!("{w} (--diameter, --contact-tol)"),
     }
 }
 
-/// Warns when points lie outside the periodic box by more than its side.
 /// Says that a log held clusters twice (the same bytes, read once).
 fn warn_duplicates(duplicates: usize) {
     if duplicates > 0 {
@@ -1644,6 +1645,7 @@ fn warn_duplicates(duplicates: usize) {
     }
 }
 
+/// Warns when points lie outside the periodic box by more than its side.
 fn warn_outside_box(name: &str, points: &[[f64; 3]], sides: [f64; 3]) {
     if let Some(w) = outside_box_warning(name, points, sides) {
         eprintln!("vorocage: warning: {w}");

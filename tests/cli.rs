@@ -191,7 +191,7 @@ fn bad_boxes_are_named() {
     );
     let (ok, _, err) = vorocage(&["voronoi", file, "--box", "1e-300"]);
     assert!(
-        !ok && err.contains("once wrapped into the periodic box"),
+        !ok && err.contains("box side 1e-300 is outside [2^-142, 2^196]"),
         "{err}"
     );
     let (ok, _, err) = vorocage(&["voronoi", file, "--box", "0.1"]);

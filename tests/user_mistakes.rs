@@ -202,3 +202,114 @@ fn boxes_out_of_the_exact_range_are_refused_before_any_work() {
         );
     }
 }
+
+/// An fcc packing as packing-generation writes it: binary records with the
+/// diameters it started from (here 1, where the spheres touch at sqrt 2),
+/// the box in `generation.conf` and the final density in `packing.nfo`.
+fn packing_generation_files(dir: &Path, with_info: bool) {
+    let a = 2.0;
+    let mut bytes = Vec::new();
+    for p in vorocage::lattice::Cubic::FaceCentred.block(4, a) {
+        for x in [p[0], p[1], p[2], 1.0] {
+            bytes.extend_from_slice(&f64::to_le_bytes(x));
+        }
+    }
+    std::fs::write(dir.join("packing.xyzd"), bytes).unwrap();
+    std::fs::write(
+        dir.join("generation.conf"),
+        "Particles count: 256\nPacking size: 8 8 8\n",
+    )
+    .unwrap();
+    let fcc = std::f64::consts::PI / (3.0 * 2f64.sqrt());
+    let theoretical = 1.0 - 256.0 * std::f64::consts::PI / 6.0 / 512.0;
+    if with_info {
+        let info = format!(
+            "N: 256\n Dimensions: 8 8 8\n Theoretical Porosity: {theoretical}\nFinal Porosity: {} (Tolerance: 1.000100)\n",
+            1.0 - fcc
+        );
+        std::fs::write(dir.join("packing.nfo"), info).unwrap();
+    }
+}
+
+fn contacts_of(dir: &Path) -> (f64, String) {
+    let (ok, _, err) = run(dir, &["analyze", "packing.xyzd", "--out", "a.json"]);
+    assert!(ok, "{err}");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("a.json")).unwrap()).unwrap();
+    (
+        doc["summary"]["all"]["contacts"]["mean"].as_f64().unwrap(),
+        err,
+    )
+}
+
+#[test]
+fn packing_generation_diameters_are_scaled_by_its_packing_nfo() {
+    let dir = fresh_dir("packing-nfo");
+    packing_generation_files(&dir, true);
+    let (z, err) = contacts_of(&dir);
+    assert_eq!(z, 12.0, "{err}");
+    assert!(
+        err.contains("diameters scaled by 1.414214") && err.contains("packing.nfo"),
+        "{err}"
+    );
+    // Without it the spheres do not touch, and the warning says why.
+    std::fs::remove_file(dir.join("packing.nfo")).unwrap();
+    let (z, err) = contacts_of(&dir);
+    assert_eq!(z, 0.0);
+    assert!(
+        err.contains("no two spheres are within 1e-4 diameters of touching"),
+        "{err}"
+    );
+}
+
+#[test]
+fn boxes_too_small_for_their_spheres_are_refused_not_miscounted() {
+    let dir = fresh_dir("small-box");
+    std::fs::write(dir.join("one.txt"), "0.5 0.5 0.5\n").unwrap();
+    let (ok, _, err) = run(
+        &dir,
+        &["analyze", "one.txt", "--box", "1", "--diameter", "0.1"],
+    );
+    assert!(
+        !ok && err.contains("its own image or two images of one neighbour"),
+        "{err}"
+    );
+    let lattice = |cells: usize| -> String {
+        vorocage::lattice::Cubic::Simple
+            .block(cells, 1.0)
+            .iter()
+            .map(|p| format!("{} {} {}\n", p[0], p[1], p[2]))
+            .collect()
+    };
+    std::fs::write(dir.join("sc2.txt"), lattice(2)).unwrap();
+    let (ok, _, err) = run(
+        &dir,
+        &["analyze", "sc2.txt", "--box", "2", "--diameter", "1"],
+    );
+    assert!(
+        !ok && err.contains("smallest width 2 is not more than twice the reach"),
+        "{err}"
+    );
+    // Three cells a side are enough: the right numbers.
+    std::fs::write(dir.join("sc3.txt"), lattice(3)).unwrap();
+    let args = [
+        "analyze",
+        "sc3.txt",
+        "--box",
+        "3",
+        "--diameter",
+        "1",
+        "--out",
+        "a.json",
+    ];
+    let (ok, _, err) = run(&dir, &args);
+    assert!(ok, "{err}");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("a.json")).unwrap()).unwrap();
+    assert_eq!(
+        doc["summary"]["all"]["contacts"]["mean"].as_f64(),
+        Some(6.0)
+    );
+    let q4 = doc["summary"]["all"]["q4"]["mean"].as_f64().unwrap();
+    assert!((q4 - 0.76376).abs() < 1e-5, "{q4}");
+}

@@ -342,6 +342,7 @@ fn analyze(
         partly_periodic: None,
         origin: [0.0; 3],
         tilts: None,
+        scaled: None,
     };
     let options = AnalyzeOptions {
         sides,

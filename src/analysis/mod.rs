@@ -8,6 +8,7 @@ pub mod cluster;
 pub mod contacts;
 pub mod enclosure;
 pub mod fit;
+pub mod images;
 pub mod jamming;
 pub mod packing;
 pub mod rdf;

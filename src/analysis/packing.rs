@@ -22,6 +22,7 @@ use super::rdf::{self, RadialDistribution};
 use super::rigidity::CollectiveCounts;
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
 use super::summary::{CurvePoint, ShellSummary};
+use crate::analysis::images;
 use crate::analysis::tuning::{CRYSTAL_DISTANCE, CURVE_WIDEST, PHI_BINS, RDF_BIN, RDF_REACH};
 use crate::delaunay::Delaunay3;
 use crate::geom::neighbours::{Boundary, Grid};
@@ -412,7 +413,17 @@ pub fn analyse_spheres(
     let n = positions.len();
     let periodic = boundary.is_periodic();
     let bond = |i: usize, j: usize| boundary.min_image(&positions[i], &positions[j]);
+    let largest = sizes.iter().copied().fold(1.0, f64::max);
+    let reach = contact_tol.max(CURVE_WIDEST);
+    images::check_reach(boundary, largest * (1.0 + reach))?;
     let (cells, analysed) = cells_of(spheres_in, boundary, margin)?;
+    if periodic {
+        let radii: Vec<f64> = match spheres_in.cells {
+            CellKind::Voronoi => Vec::new(),
+            CellKind::Laguerre => sizes.iter().map(|s| 0.5 * s).collect(),
+        };
+        images::check_cells(&cells, &analysed, positions, &radii, boundary)?;
+    }
     let cell_of = |a: usize| {
         if periodic {
             &cells[analysed[a]]

@@ -6,6 +6,7 @@
 
 use crate::geom::vector::Vec3;
 use crate::io::text::{head_lines, quote, read_text, NotText, TextError};
+use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 /// A packing as read: centres, diameters when the file has them, and the
@@ -30,6 +31,21 @@ pub struct Sample {
     /// box spanned by (lx, 0, 0), (xy, ly, 0), (xz, yz, lz), `sides` being
     /// lx, ly, lz); None when the box is orthorhombic.
     pub tilts: Option<[f64; 3]>,
+    /// The diameters as read were scaled by this (a packing-generation
+    /// `.xyzd`, whose `packing.nfo` gives the final density).
+    pub scaled: Option<InfoScale>,
+}
+
+/// How a packing-generation file's diameters were scaled: that program
+/// stores the diameters it started from and the final density in
+/// `packing.nfo` ("Final Porosity"), and its users scale the diameters to
+/// it. The factor is taken from the file's own diameters and box, so a file
+/// whose diameters were already scaled gets a factor of 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InfoScale {
+    pub factor: f64,
+    /// The volume fraction the diameters now fill: 1 - Final Porosity.
+    pub phi: f64,
 }
 
 impl Sample {
@@ -372,6 +388,7 @@ fn read_columns(path: &Path, text: &str) -> Result<Sample, SampleError> {
         partly_periodic: None,
         origin: [0.0; 3],
         tilts: None,
+        scaled: None,
     })
 }
 
@@ -486,6 +503,7 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
         partly_periodic,
         origin: [0.0; 3],
         tilts,
+        scaled: None,
     })
 }
 
@@ -656,6 +674,7 @@ fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleE
         partly_periodic,
         origin: lo,
         tilts,
+        scaled: None,
     })
 }
 
@@ -709,6 +728,7 @@ fn read_packing_json(path: &Path, text: &str) -> Result<Sample, SampleError> {
         partly_periodic: None,
         origin: [0.0; 3],
         tilts: None,
+        scaled: None,
     })
 }
 
@@ -735,19 +755,25 @@ fn read_xyzd(path: &Path) -> Result<Sample, SampleError> {
         positions.push([r[0], r[1], r[2]]);
         diameters.push(r[3]);
     }
-    let conf = path.with_file_name("generation.conf");
-    let sides = std::fs::read_to_string(&conf).ok().and_then(|text| {
-        let line = text
-            .lines()
-            .find(|l| l.trim_start().starts_with("Packing size:"))?;
-        let v: Vec<f64> = line
-            .split(':')
-            .nth(1)?
-            .split_whitespace()
-            .filter_map(|w| w.parse().ok())
-            .collect();
-        (v.len() == 3).then(|| [v[0], v[1], v[2]])
+    let conf = std::fs::read_to_string(path.with_file_name("generation.conf")).ok();
+    let sides = conf
+        .as_deref()
+        .and_then(|t| field(t, "Packing size:"))
+        .and_then(three);
+    let info = std::fs::read_to_string(path.with_file_name("packing.nfo")).ok();
+    let scaled = info.as_deref().and_then(|info| {
+        let porosity = field(info, "Final Porosity:")?.split_whitespace().next()?;
+        let phi = 1.0 - porosity.parse::<f64>().ok()?;
+        let box_of_info = field(info, "Dimensions:").and_then(three);
+        let [lx, ly, lz] = sides.or(box_of_info)?;
+        let filled: f64 = diameters.iter().map(|d| d * d * d).sum::<f64>() * PI / 6.0;
+        let factor = (phi * lx * ly * lz / filled).cbrt();
+        (factor.is_finite() && factor > 0.0 && phi > 0.0 && phi < 1.0)
+            .then_some(InfoScale { factor, phi })
     });
+    if let Some(s) = scaled {
+        diameters.iter_mut().for_each(|d| *d *= s.factor);
+    }
     Ok(Sample {
         positions,
         diameters: Some(diameters),
@@ -758,7 +784,22 @@ fn read_xyzd(path: &Path) -> Result<Sample, SampleError> {
         partly_periodic: None,
         origin: [0.0; 3],
         tilts: None,
+        scaled,
     })
+}
+
+/// The rest of the line of `text` that starts (after blanks) with `key`.
+fn field<'a>(text: &'a str, key: &str) -> Option<&'a str> {
+    text.lines().find_map(|l| l.trim_start().strip_prefix(key))
+}
+
+/// Exactly three numbers.
+fn three(text: &str) -> Option<[f64; 3]> {
+    let v: Vec<f64> = text
+        .split_whitespace()
+        .map(|w| w.parse().ok())
+        .collect::<Option<_>>()?;
+    (v.len() == 3).then(|| [v[0], v[1], v[2]])
 }
 
 /// What is wrong with the spheres' diameters.

@@ -40,6 +40,10 @@ pub enum VoronoiError {
     BadRadius { index: usize, radius: f64 },
     #[error(transparent)]
     Planar(#[from] planar::PlanarError),
+    #[error("the periodic box's smallest width {width} is not more than twice the reach {reach} of the pairs analysed (diameters): a sphere could touch two images of one neighbour, which minimum images cannot tell apart; analyse the sample repeated into a larger box")]
+    BoxTooSmall { width: f64, reach: f64 },
+    #[error("the cell of point {index} meets its own image or two images of one neighbour, so minimum images cannot give its bonds; analyse the sample repeated into a larger box")]
+    ImagesInCell { index: usize },
 }
 
 /// Checks a periodic box's side (or a tilt, `tilt`: any finite value)
@@ -92,6 +96,10 @@ impl VoronoiError {
             | VoronoiError::Planar(PlanarError::BadCoordinate { index, problem, .. }) => {
                 bad(*index, *problem)
             }
+            VoronoiError::ImagesInCell { index } => format!(
+                "{}: its cell meets its own image or two images of one neighbour, so minimum images cannot give its bonds: the box is too small for its spheres; analyse the sample repeated into a larger box",
+                place(*index)
+            ),
             other => other.to_string(),
         }
     }

@@ -980,6 +980,20 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
+    /// The schema page quotes the log's header and the result's schema as
+    /// this vorocage writes them; it fails when they drift apart.
+    #[test]
+    fn the_schema_page_shows_what_is_written() {
+        let page = include_str!("../docs/ensemble-json.md");
+        let line = header_line(&config(4, None));
+        let head = &line[..line.find("\"config\":").unwrap() + "\"config\":".len()];
+        assert!(
+            page.contains(&format!("`{head}...}}`")),
+            "docs/ensemble-json.md should quote the log header as {head}...}}"
+        );
+        assert!(page.contains(&format!("\"{SCHEMA}\"")));
+    }
+
     #[test]
     fn shards_parse_and_partition() {
         assert_eq!("2/8".parse::<Shard>(), Ok(Shard { index: 2, count: 8 }));

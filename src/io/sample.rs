@@ -462,7 +462,7 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
         (_, 0) | (None, _) => (None, None),
         _ => (None, Some(format!("pbc=\"{}\"", get("pbc").unwrap_or("")))),
     };
-    if lines.len() < n + 2 {
+    if lines.len().saturating_sub(2) < n {
         return Err(error(
             path,
             None,
@@ -514,7 +514,8 @@ fn xyz_frame_starts(lines: &[&str]) -> Vec<usize> {
     let mut at = 0;
     while let Some(n) = lines.get(at).and_then(|l| l.trim().parse::<usize>().ok()) {
         starts.push(at);
-        at += n + 2;
+        // Saturating: a count near the largest integer ends the frames.
+        at = at.saturating_add(n).saturating_add(2);
     }
     starts
 }
@@ -616,7 +617,9 @@ fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleE
     let size = col("diameter")
         .map(|c| (c, 1.0))
         .or(col("radius").map(|c| (c, 2.0)));
-    let mut positions = Vec::with_capacity(n);
+    // The header's count is checked line by line: reserve no more than
+    // the frame has lines.
+    let mut positions = Vec::with_capacity(n.min(lines.len()));
     let mut diameters = Vec::new();
     for k in 0..n {
         let line_number = o + a + 2 + k;

@@ -4,11 +4,13 @@
 //! cells of spheres of unequal sizes ([`laguerre`]).
 
 pub mod cells;
+mod facet_terms;
 pub mod laguerre;
 mod packed;
 pub mod parts;
 pub mod periodic;
 pub mod planar;
+mod sweep;
 pub mod table;
 pub mod triclinic;
 pub mod tuning;

@@ -1,20 +1,33 @@
-//! Dense random packings in a periodic cube by the modified mechanical
-//! contraction method (the design notes, "Modified MCM packing"): the
-//! diameters grow in a fixed box and each growth step is relaxed by
-//! minimising the overlap energy ([`crate::relax`]); when a step cannot be
-//! relaxed (the energy stops at a plateau above zero: jammed) the box is
-//! enlarged by that step and the step halved, for a fixed number of such
-//! rounds. The volume fraction climbs to a plateau, the jamming density of
-//! the protocol, and the packing returned is the last relaxed state: hard
-//! spheres within the overlap tolerance, their contacts within about the
-//! last step of touching.
+//! Dense random packings in a periodic cube, two ways to the jamming
+//! point ([`Protocol`]), both minimising the harmonic overlap energy
+//! ([`crate::relax`]) with the box fixed and the diameters changed:
 //!
-//! Spheres of unequal sizes ([`Sizes`]) follow the same protocol: every
-//! diameter is its relative size times the common diameter that grows.
+//! - From above ([`from_above`], the default): one over-compressed state
+//!   at a moderate pressure, minimised to force balance, then the
+//!   pressure stepped down decade by decade, each new diameter chosen from
+//!   the measured pressure (linear in phi - phi_J for harmonic contacts),
+//!   until the largest overlap is below a tenth of the smallest contact
+//!   tolerance analysed; the overlaps left are then removed by shrinking
+//!   the diameter by the largest of them, so the packing is the force
+//!   network of a jammed state with every force-bearing contact within
+//!   that overlap of touching.
+//! - Step halving (the modified mechanical contraction method, the design
+//!   notes' "Modified MCM packing"): the diameters grow and each growth
+//!   step is relaxed; when a step cannot be relaxed (the energy stops at a
+//!   plateau above zero: jammed) the box is enlarged by that step and the
+//!   step halved, for a fixed number of such rounds. The volume fraction
+//!   climbs to a plateau, and the packing returned is the last relaxed
+//!   state: hard spheres within the overlap tolerance, their contacts
+//!   within about the last step of touching.
+//!
+//! Spheres of unequal sizes ([`Sizes`]) follow the same protocols: every
+//! diameter is its relative size times the common diameter.
+
+pub mod from_above;
 
 use crate::geom::neighbours::{min_image, pairs};
 use crate::geom::vector::{norm2, Vec3};
-use crate::relax::{contact, minimise, Outcome, RelaxParams, System};
+use crate::relax::{contact, minimise, Outcome, RelaxParams, Relaxation, System};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -129,25 +142,119 @@ fn fewest_spheres(sizes: &[f64]) -> usize {
     (needed.ceil() as usize).max(MIN_SPHERES)
 }
 
+/// How a packing reaches its jamming point (see the module notes).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Protocol {
+    /// Over-compressed, then the pressure stepped down to near zero.
+    #[default]
+    FromAbove,
+    /// Growth steps from below, the step halved at each jammed one.
+    Halving,
+}
+
+impl Protocol {
+    pub const ALL: [Protocol; 2] = [Protocol::FromAbove, Protocol::Halving];
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Protocol::FromAbove => "from-above",
+            Protocol::Halving => "halving",
+        }
+    }
+
+    /// What made packings saved before protocols were named.
+    fn unnamed() -> Protocol {
+        Protocol::Halving
+    }
+}
+
+impl std::str::FromStr for Protocol {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Protocol, String> {
+        Protocol::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| format!("no packing protocol {s:?} (from-above or halving)"))
+    }
+}
+
+/// The protocol from above's parameters, each with the reason for its
+/// default.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FromAbove {
+    /// Volume fraction of the first over-compressed state. Default 0.66:
+    /// about 0.02 above where random packings of equal spheres jam (0.64),
+    /// a pressure of about 1e-2 of the contact stiffness (p is about
+    /// 0.6 (phi - phi_J) there), where a minimisation converges fast.
+    pub phi: f64,
+    /// Raised by this while the state reached relaxes instead (sizes that
+    /// jam denser). Default 0.02: one such pressure at a time.
+    pub raise: f64,
+    /// Pressure aimed at from one state to the next, relative to the
+    /// last. Default 0.1, a decade: the landing is then 90 % of the way
+    /// to jamming, and an estimate of the distance that is off by less
+    /// than a tenth still lands jammed.
+    pub ratio: f64,
+    /// The last state's largest overlap, relative to the pair's contact
+    /// distance. Default 1e-7: a decade below the smallest contact
+    /// tolerance analysed (1e-6), so that once the overlaps are removed
+    /// the whole force network counts as contacts there.
+    pub overlap: f64,
+    /// When a minimisation stops: relaxed (a landing below jamming), or
+    /// forces balanced to `balance` of the mean contact force, with no
+    /// plateau rule (`window` 0: above jamming the energy settles long
+    /// before the forces balance). The balance is the halving's 1e-4: a
+    /// residual force of b times the mean contact force f moves the
+    /// contacts by about b f / sqrt(k) along a mode of stiffness k, and
+    /// the softest modes stiffen like the pressure (k ~ p ~ f), so the
+    /// contacts err by about b sqrt(p): 1e-8 at the last pressure, a
+    /// decade below its overlaps.
+    pub relax: RelaxParams,
+}
+
+impl Default for FromAbove {
+    fn default() -> FromAbove {
+        FromAbove {
+            phi: 0.66,
+            raise: 0.02,
+            ratio: 0.1,
+            overlap: 1e-7,
+            relax: RelaxParams {
+                window: 0,
+                ..RelaxParams::default()
+            },
+        }
+    }
+}
+
 /// The parameters, each with the reason for its default.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PackingParams {
     pub spheres: usize,
     pub seed: u64,
+    /// How the jamming point is reached (packings saved before protocols
+    /// were named: halving).
+    #[serde(default = "Protocol::unnamed")]
+    pub protocol: Protocol,
+    /// The protocol from above's parameters.
+    #[serde(default)]
+    pub from_above: FromAbove,
     /// The size distribution (default: equal spheres).
     #[serde(default)]
     pub sizes: Sizes,
     /// Volume fraction of the random start (sequential random insertion,
     /// no overlaps). Default 0.05: far below where insertion slows down.
     pub initial_phi: f64,
-    /// First relative growth of the diameter per step. Default 0.01: the
+    /// Halving: first relative growth of the diameter per step. Default 0.01: the
     /// overlaps a step makes are at most 1 % of a diameter, so no two
     /// spheres can pass through each other while they are removed.
     pub growth: f64,
-    /// When a relaxation stops: overlap tolerance, force balance of a
-    /// jammed plateau, iteration bound ([`RelaxParams`]'s defaults).
+    /// Halving: when a relaxation stops: overlap tolerance, force balance
+    /// of a jammed plateau, iteration bound ([`RelaxParams`]'s defaults).
     pub relax: RelaxParams,
-    /// Rounds of box enlargement (each halves the growth step). Default 16:
+    /// Halving: rounds of box enlargement (each halves the growth step). Default 16:
     /// the last growth step is 0.01 / 2^16, about 1.5e-7 of a diameter, so
     /// spheres that touch in the jammed state are within that of contact in
     /// the packing, below the smallest contact tolerance analysed (1e-6).
@@ -159,6 +266,8 @@ impl PackingParams {
         PackingParams {
             spheres,
             seed,
+            protocol: Protocol::default(),
+            from_above: FromAbove::default(),
             sizes: Sizes::Equal,
             initial_phi: 0.05,
             growth: 0.01,
@@ -188,6 +297,25 @@ pub struct Step {
     pub iterations: u64,
     /// Energy per sphere at the end (U = sum (1 - r/d)^2).
     pub energy: f64,
+    /// From above: the pressure at the end ([`from_above::Contacts`]) and
+    /// the jamming density it points to on its own
+    /// (its `jamming_diameter`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phi_j: Option<f64>,
+}
+
+/// Where a run stands after a round, for a progress line: the volume
+/// fraction of its last relaxed (halving) or force-balanced (from above)
+/// state, and from above that state's pressure and the jamming density
+/// it points to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Round {
+    pub round: u32,
+    pub phi: f64,
+    pub pressure: Option<f64>,
+    pub phi_j: Option<f64>,
 }
 
 /// A finished packing: positions in [0, side)^3, all spheres of `diameter`
@@ -211,6 +339,10 @@ pub struct Packing {
     pub unconverged: u64,
     /// Energy per sphere of the last jammed state (U = sum (1 - r/d)^2).
     pub jammed_energy: f64,
+    /// From above: the pressure of the last state, before its overlaps
+    /// were removed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure: Option<f64>,
     /// Every relaxation in order.
     pub steps: Vec<Step>,
 }
@@ -243,6 +375,17 @@ pub struct Progress {
     unconverged: u64,
     jammed_energy: f64,
     steps: Vec<Step>,
+    /// From above: the share of the aimed step taken next (halved after
+    /// each landing below jamming, 1 after one above), and whether the
+    /// last state is reached.
+    #[serde(default = "one")]
+    step_share: f64,
+    #[serde(default)]
+    finished: bool,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 impl Progress {
@@ -285,6 +428,8 @@ impl Progress {
             unconverged: 0,
             jammed_energy: 0.0,
             steps: Vec::new(),
+            step_share: 1.0,
+            finished: false,
         })
     }
 
@@ -313,7 +458,14 @@ impl Progress {
         let p = saved.progress;
         let n = p.params.spheres;
         let finite = |q: &[Vec3]| q.iter().flatten().all(|x| x.is_finite());
-        let positive = [p.side, p.diameter, p.good_side, p.good_diameter, p.growth]
+        let positive = [
+            p.side,
+            p.diameter,
+            p.good_side,
+            p.good_diameter,
+            p.growth,
+            p.step_share,
+        ]
             .iter()
             .all(|&x| x.is_finite() && x > 0.0);
         for (what, q) in [("positions", &p.positions), ("relaxed positions", &p.good)] {
@@ -327,9 +479,13 @@ impl Progress {
         Ok(p)
     }
 
-    /// Whether the run has done all its rounds.
+    /// Whether the run has done all its rounds (halving) or reached its
+    /// last state (from above).
     pub fn is_done(&self) -> bool {
-        self.round >= self.params.rounds
+        match self.params.protocol {
+            Protocol::Halving => self.round >= self.params.rounds,
+            Protocol::FromAbove => self.finished,
+        }
     }
 
     fn keep(&mut self) {
@@ -355,53 +511,110 @@ fn mean_cube(sizes: &[f64]) -> f64 {
     }
 }
 
-/// Runs the modified MCM; `on_round(round, phi)` reports progress.
+/// Makes a packing; `on_round(round, phi)` reports progress.
 pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Result<Packing, SizeError> {
     resume(Progress::start(params)?, on_round, &mut |_| {})
 }
 
-/// Runs the modified MCM on from `progress`, handing `save` the progress
-/// after every growth step (to keep, for a later [`resume`]).
+/// Runs a packing on from `progress`, handing `save` the progress after
+/// every relaxation (to keep, for a later [`resume`]); `on_round(round,
+/// phi)` reports each round ([`resume_with`] tells more).
 pub fn resume(
-    mut progress: Progress,
+    progress: Progress,
     on_round: &dyn Fn(u32, f64),
+    save: &mut dyn FnMut(&Progress),
+) -> Result<Packing, SizeError> {
+    resume_with(progress, &|r: &Round| on_round(r.round, r.phi), save)
+}
+
+/// [`resume`], each round reported whole ([`Round`]).
+pub fn resume_with(
+    mut progress: Progress,
+    on_round: &dyn Fn(&Round),
     save: &mut dyn FnMut(&Progress),
 ) -> Result<Packing, SizeError> {
     let params = progress.params.clone();
     let n = params.spheres;
     let sizes = params.sizes.relative(n, params.seed)?;
-    let cubes = mean_cube(&sizes);
-    let phi = |d: f64, side: f64| phi_of(n, cubes, d, side);
-    // Relaxes the current positions; true when relaxed.
-    let relax = |s: &mut Progress| {
-        let system = System {
-            sizes: &sizes,
-            ..System::spheres(Some([s.side; 3]), s.diameter)
-        };
-        let r = minimise(&mut s.positions, &system, &params.relax);
-        s.iterations += r.iterations;
-        s.steps.push(Step {
-            phi: phi(s.diameter, s.side),
-            outcome: r.outcome,
-            iterations: r.iterations,
-            energy: r.energy,
-        });
-        s.unconverged += (r.outcome == Outcome::Unconverged) as u64;
-        if r.outcome != Outcome::Relaxed {
-            s.jammed_energy = r.energy;
-        }
-        r.outcome == Outcome::Relaxed
+    match params.protocol {
+        Protocol::Halving => halving(&mut progress, &sizes, on_round, save),
+        Protocol::FromAbove => from_above::run(&mut progress, &sizes, on_round, save),
+    }
+    let Progress {
+        good: positions,
+        good_side: side,
+        good_diameter: d,
+        ..
+    } = progress;
+    let max_overlap = max_overlap(&positions, side, d, &sizes);
+    let pressure = progress
+        .steps
+        .iter()
+        .rev()
+        .find(|s| s.outcome != Outcome::Relaxed)
+        .and_then(|s| s.pressure);
+    Ok(Packing {
+        params,
+        side,
+        diameter: d,
+        diameters: sizes.iter().map(|s| d * s).collect(),
+        phi: phi_of(n, mean_cube(&sizes), d, side),
+        max_overlap,
+        positions,
+        curve: progress.curve,
+        growth_steps: progress.growth_steps,
+        iterations: progress.iterations,
+        unconverged: progress.unconverged,
+        jammed_energy: progress.jammed_energy,
+        pressure,
+        steps: progress.steps,
+    })
+}
+
+/// Minimises the current positions at the current size and records the
+/// step; the relaxation's outcome.
+fn relax(s: &mut Progress, sizes: &[f64], params: &RelaxParams) -> Relaxation {
+    let system = System {
+        sizes,
+        ..System::spheres(Some([s.side; 3]), s.diameter)
     };
+    let r = minimise(&mut s.positions, &system, params);
+    s.iterations += r.iterations;
+    s.steps.push(Step {
+        phi: phi_of(s.params.spheres, mean_cube(sizes), s.diameter, s.side),
+        outcome: r.outcome,
+        iterations: r.iterations,
+        energy: r.energy,
+        pressure: None,
+        phi_j: None,
+    });
+    s.unconverged += (r.outcome == Outcome::Unconverged) as u64;
+    if r.outcome != Outcome::Relaxed {
+        s.jammed_energy = r.energy;
+    }
+    r
+}
+
+/// The step-halving protocol, on to its last round.
+fn halving(
+    progress: &mut Progress,
+    sizes: &[f64],
+    on_round: &dyn Fn(&Round),
+    save: &mut dyn FnMut(&Progress),
+) {
+    let params = progress.params.relax;
+    let relaxed = |s: &mut Progress| relax(s, sizes, &params).outcome == Outcome::Relaxed;
+    let phi = |s: &Progress| phi_of(s.params.spheres, mean_cube(sizes), s.diameter, s.side);
     while !progress.is_done() {
-        let s = &mut progress;
+        let s = &mut *progress;
         s.diameter *= 1.0 + s.growth;
         s.growth_steps += 1;
-        if relax(s) {
+        if relaxed(s) {
             s.keep();
             s.curve.push(CurvePoint {
                 diameter: s.diameter,
                 side: s.side,
-                phi: phi(s.diameter, s.side),
+                phi: phi(s),
             });
         } else {
             // Jammed: enlarge the box by the step that failed, halve the step.
@@ -412,37 +625,20 @@ pub fn resume(
             }
             s.side *= scale;
             s.growth *= 0.5;
-            if relax(s) {
+            if relaxed(s) {
                 s.keep();
             } else {
                 s.restore();
             }
-            on_round(s.round, phi(s.diameter, s.side));
+            on_round(&Round {
+                round: s.round,
+                phi: phi(s),
+                pressure: None,
+                phi_j: None,
+            });
         }
-        save(&progress);
+        save(progress);
     }
-    let Progress {
-        good: positions,
-        good_side: side,
-        good_diameter: d,
-        ..
-    } = progress;
-    let max_overlap = max_overlap(&positions, side, d, &sizes);
-    Ok(Packing {
-        params,
-        side,
-        diameter: d,
-        diameters: sizes.iter().map(|s| d * s).collect(),
-        phi: phi(d, side),
-        max_overlap,
-        positions,
-        curve: progress.curve,
-        growth_steps: progress.growth_steps,
-        iterations: progress.iterations,
-        unconverged: progress.unconverged,
-        jammed_energy: progress.jammed_energy,
-        steps: progress.steps,
-    })
 }
 
 /// Random sequential insertion of n non-overlapping spheres (of diameters

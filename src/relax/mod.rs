@@ -112,7 +112,9 @@ pub struct RelaxParams {
     pub balance: f64,
     /// Jammed when over the last `window` iterations the energy fell by
     /// less than `decline` of itself: a minimum reached, above zero, if not
-    /// yet to the last digit.
+    /// yet to the last digit. A `window` of 0: no plateau rule, force
+    /// balance alone proves a minimum (for states well above jamming,
+    /// whose energy settles long before their forces balance).
     pub window: u64,
     pub decline: f64,
     /// Iterations after which a minimisation is given up.
@@ -373,7 +375,7 @@ fn minimise_in_order(p: &mut [Vec3], system: &System, params: &RelaxParams) -> R
         if pass.max_force2.sqrt() <= params.balance * mean_force {
             break Outcome::Jammed;
         }
-        if iterations % params.window == 0 {
+        if params.window > 0 && iterations % params.window == 0 {
             let energy = pass.potential();
             if window_energy - energy < params.decline * energy {
                 break Outcome::Jammed;

@@ -382,6 +382,12 @@ pub struct Progress {
     step_share: f64,
     #[serde(default)]
     finished: bool,
+    /// From above: the force-balanced state before the last one (none
+    /// yet: empty), whose difference with it predicts the next.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    before: Vec<Vec3>,
+    #[serde(default)]
+    before_diameter: f64,
 }
 
 fn one() -> f64 {
@@ -430,6 +436,8 @@ impl Progress {
             steps: Vec::new(),
             step_share: 1.0,
             finished: false,
+            before: Vec::new(),
+            before_diameter: 0.0,
         })
     }
 
@@ -473,7 +481,10 @@ impl Progress {
                 return Err(format!("{what} of {} spheres, not {n}", q.len()));
             }
         }
-        if !(finite(&p.positions) && finite(&p.good) && positive) {
+        if !(p.before.is_empty() || p.before.len() == n && p.before_diameter > 0.0) {
+            return Err(format!("earlier positions of {} spheres, not {n}", p.before.len()));
+        }
+        if !(finite(&p.positions) && finite(&p.good) && finite(&p.before) && positive) {
             return Err("a position or size that is not finite and positive".into());
         }
         Ok(p)
@@ -739,6 +750,7 @@ mod tests {
     fn a_small_packing_climbs_to_a_plateau_without_overlap() {
         let params = PackingParams {
             rounds: 8,
+            protocol: Protocol::Halving,
             ..PackingParams::new(100, 3)
         };
         let packing = pack(&params, &|_, _| {}).unwrap();
@@ -778,17 +790,103 @@ mod tests {
 
     #[test]
     fn a_run_resumed_from_any_saved_step_ends_as_the_whole_run() {
-        let params = PackingParams {
-            rounds: 6,
-            ..PackingParams::new(64, 5)
-        };
-        let (whole, saved) = saves(&params);
-        assert_eq!(saved.len() as u64, whole.growth_steps);
-        for text in [&saved[0], &saved[saved.len() / 2], &saved[saved.len() - 2]] {
-            let progress = Progress::from_json(text).unwrap();
-            let resumed = resume(progress, &|_, _| {}, &mut |_| {}).unwrap();
-            assert_eq!(resumed, whole, "resumed from {}", &text[..80]);
+        for protocol in Protocol::ALL {
+            let params = PackingParams {
+                rounds: 6,
+                protocol,
+                ..PackingParams::new(64, 5)
+            };
+            let (whole, saved) = saves(&params);
+            assert_eq!(saved.len() as u64, whole.growth_steps);
+            assert!(saved.len() >= 4, "{protocol:?}: {} saves", saved.len());
+            for text in [&saved[0], &saved[saved.len() / 2], &saved[saved.len() - 2]] {
+                let progress = Progress::from_json(text).unwrap();
+                let resumed = resume(progress, &|_, _| {}, &mut |_| {}).unwrap();
+                assert_eq!(resumed, whole, "resumed from {}", &text[..80]);
+            }
         }
+    }
+
+    /// From above, each force-balanced state's pressure is about a decade
+    /// below the last one's (the secant lands where it aims), the run
+    /// ends once the largest overlap is below the target, and the
+    /// packing is that state with its overlaps removed: the curve's last
+    /// diameter, smaller by the last overlap, nothing overlapping.
+    #[test]
+    fn from_above_the_pressure_falls_by_decades_to_the_last_overlap() {
+        let params = PackingParams::new(200, 7);
+        let reported = std::cell::RefCell::new(Vec::new());
+        let packing = resume_with(
+            Progress::start(&params).unwrap(),
+            &|r: &Round| reported.borrow_mut().push(*r),
+            &mut |_| {},
+        )
+        .unwrap();
+        let balanced: Vec<&Step> = packing
+            .steps
+            .iter()
+            .filter(|s| s.outcome == Outcome::Jammed)
+            .collect();
+        assert!(balanced.len() >= 5, "{:?}", packing.steps);
+        assert!((balanced[0].phi - params.from_above.phi).abs() < 1e-12);
+        for w in balanced[1..].windows(2) {
+            let fall = w[1].pressure.unwrap() / w[0].pressure.unwrap();
+            assert!(fall > 0.02 && fall < 0.3, "{fall}: {:?}", packing.steps);
+            assert!(w[1].phi < w[0].phi && w[1].phi > w[1].phi_j.unwrap());
+        }
+        let last = balanced.last().unwrap();
+        assert_eq!(packing.pressure, last.pressure);
+        assert!(packing.max_overlap < 1e-15, "{}", packing.max_overlap);
+        assert!(packing.phi < last.phi && packing.phi > last.phi * (1.0 - 3e-7));
+        let end = packing.curve.last().unwrap();
+        assert_eq!((end.diameter, end.phi), (packing.diameter, packing.phi));
+        let reported = reported.into_inner();
+        assert_eq!(reported.len(), packing.steps.len());
+        assert_eq!(reported.last().unwrap().pressure, last.pressure);
+        assert_eq!(reported.last().unwrap().phi, packing.phi);
+    }
+
+    /// Spheres on a simple cubic lattice of spacing a, of diameter d > a:
+    /// six contacts each of overlap d - a, pressure d (d - a) / a^2, and
+    /// the overlaps vanish at d = a exactly.
+    #[test]
+    fn contacts_of_a_squeezed_lattice() {
+        let (m, a, d) = (4, 1.25, 1.3);
+        let mut p = Vec::new();
+        for i in 0..m {
+            for j in 0..m {
+                for k in 0..m {
+                    p.push([i, j, k].map(|x| x as f64 * a));
+                }
+            }
+        }
+        let side = m as f64 * a;
+        let c = from_above::contacts(&p, side, d, &[]);
+        assert!((c.pressure - d * (d - a) / (a * a)).abs() < 1e-12, "{c:?}");
+        assert!((c.max_overlap - (d - a) / d).abs() < 1e-12, "{c:?}");
+        assert!((c.jamming_diameter - a).abs() < 1e-12, "{c:?}");
+        let loose = from_above::contacts(&p, side, 1.0, &[]);
+        assert_eq!((loose.pressure, loose.max_overlap), (0.0, 0.0));
+        assert_eq!(loose.jamming_diameter, 1.0);
+    }
+
+    #[test]
+    fn protocols_are_named_and_read_back() {
+        for p in Protocol::ALL {
+            assert_eq!(p.name().parse::<Protocol>(), Ok(p));
+            let text = serde_json::to_string(&p).unwrap();
+            assert_eq!(text, format!("\"{}\"", p.name()));
+        }
+        assert!("fire".parse::<Protocol>().unwrap_err().contains("from-above or halving"));
+        assert_eq!(PackingParams::new(40, 1).protocol, Protocol::FromAbove);
+        // Parameters saved before protocols were named: the halving's.
+        let mut old = serde_json::to_value(PackingParams::new(40, 1)).unwrap();
+        let fields = old.as_object_mut().unwrap();
+        fields.remove("protocol");
+        fields.remove("from_above");
+        let read: PackingParams = serde_json::from_value(old).unwrap();
+        assert_eq!(read.protocol, Protocol::Halving);
+        assert_eq!(read.from_above, FromAbove::default());
     }
 
     #[test]

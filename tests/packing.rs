@@ -577,9 +577,9 @@ fn a_bidisperse_packing_analysed_on_laguerre_cells() {
     );
 }
 
-/// A run stopped after some growth steps resumes from the progress it
-/// saved beside its result (here the library's save after the tenth step,
-/// in the form the command writes) to the same files as a run never
+/// A run stopped after some relaxations resumes from the progress it
+/// saved beside its result (here the library's save half way, in the
+/// form the command writes) to the same files as a run never
 /// stopped, and then removes it; the progress of another packing is
 /// refused, naming the file.
 #[test]
@@ -589,17 +589,15 @@ fn an_interrupted_packing_resumes_to_the_same_files() {
     packed(&dir, "100", "4");
     let whole = std::fs::read(dir.join("p.json")).unwrap();
     let xyz = std::fs::read(dir.join("p.xyz")).unwrap();
-    let (mut steps, mut tenth) = (0, None);
+    let mut saves = Vec::new();
     let params = PackingParams::new(100, 4);
     resume(Progress::start(&params).unwrap(), &|_, _| {}, &mut |p| {
-        steps += 1;
-        if steps == 10 {
-            tenth = Some(p.to_json());
-        }
+        saves.push(p.to_json())
     })
     .unwrap();
+    assert!(saves.len() >= 4, "{} saves", saves.len());
     let saved = dir.join("p.progress.json");
-    std::fs::write(&saved, tenth.expect("a tenth step")).unwrap();
+    std::fs::write(&saved, &saves[saves.len() / 2]).unwrap();
     std::fs::remove_file(dir.join("p.json")).unwrap();
     let (ok, _, err) = vorocage(
         &dir,
@@ -642,4 +640,88 @@ fn an_interrupted_packing_resumes_to_the_same_files() {
         !ok && err.contains("not the saved progress of a packing"),
         "{err}"
     );
+}
+
+/// The packing's jamming at gaps up to `tol`: the non-rattler contact
+/// number, the rattler fraction, the Maxwell excess, whether every
+/// non-rattler is locally jammed, and the balls' verdicts.
+fn jamming(
+    p: &vorocage::packing::Packing,
+    tol: f64,
+) -> (f64, f64, i64, bool, vorocage::analysis::rigidity::CollectiveCounts) {
+    use vorocage::analysis::packing::jamming_of_packing;
+    let unit: Vec<[f64; 3]> = p
+        .positions
+        .iter()
+        .map(|q| q.map(|x| x / p.diameter))
+        .collect();
+    let sizes: Vec<f64> = p.diameters.iter().map(|x| x / p.diameter).collect();
+    let (d, balls) = jamming_of_packing(&unit, &sizes, [p.side / p.diameter; 3], tol);
+    let n = unit.len();
+    let kept: Vec<usize> = (0..n).filter(|&i| !d.rattler[i]).collect();
+    let contacts: u64 = kept.iter().map(|&i| d.contacts[i] as u64).sum();
+    (
+        contacts as f64 / kept.len() as f64,
+        (n - kept.len()) as f64 / n as f64,
+        d.excess(),
+        kept.iter().all(|&i| d.locally_jammed[i]),
+        balls,
+    )
+}
+
+/// A packing from above is the force network of a jammed state: no
+/// overlap left, isostatic among its non-rattlers at gaps up to 1e-6
+/// (a contact or so more than the degrees of freedom, z near 6), few
+/// rattlers, every non-rattler locally jammed and every ball proven
+/// collectively jammed; for equal spheres, two sizes and log-normal ones.
+#[test]
+fn packings_from_above_are_isostatic_and_proven_jammed() {
+    use vorocage::packing::{pack, PackingParams, Protocol, Sizes};
+    for (n, sizes) in [
+        (400, Sizes::Equal),
+        (
+            400,
+            Sizes::Bidisperse {
+                ratio: 1.4,
+                fraction: 0.5,
+            },
+        ),
+        (400, Sizes::Lognormal { sigma: 0.2 }),
+    ] {
+        let params = PackingParams {
+            sizes: sizes.clone(),
+            ..PackingParams::new(n, 3)
+        };
+        assert_eq!(params.protocol, Protocol::FromAbove);
+        let p = pack(&params, &|_, _| {}).unwrap();
+        assert!(p.max_overlap < 1e-14, "{sizes:?}: {}", p.max_overlap);
+        assert!(p.pressure.unwrap() < 1e-6, "{sizes:?}: {:?}", p.pressure);
+        let (z, rattlers, excess, local, balls) = jamming(&p, 1e-6);
+        let at = format!("{sizes:?}: phi {}, z {z}, rattlers {rattlers}, excess {excess}, {balls:?}", p.phi);
+        assert!((z - 6.0).abs() < 0.05, "{at}");
+        assert!((1..=10).contains(&excess), "{at}");
+        assert!(rattlers <= 0.05 && local, "{at}");
+        assert_eq!(balls.jammed, balls.total(), "{at}");
+        assert!(p.phi > 0.62 && p.phi < 0.68, "{at}");
+    }
+}
+
+/// A packing from above is the same to the bit on one thread and on two,
+/// with enough spheres for the relaxation to run in parallel (the last
+/// overlap set high, so that it takes only the first states).
+#[test]
+fn a_packing_from_above_is_the_same_on_one_and_two_threads() {
+    use vorocage::packing::{pack, PackingParams};
+    let mut params = PackingParams::new(4200, 8);
+    params.from_above.overlap = 1e-3;
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| pack(&params, &|_, _| {}).unwrap())
+    };
+    let one = run(1);
+    assert!(one.steps.len() >= 2, "{:?}", one.steps);
+    assert!(run(2) == one, "the packings differ between 1 and 2 threads");
 }

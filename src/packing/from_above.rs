@@ -38,7 +38,7 @@
 //! would cost more than the whole protocol.
 
 use super::{mean_cube, phi_of, relax, CurvePoint, FromAbove, Progress, Round, Step};
-use crate::geom::neighbours::pairs;
+use crate::geom::neighbours::{min_image, pairs};
 use crate::geom::vector::Vec3;
 use crate::relax::{contact, Outcome};
 
@@ -110,6 +110,24 @@ fn next_phi(s: &Progress, params: &FromAbove) -> f64 {
     last.phi - s.step_share * (1.0 - params.ratio) * gap
 }
 
+/// Starts the state at diameter `d` from the line through the last two
+/// force-balanced states (the current positions, the last of them, when
+/// there is only one). Once the contact network no longer changes the
+/// positions move nearly linearly with the diameter, so the prediction's
+/// forces are balanced to second order in the step and the minimisation
+/// has only the curvature to remove.
+fn predict(s: &mut Progress, d: f64) {
+    if s.before.is_empty() {
+        return;
+    }
+    let t = (d - s.good_diameter) / (s.good_diameter - s.before_diameter);
+    let sides = Some([s.side; 3]);
+    for ((q, g), b) in s.positions.iter_mut().zip(&s.good).zip(&s.before) {
+        let moved = min_image(b, g, sides);
+        *q = [0, 1, 2].map(|k| g[k] + t * moved[k]);
+    }
+}
+
 /// The protocol from above, on to its last state, whose overlaps it
 /// removes.
 pub(super) fn run(
@@ -123,7 +141,9 @@ pub(super) fn run(
     while !progress.finished {
         let s = &mut *progress;
         let target = next_phi(s, &params);
-        s.diameter *= (target / phi_of(n, cubes, s.diameter, s.side)).cbrt();
+        let d = s.diameter * (target / phi_of(n, cubes, s.diameter, s.side)).cbrt();
+        predict(s, d);
+        s.diameter = d;
         s.growth_steps += 1;
         let outcome = relax(s, sizes, &params.relax).outcome;
         let c = contacts(&s.positions, s.side, s.diameter, sizes);
@@ -132,6 +152,10 @@ pub(super) fn run(
         step.phi_j = Some(step.phi * (c.jamming_diameter / s.diameter).powi(3));
         let balanced_before = s.steps.iter().rev().skip(1).any(|t| t.outcome != Outcome::Relaxed);
         if outcome != Outcome::Relaxed {
+            if balanced_before {
+                s.before.clone_from(&s.good);
+                s.before_diameter = s.good_diameter;
+            }
             s.step_share = 1.0;
             s.finished = c.max_overlap <= params.overlap;
             if s.finished {

@@ -25,7 +25,7 @@ use vorocage::geom::predicates::Arithmetic;
 use vorocage::geom::Dim;
 use vorocage::io::points as input;
 use vorocage::io::sample::{is_plain_columns, FrameSelection, Frames, Sample};
-use vorocage::packing::{resume, PackingParams, Progress, Sizes};
+use vorocage::packing::{resume, PackingParams, Progress, Protocol, Sizes};
 use vorocage::report::blocks::merge_blocks;
 use vorocage::report::cells::{
     write_cells, write_parts, CellsFormat, CellsSource, Parts, PartsError,
@@ -201,6 +201,9 @@ struct PackingArgs {
     /// threads.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// How the jamming point is reached: from-above or halving.
+    #[arg(long, default_value = "from-above")]
+    protocol: Protocol,
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long, value_parser = at_least::<1, u16>)]
     threads: Option<u16>,
@@ -377,6 +380,7 @@ fn packing_command(args: PackingArgs) -> Result<ExitCode, String> {
         bidisperse,
         diameters,
         seed,
+        protocol,
         threads,
         out,
     } = args;
@@ -405,6 +409,7 @@ fn packing_command(args: PackingArgs) -> Result<ExitCode, String> {
         .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
     let params = PackingParams {
         sizes,
+        protocol,
         ..PackingParams::new(n as usize, seed)
     };
     pool.install(|| run_packing(&params, threads, &out))

@@ -474,15 +474,18 @@ impl Progress {
             p.growth,
             p.step_share,
         ]
-            .iter()
-            .all(|&x| x.is_finite() && x > 0.0);
+        .iter()
+        .all(|&x| x.is_finite() && x > 0.0);
         for (what, q) in [("positions", &p.positions), ("relaxed positions", &p.good)] {
             if q.len() != n {
                 return Err(format!("{what} of {} spheres, not {n}", q.len()));
             }
         }
         if !(p.before.is_empty() || p.before.len() == n && p.before_diameter > 0.0) {
-            return Err(format!("earlier positions of {} spheres, not {n}", p.before.len()));
+            return Err(format!(
+                "earlier positions of {} spheres, not {n}",
+                p.before.len()
+            ));
         }
         if !(finite(&p.positions) && finite(&p.good) && finite(&p.before) && positive) {
             return Err("a position or size that is not finite and positive".into());
@@ -877,7 +880,10 @@ mod tests {
             let text = serde_json::to_string(&p).unwrap();
             assert_eq!(text, format!("\"{}\"", p.name()));
         }
-        assert!("fire".parse::<Protocol>().unwrap_err().contains("from-above or halving"));
+        assert!("fire"
+            .parse::<Protocol>()
+            .unwrap_err()
+            .contains("from-above or halving"));
         assert_eq!(PackingParams::new(40, 1).protocol, Protocol::FromAbove);
         // Parameters saved before protocols were named: the halving's.
         let mut old = serde_json::to_value(PackingParams::new(40, 1)).unwrap();

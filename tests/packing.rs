@@ -648,7 +648,13 @@ fn an_interrupted_packing_resumes_to_the_same_files() {
 fn jamming(
     p: &vorocage::packing::Packing,
     tol: f64,
-) -> (f64, f64, i64, bool, vorocage::analysis::rigidity::CollectiveCounts) {
+) -> (
+    f64,
+    f64,
+    i64,
+    bool,
+    vorocage::analysis::rigidity::CollectiveCounts,
+) {
     use vorocage::analysis::packing::jamming_of_packing;
     let unit: Vec<[f64; 3]> = p
         .positions
@@ -697,7 +703,10 @@ fn packings_from_above_are_isostatic_and_proven_jammed() {
         assert!(p.max_overlap < 1e-14, "{sizes:?}: {}", p.max_overlap);
         assert!(p.pressure.unwrap() < 1e-6, "{sizes:?}: {:?}", p.pressure);
         let (z, rattlers, excess, local, balls) = jamming(&p, 1e-6);
-        let at = format!("{sizes:?}: phi {}, z {z}, rattlers {rattlers}, excess {excess}, {balls:?}", p.phi);
+        let at = format!(
+            "{sizes:?}: phi {}, z {z}, rattlers {rattlers}, excess {excess}, {balls:?}",
+            p.phi
+        );
         assert!((z - 6.0).abs() < 0.05, "{at}");
         assert!((1..=10).contains(&excess), "{at}");
         assert!(rattlers <= 0.05 && local, "{at}");

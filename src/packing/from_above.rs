@@ -60,6 +60,10 @@ pub struct Contacts {
     pub jamming_diameter: f64,
 }
 
+/// The smallest share of an aimed step tried after landings below
+/// jamming: ten landings in a row, the step a thousandth of the first.
+const MIN_STEP_SHARE: f64 = 1.0 / 1024.0;
+
 /// The contacts of spheres at `p` in a periodic cube of `side`, of
 /// diameter `d` (times `sizes`, when not empty).
 pub fn contacts(p: &[Vec3], side: f64, d: f64, sizes: &[f64]) -> Contacts {
@@ -150,7 +154,12 @@ pub(super) fn run(
         let step = s.steps.last_mut().expect("just recorded");
         step.pressure = Some(c.pressure);
         step.phi_j = Some(step.phi * (c.jamming_diameter / s.diameter).powi(3));
-        let balanced_before = s.steps.iter().rev().skip(1).any(|t| t.outcome != Outcome::Relaxed);
+        let balanced_before = s
+            .steps
+            .iter()
+            .rev()
+            .skip(1)
+            .any(|t| t.outcome != Outcome::Relaxed);
         if outcome != Outcome::Relaxed {
             if balanced_before {
                 s.before.clone_from(&s.good);
@@ -163,9 +172,17 @@ pub(super) fn run(
             }
             s.keep();
         } else if balanced_before {
-            // Landed below jamming: back to the last balanced state.
+            // Landed below jamming: back to the last balanced state, and
+            // half the step. Should that state be jammed only to within
+            // the steps left, it is the last one.
             s.restore();
             s.step_share *= 0.5;
+            if s.step_share < MIN_STEP_SHARE {
+                let c = contacts(&s.positions, s.side, s.diameter, sizes);
+                s.diameter *= 1.0 - c.max_overlap;
+                s.finished = true;
+                s.keep();
+            }
         } else {
             s.keep();
         }

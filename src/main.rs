@@ -25,7 +25,7 @@ use vorocage::geom::predicates::Arithmetic;
 use vorocage::geom::Dim;
 use vorocage::io::points as input;
 use vorocage::io::sample::{is_plain_columns, FrameSelection, Frames, Sample};
-use vorocage::packing::{resume, PackingParams, Progress, Protocol, Sizes};
+use vorocage::packing::{resume, PackingParams, Progress, Sizes};
 use vorocage::report::blocks::merge_blocks;
 use vorocage::report::cells::{
     write_cells, write_parts, CellsFormat, CellsSource, Parts, PartsError,
@@ -203,7 +203,7 @@ struct PackingArgs {
     seed: u64,
     /// How the jamming point is reached: from-above or halving.
     #[arg(long, default_value = "from-above")]
-    protocol: Protocol,
+    protocol: vorocage::packing::Protocol,
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long, value_parser = at_least::<1, u16>)]
     threads: Option<u16>,

@@ -205,6 +205,9 @@ struct PackingArgs {
     /// threads.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// How the jamming point is reached: from-above or halving.
+    #[arg(long, default_value = "from-above")]
+    protocol: vorocage::packing::Protocol,
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long, value_parser = at_least::<1, u16>)]
     threads: Option<u16>,
@@ -382,6 +385,7 @@ fn packing_command(args: PackingArgs) -> Result<ExitCode, String> {
         bidisperse,
         diameters,
         seed,
+        protocol,
         threads,
         out,
     } = args;
@@ -410,6 +414,7 @@ fn packing_command(args: PackingArgs) -> Result<ExitCode, String> {
         .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
     let params = PackingParams {
         sizes,
+        protocol,
         ..PackingParams::new(n as usize, seed)
     };
     pool.install(|| run_packing(&params, threads, &out))

@@ -9,6 +9,8 @@ pub mod contacts;
 pub mod enclosure;
 pub mod fit;
 pub mod jamming;
+pub mod kgamma;
+pub mod minkowski;
 pub mod packing;
 pub mod rdf;
 pub mod rigidity;

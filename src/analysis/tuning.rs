@@ -29,3 +29,10 @@ pub const RDF_REACH: f64 = 10.0;
 /// jammed fraction to a few per cent in well under a second.
 pub const BALL_SHELLS: u32 = 3;
 pub const BALL_CENTRES: usize = 100;
+
+/// The histogram of reduced cell volumes (V - V_min) / (<V> - V_min) of
+/// the k-Gamma law: over [0, 4) in 80 bins. The reduced volume has mean 1
+/// and standard deviation 1 / sqrt(k); packings have k of about 10 to 15
+/// (sd 0.3), so the range holds ten deviations and a deviation six bins.
+pub const REDUCED_WIDEST: f64 = 4.0;
+pub const REDUCED_BINS: usize = 80;

@@ -6,6 +6,8 @@
 use super::bond_order::order_pair;
 use super::contacts::{gaps, network, shells};
 use super::jamming::{diagnose, Diagnosis, JammingSums};
+use super::kgamma::smallest_cell;
+use super::minkowski::{voronoi_shape2, voronoi_shape3};
 use super::rdf;
 use super::rigidity::{collective, Collective};
 use crate::analysis::tuning::{CURVE_WIDEST, RDF_BIN};
@@ -40,6 +42,24 @@ pub struct ShellSums {
     pub order: [f64; 4],
     /// Rattlers, non-rattler contacts and locally jammed spheres.
     pub jamming: JammingSums,
+    /// The cells' shapes and the moments of their volumes (None in records
+    /// written before they were measured).
+    #[serde(default)]
+    pub shape: Option<ShapeSums>,
+}
+
+/// Over the bounded cells of one shell of one cluster: the sums the cell
+/// shape and the k-Gamma law need.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ShapeSums {
+    /// Cells whose tensors were measured, and the sums of their beta of
+    /// W1^{0,2} and of W0^{2,0} ([`super::minkowski`]).
+    pub cells: u32,
+    pub beta_surface: f64,
+    pub beta_volume: f64,
+    /// Sums of y = V - V_min and of y^2 ([`super::kgamma`]).
+    pub excess: f64,
+    pub excess_squares: f64,
 }
 
 /// One cluster's measurements.
@@ -141,7 +161,12 @@ pub fn measure(
         .collect();
     let cells = cells_of(dim, centres, &inside)?;
     let v = particle_volume(dim);
-    let mut shells = vec![ShellSums::default(); reported as usize];
+    let v_min = smallest_cell(dim);
+    let fresh = ShellSums {
+        shape: Some(ShapeSums::default()),
+        ..Default::default()
+    };
+    let mut shells = vec![fresh; reported as usize];
     let mut record = ClusterRecord {
         index,
         spheres: centres.len() as u32,
@@ -188,13 +213,26 @@ pub fn measure(
             let areas: Vec<f64> = cell.facets.iter().map(|f| f.area).collect();
             let [q4, q6] = order_pair(dim, &bonds, &vec![1.0; bonds.len()]);
             let [w4, w6] = order_pair(dim, &bonds, &areas);
-            (volume, v / volume, [q4, q6, w4, w6])
+            let beta = match dim {
+                Dim::Three => voronoi_shape3(&bonds).map(|s| [s.beta_surface(), s.beta_volume()]),
+                Dim::Two => voronoi_shape2(&bonds).map(|s| [s.beta_surface(), s.beta_volume()]),
+            };
+            (volume, v / volume, [q4, q6, w4, w6], beta)
         });
         match measured {
-            Some((volume, phi, order)) => {
+            Some((volume, phi, order, beta)) => {
                 sums.bounded += 1;
                 sums.volume += volume;
                 sums.phi += phi;
+                let shape = sums.shape.as_mut().expect("set above");
+                let y = volume - v_min;
+                shape.excess += y;
+                shape.excess_squares += y * y;
+                if let Some([bs, bv]) = beta {
+                    shape.cells += 1;
+                    shape.beta_surface += bs;
+                    shape.beta_volume += bv;
+                }
                 for (s, q) in sums.order.iter_mut().zip(order) {
                     *s += q;
                 }
@@ -272,6 +310,13 @@ mod tests {
         assert_eq!(r.shells[1].contacts, 12 * 12);
         assert_eq!(r.shells[1].unbounded, 0);
         assert!((r.shells[1].phi / 12.0 - phi).abs() < 1e-12);
+        // Rhombic dodecahedra: isotropic, of volume 1 / sqrt 2.
+        let shape = r.shells[1].shape.unwrap();
+        assert_eq!(shape.cells, 12);
+        assert!((shape.beta_surface / 12.0 - 1.0).abs() < 1e-12);
+        assert!((shape.beta_volume / 12.0 - 1.0).abs() < 1e-12);
+        let y = 2f64.sqrt() / 2.0 - smallest_cell(Dim::Three);
+        assert!((shape.excess - 12.0 * y).abs() < 1e-12);
         // g(r): the 12 contacts in the one bin centred on distance 1.
         let one = rdf::bin_of(1.0);
         assert_eq!(r.radial[one], 12);
@@ -297,5 +342,11 @@ mod tests {
             order[0] < 1e-9 && (order[1] - 1.0).abs() < 1e-9,
             "{order:?}"
         );
+        // The regular hexagon, the smallest cell a disk can have.
+        let shape = r.shells[0].shape.unwrap();
+        assert!(
+            (shape.beta_surface - 1.0).abs() < 1e-12 && (shape.beta_volume - 1.0).abs() < 1e-12
+        );
+        assert!(shape.excess.abs() < 1e-15);
     }
 }

@@ -18,6 +18,8 @@ use super::bond_order::{order_pair, REFERENCES};
 use super::cluster::{curve_tolerances, particle_volume};
 use super::contacts::{gaps, network};
 use super::jamming::{diagnose, Diagnosis, JammingRatios, JammingSums};
+use super::kgamma::{reduced_histogram, smallest_cell, KGammaSums};
+use super::minkowski::{planes3, tensors3, CellShape};
 use super::rdf::{self, RadialDistribution};
 use super::rigidity::CollectiveCounts;
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
@@ -234,6 +236,11 @@ pub struct PackingSummary {
     /// The bootstrap of the intervals (over spheres), if any.
     #[serde(default)]
     pub bootstrap: Option<Bootstrap>,
+    /// Equal spheres: the reduced cell volumes (V - V_min) / (<V> - V_min)
+    /// of the analysed bounded cells, binned; the law fitted to them is
+    /// `all.k_gamma` ([`super::kgamma`]).
+    #[serde(default)]
+    pub reduced_volumes: Option<Histogram>,
 }
 
 /// The jamming diagnostics of a periodic packing (diameter 1, or `sizes`)
@@ -301,6 +308,16 @@ pub struct PerSphere {
     /// The jamming diagnostics at the contact tolerance.
     pub rattler: Vec<bool>,
     pub locally_jammed: Vec<bool>,
+    /// The anisotropy beta of the cell's Minkowski tensors W1^{0,2} and
+    /// W0^{2,0}, and their eigenvalues, ascending ([`super::minkowski`]).
+    #[serde(default)]
+    pub beta_surface: Vec<Option<f64>>,
+    #[serde(default)]
+    pub beta_volume: Vec<Option<f64>>,
+    #[serde(default)]
+    pub surface_eigenvalues: Vec<Option<[f64; 3]>>,
+    #[serde(default)]
+    pub volume_eigenvalues: Vec<Option<[f64; 3]>>,
 }
 
 impl PerSphere {
@@ -322,6 +339,10 @@ impl PerSphere {
             q6_weighted: vec![None; n],
             rattler: vec![false; n],
             locally_jammed: vec![false; n],
+            beta_surface: vec![None; n],
+            beta_volume: vec![None; n],
+            surface_eigenvalues: vec![None; n],
+            volume_eigenvalues: vec![None; n],
         }
     }
 }
@@ -425,6 +446,7 @@ pub fn analyse_spheres(
         [] => v,
         s => v * s[i].powi(3),
     };
+    let shapes = cell_shapes(spheres_in, &cells, &analysed, bond);
     let near = gaps(positions, sizes, boundary, contact_tol.max(CURVE_WIDEST));
     // The sample's edge is held, as the rest of the packing would hold it.
     let mut held = vec![!periodic; n];
@@ -464,6 +486,10 @@ pub fn analyse_spheres(
     let mut hidden = 0;
     let mut order_sums: [Ratio; 4] = Default::default();
     let mut voronoi_neighbours = Ratio::default();
+    let [mut beta_surface, mut beta_volume] = [Ratio::default(), Ratio::default()];
+    // The k-Gamma law is for equal spheres: V_min is theirs.
+    let v_min = smallest_cell(Dim::Three);
+    let mut k_gamma = KGammaSums::default();
     let mut phi = Histogram::new(0.0, 1.0, PHI_BINS);
     let tolerances = curve_tolerances();
     let mut curve: Vec<Ratio> = vec![Ratio::default(); tolerances.len()];
@@ -500,6 +526,19 @@ pub fn analyse_spheres(
         volume.add(vol, 1.0);
         phi.add(local);
         voronoi_neighbours.add(cell.facets.len() as f64, 1.0);
+        if let Some(shape) = &shapes[a] {
+            let (bs, bv) = (shape.beta_surface(), shape.beta_volume());
+            beta_surface.add(bs, 1.0);
+            beta_volume.add(bv, 1.0);
+            each.beta_surface[i] = Some(bs);
+            each.beta_volume[i] = Some(bv);
+            each.surface_eigenvalues[i] = Some(shape.surface);
+            each.volume_eigenvalues[i] = Some(shape.volume);
+        }
+        if sizes.is_empty() {
+            let y = vol - v_min;
+            k_gamma.add(1.0, y, y * y);
+        }
         let bonds: Vec<Vec3> = cell
             .facets
             .iter()
@@ -540,7 +579,13 @@ pub fn analyse_spheres(
         uncageable: 0,
         too_small: 0,
         jamming: jamming.summary(),
+        beta_surface: beta_surface.estimate_with(bootstrap),
+        beta_volume: beta_volume.estimate_with(bootstrap),
+        k_gamma: k_gamma.estimate(v_min, bootstrap),
     };
+    let reduced_volumes = all
+        .k_gamma
+        .map(|fit| reduced_histogram(analysed.iter().filter_map(|&i| each.volume[i]), &fit));
     let count = analysed.len() as u64;
     let box_volume = boundary.volume();
     let mean_volume = match sizes {
@@ -619,8 +664,47 @@ pub fn analyse_spheres(
             &at_tol.rattler,
         ),
         bootstrap,
+        reduced_volumes,
     };
     Ok((summary, each))
+}
+
+/// The shapes of the bounded cells of the analysed spheres (`cells[a]`
+/// that of sphere `analysed[a]`, as [`cells_of`] gives them), in parallel: each rebuilt from its facets' planes, the
+/// bisectors or, for Laguerre cells of unequal spheres, the radical planes.
+fn cell_shapes(
+    s: &Spheres,
+    cells: &[Cell],
+    analysed: &[usize],
+    bond: impl Fn(usize, usize) -> Vec3 + Sync,
+) -> Vec<Option<CellShape<3>>> {
+    let weight = |i: usize| 0.25 * s.sizes[i] * s.sizes[i];
+    let radical = s.cells == CellKind::Laguerre && !s.sizes.is_empty();
+    analysed
+        .par_iter()
+        .enumerate()
+        .map(|(a, &i)| {
+            let cell = &cells[a];
+            if !matches!(cell.volume, Some(v) if v > 0.0) {
+                return None;
+            }
+            let bonds: Vec<Vec3> = cell
+                .facets
+                .iter()
+                .map(|f| bond(i, f.neighbour as usize))
+                .collect();
+            let weights: Vec<f64> = match radical {
+                true => cell
+                    .facets
+                    .iter()
+                    .map(|f| weight(f.neighbour as usize))
+                    .collect(),
+                false => Vec::new(),
+            };
+            let planes = planes3(&bonds, radical.then(|| (weight(i), &weights[..])));
+            tensors3(&planes).map(|t| t.shape())
+        })
+        .collect()
 }
 
 /// The frames of a trajectory pooled: each value's mean over the frames,
@@ -639,6 +723,13 @@ pub struct FramesPooled {
     pub nonrattler_contacts: Option<Estimate>,
     pub locally_jammed: Option<Estimate>,
     pub overlapping_pairs: Option<Estimate>,
+    /// Mean beta of W1^{0,2} and W0^{2,0}, and k of the k-Gamma law.
+    #[serde(default)]
+    pub beta_surface: Option<Estimate>,
+    #[serde(default)]
+    pub beta_volume: Option<Estimate>,
+    #[serde(default)]
+    pub k_gamma: Option<Estimate>,
 }
 
 /// Pools the summaries of the frames of one trajectory; with a bootstrap
@@ -666,6 +757,9 @@ pub fn pool_frames(frames: &[PackingSummary], bootstrap: Option<Bootstrap>) -> F
         nonrattler_contacts: over(&|s| mean(&s.all.jamming.nonrattler_contacts)),
         locally_jammed: over(&|s| mean(&s.all.jamming.locally_jammed)),
         overlapping_pairs: over(&|s| Some(s.overlaps.pairs as f64)),
+        beta_surface: over(&|s| mean(&s.all.beta_surface)),
+        beta_volume: over(&|s| mean(&s.all.beta_volume)),
+        k_gamma: over(&|s| s.all.k_gamma.map(|k| k.k.mean)),
     }
 }
 

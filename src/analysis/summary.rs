@@ -4,6 +4,7 @@
 
 use super::cluster::{curve_tolerances, particle_volume, ClusterRecord};
 use super::jamming::{JammingRatios, JammingSummary};
+use super::kgamma::{reduced_histogram, smallest_cell, KGamma, KGammaSums};
 pub use super::rdf::RadialDistribution;
 use super::rigidity::CollectiveCounts;
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
@@ -40,6 +41,16 @@ pub struct ShellSummary {
     /// Rattler fraction, non-rattler contact number, locally jammed
     /// fraction (see [`super::jamming`]).
     pub jamming: JammingSummary,
+    /// Mean anisotropy beta of the bounded cells' Minkowski tensors
+    /// W1^{0,2} and W0^{2,0} ([`super::minkowski`]).
+    #[serde(default)]
+    pub beta_surface: Option<Estimate>,
+    #[serde(default)]
+    pub beta_volume: Option<Estimate>,
+    /// The k-Gamma law of the bounded cells' volumes ([`super::kgamma`];
+    /// equal spheres only).
+    #[serde(default)]
+    pub k_gamma: Option<KGamma>,
 }
 
 /// The ensemble result.
@@ -79,6 +90,13 @@ pub struct Summary {
     /// The bootstrap of the intervals, if any.
     #[serde(default)]
     pub bootstrap: Option<Bootstrap>,
+    /// The k-Gamma law of the cell volumes of shells 0 and 1 together
+    /// (clusters the units), and their reduced volumes
+    /// (V - V_min) / (<V> - V_min) binned ([`super::kgamma`]).
+    #[serde(default)]
+    pub inner_k_gamma: Option<KGamma>,
+    #[serde(default)]
+    pub inner_reduced_volumes: Option<Histogram>,
 }
 
 /// Contact numbers at one tolerance: per reported shell, and pooled; the
@@ -118,6 +136,22 @@ pub fn summarise(dim: Dim, records: &[ClusterRecord], bootstrap: Option<Bootstra
         spheres.add(r.spheres as f64, 1.0);
     }
     let density = all.phi_ratio.map_or(f64::NAN, |e| e.mean) / particle_volume(dim);
+    // The inner cells' volumes from their local phi, v / phi.
+    let v = particle_volume(dim);
+    let v_min = smallest_cell(dim);
+    let mut inner = KGammaSums::default();
+    for r in records {
+        let y = r.inner_phi.iter().map(|&phi| v / phi - v_min);
+        let (sum, squares) = y.fold((0.0, 0.0), |(s, q), y| (s + y, q + y * y));
+        inner.add(r.inner_phi.len() as f64, sum, squares);
+    }
+    let inner_k_gamma = inner.estimate(v_min, bootstrap);
+    let inner_reduced_volumes = inner_k_gamma.map(|fit| {
+        let volumes = records
+            .iter()
+            .flat_map(|r| r.inner_phi.iter().map(|&phi| v / phi));
+        reduced_histogram(volumes, &fit)
+    });
     Summary {
         clusters: records.len() as u64,
         spheres_per_cluster: spheres.estimate(),
@@ -152,6 +186,8 @@ pub fn summarise(dim: Dim, records: &[ClusterRecord], bootstrap: Option<Bootstra
         bootstrap,
         shells,
         all,
+        inner_k_gamma,
+        inner_reduced_volumes,
     }
 }
 
@@ -169,8 +205,31 @@ fn shell_summary(
     let mut cell_volume = Ratio::default();
     let mut order: [Ratio; 4] = Default::default();
     let mut jamming = JammingRatios::default();
+    let [mut beta_surface, mut beta_volume] = [Ratio::default(), Ratio::default()];
+    let mut k_gamma = KGammaSums::default();
+    // Records written before shapes were measured have none: then no
+    // shell's shape is told rather than one from some clusters only.
+    let shaped = records
+        .iter()
+        .all(|r| ks.iter().all(|&k| r.shells[k].shape.is_some()));
     let (mut bounded, mut unbounded, mut uncageable, mut too_small) = (0, 0, 0, 0);
     for r in records {
+        if shaped {
+            let shape = |f: &dyn Fn(&super::cluster::ShapeSums) -> f64| {
+                ks.iter()
+                    .map(|&k| r.shells[k].shape.as_ref().map_or(0.0, f))
+                    .sum::<f64>()
+            };
+            let cells = shape(&|s| s.cells as f64);
+            beta_surface.add(shape(&|s| s.beta_surface), cells);
+            beta_volume.add(shape(&|s| s.beta_volume), cells);
+            let bounded: u32 = ks.iter().map(|&k| r.shells[k].bounded).sum();
+            k_gamma.add(
+                bounded as f64,
+                shape(&|s| s.excess),
+                shape(&|s| s.excess_squares),
+            );
+        }
         jamming.add_shells(
             ks.iter()
                 .map(|&k| (&r.shells[k].jamming, r.shells[k].spheres)),
@@ -214,6 +273,9 @@ fn shell_summary(
         uncageable,
         too_small,
         jamming: jamming.summary(),
+        beta_surface: beta_surface.estimate_with(bootstrap),
+        beta_volume: beta_volume.estimate_with(bootstrap),
+        k_gamma: k_gamma.estimate(smallest_cell(dim), bootstrap),
     }
 }
 
@@ -284,6 +346,7 @@ mod tests {
             volume,
             order: [0.1, 0.5, 0.2, 0.6],
             jamming: Default::default(),
+            shape: None,
         };
         ClusterRecord {
             index,

@@ -7,8 +7,11 @@ use std::fmt::Write;
 
 /// The columns, in order. `index` counts from 0 in file order; cell values
 /// are empty (JSON: null) where no cell was computed or it is unbounded;
-/// the flags are 0 or 1.
-pub const COLUMNS: [&str; 16] = [
+/// the flags are 0 or 1. `beta_surface` and `beta_volume` are the
+/// anisotropy lambda_min / lambda_max of the cell's Minkowski tensors
+/// W1^{0,2} and W0^{2,0}, whose eigenvalues, ascending, follow (in the
+/// file's units: length^2 and length^5).
+pub const COLUMNS: [&str; 24] = [
     "index",
     "x",
     "y",
@@ -25,6 +28,14 @@ pub const COLUMNS: [&str; 16] = [
     "rattler",
     "locally_jammed",
     "excluded",
+    "beta_surface",
+    "beta_volume",
+    "surface_eigenvalue_1",
+    "surface_eigenvalue_2",
+    "surface_eigenvalue_3",
+    "volume_eigenvalue_1",
+    "volume_eigenvalue_2",
+    "volume_eigenvalue_3",
 ];
 
 /// One value of the table.
@@ -36,11 +47,17 @@ enum Value {
 
 /// The row of sphere `i`: `file_positions` in the file's coordinates,
 /// `d` the unit of length (the diameter, or the mean of unequal ones).
-fn row(i: usize, file_positions: &[Vec3], d: f64, each: &PerSphere) -> [Value; 16] {
+fn row(i: usize, file_positions: &[Vec3], d: f64, each: &PerSphere) -> [Value; 24] {
     use Value::*;
     let opt = |x: Option<f64>| x.map_or(Missing, Number);
     let flag = |b: bool| Count(b as u64);
     let p = file_positions[i];
+    // Tables made before the shapes were measured have none.
+    let at = |column: &[Option<[f64; 3]>], k: usize, unit: f64| {
+        opt(column.get(i).copied().flatten().map(|e| e[k] * unit))
+    };
+    let beta = |column: &[Option<f64>]| opt(column.get(i).copied().flatten());
+    let (d2, d5) = (d * d, d.powi(5));
     [
         Count(i as u64),
         Number(p[0]),
@@ -58,6 +75,14 @@ fn row(i: usize, file_positions: &[Vec3], d: f64, each: &PerSphere) -> [Value; 1
         flag(each.rattler[i]),
         flag(each.locally_jammed[i]),
         flag(each.excluded[i]),
+        beta(&each.beta_surface),
+        beta(&each.beta_volume),
+        at(&each.surface_eigenvalues, 0, d2),
+        at(&each.surface_eigenvalues, 1, d2),
+        at(&each.surface_eigenvalues, 2, d2),
+        at(&each.volume_eigenvalues, 0, d5),
+        at(&each.volume_eigenvalues, 1, d5),
+        at(&each.volume_eigenvalues, 2, d5),
     ]
 }
 

@@ -579,8 +579,10 @@ pub fn analyse_spheres(
         uncageable: 0,
         too_small: 0,
         jamming: jamming.summary(),
-        beta_surface: beta_surface.estimate_with(bootstrap),
-        beta_volume: beta_volume.estimate_with(bootstrap),
+        // No bootstrap: the mean of many cells' beta is normal, and its
+        // interval would cost as much as k's.
+        beta_surface: beta_surface.estimate(),
+        beta_volume: beta_volume.estimate(),
         k_gamma: k_gamma.estimate(v_min, bootstrap),
     };
     let reduced_volumes = all
@@ -670,8 +672,9 @@ pub fn analyse_spheres(
 }
 
 /// The shapes of the bounded cells of the analysed spheres (`cells[a]`
-/// that of sphere `analysed[a]`, as [`cells_of`] gives them), in parallel: each rebuilt from its facets' planes, the
-/// bisectors or, for Laguerre cells of unequal spheres, the radical planes.
+/// that of sphere `analysed[a]`, as [`cells_of`] gives them), in
+/// parallel: each rebuilt from its facets' planes, the bisectors or, for
+/// Laguerre cells of unequal spheres, the radical planes.
 fn cell_shapes(
     s: &Spheres,
     cells: &[Cell],

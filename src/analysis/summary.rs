@@ -273,8 +273,10 @@ fn shell_summary(
         uncageable,
         too_small,
         jamming: jamming.summary(),
-        beta_surface: beta_surface.estimate_with(bootstrap),
-        beta_volume: beta_volume.estimate_with(bootstrap),
+        // No bootstrap: the mean of many cells' beta is normal, and its
+        // interval would cost as much as k's.
+        beta_surface: beta_surface.estimate(),
+        beta_volume: beta_volume.estimate(),
         k_gamma: k_gamma.estimate(smallest_cell(dim), bootstrap),
     }
 }

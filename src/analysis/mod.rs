@@ -10,6 +10,8 @@ pub mod enclosure;
 pub mod fit;
 pub mod images;
 pub mod jamming;
+pub mod kgamma;
+pub mod minkowski;
 pub mod packing;
 pub mod rdf;
 pub mod rigidity;

@@ -4,6 +4,7 @@
 //! cells of spheres of unequal sizes ([`laguerre`]).
 
 pub mod cells;
+pub mod compute;
 pub mod laguerre;
 mod packed;
 pub mod parts;
@@ -14,6 +15,7 @@ pub mod triclinic;
 pub mod tuning;
 
 pub use cells::{Cell, Facet, Voronoi3};
+pub use compute::{compute, Cells, CellsError, CellsRequest, Domain, PeriodicBox, Points};
 pub use laguerre::{laguerre_cells, laguerre_table, periodic_laguerre_cells, LaguerreCells};
 pub use parts::cells_by_parts;
 pub use periodic::{periodic_cells, periodic_cells_with, periodic_table, PeriodicCells};

@@ -3,15 +3,27 @@
 //! exactly as the command does.
 
 use crate::analysis::packing::{
-    analyse_spheres, bounds, inside_margin, CellKind, PackingSummary, PerSphere, Spheres,
+    analyse_spheres, bounds, inside_margin, pool_frames, CellKind, FramesPooled, PackingSummary,
+    PerSphere, Spheres,
 };
 use crate::analysis::stats::Bootstrap;
 use crate::cluster::mcm::MCM_CONTACT_TOL;
 use crate::geom::neighbours::Boundary;
 use crate::geom::triclinic::Triclinic;
-use crate::io::sample::{sphere_sizes, DiameterError, Sample};
+use crate::io::sample::{sphere_sizes, DiameterError, FrameSelection, Frames, Sample, SampleError};
 use crate::voronoi::VoronoiError;
 use std::path::Path;
+
+/// The schema of the analysis document (`vorocage analyze --out`).
+pub const SCHEMA: &str = "vorocage-analysis/1";
+
+/// The gap, in diameters, below which two spheres of a packing touch: the
+/// packing's and MCM clusters' tolerance.
+pub const CONTACT_TOL: f64 = MCM_CONTACT_TOL;
+
+/// The margin of a finite sample, in diameters: the spheres within two
+/// diameters of its edge see the edge in their cells and neighbours.
+pub const MARGIN: f64 = 2.0;
 
 /// How a packing is analysed (the options of `vorocage analyze`).
 #[derive(Clone, Debug, PartialEq)]
@@ -41,14 +53,41 @@ impl Default for AnalyzeOptions {
         AnalyzeOptions {
             sides: None,
             tilts: None,
-            contact_tol: MCM_CONTACT_TOL,
+            contact_tol: CONTACT_TOL,
             diameter: None,
             cells: None,
-            margin: 2.0,
+            margin: MARGIN,
             finite: false,
             soft: false,
             bootstrap: Some(Bootstrap::usual(1)),
         }
+    }
+}
+
+impl std::str::FromStr for CellKind {
+    type Err = crate::UnknownName;
+
+    /// `voronoi` or `laguerre`.
+    fn from_str(s: &str) -> Result<CellKind, crate::UnknownName> {
+        match s {
+            "voronoi" => Ok(CellKind::Voronoi),
+            "laguerre" => Ok(CellKind::Laguerre),
+            _ => Err(crate::UnknownName(s.into())),
+        }
+    }
+}
+
+impl AnalyzeOptions {
+    /// Refuses a contact tolerance outside (0, 1) and a negative or
+    /// infinite margin (NaN included).
+    pub fn validate(&self) -> Result<(), AnalyzeError> {
+        if !(self.contact_tol > 0.0 && self.contact_tol < 1.0) {
+            return Err(AnalyzeError::ContactTol(self.contact_tol));
+        }
+        if !(self.margin >= 0.0 && self.margin.is_finite()) {
+            return Err(AnalyzeError::Margin(self.margin));
+        }
+        Ok(())
     }
 }
 
@@ -71,6 +110,14 @@ pub struct AnalysedFrame {
 /// flags, Python's arguments; [`AnalyzeError::remedy`] names the option).
 #[derive(Debug, thiserror::Error)]
 pub enum AnalyzeError {
+    #[error("the contact tolerance must be in (0, 1), got {0}")]
+    ContactTol(f64),
+    #[error("the margin must be finite and not negative, got {0}")]
+    Margin(f64),
+    #[error(transparent)]
+    Read(#[from] SampleError),
+    #[error("{name}: the frame selection selects none of its {count} frames")]
+    NoFrames { name: String, count: usize },
     #[error("{name}: {source}")]
     Diameter { name: String, source: DiameterError },
     #[error("{name}: {boundary}: boxes periodic in some axes only are not supported; give a box to treat the sample as periodic in all three, or analyse it as a finite sample")]
@@ -116,9 +163,13 @@ impl AnalyzeError {
             AnalyzeError::PartlyPeriodic { .. } => Some(Remedy::BoxOrFinite),
             AnalyzeError::NoSphereInside { .. } => Some(Remedy::Margin),
             AnalyzeError::Overfull { .. } => Some(Remedy::Soft),
-            AnalyzeError::BadBox(_) | AnalyzeError::BadTilts(_) | AnalyzeError::Cells { .. } => {
-                None
-            }
+            AnalyzeError::BadBox(_)
+            | AnalyzeError::BadTilts(_)
+            | AnalyzeError::Cells { .. }
+            | AnalyzeError::ContactTol(_)
+            | AnalyzeError::Margin(_)
+            | AnalyzeError::Read(_)
+            | AnalyzeError::NoFrames { .. } => None,
         }
     }
 }
@@ -144,6 +195,9 @@ pub enum Warning {
         mean: f64,
         tolerance: f64,
     },
+    /// A file of several frames of which only the first is analysed.
+    #[error("{name} holds {frames} frames; only the first is analysed")]
+    FirstFrameOnly { name: String, frames: usize },
 }
 
 /// The warning for points more than a box side outside the box, if any.
@@ -281,5 +335,67 @@ pub fn analyse_sample(
         sides,
         tilts,
         format: sample.format,
+    })
+}
+
+/// The frames of a file analysed: their indices, each frame's analysis,
+/// and the frames pooled (when frames were selected; the first frame
+/// alone otherwise).
+pub struct Analysis {
+    pub frames: Vec<usize>,
+    pub done: Vec<AnalysedFrame>,
+    pub pooled: Option<FramesPooled>,
+}
+
+/// The frames `selection` picks of the file at `path` (None: the first,
+/// with a warning when there are more), each analysed as
+/// [`analyse_sample`] does and then pooled; `progress(done, of)` hears
+/// how many frames are done, before the first and after each.
+pub fn analyse_frames(
+    path: &Path,
+    selection: Option<FrameSelection>,
+    options: &AnalyzeOptions,
+    warn: &mut dyn FnMut(Warning),
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Analysis, AnalyzeError> {
+    options.validate()?;
+    let name = path.display().to_string();
+    let file = Frames::open(path)?;
+    let frames = match selection {
+        Some(selection) => selection.indices(file.count()),
+        None => {
+            if file.count() > 1 {
+                warn(Warning::FirstFrameOnly {
+                    name: name.clone(),
+                    frames: file.count(),
+                });
+            }
+            vec![0]
+        }
+    };
+    if frames.is_empty() {
+        return Err(AnalyzeError::NoFrames {
+            name,
+            count: file.count(),
+        });
+    }
+    progress(0, frames.len());
+    let mut done = Vec::with_capacity(frames.len());
+    for &k in &frames {
+        let at = match selection {
+            Some(_) => format!("{name}, frame {k}"),
+            None => name.clone(),
+        };
+        done.push(analyse_sample(path, &at, file.frame(k)?, options, warn)?);
+        progress(done.len(), frames.len());
+    }
+    let pooled = selection.map(|_| {
+        let summaries: Vec<PackingSummary> = done.iter().map(|f| f.summary.clone()).collect();
+        pool_frames(&summaries, options.bootstrap)
+    });
+    Ok(Analysis {
+        frames,
+        done,
+        pooled,
     })
 }

@@ -19,6 +19,14 @@
 // as a partial_cmp does not apply.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+/// The seed of every random choice when none is given.
+pub const DEFAULT_SEED: u64 = 1;
+
+/// A name that is none of those an enum takes (its `FromStr`).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0:?} is not a known name")]
+pub struct UnknownName(pub String);
+
 pub mod analysis;
 pub mod analyze;
 pub mod check;
@@ -31,5 +39,6 @@ pub mod lattice;
 pub mod packing;
 pub mod relax;
 pub mod report;
+pub mod study;
 pub mod surface;
 pub mod voronoi;

@@ -172,6 +172,14 @@ impl PackingParams {
 /// must stay below half the box at any density up to 0.74.
 pub const MIN_SPHERES: usize = 32;
 
+/// Spheres of a packing when none are asked for: 1000 take about ten
+/// seconds on one core, their volume fraction about 0.001 below that of
+/// 10 000 (README, "Packings").
+pub const DEFAULT_SPHERES: usize = 1000;
+
+/// The schema of the packing document (`vorocage packing --out`).
+pub const SCHEMA: &str = "vorocage-packing/1";
+
 /// One point of the volume fraction against the diameter.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CurvePoint {

@@ -11,20 +11,20 @@ use pyo3::types::PyDict;
 use rayon::prelude::*;
 use vorocage::analysis::contacts::contact_shells;
 use vorocage::analysis::packing::CellKind;
-use vorocage::analysis::stats::Bootstrap;
-use vorocage::analyze::{analyse_sample, AnalyzeOptions, Remedy};
+use vorocage::analysis::stats::{Bootstrap, USUAL_RESAMPLES};
+use vorocage::analyze::{analyse_sample, AnalyzeError, AnalyzeOptions, Remedy};
 use vorocage::cluster::mcm::Protocol;
-use vorocage::cluster::Method;
+use vorocage::cluster::{Method, DEFAULT_SHELLS};
 use vorocage::ensemble::{self as ensembles, Config, MethodOptions};
-use vorocage::geom::predicates::Arithmetic;
 use vorocage::geom::Dim;
 use vorocage::io::sample::Sample;
-use vorocage::packing::{pack, PackingParams, Sizes};
-use vorocage::report::spheres::per_sphere_json;
+use vorocage::packing::{pack, PackingParams, Sizes, DEFAULT_SPHERES, MIN_SPHERES};
+use vorocage::report::documents::AnalysisDocument;
+use vorocage::report::tuning::ROWS_PER_TASK;
 use vorocage::voronoi::{
-    cells_by_parts, laguerre_table, periodic_parallelogram_cells, periodic_table, planar_cells,
-    triclinic_cells, triclinic_laguerre_cells, CellRows, Keep, Triclinic, VoronoiError,
+    compute, CellRows, CellsError, CellsRequest, Domain, Keep, PeriodicBox, Points, VoronoiError,
 };
+use vorocage::DEFAULT_SEED;
 
 fn value_error(message: impl ToString) -> PyErr {
     PyValueError::new_err(message.to_string())
@@ -37,6 +37,22 @@ fn argument(remedy: Remedy) -> &'static str {
         Remedy::BoxOrFinite => "box=",
         Remedy::Margin => "margin=",
         Remedy::Soft => "soft=True",
+    }
+}
+
+/// An analysis error with the argument that gets past it.
+fn analyze_error(e: AnalyzeError) -> PyErr {
+    match e {
+        AnalyzeError::ContactTol(t) => {
+            value_error(format!("contact_tol must be in (0, 1), got {t}"))
+        }
+        AnalyzeError::Margin(m) => {
+            value_error(format!("margin must be finite and not negative, got {m}"))
+        }
+        e => match e.remedy() {
+            Some(r) => value_error(format!("{e} ({})", argument(r))),
+            None => value_error(e),
+        },
     }
 }
 
@@ -60,14 +76,17 @@ fn detached<T: Send>(
     Ok(py.detach(|| pool.install(work)))
 }
 
-/// An engine error with the points named by their index (from 0).
-fn cells_error(e: &VoronoiError, periodic: bool) -> PyErr {
-    let place = |i: usize| format!("point {i}");
-    value_error(e.explain(periodic, &place))
+/// A cell error with the points named by their index (from 0).
+fn cells_error(e: CellsError, periodic: bool) -> PyErr {
+    match e {
+        CellsError::Cells(VoronoiError::BadRadius { index, radius }) => value_error(format!(
+            "radius {index} is {radius}: radii must be finite and not negative"
+        )),
+        CellsError::Cells(e) => value_error(e.explain(periodic, &|i| format!("point {i}"))),
+        CellsError::PlanarRadii => value_error("radii are for n x 3 points (spheres)"),
+        e => value_error(e),
+    }
 }
-
-/// Rows per parallel task of [`csr`].
-const ROWS_PER_TASK: usize = 16384;
 
 /// The rows of a cell table as CSR arrays: volumes (NaN when unbounded),
 /// offsets, neighbour indices and, `with_areas`, facet areas; built in
@@ -98,6 +117,11 @@ fn csr(rows: &(impl CellRows + ?Sized), with_areas: bool) -> Csr {
             }
         })
         .collect();
+    join(pieces, n)
+}
+
+/// The pieces of [`csr`] in order, their offsets made global.
+fn join(pieces: Vec<Csr>, n: usize) -> Csr {
     let mut volumes = Vec::with_capacity(n);
     let mut offsets = Vec::with_capacity(n + 1);
     let total: usize = pieces.iter().map(|p| p.indices.len()).sum();
@@ -128,8 +152,47 @@ struct Csr {
     areas: Vec<f64>,
 }
 
-/// Voronoi cells of `points` (n x 3 or n x 2, C-contiguous float64): a dict
-/// of `volumes`, `offsets`, `indices` and, with `areas`, `areas`.
+/// The rows of `points` (n x 2 or n x 3).
+fn points_of(points: &PyReadonlyArray2<'_, f64>) -> PyResult<Points> {
+    let view = points.as_array();
+    match points.shape()[1] {
+        2 => Ok(Points::Planar(
+            view.rows().into_iter().map(|r| [r[0], r[1]]).collect(),
+        )),
+        3 => Ok(Points::Spatial(
+            view.rows()
+                .into_iter()
+                .map(|r| [r[0], r[1], r[2]])
+                .collect(),
+        )),
+        d => Err(value_error(format!(
+            "points must be n x 2 or n x 3, got n x {d}"
+        ))),
+    }
+}
+
+/// The box of `sides` for points of `dim` coordinates: the sides, then a
+/// tilted box's tilts (2D: two sides and xy; 3D: three and xy xz yz).
+fn domain_of(dim: usize, sides: Option<Vec<f64>>) -> PyResult<Domain> {
+    let Some(l) = sides else {
+        return Ok(Domain::Free);
+    };
+    let tilts = dim * (dim - 1) / 2;
+    if l.len() != dim && l.len() != dim + tilts {
+        return Err(value_error(format!(
+            "a box of {} sides for points of {dim} coordinates",
+            l.len()
+        )));
+    }
+    Ok(Domain::Periodic(PeriodicBox {
+        sides: l[..dim].to_vec(),
+        tilts: (l.len() > dim).then(|| l[dim..].to_vec()),
+    }))
+}
+
+/// Voronoi cells of `points` (n x 3 or n x 2, C-contiguous float64), or
+/// with `radii` Laguerre cells (n x 3): a dict of `volumes`, `offsets`,
+/// `indices` and, with `areas`, `areas`.
 #[pyfunction]
 #[pyo3(signature = (points, sides=None, areas=false, threads=None, radii=None))]
 fn cells<'py>(
@@ -140,109 +203,15 @@ fn cells<'py>(
     threads: Option<usize>,
     radii: Option<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let shape = points.shape().to_vec();
-    let view = points.as_array();
     let keep = if areas { Keep::Areas } else { Keep::Neighbours };
-    if let Some(r) = radii {
-        // Laguerre cells: 3D, free or in a periodic box (tilts after the
-        // three sides).
-        let (sides, tilts) = match (shape[1], sides.as_deref()) {
-            (3, None) => (None, None),
-            (3, Some([a, b, c])) => (Some([*a, *b, *c]), None),
-            (3, Some([a, b, c, x, y, z])) => (Some([*a, *b, *c]), Some([*x, *y, *z])),
-            (3, Some(l)) => {
-                return Err(value_error(format!(
-                    "a box of {} numbers: give three sides, then three tilts if tilted",
-                    l.len()
-                )))
-            }
-            _ => return Err(value_error("radii are for n x 3 points (spheres)")),
-        };
-        if r.len() != shape[0] {
-            return Err(value_error(format!(
-                "{} radii for {} points",
-                r.len(),
-                shape[0]
-            )));
-        }
-        let p: Vec<[f64; 3]> = view
-            .rows()
-            .into_iter()
-            .map(|q| [q[0], q[1], q[2]])
-            .collect();
-        let explained = move |e: VoronoiError| match e {
-            VoronoiError::BadRadius { index, radius } => value_error(format!(
-                "radius {index} is {radius}: radii must be finite and not negative"
-            )),
-            e => cells_error(&e, sides.is_some()),
-        };
-        let rows = detached(py, threads, move || match (sides, tilts) {
-            (Some(l), Some(t)) => Triclinic::new(l, t)
-                .and_then(|cell| triclinic_laguerre_cells(&p, &r, &cell))
-                .map(|c| csr(&c, areas))
-                .map_err(explained),
-            _ => laguerre_table(&p, &r, sides, keep)
-                .map(|t| csr(&t, areas))
-                .map_err(explained),
-        })??;
-        return cells_dict(py, rows, areas);
-    }
-    let rows = match (shape[1], sides.as_deref()) {
-        (3, None | Some([_, _, _] | [_, _, _, _, _, _])) => {
-            // Three sides, and a triclinic box's tilts xy xz yz after them.
-            let tilts = sides
-                .as_deref()
-                .and_then(|l| l.get(3..6))
-                .map(|t| [t[0], t[1], t[2]]);
-            let sides = sides.as_deref().map(|l| [l[0], l[1], l[2]]);
-            let p: Vec<[f64; 3]> = view
-                .rows()
-                .into_iter()
-                .map(|r| [r[0], r[1], r[2]])
-                .collect();
-            detached(py, threads, move || match (sides, tilts) {
-                (Some(l), Some(t)) => Triclinic::new(l, t)
-                    .and_then(|cell| triclinic_cells(&p, &cell))
-                    .map(|c| csr(&c, areas))
-                    .map_err(|e| cells_error(&e, true)),
-                (Some(l), None) => periodic_table(p, l, Arithmetic::Exact, keep)
-                    .map(|t| csr(&t, areas))
-                    .map_err(|e| cells_error(&e, true)),
-                (None, _) => cells_by_parts(p, Arithmetic::Exact, keep, &mut |_| {})
-                    .map(|t| csr(&t, areas))
-                    .map_err(|e| cells_error(&e, false)),
-            })??
-        }
-        (2, None | Some([_, _] | [_, _, _])) => {
-            let p: Vec<[f64; 2]> = view.rows().into_iter().map(|r| [r[0], r[1]]).collect();
-            // Two sides, and a parallelogram's tilt xy as a third number.
-            let tilt = sides
-                .as_deref()
-                .and_then(|l| l.get(2).copied())
-                .unwrap_or(0.0);
-            let sides = sides.as_deref().map(|l| [l[0], l[1]]);
-            detached(py, threads, move || {
-                match sides {
-                    Some(l) => periodic_parallelogram_cells(&p, l, tilt),
-                    None => planar_cells(&p),
-                }
-                .map(|c| csr(&c, areas))
-                .map_err(|e| cells_error(&e, sides.is_some()))
-            })??
-        }
-        (_, Some(l)) => {
-            return Err(value_error(format!(
-                "a box of {} sides for points of {} coordinates",
-                l.len(),
-                shape[1]
-            )))
-        }
-        (d, _) => {
-            return Err(value_error(format!(
-                "points must be n x 2 or n x 3, got n x {d}"
-            )))
-        }
-    };
+    let points = points_of(&points)?;
+    let domain = domain_of(points.dim().count(), sides)?;
+    let periodic = domain.is_periodic();
+    let request = CellsRequest::new(points, radii, domain, keep);
+    let rows = detached(py, threads, move || {
+        compute(request, &mut |_| {}).map(|c| csr(&*c, areas))
+    })?
+    .map_err(|e| cells_error(e, periodic))?;
     cells_dict(py, rows, areas)
 }
 
@@ -258,55 +227,39 @@ fn cells_dict(py: Python<'_>, rows: Csr, areas: bool) -> PyResult<Bound<'_, PyDi
     Ok(out)
 }
 
-/// `vorocage analyze` on `points` (n x 3) of spheres of `diameters` (one
-/// per point) on `cells` ("voronoi", "laguerre" or None for the CLI's
-/// default): the JSON text of the CLI's `--out` without its `source`
-/// (`summary` and `spheres`), the warnings raised as Python warnings.
-#[pyfunction]
-#[pyo3(signature = (points, diameters, sides=None, cells=None, contact_tol=1e-4, margin=2.0, soft=false, bootstrap=1000, threads=None))]
+/// The options of `analyze` from its arguments, each default the CLI's.
 #[allow(clippy::too_many_arguments)]
-fn analyze(
-    py: Python<'_>,
-    points: PyReadonlyArray2<'_, f64>,
-    diameters: Vec<f64>,
+fn analyze_options(
     sides: Option<Vec<f64>>,
     cells: Option<&str>,
-    contact_tol: f64,
-    margin: f64,
+    contact_tol: Option<f64>,
+    margin: Option<f64>,
     soft: bool,
-    bootstrap: u32,
-    threads: Option<usize>,
-) -> PyResult<String> {
-    if points.shape()[1] != 3 {
-        return Err(value_error("analyze takes n x 3 points (spheres)"));
-    }
-    if diameters.len() != points.shape()[0] {
-        return Err(value_error(format!(
-            "{} diameters for {} points",
-            diameters.len(),
-            points.shape()[0]
-        )));
-    }
-    let cells = match cells {
-        None => None,
-        Some("voronoi") => Some(CellKind::Voronoi),
-        Some("laguerre") => Some(CellKind::Laguerre),
-        Some(other) => {
-            return Err(value_error(format!(
-                "cells must be \"voronoi\" or \"laguerre\", got {other:?}"
-            )))
-        }
+    bootstrap: Option<u32>,
+) -> PyResult<AnalyzeOptions> {
+    let defaults = AnalyzeOptions::default();
+    let cells = cells
+        .map(|name| {
+            name.parse::<CellKind>().map_err(|_| {
+                value_error(format!(
+                    "cells must be \"voronoi\" or \"laguerre\", got {name:?}"
+                ))
+            })
+        })
+        .transpose()?;
+    let bootstrap = bootstrap.unwrap_or(USUAL_RESAMPLES);
+    let options = AnalyzeOptions {
+        contact_tol: contact_tol.unwrap_or(defaults.contact_tol),
+        margin: margin.unwrap_or(defaults.margin),
+        cells,
+        soft,
+        bootstrap: (bootstrap > 0).then_some(Bootstrap {
+            resamples: bootstrap,
+            seed: 1,
+        }),
+        ..defaults
     };
-    if !(contact_tol > 0.0 && contact_tol < 1.0) {
-        return Err(value_error(format!(
-            "contact_tol must be in (0, 1), got {contact_tol}"
-        )));
-    }
-    if !(margin >= 0.0 && margin.is_finite()) {
-        return Err(value_error(format!(
-            "margin must be finite and not negative, got {margin}"
-        )));
-    }
+    options.validate().map_err(analyze_error)?;
     // Three sides, and a triclinic box's tilts after them.
     let (sides, tilts) = match sides.as_deref() {
         None => (None, None),
@@ -319,19 +272,53 @@ fn analyze(
             )))
         }
     };
-    if let Some(l) = sides {
-        if let Some(bad) = l.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
-            return Err(value_error(format!(
-                "box sides must be finite and positive, got {bad}"
-            )));
-        }
+    if let Some(bad) = sides
+        .iter()
+        .flatten()
+        .find(|x| !(x.is_finite() && **x > 0.0))
+    {
+        return Err(value_error(format!(
+            "box sides must be finite and positive, got {bad}"
+        )));
     }
-    let positions: Vec<[f64; 3]> = points
-        .as_array()
-        .rows()
-        .into_iter()
-        .map(|r| [r[0], r[1], r[2]])
-        .collect();
+    Ok(AnalyzeOptions {
+        sides,
+        tilts,
+        ..options
+    })
+}
+
+/// `vorocage analyze` on `points` (n x 3) of spheres of `diameters` (one
+/// per point) on `cells` ("voronoi", "laguerre" or None for the CLI's
+/// default): the JSON text of the CLI's `--out` without its `source`
+/// (`summary` and `spheres`), the warnings raised as Python warnings.
+/// Every option left None takes the CLI's default.
+#[pyfunction]
+#[pyo3(signature = (points, diameters, sides=None, cells=None, contact_tol=None, margin=None, soft=false, bootstrap=None, threads=None))]
+#[allow(clippy::too_many_arguments)]
+fn analyze(
+    py: Python<'_>,
+    points: PyReadonlyArray2<'_, f64>,
+    diameters: Vec<f64>,
+    sides: Option<Vec<f64>>,
+    cells: Option<&str>,
+    contact_tol: Option<f64>,
+    margin: Option<f64>,
+    soft: bool,
+    bootstrap: Option<u32>,
+    threads: Option<usize>,
+) -> PyResult<String> {
+    let Points::Spatial(positions) = points_of(&points)? else {
+        return Err(value_error("analyze takes n x 3 points (spheres)"));
+    };
+    if diameters.len() != positions.len() {
+        return Err(value_error(format!(
+            "{} diameters for {} points",
+            diameters.len(),
+            positions.len()
+        )));
+    }
+    let options = analyze_options(sides, cells, contact_tol, margin, soft, bootstrap)?;
     let sample = Sample {
         positions,
         diameters: Some(diameters),
@@ -342,20 +329,6 @@ fn analyze(
         partly_periodic: None,
         origin: [0.0; 3],
         tilts: None,
-    };
-    let options = AnalyzeOptions {
-        sides,
-        tilts,
-        contact_tol,
-        diameter: None,
-        cells,
-        margin,
-        finite: false,
-        soft,
-        bootstrap: (bootstrap > 0).then_some(Bootstrap {
-            resamples: bootstrap,
-            seed: 1,
-        }),
     };
     let (done, warnings) = detached(py, threads, move || {
         let mut warnings = Vec::new();
@@ -376,20 +349,12 @@ fn analyze(
             1,
         )?;
     }
-    let f = done.map_err(|e| match e.remedy() {
-        Some(r) => value_error(format!("{e} ({})", argument(r))),
-        None => value_error(e),
-    })?;
-    let json = serde_json::json!({
-        "schema": "vorocage-analysis/1",
-        "summary": f.summary,
-        "spheres": per_sphere_json(&f.file_positions, f.diameter, &f.spheres),
-    });
-    Ok(json.to_string())
+    let f = done.map_err(analyze_error)?;
+    Ok(AnalysisDocument::frame(&f).to_value().to_string())
 }
 
 fn method_of(name: &str) -> PyResult<Method> {
-    <Method as clap::ValueEnum>::from_str(name, false).map_err(|_| {
+    name.parse::<Method>().map_err(|_| {
         value_error(format!(
             "method must be cage, park, droproll or mcm, got {name:?}"
         ))
@@ -416,7 +381,7 @@ fn config_of(
     }
     let protocol = protocol
         .map(|name| {
-            <Protocol as clap::ValueEnum>::from_str(name, false)
+            name.parse::<Protocol>()
                 .map_err(|_| value_error(format!("unknown mcm protocol {name:?}")))
         })
         .transpose()?;
@@ -440,17 +405,17 @@ const BATCH: usize = 64;
 /// An ensemble, as `vorocage ensemble` computes it (no log): the JSON text
 /// of its result. Ctrl-C is honoured between batches of clusters.
 #[pyfunction]
-#[pyo3(signature = (method, dim=3, clusters=None, seed=1, shells=3, threads=None, bootstrap=1000, protocol=None, drops=None, contact_tol=None))]
+#[pyo3(signature = (method, dim=3, clusters=None, seed=None, shells=None, threads=None, bootstrap=None, protocol=None, drops=None, contact_tol=None))]
 #[allow(clippy::too_many_arguments)]
 fn ensemble(
     py: Python<'_>,
     method: &str,
     dim: usize,
     clusters: Option<u64>,
-    seed: u64,
-    shells: u32,
+    seed: Option<u64>,
+    shells: Option<u32>,
     threads: Option<usize>,
-    bootstrap: u32,
+    bootstrap: Option<u32>,
     protocol: Option<&str>,
     drops: Option<u32>,
     contact_tol: Option<f64>,
@@ -459,8 +424,8 @@ fn ensemble(
         method,
         dim,
         clusters,
-        seed,
-        shells,
+        seed.unwrap_or(DEFAULT_SEED),
+        shells.unwrap_or(DEFAULT_SHELLS),
         protocol,
         drops,
         contact_tol,
@@ -479,6 +444,7 @@ fn ensemble(
             return Err(PyKeyboardInterrupt::new_err("interrupted between clusters"));
         }
     }
+    let bootstrap = bootstrap.unwrap_or(USUAL_RESAMPLES);
     let result = ensembles::result(&config, &records, bootstrap);
     Ok(serde_json::to_string(&result).expect("results serialise"))
 }
@@ -486,15 +452,19 @@ fn ensemble(
 /// Cluster `index` of an ensemble: its centres (n x dim) and each sphere's
 /// shell (-1: beyond the grown shells).
 #[pyfunction]
-#[pyo3(signature = (method, seed=1, index=0, dim=3, shells=3))]
+#[pyo3(signature = (method, seed=None, index=0, dim=3, shells=None))]
 fn cluster<'py>(
     py: Python<'py>,
     method: &str,
-    seed: u64,
+    seed: Option<u64>,
     index: u64,
     dim: usize,
-    shells: u32,
+    shells: Option<u32>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let (seed, shells) = (
+        seed.unwrap_or(DEFAULT_SEED),
+        shells.unwrap_or(DEFAULT_SHELLS),
+    );
     let config = config_of(method, dim, None, seed, shells, None, None, None)?;
     let (centres, shell) = detached(py, Some(1), || {
         let c = ensembles::grow_cluster(&config, index);
@@ -520,18 +490,21 @@ fn cluster<'py>(
 /// (sigma) or `diameters` (one per sphere) say: the JSON text of its
 /// `packing` object.
 #[pyfunction]
-#[pyo3(signature = (n, seed=1, threads=None, bidisperse=None, lognormal=None, diameters=None))]
+#[pyo3(signature = (n=None, seed=None, threads=None, bidisperse=None, lognormal=None, diameters=None))]
 fn packing(
     py: Python<'_>,
-    n: usize,
-    seed: u64,
+    n: Option<usize>,
+    seed: Option<u64>,
     threads: Option<usize>,
     bidisperse: Option<(f64, f64)>,
     lognormal: Option<f64>,
     diameters: Option<Vec<f64>>,
 ) -> PyResult<String> {
-    if n < 32 {
-        return Err(value_error(format!("n must be at least 32, got {n}")));
+    let n = n.unwrap_or(DEFAULT_SPHERES);
+    if n < MIN_SPHERES {
+        return Err(value_error(format!(
+            "n must be at least {MIN_SPHERES}, got {n}"
+        )));
     }
     let sizes = match (bidisperse, lognormal, diameters) {
         (None, None, None) => Sizes::Equal,
@@ -546,7 +519,7 @@ fn packing(
     };
     let params = PackingParams {
         sizes,
-        ..PackingParams::new(n, seed)
+        ..PackingParams::new(n, seed.unwrap_or(DEFAULT_SEED))
     };
     let p = detached(py, threads, || pack(&params, &|_, _| {}))?
         .map_err(|e| value_error(e.to_string()))?;

@@ -129,8 +129,8 @@ def _spheres(columns):
     return out
 
 
-def analyze(points, box=None, diameters=None, contact_tol=1e-4, margin=2.0, soft=False,
-            bootstrap=1000, threads=None, cells=None):
+def analyze(points, box=None, diameters=None, contact_tol=None, margin=None, soft=False,
+            bootstrap=None, threads=None, cells=None):
     """``vorocage analyze`` on sphere centres ``points`` (n x 3): a dict with
     ``summary`` (the fields of the CLI's JSON) and ``spheres`` (per-sphere
     arrays: diameter, volume, phi_local, contacts, voronoi_neighbours, q4, q6,
@@ -138,7 +138,8 @@ def analyze(points, box=None, diameters=None, contact_tol=1e-4, margin=2.0, soft
     box the sample is finite and spheres within ``margin`` diameters of its
     edge are left out; overlaps count as contacts and warn unless ``soft``.
     ``diameters``: one number for all spheres (default 1) or one per sphere;
-    unequal ones are analysed on Laguerre cells unless ``cells="voronoi"``."""
+    unequal ones are analysed on Laguerre cells unless ``cells="voronoi"``.
+    Options left None take the CLI's defaults."""
     p = _points(points, dims=(3,))
     ds = np.asarray(1.0 if diameters is None else diameters, dtype=np.float64).ravel()
     if ds.size == 1:
@@ -153,8 +154,8 @@ def analyze(points, box=None, diameters=None, contact_tol=1e-4, margin=2.0, soft
     return result
 
 
-def ensemble(method, dim=3, clusters=None, seed=1, shells=3, threads=None, bootstrap=1000,
-             **method_options):
+def ensemble(method, dim=3, clusters=None, seed=None, shells=None, threads=None,
+             bootstrap=None, **method_options):
     """A cluster ensemble as ``vorocage ensemble --method METHOD`` grows it (no
     log): the result dict of its JSON. ``method_options``: ``protocol`` (mcm),
     ``drops`` (droproll), ``contact_tol`` (mcm). Ctrl-C stops it between
@@ -171,13 +172,13 @@ def ensemble(method, dim=3, clusters=None, seed=1, shells=3, threads=None, boots
     return json.loads(text)
 
 
-def cluster(method, seed=1, index=0, dim=3, shells=3):
+def cluster(method, seed=None, index=0, dim=3, shells=None):
     """Cluster ``index`` of the ensemble of ``method`` and ``seed``: a dict of
     ``centres`` (n x dim) and ``shells`` (each sphere's shell; -1 beyond)."""
     return _vorocage.cluster(method, seed, index, dim, shells)
 
 
-def packing(n=1000, seed=1, threads=None, bidisperse=None, lognormal=None, diameters=None):
+def packing(n=None, seed=None, threads=None, bidisperse=None, lognormal=None, diameters=None):
     """A dense random packing of ``n`` spheres in a periodic cube by the
     modified mechanical contraction method, as ``vorocage packing`` makes
     it: a dict with ``positions`` (n x 3 array), ``box`` (three sides),

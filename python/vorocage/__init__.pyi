@@ -29,10 +29,10 @@ def analyze(
     points: npt.ArrayLike,
     box: BoxLike = None,
     diameters: Optional[npt.ArrayLike] = None,
-    contact_tol: float = 1e-4,
-    margin: float = 2.0,
+    contact_tol: Optional[float] = None,
+    margin: Optional[float] = None,
     soft: bool = False,
-    bootstrap: int = 1000,
+    bootstrap: Optional[int] = None,
     threads: Optional[int] = None,
     cells: Optional[str] = None,
 ) -> dict[str, Any]: ...
@@ -40,18 +40,22 @@ def ensemble(
     method: str,
     dim: int = 3,
     clusters: Optional[int] = None,
-    seed: int = 1,
-    shells: int = 3,
+    seed: Optional[int] = None,
+    shells: Optional[int] = None,
     threads: Optional[int] = None,
-    bootstrap: int = 1000,
+    bootstrap: Optional[int] = None,
     **method_options: Any,
 ) -> dict[str, Any]: ...
 def cluster(
-    method: str, seed: int = 1, index: int = 0, dim: int = 3, shells: int = 3
+    method: str,
+    seed: Optional[int] = None,
+    index: int = 0,
+    dim: int = 3,
+    shells: Optional[int] = None,
 ) -> dict[str, npt.NDArray[Any]]: ...
 def packing(
-    n: int = 1000,
-    seed: int = 1,
+    n: Optional[int] = None,
+    seed: Optional[int] = None,
     threads: Optional[int] = None,
     bidisperse: Optional[tuple[float, float]] = None,
     lognormal: Optional[float] = None,

@@ -23,7 +23,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 /// When an MCM run stops and how it removes overlaps.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Protocol {
     /// The paper's rule on pairwise sweeps: stop when the bounding radius
@@ -66,6 +66,16 @@ impl Protocol {
         }
     }
 
+    /// Every protocol, in the order of the help.
+    pub const ALL: [Protocol; 6] = [
+        Protocol::Paper,
+        Protocol::PaperFire,
+        Protocol::HalvingSweeps,
+        Protocol::Halving,
+        Protocol::Trap,
+        Protocol::Piston,
+    ];
+
     fn halves(self) -> bool {
         matches!(self, Protocol::Halving | Protocol::HalvingSweeps)
     }
@@ -75,6 +85,18 @@ impl Protocol {
             self,
             Protocol::PaperFire | Protocol::Halving | Protocol::Trap | Protocol::Piston
         )
+    }
+}
+
+impl std::str::FromStr for Protocol {
+    type Err = crate::UnknownName;
+
+    /// The protocol of a [`Protocol::name`].
+    fn from_str(s: &str) -> Result<Protocol, crate::UnknownName> {
+        Protocol::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| crate::UnknownName(s.into()))
     }
 }
 

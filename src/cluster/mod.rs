@@ -39,9 +39,7 @@ pub trait ClusterMethod: Sync {
 }
 
 /// How a cluster is made (also the values of `--method`).
-#[derive(
-    Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum,
-)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
     /// Add random touching spheres until each sphere is caged.
@@ -50,7 +48,6 @@ pub enum Method {
     Park,
     /// Park the first shell, then drop spheres and roll them to rest under
     /// a central gravity.
-    #[value(name = "droproll")]
     DropRoll,
     /// Contract a gas of spheres around a fixed central one.
     Mcm,
@@ -70,6 +67,23 @@ impl Method {
         }
     }
 }
+
+impl std::str::FromStr for Method {
+    type Err = crate::UnknownName;
+
+    /// The method of a [`Method::name`].
+    fn from_str(s: &str) -> Result<Method, crate::UnknownName> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| crate::UnknownName(s.into()))
+    }
+}
+
+/// Shells grown when none are asked for: the outer one only closes the
+/// cells of the one inside it, so three report the central sphere and
+/// shells 1 and 2.
+pub const DEFAULT_SHELLS: u32 = 3;
 
 /// A method with its parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]

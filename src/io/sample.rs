@@ -663,7 +663,7 @@ fn read_packing_json(path: &Path, text: &str) -> Result<Sample, SampleError> {
     let bad = |problem| error(path, None, problem);
     let value: serde_json::Value =
         serde_json::from_str(text).map_err(|e| bad(Problem::NotJson(e)))?;
-    if value["schema"] != "vorocage-packing/1" {
+    if value["schema"] != crate::packing::SCHEMA {
         return Err(bad(Problem::NotAPacking));
     }
     let p = &value["packing"];

@@ -27,7 +27,7 @@ pub struct CellsSource<'a> {
 
 /// How the rows are written (also the values of `vorocage voronoi
 /// --format`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CellsFormat {
     /// index volume neighbour-count
     Text,

@@ -2,6 +2,7 @@
 
 pub mod blocks;
 pub mod cells;
+pub mod documents;
 pub mod ensemble;
 pub mod figures;
 pub mod spheres;

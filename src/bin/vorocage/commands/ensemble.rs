@@ -1,0 +1,161 @@
+//! `vorocage ensemble`: grow an ensemble of clusters, logged as they
+//! finish, and write its result.
+
+use crate::args::{at_least, threads_or_all};
+use crate::error::CliError;
+use crate::output::{check_writable, emit, threads_phrase, write_json};
+use crate::values::{MethodArg, ProtocolArg};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use vorocage::analysis::stats::USUAL_RESAMPLES;
+use vorocage::cluster::mcm::Protocol;
+use vorocage::cluster::DEFAULT_SHELLS;
+use vorocage::ensemble::{self, Config, MethodOptions, Shard};
+use vorocage::geom::Dim;
+use vorocage::report::ensemble::summary_table;
+use vorocage::DEFAULT_SEED;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// How the clusters are grown.
+    #[arg(long, value_enum)]
+    method: MethodArg,
+    /// 3 for spheres, 2 for disks.
+    #[arg(long, default_value = "3")]
+    dim: Dim,
+    /// Clusters (default 1000; mcm 200, whose clusters take about a second each on one core).
+    #[arg(long, value_parser = at_least::<1, u64>)]
+    clusters: Option<u64>,
+    /// Seed of every random number: cluster j draws from stream j of
+    /// it, so the result does not depend on threads, resumes or shards.
+    #[arg(long, default_value_t = DEFAULT_SEED)]
+    seed: u64,
+    /// Shells grown; the outer one closes the cells of the one inside it
+    /// and is not reported.
+    #[arg(long, default_value_t = DEFAULT_SHELLS, value_parser = at_least::<1, u32>)]
+    shells: u32,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_parser = at_least::<1, u16>)]
+    threads: Option<u16>,
+    /// Grow only shard K of N (clusters j with j mod N = K - 1); merge
+    /// the shards' logs with `vorocage merge`.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<Shard>,
+    /// droproll: spheres dropped after the parked first shell (default
+    /// 500 in 3D, 100 in 2D: where shells 0 to 2 stop changing).
+    #[arg(long, value_parser = at_least::<1, u32>)]
+    drops: Option<u32>,
+    /// mcm: gas spheres around the central one (default 0.64 (2K+3)^3
+    /// for K shells: a ball of radius K + 1.5 at random close packing;
+    /// 2D 0.82 (2K+3)^2; the piston: a ball of radius K + 3,
+    /// 0.64 (2K+6)^3, 2D 0.82 (2K+6)^2).
+    #[arg(long, value_parser = at_least::<4, u32>)]
+    gas: Option<u32>,
+    /// mcm: relative contraction per step (default 0.01).
+    #[arg(long)]
+    step: Option<f64>,
+    /// mcm: pairwise sweeps per relaxation before it counts as stuck
+    /// (protocols paper and halving-sweeps; default 1000).
+    #[arg(long, value_parser = at_least::<1, u32>)]
+    sweeps: Option<u32>,
+    /// mcm: overlap that counts as removed (default 1e-10).
+    #[arg(long)]
+    overlap: Option<f64>,
+    /// mcm: gap below which two spheres are in contact (default 1e-4).
+    #[arg(long)]
+    contact_tol: Option<f64>,
+    /// mcm: when to stop and how overlaps are removed (default piston, the
+    /// one whose shells are collectively jammed; paper is the original rule).
+    #[arg(long, value_enum)]
+    protocol: Option<ProtocolArg>,
+    /// Also write the first N clusters' coordinates, with each sphere's
+    /// shell, as extended XYZ (FILE-clusters.xyz; OVITO opens it).
+    #[arg(long, value_name = "N")]
+    save_clusters: Option<usize>,
+    /// Bootstrap resamples over clusters for the 95 % percentile
+    /// intervals of the means, seeded by --seed (0: none).
+    #[arg(long, default_value_t = USUAL_RESAMPLES)]
+    bootstrap: u32,
+    /// Result file (default ensemble-METHOD-DIMd.json).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+pub fn exec(args: Args) -> Result<ExitCode, CliError> {
+    let options = MethodOptions {
+        drops: args.drops,
+        gas: args.gas,
+        step: args.step,
+        sweeps: args.sweeps,
+        overlap: args.overlap,
+        contact_tol: args.contact_tol,
+        protocol: args.protocol.map(Protocol::from),
+    };
+    let config = Config {
+        seed: args.seed,
+        shard: args.shard,
+        ..ensemble::default_config(args.method.into(), args.dim, args.shells, args.clusters)
+    }
+    .with_options(&options)?;
+    let out = args.out.unwrap_or_else(|| default_out(&config));
+    check_writable(&out)?;
+    let threads = threads_or_all(args.threads);
+    let log = ensemble::log_path(&out);
+    let bar = ProgressBar::new(config.indices().count() as u64).with_style(
+        ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} clusters, {elapsed} elapsed, {eta} left",
+        )
+        .expect("a valid template"),
+    );
+    let start = std::time::Instant::now();
+    let (records, reused) = ensemble::run(&config, &log, threads, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+    let result = ensemble::result(&config, &records, args.bootstrap);
+    write_json(&out, &result)?;
+    print!("{}", summary_table(&result));
+    if reused > 0 {
+        println!(
+            "{reused} clusters reused from the log {} (delete it to grow them again), {} grown",
+            log.display(),
+            records.len() - reused
+        );
+    }
+    println!(
+        "{} clusters in {seconds:.1} s on {}; result {} (log {})",
+        records.len(),
+        threads_phrase(threads),
+        out.display(),
+        log.display()
+    );
+    if let Some(n) = args.save_clusters {
+        save_clusters(&config, n.min(records.len()), n, &out)?;
+    }
+    if config.shard.is_some() {
+        println!(
+            "this is one shard: merge the shards' logs with `vorocage merge LOG... --out FILE`"
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// ensemble-METHOD-DIMd.json, with the shard when there is one.
+fn default_out(config: &Config) -> PathBuf {
+    let shard = config.shard.map_or(String::new(), |s| {
+        format!("-shard-{}-of-{}", s.index, s.count)
+    });
+    let method = config.method.name();
+    PathBuf::from(format!("ensemble-{method}-{}d{shard}.json", config.dim))
+}
+
+/// The first `n` clusters' coordinates beside `out` (`saved` of them exist).
+fn save_clusters(config: &Config, saved: usize, n: usize, out: &Path) -> Result<(), CliError> {
+    let stem = out
+        .file_stem()
+        .map_or("ensemble".into(), |s| s.to_string_lossy().into_owned());
+    let path = out.with_file_name(format!("{stem}-clusters.xyz"));
+    emit(Some(&path), &ensemble::clusters_xyz(config, n))?;
+    println!("first {saved} clusters' coordinates: {}", path.display());
+    Ok(())
+}

@@ -42,12 +42,24 @@ impl TryFrom<usize> for Dim {
     }
 }
 
+/// A dimension that is not the number 2 or 3, as written.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum DimError {
+    #[error("2 or 3, got {0:?}")]
+    NotANumber(String),
+    #[error("2 or 3, got {0}")]
+    Other(usize),
+}
+
 /// Read as its number ("3" or "2"), as the command line gives it.
 impl std::str::FromStr for Dim {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Dim, String> {
-        let n: usize = s.trim().parse().map_err(|_| format!("2 or 3, got {s:?}"))?;
-        Dim::try_from(n).map_err(|_| format!("2 or 3, got {n}"))
+    type Err = DimError;
+    fn from_str(s: &str) -> Result<Dim, DimError> {
+        let n: usize = s
+            .trim()
+            .parse()
+            .map_err(|_| DimError::NotANumber(s.into()))?;
+        Dim::try_from(n).map_err(|NotADim(n)| DimError::Other(n))
     }
 }
 

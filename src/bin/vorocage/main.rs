@@ -1,5 +1,4 @@
-//! The `vorocage` command line: parse, dispatch to a subcommand (a file
-//! each in `commands/`, calls of the library), report its error.
+//! The `vorocage` command line: parse, run a subcommand (`commands/`).
 
 // `!(x > 0.0)` refuses NaN with the bad values on purpose (see lib.rs).
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

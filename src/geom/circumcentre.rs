@@ -127,22 +127,6 @@ pub fn orthocentre(q: [&Vec3; 4], w: [f64; 4]) -> Vec3 {
     }
 }
 
-/// Orthocentre of a triangle of weighted points (weights `w`): the point of
-/// its plane with equal power |x - p|^2 - w_p to its three vertices, where
-/// the line of the Voronoi (power) edge dual to the triangle crosses it; the
-/// circumcentre when the weights are equal. Plain f64: a face of a Delaunay
-/// cell is no flatter than its sphere allows, and callers bound what a
-/// badly rounded centre could do (see `voronoi::facet_terms`).
-pub fn face_orthocentre(q: [&Vec3; 3], w: [f64; 3]) -> Vec3 {
-    let (u, v) = (sub(q[1], q[0]), sub(q[2], q[0]));
-    let n = cross(&u, &v);
-    // x . u = hu / 2 and x . v = hv / 2, x in the plane: x = (hu v x n +
-    // hv n x u) / (2 |n|^2).
-    let (hu, hv) = (norm2(&u) - (w[1] - w[0]), norm2(&v) - (w[2] - w[0]));
-    let num = add(&scale(&cross(&v, &n), hu), &scale(&cross(&n, &u), hv));
-    add(q[0], &scale(&num, 0.5 / norm2(&n)))
-}
-
 /// [`orthocentre`] in double-double; the weights' differences are exact in
 /// double-double.
 fn orthocentre_dd(q: [&Vec3; 4], w: [f64; 4]) -> Vec3 {
@@ -360,26 +344,6 @@ mod tests {
             (cell, [0.0, 1.0, 0.0, 0.0]),
         ];
         assert!(!centres_collinear(&off));
-    }
-
-    /// The face orthocentre lies in the triangle's plane with equal power
-    /// to its vertices; equal weights give the circumcentre.
-    #[test]
-    fn face_orthocentres_have_equal_power() {
-        let q = [[0.1, 0.0, 0.2], [1.0, 0.1, 0.0], [0.0, 1.2, 0.1]];
-        let t = [&q[0], &q[1], &q[2]];
-        for w in [[0.0; 3], [0.05, 0.2, 0.01]] {
-            let c = face_orthocentre(t, w);
-            let power: Vec<f64> = (0..3).map(|k| norm2(&sub(&c, &q[k])) - w[k]).collect();
-            assert!(
-                power.iter().all(|p| (p - power[0]).abs() < 1e-14),
-                "{power:?}"
-            );
-            let n = cross(&sub(&q[1], &q[0]), &sub(&q[2], &q[0]));
-            assert!(dot(&n, &sub(&c, &q[0])).abs() < 1e-15);
-        }
-        let right = face_orthocentre([&[0.0; 3], &[2.0, 0.0, 0.0], &[0.0, 2.0, 0.0]], [0.0; 3]);
-        assert_eq!(right, [1.0, 1.0, 0.0]);
     }
 
     #[test]

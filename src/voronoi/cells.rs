@@ -33,7 +33,6 @@ use crate::geom::decided::{count, Stage};
 use crate::geom::power::power_test;
 use crate::geom::predicates::{insphere_with, lexicographic_less, Sign};
 use crate::geom::vector::{cross, dot, midpoint, norm2, sub, Vec3};
-use crate::voronoi::facet_terms::{area_of, edge_index, unit_exponent, Sum, TetTerms};
 use crate::voronoi::tuning::{
     CELLS_PARALLEL_FROM, EXACT_CHECK_BELOW, LAGUERRE_EXACT_BELOW, RECENT_CENTRES,
 };
@@ -65,7 +64,7 @@ pub struct Voronoi3<'a> {
     dt: &'a Delaunay3,
     /// Vertex v is point `names[v]` of a larger set (a part, or ghost
     /// images of a periodic box); without names, vertex v is point v.
-    pub(crate) names: Option<&'a [u32]>,
+    names: Option<&'a [u32]>,
     /// When positive: facets of area at most this times |p_j - p_i|^2 are
     /// zero, by the computed area alone (see [`zero_below`](Self::zero_below)).
     zero_below: f64,
@@ -87,21 +86,15 @@ pub struct Scratch {
     /// The neighbour vertices of the current vertex, in the order found,
     /// each with the position in `star` of a cell holding the edge to it.
     edges: Vec<(u32, u32)>,
-    /// Per vertex: the stamp of the last visit that found it, and its
-    /// position in `edges` then.
+    /// Per vertex: the stamp of the last visit that found it.
     seen: Vec<u32>,
-    edge_of: Vec<u32>,
     stamp: u32,
-    /// The sums of the terms of the current vertex's facets, by edge.
-    sums: Vec<Sum>,
     /// Recently computed circumcentres, direct-mapped by cell index: stars
     /// visited in locality order share most of their cells.
     recent: Vec<(u32, Vec3)>,
-    /// The ring of the current edge in the reference walk: per cell, the
-    /// link vertex it starts at and its circumcentre.
-    #[cfg(test)]
+    /// The ring of the current edge: per cell, the link vertex it starts at
+    /// and its circumcentre.
     ring_links: Vec<u32>,
-    #[cfg(test)]
     ring_centres: Vec<Vec3>,
     /// The current cell's facets (vertex, area, distance to it), and their
     /// canonical order (name << 32 | position).
@@ -116,8 +109,6 @@ pub struct Scratch {
 struct StarCell {
     cell: u32,
     others: [u32; 3],
-    /// Read by the reference walk only.
-    #[cfg_attr(not(test), allow(dead_code))]
     across: [u32; 3],
     /// Whether the cell is finite, and then its circumcentre.
     finite: bool,
@@ -125,7 +116,6 @@ struct StarCell {
 }
 
 /// The slot of `w` among `others`, which hold it.
-#[cfg(test)]
 #[inline(always)]
 fn slot(others: &[u32; 3], w: u32) -> usize {
     usize::from(others[1] == w) | (usize::from(others[2] == w) << 1)
@@ -152,11 +142,6 @@ impl Scratch {
         scratches[k].lock().expect("a cell computation panicked")
     }
 
-    /// The current cell's facets, for a caller that finds them itself.
-    pub(crate) fn facets_mut(&mut self) -> &mut Vec<(u32, f64, f64)> {
-        &mut self.facets
-    }
-
     /// Records vertex `w` as a neighbour of the current star, reached
     /// through the cell at star position `t`, if it is new.
     #[inline]
@@ -164,7 +149,6 @@ impl Scratch {
         let seen = &mut self.seen[w as usize];
         if *seen != self.stamp {
             *seen = self.stamp;
-            self.edge_of[w as usize] = self.edges.len() as u32;
             self.edges.push((w, t));
         }
     }
@@ -207,18 +191,6 @@ pub struct StarSummary {
     /// `volume` `None`; a hidden vertex has an empty extent.)
     pub sphere_lo: Vec3,
     pub sphere_hi: Vec3,
-}
-
-impl StarSummary {
-    /// A hidden vertex's: no cell, and nothing any other point could
-    /// change.
-    pub(crate) fn hidden() -> StarSummary {
-        StarSummary {
-            volume: Some(0.0),
-            sphere_lo: [f64::INFINITY; 3],
-            sphere_hi: [f64::NEG_INFINITY; 3],
-        }
-    }
 }
 
 impl<'a> Voronoi3<'a> {
@@ -333,238 +305,58 @@ impl<'a> Voronoi3<'a> {
     /// of positive area, j the neighbour's name, in the canonical order.
     ///
     /// The star of `i` (its cells) is gathered once, breadth first across
-    /// the faces that hold `i`, into a small array, asking for the next
-    /// cells' memory ahead so that the mesh's cache misses overlap. Each
-    /// finite cell of the star adds its terms to the facets of its three
-    /// edges at `i` ([`facet_terms`](super::facet_terms)), as one pass over
-    /// all cells ([`Sweep`](super::sweep::Sweep)) adds them to every edge:
-    /// the two give the same cells to the bit.
+    /// the faces that hold `i`, into a small array; the ring of cells around
+    /// each edge (i, j) is then walked in that array and gives the facet
+    /// dual to the edge. Gathering touches each cell of the mesh once per
+    /// star and asks for the next cells' memory ahead, so the mesh's cache
+    /// misses overlap instead of stalling the walks one by one.
     ///
     /// Every sum runs in an order fixed by the points and their names alone
     /// (by name, images of one point by coordinates), never by how the
-    /// triangulation numbers its vertices and cells: centres from their
-    /// vertices so ordered, facets summed exactly, the volume summed over
-    /// the neighbours so ordered. So a point's cell is the same to the last
-    /// bit in every triangulation that holds its star: cells computed in
-    /// parts, in blocks or in one piece agree exactly.
-    pub fn visit(&self, i: u32, s: &mut Scratch, on_facet: impl FnMut(u32, f64)) -> StarSummary {
+    /// triangulation numbers its vertices and cells: circumcentres from
+    /// their vertices so ordered, facets fanned from their first link vertex
+    /// (see [`ring_area`]), the volume summed over the neighbours so ordered.
+    /// So a point's cell is the same to the last bit in every triangulation
+    /// that holds its star: cells computed in parts, in blocks or in one
+    /// piece agree exactly.
+    pub fn visit(
+        &self,
+        i: u32,
+        s: &mut Scratch,
+        mut on_facet: impl FnMut(u32, f64),
+    ) -> StarSummary {
         if self.dt.is_hidden(i) {
+            // No cell, and nothing any other point could change.
             s.edges.clear();
             s.centres.clear();
-            return StarSummary::hidden();
+            return StarSummary {
+                volume: Some(0.0),
+                sphere_lo: [f64::INFINITY; 3],
+                sphere_hi: [f64::NEG_INFINITY; 3],
+            };
         }
-        self.gather_star(i, s);
-        let (lo, hi) = self.star_extent(i, s);
-        s.sums.clear();
-        s.sums.resize(s.edges.len(), Sum::Exact(0));
-        for t in 0..s.star.len() {
-            let cell = s.star[t];
-            if !cell.finite {
-                for w in cell.others.into_iter().filter(|&w| w != INFINITE) {
-                    s.sums[s.edge_of[w as usize] as usize] = Sum::Open;
-                }
-                continue;
-            }
-            let terms = self.tet_terms(cell.cell, cell.centre);
-            let at = terms
-                .vertices
-                .iter()
-                .position(|&w| w == i)
-                .expect("i in its star");
-            for (k, &w) in terms.vertices.iter().enumerate().filter(|e| e.0 != at) {
-                let e = edge_index(at.min(k), at.max(k));
-                s.sums[s.edge_of[w as usize] as usize].add(terms.term(e));
-            }
-        }
-        s.facets.clear();
-        let mut longest: f64 = 0.0;
-        let mut bounded = true;
-        for e in 0..s.edges.len() {
-            let (j, first) = s.edges[e];
-            let start = s.star[first as usize].cell;
-            let (height, facet) = self.facet(i, j, s.sums[e], || start);
-            longest = longest.max(height);
-            bounded &= s.sums[e] != Sum::Open;
-            s.facets.extend(facet);
-        }
-        let volume = self.finish(i, s, bounded, longest, true, on_facet);
-        StarSummary {
-            volume: bounded.then_some(volume),
-            sphere_lo: lo,
-            sphere_hi: hi,
-        }
-    }
-
-    /// The extent of the spheres of `i`'s star (see [`StarSummary`]), after
-    /// [`gather_star`](Self::gather_star); the centres go to `s.centres`.
-    fn star_extent(&self, i: u32, s: &mut Scratch) -> (Vec3, Vec3) {
-        let mut lo = [f64::INFINITY; 3];
-        let mut hi = [f64::NEG_INFINITY; 3];
-        for cell in s.star.iter().filter(|c| c.finite) {
-            self.widen(i, &cell.centre, &mut lo, &mut hi);
-            s.centres.push(cell.centre);
-        }
-        (lo, hi)
-    }
-
-    /// Widens the extent (lo, hi) by the sphere about the centre `c` of a
-    /// cell around `i`: the one within which another point could cut the
-    /// cell (with weights, a point q cuts the cell at a vertex c of power
-    /// pi_c = |c - p_i|^2 - w_i only within sqrt(pi_c + w_q) of it, so the
-    /// radii take the largest weight).
-    #[inline]
-    pub(crate) fn widen(&self, i: u32, c: &Vec3, lo: &mut Vec3, hi: &mut Vec3) {
+        let pi = self.dt.point(i);
+        // With weights, a point q can cut the cell at a vertex c of power
+        // pi_c = |c - p_i|^2 - w_i only within sqrt(pi_c + w_q) of it: the
+        // spheres' radii take the largest weight.
         let reach = match self.dt.weights() {
             Some(w) => self.heaviest - w[i as usize],
             None => 0.0,
         };
-        let r = (norm2(&sub(c, self.dt.point(i))) + reach).sqrt();
-        for k in 0..3 {
-            lo[k] = lo[k].min(c[k] - r);
-            hi[k] = hi[k].max(c[k] + r);
-        }
-    }
-
-    /// The length of the edge (i, j) and, when it has one, its facet as
-    /// (j, area, twice the facet's signed distance from p_i), from the sum
-    /// of its terms; `start` gives a cell around the edge, needed only when
-    /// the area is decided exactly or fanned from the ring.
-    pub(crate) fn facet(
-        &self,
-        i: u32,
-        j: u32,
-        sum: Sum,
-        start: impl Fn() -> u32,
-    ) -> (f64, Option<(u32, f64, f64)>) {
-        let (pi, pj) = (self.dt.point(i), self.dt.point(j));
-        let length2 = norm2(&sub(pj, pi));
-        let height = length2.sqrt();
-        // Twice the facet's signed distance from p_i.
-        let lever = match self.dt.weights() {
-            Some(w) => height + (w[i as usize] - w[j as usize]) / height,
-            None => height,
-        };
-        let area = match (sum, unit_exponent(length2)) {
-            (Sum::Open, _) => return (height, Some((j, f64::INFINITY, lever))),
-            (Sum::Exact(total), Some(e)) => area_of(total, e, height),
-            _ => {
-                let start = start();
-                let (mut links, mut centres) = (Vec::new(), Vec::new());
-                self.ring(i, j, start, |c, _, a, _| {
-                    links.push(a);
-                    centres.push(self.tet_centre(c));
-                });
-                self.ring_area(pi, pj, &links, &centres)
-            }
-        };
-        let kept = if self.zero_below > 0.0 {
-            area > self.zero_below * length2
-        } else {
-            area > EXACT_CHECK_BELOW * length2 || self.facet_has_area(i, j, start())
-        };
-        (height, kept.then_some((j, area, lever)))
-    }
-
-    /// Sorts the facets in `s.facets` into the canonical order, calls
-    /// `on_facet` on each and returns the volume (meaningless when not
-    /// `bounded`): pyramids over the facets, or for a small Laguerre cell
-    /// the exact volume (which needs the star, gathered here unless
-    /// `gathered`).
-    pub(crate) fn finish(
-        &self,
-        i: u32,
-        s: &mut Scratch,
-        bounded: bool,
-        longest: f64,
-        gathered: bool,
-        mut on_facet: impl FnMut(u32, f64),
-    ) -> f64 {
-        // The facets by name (a primitive sort), then images of one point
-        // by coordinates (tiny periodic boxes only).
-        s.order.clear();
-        s.order.extend(
-            s.facets
-                .iter()
-                .enumerate()
-                .map(|(k, f)| (u64::from(self.name(f.0)) << 32) | k as u64),
-        );
-        s.order.sort_unstable();
-        if s.order.windows(2).any(|w| w[0] >> 32 == w[1] >> 32) {
-            let facets = &s.facets;
-            s.order.sort_by(|&x, &y| {
-                self.order(facets[x as u32 as usize].0, facets[y as u32 as usize].0)
-            });
-        }
-        let mut volume = 0.0;
-        for &k in &s.order {
-            let (j, area, lever) = s.facets[k as u32 as usize];
-            on_facet(self.name(j), area);
-            // Pyramid: area x height (lever / 2) / 3.
-            volume += area * lever / 6.0;
-        }
-        if bounded
-            && self.dt.weights().is_some()
-            && volume < LAGUERRE_EXACT_BELOW * longest * longest * longest
-        {
-            if !gathered {
-                self.gather_star(i, s);
-            }
-            volume = self.exact_volume(i, s);
-        }
-        volume
-    }
-
-    /// The terms of finite cell `c` whose centre is `centre`.
-    pub(crate) fn tet_terms(&self, c: u32, centre: Vec3) -> TetTerms {
-        let (v, even) = self.canonical_with_parity(c);
-        let weight = |w: u32| self.dt.weights().map_or(0.0, |x| x[w as usize]);
-        TetTerms::new(v, even, v.map(|w| *self.dt.point(w)), v.map(weight), centre)
-    }
-
-    /// A cell around the edge (i, j): found in the star of `i`, breadth
-    /// first from its recorded cell (for the few facets decided exactly).
-    pub(crate) fn edge_cell(&self, i: u32, j: u32) -> u32 {
-        let mesh = self.dt.mesh();
-        let mut queue = vec![self.dt.vertex_cell(i)];
-        let mut k = 0;
-        while k < queue.len() {
-            let c = queue[k];
-            let v = mesh.vertices(c);
-            if v.contains(&j) {
-                return c;
-            }
-            for f in (0..4).filter(|&f| v[f] != i) {
-                let next = mesh.neighbour(c, f);
-                if !queue.contains(&next) {
-                    queue.push(next);
-                }
-            }
-            k += 1;
-        }
-        panic!("{i} and {j} share no cell")
-    }
-
-    /// The old walk, kept as the reference the one-pass cells are tested
-    /// against: the ring of cells around each edge (i, j) walked in the
-    /// gathered star, its centres fanned from the edge midpoint in the
-    /// canonical order ([`ring_area`](Self::ring_area)).
-    #[cfg(test)]
-    pub(crate) fn star_walk(
-        &self,
-        i: u32,
-        s: &mut Scratch,
-        on_facet: impl FnMut(u32, f64),
-    ) -> StarSummary {
-        if self.dt.is_hidden(i) {
-            s.edges.clear();
-            s.centres.clear();
-            return StarSummary::hidden();
-        }
-        let pi = self.dt.point(i);
         self.gather_star(i, s);
-        let (lo, hi) = self.star_extent(i, s);
         s.facets.clear();
         let mut bounded = true;
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for cell in s.star.iter().filter(|c| c.finite) {
+            let centre = cell.centre;
+            let r = (norm2(&sub(&centre, pi)) + reach).sqrt();
+            for k in 0..3 {
+                lo[k] = lo[k].min(centre[k] - r);
+                hi[k] = hi[k].max(centre[k] + r);
+            }
+            s.centres.push(centre);
+        }
         let mut longest: f64 = 0.0;
         for e in 0..s.edges.len() {
             let (j, first) = s.edges[e];
@@ -596,6 +388,7 @@ impl<'a> Voronoi3<'a> {
             let pj = self.dt.point(j);
             let height = norm2(&sub(pj, pi)).sqrt();
             longest = longest.max(height);
+            // Twice the facet's signed distance from p_i.
             let lever = match self.dt.weights() {
                 Some(w) => height + (w[i as usize] - w[j as usize]) / height,
                 None => height,
@@ -617,7 +410,35 @@ impl<'a> Voronoi3<'a> {
                 s.facets.push((j, area, lever));
             }
         }
-        let volume = self.finish(i, s, bounded, longest, true, on_facet);
+        // The facets by name (a primitive sort), then images of one point
+        // by coordinates (tiny periodic boxes only).
+        s.order.clear();
+        s.order.extend(
+            s.facets
+                .iter()
+                .enumerate()
+                .map(|(k, f)| (u64::from(self.name(f.0)) << 32) | k as u64),
+        );
+        s.order.sort_unstable();
+        if s.order.windows(2).any(|w| w[0] >> 32 == w[1] >> 32) {
+            let facets = &s.facets;
+            s.order.sort_by(|&x, &y| {
+                self.order(facets[x as u32 as usize].0, facets[y as u32 as usize].0)
+            });
+        }
+        let mut volume = 0.0;
+        for &k in &s.order {
+            let (j, area, lever) = s.facets[k as u32 as usize];
+            on_facet(self.name(j), area);
+            // Pyramid: area x height (lever / 2) / 3.
+            volume += area * lever / 6.0;
+        }
+        if bounded
+            && self.dt.weights().is_some()
+            && volume < LAGUERRE_EXACT_BELOW * longest * longest * longest
+        {
+            volume = self.exact_volume(i, s);
+        }
         StarSummary {
             volume: bounded.then_some(volume),
             sphere_lo: lo,
@@ -664,22 +485,6 @@ impl<'a> Voronoi3<'a> {
             .map(move |c| (*c, norm2(&sub(c, pi)).sqrt()))
     }
 
-    /// The circumspheres (centre, radius) of the finite cells around `i`,
-    /// its star gathered now (of a Delaunay triangulation, as
-    /// [`star_spheres`](Self::star_spheres)).
-    pub(crate) fn spheres_around<'s>(
-        &'s self,
-        i: u32,
-        s: &'s mut Scratch,
-    ) -> impl Iterator<Item = (Vec3, f64)> + 's {
-        s.centres.clear();
-        if !self.dt.is_hidden(i) {
-            self.gather_star(i, s);
-            self.star_extent(i, s);
-        }
-        self.star_spheres(i, s)
-    }
-
     /// Empties the scratch for the star of `i` and gathers it: its cells
     /// (from the cell recorded for `i`, across the faces that hold `i`),
     /// their circumcentres, and the neighbours of `i` in the order found.
@@ -687,7 +492,6 @@ impl<'a> Voronoi3<'a> {
         let n = self.dt.points().len();
         if s.seen.len() < n {
             s.seen.resize(n, 0);
-            s.edge_of.resize(n, 0);
         }
         s.stamp = s.stamp.wrapping_add(1);
         if s.stamp == 0 {
@@ -761,44 +565,28 @@ impl<'a> Voronoi3<'a> {
         let mask = s.recent.len() - 1;
         let entry = &mut s.recent[c as usize & mask];
         if entry.0 != c {
-            *entry = (c, self.tet_centre(c));
+            let v = self.canonical_vertices(c);
+            let q = v.map(|w| self.dt.point(w));
+            let centre = match self.dt.weights() {
+                Some(weights) => orthocentre(q, v.map(|w| weights[w as usize])),
+                None => circumcentre(q[0], q[1], q[2], q[3]),
+            };
+            *entry = (c, centre);
         }
         entry.1
-    }
-
-    /// The circumcentre (orthocentre) of finite cell `c`, from its vertices
-    /// in the canonical order.
-    #[inline]
-    pub(crate) fn tet_centre(&self, c: u32) -> Vec3 {
-        let v = self.canonical_vertices(c);
-        let q = v.map(|w| self.dt.point(w));
-        match self.dt.weights() {
-            Some(weights) => orthocentre(q, v.map(|w| weights[w as usize])),
-            None => circumcentre(q[0], q[1], q[2], q[3]),
-        }
     }
 
     /// The vertices of cell `c` in the canonical order: the rounding of its
     /// centre then does not depend on the order the cell lists them in.
     #[inline(always)]
     fn canonical_vertices(&self, c: u32) -> [u32; 4] {
-        self.canonical_with_parity(c).0
-    }
-
-    /// [`canonical_vertices`](Self::canonical_vertices), and whether they
-    /// are an even permutation of the cell's own order (so positively
-    /// oriented, as every finite cell is).
-    #[inline(always)]
-    pub(crate) fn canonical_with_parity(&self, c: u32) -> ([u32; 4], bool) {
         let mut v = self.dt.mesh().vertices(c);
-        let mut even = true;
         for (a, b) in [(0, 1), (2, 3), (0, 2), (1, 3), (1, 2)] {
             if self.before(v[b], v[a]) {
                 v.swap(a, b);
-                even = !even;
             }
         }
-        (v, even)
+        v
     }
 
     /// The cells around the finite edge (i, j) of a bounded cell in the

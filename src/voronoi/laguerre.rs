@@ -243,13 +243,10 @@ mod tests {
             a.sort_by(|x, y| x.partial_cmp(y).unwrap());
             b.sort_by(|x, y| x.partial_cmp(y).unwrap());
             assert_eq!(a.len(), b.len(), "{i}");
-            // An area is accurate to some ulps of |d|^2 (here 1e-2 or
-            // more), not of itself: the images round otherwise than the
-            // tiling's copies.
             for (x, y) in a.iter().zip(&b) {
                 assert!(
-                    x.0 == y.0 && (x.1 - y.1).abs() <= 1e-12 * y.1.max(1e-4),
-                    "{i}: {a:?} {b:?}"
+                    x.0 == y.0 && (x.1 - y.1).abs() <= 1e-12 * y.1.max(1e-6),
+                    "{i}"
                 );
             }
         }

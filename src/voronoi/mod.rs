@@ -5,13 +5,11 @@
 
 pub mod cells;
 pub mod compute;
-mod facet_terms;
 pub mod laguerre;
 mod packed;
 pub mod parts;
 pub mod periodic;
 pub mod planar;
-mod sweep;
 pub mod table;
 pub mod triclinic;
 pub mod tuning;

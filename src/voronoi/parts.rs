@@ -408,7 +408,7 @@ impl Part<'_> {
                 let (present, names) = (&self.present, &self.names);
                 // Refused with the left-out points in (or, to the slack, on)
                 // a sphere of the star.
-                let reject = |i: u32, star: &StarSummary, scratch: &mut Scratch| {
+                let reject = |i: u32, star: &StarSummary, scratch: &Scratch| {
                     // Most stars' spheres are far from every left-out box.
                     let near = |m: &Aabb| {
                         (0..3).all(|k| {
@@ -421,7 +421,7 @@ impl Part<'_> {
                     }
                     let mut inside = Vec::new();
                     let own = weight(names[i as usize]);
-                    for (c, r) in voronoi.spheres_around(i, scratch) {
+                    for (c, r) in voronoi.star_spheres(i, scratch) {
                         let power = r * r - own;
                         let radius = |w: f64| (power + w).max(0.0).sqrt();
                         let farthest = radius(heaviest);
@@ -445,7 +445,7 @@ impl Part<'_> {
                     }
                     (!inside.is_empty()).then_some(inside)
                 };
-                pieces(&voronoi, &pending, keep, true, reject)
+                pieces(&voronoi, &pending, keep, reject)
             };
             all.extend(made);
             if failed.is_empty() {

@@ -395,7 +395,7 @@ fn part_cells(
         // Each pending cell, when complete (its stars' spheres inside the
         // padded box or one fully populated region), computed in parallel;
         // otherwise the extent of its spheres.
-        let reject = |_: u32, s: &StarSummary, _: &mut Scratch| {
+        let reject = |_: u32, s: &StarSummary, _: &Scratch| {
             if s.volume.is_none() {
                 // Images do not surround the point yet: widen everywhere.
                 return Some([[f64::NEG_INFINITY; 3], [f64::INFINITY; 3]]);
@@ -407,7 +407,7 @@ fn part_cells(
             let complete = inside(&padded_now) || regions.iter().any(inside);
             (!complete).then_some([s.sphere_lo, s.sphere_hi])
         };
-        let (made, left) = pieces(&voronoi, &pending, keep, true, reject);
+        let (made, left) = pieces(&voronoi, &pending, keep, reject);
         done.extend(made);
         let (still, failed): (Vec<u32>, Vec<Aabb>) = left.into_iter().unzip();
         pending = still;

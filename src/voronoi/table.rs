@@ -4,7 +4,6 @@
 
 use super::cells::{Cell, Facet, Scratch, StarSummary, Voronoi3};
 use super::packed::Packed;
-use super::sweep::Sweep;
 use crate::delaunay::mesh::prefetch;
 use crate::voronoi::tuning::PIECE;
 use rayon::prelude::*;
@@ -42,26 +41,20 @@ pub struct CellTable {
     keep: Keep,
 }
 
-/// The cells of the vertices `which` of `voronoi`'s triangulation, named
-/// as `voronoi` names them, from one pass over its cells ([`Sweep`]), the
-/// extents of their spheres with `spheres`; pieces of them in parallel, in
-/// the order of `which`, which should keep neighbours close (vertices
-/// numbered along a Hilbert curve in index order). `reject(i, summary,
-/// scratch)` may refuse a cell (see [`Voronoi3::spheres_around`]): the cell
-/// is left out, and its vertex returned with the refusal.
+/// The cells of the vertices `which` of `voronoi`'s triangulation, in
+/// parallel, named as `voronoi` names them. They are
+/// computed in the order of `which`, which should keep neighbours close
+/// (neighbouring stars share the cache): vertices numbered along a Hilbert
+/// curve in index order, others as `Voronoi3::each_local` orders them.
+/// `reject(i, summary, scratch)` may refuse a cell (the scratch holds
+/// its star, see [`Voronoi3::star_spheres`]): the cell is left out, and its
+/// vertex returned with the refusal.
 pub(crate) fn pieces<F: Send>(
     voronoi: &Voronoi3,
     which: &[u32],
     keep: Keep,
-    spheres: bool,
-    reject: impl Fn(u32, &StarSummary, &mut Scratch) -> Option<F> + Sync,
+    reject: impl Fn(u32, &StarSummary, &Scratch) -> Option<F> + Sync,
 ) -> (Vec<Piece>, Vec<(u32, F)>) {
-    let mut wanted = vec![false; voronoi.triangulation().points().len()];
-    for &i in which {
-        wanted[i as usize] = true;
-    }
-    let sweep = Sweep::new(voronoi, &wanted, spheres);
-    drop(wanted);
     let scratches = Scratch::per_thread();
     let done: Vec<(Piece, Vec<(u32, F)>)> = which
         .par_chunks(PIECE)
@@ -93,7 +86,7 @@ pub(crate) fn pieces<F: Send>(
                 let start = neighbours.len();
                 areas.clear();
                 let mut count = 0;
-                let summary = sweep.visit(i, scratch, |j, area| {
+                let summary = voronoi.visit(i, scratch, |j, area| {
                     count += 1;
                     if keep != Keep::Counts {
                         neighbours.push(j);
@@ -190,8 +183,9 @@ impl CellTable {
     pub fn new(voronoi: &Voronoi3, keep: Keep) -> CellTable {
         let dt = voronoi.triangulation();
         let n = dt.points().len();
-        let all: Vec<u32> = (0..n as u32).collect();
-        let (pieces, _) = pieces(voronoi, &all, keep, false, |_, _, _| None::<()>);
+        let mut all: Vec<u32> = (0..n as u32).collect();
+        all.sort_unstable_by_key(|&i| dt.vertex_cell(i));
+        let (pieces, _) = pieces(voronoi, &all, keep, |_, _, _| None::<()>);
         CellTable::from_pieces(n, pieces, keep)
     }
 

@@ -237,3 +237,20 @@ fn an_xyz_count_near_the_largest_integer_is_an_error() {
     );
     assert!(sample::read_sample(&path).is_err());
 }
+
+/// Regression: a block header claiming 2^32 blocks listed every missing one.
+#[test]
+fn a_block_count_near_the_largest_integer_is_an_error() {
+    let dir = common::fresh_dir("fuzz-block-count");
+    let block = write(
+        &dir,
+        "b.txt",
+        b"# vorocage voronoi: block 1 of 4294967296: 1 of the 1 cells of p.txt\n# index volume neighbours\n0 0.5 14\n",
+    );
+    let e = merge_blocks(&[block], &mut std::io::sink()).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("missing of the 4294967296 blocks: 2, 3,"),
+        "{e}"
+    );
+}

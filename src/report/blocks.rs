@@ -38,7 +38,7 @@ pub enum BlockError {
     },
     #[error(
         "missing of the {count} blocks: {} (given: {})",
-        list(missing),
+        list_missing(missing),
         list(given)
     )]
     Missing {
@@ -91,9 +91,22 @@ pub enum RowProblem {
     MixedFormats,
 }
 
+/// The most missing blocks a message lists.
+const MISSING_LISTED: usize = 20;
+
 fn list(indices: &[usize]) -> String {
     let text: Vec<String> = indices.iter().map(|k| k.to_string()).collect();
     text.join(", ")
+}
+
+/// The missing blocks, "..." when there may be more than are listed.
+fn list_missing(indices: &[usize]) -> String {
+    let more = if indices.len() == MISSING_LISTED {
+        ", ..."
+    } else {
+        ""
+    };
+    format!("{}{more}", list(indices))
 }
 
 /// What a block's header says.
@@ -158,7 +171,12 @@ pub fn merge_blocks(paths: &[PathBuf], out: &mut dyn Write) -> Result<(), BlockE
         }
     }
     let given: Vec<usize> = blocks.iter().map(|b| b.header.index).collect();
-    let missing: Vec<usize> = (1..=count).filter(|k| !given.contains(k)).collect();
+    // Listed up to a few (a header may claim any count): never more than
+    // the given blocks and the list are looked at.
+    let missing: Vec<usize> = (1..=count)
+        .filter(|k| given.binary_search(k).is_err())
+        .take(MISSING_LISTED)
+        .collect();
     if !missing.is_empty() {
         return Err(BlockError::Missing {
             count,

@@ -331,7 +331,10 @@ pub struct Packing {
     /// Largest overlap left, relative to the pair's contact distance.
     pub max_overlap: f64,
     pub positions: Vec<Vec3>,
+    /// The volume fraction against the diameter: every relaxed state
+    /// (halving), every balanced one and the last (from above).
     pub curve: Vec<CurvePoint>,
+    /// Growth steps (halving) or states minimised (from above).
     pub growth_steps: u64,
     /// FIRE iterations over all relaxations.
     pub iterations: u64,

@@ -275,3 +275,54 @@ fn the_analysis_gives_every_sphere_its_shape() {
         points.len() as u64
     );
 }
+
+/// Rock salt of diameters 0.8 and 1.2 on Laguerre cells: the small
+/// spheres' cells are cubes of side 0.8 (radical planes, not bisectors),
+/// W0^{2,0} = V a^2 / 12 I; every cell has cubic symmetry (beta 1). The
+/// per-sphere table gives the eigenvalues in the file's units (length^2,
+/// length^5).
+#[test]
+fn laguerre_cells_and_the_per_sphere_units() {
+    let n = 4;
+    let points: Vec<V> = (0..n * n * n)
+        .map(|k| [k % n, (k / n) % n, k / (n * n)].map(|x| x as f64))
+        .collect();
+    let small = |p: &V| ((p[0] + p[1] + p[2]) as usize).is_multiple_of(2);
+    let sizes: Vec<f64> = points
+        .iter()
+        .map(|p| if small(p) { 0.8 } else { 1.2 })
+        .collect();
+    let spheres = Spheres {
+        positions: &points,
+        sizes: &sizes,
+        cells: CellKind::Laguerre,
+    };
+    let (s, each) =
+        analyse_spheres(&spheres, &Boundary::Box([n as f64; 3]), 1e-9, 2.0, None).unwrap();
+    for (i, p) in points.iter().enumerate() {
+        assert!((each.beta_surface[i].unwrap() - 1.0).abs() < 1e-12);
+        assert!((each.beta_volume[i].unwrap() - 1.0).abs() < 1e-12);
+        if small(p) {
+            let e = each.volume_eigenvalues[i].unwrap();
+            let cube = 0.512 * 0.64 / 12.0;
+            assert!(e.iter().all(|x| (x - cube).abs() < 1e-14), "{e:?}");
+        }
+    }
+    // No k-Gamma law for unequal spheres.
+    assert!(s.all.k_gamma.is_none() && s.reduced_volumes.is_none());
+    // Simple cubic of spacing 1 read from a file in units of 2: the
+    // unit cube's W1^{0,2} = 2/3 I and W0^{2,0} = I / 12, times 2^2 and 2^5.
+    let cubic = Cubic::Simple.block(3, 1.0);
+    let spheres = Spheres {
+        positions: &cubic,
+        sizes: &[],
+        cells: CellKind::Voronoi,
+    };
+    let (_, each) = analyse_spheres(&spheres, &Boundary::Box([3.0; 3]), 1e-9, 2.0, None).unwrap();
+    let file: Vec<V> = cubic.iter().map(|p| p.map(|x| 2.0 * x)).collect();
+    let table = vorocage::report::spheres::per_sphere_json(&file, 2.0, &each);
+    let at = |name: &str| table[name][0].as_f64().unwrap();
+    assert!((at("surface_eigenvalue_1") - 4.0 * 2.0 / 3.0).abs() < 1e-12);
+    assert!((at("volume_eigenvalue_3") - 32.0 / 12.0).abs() < 1e-12);
+    assert!((at("beta_volume") - 1.0).abs() < 1e-12);
+}

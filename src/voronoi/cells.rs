@@ -365,7 +365,7 @@ impl<'a> Voronoi3<'a> {
                 }
                 continue;
             }
-            let terms = self.tet_terms(cell.cell, cell.centre);
+            let terms = self.tet_terms(cell.cell);
             let at = terms
                 .vertices
                 .iter()
@@ -514,11 +514,16 @@ impl<'a> Voronoi3<'a> {
         volume
     }
 
-    /// The terms of finite cell `c` whose centre is `centre`.
-    pub(crate) fn tet_terms(&self, c: u32, centre: Vec3) -> TetTerms {
+    /// The terms of finite cell `c`.
+    pub(crate) fn tet_terms(&self, c: u32) -> TetTerms {
         let (v, even) = self.canonical_with_parity(c);
-        let weight = |w: u32| self.dt.weights().map_or(0.0, |x| x[w as usize]);
-        TetTerms::new(v, even, v.map(|w| *self.dt.point(w)), v.map(weight), centre)
+        let points = v.map(|w| *self.dt.point(w));
+        let weights = match self.dt.weights() {
+            Some(x) => v.map(|w| x[w as usize]),
+            None => [0.0; 4],
+        };
+        let centre = self.centre_of(&points, &weights);
+        TetTerms::new(v, even, points, weights, centre)
     }
 
     /// A cell around the edge (i, j): found in the star of `i`, breadth
@@ -771,10 +776,21 @@ impl<'a> Voronoi3<'a> {
     #[inline]
     pub(crate) fn tet_centre(&self, c: u32) -> Vec3 {
         let v = self.canonical_vertices(c);
-        let q = v.map(|w| self.dt.point(w));
+        let points = v.map(|w| *self.dt.point(w));
+        let weights = match self.dt.weights() {
+            Some(x) => v.map(|w| x[w as usize]),
+            None => [0.0; 4],
+        };
+        self.centre_of(&points, &weights)
+    }
+
+    /// The circumcentre (with weights, orthocentre) of the points of a
+    /// cell in the canonical order.
+    #[inline]
+    fn centre_of(&self, q: &[Vec3; 4], weights: &[f64; 4]) -> Vec3 {
         match self.dt.weights() {
-            Some(weights) => orthocentre(q, v.map(|w| weights[w as usize])),
-            None => circumcentre(q[0], q[1], q[2], q[3]),
+            Some(_) => orthocentre([&q[0], &q[1], &q[2], &q[3]], *weights),
+            None => circumcentre(&q[0], &q[1], &q[2], &q[3]),
         }
     }
 
@@ -791,10 +807,16 @@ impl<'a> Voronoi3<'a> {
     #[inline(always)]
     pub(crate) fn canonical_with_parity(&self, c: u32) -> ([u32; 4], bool) {
         let mut v = self.dt.mesh().vertices(c);
+        // `before`, with each name looked up once.
+        let mut names = v.map(|w| self.name(w));
         let mut even = true;
         for (a, b) in [(0, 1), (2, 3), (0, 2), (1, 3), (1, 2)] {
-            if self.before(v[b], v[a]) {
+            let swap = names[b] < names[a]
+                || (names[b] == names[a]
+                    && lexicographic_less(self.dt.point(v[b]), self.dt.point(v[a])));
+            if swap {
                 v.swap(a, b);
+                names.swap(a, b);
                 even = !even;
             }
         }

@@ -40,6 +40,20 @@ pub(crate) struct Sweep<'v, 'a> {
 /// A facet with none.
 const NO_FACET: f64 = -1.0;
 
+/// The edges of a cell by the positions of their ends, those without the
+/// last (the infinite vertex's slot in an infinite cell) first.
+const PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (1, 2), (0, 3), (1, 3), (2, 3)];
+
+/// Calls `each(u, w)` for each finite edge of a cell with vertices `v`,
+/// u < w.
+#[inline(always)]
+fn finite_edges(v: [u32; 4], mut each: impl FnMut(u32, u32)) {
+    let pairs = if v[3] == INFINITE { 3 } else { 6 };
+    for &(a, b) in &PAIRS[..pairs] {
+        each(v[a].min(v[b]), v[a].max(v[b]));
+    }
+}
+
 impl<'v, 'a> Sweep<'v, 'a> {
     /// The facets of every edge with an end in `wanted` (a flag per
     /// vertex), and with `spheres` the extents of the wanted vertices'
@@ -49,24 +63,15 @@ impl<'v, 'a> Sweep<'v, 'a> {
         let mesh = dt.mesh();
         let n = dt.points().len();
         let wants = |u: u32, v: u32| wanted[u as usize] || wanted[v as usize];
-        // The finite edges of a live cell, each once, by index order.
-        let edges_of = |c: u32, each: &mut dyn FnMut(u32, u32)| {
-            let v = mesh.vertices(c);
-            let finite = if v[3] == INFINITE { 3 } else { 4 };
-            for a in 0..finite {
-                for b in a + 1..finite {
-                    let (u, w) = (v[a].min(v[b]), v[a].max(v[b]));
-                    if wants(u, w) {
-                        each(u, w);
-                    }
-                }
-            }
-        };
         let live = || (0..mesh.capacity() as u32).filter(|&c| mesh.is_alive(c));
         // Rows with repeats (an edge once per cell around it), then without.
         let mut starts = vec![0u32; n + 1];
         for c in live() {
-            edges_of(c, &mut |u, _| starts[u as usize + 1] += 1);
+            finite_edges(mesh.vertices(c), |u, w| {
+                if wants(u, w) {
+                    starts[u as usize + 1] += 1;
+                }
+            });
         }
         for u in 0..n {
             starts[u + 1] += starts[u];
@@ -74,9 +79,11 @@ impl<'v, 'a> Sweep<'v, 'a> {
         let mut upper = vec![0u32; starts[n] as usize];
         let mut next = starts.clone();
         for c in live() {
-            edges_of(c, &mut |u, w| {
-                upper[next[u as usize] as usize] = w;
-                next[u as usize] += 1;
+            finite_edges(mesh.vertices(c), |u, w| {
+                if wants(u, w) {
+                    upper[next[u as usize] as usize] = w;
+                    next[u as usize] += 1;
+                }
             });
         }
         let mut seen = next;
@@ -113,13 +120,17 @@ impl<'v, 'a> Sweep<'v, 'a> {
                 for &w in &v[..3] {
                     unbounded[w as usize] = true;
                 }
-                edges_of(c, &mut |u, w| sums[slot(u, w)] = Sum::Open);
+                finite_edges(v, |u, w| {
+                    if wants(u, w) {
+                        sums[slot(u, w)] = Sum::Open;
+                    }
+                });
                 continue;
             }
             if !v.iter().any(|&w| wanted[w as usize]) {
                 continue;
             }
-            let terms = voronoi.tet_terms(c, voronoi.tet_centre(c));
+            let terms = voronoi.tet_terms(c);
             let w = terms.vertices;
             for e in 0..6 {
                 let (a, b) = edge_ends(e);
@@ -258,10 +269,10 @@ mod tests {
     /// and, unnamed, as a table: the same to the bit) against the star
     /// walk: volumes to 1e-13, the same neighbours in the same order, the
     /// same spheres, and areas to 1e-12 of the larger of the area and the
-    /// edge's square; to 1e-9 in a star with a sphere wider than 10 edge
-    /// lengths (flat cells at a hull, whose centres lie far out: the fans
-    /// of a facet around them cancel beyond 1e-12 either way). Returns how
-    /// many cells are bounded.
+    /// edge's square, plus 64 eps of the square of the star's widest
+    /// sphere (flat cells at a hull have centres far out, and both sums of
+    /// a facet around them round to some eps of their squared distance).
+    /// Returns how many cells are bounded.
     fn agrees(voronoi: &Voronoi3, which: &[u32]) -> usize {
         let dt = voronoi.triangulation();
         let mut wanted = vec![false; dt.points().len()];

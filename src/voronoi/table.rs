@@ -6,7 +6,7 @@ use super::cells::{Cell, Facet, Scratch, StarSummary, Voronoi3};
 use super::packed::Packed;
 use super::sweep::Sweep;
 use crate::delaunay::mesh::prefetch;
-use crate::voronoi::tuning::PIECE;
+use crate::voronoi::tuning::{PIECE, STARS_BELOW};
 use rayon::prelude::*;
 
 /// What a table of cells keeps besides the volumes.
@@ -43,12 +43,14 @@ pub struct CellTable {
 }
 
 /// The cells of the vertices `which` of `voronoi`'s triangulation, named
-/// as `voronoi` names them, from one pass over its cells ([`Sweep`]), the
-/// extents of their spheres with `spheres`; pieces of them in parallel, in
-/// the order of `which`, which should keep neighbours close (vertices
-/// numbered along a Hilbert curve in index order). `reject(i, summary,
-/// scratch)` may refuse a cell (see [`Voronoi3::spheres_around`]): the cell
-/// is left out, and its vertex returned with the refusal.
+/// as `voronoi` names them: from one pass over its cells ([`Sweep`], the
+/// extents of their spheres with `spheres`), or for a few vertices (the
+/// cells a part computes again) star by star ([`Voronoi3::visit`], the same
+/// cells to the bit). Pieces of them are made in parallel, in the order of
+/// `which`, which should keep neighbours close (vertices numbered along a
+/// Hilbert curve in index order). `reject(i, summary, scratch)` may refuse
+/// a cell (see [`Voronoi3::spheres_around`]): the cell is left out, and
+/// its vertex returned with the refusal.
 pub(crate) fn pieces<F: Send>(
     voronoi: &Voronoi3,
     which: &[u32],
@@ -56,12 +58,14 @@ pub(crate) fn pieces<F: Send>(
     spheres: bool,
     reject: impl Fn(u32, &StarSummary, &mut Scratch) -> Option<F> + Sync,
 ) -> (Vec<Piece>, Vec<(u32, F)>) {
-    let mut wanted = vec![false; voronoi.triangulation().points().len()];
-    for &i in which {
-        wanted[i as usize] = true;
-    }
-    let sweep = Sweep::new(voronoi, &wanted, spheres);
-    drop(wanted);
+    let n = voronoi.triangulation().points().len();
+    let sweep = (which.len() * STARS_BELOW >= n).then(|| {
+        let mut wanted = vec![false; n];
+        for &i in which {
+            wanted[i as usize] = true;
+        }
+        Sweep::new(voronoi, &wanted, spheres)
+    });
     let scratches = Scratch::per_thread();
     let done: Vec<(Piece, Vec<(u32, F)>)> = which
         .par_chunks(PIECE)
@@ -93,7 +97,7 @@ pub(crate) fn pieces<F: Send>(
                 let start = neighbours.len();
                 areas.clear();
                 let mut count = 0;
-                let summary = sweep.visit(i, scratch, |j, area| {
+                let on_facet = |j, area| {
                     count += 1;
                     if keep != Keep::Counts {
                         neighbours.push(j);
@@ -101,7 +105,11 @@ pub(crate) fn pieces<F: Send>(
                     if keep == Keep::Areas {
                         areas.push(area);
                     }
-                });
+                };
+                let summary = match &sweep {
+                    Some(sweep) => sweep.visit(i, scratch, on_facet),
+                    None => voronoi.visit(i, scratch, on_facet),
+                };
                 if let Some(why) = reject(i, &summary, scratch) {
                     neighbours.truncate(start);
                     left.push((i, why));

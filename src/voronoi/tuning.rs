@@ -92,5 +92,14 @@ pub const LOCAL_ROUNDS: usize = 3;
 /// the open case decides.
 pub const ROUNDED_GHOST_AREA: f64 = 1e-11;
 
+/// Cells are computed star by star instead of in one pass over all cells
+/// when fewer than one vertex in this many is asked for (the few cells a
+/// part computes again after adding points; the same cells to the bit
+/// either way). The pass lays out every edge of the mesh whatever it is
+/// asked for, some 2000 instructions a point; a star computes the terms of
+/// its 27 cells for one vertex where the pass shares them among four, about
+/// 20,000 instructions more a vertex.
+pub const STARS_BELOW: usize = 16;
+
 /// Vertices computed per parallel task.
 pub const PIECE: usize = 4096;

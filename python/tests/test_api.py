@@ -171,7 +171,10 @@ def test_bad_input_raises_the_right_error():
     with pytest.raises(ValueError, match="volume fraction"):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            vorocage.analyze(good, box=1.0, diameters=0.9)
+            # A box wide enough for minimum images (over 2.2 diameters),
+            # packed far beyond space.
+            crowd = np.random.default_rng(1).random((200, 3))
+            vorocage.analyze(crowd, box=1.0, diameters=0.3)
 
 
 def test_laguerre_cells_equal_the_cli(tmp_path, vorocage_bin):

@@ -313,3 +313,24 @@ fn boxes_too_small_for_their_spheres_are_refused_not_miscounted() {
     let q4 = doc["summary"]["all"]["q4"]["mean"].as_f64().unwrap();
     assert!((q4 - 0.76376).abs() < 1e-5, "{q4}");
 }
+
+#[test]
+fn usage_errors_exit_2_and_input_errors_1() {
+    let dir = fresh_dir("exit-codes");
+    std::fs::write(dir.join("b.txt"), "0 0 0\n1 0 0\n0 1 0\n0 0 1\n").unwrap();
+    let code = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_vorocage"))
+            .current_dir(&dir)
+            .args(args)
+            .output()
+            .unwrap()
+            .status
+            .code()
+    };
+    assert_eq!(code(&["voronoi", "b.txt", "--box", "1", "1"]), Some(2));
+    assert_eq!(code(&["voronoi", "b.txt", "--no-such-flag"]), Some(2));
+    assert_eq!(code(&["voronoi", "missing.txt"]), Some(1));
+    assert_eq!(code(&["voronoi", "b.txt", "--box", "1e-300"]), Some(1));
+    let (_, help, _) = run(&dir, &["--help"]);
+    assert!(help.contains("Exit codes: 0 done, 1 an input or the work failed, 2 wrong arguments."));
+}

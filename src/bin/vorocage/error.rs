@@ -15,10 +15,9 @@ pub struct CliError {
     pub exit_code: u8,
 }
 
-/// The exit code of a command given wrong arguments. clap's own usage
-/// errors exit with 2; ours still exit with 1, as before the exit codes are
-/// settled.
-const USAGE: u8 = 1;
+/// The exit code of a command given wrong arguments, as clap's own usage
+/// errors exit.
+const USAGE: u8 = 2;
 /// The exit code of a command whose input or work failed.
 const DATA: u8 = 1;
 

@@ -15,9 +15,9 @@ use std::process::ExitCode;
 
 #[derive(Parser)]
 #[command(
-    name = "vorocage",
     version,
-    about = "Exact Voronoi geometry of random sphere packings"
+    about = "Exact Voronoi geometry of random sphere packings",
+    after_help = "Exit codes: 0 done, 1 an input or the work failed, 2 wrong arguments."
 )]
 struct Cli {
     #[command(subcommand)]

@@ -462,7 +462,7 @@ pub fn open_log(config: &Config, log: &Path, wait: bool) -> Result<OpenLog, Ense
             let body = &bytes[found.header_bytes as usize..found.good_bytes as usize];
             let mut text = header_line(config).into_bytes();
             text.extend_from_slice(body);
-            write_atomically(log, &text).map_err(io)?;
+            crate::io::atomic::write_atomic(log, &text).map_err(io)?;
         } else {
             // Drop a torn last line before appending.
             let file = std::fs::OpenOptions::new()
@@ -577,15 +577,6 @@ fn header_line(config: &Config) -> String {
     let mut line = serde_json::to_string(&header).expect("a header serialises");
     line.push('\n');
     line
-}
-
-/// Writes `bytes` to `path` through a temporary file renamed over it.
-fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let mut name = path.as_os_str().to_owned();
-    name.push(".tmp");
-    let tmp = PathBuf::from(name);
-    std::fs::write(&tmp, bytes)?;
-    std::fs::rename(&tmp, path)
 }
 
 /// A log as read.

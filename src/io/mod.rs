@@ -3,6 +3,7 @@
 //! dumps, `.xyzd`, the packing JSON), with their places for messages;
 //! [`read_input`] reads any of them for their cells. Writers: extended XYZ.
 
+pub mod atomic;
 pub mod input;
 pub mod lock;
 pub mod points;

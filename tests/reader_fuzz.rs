@@ -110,8 +110,27 @@ fn write(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
     path
 }
 
-/// Runs `read` on random bytes and on mutations of every seed named by
-/// `names`, as files in a folder of their own.
+/// Runs `read` on random bytes and on mutations of `seed`, written to the
+/// file `name` in `dir`.
+fn fuzz_file(dir: &Path, name: &str, seed: Vec<u8>, read: &impl Fn(&Path)) {
+    let mut runner = TestRunner::new(Config {
+        cases: cases(),
+        failure_persistence: None,
+        ..Config::default()
+    });
+    let strategy = prop_oneof![
+        proptest::collection::vec(any::<u8>(), 0..512),
+        mutated(seed),
+    ];
+    runner
+        .run(&strategy, |bytes| {
+            read(&write(dir, name, &bytes));
+            Ok(())
+        })
+        .unwrap_or_else(|e| panic!("on a mutated {name}: {e}"));
+}
+
+/// [`fuzz_file`] for every seed named by `names`, in a folder of their own.
 fn fuzz(label: &str, names: &[&str], read: impl Fn(&Path)) {
     let dir = common::fresh_dir(&format!("fuzz-{label}"));
     write(
@@ -119,22 +138,8 @@ fn fuzz(label: &str, names: &[&str], read: impl Fn(&Path)) {
         "generation.conf",
         b"Particles count: 3\nPacking size: 4 4 4\n",
     );
-    let mut runner = TestRunner::new(Config {
-        cases: cases(),
-        failure_persistence: None,
-        ..Config::default()
-    });
     for (name, seed) in seeds().into_iter().filter(|(n, _)| names.contains(n)) {
-        let strategy = prop_oneof![
-            proptest::collection::vec(any::<u8>(), 0..512),
-            mutated(seed),
-        ];
-        runner
-            .run(&strategy, |bytes| {
-                read(&write(&dir, name, &bytes));
-                Ok(())
-            })
-            .unwrap_or_else(|e| panic!("{label} on a mutated {name}: {e}"));
+        fuzz_file(&dir, name, seed, &read);
     }
 }
 
@@ -186,43 +191,18 @@ fn log_seed(dir: &Path) -> Vec<u8> {
 fn the_log_reader_never_panics() {
     let dir = common::fresh_dir("fuzz-log");
     let seed = log_seed(&dir);
-    let mut runner = TestRunner::new(Config {
-        cases: cases(),
-        failure_persistence: None,
-        ..Config::default()
+    fuzz_file(&dir, "e.jsonl", seed, &|log| {
+        let _ = ensemble::merge(&[log.to_path_buf()]);
     });
-    let strategy = prop_oneof![
-        proptest::collection::vec(any::<u8>(), 0..512),
-        mutated(seed),
-    ];
-    runner
-        .run(&strategy, |bytes| {
-            let _ = ensemble::merge(&[write(&dir, "e.jsonl", &bytes)]);
-            Ok(())
-        })
-        .unwrap();
 }
 
 #[test]
 fn the_block_reader_never_panics() {
     let dir = common::fresh_dir("fuzz-blocks");
     let seed = b"# vorocage voronoi: block 1 of 1: 3 of the 3 cells of p.txt\n# index volume neighbours\n0 0.5 14\n1 0.5 14\n2 0.25 12\n".to_vec();
-    let mut runner = TestRunner::new(Config {
-        cases: cases(),
-        failure_persistence: None,
-        ..Config::default()
+    fuzz_file(&dir, "b.txt", seed, &|block| {
+        let _ = merge_blocks(&[block.to_path_buf()], &mut std::io::sink());
     });
-    let strategy = prop_oneof![
-        proptest::collection::vec(any::<u8>(), 0..512),
-        mutated(seed),
-    ];
-    runner
-        .run(&strategy, |bytes| {
-            let block = write(&dir, "b.txt", &bytes);
-            let _ = merge_blocks(&[block], &mut std::io::sink());
-            Ok(())
-        })
-        .unwrap();
 }
 
 /// Regression: an extended XYZ count of 2^64 - 2 wrapped the line count
@@ -253,4 +233,43 @@ fn a_block_count_near_the_largest_integer_is_an_error() {
             .contains("missing of the 4294967296 blocks: 2, 3,"),
         "{e}"
     );
+}
+
+/// Regression: an extended XYZ count of 0 on a file of one line sliced past
+/// its end (the bound once checked with a saturating subtraction).
+#[test]
+fn an_xyz_count_of_zero_on_one_line_is_an_error() {
+    let dir = common::fresh_dir("fuzz-xyz-zero");
+    let path = write(&dir, "c.xyz", b"0\nProperties=species:S:1:pos:R:3");
+    let _ = sample::Frames::open(&path).map(|f| f.frame(0));
+    let path = write(&dir, "d.xyz", b"0\n");
+    assert!(sample::read_sample(&path).is_err());
+}
+
+/// Regression: a frame of no spheres (a count of 0) reached the sizes,
+/// which read its first diameter.
+#[test]
+fn a_frame_of_no_spheres_is_an_error() {
+    let dir = common::fresh_dir("fuzz-no-spheres");
+    let path = write(
+        &dir,
+        "e.xyz",
+        b"0\nProperties=species:S:1:pos:R:3:radius:R:1\n",
+    );
+    let e = sample::read_sample(&path).unwrap_err();
+    assert!(e.to_string().ends_with("no spheres"), "{e}");
+}
+
+/// Regression: a Properties column count near 2^64 wrapped the column
+/// index around, past the row.
+#[test]
+fn a_properties_count_near_the_largest_integer_is_an_error() {
+    let dir = common::fresh_dir("fuzz-properties");
+    let path = write(
+        &dir,
+        "p.xyz",
+        b"1\nProperties=species:S:18446744073709551614:pos:R:3\nA 1 2 3\n",
+    );
+    let e = sample::read_sample(&path).unwrap_err();
+    assert!(e.to_string().contains("malformed Properties="), "{e}");
 }

@@ -258,13 +258,19 @@ impl Frames {
                 None => lines.collect(),
             }
         };
-        match self.kind {
+        let sample = match self.kind {
             Kind::Xyzd => read_xyzd(path),
             Kind::Columns => read_columns(path, &self.text),
             Kind::ExtendedXyz => xyz_frame(path, &lines(), o),
             Kind::Lammps => lammps_frame(path, &lines(), o),
             Kind::PackingJson => read_packing_json(path, &self.text),
+        }?;
+        // Every format may say "no spheres" (a count of 0, an empty list):
+        // refused here once for all of them.
+        if sample.positions.is_empty() {
+            return Err(error(path, None, Problem::NoSpheres));
         }
+        Ok(sample)
     }
 }
 
@@ -418,7 +424,7 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
             Problem::BadProperties(properties.into()),
         ));
     }
-    let mut column = 0;
+    let mut column: usize = 0;
     let (mut pos, mut size) = (None, None);
     for f in fields.chunks(3) {
         let count: usize = f[2]
@@ -430,7 +436,10 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
             "diameter" if count == 1 => size = Some((column, 1.0)),
             _ => {}
         }
-        column += count;
+        // A count near the largest integer would wrap the columns around.
+        column = column
+            .checked_add(count)
+            .ok_or_else(|| error(path, Some(o + 2), Problem::BadProperties(properties.into())))?;
     }
     let pos = pos.ok_or_else(|| error(path, Some(o + 2), Problem::NoPositions))?;
     // Lattice="ax ay az bx by bz cx cy cz": the box vectors, taken in
@@ -462,7 +471,7 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
         (_, 0) | (None, _) => (None, None),
         _ => (None, Some(format!("pbc=\"{}\"", get("pbc").unwrap_or("")))),
     };
-    if lines.len().saturating_sub(2) < n {
+    if lines.len() < n.saturating_add(2) {
         return Err(error(
             path,
             None,

@@ -42,7 +42,44 @@ pub struct Spec {
     pub seed: u64,
 }
 
+impl Family {
+    /// The name the command line gives the family.
+    pub fn name(self) -> &'static str {
+        match self {
+            Family::Uniform => "uniform",
+            Family::Sc => "sc",
+            Family::Bcc => "bcc",
+            Family::Fcc => "fcc",
+            Family::Sphere => "sphere",
+            Family::NearDuplicates => "near-duplicates",
+            Family::CageCluster => "cage-cluster",
+        }
+    }
+
+    fn is_lattice(self) -> bool {
+        matches!(self, Family::Sc | Family::Bcc | Family::Fcc)
+    }
+}
+
 impl Spec {
+    /// The parameters that fix the set, as a header line reads them:
+    /// `uniform, n 20000, side 1, seed 1`; only those the family uses.
+    pub fn describe(&self) -> String {
+        let mut text = self.family.name().to_string();
+        match self.family {
+            Family::CageCluster => {}
+            f if f.is_lattice() => text += &format!(", cells {}, side {}", self.cells, self.side),
+            _ => text += &format!(", n {}, side {}", self.n, self.side),
+        }
+        if self.perturb > 0.0 {
+            text += &format!(", perturb {}", self.perturb);
+        }
+        if !self.family.is_lattice() || self.perturb > 0.0 {
+            text += &format!(", seed {}", self.seed);
+        }
+        text
+    }
+
     /// `n` uniform random points in the cube [0, side)^3.
     pub fn uniform(n: usize, side: f64, seed: u64) -> Spec {
         Spec {
@@ -106,11 +143,12 @@ fn uniform(rng: &mut ChaCha8Rng, side: f64) -> [f64; 3] {
     [0, 1, 2].map(|_| side * rng.random::<f64>())
 }
 
-/// The points as a point file, coordinates printed so they read back exactly.
+/// The points as a point file, coordinates as the shortest decimals that
+/// read back exactly.
 pub fn to_text(points: &[[f64; 3]], header: &str) -> String {
     let mut out = format!("# {header}\n");
     for p in points {
-        out.push_str(&format!("{:e} {:e} {:e}\n", p[0], p[1], p[2]));
+        out.push_str(&format!("{} {} {}\n", p[0], p[1], p[2]));
     }
     out
 }
@@ -132,6 +170,17 @@ pub enum Radii {
 }
 
 impl Radii {
+    /// The rule as a header line reads it: `radii log-normal 0.4:0.2`.
+    pub fn describe(&self) -> String {
+        match *self {
+            Radii::Equal(r) => format!("radii equal {r}"),
+            Radii::Lognormal { radius, sigma } => format!("radii log-normal {radius}:{sigma}"),
+            Radii::Uniform { largest } => format!("radii uniform below {largest}"),
+            Radii::Parity { small, large } => format!("radii parity {small}:{large}"),
+            Radii::OneBig { big, rest } => format!("radii one {big}, the rest {rest}"),
+        }
+    }
+
     /// The log-normal radii of the matrix and the cross-checks: 0.4
     /// exp(0.2 z) at unit density (spheres may overlap).
     pub const LOGNORMAL: Radii = Radii::Lognormal {
@@ -177,7 +226,7 @@ pub fn radii_of(radii: Radii, points: &[[f64; 3]], seed: u64) -> Vec<f64> {
 pub fn to_sphere_text(points: &[[f64; 3]], radii: &[f64], header: &str) -> String {
     let mut out = format!("# {header}\n");
     for (p, r) in points.iter().zip(radii) {
-        out.push_str(&format!("{:e} {:e} {:e} {:e}\n", p[0], p[1], p[2], r));
+        out.push_str(&format!("{} {} {} {r}\n", p[0], p[1], p[2]));
     }
     out
 }
@@ -253,5 +302,35 @@ mod tests {
         let back: Vec<[f64; 3]> =
             crate::io::points::parse_points(&to_text(&points, "t"), "t").unwrap();
         assert_eq!(back, points);
+    }
+
+    #[test]
+    fn headers_name_what_fixes_the_set_and_numbers_read_back() {
+        assert_eq!(
+            Spec::uniform(20000, 1.0, 1).describe(),
+            "uniform, n 20000, side 1, seed 1"
+        );
+        assert_eq!(spec(Family::Sc).describe(), "sc, cells 3, side 2");
+        let shaken = Spec {
+            perturb: 0.01,
+            ..spec(Family::Fcc)
+        };
+        assert_eq!(
+            shaken.describe(),
+            "fcc, cells 3, side 2, perturb 0.01, seed 1"
+        );
+        assert_eq!(Radii::LOGNORMAL.describe(), "radii log-normal 0.4:0.2");
+        let points = [[0.0, 4.02485663664848, 0.1 + 0.2], [1e-17, 2.5e300, -3.0]];
+        let text = to_text(&points, "h");
+        assert_eq!(
+            text.lines().nth(1).unwrap(),
+            "0 4.02485663664848 0.30000000000000004"
+        );
+        let back: Vec<Vec<f64>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(' ').map(|w| w.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(back, points.map(|p| p.to_vec()));
     }
 }

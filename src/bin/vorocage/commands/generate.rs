@@ -59,12 +59,12 @@ pub fn exec(args: Args) -> Result<ExitCode, CliError> {
         seed: args.seed,
     };
     let points = generate(&spec);
-    let header = format!("vorocage generate {spec:?}");
+    let header = format!("vorocage generate {}", spec.describe());
     let text = match args.radii {
         Some(radii) => to_sphere_text(
             &points,
             &radii_of(radii, &points, args.seed),
-            &format!("{header}, radii {radii:?}"),
+            &format!("{header}, {}", radii.describe()),
         ),
         None => to_text(&points, &header),
     };

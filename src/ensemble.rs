@@ -382,6 +382,12 @@ struct Header {
     config: Config,
 }
 
+/// Whether `line` is the first line of an ensemble's log (of any version).
+pub fn is_log_header(line: &str) -> bool {
+    serde_json::from_str::<serde_json::Value>(line)
+        .is_ok_and(|v| v.get("vorocage_log").is_some_and(|n| n.is_u64()))
+}
+
 /// Grows cluster `j` of the ensemble.
 pub fn grow_cluster(config: &Config, j: u64) -> Cluster {
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);

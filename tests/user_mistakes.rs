@@ -334,3 +334,126 @@ fn usage_errors_exit_2_and_input_errors_1() {
     let (_, help, _) = run(&dir, &["--help"]);
     assert!(help.contains("Exit codes: 0 done, 1 an input or the work failed, 2 wrong arguments."));
 }
+
+#[test]
+fn a_failed_report_leaves_no_folder_and_creates_no_parents() {
+    let dir = fresh_dir("report-folder");
+    std::fs::write(dir.join("bad.json"), "{\"a\": 1}\n").unwrap();
+    let (ok, _, err) = run(&dir, &["report", "--from", "bad.json", "--out", "r"]);
+    assert!(
+        !ok && err.contains("bad.json: neither an ensemble result"),
+        "{err}"
+    );
+    assert!(!dir.join("r").exists());
+    let (ok, _, err) = run(&dir, &["report", "--out", "a/b/c"]);
+    assert!(
+        !ok && err.contains("the folder a/b does not exist"),
+        "{err}"
+    );
+    assert!(!dir.join("a").exists());
+}
+
+#[test]
+fn a_log_given_to_the_report_is_named_as_one() {
+    let dir = fresh_dir("report-log");
+    let (ok, _, err) = run(
+        &dir,
+        &[
+            "ensemble",
+            "--method",
+            "cage",
+            "--clusters",
+            "2",
+            "--out",
+            "e.json",
+        ],
+    );
+    assert!(ok, "{err}");
+    let (ok, _, err) = run(&dir, &["report", "--from", "e.jsonl", "--out", "r"]);
+    assert!(!ok, "{err}");
+    assert!(
+        err.contains("e.jsonl: an ensemble's log, not its result: merge it first"),
+        "{err}"
+    );
+}
+
+#[test]
+fn two_reports_on_one_folder_are_refused() {
+    let dir = fresh_dir("report-lock");
+    std::fs::create_dir(dir.join("r")).unwrap();
+    let held = vorocage::io::lock::OutputLock::acquire(&dir.join("r/report.md"), false).unwrap();
+    let (ok, _, err) = run(&dir, &["report", "--out", "r", "--clusters", "2"]);
+    assert!(!ok, "{err}");
+    assert!(
+        err.contains("being written by another vorocage run (pid "),
+        "{err}"
+    );
+    drop(held);
+    assert_eq!(std::fs::read_dir(dir.join("r")).unwrap().count(), 0);
+}
+
+#[test]
+fn generated_files_read_as_text() {
+    let dir = fresh_dir("generate-text");
+    let (ok, text, err) = run(&dir, &["generate", "uniform", "--n", "3"]);
+    assert!(ok, "{err}");
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("# vorocage generate uniform, n 3, side 1, seed 1")
+    );
+    for line in lines {
+        for word in line.split(' ') {
+            assert!(!word.contains('e'), "{line}");
+            assert!(word.parse::<f64>().is_ok(), "{line}");
+        }
+    }
+}
+
+#[test]
+fn every_help_shows_defaults_one_way_and_an_example() {
+    let dir = fresh_dir("help-texts");
+    for command in [
+        "voronoi",
+        "verify",
+        "ensemble",
+        "packing",
+        "analyze",
+        "report",
+        "merge",
+        "merge-cells",
+        "generate",
+    ] {
+        let (ok, help, err) = run(&dir, &[command, "--help"]);
+        assert!(ok, "{err}");
+        assert!(!help.contains("(default"), "{command}: {help}");
+        assert!(!help.contains("Default:"), "{command}: {help}");
+        assert!(help.contains("Example: vorocage "), "{command}: {help}");
+    }
+    let (_, help, _) = run(&dir, &["ensemble", "--help"]);
+    assert!(!help.contains("fixed central"), "{help}");
+}
+
+#[test]
+fn one_of_a_thing_is_singular() {
+    let dir = fresh_dir("singular");
+    std::fs::write(dir.join("one.txt"), "0.5 0.5 0.5\n").unwrap();
+    let (ok, text, err) = run(&dir, &["voronoi", "one.txt", "--box", "1"]);
+    assert!(ok, "{err}");
+    assert!(
+        text.starts_with("# vorocage voronoi: 1 cell of one.txt"),
+        "{text}"
+    );
+    let args = [
+        "ensemble",
+        "--method",
+        "cage",
+        "--clusters",
+        "1",
+        "--out",
+        "e.json",
+    ];
+    let (ok, text, err) = run(&dir, &args);
+    assert!(ok, "{err}");
+    assert!(text.contains("\n1 cluster in "), "{text}");
+}

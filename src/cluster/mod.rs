@@ -49,7 +49,7 @@ pub enum Method {
     /// Park the first shell, then drop spheres and roll them to rest under
     /// a central gravity.
     DropRoll,
-    /// Contract a gas of spheres around a fixed central one.
+    /// Contract a gas of spheres around the central one (held or free, by protocol).
     Mcm,
 }
 

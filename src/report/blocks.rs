@@ -4,6 +4,7 @@
 //! is computed the same to the last bit in any block.
 
 use crate::io::text::{CheckedLines, NotText, TextError};
+use crate::report::words;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::io::{self, Write};
@@ -184,8 +185,8 @@ pub fn merge_blocks(paths: &[PathBuf], out: &mut dyn Write) -> Result<(), BlockE
             given,
         });
     }
-    writeln!(out, "# vorocage voronoi: {total} cells {}", first.source)
-        .map_err(BlockError::Write)?;
+    let cells = words::count(total as u64, "cell");
+    writeln!(out, "# vorocage voronoi: {cells} {}", first.source).map_err(BlockError::Write)?;
     writeln!(out, "{}", first.columns).map_err(BlockError::Write)?;
     // The next row of every block, smallest index first.
     let mut heap = BinaryHeap::new();

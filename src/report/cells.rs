@@ -6,6 +6,7 @@ use crate::geom::predicates::Arithmetic;
 use crate::geom::vector::Vec3;
 use crate::geom::Dim;
 use crate::report::tuning::{PREFETCH_ROWS, ROWS_PER_TASK, TASKS_PER_BATCH};
+use crate::report::words::count;
 use crate::voronoi::parts::{in_batches, parts_for, PartCells, Partition};
 use crate::voronoi::periodic::PeriodicPartition;
 use crate::voronoi::{CellRows, Keep, VoronoiError};
@@ -130,12 +131,12 @@ impl<'w> CellsWriter<'w> {
                     None => "free boundary".to_string(),
                 };
                 let kind = if source.laguerre {
-                    "Laguerre cells"
+                    "Laguerre cell"
                 } else {
-                    "cells"
+                    "cell"
                 };
                 let cells = match of {
-                    RowsOf::All | RowsOf::Parts(_) => format!("{n} {kind}"),
+                    RowsOf::All | RowsOf::Parts(_) => count(n as u64, kind),
                     RowsOf::Block { index, count, rows } => {
                         format!("block {index} of {count}: {rows} of the {n} cells")
                     }

@@ -8,5 +8,6 @@ pub mod figures;
 pub mod spheres;
 pub mod study;
 pub mod tuning;
+pub mod words;
 
 pub use crate::io::atomic::{write_atomic, write_atomic_with};

@@ -72,6 +72,8 @@ pub enum StudyError {
     },
     #[error("{}: neither an ensemble result nor a packing", .0.display())]
     NotAResult(PathBuf),
+    #[error("{path}: an ensemble's log, not its result: merge it first (`vorocage merge {path} --out FILE.json`) and give FILE.json", path = .0.display())]
+    ALog(PathBuf),
     #[error("{}: not the JSON of `vorocage analyze --out` (one frame)", .0.display())]
     NotAnAnalysis(PathBuf),
     #[error(transparent)]
@@ -163,6 +165,9 @@ fn reference(
     let is_json = path.extension().is_some_and(|e| e == "json");
     if is_json {
         let text = std::fs::read_to_string(path).map_err(io(path))?;
+        if text.lines().next().is_some_and(ensemble::is_log_header) {
+            return Err(StudyError::ALog(path.into()));
+        }
         let value: serde_json::Value = serde_json::from_str(&text).map_err(json(path))?;
         if value["schema"] != crate::analyze::SCHEMA || value.get("summary").is_none() {
             return Err(StudyError::NotAnAnalysis(path.into()));
@@ -229,6 +234,9 @@ pub fn gather(
     let mut packing: Option<Packing> = None;
     for path in from {
         let text = std::fs::read_to_string(path).map_err(io(path))?;
+        if text.lines().next().is_some_and(ensemble::is_log_header) {
+            return Err(StudyError::ALog(path.into()));
+        }
         let value: serde_json::Value = serde_json::from_str(&text).map_err(json(path))?;
         match value["schema"].as_str() {
             Some(ensemble::SCHEMA) => {

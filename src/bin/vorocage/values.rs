@@ -18,7 +18,7 @@ pub enum MethodArg {
     /// a central gravity.
     #[value(name = "droproll")]
     DropRoll,
-    /// Contract a gas of spheres around a fixed central one.
+    /// Contract a gas of spheres around the central one (held or free, by protocol).
     Mcm,
 }
 

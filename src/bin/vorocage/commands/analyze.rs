@@ -16,6 +16,9 @@ use vorocage::report::ensemble::{frames_table, packing_table};
 use vorocage::report::spheres::{per_sphere_header, per_sphere_rows};
 
 #[derive(clap::Args)]
+#[command(
+    after_help = "Example: vorocage analyze packing.xyz --per-sphere spheres.csv --out analysis.json"
+)]
 pub struct Args {
     /// The packing: x y z [d] columns, extended XYZ, LAMMPS dump or .xyzd.
     file: PathBuf,
@@ -35,8 +38,8 @@ pub struct Args {
     #[arg(long)]
     diameter: Option<f64>,
     /// The cells of local phi and of the neighbours (Q4, Q6): voronoi or
-    /// laguerre (power cells). Default: laguerre when the file's diameters
-    /// differ, voronoi otherwise (the same cells then).
+    /// laguerre (power cells; for equal spheres the same cells) [default:
+    /// laguerre when the file's diameters differ, voronoi otherwise]
     #[arg(long, value_name = "KIND", value_parser = cell_kind)]
     cells: Option<CellKind>,
     /// Finite samples: spheres closer than this (in diameters) to the
@@ -52,7 +55,7 @@ pub struct Args {
     soft: bool,
     /// Frames of a trajectory (multi-frame extended XYZ or LAMMPS
     /// dump) to analyse: all, K, A:B or A:B:S (from 0, B excluded),
-    /// each summarised and then pooled. Default: the first.
+    /// each summarised and then pooled [default: 0, the first]
     #[arg(long, value_name = "SELECTION")]
     frames: Option<FrameSelection>,
     /// Also write one CSV row per sphere here (index, position,

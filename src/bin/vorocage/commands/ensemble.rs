@@ -14,9 +14,11 @@ use vorocage::cluster::DEFAULT_SHELLS;
 use vorocage::ensemble::{self, Config, MethodOptions, Shard};
 use vorocage::geom::Dim;
 use vorocage::report::ensemble::summary_table;
+use vorocage::report::words::count;
 use vorocage::DEFAULT_SEED;
 
 #[derive(clap::Args)]
+#[command(after_help = "Example: vorocage ensemble --method cage --clusters 1000 --out cage.json")]
 pub struct Args {
     /// How the clusters are grown.
     #[arg(long, value_enum)]
@@ -24,7 +26,8 @@ pub struct Args {
     /// 3 for spheres, 2 for disks.
     #[arg(long, default_value = "3")]
     dim: Dim,
-    /// Clusters (default 1000; mcm 200, whose clusters take about a second each on one core).
+    /// Clusters; mcm's take about a second each on one core [default:
+    /// 1000; mcm 200]
     #[arg(long, value_parser = at_least::<1, u64>)]
     clusters: Option<u64>,
     /// Seed of every random number: cluster j draws from stream j of
@@ -35,38 +38,39 @@ pub struct Args {
     /// and is not reported.
     #[arg(long, default_value_t = DEFAULT_SHELLS, value_parser = at_least::<1, u32>)]
     shells: u32,
-    /// Worker threads (default: all cores). Results do not depend on it.
+    /// Worker threads; results do not depend on it [default: all cores]
     #[arg(long, value_parser = at_least::<1, u16>)]
     threads: Option<u16>,
     /// Grow only shard K of N (clusters j with j mod N = K - 1); merge
     /// the shards' logs with `vorocage merge`.
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
-    /// droproll: spheres dropped after the parked first shell (default
-    /// 500 in 3D, 100 in 2D: where shells 0 to 2 stop changing).
+    /// droproll: spheres dropped after the parked first shell; the
+    /// defaults are where shells 0 to 2 stop changing [default: 500 in 3D,
+    /// 100 in 2D]
     #[arg(long, value_parser = at_least::<1, u32>)]
     drops: Option<u32>,
-    /// mcm: gas spheres around the central one (default 0.64 (2K+3)^3
-    /// for K shells: a ball of radius K + 1.5 at random close packing;
-    /// 2D 0.82 (2K+3)^2; the piston: a ball of radius K + 3,
-    /// 0.64 (2K+6)^3, 2D 0.82 (2K+6)^2).
+    /// mcm: gas spheres around the central one; for K shells a ball of
+    /// radius K + 1.5 at random close packing, K + 3 for the piston
+    /// [default: 0.64 (2K+3)^3, 2D 0.82 (2K+3)^2; piston 0.64 (2K+6)^3,
+    /// 2D 0.82 (2K+6)^2]
     #[arg(long, value_parser = at_least::<4, u32>)]
     gas: Option<u32>,
-    /// mcm: relative contraction per step (default 0.01).
+    /// mcm: relative contraction per step [default: 0.01]
     #[arg(long)]
     step: Option<f64>,
     /// mcm: pairwise sweeps per relaxation before it counts as stuck
-    /// (protocols paper and halving-sweeps; default 1000).
+    /// (protocols paper and halving-sweeps) [default: 1000]
     #[arg(long, value_parser = at_least::<1, u32>)]
     sweeps: Option<u32>,
-    /// mcm: overlap that counts as removed (default 1e-10).
+    /// mcm: overlap that counts as removed [default: 1e-10]
     #[arg(long)]
     overlap: Option<f64>,
-    /// mcm: gap below which two spheres are in contact (default 1e-4).
+    /// mcm: gap below which two spheres are in contact [default: 1e-4]
     #[arg(long)]
     contact_tol: Option<f64>,
-    /// mcm: when to stop and how overlaps are removed (default piston, the
-    /// one whose shells are collectively jammed; paper is the original rule).
+    /// mcm: when to stop and how overlaps are removed; piston's shells are
+    /// collectively jammed, paper is the original rule [default: piston]
     #[arg(long, value_enum)]
     protocol: Option<ProtocolArg>,
     /// Also write the first N clusters' coordinates, with each sphere's
@@ -77,7 +81,7 @@ pub struct Args {
     /// intervals of the means, seeded by --seed (0: none).
     #[arg(long, default_value_t = USUAL_RESAMPLES)]
     bootstrap: u32,
-    /// Result file (default ensemble-METHOD-DIMd.json).
+    /// Result file [default: ensemble-METHOD-DIMd.json]
     #[arg(long)]
     out: Option<PathBuf>,
     /// When another run is writing the same log, wait for it to finish
@@ -119,7 +123,8 @@ pub fn exec(args: Args) -> Result<ExitCode, CliError> {
     let reused = open.reused();
     if reused > 0 {
         eprintln!(
-            "resuming: {reused} of {total} clusters reused from the log {} (delete it to grow them again)",
+            "resuming: {reused} of {} reused from the log {} (delete it to grow them again)",
+            count(total as u64, "cluster"),
             log.display()
         );
     }
@@ -132,14 +137,15 @@ pub fn exec(args: Args) -> Result<ExitCode, CliError> {
     print!("{}", summary_table(&result));
     if reused > 0 {
         println!(
-            "{reused} clusters reused from the log {}, {} grown",
+            "{} reused from the log {}, {} grown",
+            count(reused as u64, "cluster"),
             log.display(),
             records.len() - reused
         );
     }
     println!(
-        "{} clusters in {seconds:.1} s on {}; result {} (log {})",
-        records.len(),
+        "{} in {seconds:.1} s on {}; result {} (log {})",
+        count(records.len() as u64, "cluster"),
         threads_phrase(threads),
         out.display(),
         log.display()
@@ -171,6 +177,7 @@ fn save_clusters(config: &Config, saved: usize, n: usize, out: &Path) -> Result<
         .map_or("ensemble".into(), |s| s.to_string_lossy().into_owned());
     let path = out.with_file_name(format!("{stem}-clusters.xyz"));
     emit(Some(&path), &ensemble::clusters_xyz(config, n))?;
-    println!("first {saved} clusters' coordinates: {}", path.display());
+    let clusters = count(saved as u64, "cluster");
+    println!("coordinates of the first {clusters}: {}", path.display());
     Ok(())
 }

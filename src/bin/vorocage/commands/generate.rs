@@ -10,6 +10,7 @@ use vorocage::check::families::{generate, radii_of, to_sphere_text, to_text, Rad
 use vorocage::DEFAULT_SEED;
 
 #[derive(clap::Args)]
+#[command(after_help = "Example: vorocage generate fcc --cells 4 --out fcc.txt")]
 pub struct Args {
     /// The input family (those of the stability matrix and the
     /// cross-checks).

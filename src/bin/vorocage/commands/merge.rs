@@ -10,6 +10,7 @@ use vorocage::ensemble;
 use vorocage::report::ensemble::summary_table;
 
 #[derive(clap::Args)]
+#[command(after_help = "Example: vorocage merge shard-1.jsonl shard-2.jsonl --out ensemble.json")]
 pub struct Args {
     /// The shards' logs (FILE.jsonl beside each shard's result), in any
     /// order.

@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use vorocage::report::blocks::merge_blocks;
 
 #[derive(clap::Args)]
+#[command(after_help = "Example: vorocage merge-cells cells-1.txt cells-2.txt --out cells.txt")]
 pub struct Args {
     /// The N block files, in any order.
     #[arg(required = true)]

@@ -21,8 +21,9 @@ use vorocage::report::write_atomic;
 use vorocage::DEFAULT_SEED;
 
 #[derive(clap::Args)]
+#[command(after_help = "Example: vorocage packing --n 1000 --seed 1 --out packing.json")]
 pub struct Args {
-    /// Spheres (at least 32; default 1000, or as many as --diameters gives).
+    /// Spheres, at least 32 [default: 1000, or as many as --diameters gives]
     #[arg(long, value_parser = at_least::<{ MIN_SPHERES as u64 }, u64>)]
     n: Option<u64>,
     /// Log-normal diameters, `lognormal:SIGMA`: SIGMA the standard
@@ -46,7 +47,7 @@ pub struct Args {
     /// pressure stepped down) or halving (the growth step halved from below).
     #[arg(long, default_value = "from-above")]
     protocol: vorocage::packing::Protocol,
-    /// Worker threads (default: all cores). Results do not depend on it.
+    /// Worker threads; results do not depend on it [default: all cores]
     #[arg(long, value_parser = at_least::<1, u16>)]
     threads: Option<u16>,
     /// Result file (JSON); the extended XYZ goes beside it.

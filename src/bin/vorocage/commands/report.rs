@@ -4,26 +4,28 @@
 use crate::args::{at_least, point, threads_or_all};
 use crate::error::CliError;
 use crate::output::check_writable;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use vorocage::geom::Dim;
+use vorocage::io::lock::OutputLock;
 use vorocage::report::study::write_report;
 use vorocage::study;
 
 #[derive(clap::Args)]
+#[command(after_help = "Example: vorocage report --out report --clusters 200")]
 pub struct Args {
     /// Folder of the report (created; ensemble logs kept there for
     /// reuse).
     #[arg(long, default_value = "report")]
     out: PathBuf,
-    /// Clusters per method (default: each method's ensemble default).
+    /// Clusters per method [default: each method's ensemble default]
     #[arg(long, value_parser = at_least::<1, u64>)]
     clusters: Option<u64>,
     /// Saved ensemble results or a packing (JSON) to use instead of
     /// running them.
     #[arg(long, num_args = 1.., value_name = "JSON")]
     from: Vec<PathBuf>,
-    /// Worker threads (default: all cores). Results do not depend on it.
+    /// Worker threads; results do not depend on it [default: all cores]
     #[arg(long, value_parser = at_least::<1, u16>)]
     threads: Option<u16>,
     /// A reference packing (repeatable): a packing file, analysed as
@@ -32,7 +34,7 @@ pub struct Args {
     /// beside the methods and the packing in every comparison.
     #[arg(long, value_name = "FILE")]
     reference: Vec<PathBuf>,
-    /// The label of each --reference, in order (default: its file stem).
+    /// The label of each --reference, in order [default: its file stem]
     #[arg(long, value_name = "TEXT")]
     reference_label: Vec<String>,
     /// A point Z:PHI (contact number, volume fraction) the second line
@@ -78,18 +80,48 @@ pub fn exec(args: Args) -> Result<ExitCode, CliError> {
         with_2d: dim.contains(&Dim::Two),
     };
     let threads = threads_or_all(threads);
-    std::fs::create_dir_all(&out)
-        .map_err(|e| CliError::data(format!("{}: cannot create: {e}", out.display())))?;
-    check_writable(&out.join("report.md"))?;
+    let created = create_folder(&out)?;
+    let done = write(&out, clusters, &from, threads, &extras);
+    if done.is_err() && created {
+        // Only when nothing was written in it: the logs are kept for reuse.
+        let _ = std::fs::remove_dir(&out);
+    }
+    done
+}
+
+/// The report in `out`, which one run at a time writes.
+fn write(
+    out: &Path,
+    clusters: Option<u64>,
+    from: &[PathBuf],
+    threads: usize,
+    extras: &study::Extras,
+) -> Result<ExitCode, CliError> {
+    let document = out.join("report.md");
+    check_writable(&document)?;
+    let _lock = OutputLock::acquire(&document, false)
+        .map_err(|e| CliError::data(format!("{e} (--out chooses another folder)")))?;
     let start = std::time::Instant::now();
-    let study = study::gather(&out, clusters, &from, threads, &extras, &mut |step| {
+    let study = study::gather(out, clusters, from, threads, extras, &mut |step| {
         eprintln!("report: {step}")
     })?;
-    let path = write_report(&out, &study)?;
+    let path = write_report(out, &study)?;
     println!(
         "report {} in {:.1} s",
         path.display(),
         start.elapsed().as_secs_f64()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// Creates the report's folder, as every output a command writes, in a
+/// folder that exists; true when it was not there before.
+fn create_folder(out: &Path) -> Result<bool, CliError> {
+    if out.is_dir() {
+        return Ok(false);
+    }
+    check_writable(out)?;
+    std::fs::create_dir(out)
+        .map_err(|e| CliError::data(format!("{}: cannot create: {e}", out.display())))?;
+    Ok(true)
 }

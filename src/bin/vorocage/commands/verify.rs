@@ -15,9 +15,10 @@ use vorocage::check::verify::{self, Check};
 use vorocage::report::figures::{speed_accuracy_svg, SpeedPanel};
 
 #[derive(clap::Args)]
+#[command(after_help = "Example: vorocage verify --stability matrix.md")]
 pub struct Args {
-    /// Where `cgal_cells` and `voro_cells` are (default: validation/bin,
-    /// when it exists).
+    /// Where `cgal_cells` and `voro_cells` are [default: validation/bin,
+    /// when it exists]
     #[arg(long, value_name = "DIR")]
     against: Option<PathBuf>,
     /// Also run every method on every family and write the stability

@@ -19,6 +19,7 @@ use vorocage::voronoi::{
 };
 
 #[derive(clap::Args)]
+#[command(after_help = "Example: vorocage voronoi points.txt --box 10 --out cells.txt")]
 pub struct Args {
     /// The points: one per line, whitespace-separated coordinates, `#`
     /// comments; or (3D) an extended XYZ file, a LAMMPS dump, a .xyzd or a

@@ -6,6 +6,7 @@
 //! [`FreeSurface`], in 2D by [`FreeArcs`]). A sphere whose free surface
 //! runs out before it is caged is flagged uncageable.
 
+use super::grid::NearGrid;
 use super::{contact_directions, random_unit, Cluster, ClusterMethod, Outcome};
 use crate::cluster::tuning::QUICK_DRAWS;
 use crate::geom::vector::{norm2, sub, Vec3};
@@ -43,12 +44,13 @@ pub fn grow(rule: Rule, dim: Dim, shells: u32, rng: &mut ChaCha8Rng) -> Cluster 
         unsettled: 0,
         stuck: false,
     };
+    let mut grid = NearGrid::of(&cluster.centres);
     for shell in 0..shells {
         let frontier: Vec<u32> = (0..cluster.centres.len() as u32)
             .filter(|&i| cluster.built_shell[i as usize] == shell)
             .collect();
         for i in frontier {
-            let outcome = grow_around(&mut cluster, i, rule, shell + 1, rng);
+            let outcome = grow_around(&mut cluster, &mut grid, i, rule, shell + 1, rng);
             cluster.outcomes.push((i, outcome));
         }
     }
@@ -57,6 +59,7 @@ pub fn grow(rule: Rule, dim: Dim, shells: u32, rng: &mut ChaCha8Rng) -> Cluster 
 
 fn grow_around(
     cluster: &mut Cluster,
+    grid: &mut NearGrid,
     i: u32,
     rule: Rule,
     shell: u32,
@@ -64,12 +67,11 @@ fn grow_around(
 ) -> Outcome {
     let centre = cluster.centres[i as usize];
     loop {
-        let near: Vec<Vec3> = cluster
-            .centres
-            .iter()
-            .enumerate()
-            .filter(|&(j, c)| j != i as usize && norm2(&sub(c, &centre)) < 4.0 + 1e-9)
-            .map(|(_, c)| *c)
+        let near: Vec<Vec3> = grid
+            .near(&cluster.centres, &centre, 4.0 + 1e-9)
+            .into_iter()
+            .filter(|&j| j != i)
+            .map(|j| cluster.centres[j as usize])
             .collect();
         if rule == Rule::Cage && caged(cluster.dim, &contact_directions(&centre, &near)) {
             return Outcome::Done;
@@ -88,9 +90,9 @@ fn grow_around(
                 }
             }
         };
-        cluster
-            .centres
-            .push([0, 1, 2].map(|k| centre[k] + direction[k]));
+        let added = [0, 1, 2].map(|k| centre[k] + direction[k]);
+        grid.insert(cluster.centres.len() as u32, &added);
+        cluster.centres.push(added);
         cluster.built_shell.push(shell);
     }
 }

@@ -8,6 +8,7 @@
 //! A fifth method is a file with a type that implements [`ClusterMethod`],
 //! a value of [`Method`] and a variant of [`MethodConfig`].
 
+mod grid;
 pub mod droproll;
 pub mod local;
 pub mod mcm;

@@ -20,7 +20,7 @@ use crate::analysis::summary::summarise;
 use crate::analysis::{measure, ClusterRecord, Summary};
 use crate::cluster::droproll::DropRoll;
 use crate::cluster::mcm::{Mcm, McmParams, Protocol};
-use crate::cluster::{Cluster, Method, MethodConfig, Outcome};
+use crate::cluster::{Cluster, Method, MethodConfig, Outcome, DEFAULT_SHELLS};
 use crate::geom::Dim;
 use crate::io::lock::OutputLock;
 use crate::voronoi::VoronoiError;
@@ -136,6 +136,25 @@ pub fn default_config(method: Method, dim: Dim, shells: u32, clusters: Option<u6
         seed: 1,
         shells,
         shard: None,
+    }
+}
+
+/// How many times the spheres of a cluster of the default configuration
+/// each cluster of `config` is expected to hold, the least its cost grows
+/// by: by the spheres dropped (drop and roll) or in the gas (MCM), and for
+/// the local rules by the volume of the ball of radius shells + 1/2 (the
+/// cube of the shells; in 2D, their square).
+pub fn size_over_default(config: &Config) -> f64 {
+    let default = MethodConfig::defaults(config.method.kind(), config.dim, DEFAULT_SHELLS);
+    match (&config.method, &default) {
+        (MethodConfig::DropRoll(d), MethodConfig::DropRoll(e)) => d.drops as f64 / e.drops as f64,
+        (MethodConfig::Mcm(m), MethodConfig::Mcm(e)) => {
+            m.params.spheres as f64 / e.params.spheres as f64
+        }
+        _ => {
+            let radius = |shells: u32| 2.0 * shells as f64 + 1.0;
+            (radius(config.shells) / radius(DEFAULT_SHELLS)).powi(config.dim.count() as i32)
+        }
     }
 }
 
@@ -390,12 +409,18 @@ pub fn is_log_header(line: &str) -> bool {
 
 /// Grows cluster `j` of the ensemble.
 pub fn grow_cluster(config: &Config, j: u64) -> Cluster {
+    grow_reporting(config, j, &|_| {})
+}
+
+/// [`grow_cluster`], calling `grown(k)` as shell k is complete, when the
+/// method grows shell by shell.
+fn grow_reporting(config: &Config, j: u64, grown: &dyn Fn(u32)) -> Cluster {
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     rng.set_stream(j);
     config
         .method
         .grower()
-        .grow(config.dim, config.shells, &mut rng)
+        .grow(config.dim, config.shells, &mut rng, grown)
 }
 
 /// The contact tolerance of the ensemble.
@@ -405,7 +430,16 @@ pub fn contact_tol(config: &Config) -> f64 {
 
 /// Grows and measures cluster `j`.
 pub fn cluster_record(config: &Config, j: u64) -> Result<ClusterRecord, EnsembleError> {
-    let cluster = grow_cluster(config, j);
+    cluster_record_reporting(config, j, &|_| {})
+}
+
+/// [`cluster_record`], calling `grown` as [`grow_reporting`] does.
+fn cluster_record_reporting(
+    config: &Config,
+    j: u64,
+    grown: &dyn Fn(u32),
+) -> Result<ClusterRecord, EnsembleError> {
+    let cluster = grow_reporting(config, j, grown);
     let tol = contact_tol(config);
     let mut record = measure(j, config.dim, &cluster.centres, config.shells, tol)
         .map_err(|source| EnsembleError::Cluster { index: j, source })?;
@@ -504,12 +538,14 @@ impl OpenLog {
     }
 
     /// Grows the missing clusters on `threads` threads, appending each to
-    /// the log as it finishes (`on_done` is called then); returns every
-    /// record of the run in cluster order.
+    /// the log as it finishes; returns every record of the run in cluster
+    /// order. `on_shell(k)` is called for k = 1 to `shells` of each cluster:
+    /// as shell k is complete, when the method grows shell by shell, and the
+    /// last once the cluster is measured and logged.
     pub fn grow(
         self,
         threads: usize,
-        on_done: &(dyn Fn() + Sync),
+        on_shell: &(dyn Fn(u32) + Sync),
     ) -> Result<Vec<ClusterRecord>, EnsembleError> {
         let OpenLog {
             config,
@@ -535,7 +571,14 @@ impl OpenLog {
             missing
                 .par_iter()
                 .map(|&j| {
-                    let record = cluster_record(&config, j)?;
+                    let shells = config.shells;
+                    let reported = std::cell::Cell::new(0);
+                    let record = cluster_record_reporting(&config, j, &|k| {
+                        if k < shells {
+                            reported.set(k);
+                            on_shell(k);
+                        }
+                    })?;
                     let mut line = serde_json::to_string(&record).expect("a record serialises");
                     line.push('\n');
                     writer
@@ -543,7 +586,7 @@ impl OpenLog {
                         .expect("no thread panicked holding the log")
                         .write_all(line.as_bytes())
                         .map_err(io)?;
-                    on_done();
+                    (reported.get() + 1..=shells).for_each(on_shell);
                     Ok(record)
                 })
                 .collect()
@@ -570,7 +613,13 @@ pub fn run(
     let open = open_log(config, log, false)?;
     let reused = open.reused();
     (0..reused).for_each(|_| on_done());
-    Ok((open.grow(threads, on_done)?, reused))
+    let shells = config.shells;
+    let records = open.grow(threads, &|k| {
+        if k == shells {
+            on_done()
+        }
+    })?;
+    Ok((records, reused))
 }
 
 fn header_line(config: &Config) -> String {
@@ -828,6 +877,22 @@ pub fn log_path(out: &Path) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sizes_over_the_defaults_grow_as_the_shells_power_the_dimension() {
+        let size =
+            |method, dim, shells| size_over_default(&default_config(method, dim, shells, None));
+        for method in Method::ALL {
+            assert_eq!(size(method, Dim::Three, DEFAULT_SHELLS), 1.0, "{method:?}");
+        }
+        assert_eq!(size(Method::Cage, Dim::Three, 10), (21.0f64 / 7.0).powi(3));
+        assert_eq!(size(Method::Park, Dim::Two, 10), 9.0);
+        // MCM's gas grows with the shells; drop and roll's drops do not.
+        // (The piston's gas fills a ball of radius K + 3.)
+        let mcm = size(Method::Mcm, Dim::Three, 20) / (46.0f64 / 12.0).powi(3);
+        assert!((mcm - 1.0).abs() < 1e-3, "{mcm}");
+        assert_eq!(size(Method::DropRoll, Dim::Three, 20), 1.0);
+    }
 
     fn config(clusters: u64, shard: Option<Shard>) -> Config {
         Config {

@@ -457,3 +457,31 @@ fn one_of_a_thing_is_singular() {
     assert!(ok, "{err}");
     assert!(text.contains("\n1 cluster in "), "{text}");
 }
+
+#[test]
+fn costly_requests_are_said_before_they_start() {
+    let dir = fresh_dir("costly");
+    let args = [
+        "ensemble",
+        "--method",
+        "cage",
+        "--clusters",
+        "1",
+        "--bootstrap",
+        "0",
+    ];
+    let (ok, _, err) = run(
+        &dir,
+        &[&args[..], &["--shells", "16", "--out", "a.json"]].concat(),
+    );
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("warning: each cluster is expected to hold about 105 times the spheres"),
+        "{err}"
+    );
+    let (ok, _, err) = run(
+        &dir,
+        &[&args[..], &["--shells", "4", "--out", "b.json"]].concat(),
+    );
+    assert!(ok && !err.contains("warning"), "{err}");
+}

@@ -47,7 +47,7 @@ pub struct DropRoll {
 
 impl ClusterMethod for DropRoll {
     /// The drops fix how far the cluster grows, so `shells` is not used.
-    fn grow(&self, dim: Dim, _shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
+    fn grow(&self, dim: Dim, _shells: u32, rng: &mut ChaCha8Rng, _: &dyn Fn(u32)) -> Cluster {
         drop_cluster(dim, self.drops, rng)
     }
 }

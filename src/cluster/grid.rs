@@ -76,11 +76,12 @@ mod tests {
             .collect();
         let grid = NearGrid::of(&points);
         // Queries on the points, on cell corners and far outside.
-        let queries = points
-            .iter()
-            .take(300)
-            .copied()
-            .chain([[0.0; 3], [2.5, -5.0, 7.5], [100.0, 0.0, 0.0]]);
+        let queries =
+            points
+                .iter()
+                .take(300)
+                .copied()
+                .chain([[0.0; 3], [2.5, -5.0, 7.5], [100.0, 0.0, 0.0]]);
         for q in queries {
             for reach2 in [1.0, 4.0 + 1e-9] {
                 let scan: Vec<u32> = (0..points.len() as u32)

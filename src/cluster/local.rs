@@ -23,8 +23,8 @@ pub enum Rule {
 }
 
 impl ClusterMethod for Rule {
-    fn grow(&self, dim: Dim, shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
-        grow(*self, dim, shells, rng)
+    fn grow(&self, dim: Dim, shells: u32, rng: &mut ChaCha8Rng, grown: &dyn Fn(u32)) -> Cluster {
+        grow_reporting(*self, dim, shells, rng, grown)
     }
 }
 
@@ -32,6 +32,17 @@ impl ClusterMethod for Rule {
 /// shells (shell `shells` is the last one added; it closes the cells of the
 /// one inside it).
 pub fn grow(rule: Rule, dim: Dim, shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
+    grow_reporting(rule, dim, shells, rng, &|_| {})
+}
+
+/// [`grow`], calling `grown(k)` as shell k is complete.
+pub fn grow_reporting(
+    rule: Rule,
+    dim: Dim,
+    shells: u32,
+    rng: &mut ChaCha8Rng,
+    grown: &dyn Fn(u32),
+) -> Cluster {
     assert!(
         dim == Dim::Two || dim == Dim::Three,
         "clusters are 2D or 3D"
@@ -53,6 +64,7 @@ pub fn grow(rule: Rule, dim: Dim, shells: u32, rng: &mut ChaCha8Rng) -> Cluster 
             let outcome = grow_around(&mut cluster, &mut grid, i, rule, shell + 1, rng);
             cluster.outcomes.push((i, outcome));
         }
+        grown(shell + 1);
     }
     cluster
 }

@@ -185,7 +185,7 @@ pub struct Mcm {
 
 impl ClusterMethod for Mcm {
     /// The contraction's own parameters fix the gas, so `shells` is not used.
-    fn grow(&self, dim: Dim, _shells: u32, rng: &mut ChaCha8Rng) -> Cluster {
+    fn grow(&self, dim: Dim, _shells: u32, rng: &mut ChaCha8Rng, _: &dyn Fn(u32)) -> Cluster {
         let (mut cluster, run) = mcm_cluster(dim, &self.params, rng);
         cluster.stuck = run.stuck;
         cluster

@@ -8,8 +8,8 @@
 //! A fifth method is a file with a type that implements [`ClusterMethod`],
 //! a value of [`Method`] and a variant of [`MethodConfig`].
 
-mod grid;
 pub mod droproll;
+mod grid;
 pub mod local;
 pub mod mcm;
 pub mod tuning;
@@ -30,8 +30,9 @@ pub const CONTACT_GAP: f64 = 1e-9;
 pub trait ClusterMethod: Sync {
     /// Grows a cluster in `dim` (3 or 2) dimensions with `shells` shells
     /// around the central sphere (shell `shells` closes the cells of the
-    /// one inside it), drawing from `rng` alone.
-    fn grow(&self, dim: Dim, shells: u32, rng: &mut ChaCha8Rng) -> Cluster;
+    /// one inside it), drawing from `rng` alone. A method that grows shell
+    /// by shell calls `grown(k)` as shell k is complete.
+    fn grow(&self, dim: Dim, shells: u32, rng: &mut ChaCha8Rng, grown: &dyn Fn(u32)) -> Cluster;
 
     /// The gap below which its spheres are in contact.
     fn contact_tol(&self) -> f64 {

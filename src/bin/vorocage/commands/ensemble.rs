@@ -90,33 +90,18 @@ pub struct Args {
     wait: bool,
 }
 
+/// How many times the defaults' cluster size makes a request costly enough
+/// to be said before it starts: two orders of magnitude.
+const COSTLY_SIZE: f64 = 100.0;
+
 pub fn exec(args: Args) -> Result<ExitCode, CliError> {
-    let options = MethodOptions {
-        drops: args.drops,
-        gas: args.gas,
-        step: args.step,
-        sweeps: args.sweeps,
-        overlap: args.overlap,
-        contact_tol: args.contact_tol,
-        protocol: args.protocol.map(Protocol::from),
-    };
-    let config = Config {
-        seed: args.seed,
-        shard: args.shard,
-        ..ensemble::default_config(args.method.into(), args.dim, args.shells, args.clusters)
-    }
-    .with_options(&options)?;
+    let config = config(&args)?;
     let out = args.out.unwrap_or_else(|| default_out(&config));
     check_writable(&out)?;
     let threads = threads_or_all(args.threads);
     let log = ensemble::log_path(&out);
     let total = config.indices().count();
-    let bar = ProgressBar::new(total as u64).with_style(
-        ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} clusters, {elapsed} elapsed, {eta} left",
-        )
-        .expect("a valid template"),
-    );
+    let bar = Bar::new(&config, total);
     let start = std::time::Instant::now();
     let open = ensemble::open_log(&config, &log, args.wait)?;
     warn_duplicates(open.duplicates);
@@ -128,9 +113,9 @@ pub fn exec(args: Args) -> Result<ExitCode, CliError> {
             log.display()
         );
     }
-    bar.set_position(reused as u64);
-    let records = open.grow(threads, &|| bar.inc(1))?;
-    bar.finish_and_clear();
+    bar.start_at(reused);
+    let records = open.grow(threads, &|k| bar.shell_done(k))?;
+    bar.done();
     let seconds = start.elapsed().as_secs_f64();
     let result = ensemble::result(&config, &records, args.bootstrap);
     write_json(&out, &result)?;
@@ -159,6 +144,82 @@ pub fn exec(args: Args) -> Result<ExitCode, CliError> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The run the arguments ask for.
+fn config(args: &Args) -> Result<Config, CliError> {
+    let options = MethodOptions {
+        drops: args.drops,
+        gas: args.gas,
+        step: args.step,
+        sweeps: args.sweeps,
+        overlap: args.overlap,
+        contact_tol: args.contact_tol,
+        protocol: args.protocol.map(Protocol::from),
+    };
+    let defaults =
+        ensemble::default_config(args.method.into(), args.dim, args.shells, args.clusters);
+    Ok(Config {
+        seed: args.seed,
+        shard: args.shard,
+        ..defaults
+    }
+    .with_options(&options)?)
+}
+
+/// The progress bar: of clusters, or of shells when clusters are far larger
+/// than the defaults' (said before the run starts).
+struct Bar {
+    bar: ProgressBar,
+    shells: u32,
+    per_shell: bool,
+}
+
+impl Bar {
+    fn new(config: &Config, clusters: usize) -> Bar {
+        let shells = config.shells;
+        let size = ensemble::size_over_default(config);
+        let per_shell = size >= COSTLY_SIZE;
+        if per_shell {
+            eprintln!(
+                "warning: each cluster is expected to hold about {size:.0} times the spheres of one of the defaults (a cluster's spheres grow as its radius to the power {}), and to take at least that much longer; the bar counts shells",
+                config.dim.count()
+            );
+        }
+        let (unit, length) = if per_shell {
+            ("shells", clusters as u64 * shells as u64)
+        } else {
+            ("clusters", clusters as u64)
+        };
+        let template =
+            format!("{{bar:40}} {{pos}}/{{len}} {unit}, {{elapsed}} elapsed, {{eta}} left");
+        let style = ProgressStyle::with_template(&template).expect("a valid template");
+        Bar {
+            bar: ProgressBar::new(length).with_style(style),
+            shells,
+            per_shell,
+        }
+    }
+
+    fn start_at(&self, reused: usize) {
+        let unit = if self.per_shell {
+            self.shells as u64
+        } else {
+            1
+        };
+        self.bar.set_position(reused as u64 * unit);
+    }
+
+    /// Shell k of a cluster is grown (k = shells: the cluster is done).
+    fn shell_done(&self, k: u32) {
+        if self.per_shell || k == self.shells {
+            self.bar.inc(1)
+        }
+    }
+
+    fn done(&self) {
+        self.bar.finish_and_clear();
+    }
 }
 
 /// ensemble-METHOD-DIMd.json, with the shard when there is one.

@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use vorocage::analysis::contacts::contact_shells;
 use vorocage::analysis::packing::CellKind;
 use vorocage::analysis::stats::{Bootstrap, USUAL_RESAMPLES};
-use vorocage::analyze::{analyse_sample, AnalyzeError, AnalyzeOptions, Remedy};
+use vorocage::analyze::{analyse_sample, outside_box_warning, AnalyzeError, AnalyzeOptions, Remedy};
 use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::{Method, DEFAULT_SHELLS};
 use vorocage::ensemble::{self as ensembles, Config, MethodOptions};
@@ -206,6 +206,13 @@ fn cells<'py>(
     let keep = if areas { Keep::Areas } else { Keep::Neighbours };
     let points = points_of(&points)?;
     let domain = domain_of(points.dim().count(), sides)?;
+    if let (Points::Spatial(p), Some(sides), None) =
+        (&points, domain.spatial_sides(), domain.tilts())
+    {
+        if let Some(w) = outside_box_warning("points", p, sides) {
+            warn(py, w.to_string())?;
+        }
+    }
     let periodic = domain.is_periodic();
     let request = CellsRequest::new(points, radii, domain, keep);
     let rows = detached(py, threads, move || {
@@ -343,15 +350,21 @@ fn analyze(
         (done, warnings)
     })?;
     for w in warnings {
-        PyErr::warn(
-            py,
-            &py.get_type::<PyUserWarning>(),
-            &std::ffi::CString::new(w).unwrap_or_default(),
-            1,
-        )?;
+        warn(py, w)?;
     }
     let f = done.map_err(analyze_error)?;
     Ok(AnalysisDocument::frame(&f).to_value().to_string())
+}
+
+/// A warning pointing at the caller of the package's function (level 1 is
+/// the package's own line that called this module).
+fn warn(py: Python<'_>, message: String) -> PyResult<()> {
+    PyErr::warn(
+        py,
+        &py.get_type::<PyUserWarning>(),
+        &std::ffi::CString::new(message).unwrap_or_default(),
+        2,
+    )
 }
 
 fn method_of(name: &str) -> PyResult<Method> {

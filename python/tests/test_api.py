@@ -61,7 +61,7 @@ def test_a_bidisperse_packing_equals_the_cli(tmp_path, vorocage_bin):
                                cells="voronoi")
     assert voronoi["summary"]["cells"] == "voronoi"
     with pytest.raises(ValueError, match="voronoi"):
-        vorocage.analyze(p["positions"], box=p["box"], cells="power")
+        vorocage.analyze(p["positions"], box=p["box"], diameters=p["diameters"], cells="power")
     with pytest.raises(ValueError, match="at most one"):
         vorocage.packing(100, bidisperse=(1.4, 0.5), lognormal=0.2)
     with pytest.raises(ValueError, match="ratio"):
@@ -201,3 +201,34 @@ def test_laguerre_cells_equal_the_cli(tmp_path, vorocage_bin):
         vorocage.cells(points[:10], radii=[0.1] * 5 + [-1.0] + [0.1] * 4)
     with pytest.raises(ValueError, match="9 radii for 10 points"):
         vorocage.cells(points[:10], radii=[0.1] * 9)
+
+
+def test_the_package_agrees_with_the_cli_on_bad_arguments():
+    points = np.random.default_rng(3).random((50, 3))
+    with pytest.raises(ValueError, match="diameters"):
+        vorocage.analyze(points, box=1.0)
+    with pytest.raises(ValueError, match="n must be an integer from 0"):
+        vorocage.packing(-5)
+    with pytest.raises(ValueError, match="threads must be an integer from 1"):
+        vorocage.packing(100, threads=-1)
+    with pytest.raises(ValueError, match="clusters must be an integer from 1"):
+        vorocage.ensemble("cage", clusters=0)
+    with pytest.raises(ValueError, match="seed must be an integer from 0"):
+        vorocage.cluster("cage", seed=2**64)
+    with pytest.raises(TypeError, match="box must be"):
+        vorocage.cells(points, box="5")
+    names = dir(vorocage)
+    assert "json" not in names and "np" not in names
+
+
+def test_warnings_point_at_the_callers_line():
+    points = np.random.default_rng(4).random((200, 3)) * 4.0
+    points[0] = [20.0, 1.0, 1.0]
+    for call in (lambda: vorocage.cells(points, box=4.0),
+                 lambda: vorocage.analyze(points, box=4.0, diameters=0.2, bootstrap=0)):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            call()
+        outside = [w for w in caught if "outside the box" in str(w.message)]
+        assert len(outside) == 1, [str(w.message) for w in caught]
+        assert outside[0].filename == __file__

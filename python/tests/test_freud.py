@@ -15,6 +15,8 @@ def neighbour_sets(query, points, n):
     return sets
 
 
+# Points, not spheres: no contacts, which analyze rightly warns of.
+@pytest.mark.filterwarnings("ignore:points. no two spheres")
 def test_random_periodic_points_agree_with_freud():
     rng = np.random.default_rng(5)
     n = 10_000

@@ -87,21 +87,23 @@ impl From<Config> for ConfigRecord {
     }
 }
 
+/// A configuration that holds parameters of another method than its own.
+#[derive(Debug, thiserror::Error)]
+#[error("parameters of another method in a {0} configuration")]
+pub struct ForeignParameters(&'static str);
+
 impl TryFrom<ConfigRecord> for Config {
-    type Error = String;
+    type Error = ForeignParameters;
     /// A method's parameters missing from the record take their defaults;
     /// another method's are refused.
-    fn try_from(r: ConfigRecord) -> Result<Config, String> {
+    fn try_from(r: ConfigRecord) -> Result<Config, ForeignParameters> {
         let foreign = match r.method {
             Method::Cage | Method::Park => r.drops.is_some() || r.mcm.is_some(),
             Method::DropRoll => r.mcm.is_some() || r.contact_tol.is_some(),
             Method::Mcm => r.drops.is_some(),
         } || (r.method != Method::Mcm && r.contact_tol.is_some());
         if foreign {
-            return Err(format!(
-                "parameters of another method in a {} configuration",
-                r.method.name()
-            ));
+            return Err(ForeignParameters(r.method.name()));
         }
         let method = match MethodConfig::defaults(r.method, r.dim, r.shells) {
             MethodConfig::DropRoll(d) => MethodConfig::DropRoll(DropRoll {
@@ -166,17 +168,28 @@ pub struct Shard {
 }
 
 impl std::str::FromStr for Shard {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Shard, String> {
+    type Err = NotKOfN;
+    fn from_str(s: &str) -> Result<Shard, NotKOfN> {
         let (index, count) = k_of_n(s, "shard")?;
         Ok(Shard { index, count })
     }
 }
 
+/// Text that is not `K/N` with 1 <= K <= N.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{what} must be K/N with 1 <= K <= N, e.g. 2/8; got {given:?}")]
+pub struct NotKOfN {
+    pub what: String,
+    pub given: String,
+}
+
 /// `K/N` with 1 <= K <= N, as job arrays number their tasks (`what` names
 /// the option in the message).
-pub fn k_of_n(s: &str, what: &str) -> Result<(u64, u64), String> {
-    let bad = || format!("{what} must be K/N with 1 <= K <= N, e.g. 2/8; got {s:?}");
+pub fn k_of_n(s: &str, what: &str) -> Result<(u64, u64), NotKOfN> {
+    let bad = || NotKOfN {
+        what: what.into(),
+        given: s.into(),
+    };
     let (k, n) = s.split_once('/').ok_or_else(bad)?;
     let (index, count) = (
         k.trim().parse().map_err(|_| bad())?,

@@ -12,7 +12,9 @@ use rayon::prelude::*;
 use vorocage::analysis::contacts::contact_shells;
 use vorocage::analysis::packing::CellKind;
 use vorocage::analysis::stats::{Bootstrap, USUAL_RESAMPLES};
-use vorocage::analyze::{analyse_sample, outside_box_warning, AnalyzeError, AnalyzeOptions, Remedy};
+use vorocage::analyze::{
+    analyse_sample, outside_box_warning, AnalyzeError, AnalyzeOptions, Remedy,
+};
 use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::{Method, DEFAULT_SHELLS};
 use vorocage::ensemble::{self as ensembles, Config, MethodOptions};

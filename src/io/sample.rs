@@ -284,10 +284,15 @@ pub struct FrameSelection {
     pub step: usize,
 }
 
+/// Text that is not a frame selection.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0:?} is not a frame selection: all, K, A:B or A:B:S")]
+pub struct NotAFrameSelection(pub String);
+
 impl std::str::FromStr for FrameSelection {
-    type Err = String;
-    fn from_str(s: &str) -> Result<FrameSelection, String> {
-        let bad = || format!("{s:?} is not a frame selection: all, K, A:B or A:B:S");
+    type Err = NotAFrameSelection;
+    fn from_str(s: &str) -> Result<FrameSelection, NotAFrameSelection> {
+        let bad = || NotAFrameSelection(s.into());
         if s == "all" {
             return Ok(FrameSelection {
                 start: 0,
@@ -296,7 +301,7 @@ impl std::str::FromStr for FrameSelection {
             });
         }
         let parts: Vec<&str> = s.split(':').collect();
-        let number = |w: &str| -> Result<Option<usize>, String> {
+        let number = |w: &str| -> Result<Option<usize>, NotAFrameSelection> {
             if w.is_empty() {
                 Ok(None)
             } else {

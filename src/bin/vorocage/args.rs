@@ -5,6 +5,7 @@
 use crate::error::CliError;
 use vorocage::analysis::packing::CellKind;
 use vorocage::check::families::Radii;
+use vorocage::ensemble::NotKOfN;
 use vorocage::packing::Sizes;
 
 /// A whole number of at least `MIN`, refused with a message that says so
@@ -80,8 +81,8 @@ pub struct Block {
 }
 
 impl std::str::FromStr for Block {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Block, String> {
+    type Err = NotKOfN;
+    fn from_str(s: &str) -> Result<Block, NotKOfN> {
         let (index, count) = vorocage::ensemble::k_of_n(s, "block")?;
         Ok(Block {
             index: index as usize,

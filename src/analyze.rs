@@ -245,34 +245,7 @@ pub fn analyse_sample(
         source,
     })?;
     let d = sizes.unit;
-    // The file's tilts go with the file's box, given ones with a given box.
-    let (sides, tilts) = match (args.sides, args.finite) {
-        (Some(given), _) => (Some(given), args.tilts),
-        (None, true) => (None, None),
-        (None, false) => {
-            if let Some(boundary) = &sample.partly_periodic {
-                return Err(AnalyzeError::PartlyPeriodic {
-                    name: name.into(),
-                    boundary: boundary.clone(),
-                });
-            }
-            (sample.sides, sample.tilts)
-        }
-    };
-    let tilts = tilts.filter(|t| *t != [0.0; 3]);
-    if let Some(l) = sides {
-        if l.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
-            return Err(AnalyzeError::BadBox(l));
-        }
-        if let Some(t) = tilts.filter(|t| t.iter().any(|x| !x.is_finite())) {
-            return Err(AnalyzeError::BadTilts(t));
-        }
-        if tilts.is_none() {
-            if let Some(w) = outside_box_warning(name, &sample.positions, l) {
-                warn(w);
-            }
-        }
-    }
+    let (sides, tilts) = frame_box(&sample, args, name, warn)?;
     let scaled: Vec<[f64; 3]> = sample.positions.iter().map(|p| p.map(|x| x / d)).collect();
     let boundary = match (sides, tilts) {
         (None, _) => Boundary::Open,
@@ -314,6 +287,76 @@ pub fn analyse_sample(
     let (summary, spheres) =
         analyse_spheres(&spheres, &boundary, contact_tol, margin, args.bootstrap)
             .map_err(explained)?;
+    judge(&summary, args, name, d, warn)?;
+    let file_positions = sample
+        .positions
+        .iter()
+        .map(|p| [0, 1, 2].map(|k| p[k] + sample.origin[k]))
+        .collect();
+    Ok(AnalysedFrame {
+        summary,
+        spheres,
+        file_positions,
+        diameter: d,
+        sides,
+        tilts,
+        format: sample.format,
+    })
+}
+
+/// A frame's box sides and tilts, each when there is one.
+type BoxAndTilts = (Option<[f64; 3]>, Option<[f64; 3]>);
+
+/// The box and tilts `sample` is analysed in: the given ones, the file's, or
+/// none (a finite sample); checked, and points far outside it warned of.
+fn frame_box(
+    sample: &Sample,
+    args: &AnalyzeOptions,
+    name: &str,
+    warn: &mut dyn FnMut(Warning),
+) -> Result<BoxAndTilts, AnalyzeError> {
+    // The file's tilts go with the file's box, given ones with a given box.
+    let (sides, tilts) = match (args.sides, args.finite) {
+        (Some(given), _) => (Some(given), args.tilts),
+        (None, true) => (None, None),
+        (None, false) => {
+            if let Some(boundary) = &sample.partly_periodic {
+                return Err(AnalyzeError::PartlyPeriodic {
+                    name: name.into(),
+                    boundary: boundary.clone(),
+                });
+            }
+            (sample.sides, sample.tilts)
+        }
+    };
+    let tilts = tilts.filter(|t| *t != [0.0; 3]);
+    if let Some(l) = sides {
+        if l.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+            return Err(AnalyzeError::BadBox(l));
+        }
+        if let Some(t) = tilts.filter(|t| t.iter().any(|x| !x.is_finite())) {
+            return Err(AnalyzeError::BadTilts(t));
+        }
+        if tilts.is_none() {
+            if let Some(w) = outside_box_warning(name, &sample.positions, l) {
+                warn(w);
+            }
+        }
+    }
+    Ok((sides, tilts))
+}
+
+/// What the summary says of the input: refused when fuller than space
+/// (unless soft), warned of for overlaps beyond the tolerance and for no
+/// contact at all.
+fn judge(
+    summary: &PackingSummary,
+    args: &AnalyzeOptions,
+    name: &str,
+    d: f64,
+    warn: &mut dyn FnMut(Warning),
+) -> Result<(), AnalyzeError> {
+    let contact_tol = args.contact_tol;
     let o = summary.overlaps;
     let phi = summary
         .phi_global
@@ -343,20 +386,7 @@ pub fn analyse_sample(
             tolerance: contact_tol,
         });
     }
-    let file_positions = sample
-        .positions
-        .iter()
-        .map(|p| [0, 1, 2].map(|k| p[k] + sample.origin[k]))
-        .collect();
-    Ok(AnalysedFrame {
-        summary,
-        spheres,
-        file_positions,
-        diameter: d,
-        sides,
-        tilts,
-        format: sample.format,
-    })
+    Ok(())
 }
 
 /// The frames of a file analysed: their indices, each frame's analysis,

@@ -59,77 +59,90 @@ pub enum Invalid {
 pub fn validate(dt: &Delaunay3) -> Result<(), Invalid> {
     let mesh = dt.mesh();
     let mut cells = 0usize;
-    let mut faces_twice = 0usize;
     for c in mesh.live_cells() {
         cells += 1;
-        let v = mesh.vertices(c);
-        for i in 0..4 {
-            for j in i + 1..4 {
-                if v[i] == v[j] {
-                    return Err(Invalid::RepeatedVertex {
-                        cell: c,
-                        vertices: v,
-                    });
-                }
-            }
-        }
-        if v[..3].contains(&INFINITE) {
-            return Err(Invalid::InfiniteNotLast(c));
-        }
-        for f in 0..4 {
-            let l = mesh.link(c, f);
-            let (n, g) = (link_cell(l), link_face(l));
-            if !mesh.is_alive(n) {
-                return Err(Invalid::DeadLink {
-                    cell: c,
-                    face: f,
-                    to: n,
-                });
-            }
-            let back = mesh.link(n, g);
-            if link_cell(back) != c || link_face(back) != f {
-                return Err(Invalid::OneSidedLink {
-                    cell: c,
-                    face: f,
-                    to: n,
-                    back: g,
-                });
-            }
-            if mesh.face_key(c, f) != mesh.face_key(n, g) {
-                return Err(Invalid::FaceMismatch(c, n));
-            }
-            faces_twice += 1;
-            let w = mesh.vertices(n)[g];
-            if w != INFINITE && dt.in_conflict_with(Arithmetic::Exact, c, w) {
-                return Err(Invalid::NotDelaunay {
-                    vertex: w,
-                    of: n,
-                    cell: c,
-                });
-            }
-        }
-        let p = |k: usize| dt.point(v[k]);
-        if !mesh.is_infinite(c) {
-            if orient3d(p(0), p(1), p(2), p(3)) != Sign::Positive {
-                return Err(Invalid::Flat {
-                    cell: c,
-                    vertices: v,
-                });
-            }
-        } else {
-            let n = mesh.neighbour(c, 3);
-            if mesh.is_infinite(n) {
-                return Err(Invalid::HullWithoutCell(c));
-            }
-            let inner = dt.point(mesh.vertices(n)[link_face(mesh.link(c, 3))]);
-            if orient3d(p(0), p(1), p(2), inner) != Sign::Negative {
-                return Err(Invalid::InwardHull {
+        check_cell(dt, c)?;
+    }
+    let vertices = check_vertices(dt)?;
+    check_euler(dt, vertices, cells)
+}
+
+/// A cell's vertices, links, faces, Delaunay property and orientation.
+fn check_cell(dt: &Delaunay3, c: u32) -> Result<(), Invalid> {
+    let mesh = dt.mesh();
+    let v = mesh.vertices(c);
+    for i in 0..4 {
+        for j in i + 1..4 {
+            if v[i] == v[j] {
+                return Err(Invalid::RepeatedVertex {
                     cell: c,
                     vertices: v,
                 });
             }
         }
     }
+    if v[..3].contains(&INFINITE) {
+        return Err(Invalid::InfiniteNotLast(c));
+    }
+    for f in 0..4 {
+        let l = mesh.link(c, f);
+        let (n, g) = (link_cell(l), link_face(l));
+        if !mesh.is_alive(n) {
+            return Err(Invalid::DeadLink {
+                cell: c,
+                face: f,
+                to: n,
+            });
+        }
+        let back = mesh.link(n, g);
+        if link_cell(back) != c || link_face(back) != f {
+            return Err(Invalid::OneSidedLink {
+                cell: c,
+                face: f,
+                to: n,
+                back: g,
+            });
+        }
+        if mesh.face_key(c, f) != mesh.face_key(n, g) {
+            return Err(Invalid::FaceMismatch(c, n));
+        }
+        let w = mesh.vertices(n)[g];
+        if w != INFINITE && dt.in_conflict_with(Arithmetic::Exact, c, w) {
+            return Err(Invalid::NotDelaunay {
+                vertex: w,
+                of: n,
+                cell: c,
+            });
+        }
+    }
+    let p = |k: usize| dt.point(v[k]);
+    if !mesh.is_infinite(c) {
+        if orient3d(p(0), p(1), p(2), p(3)) != Sign::Positive {
+            return Err(Invalid::Flat {
+                cell: c,
+                vertices: v,
+            });
+        }
+    } else {
+        let n = mesh.neighbour(c, 3);
+        if mesh.is_infinite(n) {
+            return Err(Invalid::HullWithoutCell(c));
+        }
+        let inner = dt.point(mesh.vertices(n)[link_face(mesh.link(c, 3))]);
+        if orient3d(p(0), p(1), p(2), inner) != Sign::Negative {
+            return Err(Invalid::InwardHull {
+                cell: c,
+                vertices: v,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Every vertex held by a cell or rightly hidden; returns how many are not
+/// hidden.
+fn check_vertices(dt: &Delaunay3) -> Result<usize, Invalid> {
+    let mesh = dt.mesh();
     let mut vertices = 0;
     for v in 0..dt.points().len() as u32 {
         if dt.is_hidden(v) {
@@ -161,6 +174,13 @@ pub fn validate(dt: &Delaunay3) -> Result<(), Invalid> {
             return Err(Invalid::NoIncidentCell(v));
         }
     }
+    Ok(vertices)
+}
+
+/// Euler's relation for the triangulated 3-sphere of `cells` cells and
+/// `vertices` finite vertices.
+fn check_euler(dt: &Delaunay3, vertices: usize, cells: usize) -> Result<(), Invalid> {
+    let mesh = dt.mesh();
     // Euler: V - E + F - C = 0 on the 3-sphere (V counts infinity). With
     // F = 2C, it reads E = V + C; count edges directly.
     let mut edges: Vec<(u32, u32)> = Vec::with_capacity(cells * 6);
@@ -174,7 +194,8 @@ pub fn validate(dt: &Delaunay3) -> Result<(), Invalid> {
     }
     edges.sort_unstable();
     edges.dedup();
-    let (e, f) = (edges.len(), faces_twice / 2);
+    // Every cell has four faces, each shared by two cells.
+    let (e, f) = (edges.len(), 2 * cells);
     if vertices + 1 + f != e + cells {
         return Err(Invalid::Euler {
             vertices: vertices + 1,

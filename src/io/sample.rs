@@ -419,34 +419,8 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
             .find(|(k, _)| k.eq_ignore_ascii_case(key))
             .map(|(_, v)| v.as_str())
     };
-    // Column layout: name:type:count triples.
     let properties = get("Properties").unwrap_or("species:S:1:pos:R:3");
-    let fields: Vec<&str> = properties.split(':').collect();
-    if !fields.len().is_multiple_of(3) {
-        return Err(error(
-            path,
-            Some(o + 2),
-            Problem::BadProperties(properties.into()),
-        ));
-    }
-    let mut column: usize = 0;
-    let (mut pos, mut size) = (None, None);
-    for f in fields.chunks(3) {
-        let count: usize = f[2]
-            .parse()
-            .map_err(|_| error(path, Some(o + 2), Problem::BadProperties(properties.into())))?;
-        match f[0].to_ascii_lowercase().as_str() {
-            "pos" if count == 3 => pos = Some(column),
-            "radius" if count == 1 => size = Some((column, 2.0)),
-            "diameter" if count == 1 => size = Some((column, 1.0)),
-            _ => {}
-        }
-        // A count near the largest integer would wrap the columns around.
-        column = column
-            .checked_add(count)
-            .ok_or_else(|| error(path, Some(o + 2), Problem::BadProperties(properties.into())))?;
-    }
-    let pos = pos.ok_or_else(|| error(path, Some(o + 2), Problem::NoPositions))?;
+    let XyzColumns { pos, size, column } = xyz_columns(path, o + 2, properties)?;
     // Lattice="ax ay az bx by bz cx cy cz": the box vectors, taken in
     // LAMMPS's restricted form (a along x, b in the xy plane).
     let (sides, tilts) = match get("Lattice") {
@@ -521,6 +495,49 @@ fn xyz_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleErro
     })
 }
 
+/// The columns of an extended XYZ frame.
+struct XyzColumns {
+    /// The first of the positions.
+    pos: usize,
+    /// The size's, with its factor to a diameter (2 for a radius, 1 for a
+    /// diameter), when there is one.
+    size: Option<(usize, f64)>,
+    /// How many there are.
+    column: usize,
+}
+
+/// The columns a `Properties=` string of name:type:count triples (line
+/// `line`) gives.
+fn xyz_columns(path: &Path, line: usize, properties: &str) -> Result<XyzColumns, SampleError> {
+    let fields: Vec<&str> = properties.split(':').collect();
+    if !fields.len().is_multiple_of(3) {
+        return Err(error(
+            path,
+            Some(line),
+            Problem::BadProperties(properties.into()),
+        ));
+    }
+    let mut column: usize = 0;
+    let (mut pos, mut size) = (None, None);
+    for f in fields.chunks(3) {
+        let count: usize = f[2]
+            .parse()
+            .map_err(|_| error(path, Some(line), Problem::BadProperties(properties.into())))?;
+        match f[0].to_ascii_lowercase().as_str() {
+            "pos" if count == 3 => pos = Some(column),
+            "radius" if count == 1 => size = Some((column, 2.0)),
+            "diameter" if count == 1 => size = Some((column, 1.0)),
+            _ => {}
+        }
+        // A count near the largest integer would wrap the columns around.
+        column = column
+            .checked_add(count)
+            .ok_or_else(|| error(path, Some(line), Problem::BadProperties(properties.into())))?;
+    }
+    let pos = pos.ok_or_else(|| error(path, Some(line), Problem::NoPositions))?;
+    Ok(XyzColumns { pos, size, column })
+}
+
 /// Where the frames of an XYZ file start: each is a count line, a comment
 /// and that many lines.
 fn xyz_frame_starts(lines: &[&str]) -> Vec<usize> {
@@ -577,45 +594,14 @@ fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleE
         .ok_or_else(|| error(path, Some(o + at + 2), Problem::NoCount("atoms")))?;
     let b =
         find("ITEM: BOX BOUNDS").ok_or_else(|| error(path, None, Problem::NoItem("BOX BOUNDS")))?;
-    // "ITEM: BOX BOUNDS [xy xz yz] pp pp pp": a triclinic box gives each
-    // line a third number, its tilt, and bounds that hold the whole box.
-    let triclinic = lines[b].contains("xy");
-    let flags: Vec<&str> = lines[b]
-        .split_whitespace()
-        .skip(3)
-        .filter(|w| !matches!(*w, "xy" | "xz" | "yz"))
-        .collect();
-    let periodic_axes = flags.iter().filter(|f| **f == "pp").count();
-    let periodic = flags.len() == 3 && periodic_axes == 3;
-    let partly_periodic =
-        (periodic_axes > 0 && !periodic).then(|| format!("BOX BOUNDS {}", flags.join(" ")));
-    let mut lo = [0.0; 3];
-    let mut hi = [0.0; 3];
-    let mut t = [0.0; 3];
-    for k in 0..3 {
-        let words: Vec<&str> = lines
-            .get(b + 1 + k)
-            .map_or(vec![], |l| l.split_whitespace().collect());
-        if words.len() < 2 + triclinic as usize {
-            return Err(error(path, Some(o + b + 2 + k), Problem::NotLoHi));
-        }
-        lo[k] = number(path, o + b + 2 + k, words[0])?;
-        hi[k] = number(path, o + b + 2 + k, words[1])?;
-        if triclinic {
-            t[k] = number(path, o + b + 2 + k, words[2])?;
-        }
-    }
-    // The bounds of a tilted box reach over its tilts (LAMMPS's howto on
-    // triclinic boxes): xlo = xlo_bound - min(0, xy, xz, xy + xz), and so on.
-    let [xy, xz, yz] = t;
-    let below = |v: &[f64]| v.iter().copied().fold(0.0, f64::min);
-    let above = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
-    lo[0] -= below(&[xy, xz, xy + xz]);
-    hi[0] -= above(&[xy, xz, xy + xz]);
-    lo[1] -= below(&[yz]);
-    hi[1] -= above(&[yz]);
-    let sides = [0, 1, 2].map(|k| hi[k] - lo[k]);
-    let tilts = (triclinic && t.iter().any(|&x| x != 0.0)).then_some(t);
+    let LammpsBox {
+        lo,
+        sides,
+        tilts,
+        periodic,
+        partly_periodic,
+    } = lammps_box(path, lines, b, o)?;
+    let [xy, xz, yz] = tilts.unwrap_or([0.0; 3]);
     let a = find("ITEM: ATOMS").ok_or_else(|| error(path, None, Problem::NoItem("ATOMS")))?;
     let names: Vec<&str> = lines[a].split_whitespace().skip(2).collect();
     let col = |name: &str| names.iter().position(|c| *c == name);
@@ -692,6 +678,65 @@ fn lammps_frame(path: &Path, lines: &[&str], o: usize) -> Result<Sample, SampleE
         origin: lo,
         tilts,
         scaled: None,
+    })
+}
+
+/// The box of a LAMMPS dump frame.
+struct LammpsBox {
+    lo: [f64; 3],
+    sides: [f64; 3],
+    tilts: Option<[f64; 3]>,
+    periodic: bool,
+    /// The bounds line, when only some axes are periodic.
+    partly_periodic: Option<String>,
+}
+
+/// The box of the frame `lines` (line `o + 1` of the file its first),
+/// whose `ITEM: BOX BOUNDS` line is `b`.
+fn lammps_box(path: &Path, lines: &[&str], b: usize, o: usize) -> Result<LammpsBox, SampleError> {
+    // "ITEM: BOX BOUNDS [xy xz yz] pp pp pp": a triclinic box gives each
+    // line a third number, its tilt, and bounds that hold the whole box.
+    let triclinic = lines[b].contains("xy");
+    let flags: Vec<&str> = lines[b]
+        .split_whitespace()
+        .skip(3)
+        .filter(|w| !matches!(*w, "xy" | "xz" | "yz"))
+        .collect();
+    let periodic_axes = flags.iter().filter(|f| **f == "pp").count();
+    let periodic = flags.len() == 3 && periodic_axes == 3;
+    let partly_periodic =
+        (periodic_axes > 0 && !periodic).then(|| format!("BOX BOUNDS {}", flags.join(" ")));
+    let mut lo = [0.0; 3];
+    let mut hi = [0.0; 3];
+    let mut t = [0.0; 3];
+    for k in 0..3 {
+        let words: Vec<&str> = lines
+            .get(b + 1 + k)
+            .map_or(vec![], |l| l.split_whitespace().collect());
+        if words.len() < 2 + triclinic as usize {
+            return Err(error(path, Some(o + b + 2 + k), Problem::NotLoHi));
+        }
+        lo[k] = number(path, o + b + 2 + k, words[0])?;
+        hi[k] = number(path, o + b + 2 + k, words[1])?;
+        if triclinic {
+            t[k] = number(path, o + b + 2 + k, words[2])?;
+        }
+    }
+    // The bounds of a tilted box reach over its tilts (LAMMPS's howto on
+    // triclinic boxes): xlo = xlo_bound - min(0, xy, xz, xy + xz), and so on.
+    let [xy, xz, yz] = t;
+    let below = |v: &[f64]| v.iter().copied().fold(0.0, f64::min);
+    let above = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    lo[0] -= below(&[xy, xz, xy + xz]);
+    hi[0] -= above(&[xy, xz, xy + xz]);
+    lo[1] -= below(&[yz]);
+    hi[1] -= above(&[yz]);
+    Ok(LammpsBox {
+        lo,
+        sides: [0, 1, 2].map(|k| hi[k] - lo[k]),
+        tilts: (triclinic && t.iter().any(|&x| x != 0.0)).then_some(t),
+        periodic,
+        partly_periodic,
     })
 }
 

@@ -485,3 +485,14 @@ fn costly_requests_are_said_before_they_start() {
     );
     assert!(ok && !err.contains("warning"), "{err}");
 }
+
+#[test]
+fn naive_predicates_that_contradict_themselves_end_in_an_error_not_a_panic() {
+    let dir = fresh_dir("naive");
+    let (ok, _, err) = run(&dir, &["generate", "sc", "--cells", "3", "--out", "sc.txt"]);
+    assert!(ok, "{err}");
+    let (ok, _, err) = run(&dir, &["voronoi", "sc.txt", "--naive-predicates"]);
+    assert!(!ok);
+    assert!(err.contains("predicates' answers contradict one another"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}

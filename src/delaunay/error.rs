@@ -16,6 +16,9 @@ pub enum DelaunayError {
         second: usize,
         at: [f64; 3],
     },
+    /// Only with inexact predicates: their answers contradict one another.
+    #[error("inserting point {0}, the predicates' answers contradict one another (its cavity is not a ball): inexact predicates fail so on degenerate input")]
+    Inconsistent(usize),
     #[error("point {index} has the weight {weight}: weights must be finite")]
     BadWeight { index: usize, weight: f64 },
     #[error("point {index} has {}: {coords:?}", describe_problem(*problem))]

@@ -408,7 +408,7 @@ impl Delaunay3 {
             return Ok(());
         }
         self.find_cavity(located, v);
-        self.fill_cavity(v);
+        self.fill_cavity(v)?;
         Ok(())
     }
 
@@ -455,7 +455,7 @@ impl Delaunay3 {
     /// Replaces the cavity by the cells joining `v` to its boundary facets.
     /// With weights, the vertices inside the cavity (on none of its
     /// boundary facets) are hidden by `v`.
-    fn fill_cavity(&mut self, v: u32) {
+    fn fill_cavity(&mut self, v: u32) -> Result<(), DelaunayError> {
         let mut s = std::mem::take(&mut self.scratch);
         let weighted = self.weights.is_some();
         if weighted {
@@ -496,6 +496,12 @@ impl Delaunay3 {
                 // Each inner face is shared by exactly two new cells: the
                 // second to file it is joined to the first, after the loop.
                 let (found, first) = s.inner.file(key, link(c, j));
+                if twins == s.twins.len() {
+                    // More pairs than a ball's inner faces make: the
+                    // predicates (only inexact ones can) contradicted
+                    // themselves.
+                    return Err(DelaunayError::Inconsistent(v as usize));
+                }
                 s.twins[twins] = (first, link(c, j));
                 twins += usize::from(found);
             }
@@ -520,6 +526,7 @@ impl Delaunay3 {
         }
         s.size_marks(self.mesh.capacity());
         self.scratch = s;
+        Ok(())
     }
 }
 

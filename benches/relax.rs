@@ -1,8 +1,13 @@
 //! The relaxation of the collective methods on its own: FIRE from a random
 //! start of 1000 spheres in a periodic cube to relaxed (phi 0.55: the
 //! overlaps can all be removed) and to jammed (phi 0.70: a plateau above
-//! zero), and the pair list's build at 10,000 spheres. Positions come from
-//! a fixed seed, so every sample does the same work.
+//! zero), the pair list's build at 10,000 spheres, and the cost of one
+//! FIRE iteration (200 of them, an iteration bound with no other end) at
+//! 1000 and 10,000 spheres over-compressed to phi 0.66, the state the
+//! protocol from above starts from: divide by 200 N for the time per
+//! sphere and iteration; run with RAYON_NUM_THREADS=1 and 2 for the
+//! parallel split. Positions come from a fixed seed, so every sample does
+//! the same work.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rand::{RngExt, SeedableRng};
@@ -36,6 +41,25 @@ fn relaxations(c: &mut Criterion) {
         let mut q = p.clone();
         assert_eq!(minimise(&mut q, &system, &params).outcome, expected);
         group.bench_function(name, |b| {
+            b.iter(|| {
+                let mut q = p.clone();
+                black_box(minimise(&mut q, &system, &params))
+            })
+        });
+    }
+    group.finish();
+    let mut group = c.benchmark_group("fire iterations");
+    group.sample_size(10);
+    for n in [1000, 10_000] {
+        let (p, side) = start(n, 0.66);
+        let system = System::spheres(Some([side; 3]), 1.0);
+        let params = RelaxParams {
+            balance: 0.0,
+            window: 0,
+            iterations: 200,
+            ..RelaxParams::default()
+        };
+        group.bench_function(format!("200 at {n} spheres, phi 0.66"), |b| {
             b.iter(|| {
                 let mut q = p.clone();
                 black_box(minimise(&mut q, &system, &params))

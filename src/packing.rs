@@ -31,6 +31,7 @@ use crate::relax::{contact, minimise, Outcome, RelaxParams, Relaxation, System};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
 
 /// The spheres' sizes, relative to their mean diameter.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -538,21 +539,16 @@ fn mean_cube(sizes: &[f64]) -> f64 {
 
 /// Makes a packing; `on_round(round, phi)` reports progress.
 pub fn pack(params: &PackingParams, on_round: &dyn Fn(u32, f64)) -> Result<Packing, SizeError> {
-    resume(Progress::start(params)?, on_round, &mut |_| {})
+    resume_with(
+        Progress::start(params)?,
+        &|r: &Round| on_round(r.round, r.phi),
+        &mut |_| {},
+    )
 }
 
 /// Runs a packing on from `progress`, handing `save` the progress after
-/// every relaxation (to keep, for a later [`resume`]); `on_round(round,
-/// phi)` reports each round ([`resume_with`] tells more).
-pub fn resume(
-    progress: Progress,
-    on_round: &dyn Fn(u32, f64),
-    save: &mut dyn FnMut(&Progress),
-) -> Result<Packing, SizeError> {
-    resume_with(progress, &|r: &Round| on_round(r.round, r.phi), save)
-}
-
-/// [`resume`], each round reported whole ([`Round`]).
+/// every relaxation (to keep, for a later resume: [`ProgressFile`]) and
+/// `on_round` each round.
 pub fn resume_with(
     mut progress: Progress,
     on_round: &dyn Fn(&Round),
@@ -594,6 +590,110 @@ pub fn resume_with(
         pressure,
         steps: progress.steps,
     })
+}
+
+/// Why saved progress cannot be resumed.
+#[derive(Debug, thiserror::Error)]
+pub enum ResumeError {
+    #[error("{}: cannot read: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{}: not the saved progress of a packing ({reason}); remove it to start afresh", path.display())]
+    NotProgress { path: PathBuf, reason: String },
+    #[error("{}: the progress of another packing (its spheres, seed, sizes or protocol differ from this one's); remove it to start afresh", path.display())]
+    Other { path: PathBuf },
+    #[error(transparent)]
+    Sizes(#[from] SizeError),
+}
+
+/// The file a packing run keeps its progress in, and the policy of its
+/// use: a run resumes from it only when it holds the progress of the same
+/// parameters (anything else there is refused, never overwritten, so that
+/// no run is lost by a mistyped parameter), and saves to it no more often
+/// than its cost allows ([`ProgressFile::offer`]).
+pub struct ProgressFile {
+    path: PathBuf,
+    last: std::time::Instant,
+    /// The time the last save took.
+    cost: std::time::Duration,
+}
+
+impl ProgressFile {
+    /// A save at most this often: a run stopped loses at most this much
+    /// and the relaxation under way.
+    pub const EVERY: std::time::Duration = std::time::Duration::from_secs(60);
+    /// And at most this share of the run's time: a save of 1e6 spheres
+    /// (113 MB of JSON) takes about 1.6 s, so on a slow disk the interval
+    /// grows instead of the run's time.
+    pub const SHARE: f64 = 0.01;
+
+    pub fn new(path: &Path) -> ProgressFile {
+        ProgressFile {
+            path: path.to_path_buf(),
+            last: std::time::Instant::now(),
+            cost: std::time::Duration::ZERO,
+        }
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The saved progress of an interrupted run of `params`, if the file
+    /// holds one; an error if it is unreadable or of another packing.
+    pub fn saved(&self, params: &PackingParams) -> Result<Option<Progress>, ResumeError> {
+        let path = self.path.clone();
+        let text = match std::fs::read_to_string(&path) {
+            Ok(text) => text,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+            Err(source) => return Err(ResumeError::Read { path, source }),
+        };
+        let progress = Progress::from_json(&text).map_err(|reason| ResumeError::NotProgress {
+            path: path.clone(),
+            reason,
+        })?;
+        if progress.params != *params {
+            return Err(ResumeError::Other { path });
+        }
+        Ok(Some(progress))
+    }
+
+    /// Where a run of `params` starts: its saved progress, else its
+    /// random start; and whether it resumes.
+    pub fn start(&self, params: &PackingParams) -> Result<(Progress, bool), ResumeError> {
+        Ok(match self.saved(params)? {
+            Some(p) => (p, true),
+            None => (Progress::start(params)?, false),
+        })
+    }
+
+    /// Saves `progress` if [`EVERY`](Self::EVERY) has passed since the last
+    /// save and the last save's cost is within [`SHARE`](Self::SHARE) of
+    /// the time since; a finished run is not saved (its result is).
+    pub fn offer(&mut self, progress: &Progress) -> std::io::Result<()> {
+        let since = self.last.elapsed();
+        if progress.is_done()
+            || since < Self::EVERY
+            || self.cost.as_secs_f64() > Self::SHARE * since.as_secs_f64()
+        {
+            return Ok(());
+        }
+        let start = std::time::Instant::now();
+        let written = crate::io::atomic::write_atomic(&self.path, progress.to_json().as_bytes());
+        self.last = std::time::Instant::now();
+        self.cost = self.last - start;
+        written
+    }
+
+    /// Removes the file once the run's result is written.
+    pub fn remove(&self) -> std::io::Result<()> {
+        match std::fs::remove_file(&self.path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(e),
+            _ => Ok(()),
+        }
+    }
 }
 
 /// Minimises the current positions at the current size and records the
@@ -792,10 +892,40 @@ mod tests {
         );
     }
 
+    /// The progress file resumes the same parameters only, refuses what
+    /// is not progress, and saves nothing within a minute of its start nor
+    /// a finished run.
+    #[test]
+    fn the_progress_file_resumes_its_own_packing_only() {
+        let dir = std::env::temp_dir().join(format!("vorocage-progress-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("p.progress.json");
+        let mut file = ProgressFile::new(&path);
+        let params = PackingParams::new(64, 5);
+        let (start, resumed) = file.start(&params).unwrap();
+        assert!(!resumed && start == Progress::start(&params).unwrap());
+        file.offer(&start).unwrap();
+        assert!(!path.exists(), "saved within a minute of the start");
+        std::fs::write(&path, start.to_json()).unwrap();
+        let (again, resumed) = file.start(&params).unwrap();
+        assert!(resumed && again == start);
+        let other = PackingParams::new(64, 6);
+        assert!(matches!(file.start(&other), Err(ResumeError::Other { .. })));
+        std::fs::write(&path, "{}").unwrap();
+        assert!(matches!(
+            file.start(&params),
+            Err(ResumeError::NotProgress { .. })
+        ));
+        file.remove().unwrap();
+        file.remove().unwrap();
+        assert!(!path.exists());
+        std::fs::remove_dir(&dir).unwrap();
+    }
+
     /// Every saved progress of a run, through its JSON.
     fn saves(params: &PackingParams) -> (Packing, Vec<String>) {
         let mut saved = Vec::new();
-        let whole = resume(Progress::start(params).unwrap(), &|_, _| {}, &mut |p| {
+        let whole = resume_with(Progress::start(params).unwrap(), &|_| {}, &mut |p| {
             saved.push(p.to_json())
         })
         .unwrap();
@@ -815,7 +945,7 @@ mod tests {
             assert!(saved.len() >= 4, "{protocol:?}: {} saves", saved.len());
             for text in [&saved[0], &saved[saved.len() / 2], &saved[saved.len() - 2]] {
                 let progress = Progress::from_json(text).unwrap();
-                let resumed = resume(progress, &|_, _| {}, &mut |_| {}).unwrap();
+                let resumed = resume_with(progress, &|_| {}, &mut |_| {}).unwrap();
                 assert_eq!(resumed, whole, "resumed from {}", &text[..80]);
             }
         }

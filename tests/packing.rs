@@ -584,14 +584,14 @@ fn a_bidisperse_packing_analysed_on_laguerre_cells() {
 /// refused, naming the file.
 #[test]
 fn an_interrupted_packing_resumes_to_the_same_files() {
-    use vorocage::packing::{resume, PackingParams, Progress};
+    use vorocage::packing::{resume_with, PackingParams, Progress};
     let dir = fresh_dir("packing-resume");
     packed(&dir, "100", "4");
     let whole = std::fs::read(dir.join("p.json")).unwrap();
     let xyz = std::fs::read(dir.join("p.xyz")).unwrap();
     let mut saves = Vec::new();
     let params = PackingParams::new(100, 4);
-    resume(Progress::start(&params).unwrap(), &|_, _| {}, &mut |p| {
+    resume_with(Progress::start(&params).unwrap(), &|_| {}, &mut |p| {
         saves.push(p.to_json())
     })
     .unwrap();
@@ -614,6 +614,18 @@ fn an_interrupted_packing_resumes_to_the_same_files() {
         !saved.exists(),
         "the progress is removed once the packing is written"
     );
+
+    // A second run on the same progress file is refused while one holds it.
+    let lock = vorocage::io::lock::OutputLock::acquire(&saved, false).unwrap();
+    let (ok, _, err) = vorocage(
+        &dir,
+        &["packing", "--n", "100", "--seed", "4", "--out", "p.json"],
+    );
+    assert!(
+        !ok && err.contains("p.progress.json is being written by another vorocage run"),
+        "{err}"
+    );
+    drop(lock);
 
     let progress = Progress::start(&params).unwrap();
     std::fs::write(&saved, progress.to_json()).unwrap();

@@ -1,7 +1,6 @@
-//! `vorocage packing`: a modified-MCM packing in a periodic cube, saved as
-//! it goes and resumed after a stop, and its jamming diagnostics. The
-//! resume policy (which saved progress is taken, how often it is saved)
-//! is here until the packing protocol's rework moves it into the library.
+//! `vorocage packing`: a packing in a periodic cube, saved as it goes and
+//! resumed after a stop (the policy is the library's
+//! [`vorocage::packing::ProgressFile`]), and its jamming diagnostics.
 
 use crate::args::{at_least, bidisperse, lognormal, threads_or_all};
 use crate::error::CliError;
@@ -11,13 +10,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use vorocage::analysis::packing::jamming_of_packing;
 use vorocage::analysis::tuning::{BALL_CENTRES, BALL_SHELLS};
+use vorocage::io::lock::OutputLock;
 use vorocage::io::read_diameters;
 use vorocage::io::xyz::cube_xyz;
 use vorocage::packing::{
-    resume, Packing, PackingParams, Progress, Sizes, DEFAULT_SPHERES, MIN_SPHERES,
+    resume_with, Packing, PackingParams, ProgressFile, Protocol, Round, Sizes, DEFAULT_SPHERES,
+    MIN_SPHERES,
 };
 use vorocage::report::documents::PackingDocument;
-use vorocage::report::write_atomic;
 use vorocage::DEFAULT_SEED;
 
 #[derive(clap::Args)]
@@ -86,18 +86,17 @@ pub fn exec(args: Args) -> Result<ExitCode, CliError> {
     pool.install(|| run(&params, threads, &args.out))
 }
 
-/// How often a packing run saves its progress: a run stopped loses at most
-/// this much and the relaxation under way; a save of 1e6 spheres (113 MB
-/// of JSON) takes 1.6 s, under 3 % of the minute.
-const SAVE_PROGRESS_EVERY: std::time::Duration = std::time::Duration::from_secs(60);
-
 fn run(params: &PackingParams, threads: usize, out: &Path) -> Result<ExitCode, CliError> {
     let stem = out
         .file_stem()
         .map_or("packing".into(), |s| s.to_string_lossy().into_owned());
     let saved = out.with_file_name(format!("{stem}.progress.json"));
+    // One run at a time on a progress file: two would overwrite each
+    // other's saves.
+    let _lock = OutputLock::acquire(&saved, false).map_err(|e| CliError::data(e.to_string()))?;
+    let file = ProgressFile::new(&saved);
     let start = std::time::Instant::now();
-    let packing = pack_resumed(params, &saved)?;
+    let packing = pack_resumed(params, file)?;
     let seconds = start.elapsed().as_secs_f64();
     write_json(out, &PackingDocument::new(&packing).to_value())?;
     let xyz = out.with_file_name(format!("{stem}.xyz"));
@@ -115,10 +114,9 @@ fn run(params: &PackingParams, threads: usize, out: &Path) -> Result<ExitCode, C
         Some(&xyz),
         &cube_xyz(&packing.positions, &radii, packing.side, &info),
     )?;
-    if saved.exists() {
-        std::fs::remove_file(&saved)
-            .map_err(|e| CliError::data(format!("{}: cannot remove: {e}", saved.display())))?;
-    }
+    ProgressFile::new(&saved)
+        .remove()
+        .map_err(|e| CliError::data(format!("{}: cannot remove: {e}", saved.display())))?;
     tell(params, &packing);
     println!(
         "{seconds:.1} s on {}; result {} and {}",
@@ -130,79 +128,74 @@ fn run(params: &PackingParams, threads: usize, out: &Path) -> Result<ExitCode, C
 }
 
 /// The packing of `params`, from its saved progress when there is one,
-/// saving the progress every [`SAVE_PROGRESS_EVERY`].
-fn pack_resumed(params: &PackingParams, saved: &Path) -> Result<Packing, CliError> {
-    let progress = match read_progress(saved, params)? {
-        Some(p) => {
-            eprintln!(
-                "resuming from {} (round {} of {})",
-                saved.display(),
-                p.round,
-                params.rounds
-            );
-            p
-        }
-        None => Progress::start(params).map_err(|e| CliError::data(e.to_string()))?,
+/// saving the progress as [`ProgressFile::offer`] allows; a line per
+/// round (halving) or state (from above) on standard error.
+fn pack_resumed(params: &PackingParams, mut file: ProgressFile) -> Result<Packing, CliError> {
+    let (progress, resumed) = file
+        .start(params)
+        .map_err(|e| CliError::data(e.to_string()))?;
+    if resumed {
+        eprintln!(
+            "resuming from {} ({} {} done)",
+            file.path().display(),
+            progress.round,
+            match params.protocol {
+                Protocol::Halving => "rounds",
+                Protocol::FromAbove => "states",
+            }
+        );
+    }
+    // From above the number of states is not known in advance: a spinner.
+    let bar = match params.protocol {
+        Protocol::Halving => ProgressBar::new(params.rounds as u64).with_style(
+            ProgressStyle::with_template("{bar:40} round {pos}/{len}, {msg}, {elapsed}")
+                .expect("a valid template"),
+        ),
+        Protocol::FromAbove => ProgressBar::new_spinner().with_style(
+            ProgressStyle::with_template("{spinner} state {pos}, {msg}, {elapsed}")
+                .expect("a valid template"),
+        ),
     };
-    let bar = ProgressBar::new(params.rounds as u64).with_style(
-        ProgressStyle::with_template("{bar:40} round {pos}/{len}, {msg}, {elapsed}")
-            .expect("a valid template"),
-    );
     bar.set_position(progress.round as u64);
-    let mut last_save = std::time::Instant::now();
-    let mut save = |p: &Progress| {
-        if last_save.elapsed() < SAVE_PROGRESS_EVERY || p.is_done() {
-            return;
+    bar.enable_steady_tick(std::time::Duration::from_millis(250));
+    let path = file.path().to_path_buf();
+    let mut save = |p: &vorocage::packing::Progress| {
+        if let Err(e) = file.offer(p) {
+            bar.suspend(|| warn(format!("{}: cannot save progress: {e}", path.display())));
         }
-        if let Err(e) = write_atomic(saved, p.to_json().as_bytes()) {
-            bar.suspend(|| warn(format!("{}: cannot save progress: {e}", saved.display())));
-        }
-        last_save = std::time::Instant::now();
     };
-    let on_round = |round: u32, phi: f64| {
-        bar.set_position(round as u64);
-        bar.set_message(format!("phi {phi:.5}"));
+    let on_round = |r: &Round| {
+        let line = match (r.pressure, r.phi_j) {
+            (Some(p), Some(j)) => format!("phi {:.6}, pressure {p:.1e}, phi_J ~ {j:.7}", r.phi),
+            _ => format!("phi {:.5}", r.phi),
+        };
+        bar.set_position(r.round as u64);
+        bar.suspend(|| eprintln!("state {}: {line}", r.round));
+        bar.set_message(line);
     };
     let packing =
-        resume(progress, &on_round, &mut save).map_err(|e| CliError::data(e.to_string()))?;
+        resume_with(progress, &on_round, &mut save).map_err(|e| CliError::data(e.to_string()))?;
     bar.finish_and_clear();
     Ok(packing)
-}
-
-/// The saved progress of an interrupted run of `params`, if `path` holds
-/// one; an error if it is unreadable or of another packing.
-fn read_progress(path: &Path, params: &PackingParams) -> Result<Option<Progress>, CliError> {
-    let text = match std::fs::read_to_string(path) {
-        Ok(text) => text,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => {
-            return Err(CliError::data(format!(
-                "{}: cannot read: {e}",
-                path.display()
-            )))
-        }
-    };
-    let progress = Progress::from_json(&text).map_err(|e| {
-        CliError::data(format!(
-            "{}: not the saved progress of a packing ({e}); remove it to start afresh",
-            path.display()
-        ))
-    })?;
-    if progress.params != *params {
-        return Err(CliError::data(format!(
-            "{}: the progress of another packing (its spheres, seed, sizes or protocol differ from this command's); remove it to start afresh",
-            path.display()
-        )));
-    }
-    Ok(Some(progress))
 }
 
 /// The packing's figures, its jamming at two tolerances and its curve of
 /// volume fraction against diameter.
 fn tell(params: &PackingParams, packing: &Packing) {
+    let how = match params.protocol {
+        Protocol::Halving => format!(
+            "{} growth steps, {} rounds",
+            packing.growth_steps, params.rounds
+        ),
+        Protocol::FromAbove => format!(
+            "{} states minimised, the last at pressure {:.1e}",
+            packing.growth_steps,
+            packing.pressure.unwrap_or(0.0)
+        ),
+    };
     println!(
-        "{} spheres, seed {}: phi = {:.5} after {} growth steps, {} FIRE iterations, {} rounds ({} relaxations unconverged); largest overlap {:.1e} diameters",
-        params.spheres, params.seed, packing.phi, packing.growth_steps, packing.iterations, params.rounds, packing.unconverged, packing.max_overlap
+        "{} spheres, seed {}: phi = {:.5}, protocol {} ({how}), {} FIRE iterations ({} relaxations unconverged); largest overlap {:.1e} diameters",
+        params.spheres, params.seed, packing.phi, params.protocol.name(), packing.iterations, packing.unconverged, packing.max_overlap
     );
     let unit: Vec<[f64; 3]> = packing
         .positions

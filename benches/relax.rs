@@ -3,8 +3,8 @@
 //! overlaps can all be removed) and to jammed (phi 0.70: a plateau above
 //! zero), the pair list's build at 10,000 spheres, and the cost of one
 //! FIRE iteration (200 of them, an iteration bound with no other end) at
-//! 1000 and 10,000 spheres over-compressed to phi 0.66, the state the
-//! protocol from above starts from: divide by 200 N for the time per
+//! 1000 and 10,000 spheres at phi 0.66 (the protocol from above's first
+//! state), started near their minimum: divide by 200 N for the time per
 //! sphere and iteration; run with RAYON_NUM_THREADS=1 and 2 for the
 //! parallel split. Positions come from a fixed seed, so every sample does
 //! the same work.
@@ -51,8 +51,16 @@ fn relaxations(c: &mut Criterion) {
     let mut group = c.benchmark_group("fire iterations");
     group.sample_size(10);
     for n in [1000, 10_000] {
-        let (p, side) = start(n, 0.66);
+        let (mut p, side) = start(n, 0.66);
         let system = System::spheres(Some([side; 3]), 1.0);
+        // Near its minimum, as a state is for most of its iterations: the
+        // list rebuilt rarely, the contacts those of a jammed state.
+        let near = RelaxParams {
+            balance: 1e-2,
+            window: 0,
+            ..RelaxParams::default()
+        };
+        assert_eq!(minimise(&mut p, &system, &near).outcome, Outcome::Jammed);
         let params = RelaxParams {
             balance: 0.0,
             window: 0,

@@ -249,6 +249,12 @@ fn the_analysis_gives_every_sphere_its_shape() {
             );
         }
         assert!((s.all.beta_surface.unwrap().mean - 1.0).abs() < 1e-12);
+        // beta = 1 counted in the last bin, [0.98, 1].
+        for h in [&s.all.beta_surface_histogram, &s.all.beta_volume_histogram] {
+            let h = h.as_ref().unwrap();
+            assert_eq!(h.counts.last(), Some(&(points.len() as u64)), "{lattice:?}");
+            assert_eq!(h.counts.iter().sum::<u64>(), points.len() as u64);
+        }
         // The simple cubic cell is the unit cube: W0^{2,0} = I / 12.
         if lattice == Cubic::Simple {
             let e = each.volume_eigenvalues[0].unwrap();
@@ -267,6 +273,17 @@ fn the_analysis_gives_every_sphere_its_shape() {
     assert!(beta.mean > 0.3 && beta.mean < 0.95, "{beta:?}");
     assert_eq!(beta.count, points.len() as f64);
     assert!(each.beta_surface.iter().all(|b| b.unwrap() < 1.0));
+    // The histogram holds every cell, each in the bin of its beta.
+    let h = s.all.beta_volume_histogram.unwrap();
+    assert_eq!(h.counts.iter().sum::<u64>(), points.len() as u64);
+    let bin = |b: f64| (b / h.width) as usize;
+    let first = each
+        .beta_volume
+        .iter()
+        .map(|b| bin(b.unwrap()))
+        .min()
+        .unwrap();
+    assert!(h.counts[first] > 0 && h.counts[..first].iter().all(|&c| c == 0));
     let k = s.all.k_gamma.unwrap();
     assert!(k.k.mean > 1.0 && k.k.error > 0.0, "{k:?}");
     let h = s.reduced_volumes.unwrap();

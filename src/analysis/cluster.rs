@@ -7,10 +7,10 @@ use super::bond_order::order_pair;
 use super::contacts::{gaps, network, shells};
 use super::jamming::{diagnose, Diagnosis, JammingSums};
 use super::kgamma::smallest_cell;
-use super::minkowski::{voronoi_shape2, voronoi_shape3};
+use super::minkowski::{beta_bin, voronoi_shape2, voronoi_shape3};
 use super::rdf;
 use super::rigidity::{collective, Collective};
-use crate::analysis::tuning::{CURVE_WIDEST, RDF_BIN};
+use crate::analysis::tuning::{BETA_BINS, CURVE_WIDEST, RDF_BIN};
 use crate::delaunay::Delaunay3;
 use crate::geom::vector::{norm2, sub, Vec3};
 use crate::geom::Dim;
@@ -50,7 +50,7 @@ pub struct ShellSums {
 
 /// Over the bounded cells of one shell of one cluster: the sums the cell
 /// shape and the k-Gamma law need.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ShapeSums {
     /// Cells whose tensors were measured, and the sums of their beta of
     /// W1^{0,2} and of W0^{2,0} ([`super::minkowski`]).
@@ -60,6 +60,13 @@ pub struct ShapeSums {
     /// Sums of y = V - V_min and of y^2 ([`super::kgamma`]).
     pub excess: f64,
     pub excess_squares: f64,
+    /// The cells' beta of W1^{0,2} and of W0^{2,0} counted in
+    /// [`BETA_BINS`] bins over [0, 1] ([`beta_bin`]); empty in records
+    /// written before they were counted.
+    #[serde(default)]
+    pub beta_surface_counts: Vec<u32>,
+    #[serde(default)]
+    pub beta_volume_counts: Vec<u32>,
 }
 
 /// One cluster's measurements.
@@ -163,7 +170,11 @@ pub fn measure(
     let v = particle_volume(dim);
     let v_min = smallest_cell(dim);
     let fresh = ShellSums {
-        shape: Some(ShapeSums::default()),
+        shape: Some(ShapeSums {
+            beta_surface_counts: vec![0; BETA_BINS],
+            beta_volume_counts: vec![0; BETA_BINS],
+            ..Default::default()
+        }),
         ..Default::default()
     };
     let mut shells = vec![fresh; reported as usize];
@@ -232,6 +243,8 @@ pub fn measure(
                     shape.cells += 1;
                     shape.beta_surface += bs;
                     shape.beta_volume += bv;
+                    shape.beta_surface_counts[beta_bin(bs)] += 1;
+                    shape.beta_volume_counts[beta_bin(bv)] += 1;
                 }
                 for (s, q) in sums.order.iter_mut().zip(order) {
                     *s += q;
@@ -311,8 +324,11 @@ mod tests {
         assert_eq!(r.shells[1].unbounded, 0);
         assert!((r.shells[1].phi / 12.0 - phi).abs() < 1e-12);
         // Rhombic dodecahedra: isotropic, of volume 1 / sqrt 2.
-        let shape = r.shells[1].shape.unwrap();
+        let shape = r.shells[1].shape.clone().unwrap();
         assert_eq!(shape.cells, 12);
+        // beta = 1 is counted in the last bin.
+        assert_eq!(shape.beta_surface_counts[BETA_BINS - 1], 12);
+        assert_eq!(shape.beta_volume_counts.iter().sum::<u32>(), 12);
         assert!((shape.beta_surface / 12.0 - 1.0).abs() < 1e-12);
         assert!((shape.beta_volume / 12.0 - 1.0).abs() < 1e-12);
         let y = 2f64.sqrt() / 2.0 - smallest_cell(Dim::Three);
@@ -343,7 +359,7 @@ mod tests {
             "{order:?}"
         );
         // The regular hexagon, the smallest cell a disk can have.
-        let shape = r.shells[0].shape.unwrap();
+        let shape = r.shells[0].shape.clone().unwrap();
         assert!(
             (shape.beta_surface - 1.0).abs() < 1e-12 && (shape.beta_volume - 1.0).abs() < 1e-12
         );

@@ -17,6 +17,8 @@
 //! A plane through a corner, as in lattices, leaves at most a face or an
 //! edge of no size, which adds nothing.
 
+use super::stats::Histogram;
+use super::tuning::BETA_BINS;
 use crate::geom::vector::{cross, dot, sub, Vec3};
 use nalgebra::{Matrix2, Matrix3};
 use std::cell::RefCell;
@@ -73,6 +75,21 @@ impl<const D: usize> CellShape<D> {
     /// beta of W0^{2,0}.
     pub fn beta_volume(&self) -> f64 {
         self.volume[0] / self.volume[D - 1]
+    }
+}
+
+/// The bin of `beta` among [`BETA_BINS`] equal bins over [0, 1]; beta = 1
+/// (a regular cell) falls in the last.
+pub fn beta_bin(beta: f64) -> usize {
+    ((beta * BETA_BINS as f64) as usize).min(BETA_BINS - 1)
+}
+
+/// The histogram over [0, 1] of [`BETA_BINS`] counts, as [`beta_bin`]
+/// binned them.
+pub fn beta_histogram(counts: Vec<u64>) -> Histogram {
+    Histogram {
+        counts,
+        ..Histogram::new(0.0, 1.0, BETA_BINS)
     }
 }
 

@@ -19,13 +19,15 @@ use super::cluster::{curve_tolerances, particle_volume};
 use super::contacts::{gaps, network};
 use super::jamming::{diagnose, Diagnosis, JammingRatios, JammingSums};
 use super::kgamma::{reduced_histogram, smallest_cell, KGammaSums};
-use super::minkowski::{planes3, tensors3, CellShape};
+use super::minkowski::{beta_bin, beta_histogram, planes3, tensors3, CellShape};
 use super::rdf::{self, RadialDistribution};
 use super::rigidity::CollectiveCounts;
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
 use super::summary::{CurvePoint, ShellSummary};
 use crate::analysis::images;
-use crate::analysis::tuning::{CRYSTAL_DISTANCE, CURVE_WIDEST, PHI_BINS, RDF_BIN, RDF_REACH};
+use crate::analysis::tuning::{
+    BETA_BINS, CRYSTAL_DISTANCE, CURVE_WIDEST, PHI_BINS, RDF_BIN, RDF_REACH,
+};
 use crate::delaunay::Delaunay3;
 use crate::geom::neighbours::{Boundary, Grid};
 use crate::geom::predicates::Arithmetic;
@@ -595,6 +597,12 @@ pub fn analyse_spheres(
         beta_surface: beta_surface.estimate(),
         beta_volume: beta_volume.estimate(),
         k_gamma: k_gamma.estimate(v_min, bootstrap),
+        beta_surface_histogram: Some(binned_betas(
+            analysed.iter().filter_map(|&i| each.beta_surface[i]),
+        )),
+        beta_volume_histogram: Some(binned_betas(
+            analysed.iter().filter_map(|&i| each.beta_volume[i]),
+        )),
     };
     let reduced_volumes = all
         .k_gamma
@@ -680,6 +688,13 @@ pub fn analyse_spheres(
         reduced_volumes,
     };
     Ok((summary, each))
+}
+
+/// The histogram of `betas` ([`beta_bin`]).
+fn binned_betas(betas: impl Iterator<Item = f64>) -> Histogram {
+    let mut counts = vec![0; BETA_BINS];
+    betas.for_each(|b| counts[beta_bin(b)] += 1);
+    beta_histogram(counts)
 }
 
 /// The shapes of the bounded cells of the analysed spheres (`cells[a]`

@@ -2,13 +2,14 @@
 //! standard errors (see [`super::stats`]), histograms, g(r) and the
 //! central spheres' (Q4, Q6) pairs.
 
-use super::cluster::{curve_tolerances, particle_volume, ClusterRecord};
+use super::cluster::{curve_tolerances, particle_volume, ClusterRecord, ShapeSums};
 use super::jamming::{JammingRatios, JammingSummary};
 use super::kgamma::{reduced_histogram, smallest_cell, KGamma, KGammaSums};
+use super::minkowski::beta_histogram;
 pub use super::rdf::RadialDistribution;
 use super::rigidity::CollectiveCounts;
 use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
-use crate::analysis::tuning::PHI_BINS;
+use crate::analysis::tuning::{BETA_BINS, PHI_BINS};
 use crate::geom::Dim;
 use serde::{Deserialize, Serialize};
 
@@ -51,6 +52,12 @@ pub struct ShellSummary {
     /// equal spheres only).
     #[serde(default)]
     pub k_gamma: Option<KGamma>,
+    /// The bounded cells' beta of W1^{0,2} and of W0^{2,0} binned over
+    /// [0, 1] ([`super::minkowski::beta_bin`]).
+    #[serde(default)]
+    pub beta_surface_histogram: Option<Histogram>,
+    #[serde(default)]
+    pub beta_volume_histogram: Option<Histogram>,
 }
 
 /// The ensemble result.
@@ -215,7 +222,7 @@ fn shell_summary(
     let (mut bounded, mut unbounded, mut uncageable, mut too_small) = (0, 0, 0, 0);
     for r in records {
         if shaped {
-            let shape = |f: &dyn Fn(&super::cluster::ShapeSums) -> f64| {
+            let shape = |f: &dyn Fn(&ShapeSums) -> f64| {
                 ks.iter()
                     .map(|&k| r.shells[k].shape.as_ref().map_or(0.0, f))
                     .sum::<f64>()
@@ -278,7 +285,32 @@ fn shell_summary(
         beta_surface: beta_surface.estimate(),
         beta_volume: beta_volume.estimate(),
         k_gamma: k_gamma.estimate(smallest_cell(dim), bootstrap),
+        beta_surface_histogram: beta_histogram_of(records, ks, |s| &s.beta_surface_counts),
+        beta_volume_histogram: beta_histogram_of(records, ks, |s| &s.beta_volume_counts),
     }
+}
+
+/// The histogram of the counts `counts` picks from the shells `ks` of
+/// every record; None if some record has none (written before they were
+/// counted).
+fn beta_histogram_of(
+    records: &[ClusterRecord],
+    ks: &[usize],
+    counts: impl Fn(&ShapeSums) -> &Vec<u32>,
+) -> Option<Histogram> {
+    let mut total = vec![0u64; BETA_BINS];
+    for r in records {
+        for &k in ks {
+            let c = counts(r.shells[k].shape.as_ref()?);
+            if c.len() != BETA_BINS {
+                return None;
+            }
+            for (t, &c) in total.iter_mut().zip(c) {
+                *t += c as u64;
+            }
+        }
+    }
+    (!records.is_empty()).then(|| beta_histogram(total))
 }
 
 fn contact_curve(records: &[ClusterRecord], reported: usize) -> Vec<CurvePoint> {
@@ -393,5 +425,35 @@ mod tests {
                 ..c.clone()
             }
         );
+    }
+
+    /// The shells' beta counts add up over clusters and shells; records
+    /// without them (written before) give no histogram.
+    #[test]
+    fn beta_histograms_add_the_records_counts() {
+        let old = [record(0, 4, 1.0), record(1, 6, 2.0)];
+        assert_eq!(
+            summarise(Dim::Three, &old, None).all.beta_surface_histogram,
+            None
+        );
+        let counted = |index, bin: usize| {
+            let mut r = record(index, 4, 1.0);
+            let mut counts = vec![0; BETA_BINS];
+            counts[bin] = 1;
+            r.shells[0].shape = Some(ShapeSums {
+                cells: 1,
+                beta_surface_counts: counts.clone(),
+                beta_volume_counts: counts,
+                ..Default::default()
+            });
+            r
+        };
+        let s = summarise(Dim::Three, &[counted(0, 40), counted(1, 49)], None);
+        let h = s.shells[0].beta_volume_histogram.as_ref().unwrap();
+        assert_eq!(
+            (h.counts[40], h.counts[49], h.counts.iter().sum::<u64>()),
+            (1, 1, 2)
+        );
+        assert_eq!(s.all.beta_surface_histogram.as_ref(), Some(h));
     }
 }

@@ -36,3 +36,9 @@ pub const BALL_CENTRES: usize = 100;
 /// (sd 0.3), so the range holds ten deviations and a deviation six bins.
 pub const REDUCED_WIDEST: f64 = 4.0;
 pub const REDUCED_BINS: usize = 80;
+
+/// Bins of the histograms of the anisotropy beta over [0, 1]: 50, of
+/// 0.02. Cells of random packings have beta of about 0.8 with a spread of
+/// some 0.05 to 0.1, so the spread holds several bins and a cluster's
+/// shell adds two short lists of counts to its record.
+pub const BETA_BINS: usize = 50;

@@ -41,8 +41,8 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
     assert!(md.contains("## Jamming"));
     assert_eq!(
         md.matches("| cage | ").count(),
-        5,
-        "cage in the tables of means (3D and 2D), intervals, phi against contacts and jamming"
+        6,
+        "cage in the tables of means (3D and 2D), intervals, phi against contacts, jamming and cell shape"
     );
     assert!(md.contains("bootstrap intervals") && md.contains("| cage | ["));
     for m in ["| mcm (piston) | ", "| packing | "] {
@@ -52,7 +52,7 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
         md.contains(" | balls: "),
         "the packing's balls in the jamming table"
     );
-    let figures: [(&str, &[&str]); 7] = [
+    let figures: [(&str, &[&str]); 10] = [
         ("error-time", &methods),
         (
             "contacts",
@@ -76,6 +76,32 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
                 "shells 0 and 1",
                 "packing (all spheres)",
                 "beads (all analysed spheres)",
+            ],
+        ),
+        (
+            "beta-surface",
+            &[
+                "cage",
+                "mcm",
+                "central sphere",
+                "shell 1",
+                "packing (all spheres)",
+                "beads (all analysed spheres)",
+            ],
+        ),
+        (
+            "beta-volume",
+            &["droproll", "shell 1", "beads (all analysed spheres)"],
+        ),
+        (
+            "cell-volumes",
+            &[
+                "park",
+                "packing",
+                "beads",
+                "shells 0 and 1",
+                "all analysed spheres",
+                "k-Gamma law",
             ],
         ),
         ("rdf", &["cage", "packing", "beads"]),
@@ -127,6 +153,13 @@ fn the_report_has_every_figure_with_its_series_and_numbers() {
     );
     assert!(md.contains("Reference beads: q.xyz (extended xyz, periodic)"));
     assert!(md.contains("## Disks (2D)"));
+    // The cell-shape table: mean beta of both tensors and k for every
+    // method and packing; k of each in the volumes' caption.
+    assert!(md.contains("## Cell shape") && md.contains("| method | beta_s | beta_s,c |"));
+    for row in ["| mcm | 0.", "| packing | 0.", "| beads | 0."] {
+        assert!(md.contains(row), "cell-shape row {row}");
+    }
+    assert!(md.contains("k with its standard error: cage "));
     assert_eq!(md.matches("| droproll | 10 |").count(), 2, "3D and 2D rows");
 
     // Phi against contacts: a point per method and packing, both lines,

@@ -5,6 +5,7 @@ pub mod cells;
 pub mod documents;
 pub mod ensemble;
 pub mod figures;
+mod shape;
 pub mod spheres;
 pub mod study;
 pub mod tuning;

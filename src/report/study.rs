@@ -61,7 +61,7 @@ fn series_of(named: &[Named]) -> Vec<Series> {
 }
 
 /// Normalised histogram as a density curve (bin centres).
-fn density(h: &Histogram) -> Vec<(f64, f64)> {
+pub(super) fn density(h: &Histogram) -> Vec<(f64, f64)> {
     let total: u64 = h.counts.iter().sum::<u64>() + h.below + h.above;
     h.counts
         .iter()
@@ -76,7 +76,7 @@ fn density(h: &Histogram) -> Vec<(f64, f64)> {
 }
 
 /// Only the bins where some series has weight, so curves are readable.
-fn trim(series: &mut [Series]) {
+pub(super) fn trim(series: &mut [Series]) {
     let used = |x: f64| {
         series
             .iter()
@@ -128,7 +128,7 @@ fn emit(
 }
 
 /// Writes a panel figure and its CSV (series named "panel: series").
-fn emit_panels(
+pub(super) fn emit_panels(
     dir: &Path,
     name: &str,
     title: &str,
@@ -323,7 +323,7 @@ fn means_table(ensembles: &[(String, EnsembleResult)]) -> String {
 }
 
 /// The simulated packing and the references, by label.
-fn packings(study: &Study) -> Vec<(String, &PackingSummary)> {
+pub(super) fn packings(study: &Study) -> Vec<(String, &PackingSummary)> {
     std::iter::once(("packing".to_string(), &study.packing_summary))
         .chain(
             study
@@ -492,8 +492,18 @@ fn jamming(study: &Study) -> String {
     md
 }
 
-/// The contact-number, local-phi, g(r) and (Q4, Q6) figures.
+/// The contact-number, local-phi, cell-shape, g(r) and (Q4, Q6) figures.
 fn distributions(dir: &Path, study: &Study) -> Result<String, ReportError> {
+    let mut md = contact_numbers(dir, study)?;
+    md += &local_phi(dir, study)?;
+    md += &super::shape::cell_shape(dir, study)?;
+    md += &radial_distribution(dir, study)?;
+    md += &bond_order(dir, study)?;
+    Ok(md)
+}
+
+/// The contact-number distributions, a panel per method and reference.
+fn contact_numbers(dir: &Path, study: &Study) -> Result<String, ReportError> {
     let p = &study.packing_summary;
     let mut md = String::new();
     md.push_str("## Contact numbers\n\n");
@@ -540,6 +550,13 @@ fn distributions(dir: &Path, study: &Study) -> Result<String, ReportError> {
         "Distribution of the contact number of the central sphere and of shell-1 spheres, one panel per method, with the packing's over all its spheres in every panel (park and drop and roll share the parked first shell, so their central-sphere curves are the same); a panel per reference packing, over its analysed spheres.",
     )?;
 
+    Ok(md)
+}
+
+/// The local-phi distributions, a panel per method and reference.
+fn local_phi(dir: &Path, study: &Study) -> Result<String, ReportError> {
+    let p = &study.packing_summary;
+    let mut md = String::new();
     md.push_str("## Local volume fractions\n\n");
     let mut panels: Vec<(String, Vec<Series>)> = study
         .ensembles
@@ -586,6 +603,12 @@ fn distributions(dir: &Path, study: &Study) -> Result<String, ReportError> {
         "Local phi of the central sphere, and of the central sphere and shell 1 together, one panel per method, with the packing's distribution over all its spheres in every panel; a panel per reference packing.",
     )?;
 
+    Ok(md)
+}
+
+/// g(r) around the central spheres and of the packings.
+fn radial_distribution(dir: &Path, study: &Study) -> Result<String, ReportError> {
+    let mut md = String::new();
     md.push_str("## Radial distribution\n\n");
     let mut s = each(study, &|r| {
         r.summary
@@ -634,6 +657,12 @@ fn distributions(dir: &Path, study: &Study) -> Result<String, ReportError> {
     );
     md += &emit(dir, "rdf", &figure, &s, &caption)?;
 
+    Ok(md)
+}
+
+/// The (Q4, Q6) scatter of the central spheres over the packings'.
+fn bond_order(dir: &Path, study: &Study) -> Result<String, ReportError> {
+    let mut md = String::new();
     md.push_str("## Bond order\n\n");
     // The packings' many points first, faint, under the ensembles'.
     let mut s: Vec<Series> = packings(study)

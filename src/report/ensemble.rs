@@ -3,7 +3,7 @@
 use crate::analysis::packing::{CellKind, FramesPooled, PackingSummary, MAX_KINDS};
 use crate::analysis::rdf::RadialDistribution;
 use crate::analysis::stats::{Estimate, LEVEL};
-use crate::analysis::summary::ShellSummary;
+use crate::analysis::summary::{ShellSummary, Summary};
 use crate::analysis::tuning::{BALL_CENTRES, BALL_SHELLS};
 use crate::cluster::mcm::{Mcm, Protocol};
 use crate::cluster::{Method, MethodConfig};
@@ -84,6 +84,15 @@ pub fn frames_table(
         show(&p.locally_jammed, 4),
         show(&p.phi_global, 5)
     );
+    if p.beta_surface.or(p.k_gamma).is_some() {
+        let _ = writeln!(
+            out,
+            "pooled: mean beta of W1^{{0,2}} {}, of W0^{{2,0}} {}, k of the k-Gamma law {}",
+            show(&p.beta_surface, 4),
+            show(&p.beta_volume, 4),
+            show(&p.k_gamma, 2)
+        );
+    }
     if p.phi_global
         .or(p.contacts)
         .is_some_and(|e| e.interval.is_some())
@@ -214,6 +223,7 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
             interval(&a.q6, 4)
         );
     }
+    out += &packing_shape(s);
     let j = &a.jamming;
     let _ = writeln!(
         out,
@@ -249,6 +259,30 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
         );
     }
     out
+}
+
+/// A packing's mean beta of both tensors and its k-Gamma law, as a line
+/// (none for an analysis saved before they were measured).
+fn packing_shape(s: &PackingSummary) -> String {
+    let a = &s.all;
+    if a.beta_surface.is_none() && a.k_gamma.is_none() {
+        return String::new();
+    }
+    let law = match a.k_gamma {
+        Some(f) => format!(
+            "k = (<V> - V_min)^2 / Var V = {} {} (<V> {:.6} d^3, V_min {:.6} d^3)",
+            show(&Some(f.k), 2),
+            interval(&Some(f.k), 2),
+            f.mean_volume,
+            f.v_min
+        ),
+        None => "no k-Gamma law (unequal spheres)".into(),
+    };
+    format!(
+        "cell shapes: mean beta (least / largest eigenvalue) of W1^{{0,2}} {}, of W0^{{2,0}} {}; {law}\n",
+        show(&a.beta_surface, 4),
+        show(&a.beta_volume, 4)
+    )
 }
 
 /// The highest bin of g(r) and where it is: the first peak of a dense
@@ -303,20 +337,41 @@ fn shell_label(shell: &str) -> String {
 }
 
 /// The summary table: one row for all reported shells pooled (N, Phi) and
-/// one per shell (Nc, Phi_c for the central sphere; N1, Phi_1; ...).
+/// one per shell (Nc, Phi_c for the central sphere; N1, Phi_1; ...), then
+/// the intervals, the cell shapes, the jamming diagnostics and (MCM) the
+/// contact number against the tolerance.
 pub fn summary_table(result: &EnsembleResult) -> String {
-    let c = &result.config;
-    let s = &result.summary;
-    let (q4, q6) = if c.dim == Dim::Three {
+    let mut out = means_rows(result);
+    out += &interval_rows(result);
+    out += &notes(result);
+    out += &shape_rows(&result.summary);
+    out += &jamming_rows(result);
+    if matches!(result.config.method, MethodConfig::Mcm(_)) {
+        out += &curve_rows(result);
+    }
+    out
+}
+
+/// The bond-order columns' names: Q4, Q6 in 3D, psi4, psi6 in 2D.
+fn order_names(dim: Dim) -> (&'static str, &'static str) {
+    if dim == Dim::Three {
         ("Q4", "Q6")
     } else {
         ("psi4", "psi6")
-    };
+    }
+}
+
+/// The pooled and per-shell rows whichever runs were kept, the ensemble
+/// named in the header, and what the rows mean.
+fn means_rows(result: &EnsembleResult) -> String {
+    let c = &result.config;
+    let s = &result.summary;
+    let (q4, q6) = order_names(c.dim);
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{:?} clusters, {}D: {} clusters, seed {}, shells 0..{} reported ({} grown); {} spheres per cluster",
-        c.method.kind(),
+        "{} clusters, {}D: {} clusters, seed {}, shells 0..{} reported ({} grown); {} spheres per cluster",
+        c.method.kind().name(),
         c.dim,
         s.clusters,
         c.seed,
@@ -349,44 +404,103 @@ pub fn summary_table(result: &EnsembleResult) -> String {
         };
         let _ = writeln!(out, "{}", row(&label, shell, c.method.kind(), s.clusters));
     }
-    let tol = contact_tol(c);
     let _ = writeln!(
         out,
         "rows: N_k, Phi_k = contact number and local volume fraction of shell k (Nc, Phi_c: the central sphere; N, Phi: all reported shells); spheres: per cluster"
     );
     let _ = writeln!(
         out,
-        "contacts: gaps below {tol:e}; phi (mean) = mean of v/V_i, phi (ratio) = n v / sum V_i, over bounded cells; {}: per cluster; errors are standard errors over clusters",
+        "contacts: gaps below {:e}; phi (mean) = mean of v/V_i, phi (ratio) = n v / sum V_i, over bounded cells; {}: per cluster; errors are standard errors over clusters",
+        contact_tol(c),
         match (uncageable, too_small) {
             (true, _) => "unbounded cells, spheres left uncageable, free surfaces too small to sample",
             (false, true) => "unbounded cells, free surfaces too small to sample",
             _ => "unbounded cells",
         }
     );
-    if let Some(b) = s.bootstrap {
+    out
+}
+
+/// The bootstrap intervals of the means, per shell and pooled.
+fn interval_rows(result: &EnsembleResult) -> String {
+    let s = &result.summary;
+    let mut out = String::new();
+    let Some(b) = s.bootstrap else {
+        return out;
+    };
+    let _ = writeln!(
+        out,
+        "{:.0} % bootstrap intervals ({} resamples over clusters, seed {}): {:>18} {:>18} {:>18} {:>18}",
+        100.0 * LEVEL,
+        b.resamples,
+        b.seed,
+        "contacts",
+        "phi (mean)",
+        "phi (ratio)",
+        order_names(result.config.dim).1
+    );
+    for shell in std::iter::once(&s.all).chain(&s.shells) {
         let _ = writeln!(
             out,
-            "{:.0} % bootstrap intervals ({} resamples over clusters, seed {}): {:>18} {:>18} {:>18} {:>18}",
-            100.0 * LEVEL,
-            b.resamples,
-            b.seed,
-            "contacts",
-            "phi (mean)",
-            "phi (ratio)",
-            q6
+            "{:>57} {:>18} {:>18} {:>18} {:>18}",
+            shell_label(&shell.shell),
+            interval(&shell.contacts, 3),
+            interval(&shell.phi_mean, 4),
+            interval(&shell.phi_ratio, 4),
+            interval(&shell.q6, 4)
         );
-        for shell in std::iter::once(&s.all).chain(&s.shells) {
-            let _ = writeln!(
-                out,
-                "{:>57} {:>18} {:>18} {:>18} {:>18}",
-                shell_label(&shell.shell),
-                interval(&shell.contacts, 3),
-                interval(&shell.phi_mean, 4),
-                interval(&shell.phi_ratio, 4),
-                interval(&shell.q6, 4)
-            );
-        }
     }
+    out
+}
+
+/// Mean beta of W1^{0,2} and W0^{2,0} and k of the k-Gamma law, per shell
+/// and pooled (nothing for results saved before they were measured).
+fn shape_rows(s: &Summary) -> String {
+    let mut out = String::new();
+    let shells = || std::iter::once(&s.all).chain(&s.shells);
+    if shells().all(|x| x.beta_surface.is_none() && x.k_gamma.is_none()) {
+        return out;
+    }
+    let _ = writeln!(
+        out,
+        "{:<57} {:>18} {:>18} {:>16} {:>18}",
+        "cell shapes (beta = least / largest eigenvalue), k-Gamma:",
+        "beta of W1^{0,2}",
+        "beta of W0^{2,0}",
+        "k",
+        "k's interval"
+    );
+    let k = |x: &ShellSummary| x.k_gamma.map(|f| f.k);
+    for shell in shells() {
+        let _ = writeln!(
+            out,
+            "{:>57} {:>18} {:>18} {:>16} {:>18}",
+            shell_label(&shell.shell),
+            show(&shell.beta_surface, 4),
+            show(&shell.beta_volume, 4),
+            show(&k(shell), 2),
+            interval(&k(shell), 2)
+        );
+    }
+    if let Some(fit) = s.inner_k_gamma {
+        let _ = writeln!(
+            out,
+            "{:>57} {:>18} {:>18} {:>16} {:>18}",
+            "shells 0 and 1",
+            "",
+            "",
+            show(&Some(fit.k), 2),
+            interval(&Some(fit.k), 2)
+        );
+    }
+    out
+}
+
+/// Spheres given up, and (MCM) the runs whose relaxation could not be
+/// completed.
+fn notes(result: &EnsembleResult) -> String {
+    let (c, s) = (&result.config, &result.summary);
+    let mut out = String::new();
     if s.unsettled > 0 {
         let _ = writeln!(
             out,
@@ -409,9 +523,18 @@ pub fn summary_table(result: &EnsembleResult) -> String {
             }
         );
     }
+    out
+}
+
+/// Rattlers, non-rattler contacts and locally jammed spheres per shell;
+/// Maxwell's count and the collective verdicts per cluster.
+fn jamming_rows(result: &EnsembleResult) -> String {
+    let (c, s) = (&result.config, &result.summary);
+    let mut out = String::new();
     let _ = writeln!(
         out,
-        "jamming at {tol:e} (spheres beyond shell {} held): {:>16} {:>16} {:>16}",
+        "jamming at {:e} (spheres beyond shell {} held): {:>16} {:>16} {:>16}",
+        contact_tol(c),
         c.shells - 1,
         "rattlers",
         "non-rattler z",
@@ -441,43 +564,104 @@ pub fn summary_table(result: &EnsembleResult) -> String {
         "clusters (no set of non-rattlers can move, outer spheres held): {}",
         s.collective
     );
-    if matches!(c.method, MethodConfig::Mcm(_)) {
-        let _ = writeln!(
-            out,
-            "contact number against the contact tolerance (shells fixed at {tol:e}; non-rattler z, rattlers and hypostatic clusters over all reported shells):"
-        );
+    out
+}
+
+/// The contact number against the contact tolerance, per shell and pooled.
+fn curve_rows(result: &EnsembleResult) -> String {
+    let s = &result.summary;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "contact number against the contact tolerance (shells fixed at {:e}; non-rattler z, rattlers and hypostatic clusters over all reported shells):",
+        contact_tol(&result.config)
+    );
+    let _ = write!(
+        out,
+        "{:>10} {:>16} {:>16} {:>16} {:>11}",
+        "tolerance", "all", "non-rattler z", "rattlers", "hypostatic"
+    );
+    for k in 0..s.shells.len() {
         let _ = write!(
             out,
-            "{:>10} {:>16} {:>16} {:>16} {:>11}",
-            "tolerance", "all", "non-rattler z", "rattlers", "hypostatic"
+            " {:>16}",
+            if k == 0 {
+                "central".to_string()
+            } else {
+                format!("shell {k}")
+            }
         );
-        for k in 0..s.shells.len() {
-            let _ = write!(
-                out,
-                " {:>16}",
-                if k == 0 {
-                    "central".to_string()
-                } else {
-                    format!("shell {k}")
-                }
-            );
+    }
+    let _ = writeln!(out);
+    for point in &s.contact_curve {
+        let _ = write!(
+            out,
+            "{:>10.1e} {:>16} {:>16} {:>16} {:>11}",
+            point.tolerance,
+            show(&point.all, 3),
+            show(&point.jamming.nonrattler_contacts, 3),
+            show(&point.jamming.rattler_fraction, 4),
+            point.hypostatic
+        );
+        for e in &point.shells {
+            let _ = write!(out, " {:>16}", show(e, 3));
         }
         let _ = writeln!(out);
-        for point in &s.contact_curve {
-            let _ = write!(
-                out,
-                "{:>10.1e} {:>16} {:>16} {:>16} {:>11}",
-                point.tolerance,
-                show(&point.all, 3),
-                show(&point.jamming.nonrattler_contacts, 3),
-                show(&point.jamming.rattler_fraction, 4),
-                point.hypostatic
-            );
-            for e in &point.shells {
-                let _ = write!(out, " {:>16}", show(e, 3));
-            }
-            let _ = writeln!(out);
-        }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::packing::analyse;
+    use crate::ensemble::{cluster_record, default_config, result};
+    use crate::lattice::Cubic;
+
+    /// The ensemble's table names the method as the command line does and
+    /// has a row of cell shapes per shell, pooled, and for shells 0 and 1.
+    #[test]
+    fn the_ensemble_table_names_the_method_and_shows_the_shapes() {
+        let config = default_config(Method::DropRoll, Dim::Three, 3, Some(4));
+        let records: Vec<_> = (0..4)
+            .map(|j| cluster_record(&config, j).unwrap())
+            .collect();
+        let table = summary_table(&result(&config, &records, 20));
+        assert!(
+            table.starts_with("droproll clusters, 3D: 4 clusters"),
+            "{table}"
+        );
+        let shapes: Vec<&str> = table
+            .lines()
+            .skip_while(|l| !l.starts_with("cell shapes"))
+            .take(6)
+            .collect();
+        assert!(shapes[0].contains("beta of W1^{0,2}"), "{table}");
+        for (line, label) in shapes[1..].iter().zip([
+            "all reported shells",
+            "central",
+            "shell 1",
+            "shell 2",
+            "shells 0 and 1",
+        ]) {
+            assert_eq!(line.trim_start().split("  ").next(), Some(label), "{line}");
+            assert!(line.contains(" ± "), "{line}");
+        }
+    }
+
+    /// A lattice's cells are all alike: beta 1 and no spread of volumes.
+    #[test]
+    fn the_packing_table_shows_the_shapes() {
+        let points = Cubic::BodyCentred.block(3, 2.0 / 3f64.sqrt());
+        let s = analyse(&points, Some([6.0 / 3f64.sqrt(); 3]), 1e-9, 2.0, None).unwrap();
+        let table = packing_table("bcc", "xyz", &s);
+        let line = table
+            .lines()
+            .find(|l| l.starts_with("cell shapes"))
+            .unwrap();
+        assert!(
+            line.contains("W1^{0,2} 1.0000 ± 0.0000, of W0^{2,0} 1.0000 ± 0.0000"),
+            "{line}"
+        );
+    }
 }

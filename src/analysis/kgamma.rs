@@ -20,12 +20,9 @@
 //! r = d / 2: 0.693786... d^3. For disks (2D) the circumscribed regular
 //! hexagon, sqrt(3) / 2 d^2 (Fejes Tóth), is the smallest cell.
 
-use super::stats::{Bootstrap, Estimate, Histogram};
+use super::stats::{intervals, Bootstrap, Estimate, Histogram, Resampled};
 use crate::analysis::tuning::{REDUCED_BINS, REDUCED_WIDEST};
 use crate::geom::Dim;
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The smallest Voronoi cell of a sphere (disk) of diameter 1 among equal
@@ -166,37 +163,24 @@ impl KGammaSums {
                 error,
                 count: n,
                 clusters: self.units.len() as u64,
-                interval: bootstrap.and_then(|b| self.interval(b)),
+                interval: intervals(bootstrap, &[self])[0],
             },
             v_min,
             mean_volume: v_min + mean,
             variance,
         })
     }
+}
 
-    /// The percentile interval of k over resampled units, each resample
-    /// from its own stream of the seed (as [`super::stats::Ratio`]'s).
-    fn interval(&self, b: Bootstrap) -> Option<[f64; 2]> {
-        let c = self.units.len();
-        if c < 2 || b.resamples == 0 {
-            return None;
-        }
-        let mut ks: Vec<f64> = (0..b.resamples as u64)
-            .into_par_iter()
-            .filter_map(|r| {
-                let mut rng = ChaCha8Rng::seed_from_u64(b.seed);
-                rng.set_stream(r);
-                let [n, sy, syy] = total((0..c).map(|_| &self.units[rng.random_range(0..c)]));
-                moments(n, sy, syy).map(|m| m.0)
-            })
-            .collect();
-        if ks.is_empty() {
-            return None;
-        }
-        ks.sort_by(f64::total_cmp);
-        let level = super::stats::LEVEL;
-        let at = |q: f64| ks[((ks.len() - 1) as f64 * q).round() as usize];
-        Some([at((1.0 - level) / 2.0), at((1.0 + level) / 2.0)])
+impl Resampled for KGammaSums {
+    fn units(&self) -> usize {
+        self.units.len()
+    }
+
+    /// k over the units picked.
+    fn statistic(&self, picks: &[u32]) -> Option<f64> {
+        let [n, sy, syy] = total(picks.iter().map(|&i| &self.units[i as usize]));
+        moments(n, sy, syy).map(|m| m.0)
     }
 }
 
@@ -244,6 +228,8 @@ pub fn fit_volumes(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
 
     /// The dodecahedron's volume a second way: twelve pentagons of edge a,
     /// area a^2 sqrt(25 + 10 sqrt 5) / 4, at distance r = 1/2, with

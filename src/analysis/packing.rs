@@ -22,7 +22,9 @@ use super::kgamma::{reduced_histogram, smallest_cell, KGammaSums};
 use super::minkowski::{beta_bin, beta_histogram, planes3, tensors3, CellShape};
 use super::rdf::{self, RadialDistribution};
 use super::rigidity::CollectiveCounts;
-use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
+use super::stats::{
+    estimates_with, integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio,
+};
 use super::summary::{CurvePoint, ShellSummary};
 use crate::analysis::images;
 use crate::analysis::tuning::{
@@ -433,202 +435,50 @@ pub fn analyse_spheres(
     bootstrap: Option<Bootstrap>,
 ) -> Result<(PackingSummary, PerSphere), VoronoiError> {
     let (positions, sizes) = (spheres_in.positions, spheres_in.sizes);
-    let n = positions.len();
-    let periodic = boundary.is_periodic();
+    let (n, periodic) = (positions.len(), boundary.is_periodic());
     let bond = |i: usize, j: usize| boundary.min_image(&positions[i], &positions[j]);
-    let largest = sizes.iter().copied().fold(1.0, f64::max);
-    let reach = contact_tol.max(CURVE_WIDEST);
-    images::check_reach(boundary, largest * (1.0 + reach))?;
-    let (cells, analysed) = cells_of(spheres_in, boundary, margin)?;
-    if periodic {
-        let radii: Vec<f64> = match spheres_in.cells {
-            CellKind::Voronoi => Vec::new(),
-            CellKind::Laguerre => sizes.iter().map(|s| 0.5 * s).collect(),
-        };
-        images::check_cells(&cells, &analysed, positions, &radii, boundary)?;
-    }
-    let cell_of = |a: usize| {
-        if periodic {
-            &cells[analysed[a]]
-        } else {
-            &cells[a]
-        }
-    };
-    let v = particle_volume(Dim::Three);
-    let volume_of = |i: usize| match sizes {
-        [] => v,
-        s => v * s[i].powi(3),
-    };
+    let (cells, analysed) = checked_cells(spheres_in, boundary, contact_tol, margin)?;
     let shapes = cell_shapes(spheres_in, &cells, &analysed, bond);
     let near = gaps(positions, sizes, boundary, contact_tol.max(CURVE_WIDEST));
-    // The sample's edge is held, as the rest of the packing would hold it.
-    let mut held = vec![!periodic; n];
-    for &i in &analysed {
-        held[i] = false;
+    let Jamming {
+        contacts_at,
+        at_tol,
+        by_tol,
+        mut each,
+    } = jamming_at_each_tolerance(spheres_in, boundary, &near, &analysed, contact_tol);
+    let tally = Pass {
+        sizes,
+        cells: &cells,
+        analysed: &analysed,
+        shapes: &shapes,
+        near: &near,
+        at_tol: &at_tol,
+        by_tol: &by_tol,
+        bond: &bond,
     }
-    let diagnosis = |contacts: &[Vec<u32>]| {
-        let bond = |i: usize, j: usize| bond(i, j);
-        diagnose(Dim::Three, contacts, bond, &held, periodic)
-    };
-    let contacts_at = network(&near, contact_tol);
-    let at_tol = diagnosis(&contacts_at);
-    let mut each = PerSphere::new(n, held.clone(), sizes);
-    each.contacts = near
-        .iter()
-        .map(|gaps| gaps.iter().filter(|&&(_, g)| g <= contact_tol).count() as u32)
-        .collect();
-    each.rattler.clone_from(&at_tol.rattler);
-    each.locally_jammed.clone_from(&at_tol.locally_jammed);
-    let by_tol: Vec<Diagnosis> = curve_tolerances()
-        .iter()
-        .map(|&t| diagnosis(&network(&near, t)))
-        .collect();
-    let mut jamming = JammingRatios::default();
-    let mut jamming_curve = vec![JammingRatios::default(); by_tol.len()];
-    let one_sphere = |d: &Diagnosis, i: usize| {
-        let mut s = JammingSums::default();
-        s.add(d, i);
-        s
-    };
-    let mut spheres = Ratio::default();
-    let mut contacts = Ratio::default();
-    let mut phi_mean = Ratio::default();
-    let mut volume = Ratio::default();
-    // Unequal spheres: sum v_i / sum V_i.
-    let mut filled = Ratio::default();
-    let mut hidden = 0;
-    let mut order_sums: [Ratio; 4] = Default::default();
-    let mut voronoi_neighbours = Ratio::default();
-    let [mut beta_surface, mut beta_volume] = [Ratio::default(), Ratio::default()];
-    // The k-Gamma law is for equal spheres: V_min is theirs.
-    let v_min = smallest_cell(Dim::Three);
-    let mut k_gamma = KGammaSums::default();
-    let mut phi = Histogram::new(0.0, 1.0, PHI_BINS);
-    let tolerances = curve_tolerances();
-    let mut curve: Vec<Ratio> = vec![Ratio::default(); tolerances.len()];
-    let mut order = Vec::new();
-    let (mut bounded, mut unbounded) = (0, 0);
-    let (mut fcc, mut hcp) = (0, 0);
-    for (a, &i) in analysed.iter().enumerate() {
-        let cell = cell_of(a);
-        let gaps = &near[i];
-        spheres.add(1.0, 1.0);
-        contacts.add(each.contacts[i] as f64, 1.0);
-        for (r, &t) in curve.iter_mut().zip(&tolerances) {
-            r.add(gaps.iter().filter(|&&(_, g)| g <= t).count() as f64, 1.0);
-        }
-        jamming.add_shells(std::iter::once((&one_sphere(&at_tol, i), 1)));
-        for (j, d) in jamming_curve.iter_mut().zip(&by_tol) {
-            j.add_shells(std::iter::once((&one_sphere(d, i), 1)));
-        }
-        let Some(vol) = cell.volume else {
-            unbounded += 1;
-            continue;
-        };
-        if vol == 0.0 {
-            hidden += 1;
-            continue;
-        }
-        bounded += 1;
-        let local = volume_of(i) / vol;
-        filled.add(volume_of(i), vol);
-        each.volume[i] = Some(vol);
-        each.phi_local[i] = Some(local);
-        each.voronoi_neighbours[i] = Some(cell.facets.len() as u32);
-        phi_mean.add(local, 1.0);
-        volume.add(vol, 1.0);
-        phi.add(local);
-        voronoi_neighbours.add(cell.facets.len() as f64, 1.0);
-        if let Some(shape) = &shapes[a] {
-            let (bs, bv) = (shape.beta_surface(), shape.beta_volume());
-            beta_surface.add(bs, 1.0);
-            beta_volume.add(bv, 1.0);
-            each.beta_surface[i] = Some(bs);
-            each.beta_volume[i] = Some(bv);
-            each.surface_eigenvalues[i] = Some(shape.surface);
-            each.volume_eigenvalues[i] = Some(shape.volume);
-        }
-        if sizes.is_empty() {
-            let y = vol - v_min;
-            k_gamma.add(1.0, y, y * y);
-        }
-        let bonds: Vec<Vec3> = cell
-            .facets
-            .iter()
-            .map(|f| bond(i, f.neighbour as usize))
-            .collect();
-        let areas: Vec<f64> = cell.facets.iter().map(|f| f.area).collect();
-        let [q4, q6] = order_pair(Dim::Three, &bonds, &vec![1.0; bonds.len()]);
-        let [w4, w6] = order_pair(Dim::Three, &bonds, &areas);
-        for (s, q) in order_sums.iter_mut().zip([q4, q6, w4, w6]) {
-            s.add(q, 1.0);
-        }
-        order.push([q4, q6, w4, w6]);
-        each.q4[i] = Some(q4);
-        each.q6[i] = Some(q6);
-        each.q4_weighted[i] = Some(w4);
-        each.q6_weighted[i] = Some(w6);
-        let near = |r: [f64; 2]| (q4 - r[0]).hypot(q6 - r[1]) <= CRYSTAL_DISTANCE;
-        fcc += near(REFERENCES[0].1) as u64;
-        hcp += near(REFERENCES[1].1) as u64;
-    }
-    let [q4, q6, q4_weighted, q6_weighted] = order_sums.map(|o| o.estimate_with(bootstrap));
-    let phi_ratio = match sizes {
-        [] => volume.estimate_with(bootstrap).map(|e| inverse(v, e)),
-        _ => filled.estimate_with(bootstrap),
-    };
-    let all = ShellSummary {
-        shell: "all".into(),
-        spheres: spheres.estimate(),
-        contacts: contacts.estimate_with(bootstrap),
-        phi_mean: phi_mean.estimate_with(bootstrap),
-        phi_ratio,
-        q4,
-        q6,
-        q4_weighted,
-        q6_weighted,
-        bounded,
-        unbounded,
-        uncageable: 0,
-        too_small: 0,
-        jamming: jamming.summary(),
-        // No bootstrap: the mean of many cells' beta is normal, and its
-        // interval would cost as much as k's.
-        beta_surface: beta_surface.estimate(),
-        beta_volume: beta_volume.estimate(),
-        k_gamma: k_gamma.estimate(v_min, bootstrap),
-        beta_surface_histogram: Some(binned_betas(
-            analysed.iter().filter_map(|&i| each.beta_surface[i]),
-        )),
-        beta_volume_histogram: Some(binned_betas(
-            analysed.iter().filter_map(|&i| each.beta_volume[i]),
-        )),
-    };
+    .tally(&mut each);
+    let all = all_spheres(&tally, sizes, bootstrap);
     let reduced_volumes = all
         .k_gamma
         .map(|fit| reduced_histogram(analysed.iter().filter_map(|&i| each.volume[i]), &fit));
+    let contact_curve = tally.contact_curve(&by_tol);
     let count = analysed.len() as u64;
     let box_volume = boundary.volume();
     let mean_volume = match sizes {
-        [] => v,
-        _ => (0..n).map(volume_of).sum::<f64>() / n as f64,
+        [] => particle_volume(Dim::Three),
+        _ => (0..n).map(|i| sphere_volume(sizes, i)).sum::<f64>() / n as f64,
     };
     let density = match box_volume {
         Some(vol) => n as f64 / vol,
-        None => phi_ratio.map_or(f64::NAN, |e| e.mean) / mean_volume,
-    };
-    let reach = match boundary.widths() {
-        Some(w) => 0.5 * w.iter().copied().fold(f64::INFINITY, f64::min),
-        None => margin,
+        None => all.phi_ratio.map_or(f64::NAN, |e| e.mean) / mean_volume,
     };
     let kinds = kinds(sizes);
-    let (rdf, partial_rdf) = pair_distributions(
-        positions,
-        sizes,
+    let (rdf, partial_rdf) = pairs_within_reach(
+        spheres_in,
         kinds.as_deref(),
         boundary,
         &analysed,
-        reach.min(RDF_REACH),
+        margin,
         density,
     );
     let species = match &kinds {
@@ -650,30 +500,18 @@ pub fn analyse_spheres(
         contact_counts: integer_histogram(analysed.iter().map(|&i| each.contacts[i])),
         phi_global: box_volume.map(|vol| n as f64 * mean_volume / vol),
         all,
-        voronoi_neighbours: voronoi_neighbours.estimate(),
-        phi,
+        voronoi_neighbours: tally.voronoi_neighbours.estimate(),
+        phi: tally.phi,
         rdf,
         partial_rdf,
         species,
-        hidden,
-        contact_curve: tolerances
-            .iter()
-            .zip(&curve)
-            .zip(jamming_curve.iter().zip(&by_tol))
-            .map(|((&tolerance, r), (j, d))| CurvePoint {
-                tolerance,
-                shells: Vec::new(),
-                all: r.estimate(),
-                jamming_shells: Vec::new(),
-                jamming: j.summary(),
-                hypostatic: (d.excess() < 0) as u64,
-            })
-            .collect(),
-        order,
+        hidden: tally.hidden,
+        contact_curve,
+        order: tally.order,
         crystalline: Crystallinity {
             distance: CRYSTAL_DISTANCE,
-            fcc: fcc as f64 / bounded.max(1) as f64,
-            hcp: hcp as f64 / bounded.max(1) as f64,
+            fcc: tally.fcc as f64 / tally.bounded.max(1) as f64,
+            hcp: tally.hcp as f64 / tally.bounded.max(1) as f64,
         },
         constraints: at_tol.constraints,
         freedoms: at_tol.freedoms,
@@ -690,11 +528,325 @@ pub fn analyse_spheres(
     Ok((summary, each))
 }
 
-/// The histogram of `betas` ([`beta_bin`]).
-fn binned_betas(betas: impl Iterator<Item = f64>) -> Histogram {
-    let mut counts = vec![0; BETA_BINS];
-    betas.for_each(|b| counts[beta_bin(b)] += 1);
-    beta_histogram(counts)
+/// The contact network at the tolerance, the jamming diagnoses there and
+/// at each tolerance of the curve, and the spheres' values they give.
+struct Jamming {
+    contacts_at: Vec<Vec<u32>>,
+    at_tol: Diagnosis,
+    by_tol: Vec<Diagnosis>,
+    each: PerSphere,
+}
+
+fn jamming_at_each_tolerance(
+    s: &Spheres,
+    boundary: &Boundary,
+    near: &[Vec<(u32, f64)>],
+    analysed: &[usize],
+    contact_tol: f64,
+) -> Jamming {
+    let (positions, n) = (s.positions, s.positions.len());
+    let periodic = boundary.is_periodic();
+    let bond = |i: usize, j: usize| boundary.min_image(&positions[i], &positions[j]);
+    // The sample's edge is held, as the rest of the packing would hold it.
+    let mut held = vec![!periodic; n];
+    for &i in analysed {
+        held[i] = false;
+    }
+    let diagnosis = |contacts: &[Vec<u32>]| diagnose(Dim::Three, contacts, bond, &held, periodic);
+    let contacts_at = network(near, contact_tol);
+    let at_tol = diagnosis(&contacts_at);
+    let mut each = PerSphere::new(n, held.clone(), s.sizes);
+    each.contacts = near
+        .iter()
+        .map(|gaps| gaps.iter().filter(|&&(_, g)| g <= contact_tol).count() as u32)
+        .collect();
+    each.rattler.clone_from(&at_tol.rattler);
+    each.locally_jammed.clone_from(&at_tol.locally_jammed);
+    let by_tol: Vec<Diagnosis> = curve_tolerances()
+        .iter()
+        .map(|&t| diagnosis(&network(near, t)))
+        .collect();
+    Jamming {
+        contacts_at,
+        at_tol,
+        by_tol,
+        each,
+    }
+}
+
+/// g(r) (and the partial ones of two kinds) out to [`RDF_REACH`], or less
+/// where half the box's smallest width, or a finite sample's margin, is.
+fn pairs_within_reach(
+    s: &Spheres,
+    kinds: Option<&[f64]>,
+    boundary: &Boundary,
+    analysed: &[usize],
+    margin: f64,
+    density: f64,
+) -> (RadialDistribution, Vec<PartialRdf>) {
+    let reach = match boundary.widths() {
+        Some(w) => 0.5 * w.iter().copied().fold(f64::INFINITY, f64::min),
+        None => margin,
+    };
+    pair_distributions(
+        s.positions,
+        s.sizes,
+        kinds,
+        boundary,
+        analysed,
+        reach.min(RDF_REACH),
+        density,
+    )
+}
+
+/// The cells of the analysed spheres ([`cells_of`]), after checking that
+/// a periodic box is wide enough for the minimum images they assume.
+fn checked_cells(
+    s: &Spheres,
+    boundary: &Boundary,
+    contact_tol: f64,
+    margin: f64,
+) -> Result<(Vec<Cell>, Vec<usize>), VoronoiError> {
+    let largest = s.sizes.iter().copied().fold(1.0, f64::max);
+    images::check_reach(boundary, largest * (1.0 + contact_tol.max(CURVE_WIDEST)))?;
+    let (cells, analysed) = cells_of(s, boundary, margin)?;
+    if boundary.is_periodic() {
+        let radii: Vec<f64> = match s.cells {
+            CellKind::Voronoi => Vec::new(),
+            CellKind::Laguerre => s.sizes.iter().map(|x| 0.5 * x).collect(),
+        };
+        images::check_cells(&cells, &analysed, s.positions, &radii, boundary)?;
+    }
+    Ok((cells, analysed))
+}
+
+/// The volume of sphere `i` (of diameter 1 without sizes).
+fn sphere_volume(sizes: &[f64], i: usize) -> f64 {
+    let v = particle_volume(Dim::Three);
+    match sizes {
+        [] => v,
+        s => v * s[i].powi(3),
+    }
+}
+
+/// What the pass over the analysed spheres reads: `cells[a]` and
+/// `shapes[a]` are those of sphere `analysed[a]`.
+struct Pass<'a> {
+    sizes: &'a [f64],
+    cells: &'a [Cell],
+    analysed: &'a [usize],
+    shapes: &'a [Option<CellShape<3>>],
+    near: &'a [Vec<(u32, f64)>],
+    at_tol: &'a Diagnosis,
+    by_tol: &'a [Diagnosis],
+    bond: &'a (dyn Fn(usize, usize) -> Vec3 + Sync),
+}
+
+/// The sums over the analysed spheres that the summary's means are made of.
+struct Tally {
+    spheres: Ratio,
+    contacts: Ratio,
+    phi_mean: Ratio,
+    volume: Ratio,
+    /// Unequal spheres: sum v_i / sum V_i.
+    filled: Ratio,
+    order_sums: [Ratio; 4],
+    voronoi_neighbours: Ratio,
+    beta_surface: Ratio,
+    beta_volume: Ratio,
+    /// beta of W1^{0,2} and of W0^{2,0} counted by [`beta_bin`].
+    beta_counts: [Vec<u64>; 2],
+    k_gamma: KGammaSums,
+    jamming: JammingRatios,
+    /// Per tolerance of the curve: contacts, and the jamming diagnostics.
+    curve: Vec<Ratio>,
+    jamming_curve: Vec<JammingRatios>,
+    phi: Histogram,
+    order: Vec<[f64; 4]>,
+    bounded: u64,
+    unbounded: u64,
+    hidden: u64,
+    fcc: u64,
+    hcp: u64,
+}
+
+impl Pass<'_> {
+    /// Every analysed sphere's values into `each` and the tally, in order.
+    fn tally(&self, each: &mut PerSphere) -> Tally {
+        let tolerances = curve_tolerances();
+        let mut t = Tally {
+            spheres: Ratio::default(),
+            contacts: Ratio::default(),
+            phi_mean: Ratio::default(),
+            volume: Ratio::default(),
+            filled: Ratio::default(),
+            order_sums: Default::default(),
+            voronoi_neighbours: Ratio::default(),
+            beta_surface: Ratio::default(),
+            beta_volume: Ratio::default(),
+            beta_counts: [vec![0; BETA_BINS], vec![0; BETA_BINS]],
+            k_gamma: KGammaSums::default(),
+            jamming: JammingRatios::default(),
+            curve: vec![Ratio::default(); tolerances.len()],
+            jamming_curve: vec![JammingRatios::default(); tolerances.len()],
+            phi: Histogram::new(0.0, 1.0, PHI_BINS),
+            order: Vec::new(),
+            bounded: 0,
+            unbounded: 0,
+            hidden: 0,
+            fcc: 0,
+            hcp: 0,
+        };
+        let one_sphere = |d: &Diagnosis, i: usize| {
+            let mut s = JammingSums::default();
+            s.add(d, i);
+            s
+        };
+        for (a, &i) in self.analysed.iter().enumerate() {
+            let gaps = &self.near[i];
+            t.spheres.add(1.0, 1.0);
+            t.contacts.add(each.contacts[i] as f64, 1.0);
+            for (r, &tol) in t.curve.iter_mut().zip(&tolerances) {
+                r.add(gaps.iter().filter(|&&(_, g)| g <= tol).count() as f64, 1.0);
+            }
+            t.jamming
+                .add_shells(std::iter::once((&one_sphere(self.at_tol, i), 1)));
+            for (j, d) in t.jamming_curve.iter_mut().zip(self.by_tol) {
+                j.add_shells(std::iter::once((&one_sphere(d, i), 1)));
+            }
+            self.cell(&mut t, each, a, i);
+        }
+        t
+    }
+
+    /// Sphere `i`'s cell (`cells[a]`): its volume, shape and bond order.
+    fn cell(&self, t: &mut Tally, each: &mut PerSphere, a: usize, i: usize) {
+        let cell = &self.cells[a];
+        let Some(vol) = cell.volume else {
+            t.unbounded += 1;
+            return;
+        };
+        if vol == 0.0 {
+            t.hidden += 1;
+            return;
+        }
+        t.bounded += 1;
+        let v = sphere_volume(self.sizes, i);
+        let local = v / vol;
+        t.filled.add(v, vol);
+        each.volume[i] = Some(vol);
+        each.phi_local[i] = Some(local);
+        each.voronoi_neighbours[i] = Some(cell.facets.len() as u32);
+        t.phi_mean.add(local, 1.0);
+        t.volume.add(vol, 1.0);
+        t.phi.add(local);
+        t.voronoi_neighbours.add(cell.facets.len() as f64, 1.0);
+        if let Some(shape) = &self.shapes[a] {
+            let (bs, bv) = (shape.beta_surface(), shape.beta_volume());
+            t.beta_surface.add(bs, 1.0);
+            t.beta_volume.add(bv, 1.0);
+            t.beta_counts[0][beta_bin(bs)] += 1;
+            t.beta_counts[1][beta_bin(bv)] += 1;
+            each.beta_surface[i] = Some(bs);
+            each.beta_volume[i] = Some(bv);
+            each.surface_eigenvalues[i] = Some(shape.surface);
+            each.volume_eigenvalues[i] = Some(shape.volume);
+        }
+        // The k-Gamma law is for equal spheres: V_min is theirs.
+        if self.sizes.is_empty() {
+            let y = vol - smallest_cell(Dim::Three);
+            t.k_gamma.add(1.0, y, y * y);
+        }
+        let bonds: Vec<Vec3> = cell
+            .facets
+            .iter()
+            .map(|f| (self.bond)(i, f.neighbour as usize))
+            .collect();
+        let areas: Vec<f64> = cell.facets.iter().map(|f| f.area).collect();
+        let [q4, q6] = order_pair(Dim::Three, &bonds, &vec![1.0; bonds.len()]);
+        let [w4, w6] = order_pair(Dim::Three, &bonds, &areas);
+        for (s, q) in t.order_sums.iter_mut().zip([q4, q6, w4, w6]) {
+            s.add(q, 1.0);
+        }
+        t.order.push([q4, q6, w4, w6]);
+        each.q4[i] = Some(q4);
+        each.q6[i] = Some(q6);
+        each.q4_weighted[i] = Some(w4);
+        each.q6_weighted[i] = Some(w6);
+        let near = |r: [f64; 2]| (q4 - r[0]).hypot(q6 - r[1]) <= CRYSTAL_DISTANCE;
+        t.fcc += near(REFERENCES[0].1) as u64;
+        t.hcp += near(REFERENCES[1].1) as u64;
+    }
+}
+
+impl Tally {
+    /// The contact number and jamming diagnostics at each tolerance of the
+    /// curve, `by_tol` the diagnoses there.
+    fn contact_curve(&self, by_tol: &[Diagnosis]) -> Vec<CurvePoint> {
+        curve_tolerances()
+            .iter()
+            .zip(&self.curve)
+            .zip(self.jamming_curve.iter().zip(by_tol))
+            .map(|((&tolerance, r), (j, d))| CurvePoint {
+                tolerance,
+                shells: Vec::new(),
+                all: r.estimate(),
+                jamming_shells: Vec::new(),
+                jamming: j.summary(),
+                hypostatic: (d.excess() < 0) as u64,
+            })
+            .collect()
+    }
+}
+
+/// The means over all analysed spheres; with a bootstrap, every interval
+/// over the same resampled spheres.
+fn all_spheres(t: &Tally, sizes: &[f64], bootstrap: Option<Bootstrap>) -> ShellSummary {
+    let v = particle_volume(Dim::Three);
+    let fill = match sizes {
+        [] => &t.volume,
+        _ => &t.filled,
+    };
+    let [o4, o6, w4, w6] = &t.order_sums;
+    let ([contacts, phi_mean, fill, q4, q6, q4_weighted, q6_weighted], k) = estimates_with(
+        bootstrap,
+        [&t.contacts, &t.phi_mean, fill, o4, o6, w4, w6],
+        &[&t.k_gamma],
+    );
+    let phi_ratio = match sizes {
+        [] => fill.map(|e| inverse(v, e)),
+        _ => fill,
+    };
+    let k_gamma = t
+        .k_gamma
+        .estimate(smallest_cell(Dim::Three), None)
+        .map(|mut fit| {
+            fit.k.interval = k[0];
+            fit
+        });
+    ShellSummary {
+        shell: "all".into(),
+        spheres: t.spheres.estimate(),
+        contacts,
+        phi_mean,
+        phi_ratio,
+        q4,
+        q6,
+        q4_weighted,
+        q6_weighted,
+        bounded: t.bounded,
+        unbounded: t.unbounded,
+        uncageable: 0,
+        too_small: 0,
+        jamming: t.jamming.summary(),
+        // No bootstrap: the mean of many cells' beta is normal, and its
+        // interval would cost as much as k's.
+        beta_surface: t.beta_surface.estimate(),
+        beta_volume: t.beta_volume.estimate(),
+        k_gamma,
+        beta_surface_histogram: Some(beta_histogram(t.beta_counts[0].clone())),
+        beta_volume_histogram: Some(beta_histogram(t.beta_counts[1].clone())),
+    }
 }
 
 /// The shapes of the bounded cells of the analysed spheres (`cells[a]`

@@ -94,41 +94,105 @@ impl Ratio {
 
     /// [`Ratio::estimate`] with the bootstrap interval, when asked for.
     pub fn estimate_with(&self, bootstrap: Option<Bootstrap>) -> Option<Estimate> {
-        let mut e = self.estimate()?;
-        e.interval = bootstrap.and_then(|b| self.interval(b));
-        Some(e)
+        let ([e], _) = estimates_with(bootstrap, [self], &[]);
+        e
+    }
+}
+
+impl Resampled for Ratio {
+    fn units(&self) -> usize {
+        self.pairs.len()
     }
 
-    /// The percentile interval of the ratio over resampled units; None for
-    /// fewer than two units.
-    fn interval(&self, b: Bootstrap) -> Option<[f64; 2]> {
-        let c = self.pairs.len();
-        if c < 2 || b.resamples == 0 {
-            return None;
+    fn statistic(&self, picks: &[u32]) -> Option<f64> {
+        let (mut sx, mut sy) = (0.0, 0.0);
+        for &i in picks {
+            let (x, y) = self.pairs[i as usize];
+            sx += x;
+            sy += y;
         }
+        (sy > 0.0).then(|| sx / sy)
+    }
+}
+
+/// A quantity a bootstrap resamples: a statistic of its units, taken over
+/// units picked by index (with repeats).
+pub trait Resampled: Sync {
+    fn units(&self) -> usize;
+    /// None where the resample leaves it undefined (nothing counted).
+    fn statistic(&self, picks: &[u32]) -> Option<f64>;
+}
+
+/// The percentile intervals of `quantities` over the same resamples: the
+/// picks of resample k are drawn once from stream k of the seed for every
+/// quantity of that many units. They are the picks each quantity would
+/// draw alone, so each interval is the one it would have alone, at the
+/// cost of drawing them once. None for fewer than two units.
+pub fn intervals(b: Option<Bootstrap>, quantities: &[&dyn Resampled]) -> Vec<Option<[f64; 2]>> {
+    let mut out = vec![None; quantities.len()];
+    let Some(b) = b.filter(|b| b.resamples > 0) else {
+        return out;
+    };
+    let mut sizes: Vec<usize> = quantities.iter().map(|q| q.units()).collect();
+    sizes.sort_unstable();
+    sizes.dedup();
+    for c in sizes.into_iter().filter(|&c| c >= 2) {
+        let members: Vec<usize> = (0..quantities.len())
+            .filter(|&q| quantities[q].units() == c)
+            .collect();
         // Resample k from stream k of the seed: the same on any number of
         // threads.
-        let mut ratios: Vec<f64> = (0..b.resamples as u64)
+        let statistics: Vec<Vec<Option<f64>>> = (0..b.resamples as u64)
             .into_par_iter()
-            .filter_map(|k| {
+            .map_init(Vec::new, |picks: &mut Vec<u32>, k| {
                 let mut rng = ChaCha8Rng::seed_from_u64(b.seed);
                 rng.set_stream(k);
-                let (mut sx, mut sy) = (0.0, 0.0);
-                for _ in 0..c {
-                    let (x, y) = self.pairs[rng.random_range(0..c)];
-                    sx += x;
-                    sy += y;
-                }
-                (sy > 0.0).then(|| sx / sy)
+                picks.clear();
+                picks.extend((0..c).map(|_| rng.random_range(0..c) as u32));
+                members
+                    .iter()
+                    .map(|&q| quantities[q].statistic(picks))
+                    .collect()
             })
             .collect();
-        if ratios.is_empty() {
-            return None;
+        for (m, &q) in members.iter().enumerate() {
+            out[q] = percentiles(statistics.iter().filter_map(|s| s[m]).collect());
         }
-        ratios.sort_by(f64::total_cmp);
-        let at = |q: f64| ratios[((ratios.len() - 1) as f64 * q).round() as usize];
-        Some([at((1.0 - LEVEL) / 2.0), at((1.0 + LEVEL) / 2.0)])
     }
+    out
+}
+
+/// The [`LEVEL`] percentile interval of a statistic's resampled values.
+fn percentiles(mut values: Vec<f64>) -> Option<[f64; 2]> {
+    if values.is_empty() {
+        return None;
+    }
+    values.sort_by(f64::total_cmp);
+    let at = |q: f64| values[((values.len() - 1) as f64 * q).round() as usize];
+    Some([at((1.0 - LEVEL) / 2.0), at((1.0 + LEVEL) / 2.0)])
+}
+
+/// The estimates of `ratios` with their intervals, and the intervals of
+/// `others`, all over the same resamples ([`intervals`]).
+pub fn estimates_with<const N: usize>(
+    bootstrap: Option<Bootstrap>,
+    ratios: [&Ratio; N],
+    others: &[&dyn Resampled],
+) -> ([Option<Estimate>; N], Vec<Option<[f64; 2]>>) {
+    let all: Vec<&dyn Resampled> = ratios
+        .iter()
+        .map(|&r| r as &dyn Resampled)
+        .chain(others.iter().copied())
+        .collect();
+    let mut found = intervals(bootstrap, &all);
+    let rest = found.split_off(N);
+    let estimates = std::array::from_fn(|k| {
+        ratios[k].estimate().map(|e| Estimate {
+            interval: found[k],
+            ..e
+        })
+    });
+    (estimates, rest)
 }
 
 /// `v / x` of an estimate of x (a volume fraction from a mean cell volume),
@@ -226,6 +290,53 @@ mod tests {
         let mut single = Ratio::default();
         single.add(1.0, 1.0);
         assert_eq!(single.estimate_with(Some(b)).unwrap().interval, None);
+    }
+
+    /// Drawing the picks once for all quantities gives each the interval
+    /// it gets from a bootstrap of its own, to the bit: here one written
+    /// out plainly, each quantity drawing its own picks from stream k.
+    #[test]
+    fn shared_resamples_give_each_quantity_its_own_interval() {
+        let own = |r: &Ratio, b: Bootstrap| {
+            let c = r.pairs.len();
+            let mut ratios: Vec<f64> = (0..b.resamples as u64)
+                .filter_map(|k| {
+                    let mut rng = ChaCha8Rng::seed_from_u64(b.seed);
+                    rng.set_stream(k);
+                    let (mut sx, mut sy) = (0.0, 0.0);
+                    for _ in 0..c {
+                        let (x, y) = r.pairs[rng.random_range(0..c)];
+                        sx += x;
+                        sy += y;
+                    }
+                    (sy > 0.0).then(|| sx / sy)
+                })
+                .collect();
+            ratios.sort_by(f64::total_cmp);
+            let at = |q: f64| ratios[((ratios.len() - 1) as f64 * q).round() as usize];
+            [at((1.0 - LEVEL) / 2.0), at((1.0 + LEVEL) / 2.0)]
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        // Two quantities of 300 units, one of 120 (drawn apart), one of 1.
+        let mut ratios = vec![Ratio::default(); 4];
+        for (r, units) in ratios.iter_mut().zip([300, 300, 120, 1]) {
+            for _ in 0..units {
+                let y: f64 = rng.random_range(0.0..3.0);
+                r.add(y * rng.random::<f64>(), y);
+            }
+        }
+        let b = Bootstrap {
+            resamples: 200,
+            seed: 11,
+        };
+        let [a, c, d, e] = [&ratios[0], &ratios[1], &ratios[2], &ratios[3]];
+        let (shared, none) = estimates_with(Some(b), [a, c, d, e], &[]);
+        assert!(none.is_empty());
+        for (r, e) in ratios[..3].iter().zip(&shared) {
+            assert_eq!(e.unwrap().interval, Some(own(r, b)));
+        }
+        assert_eq!(shared[3].unwrap().interval, None);
+        assert_eq!(a.estimate_with(Some(b)), shared[0]);
     }
 
     #[test]

@@ -8,7 +8,9 @@ use super::kgamma::{reduced_histogram, smallest_cell, KGamma, KGammaSums};
 use super::minkowski::beta_histogram;
 pub use super::rdf::RadialDistribution;
 use super::rigidity::CollectiveCounts;
-use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
+use super::stats::{
+    estimates_with, integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio,
+};
 use crate::analysis::tuning::{BETA_BINS, PHI_BINS};
 use crate::geom::Dim;
 use serde::{Deserialize, Serialize};
@@ -263,14 +265,25 @@ fn shell_summary(
             .map(|&k| *r.too_small.get(k).unwrap_or(&0) as u64)
             .sum::<u64>();
     }
-    let [q4, q6, q4_weighted, q6_weighted] = order.map(|o| o.estimate_with(bootstrap));
+    // Every mean over the same resampled clusters, drawn once.
+    let [o4, o6, w4, w6] = &order;
+    let ([spheres, contacts, phi_mean, cell_volume, q4, q6, q4_weighted, q6_weighted], k) =
+        estimates_with(
+            bootstrap,
+            [&spheres, &contacts, &phi_mean, &cell_volume, o4, o6, w4, w6],
+            &[&k_gamma],
+        );
+    let k_gamma = k_gamma.estimate(smallest_cell(dim), None).map(|mut fit| {
+        fit.k.interval = k[0];
+        fit
+    });
     ShellSummary {
         shell: name,
-        spheres: spheres.estimate_with(bootstrap),
-        contacts: contacts.estimate_with(bootstrap),
-        phi_mean: phi_mean.estimate_with(bootstrap),
+        spheres,
+        contacts,
+        phi_mean,
         // v / (mean cell volume), its error carried through the inverse.
-        phi_ratio: cell_volume.estimate_with(bootstrap).map(|e| inverse(v, e)),
+        phi_ratio: cell_volume.map(|e| inverse(v, e)),
         q4,
         q6,
         q4_weighted,
@@ -284,7 +297,7 @@ fn shell_summary(
         // interval would cost as much as k's.
         beta_surface: beta_surface.estimate(),
         beta_volume: beta_volume.estimate(),
-        k_gamma: k_gamma.estimate(smallest_cell(dim), bootstrap),
+        k_gamma,
         beta_surface_histogram: beta_histogram_of(records, ks, |s| &s.beta_surface_counts),
         beta_volume_histogram: beta_histogram_of(records, ks, |s| &s.beta_volume_counts),
     }

@@ -124,10 +124,17 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
     if let Some(phi) = s.phi_global {
         let _ = writeln!(out, "global volume fraction {phi:.6}");
     }
-    let cells = match s.cells {
-        CellKind::Voronoi => "Voronoi",
-        CellKind::Laguerre => "Laguerre",
-    };
+    out += &sizes_and_kinds(s);
+    out += &packing_means(s);
+    out += &packing_shape(s);
+    out += &packing_jamming(s);
+    out
+}
+
+/// The spheres' sizes, the kinds of cells, and each kind's means.
+fn sizes_and_kinds(s: &PackingSummary) -> String {
+    let mut out = String::new();
+    let cells = cell_kind(s.cells);
     if let Some(z) = &s.sizes {
         let kinds = match z.distinct {
             1 => "one size".to_string(),
@@ -175,6 +182,13 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
             );
         }
     }
+    out
+}
+
+/// Overlaps, and the means over all spheres with their intervals.
+fn packing_means(s: &PackingSummary) -> String {
+    let mut out = String::new();
+    let cells = cell_kind(s.cells);
     let o = &s.overlaps;
     if o.pairs > 0 {
         let _ = writeln!(
@@ -223,7 +237,13 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
             interval(&a.q6, 4)
         );
     }
-    out += &packing_shape(s);
+    out
+}
+
+/// The jamming diagnostics at the contact tolerance and against it.
+fn packing_jamming(s: &PackingSummary) -> String {
+    let mut out = String::new();
+    let a = &s.all;
     let j = &a.jamming;
     let _ = writeln!(
         out,
@@ -259,6 +279,14 @@ pub fn packing_table(name: &str, format: &str, s: &PackingSummary) -> String {
         );
     }
     out
+}
+
+/// The cells' name.
+fn cell_kind(kind: CellKind) -> &'static str {
+    match kind {
+        CellKind::Voronoi => "Voronoi",
+        CellKind::Laguerre => "Laguerre",
+    }
 }
 
 /// A packing's mean beta of both tensors and its k-Gamma law, as a line

@@ -214,8 +214,7 @@ fn shell_summary(
     let mut cell_volume = Ratio::default();
     let mut order: [Ratio; 4] = Default::default();
     let mut jamming = JammingRatios::default();
-    let [mut beta_surface, mut beta_volume] = [Ratio::default(), Ratio::default()];
-    let mut k_gamma = KGammaSums::default();
+    let mut shapes = ShapeRatios::default();
     // Records written before shapes were measured have none: then no
     // shell's shape is told rather than one from some clusters only.
     let shaped = records
@@ -224,20 +223,7 @@ fn shell_summary(
     let (mut bounded, mut unbounded, mut uncageable, mut too_small) = (0, 0, 0, 0);
     for r in records {
         if shaped {
-            let shape = |f: &dyn Fn(&ShapeSums) -> f64| {
-                ks.iter()
-                    .map(|&k| r.shells[k].shape.as_ref().map_or(0.0, f))
-                    .sum::<f64>()
-            };
-            let cells = shape(&|s| s.cells as f64);
-            beta_surface.add(shape(&|s| s.beta_surface), cells);
-            beta_volume.add(shape(&|s| s.beta_volume), cells);
-            let bounded: u32 = ks.iter().map(|&k| r.shells[k].bounded).sum();
-            k_gamma.add(
-                bounded as f64,
-                shape(&|s| s.excess),
-                shape(&|s| s.excess_squares),
-            );
+            shapes.add(r, ks);
         }
         jamming.add_shells(
             ks.iter()
@@ -271,12 +257,15 @@ fn shell_summary(
         estimates_with(
             bootstrap,
             [&spheres, &contacts, &phi_mean, &cell_volume, o4, o6, w4, w6],
-            &[&k_gamma],
+            &[&shapes.k_gamma],
         );
-    let k_gamma = k_gamma.estimate(smallest_cell(dim), None).map(|mut fit| {
-        fit.k.interval = k[0];
-        fit
-    });
+    let k_gamma = shapes
+        .k_gamma
+        .estimate(smallest_cell(dim), None)
+        .map(|mut fit| {
+            fit.k.interval = k[0];
+            fit
+        });
     ShellSummary {
         shell: name,
         spheres,
@@ -295,11 +284,39 @@ fn shell_summary(
         jamming: jamming.summary(),
         // No bootstrap: the mean of many cells' beta is normal, and its
         // interval would cost as much as k's.
-        beta_surface: beta_surface.estimate(),
-        beta_volume: beta_volume.estimate(),
+        beta_surface: shapes.beta_surface.estimate(),
+        beta_volume: shapes.beta_volume.estimate(),
         k_gamma,
         beta_surface_histogram: beta_histogram_of(records, ks, |s| &s.beta_surface_counts),
         beta_volume_histogram: beta_histogram_of(records, ks, |s| &s.beta_volume_counts),
+    }
+}
+
+/// The cell shapes' sums of a shell summary, a unit per cluster.
+#[derive(Default)]
+struct ShapeRatios {
+    beta_surface: Ratio,
+    beta_volume: Ratio,
+    k_gamma: KGammaSums,
+}
+
+impl ShapeRatios {
+    /// The shells `ks` of record `r`.
+    fn add(&mut self, r: &ClusterRecord, ks: &[usize]) {
+        let shape = |f: &dyn Fn(&ShapeSums) -> f64| {
+            ks.iter()
+                .map(|&k| r.shells[k].shape.as_ref().map_or(0.0, f))
+                .sum::<f64>()
+        };
+        let cells = shape(&|s| s.cells as f64);
+        self.beta_surface.add(shape(&|s| s.beta_surface), cells);
+        self.beta_volume.add(shape(&|s| s.beta_volume), cells);
+        let bounded: u32 = ks.iter().map(|&k| r.shells[k].bounded).sum();
+        self.k_gamma.add(
+            bounded as f64,
+            shape(&|s| s.excess),
+            shape(&|s| s.excess_squares),
+        );
     }
 }
 

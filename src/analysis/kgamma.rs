@@ -177,17 +177,10 @@ impl Resampled for KGammaSums {
         self.units.len()
     }
 
-    fn width(&self) -> usize {
-        3
-    }
-
-    fn values(&self, unit: usize, out: &mut [f64]) {
-        out.copy_from_slice(&self.units[unit]);
-    }
-
-    /// k of the cells of the units picked.
-    fn statistic(&self, sums: &[f64]) -> Option<f64> {
-        moments(sums[0], sums[1], sums[2]).map(|m| m.0)
+    /// k over the units picked.
+    fn statistic(&self, picks: &[u32]) -> Option<f64> {
+        let [n, sy, syy] = total(picks.iter().map(|&i| &self.units[i as usize]));
+        moments(n, sy, syy).map(|m| m.0)
     }
 }
 

@@ -104,40 +104,30 @@ impl Resampled for Ratio {
         self.pairs.len()
     }
 
-    fn width(&self) -> usize {
-        2
-    }
-
-    fn values(&self, unit: usize, out: &mut [f64]) {
-        let (x, y) = self.pairs[unit];
-        out.copy_from_slice(&[x, y]);
-    }
-
-    fn statistic(&self, sums: &[f64]) -> Option<f64> {
-        (sums[1] > 0.0).then(|| sums[0] / sums[1])
+    fn statistic(&self, picks: &[u32]) -> Option<f64> {
+        let (mut sx, mut sy) = (0.0, 0.0);
+        for &i in picks {
+            let (x, y) = self.pairs[i as usize];
+            sx += x;
+            sy += y;
+        }
+        (sy > 0.0).then(|| sx / sy)
     }
 }
 
-/// A quantity a bootstrap resamples: a statistic of sums over its units,
-/// each unit adding `width` values.
+/// A quantity a bootstrap resamples: a statistic of its units, taken over
+/// units picked by index (with repeats).
 pub trait Resampled: Sync {
     fn units(&self) -> usize;
-    fn width(&self) -> usize;
-    /// Unit `unit`'s values, into `out` (of `width`).
-    fn values(&self, unit: usize, out: &mut [f64]);
-    /// The statistic of the sums over a resample's units; None where it is
-    /// undefined (nothing counted).
-    fn statistic(&self, sums: &[f64]) -> Option<f64>;
+    /// None where the resample leaves it undefined (nothing counted).
+    fn statistic(&self, picks: &[u32]) -> Option<f64>;
 }
 
 /// The percentile intervals of `quantities` over the same resamples: the
 /// picks of resample k are drawn once from stream k of the seed for every
 /// quantity of that many units. They are the picks each quantity would
-/// draw alone, and each quantity's sums are added in the order of the
-/// picks as alone, so each interval is the one it would have alone, at
-/// the cost of drawing the picks once. The units' values are laid out a
-/// row per unit, so that a pick reads one row for every quantity. None
-/// for fewer than two units.
+/// draw alone, so each interval is the one it would have alone, at the
+/// cost of drawing them once. None for fewer than two units.
 pub fn intervals(b: Option<Bootstrap>, quantities: &[&dyn Resampled]) -> Vec<Option<[f64; 2]>> {
     let mut out = vec![None; quantities.len()];
     let Some(b) = b.filter(|b| b.resamples > 0) else {
@@ -150,39 +140,18 @@ pub fn intervals(b: Option<Bootstrap>, quantities: &[&dyn Resampled]) -> Vec<Opt
         let members: Vec<usize> = (0..quantities.len())
             .filter(|&q| quantities[q].units() == c)
             .collect();
-        let offsets: Vec<usize> = members
-            .iter()
-            .scan(0, |at, &q| {
-                let start = *at;
-                *at += quantities[q].width();
-                Some(start)
-            })
-            .collect();
-        let width: usize = members.iter().map(|&q| quantities[q].width()).sum();
-        let mut rows = vec![0.0; c * width];
-        for (unit, row) in rows.chunks_mut(width).enumerate() {
-            for (&q, &at) in members.iter().zip(&offsets) {
-                quantities[q].values(unit, &mut row[at..at + quantities[q].width()]);
-            }
-        }
         // Resample k from stream k of the seed: the same on any number of
         // threads.
         let statistics: Vec<Vec<Option<f64>>> = (0..b.resamples as u64)
             .into_par_iter()
-            .map(|k| {
+            .map_init(Vec::new, |picks: &mut Vec<u32>, k| {
                 let mut rng = ChaCha8Rng::seed_from_u64(b.seed);
                 rng.set_stream(k);
-                let mut sums = vec![0.0; width];
-                for _ in 0..c {
-                    let row = &rows[rng.random_range(0..c) * width..][..width];
-                    for (s, x) in sums.iter_mut().zip(row) {
-                        *s += x;
-                    }
-                }
+                picks.clear();
+                picks.extend((0..c).map(|_| rng.random_range(0..c) as u32));
                 members
                     .iter()
-                    .zip(&offsets)
-                    .map(|(&q, &at)| quantities[q].statistic(&sums[at..at + quantities[q].width()]))
+                    .map(|&q| quantities[q].statistic(picks))
                     .collect()
             })
             .collect();

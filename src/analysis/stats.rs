@@ -30,9 +30,10 @@ pub const LEVEL: f64 = 0.95;
 
 /// Percentile bootstrap: `resamples` resamples with replacement of the
 /// units (clusters, or spheres or frames of a packing), drawn from one
-/// seeded stream each (resample k from stream k), restarted for every
-/// quantity: every quantity of a summary is resampled over the same sets,
-/// and the intervals are reproducible on any number of threads.
+/// seeded stream each (resample k from stream k): every quantity of a
+/// summary is resampled over the same sets (drawn once for all of them,
+/// [`intervals`]), and the intervals are reproducible on any number of
+/// threads.
 /// Where distributions are skewed (rattler fractions, counts near zero),
 /// the interval is not the mean ± 1.96 errors.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

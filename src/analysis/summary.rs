@@ -2,13 +2,16 @@
 //! standard errors (see [`super::stats`]), histograms, g(r) and the
 //! central spheres' (Q4, Q6) pairs.
 
-use super::cluster::{curve_tolerances, particle_volume, ClusterRecord};
+use super::cluster::{curve_tolerances, particle_volume, ClusterRecord, ShapeSums};
 use super::jamming::{JammingRatios, JammingSummary};
 use super::kgamma::{reduced_histogram, smallest_cell, KGamma, KGammaSums};
+use super::minkowski::beta_histogram;
 pub use super::rdf::RadialDistribution;
 use super::rigidity::CollectiveCounts;
-use super::stats::{integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio};
-use crate::analysis::tuning::PHI_BINS;
+use super::stats::{
+    estimates_with, integer_histogram, inverse, Bootstrap, Estimate, Histogram, Ratio,
+};
+use crate::analysis::tuning::{BETA_BINS, PHI_BINS};
 use crate::geom::Dim;
 use serde::{Deserialize, Serialize};
 
@@ -51,6 +54,12 @@ pub struct ShellSummary {
     /// equal spheres only).
     #[serde(default)]
     pub k_gamma: Option<KGamma>,
+    /// The bounded cells' beta of W1^{0,2} and of W0^{2,0} binned over
+    /// [0, 1] ([`super::minkowski::beta_bin`]).
+    #[serde(default)]
+    pub beta_surface_histogram: Option<Histogram>,
+    #[serde(default)]
+    pub beta_volume_histogram: Option<Histogram>,
 }
 
 /// The ensemble result.
@@ -205,8 +214,7 @@ fn shell_summary(
     let mut cell_volume = Ratio::default();
     let mut order: [Ratio; 4] = Default::default();
     let mut jamming = JammingRatios::default();
-    let [mut beta_surface, mut beta_volume] = [Ratio::default(), Ratio::default()];
-    let mut k_gamma = KGammaSums::default();
+    let mut shapes = ShapeRatios::default();
     // Records written before shapes were measured have none: then no
     // shell's shape is told rather than one from some clusters only.
     let shaped = records
@@ -215,20 +223,7 @@ fn shell_summary(
     let (mut bounded, mut unbounded, mut uncageable, mut too_small) = (0, 0, 0, 0);
     for r in records {
         if shaped {
-            let shape = |f: &dyn Fn(&super::cluster::ShapeSums) -> f64| {
-                ks.iter()
-                    .map(|&k| r.shells[k].shape.as_ref().map_or(0.0, f))
-                    .sum::<f64>()
-            };
-            let cells = shape(&|s| s.cells as f64);
-            beta_surface.add(shape(&|s| s.beta_surface), cells);
-            beta_volume.add(shape(&|s| s.beta_volume), cells);
-            let bounded: u32 = ks.iter().map(|&k| r.shells[k].bounded).sum();
-            k_gamma.add(
-                bounded as f64,
-                shape(&|s| s.excess),
-                shape(&|s| s.excess_squares),
-            );
+            shapes.add(r, ks);
         }
         jamming.add_shells(
             ks.iter()
@@ -256,14 +251,28 @@ fn shell_summary(
             .map(|&k| *r.too_small.get(k).unwrap_or(&0) as u64)
             .sum::<u64>();
     }
-    let [q4, q6, q4_weighted, q6_weighted] = order.map(|o| o.estimate_with(bootstrap));
+    // Every mean over the same resampled clusters, drawn once.
+    let [o4, o6, w4, w6] = &order;
+    let ([spheres, contacts, phi_mean, cell_volume, q4, q6, q4_weighted, q6_weighted], k) =
+        estimates_with(
+            bootstrap,
+            [&spheres, &contacts, &phi_mean, &cell_volume, o4, o6, w4, w6],
+            &[&shapes.k_gamma],
+        );
+    let k_gamma = shapes
+        .k_gamma
+        .estimate(smallest_cell(dim), None)
+        .map(|mut fit| {
+            fit.k.interval = k[0];
+            fit
+        });
     ShellSummary {
         shell: name,
-        spheres: spheres.estimate_with(bootstrap),
-        contacts: contacts.estimate_with(bootstrap),
-        phi_mean: phi_mean.estimate_with(bootstrap),
+        spheres,
+        contacts,
+        phi_mean,
         // v / (mean cell volume), its error carried through the inverse.
-        phi_ratio: cell_volume.estimate_with(bootstrap).map(|e| inverse(v, e)),
+        phi_ratio: cell_volume.map(|e| inverse(v, e)),
         q4,
         q6,
         q4_weighted,
@@ -275,10 +284,63 @@ fn shell_summary(
         jamming: jamming.summary(),
         // No bootstrap: the mean of many cells' beta is normal, and its
         // interval would cost as much as k's.
-        beta_surface: beta_surface.estimate(),
-        beta_volume: beta_volume.estimate(),
-        k_gamma: k_gamma.estimate(smallest_cell(dim), bootstrap),
+        beta_surface: shapes.beta_surface.estimate(),
+        beta_volume: shapes.beta_volume.estimate(),
+        k_gamma,
+        beta_surface_histogram: beta_histogram_of(records, ks, |s| &s.beta_surface_counts),
+        beta_volume_histogram: beta_histogram_of(records, ks, |s| &s.beta_volume_counts),
     }
+}
+
+/// The cell shapes' sums of a shell summary, a unit per cluster.
+#[derive(Default)]
+struct ShapeRatios {
+    beta_surface: Ratio,
+    beta_volume: Ratio,
+    k_gamma: KGammaSums,
+}
+
+impl ShapeRatios {
+    /// The shells `ks` of record `r`.
+    fn add(&mut self, r: &ClusterRecord, ks: &[usize]) {
+        let shape = |f: &dyn Fn(&ShapeSums) -> f64| {
+            ks.iter()
+                .map(|&k| r.shells[k].shape.as_ref().map_or(0.0, f))
+                .sum::<f64>()
+        };
+        let cells = shape(&|s| s.cells as f64);
+        self.beta_surface.add(shape(&|s| s.beta_surface), cells);
+        self.beta_volume.add(shape(&|s| s.beta_volume), cells);
+        let bounded: u32 = ks.iter().map(|&k| r.shells[k].bounded).sum();
+        self.k_gamma.add(
+            bounded as f64,
+            shape(&|s| s.excess),
+            shape(&|s| s.excess_squares),
+        );
+    }
+}
+
+/// The histogram of the counts `counts` picks from the shells `ks` of
+/// every record; None if some record has none (written before they were
+/// counted).
+fn beta_histogram_of(
+    records: &[ClusterRecord],
+    ks: &[usize],
+    counts: impl Fn(&ShapeSums) -> &Vec<u32>,
+) -> Option<Histogram> {
+    let mut total = vec![0u64; BETA_BINS];
+    for r in records {
+        for &k in ks {
+            let c = counts(r.shells[k].shape.as_ref()?);
+            if c.len() != BETA_BINS {
+                return None;
+            }
+            for (t, &c) in total.iter_mut().zip(c) {
+                *t += c as u64;
+            }
+        }
+    }
+    (!records.is_empty()).then(|| beta_histogram(total))
 }
 
 fn contact_curve(records: &[ClusterRecord], reported: usize) -> Vec<CurvePoint> {
@@ -393,5 +455,35 @@ mod tests {
                 ..c.clone()
             }
         );
+    }
+
+    /// The shells' beta counts add up over clusters and shells; records
+    /// without them (written before) give no histogram.
+    #[test]
+    fn beta_histograms_add_the_records_counts() {
+        let old = [record(0, 4, 1.0), record(1, 6, 2.0)];
+        assert_eq!(
+            summarise(Dim::Three, &old, None).all.beta_surface_histogram,
+            None
+        );
+        let counted = |index, bin: usize| {
+            let mut r = record(index, 4, 1.0);
+            let mut counts = vec![0; BETA_BINS];
+            counts[bin] = 1;
+            r.shells[0].shape = Some(ShapeSums {
+                cells: 1,
+                beta_surface_counts: counts.clone(),
+                beta_volume_counts: counts,
+                ..Default::default()
+            });
+            r
+        };
+        let s = summarise(Dim::Three, &[counted(0, 40), counted(1, 49)], None);
+        let h = s.shells[0].beta_volume_histogram.as_ref().unwrap();
+        assert_eq!(
+            (h.counts[40], h.counts[49], h.counts.iter().sum::<u64>()),
+            (1, 1, 2)
+        );
+        assert_eq!(s.all.beta_surface_histogram.as_ref(), Some(h));
     }
 }

@@ -232,3 +232,16 @@ def test_warnings_point_at_the_callers_line():
         outside = [w for w in caught if "outside the box" in str(w.message)]
         assert len(outside) == 1, [str(w.message) for w in caught]
         assert outside[0].filename == __file__
+
+
+def test_cell_shapes_come_as_named_arrays():
+    p = vorocage.packing(200, seed=5)
+    spheres = vorocage.analyze(p["positions"], box=p["box"], diameters=p["diameter"],
+                               bootstrap=0)["spheres"]
+    names = ["beta_surface", "beta_volume"] + [f"{t}_eigenvalue_{k}" for t in ("surface", "volume")
+                                               for k in (1, 2, 3)]
+    for name in names:
+        assert spheres[name].dtype == np.float64 and len(spheres[name]) == 200, name
+    beta = spheres["beta_volume"]
+    assert ((beta > 0) & (beta <= 1)).all()
+    assert (spheres["volume_eigenvalue_1"] <= spheres["volume_eigenvalue_3"]).all()

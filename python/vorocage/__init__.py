@@ -151,7 +151,9 @@ def analyze(points, box=None, diameters=None, contact_tol=None, margin=None, sof
     """``vorocage analyze`` on sphere centres ``points`` (n x 3): a dict with
     ``summary`` (the fields of the CLI's JSON) and ``spheres`` (per-sphere
     arrays: diameter, volume, phi_local, contacts, voronoi_neighbours, q4, q6,
-    q4_weighted, q6_weighted, rattler, locally_jammed, excluded). Without a
+    q4_weighted, q6_weighted, rattler, locally_jammed, excluded, and the cell
+    shapes beta_surface, beta_volume, surface_eigenvalue_1..3 and
+    volume_eigenvalue_1..3: docs/cell-shape.md). Without a
     box the sample is finite and spheres within ``margin`` diameters of its
     edge are left out; overlaps count as contacts and warn unless ``soft``.
     ``diameters`` (required, as the CLI requires them of a file without

@@ -6,8 +6,10 @@
 //! NUL bytes.
 //!
 //! CI runs a few dozen cases per reader; a long run sets
-//! `VOROCAGE_FUZZ_CASES` (for example 200000, about ten minutes a reader on
-//! one core). Failures found are kept below as named regression tests.
+//! `VOROCAGE_FUZZ_CASES` (for example 200000, several minutes a reader on
+//! one core) and `VOROCAGE_FUZZ_SEEDS` (seed files by name, comma-separated)
+//! to fuzz some formats only. Failures found are kept below as named
+//! regression tests.
 
 mod common;
 
@@ -138,7 +140,13 @@ fn fuzz(label: &str, names: &[&str], read: impl Fn(&Path)) {
         "generation.conf",
         b"Particles count: 3\nPacking size: 4 4 4\n",
     );
-    for (name, seed) in seeds().into_iter().filter(|(n, _)| names.contains(n)) {
+    // A long run may fuzz some seeds only, one process each.
+    let only = std::env::var("VOROCAGE_FUZZ_SEEDS").ok();
+    let chosen = |n: &str| only.as_deref().is_none_or(|o| o.split(',').any(|x| x == n));
+    for (name, seed) in seeds()
+        .into_iter()
+        .filter(|(n, _)| names.contains(n) && chosen(n))
+    {
         fuzz_file(&dir, name, seed, &read);
     }
 }

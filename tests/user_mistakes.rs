@@ -493,6 +493,9 @@ fn naive_predicates_that_contradict_themselves_end_in_an_error_not_a_panic() {
     assert!(ok, "{err}");
     let (ok, _, err) = run(&dir, &["voronoi", "sc.txt", "--naive-predicates"]);
     assert!(!ok);
-    assert!(err.contains("predicates' answers contradict one another"), "{err}");
+    assert!(
+        err.contains("predicates' answers contradict one another"),
+        "{err}"
+    );
     assert!(!err.contains("panicked"), "{err}");
 }

@@ -18,6 +18,9 @@
 // values (a NaN compares false): deliberate, so clippy's advice to write it
 // as a partial_cmp does not apply.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+// No function of the library longer than a hundred lines but for the
+// four that say why (`#[expect]`).
+#![warn(clippy::too_many_lines)]
 
 /// The seed of every random choice when none is given.
 pub const DEFAULT_SEED: u64 = 1;

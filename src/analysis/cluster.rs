@@ -131,6 +131,10 @@ pub fn particle_volume(dim: Dim) -> f64 {
 /// The jamming diagnostics hold the spheres beyond the reported shells in
 /// place, as the rest of a packing would (the closing shell, and spheres
 /// in no shell lying farther out than the reported ones).
+#[expect(
+    clippy::too_many_lines,
+    reason = "a cluster's record assembled field by field from one set of cells; to be split when the analysis reads cells through one engine call"
+)]
 pub fn measure(
     index: u64,
     dim: Dim,

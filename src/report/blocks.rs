@@ -148,43 +148,9 @@ pub fn merge_blocks(paths: &[PathBuf], out: &mut dyn Write) -> Result<(), BlockE
         .map(|p| Block::open(p))
         .collect::<Result<Vec<Block>, BlockError>>()?;
     blocks.sort_by_key(|b| b.header.index);
+    check_set(&blocks)?;
     let first = &blocks[0].header;
-    let (count, total) = (first.count, first.total);
-    for b in &blocks {
-        let h = &b.header;
-        if (h.count, h.total, &h.source, &h.columns)
-            != (count, total, &first.source, &first.columns)
-        {
-            return Err(BlockError::OtherRun {
-                first: Box::new(first.clone()),
-                other: Box::new(h.clone()),
-            });
-        }
-    }
-    for pair in blocks.windows(2) {
-        if pair[0].header.index == pair[1].header.index {
-            return Err(BlockError::SameBlock {
-                first: pair[0].header.path.clone(),
-                second: pair[1].header.path.clone(),
-                index: pair[0].header.index,
-                count,
-            });
-        }
-    }
-    let given: Vec<usize> = blocks.iter().map(|b| b.header.index).collect();
-    // Listed up to a few (a header may claim any count): never more than
-    // the given blocks and the list are looked at.
-    let missing: Vec<usize> = (1..=count)
-        .filter(|k| given.binary_search(k).is_err())
-        .take(MISSING_LISTED)
-        .collect();
-    if !missing.is_empty() {
-        return Err(BlockError::Missing {
-            count,
-            missing,
-            given,
-        });
-    }
+    let total = first.total;
     let cells = words::count(total as u64, "cell");
     writeln!(out, "# vorocage voronoi: {cells} {}", first.source).map_err(BlockError::Write)?;
     writeln!(out, "{}", first.columns).map_err(BlockError::Write)?;
@@ -244,6 +210,49 @@ pub fn merge_blocks(paths: &[PathBuf], out: &mut dyn Write) -> Result<(), BlockE
         });
     }
     out.flush().map_err(BlockError::Write)
+}
+
+/// That `blocks` (sorted by index) are those of one run, each once, and
+/// none missing.
+fn check_set(blocks: &[Block]) -> Result<(), BlockError> {
+    let first = &blocks[0].header;
+    let (count, total) = (first.count, first.total);
+    for b in blocks {
+        let h = &b.header;
+        if (h.count, h.total, &h.source, &h.columns)
+            != (count, total, &first.source, &first.columns)
+        {
+            return Err(BlockError::OtherRun {
+                first: Box::new(first.clone()),
+                other: Box::new(h.clone()),
+            });
+        }
+    }
+    for pair in blocks.windows(2) {
+        if pair[0].header.index == pair[1].header.index {
+            return Err(BlockError::SameBlock {
+                first: pair[0].header.path.clone(),
+                second: pair[1].header.path.clone(),
+                index: pair[0].header.index,
+                count,
+            });
+        }
+    }
+    let given: Vec<usize> = blocks.iter().map(|b| b.header.index).collect();
+    // Listed up to a few (a header may claim any count): never more than
+    // the given blocks and the list are looked at.
+    let missing: Vec<usize> = (1..=count)
+        .filter(|k| given.binary_search(k).is_err())
+        .take(MISSING_LISTED)
+        .collect();
+    if !missing.is_empty() {
+        return Err(BlockError::Missing {
+            count,
+            missing,
+            given,
+        });
+    }
+    Ok(())
 }
 
 fn text_error(path: &Path, e: TextError) -> BlockError {

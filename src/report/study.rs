@@ -158,6 +158,10 @@ pub(super) fn emit_panels(
 /// method (all reported shells) and per packing, the least-squares line
 /// through the packings and the one through the user's point, read off at
 /// each method's contact number; the figure, its CSV and the fits' CSV.
+#[expect(
+    clippy::too_many_lines,
+    reason = "one section whose figure, CSV and table of fits are drawn from the same points and lines"
+)]
 fn phi_contacts(dir: &Path, study: &Study) -> Result<String, ReportError> {
     let mut md = String::from("## Volume fraction against contact number\n\n");
     let point = |name: &str, s: &ShellSummary, packing: bool| {

@@ -230,25 +230,7 @@ pub fn gather(
         .map(|(path, label)| reference(path, label.as_deref(), progress))
         .collect::<Result<Vec<_>, _>>()?;
     std::fs::create_dir_all(dir).map_err(io(dir))?;
-    let mut loaded: Vec<EnsembleResult> = Vec::new();
-    let mut packing: Option<Packing> = None;
-    for path in from {
-        let text = std::fs::read_to_string(path).map_err(io(path))?;
-        if text.lines().next().is_some_and(ensemble::is_log_header) {
-            return Err(StudyError::ALog(path.into()));
-        }
-        let value: serde_json::Value = serde_json::from_str(&text).map_err(json(path))?;
-        match value["schema"].as_str() {
-            Some(ensemble::SCHEMA) => {
-                loaded.push(serde_json::from_value(value).map_err(json(path))?)
-            }
-            Some(crate::packing::SCHEMA) => {
-                packing =
-                    Some(serde_json::from_value(value["packing"].clone()).map_err(json(path))?)
-            }
-            _ => return Err(StudyError::NotAResult(path.into())),
-        }
-    }
+    let (loaded, packing) = load(from)?;
     let mut by_dim = [Vec::new(), Vec::new()];
     let dims: &[Dim] = if extras.with_2d {
         &[Dim::Three, Dim::Two]
@@ -301,18 +283,7 @@ pub fn gather(
             progress(Step::Packing {
                 spheres: PACKING_SPHERES,
             });
-            let p = pack(&PackingParams::new(PACKING_SPHERES, 1), &|_, _| {})
-                .expect("equal spheres, enough of them");
-            let path = dir.join("packing.json");
-            let json = PackingDocument::new(&p).to_value();
-            write_atomic(
-                &path,
-                serde_json::to_string_pretty(&json)
-                    .expect("serialises")
-                    .as_bytes(),
-            )
-            .map_err(io(&path))?;
-            p
+            fresh_packing(dir)?
         }
     };
     let scaled: Vec<[f64; 3]> = packing
@@ -343,8 +314,46 @@ pub fn gather(
     })
 }
 
-/// Per method: (seconds, standard error of Phi_c) after n clusters grown in
-/// order on this thread.
+/// The ensemble results and the packing saved in `from`.
+fn load(from: &[PathBuf]) -> Result<(Vec<EnsembleResult>, Option<Packing>), StudyError> {
+    let mut loaded: Vec<EnsembleResult> = Vec::new();
+    let mut packing: Option<Packing> = None;
+    for path in from {
+        let text = std::fs::read_to_string(path).map_err(io(path))?;
+        if text.lines().next().is_some_and(ensemble::is_log_header) {
+            return Err(StudyError::ALog(path.into()));
+        }
+        let value: serde_json::Value = serde_json::from_str(&text).map_err(json(path))?;
+        match value["schema"].as_str() {
+            Some(ensemble::SCHEMA) => {
+                loaded.push(serde_json::from_value(value).map_err(json(path))?)
+            }
+            Some(crate::packing::SCHEMA) => {
+                packing =
+                    Some(serde_json::from_value(value["packing"].clone()).map_err(json(path))?)
+            }
+            _ => return Err(StudyError::NotAResult(path.into())),
+        }
+    }
+    Ok((loaded, packing))
+}
+
+/// The report's own packing, made and saved in `dir`.
+fn fresh_packing(dir: &Path) -> Result<Packing, StudyError> {
+    let p = pack(&PackingParams::new(PACKING_SPHERES, 1), &|_, _| {})
+        .expect("equal spheres, enough of them");
+    let path = dir.join("packing.json");
+    let json = PackingDocument::new(&p).to_value();
+    write_atomic(
+        &path,
+        serde_json::to_string_pretty(&json)
+            .expect("serialises")
+            .as_bytes(),
+    )
+    .map_err(io(&path))?;
+    Ok(p)
+}
+
 /// Cluster 0 of each ensemble, in 3D and in 2D (the same method on
 /// disks, with its Voronoi cells), for the pictures.
 fn pictures(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Picture>, StudyError> {
@@ -396,6 +405,8 @@ pub struct Picture {
 /// A named series of (x, y) points, as the study keeps it.
 pub type Named = (String, Vec<(f64, f64)>);
 
+/// Per method: (seconds, standard error of Phi_c) after n clusters grown in
+/// order on this thread.
 fn error_against_time(ensembles: &[(String, EnsembleResult)]) -> Result<Vec<Named>, StudyError> {
     let mut out = Vec::new();
     for (name, r) in ensembles {

@@ -319,6 +319,10 @@ impl<'a> Voronoi3<'a> {
     /// So a point's cell is the same to the last bit in every triangulation
     /// that holds its star: cells computed in parts, in blocks or in one
     /// piece agree exactly.
+    #[expect(
+        clippy::too_many_lines,
+        reason = "the per-star kernel: its stages share one scratch and one prefetch pipeline, and split they would pass a dozen borrows each (the engine's redesign, issue 44, will recut it)"
+    )]
     pub fn visit(
         &self,
         i: u32,

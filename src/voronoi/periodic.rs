@@ -330,6 +330,10 @@ struct PeriodicTable {
 /// by area when the set's images are `rounded`, or once an image found
 /// here is.
 #[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_lines,
+    reason = "one part's triangulation, its rounds of completion and its rows share their state; to be recut with the engine (issue 44)"
+)]
 fn part_cells(
     wrapped: &[Vec3],
     weights: Option<&[f64]>,

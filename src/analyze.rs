@@ -11,7 +11,7 @@ use crate::cluster::mcm::MCM_CONTACT_TOL;
 use crate::geom::neighbours::Boundary;
 use crate::geom::triclinic::Triclinic;
 use crate::io::sample::{sphere_sizes, DiameterError, FrameSelection, Frames, Sample, SampleError};
-use crate::voronoi::VoronoiError;
+use crate::voronoi::{Domain, Points, VoronoiError};
 use std::path::Path;
 
 /// The schema of the analysis document (`vorocage analyze --out`).
@@ -206,6 +206,16 @@ pub enum Warning {
     /// A file of several frames of which only the first is analysed.
     #[error("{name} holds {frames} frames; only the first is analysed")]
     FirstFrameOnly { name: String, frames: usize },
+}
+
+/// [`outside_box_warning`] for the points and domain of a cells request:
+/// 3D points in an untilted periodic box (a tilted box's images are its
+/// lattice's, so "a side outside" does not apply).
+pub fn outside_domain_warning(name: &str, points: &Points, domain: &Domain) -> Option<Warning> {
+    match (points, domain.spatial_sides(), domain.tilts()) {
+        (Points::Spatial(p), Some(sides), None) => outside_box_warning(name, p, sides),
+        _ => None,
+    }
 }
 
 /// The warning for points more than a box side outside the box, if any.

@@ -13,7 +13,7 @@ use vorocage::analysis::contacts::contact_shells;
 use vorocage::analysis::packing::CellKind;
 use vorocage::analysis::stats::{Bootstrap, USUAL_RESAMPLES};
 use vorocage::analyze::{
-    analyse_sample, outside_box_warning, AnalyzeError, AnalyzeOptions, Remedy,
+    analyse_sample, outside_domain_warning, AnalyzeError, AnalyzeOptions, Remedy,
 };
 use vorocage::cluster::mcm::Protocol;
 use vorocage::cluster::{Method, DEFAULT_SHELLS};
@@ -208,12 +208,8 @@ fn cells<'py>(
     let keep = if areas { Keep::Areas } else { Keep::Neighbours };
     let points = points_of(&points)?;
     let domain = domain_of(points.dim().count(), sides)?;
-    if let (Points::Spatial(p), Some(sides), None) =
-        (&points, domain.spatial_sides(), domain.tilts())
-    {
-        if let Some(w) = outside_box_warning("points", p, sides) {
-            warn(py, w.to_string())?;
-        }
+    if let Some(w) = outside_domain_warning("points", &points, &domain) {
+        warn(py, w.to_string())?;
     }
     let periodic = domain.is_periodic();
     let request = CellsRequest::new(points, radii, domain, keep);

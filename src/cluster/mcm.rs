@@ -397,18 +397,9 @@ mod tests {
     use crate::geom::vector::sub;
     use rand::SeedableRng;
 
-    const ALL: [Protocol; 6] = [
-        Protocol::Paper,
-        Protocol::PaperFire,
-        Protocol::HalvingSweeps,
-        Protocol::Halving,
-        Protocol::Trap,
-        Protocol::Piston,
-    ];
-
     #[test]
     fn names_are_the_json_names() {
-        for p in ALL {
+        for p in Protocol::ALL {
             assert_eq!(serde_json::to_value(p).unwrap(), p.name());
         }
     }
@@ -418,7 +409,7 @@ mod tests {
     /// fixes the cluster.
     #[test]
     fn the_central_sphere_stays_and_no_overlap_is_left() {
-        for protocol in ALL {
+        for protocol in Protocol::ALL {
             for dim in [Dim::Three, Dim::Two] {
                 let params = McmParams {
                     spheres: 120,

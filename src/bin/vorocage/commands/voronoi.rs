@@ -7,7 +7,7 @@ use crate::output::{check_writable, warn, write_out, Failure, Phases};
 use crate::values::FormatArg;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use vorocage::analyze::outside_box_warning;
+use vorocage::analyze::outside_domain_warning;
 use vorocage::geom::predicates::Arithmetic;
 use vorocage::geom::Dim;
 use vorocage::io::{read_input, Input, Overrides, Places};
@@ -110,12 +110,8 @@ pub fn exec(args: Args) -> Result<ExitCode, CliError> {
             "--stream and --block are for untilted boxes",
         ));
     }
-    if let (Points::Spatial(points), Some(sides), false) =
-        (&input.points, input.domain.spatial_sides(), tilted)
-    {
-        if let Some(w) = outside_box_warning(&name, points, sides) {
-            warn(w);
-        }
+    if let Some(w) = outside_domain_warning(&name, &input.points, &input.domain) {
+        warn(w);
     }
     match parts(&args, &name, input.points.len())? {
         Some(parts) => {
